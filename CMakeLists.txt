@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.25)
+project(regrasp VERSION 0.1.0 LANGUAGES CXX)
+
+# Options live here only (engine/ and tools/ never define options).
+option(REGRASP_BUILD_TESTS "Build the tests and benchmarks" ${PROJECT_IS_TOP_LEVEL})
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# Results must not change with FMA contraction (determinism across machines).
+add_compile_options(-ffp-contract=off -Wall -Wextra)
+
+# The project virtualenv (made by `make setup`) provides Python and, later, LCM.
+set(REGRASP_VENV ${PROJECT_SOURCE_DIR}/.venv CACHE PATH "Project virtualenv")
+set(REGRASP_PYTHON ${REGRASP_VENV}/bin/python)
+
+# CGAL pulls in gmpxx.h, whose global lcm() collides with LCM's namespace lcm.
+set(CGAL_WITH_GMPXX OFF CACHE BOOL "" FORCE)
+set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
+
+find_package(box2d REQUIRED)
+find_package(CGAL REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+
+add_subdirectory(engine)
+add_subdirectory(tools)
+
+if(REGRASP_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(tests)
+endif()

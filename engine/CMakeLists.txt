@@ -1,0 +1,15 @@
+# One library per layer. Dependencies point one way only (checked by tests/layering_test.py):
+#   geometry <- contact <- mechanics <- planner <- io <- tools
+function(regrasp_layer name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(regrasp_${name} STATIC ${ARG_SOURCES})
+  add_library(regrasp::${name} ALIAS regrasp_${name})
+  target_include_directories(regrasp_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(regrasp_${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+endfunction()
+
+add_subdirectory(geometry)
+add_subdirectory(contact)
+add_subdirectory(mechanics)
+add_subdirectory(planner)
+add_subdirectory(io)

@@ -1,0 +1,7 @@
+regrasp_layer(geometry
+  SOURCES
+    src/check.cc
+    src/pose2.cc
+    src/polygon.cc
+    src/hand.cc
+  PRIVATE_DEPS CGAL::CGAL)

@@ -1,0 +1,6 @@
+regrasp_layer(io
+  SOURCES
+    src/scene_file.cc
+    src/report.cc
+  PUBLIC_DEPS regrasp::planner
+  PRIVATE_DEPS yaml-cpp nlohmann_json::nlohmann_json)

@@ -1,0 +1,90 @@
+#include "regrasp/io/report.h"
+
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "regrasp/geometry/pose2.h"
+
+namespace regrasp::io {
+namespace {
+
+using nlohmann::ordered_json;
+
+ordered_json ContactJson(const contact::Contact& c, double force) {
+  ordered_json j;
+  j["hand_polygon"] = c.hand_polygon;
+  j["kind"] = std::string(contact::ToString(c.kind));
+  j["object_feature"] = c.object_feature;
+  j["hand_feature"] = c.hand_feature;
+  j["point"] = {c.p_WC.x, c.p_WC.y};
+  j["normal"] = {c.n_C_W.x, c.n_C_W.y};
+  j["force"] = force;
+  return j;
+}
+
+ordered_json GraspJson(const planner::GraspReport& g) {
+  ordered_json j;
+  j["joints_rad"] = g.state.joints_rad;
+  const geometry::Pose2& X_WO = g.state.X_WO;
+  j["object"] = {{"x", X_WO.translation().x},
+                 {"y", X_WO.translation().y},
+                 {"theta_rad", geometry::WrapAngle(X_WO.angle_rad())}};
+  ordered_json contacts = ordered_json::array();
+  for (std::size_t i = 0; i < g.contacts.size(); ++i) contacts.push_back(ContactJson(g.contacts[i], g.forces[i]));
+  j["contacts"] = contacts;
+  j["cf"] = g.cf.ToString();
+  j["grasp"] = g.grasp;
+  return j;
+}
+
+std::string Fixed(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+void TextGrasp(std::ostringstream& out, const char* which, const planner::GraspReport& g) {
+  out << which << " grasp\n";
+  out << "  joints_deg:  ";
+  for (std::size_t k = 0; k < g.state.joints_rad.size(); ++k)
+    out << (k ? ", " : "") << Fixed(geometry::RadToDeg(g.state.joints_rad[k]), 4);
+  out << "\n";
+  const geometry::Pose2& X_WO = g.state.X_WO;
+  out << "  object:      x " << Fixed(X_WO.translation().x, 4) << "  y " << Fixed(X_WO.translation().y, 4)
+      << "  theta_deg " << Fixed(geometry::RadToDeg(geometry::WrapAngle(X_WO.angle_rad())), 4) << "\n";
+  out << "  cf:          " << g.cf.ToString() << "\n";
+  out << "  grasp:       " << g.grasp << "\n";
+  out << "  penetration: " << Fixed(g.max_penetration, 6) << "\n";
+  out << "  contacts (" << g.contacts.size() << "):\n";
+  for (std::size_t i = 0; i < g.contacts.size(); ++i) {
+    const contact::Contact& c = g.contacts[i];
+    const bool ve = c.kind == contact::ContactKind::kVertexEdge;
+    out << "    P" << c.hand_polygon << "  " << contact::ToString(c.kind) << "  object "
+        << (ve ? "v" : "e") << c.object_feature << "  hand " << (ve ? "e" : "v") << c.hand_feature
+        << "  at (" << Fixed(c.p_WC.x, 4) << ", " << Fixed(c.p_WC.y, 4) << ")  normal ("
+        << Fixed(c.n_C_W.x, 4) << ", " << Fixed(c.n_C_W.y, 4) << ")  gap " << Fixed(c.gap, 6)
+        << "  force " << Fixed(g.forces[i], 4) << "\n";
+  }
+}
+
+}  // namespace
+
+std::string InspectJson(const planner::InspectReport& report) {
+  ordered_json j;
+  j["format"] = "regrasp.inspect/1";
+  j["scene"] = report.scene;
+  j["grasps"] = {{"start", GraspJson(report.start)}, {"goal", GraspJson(report.goal)}};
+  return j.dump(2) + "\n";
+}
+
+std::string InspectText(const planner::InspectReport& report) {
+  std::ostringstream out;
+  out << "scene " << report.scene << "\n\n";
+  TextGrasp(out, "start", report.start);
+  out << "\n";
+  TextGrasp(out, "goal", report.goal);
+  return out.str();
+}
+
+}  // namespace regrasp::io

@@ -1,0 +1,71 @@
+// Start and goal grasps (thesis appendix main(), Appendix B): rest one object edge on the palm's
+// top face, then close each finger onto the object until it touches.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "regrasp/geometry/hand.h"
+#include "regrasp/geometry/polygon.h"
+#include "regrasp/geometry/pose2.h"
+
+namespace regrasp::mechanics {
+
+/// A grasp as the scene names it (formats.md §1 `start`/`goal`).
+struct GraspDef {
+  /// Object edge that lies on the palm's top face (0-based).
+  int palm_edge = 0;
+  /// Palm-frame x of that edge's midpoint (scene length unit).
+  double x = 0.0;
+};
+
+/// A configuration of hand and object.
+struct HandObjectState {
+  /// Every joint angle, radians (Hand joint order).
+  std::vector<double> joints_rad;
+  /// Pose of the object (its centre of gravity) in the world.
+  geometry::Pose2 X_WO;
+};
+
+enum class PlacementStatus {
+  kOk,
+  /// The palm polygon has no edge with outward normal +y (P frame) to rest the object on.
+  kNoPalmTopFace,
+  /// The object edge does not fit on the palm's top face at this x.
+  kEdgeOffPalm,
+  /// A finger already overlaps the object at the limit it closes from.
+  kFingerOverlapsAtOpen,
+  /// A finger swept its whole joint-0 range without touching the object.
+  kFingerCannotReach,
+};
+
+struct PlacementResult {
+  PlacementStatus status = PlacementStatus::kOk;
+  HandObjectState state;
+  /// The finger concerned (kFingerOverlapsAtOpen, kFingerCannotReach), else -1.
+  int finger = -1;
+  /// One line saying what went wrong (empty when ok).
+  std::string message;
+  bool ok() const { return status == PlacementStatus::kOk; }
+};
+
+/// Places the object and closes the fingers.
+///  - The object is rotated so that edge `palm_edge`'s outward normal points along -y of P, and
+///    translated so the edge's midpoint is at (x, y_top) in P, where y_top is the top face's y.
+///    The whole edge must lie on the top face.
+///  - Each finger's links j >= 1 hold their rest angle; joint 0 closes from the limit farther
+///    (in angle) from the direction of the object's centre of gravity seen from the finger's
+///    base, toward the other limit, and stops where the finger first touches the object: the
+///    touching angle is found by sampling (the finger tip moves at most half a contact epsilon
+///    per sample) and then bisection on the separating-axis value to 1e-12 rad, keeping the side
+///    where finger and object do not overlap.
+/// `contact_epsilon` sets the sampling density. Fingers are placed independently; collisions
+/// between hand polygons are not considered (as in the thesis).
+[[nodiscard]] PlacementResult PlaceGrasp(const geometry::Hand& hand,
+                                         const geometry::ConvexPolygon& object,
+                                         const GraspDef& grasp, double contact_epsilon);
+
+/// Index of the palm's top face: the edge whose outward normal is +y in P (within 1e-9), or -1.
+int PalmTopEdge(const geometry::ConvexPolygon& palm);
+
+}  // namespace regrasp::mechanics

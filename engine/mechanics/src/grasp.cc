@@ -1,0 +1,164 @@
+#include "regrasp/mechanics/grasp.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "regrasp/geometry/check.h"
+
+namespace regrasp::mechanics {
+namespace {
+
+using geometry::ConvexPolygon;
+using geometry::Pose2;
+using geometry::Vec2;
+
+constexpr double kBisectionTolRad = 1e-12;
+constexpr double kMaxSampleStepRad = geometry::DegToRad(0.25);
+
+std::string Deg(double rad) {
+  std::ostringstream out;
+  out << geometry::RadToDeg(rad);
+  return out.str();
+}
+
+// Smallest separating-axis value between the object and the links of one finger (> 0: apart).
+double FingerSeparation(const geometry::Hand& hand, int finger, std::span<const double> joints,
+                        std::span<const Vec2> object_W) {
+  const std::vector<Pose2> poses = hand.PolygonPoses(joints);
+  double sep = std::numeric_limits<double>::infinity();
+  const int links = static_cast<int>(hand.def().fingers[finger].links.size());
+  for (int j = 0; j < links; ++j) {
+    const int h = hand.PolygonIndex(finger, j);
+    sep = std::min(sep, geometry::Separation(object_W, hand.polygon(h).Transformed(poses[h])));
+  }
+  return sep;
+}
+
+// Farthest any point of the finger can be from its joint 0 (bounds tip speed per radian).
+double FingerReach(const geometry::Hand& hand, int finger, std::span<const double> joints) {
+  const std::vector<Pose2> poses = hand.PolygonPoses(joints);
+  const Vec2 base_W = poses[hand.PolygonIndex(finger, 0)].translation();
+  double reach = 0.0;
+  const int links = static_cast<int>(hand.def().fingers[finger].links.size());
+  for (int j = 0; j < links; ++j) {
+    const int h = hand.PolygonIndex(finger, j);
+    for (const Vec2& v : hand.polygon(h).Transformed(poses[h]))
+      reach = std::max(reach, geometry::Distance(v, base_W));
+  }
+  return reach;
+}
+
+}  // namespace
+
+int PalmTopEdge(const ConvexPolygon& palm) {
+  for (int i = 0; i < palm.size(); ++i) {
+    const Vec2 n = palm.OutwardNormal(i);
+    if (std::abs(n.x) < 1e-9 && n.y > 0.0) return i;
+  }
+  return -1;
+}
+
+PlacementResult PlaceGrasp(const geometry::Hand& hand, const ConvexPolygon& object,
+                           const GraspDef& grasp, double contact_epsilon) {
+  REGRASP_DEMAND(0 <= grasp.palm_edge && grasp.palm_edge < object.size());
+  REGRASP_DEMAND(contact_epsilon > 0.0);
+  PlacementResult result;
+  const ConvexPolygon& palm = hand.polygon(0);
+  const int top = PalmTopEdge(palm);
+  if (top < 0) {
+    result.status = PlacementStatus::kNoPalmTopFace;
+    result.message = "the palm polygon has no top face (an edge whose outward normal is +y)";
+    return result;
+  }
+  const double y_top = palm.vertex(top).y;
+  const double top_lo = std::min(palm.vertex(top).x, palm.vertex(top + 1).x);
+  const double top_hi = std::max(palm.vertex(top).x, palm.vertex(top + 1).x);
+
+  // Object pose in P: edge `palm_edge`'s outward normal along -y, its midpoint at (x, y_top).
+  const Vec2 n_O = object.OutwardNormal(grasp.palm_edge);
+  const double theta = -geometry::kPi / 2.0 - std::atan2(n_O.y, n_O.x);
+  const geometry::Rotation2 R_PO(geometry::WrapAngle(theta));
+  const Vec2 mid_O = (object.vertex(grasp.palm_edge) + object.vertex(grasp.palm_edge + 1)) / 2.0;
+  const Vec2 p_PoOo_P = Vec2{grasp.x, y_top} - R_PO * mid_O;
+  const Pose2 X_PO(p_PoOo_P, R_PO);
+  const double xa = (X_PO * object.vertex(grasp.palm_edge)).x;
+  const double xb = (X_PO * object.vertex(grasp.palm_edge + 1)).x;
+  const double slack = 1e-9 * (1.0 + std::abs(top_hi - top_lo));
+  if (std::min(xa, xb) < top_lo - slack || std::max(xa, xb) > top_hi + slack) {
+    std::ostringstream out;
+    out << "object edge " << grasp.palm_edge << " would span palm x " << std::min(xa, xb) << ".."
+        << std::max(xa, xb) << ", off the palm's top face " << top_lo << ".." << top_hi;
+    result.status = PlacementStatus::kEdgeOffPalm;
+    result.message = out.str();
+    return result;
+  }
+  const Pose2& X_WP = hand.def().palm.X_WP;
+  result.state.X_WO = X_WP * X_PO;
+  const std::vector<Vec2> object_W = object.Transformed(result.state.X_WO);
+
+  // Joints: links j >= 1 at rest; joint 0 of each finger found below.
+  std::vector<double>& joints = result.state.joints_rad;
+  joints.assign(hand.num_joints(), 0.0);
+  for (int f = 0; f < hand.num_fingers(); ++f) {
+    const auto& links = hand.def().fingers[f].links;
+    for (std::size_t j = 1; j < links.size(); ++j) joints[hand.FirstJoint(f) + j] = links[j].rest_rad;
+  }
+  for (int f = 0; f < hand.num_fingers(); ++f) {
+    const geometry::FingerDef& finger = hand.def().fingers[f];
+    const int j0 = hand.FirstJoint(f);
+    const Vec2 d = X_PO.translation() - finger.p_PoJ_P;
+    const double phi = std::atan2(d.y, d.x);
+    const double to_lower = std::abs(geometry::WrapAngle(phi - finger.lower_rad));
+    const double to_upper = std::abs(geometry::WrapAngle(phi - finger.upper_rad));
+    const bool from_lower = to_lower >= to_upper;
+    const double open = from_lower ? finger.lower_rad : finger.upper_rad;
+    const double closed = from_lower ? finger.upper_rad : finger.lower_rad;
+    const double dir = from_lower ? 1.0 : -1.0;
+
+    auto separation_at = [&](double angle) {
+      joints[j0] = angle;
+      return FingerSeparation(hand, f, joints, object_W);
+    };
+    if (separation_at(open) <= 0.0) {
+      result.status = PlacementStatus::kFingerOverlapsAtOpen;
+      result.finger = f;
+      result.message = "finger '" + finger.name + "' already overlaps the object at the limit it "
+                       "closes from (" + Deg(open) + " deg)";
+      return result;
+    }
+    joints[j0] = open;
+    const double reach = FingerReach(hand, f, joints);
+    const double step = std::min(kMaxSampleStepRad, 0.5 * contact_epsilon / std::max(reach, 1e-300));
+    double lo = open;
+    double hi = open;
+    bool touched = false;
+    while (dir * (closed - lo) > 0.0) {
+      hi = lo + dir * step;
+      if (dir * (hi - closed) > 0.0) hi = closed;
+      if (separation_at(hi) <= 0.0) {
+        touched = true;
+        break;
+      }
+      lo = hi;
+    }
+    if (!touched) {
+      result.status = PlacementStatus::kFingerCannotReach;
+      result.finger = f;
+      result.message = "finger '" + finger.name + "' cannot reach the object: joint 0 swept " +
+                       Deg(open) + " to " + Deg(closed) + " deg without touching it";
+      return result;
+    }
+    // Bisection on the separating-axis value; `lo` stays on the side where they are apart.
+    while (std::abs(hi - lo) > kBisectionTolRad) {
+      const double mid = 0.5 * (lo + hi);
+      if (separation_at(mid) > 0.0) lo = mid;
+      else hi = mid;
+    }
+    joints[j0] = lo;
+  }
+  return result;
+}
+
+}  // namespace regrasp::mechanics

@@ -1,0 +1,47 @@
+// The problem a scene file describes (formats.md §1). Definition structs with the thesis'
+// defaults; io/scene_file.h reads them from YAML (degrees there, radians here).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "regrasp/geometry/hand.h"
+#include "regrasp/geometry/pose2.h"
+#include "regrasp/geometry/vec2.h"
+#include "regrasp/mechanics/grasp.h"
+
+namespace regrasp::planner {
+
+/// Planner parameters (scene key `planner`). Defaults are the thesis program's constants.
+struct PlannerOptions {
+  /// Joint-velocity directions tried around the unit circle (thesis SPOKES).
+  int spokes = 12;
+  /// Distance under which two features are in contact (thesis EPSILON), scene length unit.
+  double contact_epsilon = 0.05;
+  /// Joint increment while exploring, radians.
+  double step_rad = geometry::DegToRad(1.5);
+  /// Halving of an illegal increment stops below this, radians (thesis LDIFF).
+  double min_step_rad = geometry::DegToRad(0.005);
+  /// Node budget per tree.
+  int max_nodes = 20000;
+  /// Wall-clock budget, seconds.
+  double time_limit_s = 30.0;
+  /// Joint speed for the output trajectory's time axis, radians per second.
+  double joint_speed_rad_s = geometry::DegToRad(10.0);
+};
+
+struct Scene {
+  /// Plain file name [A-Za-z0-9._-]+, used in output and channel names.
+  std::string name = "scene";
+  std::string description;
+  /// External force on the object at its centre of gravity, world frame (g_ext).
+  geometry::Vec2 g_ext_W{0.0, -1.0};
+  geometry::HandDef hand = geometry::ThesisHand();
+  /// Object outline in O (origin at the centre of gravity), CCW, convex.
+  std::vector<geometry::Vec2> object;
+  mechanics::GraspDef start{1, 0.0};
+  mechanics::GraspDef goal{2, 0.0};
+  PlannerOptions planner;
+};
+
+}  // namespace regrasp::planner

@@ -1,0 +1,53 @@
+# One gtest file per public header (tests/<layer>/<header>_test.cc), one executable per layer.
+function(regrasp_test_binary name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    REGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+include(GoogleTest)
+
+regrasp_test_binary(geometry_tests
+  SOURCES
+    geometry/vec2_test.cc
+    geometry/pose2_test.cc
+    geometry/polygon_test.cc
+    geometry/hand_test.cc
+    geometry/check_test.cc
+  DEPS regrasp::geometry)
+
+regrasp_test_binary(contact_tests
+  SOURCES
+    contact/contact_test.cc
+    contact/contact_finder_test.cc
+    contact/contact_formation_test.cc
+  DEPS regrasp::contact CGAL::CGAL)
+
+regrasp_test_binary(mechanics_tests
+  SOURCES
+    mechanics/grasp_test.cc
+  DEPS regrasp::mechanics)
+
+regrasp_test_binary(planner_tests
+  SOURCES
+    planner/scene_test.cc
+    planner/inspect_test.cc
+  DEPS regrasp::planner)
+
+regrasp_test_binary(io_tests
+  SOURCES
+    io/scene_file_test.cc
+    io/report_test.cc
+  DEPS regrasp::io nlohmann_json::nlohmann_json)
+
+# Python checks run with the project virtualenv.
+add_test(NAME layering COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.py
+         ${PROJECT_SOURCE_DIR})
+add_test(NAME cli_inspect COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli_test.py
+         $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR})
+
+# Benchmarks (run with `make bench`, never as a test).
+add_executable(regrasp-bench benchmarks/contact_finder_bench.cc)
+target_link_libraries(regrasp-bench PRIVATE regrasp::mechanics benchmark::benchmark)

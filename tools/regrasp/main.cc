@@ -1,0 +1,72 @@
+// regrasp: the command-line front end (formats.md §2-4). Every command turns bad input into one
+// line on stderr and exit status 1; a bug (InternalError) exits 2.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <exception>
+#include <iostream>
+#include <string>
+
+#include "regrasp/geometry/check.h"
+#include "regrasp/io/report.h"
+#include "regrasp/io/scene_file.h"
+#include "regrasp/planner/inspect.h"
+
+namespace {
+
+constexpr int kExitInputError = 1;
+constexpr int kExitInternalError = 2;
+
+int RunInspect(const std::string& scene_path, bool json) {
+  const regrasp::planner::Scene scene = regrasp::io::LoadSceneFile(scene_path);
+  regrasp::planner::InspectReport report;
+  try {
+    report = regrasp::planner::InspectScene(scene);
+  } catch (const regrasp::InputError& e) {
+    throw regrasp::InputError(scene_path + ": " + e.what());
+  }
+  std::cout << (json ? regrasp::io::InspectJson(report) : regrasp::io::InspectText(report));
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"regrasp: plans how a planar hand turns a polygonal object over in its grip"};
+  app.set_version_flag("--version", "regrasp 0.1.0");
+  app.require_subcommand(1);
+
+  std::string scene_path;
+  bool json = false;
+  CLI::App* inspect = app.add_subcommand(
+      "inspect", "Build the start and goal grasps and report joints, object pose, contacts, CF");
+  inspect->add_option("SCENE", scene_path, "Scene file (YAML, format regrasp.scene/1)")->required();
+  inspect->add_flag("--json", json, "Print one regrasp.inspect/1 JSON object");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "regrasp: error: " << e.what() << " (see regrasp --help)\n";
+    return kExitInputError;
+  }
+
+  try {
+    if (*inspect) return RunInspect(scene_path, json);
+  } catch (const regrasp::InputError& e) {
+    std::cerr << "regrasp: error: " << e.what() << "\n";
+    return kExitInputError;
+  } catch (const regrasp::InternalError& e) {
+    std::cerr << "regrasp: " << e.what() << "\n";
+    return kExitInternalError;
+  } catch (const std::exception& e) {
+    std::cerr << "regrasp: internal error (a bug in regrasp): " << e.what() << "\n";
+    return kExitInternalError;
+  }
+  return kExitInputError;
+}
