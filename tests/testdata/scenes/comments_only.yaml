@@ -1,0 +1,3 @@
+# a scene file with only comments
+
+   # and blank lines

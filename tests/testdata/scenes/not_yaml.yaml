@@ -1,0 +1,2 @@
+format: regrasp.scene/1
+name: heptagon: 1
