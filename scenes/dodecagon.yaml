@@ -1,6 +1,6 @@
 format: regrasp.scene/1
 name: dodecagon-0-to-1
-description: A regular 12-gon: more vertices than one Box2D polygon holds.
+description: "A regular 12-gon: more vertices than one Box2D polygon holds."
 gravity: [0.0, -1.0]
 hand:
   palm:

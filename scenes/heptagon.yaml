@@ -1,6 +1,6 @@
 format: regrasp.scene/1
 name: heptagon-1-to-2
-description: The thesis' seven-sided object (ch. 5), moved from edge 1 to edge 2 on the palm.
+description: "The thesis' seven-sided object (ch. 5), moved from edge 1 to edge 2 on the palm."
 gravity: [0.0, -1.0]
 hand:
   palm:

@@ -1,6 +1,6 @@
 format: regrasp.scene/1
 name: irregular-hexagon-0-to-1
-description: An irregular convex hexagon whose centre of gravity is not its vertex centroid.
+description: "An irregular convex hexagon whose centre of gravity is not its vertex centroid."
 gravity: [0.0, -1.0]
 hand:
   palm:

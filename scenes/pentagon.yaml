@@ -1,6 +1,6 @@
 format: regrasp.scene/1
 name: pentagon-1-to-2
-description: A regular pentagon, edge 1 to edge 2.
+description: "A regular pentagon, edge 1 to edge 2."
 gravity: [0.0, -1.0]
 hand:
   palm:

@@ -1,6 +1,6 @@
 format: regrasp.scene/1
 name: square-0-to-1
-description: A square block, edge 0 to edge 1 (a quarter turn).
+description: "A square block, edge 0 to edge 1 (a quarter turn)."
 gravity: [0.0, -1.0]
 hand:
   palm:

@@ -1,6 +1,6 @@
 format: regrasp.scene/1
 name: triangle-0-to-1
-description: An equilateral triangle, edge 0 to edge 1.
+description: "An equilateral triangle, edge 0 to edge 1."
 gravity: [0.0, -1.0]
 hand:
   palm:

@@ -1,6 +1,6 @@
 format: regrasp.scene/1
 name: two-link-square-0-to-1
-description: Two two-link fingers holding a square; link 1 of each finger curls toward the object.
+description: "Two two-link fingers holding a square; link 1 of each finger curls toward the object."
 gravity: [0.0, -1.0]
 hand:
   palm:

@@ -1,0 +1,98 @@
+#!/usr/bin/env python3
+"""Checks the dependency rule written in the README's codemap:
+
+    geometry <- contact <- mechanics <- planner <- io <- tools
+
+* a layer's files include regrasp headers of its own layer or of layers below it only;
+* each library's third-party dependencies stay in the layer that owns them
+  (CGAL: geometry; Box2D: contact; Ipopt, Clp: mechanics; yaml-cpp, nlohmann, LCM: io);
+* no third-party library type appears in a public header (engine/<layer>/include), Eigen aside;
+* each layer's CMake PUBLIC_DEPS name only lower layers.
+
+Usage: layering_test.py PROJECT_ROOT. Also runs a self-test on a synthetic tree with planted
+violations, so the checker itself is known to catch them.
+"""
+import pathlib
+import re
+import sys
+import tempfile
+
+LAYERS = ["geometry", "contact", "mechanics", "planner", "io"]
+OWNERS = {  # include prefix -> the one layer allowed to include it (in src/ only)
+    "CGAL/": "geometry",
+    "box2d/": "contact",
+    "coin/": "mechanics",
+    "IpIpoptApplication": "mechanics",
+    "yaml-cpp/": "io",
+    "nlohmann/": "io",
+    "lcm/": "io",
+}
+INCLUDE = re.compile(r'^\s*#\s*include\s*[<"]([^>"]+)[>"]', re.M)
+PUBLIC_DEPS = re.compile(r"PUBLIC_DEPS([^\n)]*)")
+
+
+def violations(root: pathlib.Path):
+    found = []
+    for rank, layer in enumerate(LAYERS):
+        base = root / "engine" / layer
+        for path in sorted(base.rglob("*")):
+            if path.suffix not in (".h", ".cc"):
+                continue
+            public = "include" in path.relative_to(base).parts
+            for inc in INCLUDE.findall(path.read_text()):
+                rel = path.relative_to(root)
+                m = re.match(r"regrasp/([a-z_]+)/", inc)
+                if m:
+                    other = m.group(1)
+                    if other not in LAYERS:
+                        found.append(f"{rel}: includes unknown layer '{inc}'")
+                    elif LAYERS.index(other) > rank:
+                        found.append(f"{rel}: {layer} must not include {other} ('{inc}')")
+                    continue
+                for prefix, owner in OWNERS.items():
+                    if inc.startswith(prefix):
+                        if public:
+                            found.append(f"{rel}: public header includes third-party '{inc}'")
+                        elif owner != layer:
+                            found.append(f"{rel}: '{inc}' belongs to the {owner} layer, not {layer}")
+        cmake = base / "CMakeLists.txt"
+        if cmake.exists():
+            for deps in PUBLIC_DEPS.findall(cmake.read_text()):
+                for dep in re.findall(r"regrasp::([a-z_]+)", deps):
+                    if dep in LAYERS and LAYERS.index(dep) >= rank:
+                        found.append(f"engine/{layer}/CMakeLists.txt: {layer} must not depend on {dep}")
+    return found
+
+
+def self_test():
+    with tempfile.TemporaryDirectory() as tmp:
+        root = pathlib.Path(tmp)
+        for layer in LAYERS:
+            (root / "engine" / layer / "include" / "regrasp" / layer).mkdir(parents=True)
+            (root / "engine" / layer / "src").mkdir(parents=True)
+        (root / "engine/geometry/src/bad.cc").write_text('#include "regrasp/planner/scene.h"\n')
+        (root / "engine/contact/include/regrasp/contact/bad.h").write_text("#include <box2d/b2_math.h>\n")
+        (root / "engine/io/src/bad.cc").write_text("#include <box2d/box2d.h>\n")
+        (root / "engine/mechanics/src/ok.cc").write_text('#include "regrasp/contact/contact.h"\n')
+        (root / "engine/contact/CMakeLists.txt").write_text("regrasp_layer(contact PUBLIC_DEPS regrasp::planner)\n")
+        got = violations(root)
+        assert len(got) == 4, got
+        assert any("geometry must not include planner" in v for v in got), got
+        assert any("public header includes third-party" in v for v in got), got
+        assert any("belongs to the contact layer, not io" in v for v in got), got
+        assert any("contact must not depend on planner" in v for v in got), got
+
+
+def main():
+    self_test()
+    root = pathlib.Path(sys.argv[1])
+    found = violations(root)
+    for v in found:
+        print("layering violation:", v)
+    files = sum(1 for layer in LAYERS for p in (root / "engine" / layer).rglob("*") if p.suffix in (".h", ".cc"))
+    print(f"checked {files} engine files: {len(found)} violations")
+    return 1 if found else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

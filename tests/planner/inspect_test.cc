@@ -1,1 +1,69 @@
+#include "regrasp/planner/inspect.h"
+
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <regex>
+
+#include "regrasp/geometry/check.h"
+
+namespace regrasp::planner {
+namespace {
+
+using geometry::Vec2;
+
+Scene RegularScene(int sides, double circumradius, int start_edge, int goal_edge) {
+  Scene s;
+  s.name = "test";
+  for (int k = 0; k < sides; ++k) {
+    const double a = 2 * geometry::kPi * k / sides;
+    s.object.push_back({circumradius * std::cos(a), circumradius * std::sin(a)});
+  }
+  s.start = {start_edge, 0.0};
+  s.goal = {goal_edge, 0.0};
+  return s;
+}
+
+// The heptagon scene: the resting edge is an ee contact on the palm, each finger touches once,
+// nothing penetrates, and the CF string says so.
+TEST(InspectTest, HeptagonGrasps) {
+  const InspectReport r = InspectScene(RegularScene(7, 22.0, 1, 2));
+  EXPECT_EQ(r.scene, "test");
+  for (const GraspReport* g : {&r.start, &r.goal}) {
+    EXPECT_LE(g->max_penetration, 1e-9);
+    EXPECT_EQ(g->grasp, "unknown");
+    ASSERT_EQ(g->forces.size(), g->contacts.size());
+    int per_polygon[3] = {0, 0, 0};
+    for (const auto& c : g->contacts) {
+      ++per_polygon[c.hand_polygon];
+      EXPECT_NEAR(std::hypot(c.n_C_W.x, c.n_C_W.y), 1.0, 1e-12);
+      // The normal points into the object: from the contact toward the centre of gravity.
+      EXPECT_GT(geometry::Dot(c.n_C_W, g->state.X_WO.translation() - c.p_WC), 0.0);
+      EXPECT_LT(std::abs(c.gap), 1e-9);
+    }
+    EXPECT_EQ(per_polygon[0], 2);
+    EXPECT_GE(per_polygon[1], 1);
+    EXPECT_GE(per_polygon[2], 1);
+  }
+  EXPECT_TRUE(std::regex_match(r.start.cf.ToString(), std::regex(R"(P0:ee\(e1\) \| P1:.* \| P2:.*)")))
+      << r.start.cf.ToString();
+  EXPECT_TRUE(std::regex_match(r.goal.cf.ToString(), std::regex(R"(P0:ee\(e2\) \| P1:.* \| P2:.*)")))
+      << r.goal.cf.ToString();
+  // The regular heptagon's resting height is its inradius, 22 cos(pi/7).
+  EXPECT_NEAR(r.start.state.X_WO.translation().y, 22.0 * std::cos(geometry::kPi / 7), 1e-12);
+}
+
+// A grasp that cannot be built is bad input naming `goal`.
+TEST(InspectTest, UnreachableGoalNamesGoal) {
+  Scene s = RegularScene(4, 21.0, 0, 1);
+  s.goal.x = 48.0;  // pushes the object off the palm's end
+  try {
+    (void)InspectScene(s);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_TRUE(std::regex_search(e.what(), std::regex(R"(^goal: object edge 1 would span palm x)"))) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace regrasp::planner

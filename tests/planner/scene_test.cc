@@ -1,1 +1,35 @@
+#include "regrasp/planner/scene.h"
+
 #include <gtest/gtest.h>
+
+namespace regrasp::planner {
+namespace {
+
+// PlannerOptions defaults are the thesis program's constants (SPOKES 12, 1.5 deg increment,
+// LDIFF 0.005 deg, EPSILON 0.05) and formats.md's budget defaults.
+TEST(SceneTest, PlannerDefaultsAreThesisConstants) {
+  const PlannerOptions o;
+  EXPECT_EQ(o.spokes, 12);
+  EXPECT_DOUBLE_EQ(o.contact_epsilon, 0.05);
+  EXPECT_NEAR(o.step_rad, 1.5 * geometry::kPi / 180.0, 1e-15);
+  EXPECT_NEAR(o.min_step_rad, 0.005 * geometry::kPi / 180.0, 1e-18);
+  EXPECT_EQ(o.max_nodes, 20000);
+  EXPECT_DOUBLE_EQ(o.time_limit_s, 30.0);
+  EXPECT_NEAR(o.joint_speed_rad_s, 10.0 * geometry::kPi / 180.0, 1e-15);
+}
+
+// A default scene is the thesis set-up: unit gravity down, the thesis hand, edge 1 to edge 2.
+TEST(SceneTest, DefaultSceneIsThesisSetup) {
+  const Scene s;
+  EXPECT_EQ(s.g_ext_W, (geometry::Vec2{0.0, -1.0}));
+  ASSERT_EQ(s.hand.fingers.size(), 2u);
+  EXPECT_EQ(s.hand.fingers[0].name, "right");
+  EXPECT_EQ(s.hand.fingers[0].p_PoJ_P, (geometry::Vec2{35, 0}));
+  EXPECT_EQ(s.hand.fingers[1].p_PoJ_P, (geometry::Vec2{-35, 0}));
+  EXPECT_DOUBLE_EQ(s.hand.fingers[0].links[0].length, 60.0);
+  EXPECT_EQ(s.start.palm_edge, 1);
+  EXPECT_EQ(s.goal.palm_edge, 2);
+}
+
+}  // namespace
+}  // namespace regrasp::planner

@@ -1,0 +1,194 @@
+#!/usr/bin/env python3
+"""End-to-end checks of `regrasp inspect` on every shipped scene, against an independent
+Python re-implementation of the scene geometry (kinematics from formats.md §1, not the engine's):
+
+* every contact's two features are within contact_epsilon, its point is the contacting vertex,
+  its normal is the unit inward normal (formats.md §2);
+* nothing penetrates (separating-axis test) deeper than 1e-9, fingers touch, joint limits hold;
+* the palm carries the chosen resting edge;
+* the output is byte-for-byte the same on a second run;
+* bad input exits 1 with one line on stderr; --help exits 0.
+
+Usage: cli_test.py REGRASP_BINARY PROJECT_ROOT
+"""
+import json
+import math
+import pathlib
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+import yaml
+
+TOUCH_TOL = 1e-9
+
+
+def object_vertices(obj):
+    if "polygon" in obj:
+        return np.array(obj["polygon"], dtype=float)
+    reg = obj["regular"]
+    n, r, rot = reg["sides"], reg["circumradius"], math.radians(reg.get("rotation_deg", 0.0))
+    return np.array([[r * math.cos(rot + 2 * math.pi * k / n), r * math.sin(rot + 2 * math.pi * k / n)]
+                     for k in range(n)])
+
+
+def transform(x, y, theta, pts):
+    c, s = math.cos(theta), math.sin(theta)
+    return pts @ np.array([[c, s], [-s, c]]) + np.array([x, y])
+
+
+def hand_polygons_world(hand, joints):
+    """World vertices of every hand polygon (palm first), planar DH as formats.md states it."""
+    pose = hand["palm"].get("pose", {})
+    px, py, pt = pose.get("x", 0.0), pose.get("y", 0.0), math.radians(pose.get("theta_deg", 0.0))
+    out = [transform(px, py, pt, np.array(hand["palm"]["polygon"], dtype=float))]
+    k = 0
+    for finger in hand["fingers"]:
+        bx, by = transform(px, py, pt, np.array([finger["base"]], dtype=float))[0]
+        angle = pt
+        for j, link in enumerate(finger["links"]):
+            angle += joints[k]
+            k += 1
+            out.append(transform(bx, by, angle, np.array(link["polygon"], dtype=float)))
+            bx += link["length"] * math.cos(angle)
+            by += link["length"] * math.sin(angle)
+    return out
+
+
+def seg_dist(p, a, b):
+    d = b - a
+    t = min(1.0, max(0.0, float(np.dot(p - a, d) / np.dot(d, d))))
+    return float(np.linalg.norm(p - (a + t * d)))
+
+
+def outward(poly, i):
+    d = poly[(i + 1) % len(poly)] - poly[i]
+    n = np.array([d[1], -d[0]])
+    return n / np.linalg.norm(n)
+
+
+def separation(a, b):
+    best = -math.inf
+    for p, q in ((a, b), (b, a)):
+        for i in range(len(p)):
+            n = outward(p, i)
+            best = max(best, min(float(np.dot(v - p[i], n)) for v in q))
+    return best
+
+
+def check_grasp(scene, which, g, failures):
+    eps = scene.get("planner", {}).get("contact_epsilon", 0.05)
+    joints = g["joints_rad"]
+    obj = transform(g["object"]["x"], g["object"]["y"], g["object"]["theta_rad"], object_vertices(scene["object"]))
+    hand = hand_polygons_world(scene["hand"], joints)
+    tag = f"{scene['name']} {which}"
+    # Joint limits (joint 0 from the finger, later joints from the link, default +-180).
+    k = 0
+    for finger in scene["hand"]["fingers"]:
+        for j, link in enumerate(finger["links"]):
+            lo, hi = finger["limits_deg"] if j == 0 else link.get("limits_deg", [-180, 180])
+            if not (math.radians(lo) - 1e-12 <= joints[k] <= math.radians(hi) + 1e-12):
+                failures.append(f"{tag}: joint {k} = {joints[k]} outside [{lo}, {hi}] deg")
+            k += 1
+    touched = set()
+    for c in g["contacts"]:
+        h = hand[c["hand_polygon"]]
+        point, normal = np.array(c["point"]), np.array(c["normal"])
+        if c["kind"] == "vertex_edge":
+            v = obj[c["object_feature"]]
+            a, b = h[c["hand_feature"]], h[(c["hand_feature"] + 1) % len(h)]
+            want_normal = outward(h, c["hand_feature"])
+        else:
+            v = h[c["hand_feature"]]
+            a, b = obj[c["object_feature"]], obj[(c["object_feature"] + 1) % len(obj)]
+            want_normal = -outward(obj, c["object_feature"])
+        d = seg_dist(v, a, b)
+        if not d < eps:
+            failures.append(f"{tag}: contact {c} features {d} apart (epsilon {eps})")
+        if np.linalg.norm(point - v) > 1e-9:
+            failures.append(f"{tag}: contact point {point} is not the contacting vertex {v}")
+        if abs(np.linalg.norm(normal) - 1) > 1e-12 or np.linalg.norm(normal - want_normal) > 1e-9:
+            failures.append(f"{tag}: normal {normal} is not the unit inward normal {want_normal}")
+        if c["force"] < 0:
+            failures.append(f"{tag}: negative force {c['force']}")
+        touched.add(c["hand_polygon"])
+    for i, h in enumerate(hand):
+        pen = -separation(obj, h)
+        if pen > TOUCH_TOL:
+            failures.append(f"{tag}: hand polygon {i} penetrates the object by {pen}")
+    # Every finger touches the object with at least one of its links.
+    first = 1
+    for finger in scene["hand"]["fingers"]:
+        links = range(first, first + len(finger["links"]))
+        if not touched.intersection(links):
+            failures.append(f"{tag}: finger {finger['name']} has no contact")
+        if min(separation(obj, hand[i]) for i in links) > TOUCH_TOL:
+            failures.append(f"{tag}: finger {finger['name']} does not touch the object")
+        first += len(finger["links"])
+    edge = scene[which]["palm_edge"]
+    if not g["cf"].startswith(f"P0:ee(e{edge})"):
+        failures.append(f"{tag}: palm does not carry edge {edge}: cf {g['cf']}")
+
+
+def run(binary, *args):
+    return subprocess.run([binary, *args], capture_output=True, text=True, timeout=120)
+
+
+def main():
+    binary, root = sys.argv[1], pathlib.Path(sys.argv[2])
+    failures = []
+    scenes = sorted((root / "scenes").glob("*.yaml"))
+    assert len(scenes) >= 6, scenes
+    checked = 0
+    for path in scenes:
+        scene = yaml.safe_load(path.read_text())
+        if scene.get("format") != "regrasp.scene/1":
+            continue
+        first = run(binary, "inspect", str(path), "--json")
+        if first.returncode != 0:
+            failures.append(f"{path.name}: exit {first.returncode}: {first.stderr.strip()}")
+            continue
+        report = json.loads(first.stdout)
+        if report["format"] != "regrasp.inspect/1" or report["scene"] != scene["name"]:
+            failures.append(f"{path.name}: wrong header {report['format']} {report['scene']}")
+        for which in ("start", "goal"):
+            check_grasp(scene, which, report["grasps"][which], failures)
+        if run(binary, "inspect", str(path), "--json").stdout != first.stdout:
+            failures.append(f"{path.name}: second run differs")
+        text = run(binary, "inspect", str(path))
+        if text.returncode != 0 or "start grasp" not in text.stdout:
+            failures.append(f"{path.name}: text report failed")
+        checked += 1
+
+    # Bad input: exit 1 and exactly one line on stderr, naming the problem.
+    with tempfile.TemporaryDirectory() as tmp:
+        bad = pathlib.Path(tmp) / "bad.yaml"
+        bad.write_text((root / "scenes" / "heptagon.yaml").read_text().replace("spokes: 12", "spokess: 12"))
+        cases = [
+            (["inspect", str(bad)], "spokess"),
+            (["inspect", str(pathlib.Path(tmp) / "missing.yaml")], "missing.yaml"),
+            (["inspect"], "SCENE"),
+            (["frobnicate"], "frobnicate"),
+            ([], "subcommand"),
+        ]
+        for args, needle in cases:
+            r = run(binary, *args)
+            lines = r.stderr.strip().splitlines()
+            if r.returncode != 1 or len(lines) != 1 or needle not in r.stderr:
+                failures.append(f"regrasp {' '.join(args)}: exit {r.returncode}, stderr {r.stderr!r}")
+            if "terminate called" in r.stderr or "Traceback" in r.stderr:
+                failures.append(f"regrasp {' '.join(args)}: crashed: {r.stderr!r}")
+    for args in (["--help"], ["inspect", "--help"]):
+        r = run(binary, *args)
+        if r.returncode != 0 or "inspect" not in r.stdout:
+            failures.append(f"regrasp {' '.join(args)}: exit {r.returncode}")
+
+    for f in failures:
+        print("FAIL:", f)
+    print(f"checked {checked} scenes: {len(failures)} failures")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -43,6 +43,14 @@ int main(int argc, char** argv) {
   inspect->add_option("SCENE", scene_path, "Scene file (YAML, format regrasp.scene/1)")->required();
   inspect->add_flag("--json", json, "Print one regrasp.inspect/1 JSON object");
 
+  if (argc > 1 && argv[1][0] != '-') {
+    try {
+      (void)app.get_subcommand(argv[1]);
+    } catch (const CLI::OptionNotFound&) {
+      std::cerr << "regrasp: error: unknown command '" << argv[1] << "' (see regrasp --help)\n";
+      return kExitInputError;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
