@@ -22,12 +22,19 @@ regrasp_test_binary(contact_tests
   SOURCES
     contact/contact_test.cc
     contact/contact_finder_test.cc
+    contact/reference_contacts.cc
     contact/contact_formation_test.cc
   DEPS regrasp::contact CGAL::CGAL)
 
 regrasp_test_binary(mechanics_tests
   SOURCES
     mechanics/grasp_test.cc
+    mechanics/lp_test.cc
+    mechanics/wrench_test.cc
+    mechanics/object_motion_test.cc
+    mechanics/grasp_condition_test.cc
+    mechanics/contact_forces_test.cc
+    mechanics/pose_solve_test.cc
   DEPS regrasp::mechanics)
 
 regrasp_test_binary(planner_tests

@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <tuple>
 
-namespace regrasp::contact::testing {
+namespace regrasp::contact::exact_reference {
 namespace {
 
 using geometry::Vec2;
@@ -207,9 +207,10 @@ class Reference {
                                 KeyOf(k, ContactKind::kVertexEdge, i, he1),
                                 KeyOf(k, ContactKind::kEdgeVertex, oe0, j),
                                 KeyOf(k, ContactKind::kEdgeVertex, oe1, j)};
-        const ExactSignedDistance values[4] = {
-            EdgeSeparationExact(hand_E, he0, object_E_), EdgeSeparationExact(hand_E, he1, object_E_),
-            EdgeSeparationExact(object_E_, oe0, hand_E), EdgeSeparationExact(object_E_, oe1, hand_E)};
+        const ExactSignedDistance values[4] = {EdgeSeparationExact(hand_E, he0, object_E_),
+                                               EdgeSeparationExact(hand_E, he1, object_E_),
+                                               EdgeSeparationExact(object_E_, oe0, hand_E),
+                                               EdgeSeparationExact(object_E_, oe1, hand_E)};
         ReferenceGroup g;
         g.hand_polygon = k;
         g.object_vertex = i;
@@ -307,4 +308,4 @@ double ReferenceSeparation(std::span<const Vec2> a, std::span<const Vec2> b) {
   return std::max(one_way(a, b), one_way(b, a));
 }
 
-}  // namespace regrasp::contact::testing
+}  // namespace regrasp::contact::exact_reference

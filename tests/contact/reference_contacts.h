@@ -29,7 +29,7 @@
 #include "regrasp/contact/contact.h"
 #include "regrasp/geometry/vec2.h"
 
-namespace regrasp::contact::testing {
+namespace regrasp::contact::exact_reference {
 
 enum class Ambiguity {
   kNone,
@@ -96,4 +96,4 @@ double ReferenceSeparation(std::span<const geometry::Vec2> a, std::span<const ge
 double ReferencePointSegmentDistance(const geometry::Vec2& p, const geometry::Vec2& a,
                                      const geometry::Vec2& b);
 
-}  // namespace regrasp::contact::testing
+}  // namespace regrasp::contact::exact_reference

@@ -67,9 +67,8 @@ planner:
 constexpr std::string_view kLinkPolygonLine =
     "          polygon: [[0, -3], [60, -3], [60, 3], [0, 3]]\n";
 
-// kThesisScene with occurrence `nth` (0-based) of `from` replaced by `to`.
-std::string Mutated(std::string_view from, std::string_view to, int nth = 0) {
-  std::string text(kThesisScene);
+// `text` with occurrence `nth` (0-based) of `from` replaced by `to`.
+std::string Replace(std::string text, std::string_view from, std::string_view to, int nth = 0) {
   std::size_t at = text.find(from);
   for (int i = 0; i < nth && at != std::string::npos; ++i) at = text.find(from, at + 1);
   if (at == std::string::npos) {
@@ -78,6 +77,11 @@ std::string Mutated(std::string_view from, std::string_view to, int nth = 0) {
   }
   text.replace(at, from.size(), to);
   return text;
+}
+
+// kThesisScene with occurrence `nth` of `from` replaced by `to`.
+std::string Mutated(std::string_view from, std::string_view to, int nth = 0) {
+  return Replace(std::string(kThesisScene), from, to, nth);
 }
 
 // The InputError message ParseScene gives, or a marker when it gives none or another type.
@@ -135,8 +139,7 @@ TEST(SceneFileTest, ParsesThesisScene) {
   EXPECT_EQ(scene.g_ext_W, (Vec2{0, -1}));
   EXPECT_EQ(scene.hand.palm.X_WP.translation(), (Vec2{0, 0}));
   EXPECT_EQ(scene.hand.palm.X_WP.angle_rad(), 0.0);
-  EXPECT_EQ(scene.hand.palm.polygon,
-            (std::vector<Vec2>{{-50, -10}, {50, -10}, {50, 0}, {-50, 0}}));
+  EXPECT_EQ(scene.hand.palm.polygon, (std::vector<Vec2>{{-50, -10}, {50, -10}, {50, 0}, {-50, 0}}));
   ASSERT_EQ(scene.hand.fingers.size(), 2u);
   const geometry::FingerDef& right = scene.hand.fingers[0];
   EXPECT_EQ(right.name, "right");
@@ -306,36 +309,35 @@ planner:
 }
 
 // `regular`: vertex k at rotation + k * 360/sides; a square of circumradius sqrt(2) rotated
-// 45 degrees is (1, 1), (-1, 1), (-1, -1), (1, -1).
-TEST(SceneFileTest, RegularPolygonVertices) {
-  const std::string yaml =
-      Mutated("  regular: {sides: 7, circumradius: 22, rotation_deg: 0}",
-              "  regular: {sides: 4, circumradius: 1.4142135623730951, rotation_deg: 45}");
-  // The hand cannot close on so small an object, so check the vertices without the grasps:
-  // replace the fingers' reach by making the object big enough.
-  const std::string big = Mutated("  regular: {sides: 7, circumradius: 22, rotation_deg: 0}",
-                                  "  regular: {sides: 4, circumradius: 28.284271247461902, "
-                                  "rotation_deg: 45}");
-  const planner::Scene scene = ParseScene(big, "scene.yaml");
+// 45 degrees is (1, 1), (-1, 1), (-1, -1), (1, -1). (A small hand, so both grasps close.)
+TEST(SceneFileTest, RegularSquareVertices) {
+  const std::string yaml = R"(format: regrasp.scene/1
+name: unit-square
+hand:
+  palm:
+    polygon: [[-5, -1], [5, -1], [5, 0], [-5, 0]]
+  fingers:
+    - name: right
+      base: [2, 0]
+      limits_deg: [0, 180]
+      links:
+        - {length: 4, polygon: [[0, -0.3], [4, -0.3], [4, 0.3], [0, 0.3]]}
+    - name: left
+      base: [-2, 0]
+      limits_deg: [0, 180]
+      links:
+        - {length: 4, polygon: [[0, -0.3], [4, -0.3], [4, 0.3], [0, 0.3]]}
+object:
+  regular: {sides: 4, circumradius: 1.4142135623730951, rotation_deg: 45}
+start: {palm_edge: 0}
+goal: {palm_edge: 1}
+)";
+  const planner::Scene scene = ParseScene(yaml, "scene.yaml");
   ASSERT_EQ(scene.object.size(), 4u);
-  const Vec2 expected[4] = {{20, 20}, {-20, 20}, {-20, -20}, {20, -20}};
+  const Vec2 expected[4] = {{1, 1}, {-1, 1}, {-1, -1}, {1, -1}};
   for (int k = 0; k < 4; ++k) {
-    EXPECT_NEAR(scene.object[k].x, expected[k].x, 1e-12) << "vertex " << k;
-    EXPECT_NEAR(scene.object[k].y, expected[k].y, 1e-12) << "vertex " << k;
-  }
-  // The unit version fails only at the grasp stage (fingers too short for nothing), if at all;
-  // its vertices are the ones the spec gives.
-  try {
-    const planner::Scene unit = ParseScene(yaml, "scene.yaml");
-    ASSERT_EQ(unit.object.size(), 4u);
-    const Vec2 unit_expected[4] = {{1, 1}, {-1, 1}, {-1, -1}, {1, -1}};
-    for (int k = 0; k < 4; ++k) {
-      EXPECT_NEAR(unit.object[k].x, unit_expected[k].x, 1e-15) << "vertex " << k;
-      EXPECT_NEAR(unit.object[k].y, unit_expected[k].y, 1e-15) << "vertex " << k;
-    }
-  } catch (const InputError& e) {
-    // Only the grasp checks may reject it; never the shape itself.
-    EXPECT_TRUE(Matches(e.what(), "scene.yaml:24:1: start: ", ".")) << e.what();
+    EXPECT_NEAR(scene.object[k].x, expected[k].x, 1e-15) << "vertex " << k;
+    EXPECT_NEAR(scene.object[k].y, expected[k].y, 1e-15) << "vertex " << k;
   }
 }
 
@@ -343,9 +345,6 @@ TEST(SceneFileTest, RegularPolygonVertices) {
 TEST(SceneFileTest, RegularTriangleRotation) {
   const std::string yaml = Mutated("  regular: {sides: 7, circumradius: 22, rotation_deg: 0}",
                                    "  regular: {sides: 3, circumradius: 30, rotation_deg: 90}");
-  const std::string text = Mutated("start: {palm_edge: 1, x: 0}\ngoal: {palm_edge: 2, x: 0}",
-                                   "start: {palm_edge: 1, x: 0}\ngoal: {palm_edge: 2, x: 0}");
-  (void)text;
   const planner::Scene scene = ParseScene(yaml, "scene.yaml");
   ASSERT_EQ(scene.object.size(), 3u);
   EXPECT_NEAR(scene.object[0].x, 0.0, 1e-12);
@@ -373,13 +372,15 @@ TEST(SceneFileTest, LoadsGoodFile) {
 // A file that does not exist: "<path>: cannot read scene file: no such file".
 TEST(SceneFileTest, MissingFile) {
   const auto path = TestData("does_not_exist.yaml");
-  EXPECT_TRUE(Matches(LoadError(path), path.string() + ": ", "^cannot read scene file: no such file"));
+  EXPECT_TRUE(
+      Matches(LoadError(path), path.string() + ": ", "^cannot read scene file: no such file"));
 }
 
 // A directory is not a scene file.
 TEST(SceneFileTest, DirectoryIsNotAFile) {
   const auto path = TestData("");
-  EXPECT_TRUE(Matches(LoadError(path), path.string() + ": ", "^cannot read scene file: .*directory"));
+  EXPECT_TRUE(
+      Matches(LoadError(path), path.string() + ": ", "^cannot read scene file: .*directory"));
 }
 
 // An empty file gets its own message, without a line number.
@@ -418,10 +419,10 @@ TEST(SceneFileTest, LoadedFileErrorNamesPath) {
 
 // Invalid UTF-8 and control bytes in inline text: "not a text file" at their position.
 TEST(SceneFileTest, NotText) {
-  EXPECT_TRUE(Matches(ErrorOf("format: regrasp.scene/1\nname: a\xff\n"), "scene.yaml:2:8: ",
-                      "^not a text file: invalid UTF-8 byte 0xff"));
-  EXPECT_TRUE(Matches(ErrorOf(std::string("format: x\0y\n", 12)), "scene.yaml:1:10: ",
-                      "^not a text file: control byte 0x00"));
+  EXPECT_TRUE(Matches(ErrorOf("format: regrasp.scene/1\nname: a\xff\n"),
+                      "scene.yaml:2:8: ", "^not a text file: invalid UTF-8 byte 0xff"));
+  EXPECT_TRUE(Matches(ErrorOf(std::string("format: x\0y\n", 12)),
+                      "scene.yaml:1:10: ", "^not a text file: control byte 0x00"));
 }
 
 // Empty inline text and a lone "---" are empty scenes.
@@ -432,8 +433,18 @@ TEST(SceneFileTest, EmptyText) {
 
 // An inline YAML syntax error: unclosed flow list, reported at yaml-cpp's mark.
 TEST(SceneFileTest, InlineSyntaxError) {
-  EXPECT_TRUE(Matches(ErrorOf("format: regrasp.scene/1\nname: [a, b\n"), "scene.yaml:3:1: ",
-                      "^not valid YAML: end of sequence flow not found"));
+  EXPECT_TRUE(Matches(ErrorOf("format: regrasp.scene/1\nname: [a, b\n"),
+                      "scene.yaml:3:1: ", "^not valid YAML: end of sequence flow not found"));
+}
+
+// A stray ',' sends yaml-cpp 0.7's LoadAll into an endless loop (yaml-cpp issue #1040): it is
+// reported as a syntax error instead, at the ','.
+TEST(SceneFileTest, StrayCommaIsSyntaxError) {
+  EXPECT_TRUE(Matches(ErrorOf(","), "scene.yaml:1:1: ", "^not valid YAML: unexpected ','$"));
+  EXPECT_TRUE(Matches(ErrorOf("," + std::string(kThesisScene)),
+                      "scene.yaml:1:1: ", "^not valid YAML: unexpected ','$"));
+  EXPECT_TRUE(Matches(ErrorOf(std::string(kThesisScene) + "---\n,\n"),
+                      "scene.yaml:35:1: ", "^not valid YAML: unexpected ','$"));
 }
 
 // A document that is a list or a scalar is not a regrasp scene.
@@ -441,16 +452,16 @@ TEST(SceneFileTest, DocumentNotAMapping) {
   EXPECT_TRUE(Matches(ErrorOf("- 1\n- 2\n"), "scene.yaml:1:1: ",
                       "^not a regrasp scene: the YAML document is a list of 2 items, expected a "
                       "mapping"));
-  EXPECT_TRUE(Matches(ErrorOf("hello\n"), "scene.yaml:1:1: ",
-                      "^not a regrasp scene: the YAML document is 'hello'"));
+  EXPECT_TRUE(Matches(ErrorOf("hello\n"),
+                      "scene.yaml:1:1: ", "^not a regrasp scene: the YAML document is 'hello'"));
 }
 
 // A mapping without `format` is some other YAML file, not a regrasp scene.
 TEST(SceneFileTest, MissingFormat) {
   EXPECT_TRUE(Matches(ErrorOf("services:\n  web: {image: nginx}\n"), "scene.yaml:1:1: format: ",
                       "^not a regrasp scene: missing required key 'format'"));
-  EXPECT_TRUE(Matches(ErrorOf(Mutated("format: regrasp.scene/1\n", "")), "scene.yaml:1:1: format: ",
-                      "^not a regrasp scene"));
+  EXPECT_TRUE(Matches(ErrorOf(Mutated("format: regrasp.scene/1\n", "")),
+                      "scene.yaml:1:1: format: ", "^not a regrasp scene"));
 }
 
 // Another format is not a regrasp scene; another version of this one is unsupported.
@@ -466,10 +477,10 @@ TEST(SceneFileTest, WrongFormat) {
                       "scene.yaml:1:9: format: ", "^not a regrasp scene: .*got a list of 1 item"));
 }
 
-// Two YAML documents in one file are an error at the second one.
+// Two YAML documents in one file are an error at the second one's "---".
 TEST(SceneFileTest, MultipleDocuments) {
   EXPECT_TRUE(Matches(ErrorOf(std::string(kThesisScene) + "---\nname: again\n"),
-                      "scene.yaml:35:1: ", "^a scene file holds one YAML document, found 2"));
+                      "scene.yaml:34:1: ", "^a scene file holds one YAML document, found 2"));
 }
 
 // ---------------------------------------------------------------------------------------
@@ -480,9 +491,9 @@ TEST(SceneFileTest, UnknownKeySuggestsCloseKey) {
   EXPECT_TRUE(Matches(ErrorOf(Mutated("  contact_epsilon: 0.05", "  contact_epsilom: 0.05")),
                       "scene.yaml:28:3: planner.contact_epsilom: ",
                       R"(^unknown key 'contact_epsilom' \(did you mean 'contact_epsilon'\?\)$)"));
-  EXPECT_TRUE(Matches(ErrorOf(Mutated("      limits_deg: [20, 170]", "      limit_deg: [20, 170]")),
-                      "scene.yaml:12:7: hand.fingers[0].limit_deg: ",
-                      R"(did you mean 'limits_deg'\?)"));
+  EXPECT_TRUE(
+      Matches(ErrorOf(Mutated("      limits_deg: [20, 170]", "      limit_deg: [20, 170]")),
+              "scene.yaml:12:7: hand.fingers[0].limit_deg: ", R"(did you mean 'limits_deg'\?)"));
   // A typo in a required top-level key is reported as the typo, not as the missing key.
   EXPECT_TRUE(Matches(ErrorOf(Mutated("object:", "objct:")), "scene.yaml:22:1: objct: ",
                       R"(^unknown key 'objct' \(did you mean 'object'\?\))"));
@@ -490,14 +501,14 @@ TEST(SceneFileTest, UnknownKeySuggestsCloseKey) {
 
 // An unknown key with nothing close lists the keys allowed there.
 TEST(SceneFileTest, UnknownKeyListsKnownKeys) {
-  EXPECT_TRUE(Matches(ErrorOf(Mutated("goal: {palm_edge: 2, x: 0}\n",
-                                      "goal: {palm_edge: 2, x: 0}\ncolour: red\n")),
-                      "scene.yaml:26:1: colour: ",
-                      R"(^unknown key 'colour' \(expected one of: format, name, description, )"
-                      R"(gravity, hand, object, start, goal, planner\)$)"));
-  EXPECT_TRUE(Matches(ErrorOf(Mutated("start: {palm_edge: 1, x: 0}", "start: {palm_edge: 1, y: 0}")),
-                      "scene.yaml:24:23: start.y: ",
-                      R"(^unknown key 'y' \(expected one of: palm_edge, x\))"));
+  EXPECT_TRUE(Matches(
+      ErrorOf(Mutated("goal: {palm_edge: 2, x: 0}\n", "goal: {palm_edge: 2, x: 0}\ncolour: red\n")),
+      "scene.yaml:26:1: colour: ",
+      R"(^unknown key 'colour' \(expected one of: format, name, description, )"
+      R"(gravity, hand, object, start, goal, planner\)$)"));
+  EXPECT_TRUE(Matches(
+      ErrorOf(Mutated("start: {palm_edge: 1, x: 0}", "start: {palm_edge: 1, y: 0}")),
+      "scene.yaml:24:23: start.y: ", R"(^unknown key 'y' \(expected one of: palm_edge, x\))"));
   EXPECT_TRUE(Matches(ErrorOf(Mutated("{sides: 7,", "{sides: 7, colour: 3,")),
                       "scene.yaml:23:23: object.regular.colour: ", "^unknown key 'colour'"));
 }
@@ -507,10 +518,12 @@ TEST(SceneFileTest, DuplicateKeys) {
   EXPECT_TRUE(Matches(ErrorOf(Mutated("  spokes: 12\n", "  spokes: 12\n  spokes: 13\n")),
                       "scene.yaml:28:3: planner.spokes: ",
                       R"(^duplicate key 'spokes' \(first given at line 27, column 3\))"));
-  EXPECT_TRUE(Matches(ErrorOf(Mutated("start: {palm_edge: 1, x: 0}", "start: {palm_edge: 1, x: 0, x: 1}")),
-                      "scene.yaml:24:29: start.x: ", "^duplicate key 'x'"));
-  EXPECT_TRUE(Matches(ErrorOf(Mutated("name: thesis-heptagon\n", "name: thesis-heptagon\nname: b\n")),
-                      "scene.yaml:3:1: name: ", "^duplicate key 'name' \\(first given at line 2"));
+  EXPECT_TRUE(
+      Matches(ErrorOf(Mutated("start: {palm_edge: 1, x: 0}", "start: {palm_edge: 1, x: 0, x: 1}")),
+              "scene.yaml:24:29: start.x: ", "^duplicate key 'x'"));
+  EXPECT_TRUE(
+      Matches(ErrorOf(Mutated("name: thesis-heptagon\n", "name: thesis-heptagon\nname: b\n")),
+              "scene.yaml:3:1: name: ", "^duplicate key 'name' \\(first given at line 2"));
 }
 
 // A missing required key is reported at its parent mapping's mark with its full path.
@@ -519,28 +532,34 @@ TEST(SceneFileTest, MissingRequiredKeys) {
                       "scene.yaml:1:1: start: ", "^missing required key 'start'$"));
   EXPECT_TRUE(Matches(ErrorOf(Mutated("      base: [-35, 0]\n", "")),
                       "scene.yaml:16:7: hand.fingers[1].base: ", "^missing required key 'base'$"));
-  EXPECT_TRUE(Matches(ErrorOf(Mutated(kLinkPolygonLine, "", 1)),
-                      "scene.yaml:20:11: hand.fingers[1].links[0].polygon: ",
-                      "^missing required key 'polygon'$"));
+  EXPECT_TRUE(Matches(
+      ErrorOf(Mutated(kLinkPolygonLine, "", 1)),
+      "scene.yaml:20:11: hand.fingers[1].links[0].polygon: ", "^missing required key 'polygon'$"));
   EXPECT_TRUE(Matches(ErrorOf(Mutated("start: {palm_edge: 1, x: 0}", "start: {x: 0}")),
                       "scene.yaml:24:8: start.palm_edge: ", "^missing required key 'palm_edge'$"));
-  EXPECT_TRUE(Matches(ErrorOf(Mutated("name: thesis-heptagon\n", "")), "scene.yaml:1:1: name: ",
-                      "^missing required key 'name'$"));
-  EXPECT_TRUE(Matches(ErrorOf(Mutated("{sides: 7, ", "{")),
-                      "scene.yaml:23:12: object.regular.sides: ", "^missing required key 'sides'$"));
+  EXPECT_TRUE(Matches(ErrorOf(Mutated("name: thesis-heptagon\n", "")),
+                      "scene.yaml:1:1: name: ", "^missing required key 'name'$"));
+  EXPECT_TRUE(
+      Matches(ErrorOf(Mutated("{sides: 7, ", "{")),
+              "scene.yaml:23:12: object.regular.sides: ", "^missing required key 'sides'$"));
 }
 
 // A mapping-valued key given something else, and a non-scalar key.
 TEST(SceneFileTest, WrongContainerTypes) {
-  EXPECT_TRUE(Matches(ErrorOf(Mutated("    pose: {x: 0, y: 0, theta_deg: 0}", "    pose: [0, 0, 0]")),
-                      "scene.yaml:7:11: hand.palm.pose: ",
-                      R"(^expected a mapping \(key: value pairs\), got a list of 3 items)"));
+  EXPECT_TRUE(
+      Matches(ErrorOf(Mutated("    pose: {x: 0, y: 0, theta_deg: 0}", "    pose: [0, 0, 0]")),
+              "scene.yaml:7:11: hand.palm.pose: ",
+              R"(^expected a mapping \(key: value pairs\), got a list of 3 items)"));
   EXPECT_TRUE(Matches(ErrorOf(Mutated("start: {palm_edge: 1, x: 0}", "start: 1")),
                       "scene.yaml:24:8: start: ", "^expected a mapping .*got '1'"));
-  EXPECT_TRUE(Matches(ErrorOf(Mutated("  fingers:\n", "  fingers: {right: 1}\n")),
-                      "scene.yaml:9:12: hand.fingers: ", "^expected a list of fingers, got a mapping"));
-  EXPECT_TRUE(Matches(ErrorOf(Mutated("start: {palm_edge: 1, x: 0}", "start: {[1]: 2, palm_edge: 1}")),
-                      "scene.yaml:24:9: start: ", "^keys must be plain words, got a list"));
+  std::string yaml(kThesisScene);
+  const std::size_t begin = yaml.find("  fingers:\n");
+  yaml.replace(begin, yaml.find("object:") - begin, "  fingers: {right: 1}\n");
+  EXPECT_TRUE(Matches(ErrorOf(yaml), "scene.yaml:9:12: hand.fingers: ",
+                      "^expected a list of fingers, got a mapping$"));
+  EXPECT_TRUE(
+      Matches(ErrorOf(Mutated("start: {palm_edge: 1, x: 0}", "start: {[1]: 2, palm_edge: 1}")),
+              "scene.yaml:24:9: start: ", "^keys must be plain words, got a list"));
 }
 
 // ---------------------------------------------------------------------------------------
@@ -550,31 +569,33 @@ TEST(SceneFileTest, WrongContainerTypes) {
 TEST(SceneFileTest, NumberWrongType) {
   EXPECT_TRUE(Matches(ErrorOf(Mutated("  spokes: 12", "  spokes: abc")),
                       "scene.yaml:27:11: planner.spokes: ", "^expected a number, got 'abc'$"));
-  EXPECT_TRUE(Matches(ErrorOf(Mutated("  step_deg: 1.5", "  step_deg: [1.5]")),
-                      "scene.yaml:29:13: planner.step_deg: ",
-                      "^expected a number, got a list of 1 item$"));
-  EXPECT_TRUE(Matches(ErrorOf(Mutated("goal: {palm_edge: 2, x: 0}", "goal: {palm_edge: 2, x: \"5\"}")),
-                      "scene.yaml:25:25: goal.x: ",
-                      R"(^expected a number, got the quoted string "5")"));
-  EXPECT_TRUE(Matches(ErrorOf(Mutated("  time_limit_s: 30", "  time_limit_s: true")),
-                      "scene.yaml:32:17: planner.time_limit_s: ", "^expected a number, got 'true'"));
+  EXPECT_TRUE(
+      Matches(ErrorOf(Mutated("  step_deg: 1.5", "  step_deg: [1.5]")),
+              "scene.yaml:29:13: planner.step_deg: ", "^expected a number, got a list of 1 item$"));
+  EXPECT_TRUE(
+      Matches(ErrorOf(Mutated("goal: {palm_edge: 2, x: 0}", "goal: {palm_edge: 2, x: \"5\"}")),
+              "scene.yaml:25:25: goal.x: ", R"(^expected a number, got the quoted string "5")"));
+  EXPECT_TRUE(
+      Matches(ErrorOf(Mutated("  time_limit_s: 30", "  time_limit_s: true")),
+              "scene.yaml:32:17: planner.time_limit_s: ", "^expected a number, got 'true'"));
   // An empty value is reported at its key.
-  EXPECT_TRUE(Matches(ErrorOf(Mutated("  step_deg: 1.5", "  step_deg:")),
-                      "scene.yaml:29:3: planner.step_deg: ",
-                      "^expected a number, got an empty value$"));
-  EXPECT_TRUE(Matches(ErrorOf(Mutated("      base: [35, 0]", "      base: [35, 1x]")),
-                      "scene.yaml:11:18: hand.fingers[0].base[1]: ", "^expected a number, got '1x'"));
+  EXPECT_TRUE(
+      Matches(ErrorOf(Mutated("  step_deg: 1.5", "  step_deg:")),
+              "scene.yaml:29:3: planner.step_deg: ", "^expected a number, got an empty value$"));
+  EXPECT_TRUE(
+      Matches(ErrorOf(Mutated("      base: [35, 0]", "      base: [35, 1x]")),
+              "scene.yaml:11:18: hand.fingers[0].base[1]: ", "^expected a number, got '1x'"));
 }
 
 // .nan and .inf are rejected wherever a number is read.
 TEST(SceneFileTest, NonFiniteNumbers) {
-  EXPECT_TRUE(Matches(ErrorOf(Mutated("  contact_epsilon: 0.05", "  contact_epsilon: .nan")),
-                      "scene.yaml:28:20: planner.contact_epsilon: ",
-                      "^must be a finite number, got .nan$"));
+  EXPECT_TRUE(Matches(
+      ErrorOf(Mutated("  contact_epsilon: 0.05", "  contact_epsilon: .nan")),
+      "scene.yaml:28:20: planner.contact_epsilon: ", "^must be a finite number, got .nan$"));
   EXPECT_TRUE(Matches(ErrorOf(Mutated("gravity: [0, -1]", "gravity: [0, -.inf]")),
                       "scene.yaml:4:14: gravity[1]: ", "^must be a finite number, got -.inf$"));
   EXPECT_TRUE(Matches(ErrorOf(Mutated("    pose: {x: 0,", "    pose: {x: .Inf,")),
-                      "scene.yaml:7:17: hand.palm.pose.x: ", "^must be a finite number"));
+                      "scene.yaml:7:15: hand.palm.pose.x: ", "^must be a finite number"));
 }
 
 // |value| > 1e6 is absurdly large (and so is a number that overflows a double).
@@ -582,11 +603,12 @@ TEST(SceneFileTest, AbsurdlyLargeNumbers) {
   EXPECT_TRUE(Matches(ErrorOf(Mutated("      base: [35, 0]", "      base: [35e7, 0]")),
                       "scene.yaml:11:14: hand.fingers[0].base[0]: ",
                       R"(^absurdly large number \(\|value\| must be <= 1e6\), got 35e7$)"));
-  EXPECT_TRUE(Matches(ErrorOf(Mutated("goal: {palm_edge: 2, x: 0}", "goal: {palm_edge: 2, x: -1e999}")),
-                      "scene.yaml:25:25: goal.x: ", "^absurdly large number"));
-  EXPECT_TRUE(Matches(ErrorOf(Mutated("circumradius: 22", "circumradius: 2000000")),
-                      "scene.yaml:23:37: object.regular.circumradius: ",
-                      "^absurdly large number.*got 2000000$"));
+  EXPECT_TRUE(
+      Matches(ErrorOf(Mutated("goal: {palm_edge: 2, x: 0}", "goal: {palm_edge: 2, x: -1e999}")),
+              "scene.yaml:25:25: goal.x: ", "^absurdly large number"));
+  EXPECT_TRUE(Matches(
+      ErrorOf(Mutated("circumradius: 22", "circumradius: 2000000")),
+      "scene.yaml:23:37: object.regular.circumradius: ", "^absurdly large number.*got 2000000$"));
 }
 
 // Integer keys reject fractions.
@@ -605,30 +627,32 @@ TEST(SceneFileTest, PlannerRanges) {
     std::string_view from, to, prefix, pattern;
   };
   const Case cases[] = {
-      {"  spokes: 12", "  spokes: 0", "scene.yaml:27:11: planner.spokes: ",
-       R"(^must be an integer in \[1, 360\], got 0$)"},
-      {"  spokes: 12", "  spokes: 361", "scene.yaml:27:11: planner.spokes: ",
-       R"(^must be an integer in \[1, 360\], got 361$)"},
+      {"  spokes: 12", "  spokes: 0",
+       "scene.yaml:27:11: planner.spokes: ", R"(^must be an integer in \[1, 360\], got 0$)"},
+      {"  spokes: 12", "  spokes: 361",
+       "scene.yaml:27:11: planner.spokes: ", R"(^must be an integer in \[1, 360\], got 361$)"},
       {"  contact_epsilon: 0.05", "  contact_epsilon: -3",
        "scene.yaml:28:20: planner.contact_epsilon: ", "^must be > 0, got -3$"},
       {"  contact_epsilon: 0.05", "  contact_epsilon: 0",
        "scene.yaml:28:20: planner.contact_epsilon: ", "^must be > 0, got 0$"},
       {"  contact_epsilon: 0.05", "  contact_epsilon: 10.5",
        "scene.yaml:28:20: planner.contact_epsilon: ", "^must be <= 10, got 10.5$"},
-      {"  step_deg: 1.5", "  step_deg: 46", "scene.yaml:29:13: planner.step_deg: ",
-       "^must be <= 45, got 46$"},
-      {"  step_deg: 1.5", "  step_deg: -1", "scene.yaml:29:13: planner.step_deg: ",
-       "^must be > 0, got -1$"},
-      {"  min_step_deg: 0.005", "  min_step_deg: 0", "scene.yaml:30:17: planner.min_step_deg: ",
-       "^must be > 0, got 0$"},
+      {"  step_deg: 1.5", "  step_deg: 46",
+       "scene.yaml:29:13: planner.step_deg: ", "^must be <= 45, got 46$"},
+      {"  step_deg: 1.5", "  step_deg: -1",
+       "scene.yaml:29:13: planner.step_deg: ", "^must be > 0, got -1$"},
+      {"  min_step_deg: 0.005", "  min_step_deg: 0",
+       "scene.yaml:30:17: planner.min_step_deg: ", "^must be > 0, got 0$"},
       {"  max_nodes: 20000", "  max_nodes: 0", "scene.yaml:31:14: planner.max_nodes: ",
        R"(^must be an integer in \[1, 10000000\], got 0$)"},
       {"  max_nodes: 20000", "  max_nodes: 10000001", "scene.yaml:31:14: planner.max_nodes: ",
        R"(^must be an integer in \[1, 10000000\], got 10000001$)"},
-      {"  time_limit_s: 30", "  time_limit_s: 0", "scene.yaml:32:17: planner.time_limit_s: ",
-       "^must be > 0, got 0$"},
-      {"  time_limit_s: 30", "  time_limit_s: 1000001", "scene.yaml:32:17: planner.time_limit_s: ",
-       "^absurdly large number"},
+      {"  time_limit_s: 30", "  time_limit_s: 0",
+       "scene.yaml:32:17: planner.time_limit_s: ", "^must be > 0, got 0$"},
+      {"  time_limit_s: 30", "  time_limit_s: 1000001",
+       "scene.yaml:32:17: planner.time_limit_s: ", "^absurdly large number"},
+      {"  spokes: 12", "  spokes: 1e300",
+       "scene.yaml:27:11: planner.spokes: ", R"(^must be an integer in \[1, 360\], got 1e300$)"},
       {"  joint_speed_deg_s: 10", "  joint_speed_deg_s: -10",
        "scene.yaml:33:22: planner.joint_speed_deg_s: ", "^must be > 0, got -10$"},
   };
@@ -637,8 +661,9 @@ TEST(SceneFileTest, PlannerRanges) {
         << "case: " << c.to;
   }
   // max_nodes may exceed 1e6 (the coordinate limit): its own range is up to 1e7.
-  EXPECT_EQ(ParseScene(Mutated("  max_nodes: 20000", "  max_nodes: 10000000"), "s").planner.max_nodes,
-            10000000);
+  EXPECT_EQ(
+      ParseScene(Mutated("  max_nodes: 20000", "  max_nodes: 10000000"), "s").planner.max_nodes,
+      10000000);
 }
 
 // min_step_deg above step_deg is a reversed range, also against step_deg's default.
@@ -647,28 +672,31 @@ TEST(SceneFileTest, ReversedStepRange) {
                       "scene.yaml:30:17: planner.min_step_deg: ",
                       "^reversed range: min_step_deg 2 must be <= step_deg 1.5$"));
   // With only step_deg given, below the default min_step_deg 0.005: reported at step_deg.
-  EXPECT_TRUE(Matches(ErrorOf(Mutated("  min_step_deg: 0.005\n", "")
-                                  .replace(Mutated("", "").find("  step_deg: 1.5"), 15,
-                                           "  step_deg: 0.001")),
-                      "scene.yaml:29:13: planner.step_deg: ",
-                      "^reversed range: min_step_deg the default 0.005 must be <= step_deg 0.001$"));
+  EXPECT_TRUE(
+      Matches(ErrorOf(Replace(Mutated("  min_step_deg: 0.005\n", ""), "  step_deg: 1.5",
+                              "  step_deg: 0.001")),
+              "scene.yaml:29:13: planner.step_deg: ",
+              "^reversed range: min_step_deg the default 0.005 must be <= step_deg 0.001$"));
   // Equal is allowed.
   EXPECT_NO_THROW((void)ParseScene(Mutated("  min_step_deg: 0.005", "  min_step_deg: 1.5"), "s"));
 }
 
 // Finger joint limits: a reversed range and a limit outside [-360, 360] degrees.
 TEST(SceneFileTest, FingerLimits) {
-  EXPECT_TRUE(Matches(ErrorOf(Mutated("      limits_deg: [20, 170]", "      limits_deg: [170, 20]")),
-                      "scene.yaml:12:19: hand.fingers[0].limits_deg: ",
-                      "^reversed range: lower limit 170 must be < upper limit 20$"));
+  EXPECT_TRUE(
+      Matches(ErrorOf(Mutated("      limits_deg: [20, 170]", "      limits_deg: [170, 20]")),
+              "scene.yaml:12:19: hand.fingers[0].limits_deg: ",
+              "^reversed range: lower limit 170 must be < upper limit 20$"));
   EXPECT_TRUE(Matches(ErrorOf(Mutated("      limits_deg: [10, 160]", "      limits_deg: [10, 10]")),
                       "scene.yaml:18:19: hand.fingers[1].limits_deg: ", "^reversed range"));
-  EXPECT_TRUE(Matches(ErrorOf(Mutated("      limits_deg: [20, 170]", "      limits_deg: [20, 400]")),
-                      "scene.yaml:12:24: hand.fingers[0].limits_deg[1]: ",
-                      R"(^joint limit must be in \[-360, 360\] degrees, got 400$)"));
-  EXPECT_TRUE(Matches(ErrorOf(Mutated("      limits_deg: [20, 170]", "      limits_deg: [20]")),
-                      "scene.yaml:12:19: hand.fingers[0].limits_deg: ",
-                      R"(^expected \[lower, upper\] in degrees \(a list of 2 numbers\), got a list of 1 item$)"));
+  EXPECT_TRUE(
+      Matches(ErrorOf(Mutated("      limits_deg: [20, 170]", "      limits_deg: [20, 400]")),
+              "scene.yaml:12:24: hand.fingers[0].limits_deg[1]: ",
+              R"(^joint limit must be in \[-360, 360\] degrees, got 400$)"));
+  EXPECT_TRUE(Matches(
+      ErrorOf(Mutated("      limits_deg: [20, 170]", "      limits_deg: [20]")),
+      "scene.yaml:12:19: hand.fingers[0].limits_deg: ",
+      R"(^expected \[lower, upper\] in degrees \(a list of 2 numbers\), got a list of 1 item$)"));
 }
 
 // Link limits_deg / rest_deg: not on links[0]; on later links, rest must lie in the limits.
@@ -684,40 +712,43 @@ TEST(SceneFileTest, LinkLimitsAndRest) {
   const std::string second_link = std::string(kLinkPolygonLine) +
                                   "        - length: 30\n"
                                   "          polygon: [[0, -3], [30, -3], [30, 3], [0, 3]]\n";
-  EXPECT_TRUE(Matches(ErrorOf(Mutated(kLinkPolygonLine, second_link +
-                                                            "          limits_deg: [-90, 90]\n"
-                                                            "          rest_deg: 100\n")),
-                      "scene.yaml:19:21: hand.fingers[0].links[1].rest_deg: ",
-                      R"(^must lie within the joint's limits_deg \[-90, 90\], got 100$)"));
-  EXPECT_TRUE(Matches(ErrorOf(Mutated(kLinkPolygonLine, second_link + "          rest_deg: -181\n")),
-                      "scene.yaml:18:21: hand.fingers[0].links[1].rest_deg: ",
-                      R"(^must lie within the joint's limits_deg the default \[-180, 180\], got -181$)"));
-  EXPECT_TRUE(Matches(ErrorOf(Mutated(kLinkPolygonLine, second_link +
-                                                            "          limits_deg: [30, -30]\n")),
-                      "scene.yaml:18:23: hand.fingers[0].links[1].limits_deg: ",
-                      "^reversed range: lower limit 30 must be < upper limit -30$"));
+  EXPECT_TRUE(
+      Matches(ErrorOf(Mutated(kLinkPolygonLine, second_link + "          limits_deg: [-90, 90]\n"
+                                                              "          rest_deg: 100\n")),
+              "scene.yaml:19:21: hand.fingers[0].links[1].rest_deg: ",
+              R"(^must lie within the joint's limits_deg \[-90, 90\], got 100$)"));
+  EXPECT_TRUE(
+      Matches(ErrorOf(Mutated(kLinkPolygonLine, second_link + "          rest_deg: -181\n")),
+              "scene.yaml:18:21: hand.fingers[0].links[1].rest_deg: ",
+              R"(^must lie within the joint's limits_deg the default \[-180, 180\], got -181$)"));
+  EXPECT_TRUE(
+      Matches(ErrorOf(Mutated(kLinkPolygonLine, second_link + "          limits_deg: [30, -30]\n")),
+              "scene.yaml:18:23: hand.fingers[0].links[1].limits_deg: ",
+              "^reversed range: lower limit 30 must be < upper limit -30$"));
   // Limits that exclude the default rest angle 0 need an explicit rest_deg.
-  EXPECT_TRUE(Matches(ErrorOf(Mutated(kLinkPolygonLine, second_link +
-                                                            "          limits_deg: [10, 90]\n")),
-                      "scene.yaml:18:11: hand.fingers[0].links[1].rest_deg: ",
-                      R"(^the default rest_deg 0 lies outside limits_deg \[10, 90\])"));
+  EXPECT_TRUE(
+      Matches(ErrorOf(Mutated(kLinkPolygonLine, second_link + "          limits_deg: [10, 90]\n")),
+              "scene.yaml:18:11: hand.fingers[0].links[1].rest_deg: ",
+              R"(^the default rest_deg 0 lies outside limits_deg \[10, 90\])"));
 }
 
 // A link length must be > 0.
 TEST(SceneFileTest, LinkLengthPositive) {
-  EXPECT_TRUE(Matches(ErrorOf(Mutated("        - length: 60", "        - length: 0")),
-                      "scene.yaml:14:19: hand.fingers[0].links[0].length: ", "^must be > 0, got 0$"));
-  EXPECT_TRUE(Matches(ErrorOf(Mutated("        - length: 60", "        - length: -60", 1)),
-                      "scene.yaml:20:19: hand.fingers[1].links[0].length: ", "^must be > 0, got -60$"));
+  EXPECT_TRUE(
+      Matches(ErrorOf(Mutated("        - length: 60", "        - length: 0")),
+              "scene.yaml:14:19: hand.fingers[0].links[0].length: ", "^must be > 0, got 0$"));
+  EXPECT_TRUE(
+      Matches(ErrorOf(Mutated("        - length: 60", "        - length: -60", 1)),
+              "scene.yaml:20:19: hand.fingers[1].links[0].length: ", "^must be > 0, got -60$"));
 }
 
 // Empty finger and link lists.
 TEST(SceneFileTest, EmptyLists) {
-  EXPECT_TRUE(Matches(ErrorOf(Mutated("      links:\n        - length: 60\n" +
-                                          std::string(kLinkPolygonLine),
-                                      "      links: []\n", 1)),
-                      "scene.yaml:19:14: hand.fingers[1].links: ",
-                      "^a finger needs at least one link, got an empty list$"));
+  EXPECT_TRUE(Matches(
+      ErrorOf(Mutated("      links:\n        - length: 60\n" + std::string(kLinkPolygonLine),
+                      "      links: []\n", 1)),
+      "scene.yaml:19:14: hand.fingers[1].links: ",
+      "^a finger needs at least one link, got an empty list$"));
   const std::size_t begin = kThesisScene.find("  fingers:\n");
   const std::size_t end = kThesisScene.find("object:");
   std::string yaml(kThesisScene);
@@ -750,14 +781,15 @@ TEST(SceneFileTest, SceneName) {
   }
   EXPECT_TRUE(Matches(ErrorOf(Mutated("name: thesis-heptagon", "name: " + std::string(101, 'a'))),
                       "scene.yaml:2:7: name: ", "^not a plain name"));
-  EXPECT_EQ(ParseScene(Mutated("name: thesis-heptagon", "name: " + std::string(100, 'a')), "s").name,
-            std::string(100, 'a'));
+  EXPECT_EQ(
+      ParseScene(Mutated("name: thesis-heptagon", "name: " + std::string(100, 'a')), "s").name,
+      std::string(100, 'a'));
   EXPECT_EQ(ParseScene(Mutated("name: thesis-heptagon", "name: 123"), "s").name, "123");
   EXPECT_TRUE(Matches(ErrorOf(Mutated("name: thesis-heptagon", "name: [a]")),
                       "scene.yaml:2:7: name: ", "^expected a string, got a list of 1 item$"));
-  EXPECT_TRUE(Matches(ErrorOf(Mutated("description: the thesis hand regrasping a heptagon",
-                                      "description: {a: 1}")),
-                      "scene.yaml:3:14: description: ", "^expected a string, got a mapping$"));
+  EXPECT_TRUE(Matches(
+      ErrorOf(Mutated("description: the thesis hand regrasping a heptagon", "description: {a: 1}")),
+      "scene.yaml:3:14: description: ", "^expected a string, got a mapping$"));
 }
 
 // Finger names: plain names, unique among the fingers.
@@ -765,8 +797,9 @@ TEST(SceneFileTest, FingerNames) {
   EXPECT_TRUE(Matches(ErrorOf(Mutated("    - name: left", "    - name: right")),
                       "scene.yaml:16:13: hand.fingers[1].name: ",
                       R"(^duplicate finger name 'right' \(also hand.fingers\[0\].name\)$)"));
-  EXPECT_TRUE(Matches(ErrorOf(Mutated("    - name: left", "    - name: left hand")),
-                      "scene.yaml:16:13: hand.fingers[1].name: ", "^not a plain name: 'left hand'"));
+  EXPECT_TRUE(
+      Matches(ErrorOf(Mutated("    - name: left", "    - name: left hand")),
+              "scene.yaml:16:13: hand.fingers[1].name: ", "^not a plain name: 'left hand'"));
 }
 
 // ---------------------------------------------------------------------------------------
@@ -783,22 +816,23 @@ TEST(SceneFileTest, PalmEdgeOutOfRange) {
 
 // `object` needs exactly one of `polygon` and `regular`.
 TEST(SceneFileTest, ObjectShapeChoice) {
-  EXPECT_TRUE(Matches(ErrorOf(Mutated("  regular: {sides: 7, circumradius: 22, rotation_deg: 0}",
-                                      "  regular: {sides: 7, circumradius: 22}\n"
-                                      "  polygon: [[0, 0], [1, 0], [0, 1]]")),
-                      "scene.yaml:23:3: object: ",
-                      "^give exactly one of 'polygon' or 'regular', not both$"));
-  EXPECT_TRUE(Matches(ErrorOf(Mutated("object:\n  regular: {sides: 7, circumradius: 22, rotation_deg: 0}",
-                                      "object: {}")),
-                      "scene.yaml:22:9: object: ",
-                      "^missing the object's shape: give exactly one of 'polygon' or 'regular'$"));
+  EXPECT_TRUE(Matches(
+      ErrorOf(Mutated("  regular: {sides: 7, circumradius: 22, rotation_deg: 0}",
+                      "  regular: {sides: 7, circumradius: 22}\n"
+                      "  polygon: [[0, 0], [1, 0], [0, 1]]")),
+      "scene.yaml:23:3: object: ", "^give exactly one of 'polygon' or 'regular', not both$"));
+  EXPECT_TRUE(
+      Matches(ErrorOf(Mutated("object:\n  regular: {sides: 7, circumradius: 22, rotation_deg: 0}",
+                              "object: {}")),
+              "scene.yaml:22:9: object: ",
+              "^missing the object's shape: give exactly one of 'polygon' or 'regular'$"));
 }
 
 // `regular`: sides in 3..256, circumradius > 0.
 TEST(SceneFileTest, RegularPolygonRanges) {
-  EXPECT_TRUE(Matches(ErrorOf(Mutated("sides: 7", "sides: 2")),
-                      "scene.yaml:23:20: object.regular.sides: ",
-                      R"(^must be an integer in \[3, 256\], got 2$)"));
+  EXPECT_TRUE(Matches(
+      ErrorOf(Mutated("sides: 7", "sides: 2")),
+      "scene.yaml:23:20: object.regular.sides: ", R"(^must be an integer in \[3, 256\], got 2$)"));
   EXPECT_TRUE(Matches(ErrorOf(Mutated("sides: 7", "sides: 257")),
                       "scene.yaml:23:20: object.regular.sides: ",
                       R"(^must be an integer in \[3, 256\], got 257$)"));
@@ -817,10 +851,10 @@ TEST(SceneFileTest, VertexShape) {
   EXPECT_TRUE(Matches(ErrorOf(Mutated("[[-50, -10], [50, -10],", "[[-50, -10], 5,")),
                       "scene.yaml:8:27: hand.palm.polygon[1]: ",
                       R"(^expected \[x, y\] \(a list of 2 numbers\), got '5'$)"));
-  EXPECT_TRUE(Matches(ErrorOf(Mutated("polygon: [[-50, -10], [50, -10], [50, 0], [-50, 0]]",
-                                      "polygon: {a: 1}")),
-                      "scene.yaml:8:14: hand.palm.polygon: ",
-                      "^expected a list of \\[x, y\\] vertices, got a mapping$"));
+  EXPECT_TRUE(Matches(
+      ErrorOf(Mutated("polygon: [[-50, -10], [50, -10], [50, 0], [-50, 0]]", "polygon: {a: 1}")),
+      "scene.yaml:8:14: hand.palm.polygon: ",
+      "^expected a list of \\[x, y\\] vertices, got a mapping$"));
 }
 
 // Too few, repeated, collinear, clockwise, non-convex and self-crossing polygons.
@@ -828,25 +862,25 @@ TEST(SceneFileTest, BadPolygons) {
   EXPECT_TRUE(Matches(ErrorOf(Mutated("polygon: [[-50, -10], [50, -10], [50, 0], [-50, 0]]",
                                       "polygon: [[-50, -10], [50, -10]]")),
                       "scene.yaml:8:14: hand.palm.polygon: ", "^invalid polygon: .*3 vertices"));
-  EXPECT_TRUE(Matches(ErrorOf(Mutated(kLinkPolygonLine,
-                                      "          polygon: [[0, -3], [60, -3], [60, 3], [60, 3]]\n",
-                                      1)),
-                      "scene.yaml:21:20: hand.fingers[1].links[0].polygon: ",
-                      "^invalid polygon: .*same point"));
-  EXPECT_TRUE(Matches(ErrorOf(Mutated(kLinkPolygonLine,
-                                      "          polygon: [[0, -3], [30, -3], [60, -3], [60, 3], [0, 3]]\n")),
-                      "scene.yaml:15:20: hand.fingers[0].links[0].polygon: ",
-                      "^invalid polygon: .*collinear"));
+  EXPECT_TRUE(Matches(
+      ErrorOf(Mutated(kLinkPolygonLine,
+                      "          polygon: [[0, -3], [60, -3], [60, 3], [60, 3]]\n", 1)),
+      "scene.yaml:21:20: hand.fingers[1].links[0].polygon: ", "^invalid polygon: .*same point"));
+  EXPECT_TRUE(Matches(
+      ErrorOf(Mutated(kLinkPolygonLine,
+                      "          polygon: [[0, -3], [30, -3], [60, -3], [60, 3], [0, 3]]\n")),
+      "scene.yaml:15:20: hand.fingers[0].links[0].polygon: ", "^invalid polygon: .*collinear"));
   const std::string object_line = "  regular: {sides: 7, circumradius: 22, rotation_deg: 0}";
-  EXPECT_TRUE(Matches(ErrorOf(Mutated(object_line,
-                                      "  polygon: [[-10, -10], [-10, 10], [10, 10], [10, -10]]")),
-                      "scene.yaml:23:12: object.polygon: ", "^invalid polygon: .*clockwise"));
-  EXPECT_TRUE(Matches(ErrorOf(Mutated(object_line,
-                                      "  polygon: [[-10, -10], [10, -10], [0, -5], [10, 10], [-10, 10]]")),
-                      "scene.yaml:23:12: object.polygon: ", "^invalid polygon: .*convex"));
-  EXPECT_TRUE(Matches(ErrorOf(Mutated(object_line,
-                                      "  polygon: [[-10, -10], [10, 10], [10, -10], [-10, 10]]")),
-                      "scene.yaml:23:12: object.polygon: ", "^invalid polygon: .*(cross|simple)"));
+  EXPECT_TRUE(Matches(
+      ErrorOf(Mutated(object_line, "  polygon: [[-10, -10], [-10, 10], [10, 10], [10, -10]]")),
+      "scene.yaml:23:12: object.polygon: ", "^invalid polygon: .*clockwise"));
+  EXPECT_TRUE(
+      Matches(ErrorOf(Mutated(object_line,
+                              "  polygon: [[-10, -10], [10, -10], [0, -5], [10, 10], [-10, 10]]")),
+              "scene.yaml:23:12: object.polygon: ", "^invalid polygon: .*convex"));
+  EXPECT_TRUE(Matches(
+      ErrorOf(Mutated(object_line, "  polygon: [[-10, -10], [10, 10], [10, -10], [-10, 10]]")),
+      "scene.yaml:23:12: object.polygon: ", "^invalid polygon: .*(cross|simple)"));
 }
 
 // ---------------------------------------------------------------------------------------
@@ -878,7 +912,7 @@ TEST(SceneFileTest, OnlyInputErrorEscapes) {
   const std::string inputs[] = {
       "{",
       "[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[",
-      std::string(3000, '[') ,
+      std::string(3000, '['),
       "format: regrasp.scene/1\n*undefined_alias\n",
       "format: regrasp.scene/1\n&a [*a]\n",
       "format: regrasp.scene/1\nname: !!binary abc\n",
@@ -888,8 +922,8 @@ TEST(SceneFileTest, OnlyInputErrorEscapes) {
   };
   for (const std::string& input : inputs) {
     const std::string message = ErrorOf(input);
-    EXPECT_EQ(message.rfind("scene.yaml", 0), 0u) << "input: " << input.substr(0, 40)
-                                                  << "\n  message: " << message;
+    EXPECT_EQ(message.rfind("scene.yaml", 0), 0u)
+        << "input: " << input.substr(0, 40) << "\n  message: " << message;
     EXPECT_EQ(message.find('\n'), std::string::npos) << message;
   }
 }

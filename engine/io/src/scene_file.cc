@@ -4,6 +4,7 @@
 // line "<file>:<line>:<column>: <key.path>: <what is wrong>".
 #include "regrasp/io/scene_file.h"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -17,6 +18,7 @@
 #include <fstream>
 #include <optional>
 #include <span>
+#include <sstream>
 #include <string>
 #include <string_view>
 #include <system_error>
@@ -43,8 +45,8 @@ constexpr std::size_t kMaxNameLength = 100;
 // same big list many times). Far beyond any hand or object the planner can use.
 constexpr std::uintmax_t kMaxFileBytes = 16u << 20;
 constexpr std::size_t kMaxPolygonVertices = 1024;
-constexpr std::size_t kMaxFingers = 64;
-constexpr std::size_t kMaxLinksPerFinger = 64;
+constexpr std::size_t kMaxFingers = 16;
+constexpr std::size_t kMaxLinksPerFinger = 16;
 constexpr double kMaxJointDeg = 360.0;
 
 // ----------------------------------------------------------------------------------------
@@ -136,8 +138,7 @@ std::string Describe(const YAML::Node& node) {
       if (node.Tag() == "!") return "the quoted string \"" + Printable(node.Scalar()) + "\"";
       return "'" + Printable(node.Scalar()) + "'";
     case YAML::NodeType::Sequence:
-      return "a list of " + std::to_string(node.size()) +
-             (node.size() == 1 ? " item" : " items");
+      return "a list of " + std::to_string(node.size()) + (node.size() == 1 ? " item" : " items");
     case YAML::NodeType::Map:
       return "a mapping";
     case YAML::NodeType::Undefined:
@@ -310,24 +311,34 @@ class Parser {
     return p;
   }
 
-  /// A finite number with |value| <= max_abs.
-  double Number(const Value& v, double max_abs = kMaxSceneCoordinate) const {
+  /// A finite number that fits a double.
+  double FiniteNumber(const Value& v) const {
     const ParsedNumber p = NumberOf(v);
     if (p.kind == NumberKind::kNonFinite) {
       Fail(v, "must be a finite number, got " + Printable(v.node.Scalar()));
     }
-    if (p.kind == NumberKind::kOverflow || std::fabs(p.value) > max_abs) {
-      Fail(v, "absurdly large number (|value| must be <= " + FormatNumber(max_abs) + "), got " +
+    if (p.kind == NumberKind::kOverflow) {
+      Fail(v, "absurdly large number (it does not even fit a double), got " +
                   Printable(v.node.Scalar()));
     }
     return p.value;
   }
 
+  /// A finite number with |value| <= max_abs.
+  double Number(const Value& v, double max_abs = kMaxSceneCoordinate) const {
+    const double d = FiniteNumber(v);
+    if (std::fabs(d) > max_abs) {
+      Fail(v, "absurdly large number (|value| must be <= " + FormatNumber(max_abs) + "), got " +
+                  Printable(v.node.Scalar()));
+    }
+    return d;
+  }
+
   std::string Text(const Value& v) const { return Printable(v.node.Scalar()); }
 
-  /// An integral number in [lo, hi].
+  /// An integral number in [lo, hi] (a range error says more than "absurdly large" would).
   long Integer(const Value& v, long lo, long hi) const {
-    const double d = Number(v, std::max(kMaxSceneCoordinate, static_cast<double>(hi)));
+    const double d = FiniteNumber(v);
     if (d != std::floor(d)) Fail(v, "must be an integer, got " + Text(v));
     if (d < static_cast<double>(lo) || d > static_cast<double>(hi)) {
       Fail(v, "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
@@ -360,10 +371,9 @@ class Parser {
 
   // --- lists ------------------------------------------------------------------------------
   /// The items of a list, each with its path `path[i]`.
-  std::vector<Value> Items(const Value& v, std::string_view expected,
-                           std::size_t max_items) const {
-    if (!v.node.IsSequence()) Fail(v, "expected " + std::string(expected) + ", got " +
-                                          Describe(v.node));
+  std::vector<Value> Items(const Value& v, std::string_view expected, std::size_t max_items) const {
+    if (!v.node.IsSequence())
+      Fail(v, "expected " + std::string(expected) + ", got " + Describe(v.node));
     if (v.node.size() > max_items) {
       Fail(v, "too many items: at most " + std::to_string(max_items) + ", got " +
                   std::to_string(v.node.size()));
@@ -382,8 +392,8 @@ class Parser {
   std::pair<double, double> Pair(const Value& v, std::string_view expected,
                                  double max_abs = kMaxSceneCoordinate) const {
     if (!v.node.IsSequence() || v.node.size() != 2) {
-      Fail(v, "expected " + std::string(expected) + " (a list of 2 numbers), got " +
-                  Describe(v.node));
+      Fail(v,
+           "expected " + std::string(expected) + " (a list of 2 numbers), got " + Describe(v.node));
     }
     const std::vector<Value> items = Items(v, expected, 2);
     return {Number(items[0], max_abs), Number(items[1], max_abs)};
@@ -398,8 +408,8 @@ class Parser {
   std::pair<double, double> DegRange(const Value& v) const {
     const std::vector<Value> items = [&] {
       if (!v.node.IsSequence() || v.node.size() != 2) {
-        Fail(v, "expected [lower, upper] in degrees (a list of 2 numbers), got " +
-                    Describe(v.node));
+        Fail(v,
+             "expected [lower, upper] in degrees (a list of 2 numbers), got " + Describe(v.node));
       }
       return Items(v, "[lower, upper]", 2);
     }();
@@ -435,7 +445,8 @@ class Parser {
 
   // --- sections ---------------------------------------------------------------------------
   geometry::HandDef Hand(const Value& v) const;
-  geometry::FingerDef Finger(const Value& v) const;
+  /// `names`: the name values of the fingers before this one (for uniqueness); this one's is added.
+  geometry::FingerDef Finger(const Value& v, std::vector<Value>& names) const;
   geometry::LinkDef Link(const Value& v, std::size_t index) const;
   std::vector<Vec2> Object(const Value& v) const;
   mechanics::GraspDef Grasp(const Value& v, std::size_t object_vertices) const;
@@ -532,8 +543,7 @@ constexpr std::array<std::string_view, 4> kFingerKeys = {"name", "base", "limits
 constexpr std::array<std::string_view, 4> kLinkKeys = {"length", "polygon", "limits_deg",
                                                        "rest_deg"};
 constexpr std::array<std::string_view, 2> kObjectKeys = {"polygon", "regular"};
-constexpr std::array<std::string_view, 3> kRegularKeys = {"sides", "circumradius",
-                                                          "rotation_deg"};
+constexpr std::array<std::string_view, 3> kRegularKeys = {"sides", "circumradius", "rotation_deg"};
 constexpr std::array<std::string_view, 2> kGraspKeys = {"palm_edge", "x"};
 constexpr std::array<std::string_view, 7> kPlannerKeys = {
     "spokes",    "contact_epsilon", "step_deg",         "min_step_deg",
@@ -559,24 +569,21 @@ geometry::HandDef Parser::Hand(const Value& v) const {
   const std::vector<Value> items = Items(fingers, "a list of fingers", kMaxFingers);
   if (items.empty()) Fail(fingers, "a hand needs at least one finger, got an empty list");
   std::vector<Value> names;
-  for (const Value& item : items) {
-    def.fingers.push_back(Finger(item));
-    const Map finger(*this, item, kFingerKeys);
-    const Value name = finger.Require("name");
-    for (const Value& earlier : names) {
-      if (earlier.node.Scalar() == name.node.Scalar()) {
-        Fail(name, "duplicate finger name '" + Text(name) + "' (also " + earlier.path + ")");
-      }
-    }
-    names.push_back(name);
-  }
+  for (const Value& item : items) def.fingers.push_back(Finger(item, names));
   return def;
 }
 
-geometry::FingerDef Parser::Finger(const Value& v) const {
+geometry::FingerDef Parser::Finger(const Value& v, std::vector<Value>& names) const {
   const Map finger(*this, v, kFingerKeys);
   geometry::FingerDef def;
-  def.name = PlainName(finger.Require("name"));
+  const Value name = finger.Require("name");
+  def.name = PlainName(name);
+  for (const Value& earlier : names) {
+    if (earlier.node.Scalar() == def.name) {
+      Fail(name, "duplicate finger name '" + Text(name) + "' (also " + earlier.path + ")");
+    }
+  }
+  names.push_back(name);
   def.p_PoJ_P = Point(finger.Require("base"));
   std::tie(def.lower_rad, def.upper_rad) = DegRange(finger.Require("limits_deg"));
   const Value links = finger.Require("links");
@@ -617,8 +624,7 @@ geometry::LinkDef Parser::Link(const Value& v, std::size_t index) const {
   if (auto rest = link.Get("rest_deg")) {
     const double rest_deg = Number(*rest);
     if (rest_deg < lower_deg || rest_deg > upper_deg) {
-      Fail(*rest, "must lie within the joint's limits_deg " + limits_text + ", got " +
-                      Text(*rest));
+      Fail(*rest, "must lie within the joint's limits_deg " + limits_text + ", got " + Text(*rest));
     }
     def.rest_rad = geometry::DegToRad(rest_deg);
   } else if (0.0 < lower_deg || 0.0 > upper_deg) {
@@ -649,8 +655,8 @@ std::vector<Vec2> Parser::Object(const Value& v) const {
   if (auto r = regular.Get("rotation_deg")) rotation_deg = Number(*r);
   std::vector<Vec2> vertices;
   for (long k = 0; k < sides; ++k) {
-    const double angle =
-        geometry::DegToRad(rotation_deg + 360.0 * static_cast<double>(k) / static_cast<double>(sides));
+    const double angle = geometry::DegToRad(rotation_deg + 360.0 * static_cast<double>(k) /
+                                                               static_cast<double>(sides));
     vertices.push_back({radius * std::cos(angle), radius * std::sin(angle)});
   }
   CheckPolygon(regular_value, vertices);
@@ -662,7 +668,8 @@ mechanics::GraspDef Parser::Grasp(const Value& v, std::size_t object_vertices) c
   mechanics::GraspDef def;
   const Value edge = grasp.Require("palm_edge");
   const double e = Number(edge);
-  if (e != std::floor(e)) Fail(edge, "must be an integer (an object edge index), got " + Text(edge));
+  if (e != std::floor(e))
+    Fail(edge, "must be an integer (an object edge index), got " + Text(edge));
   if (e < 0.0 || e >= static_cast<double>(object_vertices)) {
     Fail(edge, "index out of range: the object has " + std::to_string(object_vertices) +
                    " edges (0.." + std::to_string(object_vertices - 1) + "), got " + Text(edge));
@@ -695,8 +702,8 @@ planner::PlannerOptions Parser::Planner(const Value& v) const {
     options.min_step_rad = geometry::DegToRad(min_step_deg);
   }
   if (min_step_deg > step_deg) {
-    const std::string what = "reversed range: min_step_deg " + min_step_text +
-                             " must be <= step_deg " + step_text;
+    const std::string what =
+        "reversed range: min_step_deg " + min_step_text + " must be <= step_deg " + step_text;
     if (min_step) Fail(*min_step, what);
     Fail(*step, what);
   }
@@ -721,8 +728,8 @@ planner::Scene Parser::Parse(const YAML::Node& document) {
   std::optional<Value> format;
   for (auto it = document.begin(); it != document.end(); ++it) {
     if (it->first.IsScalar() && it->first.Scalar() == "format") {
-      format = Value{it->second, it->second.IsNull() ? it->first.Mark() : it->second.Mark(),
-                     "format"};
+      format =
+          Value{it->second, it->second.IsNull() ? it->first.Mark() : it->second.Mark(), "format"};
       break;
     }
   }
@@ -734,10 +741,9 @@ planner::Scene Parser::Parse(const YAML::Node& document) {
   if (!format->node.IsScalar() || format->node.Scalar() != kFormat) {
     const bool other_version =
         format->node.IsScalar() && format->node.Scalar().rfind(kFormatFamily, 0) == 0;
-    Fail(*format, std::string(other_version ? "unsupported scene format version"
-                                            : "not a regrasp scene") +
-                      ": expected '" + std::string(kFormat) + "', got " +
-                      Describe(format->node));
+    Fail(*format,
+         std::string(other_version ? "unsupported scene format version" : "not a regrasp scene") +
+             ": expected '" + std::string(kFormat) + "', got " + Describe(format->node));
   }
 
   const Map top(*this, root, kTopKeys);
@@ -798,7 +804,8 @@ void CheckText(const Parser& parser, std::string_view text) {
     mark.pos = static_cast<int>(i);
     mark.line = line;
     mark.column = column;
-    parser.Fail(mark, "", "not a text file: " + std::string(what) + " (a scene file is UTF-8 YAML)");
+    parser.Fail(mark, "",
+                "not a text file: " + std::string(what) + " (a scene file is UTF-8 YAML)");
   };
   auto hex = [](unsigned char c) {
     static constexpr char kHex[] = "0123456789abcdef";
@@ -848,26 +855,75 @@ void CheckText(const Parser& parser, std::string_view text) {
   }
 }
 
+// Counts the YAML documents in `text` through yaml-cpp's public event interface. YAML::LoadAll
+// in yaml-cpp 0.7 never returns on some malformed input (a stray ',' makes the parser report an
+// empty document forever without consuming a character: yaml-cpp issue #1040, fixed upstream
+// after 0.7), so we stop as soon as a document starts where the previous one did.
+class DocumentCounter : public YAML::EventHandler {
+ public:
+  void OnDocumentStart(const YAML::Mark& mark) override { start_ = mark; }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+
+  /// Number of documents; throws InputError where the parser gets stuck.
+  std::size_t Count(const Parser& parser, std::string_view text) {
+    std::istringstream in{std::string(text)};
+    YAML::Parser yaml(in);
+    std::size_t count = 0;
+    int previous_start = -1;
+    while (yaml.HandleNextDocument(*this)) {
+      if (start_.pos == previous_start || count > text.size()) {
+        const auto at = static_cast<std::size_t>(std::max(start_.pos, 0));
+        parser.Fail(start_, "",
+                    "not valid YAML: unexpected " + (at < text.size()
+                                                         ? "'" + Printable(text.substr(at, 1)) + "'"
+                                                         : std::string("end of input")));
+      }
+      previous_start = start_.pos;
+      if (count == 1) second_start_ = start_;
+      ++count;
+    }
+    return count;
+  }
+  /// Where the second document starts (valid when Count() > 1).
+  const YAML::Mark& second_start() const { return second_start_; }
+
+ private:
+  YAML::Mark start_;
+  YAML::Mark second_start_;
+};
+
 }  // namespace
 
 planner::Scene ParseScene(std::string_view yaml_text, std::string_view source_name) {
   const Parser parser(source_name);
   try {
     CheckText(parser, yaml_text);
-    std::vector<YAML::Node> documents = YAML::LoadAll(std::string(yaml_text));
+    DocumentCounter counter;
+    const std::size_t count = counter.Count(parser, yaml_text);
+    const YAML::Node document = count == 0 ? YAML::Node() : YAML::Load(std::string(yaml_text));
     // A document that is only "---" or "~" is as empty as a file of comments.
-    if (documents.empty() || (documents.size() == 1 && documents[0].IsNull())) {
+    if (count == 0 || (count == 1 && document.IsNull())) {
       parser.Fail(YAML::Mark::null_mark(), "",
                   "empty scene file: no YAML content (a scene starts with 'format: " +
                       std::string(kFormat) + "')");
     }
-    if (documents.size() > 1) {
-      parser.Fail(documents[1].Mark(), "",
-                  "a scene file holds one YAML document, found " +
-                      std::to_string(documents.size()) + " (remove the extra '---' separators)");
+    if (count > 1) {
+      parser.Fail(counter.second_start(), "",
+                  "a scene file holds one YAML document, found " + std::to_string(count) +
+                      " (remove the extra '---' separators)");
     }
     Parser document_parser(source_name);
-    return document_parser.Parse(documents[0]);
+    return document_parser.Parse(document);
   } catch (const InputError&) {
     throw;
   } catch (const YAML::ParserException& e) {
@@ -879,9 +935,9 @@ planner::Scene ParseScene(std::string_view yaml_text, std::string_view source_na
     // says it is a bug.
     parser.Fail(YAML::Mark::null_mark(), "", e.what());
   } catch (const std::exception& e) {
-    parser.Fail(YAML::Mark::null_mark(), "",
-                std::string("internal error (a bug in regrasp) while reading the scene: ") +
-                    e.what());
+    parser.Fail(
+        YAML::Mark::null_mark(), "",
+        std::string("internal error (a bug in regrasp) while reading the scene: ") + e.what());
   } catch (...) {
     parser.Fail(YAML::Mark::null_mark(), "",
                 "internal error (a bug in regrasp) while reading the scene: unknown exception");

@@ -11,7 +11,9 @@
 //     separating-axis value (geometry::EdgeSeparation of the whole other polygon from that
 //     edge's line). This is the thesis' region rule (it picks the object line the hand vertex
 //     is most outside of) made symmetric in object and hand. Ties go to kVertexEdge, then to
-//     the lower edge index.
+//     the lower edge index. When groups overlap (an edge shorter than 2 epsilon), every member
+//     of every group is removed first and then every group's choice is added back, so the
+//     result does not depend on the order the groups are visited.
 //  Distances are measured on the true polygons (Box2D's skin radius plays no part).
 //
 // Box2D (b2Distance, GJK) prunes polygon pairs farther apart than epsilon; the feature tests

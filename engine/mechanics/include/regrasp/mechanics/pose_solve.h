@@ -1,0 +1,90 @@
+// Quasi-static pose solve (thesis §3.5): given new joint angles, the object pose.
+//
+// Two solvers behind one problem description:
+//  kNewton  the thesis' method: the maintained contacts (exactly three) each give one contact
+//           geometric equation, gap_i(x, y, theta) = 0 (the contacting vertex stays on the
+//           edge's line). The Jacobian of the gaps is W^T (wrench.h), so each Newton step solves
+//           a 3x3 system; converged when max |gap_i| <= residual_tol. Fails as kIllConditioned
+//           when W is near-singular (the failure the thesis reports in §5.2) and as
+//           kNoConvergence after max_iterations.
+//  kIpopt   the object pose as the minimum of its potential energy U = -g_ext . p_WOo under
+//           non-penetration gap_j >= 0 for every nearby feature pair j (every object-vertex /
+//           hand-edge and hand-vertex / object-edge pair within `search_radius` at the guess
+//           whose projection falls on the edge). At the optimum the multipliers balance g_ext,
+//           W lambda + g_ext = 0, so they are the contact forces, and the pairs with a positive
+//           multiplier are the maintained contacts.
+// SolvePose() runs Newton when given three maintained contacts and falls back to Ipopt when
+// Newton fails; PoseResult says which solver answered, the residual, and why a solve failed.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "regrasp/contact/contact.h"
+#include "regrasp/geometry/hand.h"
+#include "regrasp/geometry/polygon.h"
+#include "regrasp/geometry/pose2.h"
+
+namespace regrasp::mechanics {
+
+struct PoseProblem {
+  /// Not owned; must outlive the solve.
+  const geometry::Hand* hand = nullptr;
+  const geometry::ConvexPolygon* object = nullptr;
+  /// The new joint angles, radians.
+  std::vector<double> joints_rad;
+  /// Starting guess (usually the previous pose).
+  geometry::Pose2 X_WO_guess;
+  /// Contacts to keep (features matter; point, normal and gap are recomputed). Newton needs
+  /// exactly three.
+  std::vector<contact::Contact> maintained;
+  /// External force on the object at its centre of gravity, W.
+  geometry::Vec2 g_ext_W{0.0, -1.0};
+  /// Feature pairs closer than this at the guess enter the Ipopt problem (scene length unit).
+  double search_radius = 1.0;
+  /// Convergence: largest |gap| of the maintained contacts (scene length unit).
+  double residual_tol = 1e-10;
+  int max_iterations = 50;
+};
+
+enum class PoseSolver { kNewton, kIpopt };
+enum class PoseStatus { kSolved, kIllConditioned, kNoConvergence, kLostContact, kFailed };
+
+std::string_view ToString(PoseSolver solver);
+std::string_view ToString(PoseStatus status);
+
+struct PoseResult {
+  PoseStatus status = PoseStatus::kFailed;
+  PoseSolver solver = PoseSolver::kNewton;
+  geometry::Pose2 X_WO;
+  /// Largest |gap| over the maintained contacts (Newton) or largest constraint violation over
+  /// the active pairs (Ipopt), scene length unit.
+  double residual = 0.0;
+  int iterations = 0;
+  /// Ipopt only: the feature pairs with positive multipliers, with their multipliers (the
+  /// contact forces, units of |g_ext|) in `forces`, same order.
+  std::vector<contact::Contact> active;
+  std::vector<double> forces;
+  /// Why the solve failed (empty when kSolved); for a fallback, Newton's reason too.
+  std::string message;
+};
+
+[[nodiscard]] PoseResult SolvePoseNewton(const PoseProblem& problem);
+[[nodiscard]] PoseResult SolvePoseIpopt(const PoseProblem& problem);
+/// Newton (when problem.maintained has three contacts), else or on failure Ipopt.
+[[nodiscard]] PoseResult SolvePose(const PoseProblem& problem);
+
+/// Signed gap of a contact's features at the given poses (positive: apart), and its gradient
+/// with respect to the object pose (x, y, theta), which equals the contact's wrench column.
+struct ContactGap {
+  double gap = 0.0;
+  geometry::Vec2 p_WC;
+  /// Unit normal into the object, W.
+  geometry::Vec2 n_C_W;
+};
+ContactGap EvaluateGap(const contact::Contact& features, const geometry::ConvexPolygon& object,
+                       const geometry::Pose2& X_WO, const geometry::ConvexPolygon& hand_polygon,
+                       const geometry::Pose2& X_WH);
+
+}  // namespace regrasp::mechanics

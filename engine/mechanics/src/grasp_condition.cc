@@ -1,0 +1,76 @@
+#include "regrasp/mechanics/grasp_condition.h"
+
+#include <Eigen/SVD>
+#include <cmath>
+
+#include "regrasp/geometry/check.h"
+#include "regrasp/mechanics/wrench.h"
+
+namespace regrasp::mechanics {
+
+std::string_view ToString(GraspCondition condition) {
+  switch (condition) {
+    case GraspCondition::kFormClosure: return "form_closure";
+    case GraspCondition::kForceClosure: return "force_closure";
+    case GraspCondition::kUnstable: return "unstable";
+  }
+  return "?";
+}
+
+GraspClassification ClassifyGrasp(const Eigen::Matrix3Xd& W, const geometry::Vec2& g_ext_W,
+                                  double length_scale, LpBackend backend) {
+  REGRASP_DEMAND(length_scale > 0.0 && std::isfinite(length_scale));
+  const double g_norm = std::abs(g_ext_W.x) + std::abs(g_ext_W.y);
+  REGRASP_DEMAND(g_norm > 0.0);
+  GraspClassification out;
+  const Eigen::Index n = W.cols();
+  if (n == 0) {
+    out.balance_residual = 1.0;
+    return out;
+  }
+  Eigen::Matrix3Xd Ws = W;
+  Ws.row(2) /= length_scale;
+  if (n >= 3) {
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Ws);
+    const auto& s = svd.singularValues();
+    out.rank_ratio = s(0) > 0.0 ? s(2) / s(0) : 0.0;
+  }
+  const bool full_rank = out.rank_ratio > kRankTolerance;
+
+  // Form closure margin: variables (t, s) >= 0, c = t 1 + s; W c = 0, sum c = 1; maximise t.
+  {
+    LinearProgram lp;
+    lp.A_eq = Eigen::MatrixXd::Zero(4, n + 1);
+    lp.A_eq.block(0, 0, 3, 1) = Ws.rowwise().sum();
+    lp.A_eq.block(0, 1, 3, n) = Ws;
+    lp.A_eq(3, 0) = static_cast<double>(n);
+    lp.A_eq.block(3, 1, 1, n).setOnes();
+    lp.b_eq = Eigen::Vector4d(0, 0, 0, 1);
+    lp.cost = Eigen::VectorXd::Zero(n + 1);
+    lp.cost(0) = -1.0;
+    const LpResult r = SolveLp(lp, backend);
+    out.form_closure_margin = r.status == LpStatus::kOptimal ? r.x(0) : 0.0;
+  }
+  if (full_rank && out.form_closure_margin > kFormClosureMargin) {
+    out.condition = GraspCondition::kFormClosure;
+    return out;
+  }
+  // Balance residual: W c + u - v = -g, all >= 0, minimise sum(u + v).
+  {
+    LinearProgram lp;
+    lp.A_eq = Eigen::MatrixXd::Zero(3, n + 6);
+    lp.A_eq.block(0, 0, 3, n) = Ws;
+    lp.A_eq.block(0, n, 3, 3) = Eigen::Matrix3d::Identity();
+    lp.A_eq.block(0, n + 3, 3, 3) = -Eigen::Matrix3d::Identity();
+    lp.b_eq = -ExternalWrench(g_ext_W);
+    lp.cost = Eigen::VectorXd::Zero(n + 6);
+    lp.cost.tail(6).setOnes();
+    const LpResult r = SolveLp(lp, backend);
+    out.balance_residual = r.status == LpStatus::kOptimal ? r.objective / g_norm : 1.0;
+  }
+  out.condition = (full_rank && out.balance_residual < kBalanceTolerance) ? GraspCondition::kForceClosure
+                                                                          : GraspCondition::kUnstable;
+  return out;
+}
+
+}  // namespace regrasp::mechanics
