@@ -60,7 +60,7 @@ TEST(ReportTest, InspectJsonLayoutAndValues) {
 TEST(ReportTest, InspectTextShowsDegrees) {
   const std::string text = InspectText(HandMadeReport());
   EXPECT_NE(text.find("scene hand-made"), std::string::npos);
-  EXPECT_NE(text.find("joints_deg:  132.3532, 47.5555"), std::string::npos) << text;
+  EXPECT_NE(text.find("joints_deg:  132.3533, 47.5555"), std::string::npos) << text;
   EXPECT_NE(text.find("theta_deg 25.7831"), std::string::npos) << text;
   EXPECT_NE(text.find("P1  edge_vertex  object e4  hand v3"), std::string::npos) << text;
   EXPECT_NE(text.find("cf:          P1:ev(e4,v3)"), std::string::npos) << text;

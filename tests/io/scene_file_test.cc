@@ -677,7 +677,10 @@ TEST(SceneFileTest, ReversedStepRange) {
                               "  step_deg: 0.001")),
               "scene.yaml:29:13: planner.step_deg: ",
               "^reversed range: min_step_deg the default 0.005 must be <= step_deg 0.001$"));
-  // Equal is allowed.
+  // Equal is allowed, also against the default.
+  EXPECT_NO_THROW((void)ParseScene(
+      Replace(Mutated("  min_step_deg: 0.005\n", ""), "  step_deg: 1.5", "  step_deg: 0.005"),
+      "s"));
   EXPECT_NO_THROW((void)ParseScene(Mutated("  min_step_deg: 0.005", "  min_step_deg: 1.5"), "s"));
 }
 

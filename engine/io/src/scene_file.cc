@@ -13,6 +13,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <exception>
 #include <fstream>
@@ -118,6 +119,13 @@ std::string FormatNumber(double v) {
   }
   exponent.erase(0, std::min(exponent.find_first_not_of('0'), exponent.size() - 1));
   return mantissa + "e" + sign + exponent;
+}
+
+// A default angle for a message, in degrees, without the round-off of the radian round trip.
+std::string FormatDegrees(double rad) {
+  std::array<char, 64> buf{};
+  std::snprintf(buf.data(), buf.size(), "%.12g", geometry::RadToDeg(rad));
+  return buf.data();
 }
 
 std::string Join(std::string_view path, std::string_view key) {
@@ -259,7 +267,6 @@ class Map {
   /// Mark of the key itself (for errors about the key rather than its value).
   YAML::Mark KeyMark(std::string_view key) const;
   std::string Path(std::string_view key) const { return Join(value_.path, key); }
-  const Value& value() const { return value_; }
 
  private:
   struct Entry {
@@ -687,21 +694,18 @@ planner::PlannerOptions Parser::Planner(const Value& v) const {
   if (auto e = planner.Get("contact_epsilon")) options.contact_epsilon = Positive(*e, 10.0);
   std::optional<Value> step = planner.Get("step_deg");
   std::optional<Value> min_step = planner.Get("min_step_deg");
-  double step_deg = geometry::RadToDeg(options.step_rad);
-  double min_step_deg = geometry::RadToDeg(options.min_step_rad);
-  std::string step_text = "the default " + FormatNumber(1.5);
-  std::string min_step_text = "the default " + FormatNumber(0.005);
+  std::string step_text = "the default " + FormatDegrees(options.step_rad);
+  std::string min_step_text = "the default " + FormatDegrees(options.min_step_rad);
   if (step) {
-    step_deg = Positive(*step, 45.0);
+    options.step_rad = geometry::DegToRad(Positive(*step, 45.0));
     step_text = Text(*step);
-    options.step_rad = geometry::DegToRad(step_deg);
   }
   if (min_step) {
-    min_step_deg = Positive(*min_step, 45.0);
+    options.min_step_rad = geometry::DegToRad(Positive(*min_step, 45.0));
     min_step_text = Text(*min_step);
-    options.min_step_rad = geometry::DegToRad(min_step_deg);
   }
-  if (min_step_deg > step_deg) {
+  // Compared in radians: equal degrees give equal radians, a degree round trip might not.
+  if (options.min_step_rad > options.step_rad) {
     const std::string what =
         "reversed range: min_step_deg " + min_step_text + " must be <= step_deg " + step_text;
     if (min_step) Fail(*min_step, what);

@@ -15,7 +15,10 @@ using geometry::Pose2;
 using geometry::Vec2;
 
 constexpr double kBisectionTolRad = 1e-12;
-constexpr double kMaxSampleStepRad = geometry::DegToRad(0.25);
+// At most this many advancement steps per sweep (the step floor is range / kMaxSamples).
+constexpr double kMaxSamples = 100000;
+// A finger closer than kTouchTol * (1 + reach) to the object touches it.
+constexpr double kTouchTol = 1e-13;
 
 std::string Deg(double rad) {
   std::ostringstream out;
@@ -34,6 +37,19 @@ double FingerSeparation(const geometry::Hand& hand, int finger, std::span<const 
     sep = std::min(sep, geometry::Separation(object_W, hand.polygon(h).Transformed(poses[h])));
   }
   return sep;
+}
+
+// Smallest distance between the object and the links of one finger (0 when they overlap).
+double FingerDistance(const geometry::Hand& hand, int finger, std::span<const double> joints,
+                      std::span<const Vec2> object_W) {
+  const std::vector<Pose2> poses = hand.PolygonPoses(joints);
+  double d = std::numeric_limits<double>::infinity();
+  const int links = static_cast<int>(hand.def().fingers[finger].links.size());
+  for (int j = 0; j < links; ++j) {
+    const int h = hand.PolygonIndex(finger, j);
+    d = std::min(d, geometry::PolygonDistance(object_W, hand.polygon(h).Transformed(poses[h])));
+  }
+  return d;
 }
 
 // Farthest any point of the finger can be from its joint 0 (bounds tip speed per radian).
@@ -129,13 +145,24 @@ PlacementResult PlaceGrasp(const geometry::Hand& hand, const ConvexPolygon& obje
       return result;
     }
     joints[j0] = open;
-    const double reach = FingerReach(hand, f, joints);
-    const double step = std::min(kMaxSampleStepRad, 0.5 * contact_epsilon / std::max(reach, 1e-300));
+    const double reach = std::max(FingerReach(hand, f, joints), 1e-300);
+    // Conservative advancement: no point of the finger moves more than reach * |step|, so a step
+    // of distance / reach cannot pass through the object. A floor on the step bounds the work
+    // for fingers that pass close by without touching.
+    const double floor_step = std::abs(closed - open) / kMaxSamples;
+    const double touch_tol = kTouchTol * (1.0 + reach);
     double lo = open;
     double hi = open;
     bool touched = false;
     while (dir * (closed - lo) > 0.0) {
-      hi = lo + dir * step;
+      joints[j0] = lo;
+      const double d = FingerDistance(hand, f, joints, object_W);
+      if (d <= touch_tol) {
+        hi = lo;
+        touched = true;
+        break;
+      }
+      hi = lo + dir * std::max(d / reach, floor_step);
       if (dir * (hi - closed) > 0.0) hi = closed;
       if (separation_at(hi) <= 0.0) {
         touched = true;
@@ -157,6 +184,8 @@ PlacementResult PlaceGrasp(const geometry::Hand& hand, const ConvexPolygon& obje
       else hi = mid;
     }
     joints[j0] = lo;
+    REGRASP_DEMAND_MSG(FingerDistance(hand, f, joints, object_W) < contact_epsilon,
+                       "finger '" + finger.name + "' placed but not within contact epsilon");
   }
   return result;
 }

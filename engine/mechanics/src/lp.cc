@@ -1,1 +1,390 @@
-// placeholder
+#include "regrasp/mechanics/lp.h"
+
+#include <coin/ClpSimplex.hpp>
+#include <coin/CoinFinite.hpp>
+#include <coin/CoinMessageHandler.hpp>
+#include <coin/CoinPackedMatrix.hpp>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "regrasp/geometry/check.h"
+
+namespace regrasp::mechanics {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+// Rank decisions (which rows are independent, whether b lies in their span) count a pivot of
+// the column-pivoted QR as zero when it is below this fraction of the largest pivot. Every row
+// of the scaled problem has max |entry| = 1, so this is also an absolute level.
+constexpr double kRankTol = 1e-10;
+// A basis whose smallest singular value is below this fraction of its largest is skipped: its
+// x_B = B^-1 b would carry no correct digits.
+constexpr double kMinBasisConditioning = 1e-12;
+
+// The problem after scaling (STYLE.md: tolerances are stated for this form). Rows of A that were
+// zero with b_i == 0 are dropped; x is in the original units because only rows are scaled.
+struct ScaledLp {
+  MatrixXd A;
+  VectorXd b;
+  VectorXd cost;
+  // A zero row of A with b_i != 0: no x satisfies it.
+  bool zero_row_infeasible = false;
+};
+
+ScaledLp Scale(const LinearProgram& lp) {
+  const int m = static_cast<int>(lp.A_eq.rows());
+  const int n = static_cast<int>(lp.A_eq.cols());
+  ScaledLp s;
+  std::vector<int> kept;
+  std::vector<double> row_scale;
+  for (int i = 0; i < m; ++i) {
+    const double a_max = lp.A_eq.row(i).cwiseAbs().maxCoeff();
+    if (a_max == 0.0) {
+      if (lp.b_eq(i) != 0.0) s.zero_row_infeasible = true;
+      continue;
+    }
+    // Dividing by max(|A_i|, |b_i|) makes the feasibility tolerance relative to the row's
+    // largest coefficient or right-hand side, whichever is larger (lp.h, LpOptions).
+    kept.push_back(i);
+    row_scale.push_back(std::max(a_max, std::abs(lp.b_eq(i))));
+  }
+  const int rows = static_cast<int>(kept.size());
+  s.A.resize(rows, n);
+  s.b.resize(rows);
+  for (int k = 0; k < rows; ++k) {
+    s.A.row(k) = lp.A_eq.row(kept[k]) / row_scale[k];
+    s.b(k) = lp.b_eq(kept[k]) / row_scale[k];
+  }
+  const double c_max = lp.cost.cwiseAbs().maxCoeff();
+  s.cost = c_max > 0.0 ? VectorXd(lp.cost / c_max) : lp.cost;
+  return s;
+}
+
+LpResult Failed(LpBackend backend, std::string message) {
+  LpResult r;
+  r.status = LpStatus::kFailed;
+  r.backend = backend;
+  r.message = std::move(message);
+  return r;
+}
+
+LpResult WithStatus(LpBackend backend, LpStatus status) {
+  LpResult r;
+  r.status = status;
+  r.backend = backend;
+  return r;
+}
+
+// x >= -tol is accepted as feasible; report it as x >= 0 exactly.
+void ClampTinyNegatives(VectorXd& x) {
+  for (Eigen::Index j = 0; j < x.size(); ++j) x(j) = std::max(x(j), 0.0);
+}
+
+LpResult Optimal(LpBackend backend, const LinearProgram& lp, VectorXd x, std::vector<int> basis) {
+  ClampTinyNegatives(x);
+  LpResult r;
+  r.status = LpStatus::kOptimal;
+  r.backend = backend;
+  r.objective = lp.cost.dot(x);
+  r.x = std::move(x);
+  std::sort(basis.begin(), basis.end());
+  r.basis = std::move(basis);
+  return r;
+}
+
+double MaxResidual(const MatrixXd& A, const VectorXd& b, const VectorXd& x) {
+  return A.rows() == 0 ? 0.0 : (A * x - b).cwiseAbs().maxCoeff();
+}
+
+// ---------------------------------------------------------------------------------------------
+// kEnumeration: every basic solution of the scaled problem, in lexicographic order of bases.
+
+// Rows of A that are linearly independent, and whether b lies in their span.
+struct RowReduction {
+  std::vector<int> rows;  // sorted
+  bool consistent = true;
+};
+
+RowReduction IndependentRows(const MatrixXd& A, const VectorXd& b) {
+  RowReduction red;
+  if (A.rows() == 0) return red;
+  Eigen::ColPivHouseholderQR<MatrixXd> qr_a(A.transpose());
+  qr_a.setThreshold(kRankTol);
+  const int rank = static_cast<int>(qr_a.rank());
+  const auto& perm = qr_a.colsPermutation().indices();
+  red.rows.assign(perm.data(), perm.data() + rank);
+  std::sort(red.rows.begin(), red.rows.end());
+  MatrixXd Ab(A.rows(), A.cols() + 1);
+  Ab << A, b;
+  Eigen::ColPivHouseholderQR<MatrixXd> qr_ab(Ab.transpose());
+  qr_ab.setThreshold(kRankTol);
+  red.consistent = qr_ab.rank() == rank;
+  return red;
+}
+
+MatrixXd SelectRows(const MatrixXd& A, const std::vector<int>& rows) {
+  MatrixXd out(static_cast<Eigen::Index>(rows.size()), A.cols());
+  for (size_t k = 0; k < rows.size(); ++k) out.row(static_cast<Eigen::Index>(k)) = A.row(rows[k]);
+  return out;
+}
+
+VectorXd SelectEntries(const VectorXd& v, const std::vector<int>& rows) {
+  VectorXd out(static_cast<Eigen::Index>(rows.size()));
+  for (size_t k = 0; k < rows.size(); ++k) out(static_cast<Eigen::Index>(k)) = v(rows[k]);
+  return out;
+}
+
+// Advances `cols` (a strictly increasing r-subset of 0..n-1) to the next subset in
+// lexicographic order; false after the last one.
+bool NextCombination(std::vector<int>& cols, int n) {
+  const int r = static_cast<int>(cols.size());
+  for (int k = r - 1; k >= 0; --k) {
+    if (cols[k] < n - r + k) {
+      ++cols[k];
+      for (int l = k + 1; l < r; ++l) cols[l] = cols[l - 1] + 1;
+      return true;
+    }
+  }
+  return false;
+}
+
+struct Vertex {
+  bool found = false;
+  std::vector<int> basis;
+  VectorXd x;
+  double cost = 0.0;
+};
+
+// The cheapest basic feasible solution of {A x = b, x >= 0}, where A has independent rows
+// `red.rows`. A candidate must have x_B >= -tol and satisfy every row of A (not only the
+// independent ones) to tol. Costs within tie_tol * (1 + |best|) count as equal and the
+// lexicographically smaller basis (the earlier one) is kept, so rounding noise cannot flip the
+// choice between the bases of a degenerate vertex.
+Vertex CheapestVertex(const MatrixXd& A, const VectorXd& b, const VectorXd& cost,
+                      const RowReduction& red, double feasibility_tol, double tie_tol) {
+  const int n = static_cast<int>(A.cols());
+  const int r = static_cast<int>(red.rows.size());
+  const MatrixXd A_r = SelectRows(A, red.rows);
+  const VectorXd b_r = SelectEntries(b, red.rows);
+  Vertex best;
+  std::vector<int> cols(r);
+  for (int k = 0; k < r; ++k) cols[k] = k;
+  do {
+    VectorXd x = VectorXd::Zero(n);
+    if (r > 0) {
+      MatrixXd B(r, r);
+      for (int k = 0; k < r; ++k) B.col(k) = A_r.col(cols[k]);
+      const VectorXd sv = Eigen::JacobiSVD<MatrixXd>(B).singularValues();
+      if (!(sv(r - 1) >= kMinBasisConditioning * sv(0)) || sv(0) == 0.0) continue;
+      const VectorXd x_b = B.fullPivLu().solve(b_r);
+      if (x_b.minCoeff() < -feasibility_tol) continue;
+      for (int k = 0; k < r; ++k) x(cols[k]) = x_b(k);
+    }
+    if (MaxResidual(A, b, x) > feasibility_tol) continue;
+    ClampTinyNegatives(x);
+    const double c = cost.dot(x);
+    if (!best.found || c < best.cost - tie_tol * (1.0 + std::abs(best.cost))) {
+      best.found = true;
+      best.basis = cols;
+      best.x = std::move(x);
+      best.cost = c;
+    }
+  } while (NextCombination(cols, n));
+  return best;
+}
+
+LpResult SolveByEnumeration(const LinearProgram& lp, const ScaledLp& s, const LpOptions& options) {
+  constexpr LpBackend kBackend = LpBackend::kEnumeration;
+  const int n = static_cast<int>(s.A.cols());
+  const RowReduction red = IndependentRows(s.A, s.b);
+  if (!red.consistent) return WithStatus(kBackend, LpStatus::kInfeasible);
+  const Vertex vertex =
+      CheapestVertex(s.A, s.b, s.cost, red, options.feasibility_tol, options.optimality_tol);
+  if (!vertex.found) return WithStatus(kBackend, LpStatus::kInfeasible);
+
+  // Unbounded iff some ray d >= 0, A d = 0 has cost^T d < 0; normalised by 1^T d = 1 the rays
+  // form a polytope whose cheapest vertex decides it.
+  const int m = static_cast<int>(s.A.rows());
+  MatrixXd A_ray(m + 1, n);
+  for (int i = 0; i < m; ++i) A_ray.row(i) = s.A.row(i) / s.A.row(i).cwiseAbs().maxCoeff();
+  A_ray.row(m).setOnes();
+  VectorXd b_ray = VectorXd::Zero(m + 1);
+  b_ray(m) = 1.0;
+  const RowReduction red_ray = IndependentRows(A_ray, b_ray);
+  if (red_ray.consistent) {
+    const Vertex ray = CheapestVertex(A_ray, b_ray, s.cost, red_ray, options.feasibility_tol,
+                                      options.optimality_tol);
+    if (ray.found && ray.cost < -options.optimality_tol)
+      return WithStatus(kBackend, LpStatus::kUnbounded);
+  }
+  return Optimal(kBackend, lp, vertex.x, vertex.basis);
+}
+
+// ---------------------------------------------------------------------------------------------
+// kClp: Clp's primal simplex on the scaled problem.
+
+// Clp writes through its message handler; this one never prints, whatever the log level.
+class SilentMessageHandler final : public CoinMessageHandler {
+ public:
+  SilentMessageHandler() { setLogLevel(0); }
+  int print() override { return 0; }
+  CoinMessageHandler* clone() const override { return new SilentMessageHandler(*this); }
+};
+
+struct ClpOutcome {
+  int status = -1;  // ClpModel::status(): 0 optimal, 1 infeasible, 2 dual infeasible, ...
+  int secondary_status = 0;
+  VectorXd x;
+  std::vector<int> basis;
+};
+
+// One fresh model per call: Clp keeps all its state in the model, so concurrent calls are safe.
+ClpOutcome RunClp(const ScaledLp& s, const VectorXd& cost, const LpOptions& options) {
+  const int m = static_cast<int>(s.A.rows());
+  const int n = static_cast<int>(s.A.cols());
+  std::vector<int> starts(n + 1, 0);
+  std::vector<int> row_index;
+  std::vector<double> values;
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < m; ++i) {
+      if (s.A(i, j) != 0.0) {
+        row_index.push_back(i);
+        values.push_back(s.A(i, j));
+      }
+    }
+    starts[j + 1] = static_cast<int>(values.size());
+  }
+  const std::vector<double> col_lower(n, 0.0);
+  const std::vector<double> col_upper(n, COIN_DBL_MAX);
+  const std::vector<double> row_bound(s.b.data(), s.b.data() + m);
+  const std::vector<double> objective(cost.data(), cost.data() + n);
+
+  SilentMessageHandler handler;
+  ClpSimplex model;
+  model.passInMessageHandler(&handler);
+  model.setLogLevel(0);
+  model.loadProblem(n, m, starts.data(), row_index.data(), values.data(), col_lower.data(),
+                    col_upper.data(), objective.data(), row_bound.data(), row_bound.data());
+  model.setPrimalTolerance(options.feasibility_tol);
+  model.setDualTolerance(options.optimality_tol);
+  model.scaling(0);  // the rows are scaled already; Clp's own scaling would re-state the tolerances
+  model.setMaximumIterations(1000 + 50 * (m + n));
+  model.primal();
+
+  ClpOutcome out;
+  out.status = model.status();
+  out.secondary_status = model.secondaryStatus();
+  if (out.status == 0) {
+    const double* x = model.primalColumnSolution();
+    out.x = Eigen::Map<const VectorXd>(x, n);
+    for (int j = 0; j < n; ++j)
+      if (model.getColumnStatus(j) == ClpSimplex::basic) out.basis.push_back(j);
+  }
+  return out;
+}
+
+std::string ClpStatusText(const ClpOutcome& o) {
+  return "status " + std::to_string(o.status) + ", secondary status " +
+         std::to_string(o.secondary_status);
+}
+
+LpResult SolveByClp(const LinearProgram& lp, const ScaledLp& s, const LpOptions& options) {
+  constexpr LpBackend kBackend = LpBackend::kClp;
+  const int n = static_cast<int>(s.A.cols());
+  if (s.A.rows() == 0) {
+    // No constraint is left: x = 0 is optimal unless some column has negative cost.
+    if (s.cost.minCoeff() < -options.optimality_tol) return WithStatus(kBackend, LpStatus::kUnbounded);
+    return Optimal(kBackend, lp, VectorXd::Zero(n), {});
+  }
+  const ClpOutcome o = RunClp(s, s.cost, options);
+  switch (o.status) {
+    case 0: {
+      // Clp's own checks are on its internal, perturbed problem; hold its answer to ours.
+      const double residual = MaxResidual(s.A, s.b, o.x);
+      if (residual > options.feasibility_tol || o.x.minCoeff() < -options.feasibility_tol)
+        return Failed(kBackend, "Clp reported optimal but |A x - b| = " + std::to_string(residual) +
+                                    " and min x = " + std::to_string(o.x.minCoeff()) +
+                                    " (scaled units)");
+      return Optimal(kBackend, lp, o.x, o.basis);
+    }
+    case 1:
+      return WithStatus(kBackend, LpStatus::kInfeasible);
+    case 2: {
+      // Started from the all-slack basis, primal() can report "dual infeasible" for a problem
+      // that has no feasible point at all. Unbounded needs feasibility: decide it with a
+      // phase-1 solve (zero cost), whose only possible outcomes are optimal and infeasible.
+      const ClpOutcome phase1 = RunClp(s, VectorXd::Zero(n), options);
+      if (phase1.status == 0) return WithStatus(kBackend, LpStatus::kUnbounded);
+      if (phase1.status == 1) return WithStatus(kBackend, LpStatus::kInfeasible);
+      return Failed(kBackend, "Clp reported dual infeasible, and the phase-1 check stopped with " +
+                                  ClpStatusText(phase1));
+    }
+    default:
+      return Failed(kBackend, "Clp stopped without a proven answer: " + ClpStatusText(o));
+  }
+}
+
+void Validate(const LinearProgram& lp, const LpOptions& options) {
+  const auto n = lp.cost.size();
+  REGRASP_DEMAND_MSG(n >= 1, "an LP needs at least one column");
+  REGRASP_DEMAND_MSG(lp.A_eq.rows() >= 1, "an LP needs at least one row");
+  REGRASP_DEMAND_MSG(lp.A_eq.cols() == n, "A_eq has " + std::to_string(lp.A_eq.cols()) +
+                                              " columns but cost has " + std::to_string(n) +
+                                              " entries");
+  REGRASP_DEMAND_MSG(lp.b_eq.size() == lp.A_eq.rows(),
+                     "A_eq has " + std::to_string(lp.A_eq.rows()) + " rows but b_eq has " +
+                         std::to_string(lp.b_eq.size()) + " entries");
+  REGRASP_DEMAND_MSG(lp.cost.allFinite(), "cost has a non-finite entry");
+  REGRASP_DEMAND_MSG(lp.A_eq.allFinite(), "A_eq has a non-finite entry");
+  REGRASP_DEMAND_MSG(lp.b_eq.allFinite(), "b_eq has a non-finite entry");
+  REGRASP_DEMAND(std::isfinite(options.feasibility_tol) && options.feasibility_tol > 0.0);
+  REGRASP_DEMAND(std::isfinite(options.optimality_tol) && options.optimality_tol > 0.0);
+  REGRASP_DEMAND(options.max_enumeration_columns >= 0);
+}
+
+}  // namespace
+
+std::string_view ToString(LpStatus status) {
+  switch (status) {
+    case LpStatus::kOptimal: return "optimal";
+    case LpStatus::kInfeasible: return "infeasible";
+    case LpStatus::kUnbounded: return "unbounded";
+    case LpStatus::kFailed: return "failed";
+  }
+  return "unknown";
+}
+
+std::string_view ToString(LpBackend backend) {
+  switch (backend) {
+    case LpBackend::kClp: return "clp";
+    case LpBackend::kEnumeration: return "enumeration";
+  }
+  return "unknown";
+}
+
+LpResult SolveLp(const LinearProgram& lp, LpBackend backend, const LpOptions& options) {
+  Validate(lp, options);
+  const int n = static_cast<int>(lp.cost.size());
+  if (backend == LpBackend::kEnumeration && n > options.max_enumeration_columns)
+    return Failed(backend, "enumeration is limited to " +
+                               std::to_string(options.max_enumeration_columns) +
+                               " columns (LpOptions::max_enumeration_columns); this LP has " +
+                               std::to_string(n));
+  const ScaledLp s = Scale(lp);
+  if (s.zero_row_infeasible) return WithStatus(backend, LpStatus::kInfeasible);
+  switch (backend) {
+    case LpBackend::kClp: return SolveByClp(lp, s, options);
+    case LpBackend::kEnumeration: return SolveByEnumeration(lp, s, options);
+  }
+  REGRASP_DEMAND_MSG(false, "unknown LpBackend " + std::to_string(static_cast<int>(backend)));
+  return {};
+}
+
+}  // namespace regrasp::mechanics

@@ -6,9 +6,11 @@
 // the answer is exact up to the linear solves and does not depend on a solver's tolerances.
 //
 // The thesis' formulas are special cases: with 3 independent contacts c = -W^-1 g_ext (unique,
-// the same answer); with 4 contacts it took c = -W^+ g_ext + N k with the smallest k making
-// c >= 0, and with 5 two null-space directions chosen by an LP — those pick *a* non-negative
-// balance, which in general is not the minimum-norm one reported here.
+// the same answer); with 4 contacts of rank 3 it took c = -W^+ g_ext + N k with the smallest |k|
+// making c >= 0, which is the same answer again (W^+ g_ext is orthogonal to the null vector N,
+// so |c|^2 = |W^+ g|^2 + k^2 |N|^2); with 5 contacts it chose two null-space coefficients by an
+// LP, which gives a vertex of the feasible set: a non-negative balance, but in general not the
+// minimum-norm one reported here (tests/mechanics/contact_forces_test.cc shows one).
 #pragma once
 
 #include <Eigen/Core>

@@ -55,12 +55,14 @@ struct PlacementResult {
 ///    The whole edge must lie on the top face.
 ///  - Each finger's links j >= 1 hold their rest angle; joint 0 closes from the limit farther
 ///    (in angle) from the direction of the object's centre of gravity seen from the finger's
-///    base, toward the other limit, and stops where the finger first touches the object: the
-///    touching angle is found by sampling (the finger tip moves at most half a contact epsilon
-///    per sample) and then bisection on the separating-axis value to 1e-12 rad, keeping the side
+///    base, toward the other limit, and stops where the finger first touches the object. The
+///    sweep advances conservatively (each step is the finger-object distance divided by the
+///    finger's reach, so no point of the finger can pass through the object; at least 1/100000
+///    of the range), then bisects on the separating-axis value to 1e-12 rad, keeping the side
 ///    where finger and object do not overlap.
-/// `contact_epsilon` sets the sampling density. Fingers are placed independently; collisions
-/// between hand polygons are not considered (as in the thesis).
+/// `contact_epsilon` (> 0): the finger must end closer than this to the object (checked).
+/// Fingers are placed independently; collisions between hand polygons are not considered (as in
+/// the thesis).
 [[nodiscard]] PlacementResult PlaceGrasp(const geometry::Hand& hand,
                                          const geometry::ConvexPolygon& object,
                                          const GraspDef& grasp, double contact_epsilon);
