@@ -22,6 +22,7 @@ planner::InspectReport HandMadeReport() {
   c.n_C_W = {0.6, -0.8};
   g.contacts = {c};
   g.forces = {0.37};
+  g.grasp = "force_closure";
   g.cf = contact::ContactFormation::FromContacts(g.contacts, 7, std::vector<int>{4, 4, 4});
   r.start = g;
   r.goal = g;
@@ -49,7 +50,7 @@ TEST(ReportTest, InspectJsonLayoutAndValues) {
   EXPECT_EQ(c["normal"][1].get<double>(), -0.8);
   EXPECT_EQ(c["force"].get<double>(), 0.37);
   EXPECT_EQ(s["cf"], "P1:ev(e4,v3)");
-  EXPECT_EQ(s["grasp"], "unknown");
+  EXPECT_EQ(s["grasp"], "force_closure");
   EXPECT_EQ(j["grasps"]["goal"]["grasp"], "form_closure");
   // Key order is fixed, so the bytes are too.
   EXPECT_EQ(InspectJson(HandMadeReport()), InspectJson(HandMadeReport()));

@@ -31,8 +31,22 @@ TEST(InspectTest, HeptagonGrasps) {
   EXPECT_EQ(r.scene, "test");
   for (const GraspReport* g : {&r.start, &r.goal}) {
     EXPECT_LE(g->max_penetration, 1e-9);
-    EXPECT_EQ(g->grasp, "unknown");
+    // Two fingers press the heptagon down onto the palm: form closure (as the thesis' start).
+    EXPECT_EQ(g->grasp, "form_closure");
     ASSERT_EQ(g->forces.size(), g->contacts.size());
+    // The reported forces balance gravity (0, -1): net force and moment vanish.
+    double fx = 0, fy = -1, m = 0;
+    for (std::size_t i = 0; i < g->contacts.size(); ++i) {
+      const Vec2 f = g->forces[i] * g->contacts[i].n_C_W;
+      const Vec2 r = g->contacts[i].p_WC - g->state.X_WO.translation();
+      fx += f.x;
+      fy += f.y;
+      m += geometry::Cross(r, f);
+      EXPECT_GE(g->forces[i], 0.0);
+    }
+    EXPECT_NEAR(fx, 0.0, 1e-12);
+    EXPECT_NEAR(fy, 0.0, 1e-12);
+    EXPECT_NEAR(m, 0.0, 1e-10);
     int per_polygon[3] = {0, 0, 0};
     for (const auto& c : g->contacts) {
       ++per_polygon[c.hand_polygon];

@@ -126,6 +126,19 @@ def check_grasp(scene, which, g, failures):
         if min(separation(obj, hand[i]) for i in links) > TOUCH_TOL:
             failures.append(f"{tag}: finger {finger['name']} does not touch the object")
         first += len(finger["links"])
+    # Forces balance g_ext (formats.md §2): sum f n + g = 0 and zero moment about the centre.
+    if g["grasp"] not in ("form_closure", "force_closure", "unstable"):
+        failures.append(f"{tag}: grasp {g['grasp']!r}")
+    gx, gy = scene.get("gravity", [0.0, -1.0])
+    if g["grasp"] != "unstable":
+        fx, fy, m = gx, gy, 0.0
+        cg = np.array([g["object"]["x"], g["object"]["y"]])
+        for c in g["contacts"]:
+            f = c["force"] * np.array(c["normal"])
+            r = np.array(c["point"]) - cg
+            fx, fy, m = fx + f[0], fy + f[1], m + r[0] * f[1] - r[1] * f[0]
+        if max(abs(fx), abs(fy), abs(m) / 100.0) > 1e-9:
+            failures.append(f"{tag}: forces do not balance g_ext: residual {fx}, {fy}, {m}")
     edge = scene[which]["palm_edge"]
     if not g["cf"].startswith(f"P0:ee(e{edge})"):
         failures.append(f"{tag}: palm does not carry edge {edge}: cf {g['cf']}")

@@ -16,12 +16,12 @@ namespace regrasp::planner {
 struct GraspReport {
   mechanics::HandObjectState state;
   std::vector<contact::Contact> contacts;
-  /// Force magnitude per contact (same order), units of |g_ext|. Zero until the mechanics
-  /// layer computes balancing forces.
+  /// Force magnitude per contact (same order), units of |g_ext|: the minimum-norm non-negative
+  /// balance of g_ext (mechanics/contact_forces.h); all zero when no balance exists.
   std::vector<double> forces;
   contact::ContactFormation cf;
-  /// "form_closure", "force_closure", "unstable", or "unknown" while not yet classified.
-  std::string grasp = "unknown";
+  /// "form_closure", "force_closure" or "unstable" (mechanics/grasp_condition.h).
+  std::string grasp = "unstable";
   /// Deepest hand/object overlap, >= 0 (scene length unit).
   double max_penetration = 0.0;
 };
