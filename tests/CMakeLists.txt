@@ -36,6 +36,7 @@ regrasp_test_binary(mechanics_tests
     mechanics/grasp_condition_test.cc
     mechanics/contact_forces_test.cc
     mechanics/pose_solve_test.cc
+    mechanics/quasi_static_test.cc
   DEPS regrasp::mechanics)
 
 regrasp_test_binary(planner_tests

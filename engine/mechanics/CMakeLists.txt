@@ -12,5 +12,6 @@ regrasp_layer(mechanics
     src/contact_forces.cc
     src/pose_solve.cc
     src/pose_solve_ipopt.cc
+    src/quasi_static.cc
   PUBLIC_DEPS regrasp::contact Eigen3::Eigen
   PRIVATE_DEPS PkgConfig::CLP PkgConfig::IPOPT)

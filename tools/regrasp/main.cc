@@ -6,8 +6,10 @@
 #include <exception>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include "regrasp/geometry/check.h"
+#include "regrasp/geometry/pose2.h"
 #include "regrasp/io/report.h"
 #include "regrasp/io/scene_file.h"
 #include "regrasp/planner/inspect.h"
@@ -16,6 +18,7 @@ namespace {
 
 constexpr int kExitInputError = 1;
 constexpr int kExitInternalError = 2;
+constexpr int kExitStopped = 3;
 
 int RunInspect(const std::string& scene_path, bool json) {
   const regrasp::planner::Scene scene = regrasp::io::LoadSceneFile(scene_path);
@@ -27,6 +30,17 @@ int RunInspect(const std::string& scene_path, bool json) {
   }
   std::cout << (json ? regrasp::io::InspectJson(report) : regrasp::io::InspectText(report));
   return 0;
+}
+
+int RunStep(const std::string& scene_path, const std::string& from, const std::vector<double>& joints_deg,
+            double increment_deg, bool json) {
+  const regrasp::planner::Scene scene = regrasp::io::LoadSceneFile(scene_path);
+  std::vector<double> target;
+  for (double d : joints_deg) target.push_back(regrasp::geometry::DegToRad(d));
+  const regrasp::planner::StepReport report =
+      regrasp::planner::StepScene(scene, from, target, regrasp::geometry::DegToRad(increment_deg));
+  std::cout << (json ? regrasp::io::StepJson(report) : regrasp::io::StepText(report));
+  return report.outcome == "reached" ? 0 : kExitStopped;
 }
 
 }  // namespace
@@ -42,6 +56,19 @@ int main(int argc, char** argv) {
       "inspect", "Build the start and goal grasps and report joints, object pose, contacts, CF");
   inspect->add_option("SCENE", scene_path, "Scene file (YAML, format regrasp.scene/1)")->required();
   inspect->add_flag("--json", json, "Print one regrasp.inspect/1 JSON object");
+
+  std::string from = "start";
+  std::vector<double> joints_deg;
+  double increment_deg = 0.1;
+  CLI::App* step = app.add_subcommand(
+      "step", "Move the fingers quasi-statically from a grasp to given joint angles; exit 0 when "
+              "reached, 3 when the motion stopped (lost stability, inadmissible, pose failure)");
+  step->add_option("SCENE", scene_path, "Scene file (YAML, format regrasp.scene/1)")->required();
+  step->add_option("--grasp", from, "Grasp to start from: start or goal")->capture_default_str();
+  step->add_option("--joints-deg", joints_deg, "Target angle of every joint, degrees")->required()->expected(1, 64);
+  step->add_option("--increment-deg", increment_deg, "Largest joint increment per step, degrees")
+      ->capture_default_str();
+  step->add_flag("--json", json, "Print one regrasp.step/1 JSON object");
 
   if (argc > 1 && argv[1][0] != '-') {
     try {
@@ -66,6 +93,7 @@ int main(int argc, char** argv) {
 
   try {
     if (*inspect) return RunInspect(scene_path, json);
+    if (*step) return RunStep(scene_path, from, joints_deg, increment_deg, json);
   } catch (const regrasp::InputError& e) {
     std::cerr << "regrasp: error: " << e.what() << "\n";
     return kExitInputError;

@@ -78,6 +78,36 @@ std::string InspectJson(const planner::InspectReport& report) {
   return j.dump(2) + "\n";
 }
 
+std::string StepJson(const planner::StepReport& report) {
+  ordered_json j;
+  j["format"] = "regrasp.step/1";
+  j["scene"] = report.scene;
+  j["from"] = report.from;
+  j["target_joints_rad"] = report.target_joints_rad;
+  j["outcome"] = report.outcome;
+  j["message"] = report.message;
+  j["steps"] = report.steps;
+  j["solves"] = {{"newton", report.newton_solves}, {"ipopt", report.ipopt_solves}};
+  j["max_residual"] = report.max_residual;
+  j["final"] = GraspJson(report.final);
+  return j.dump(2) + "\n";
+}
+
+std::string StepText(const planner::StepReport& report) {
+  std::ostringstream out;
+  out << "scene " << report.scene << "\n";
+  out << "from " << report.from << " toward joints_deg ";
+  for (std::size_t k = 0; k < report.target_joints_rad.size(); ++k)
+    out << (k ? ", " : "") << Fixed(geometry::RadToDeg(report.target_joints_rad[k]), 4);
+  out << "\n";
+  out << "outcome " << report.outcome << " after " << report.steps << " steps (newton " << report.newton_solves
+      << ", ipopt " << report.ipopt_solves << ", max residual " << report.max_residual << ")\n";
+  if (!report.message.empty()) out << "why: " << report.message << "\n";
+  out << "\n";
+  TextGrasp(out, "final", report.final);
+  return out.str();
+}
+
 std::string InspectText(const planner::InspectReport& report) {
   std::ostringstream out;
   out << "scene " << report.scene << "\n\n";

@@ -4,18 +4,35 @@
 #include "regrasp/geometry/check.h"
 #include "regrasp/mechanics/contact_forces.h"
 #include "regrasp/mechanics/grasp_condition.h"
+#include "regrasp/mechanics/quasi_static.h"
 #include "regrasp/mechanics/wrench.h"
+
+#include <cmath>
+#include <sstream>
 
 namespace regrasp::planner {
 namespace {
 
-GraspReport Describe(const geometry::Hand& hand, const contact::ContactFinder& finder,
-                     const geometry::Vec2& g_ext_W, const mechanics::GraspDef& grasp, const char* which) {
+GraspReport Place(const geometry::Hand& hand, const contact::ContactFinder& finder,
+                  const geometry::Vec2& g_ext_W, const mechanics::GraspDef& grasp, const char* which) {
   const mechanics::PlacementResult placed =
       mechanics::PlaceGrasp(hand, finder.object(), grasp, finder.options().epsilon);
   if (!placed.ok()) throw InputError(std::string(which) + ": " + placed.message);
+  return DescribeState(hand, finder, g_ext_W, placed.state);
+}
+
+std::string Deg(double rad) {
+  std::ostringstream out;
+  out << geometry::RadToDeg(rad);
+  return out.str();
+}
+
+}  // namespace
+
+GraspReport DescribeState(const geometry::Hand& hand, const contact::ContactFinder& finder,
+                          const geometry::Vec2& g_ext_W, const mechanics::HandObjectState& state) {
   GraspReport report;
-  report.state = placed.state;
+  report.state = state;
   const std::vector<geometry::Pose2> X_WH = hand.PolygonPoses(report.state.joints_rad);
   report.contacts = finder.Find(report.state.X_WO, X_WH);
   report.forces.assign(report.contacts.size(), 0.0);
@@ -29,12 +46,49 @@ GraspReport Describe(const geometry::Hand& hand, const contact::ContactFinder& f
   std::vector<int> sizes;
   for (const auto& p : hand.polygons()) sizes.push_back(p.size());
   report.cf = contact::ContactFormation::FromContacts(report.contacts, finder.object().size(), sizes);
-  report.max_penetration =
-      contact::MaxPenetration(finder.object(), report.state.X_WO, hand.polygons(), X_WH);
+  report.max_penetration = contact::MaxPenetration(finder.object(), report.state.X_WO, hand.polygons(), X_WH);
   return report;
 }
 
-}  // namespace
+StepReport StepScene(const Scene& scene, const std::string& from, const std::vector<double>& target,
+                     double max_increment_rad) {
+  if (from != "start" && from != "goal")
+    throw InputError("--grasp: expected 'start' or 'goal', got '" + from + "'");
+  if (!(max_increment_rad > 0.0 && max_increment_rad <= geometry::DegToRad(10.0)))
+    throw InputError("--increment-deg: must be > 0 and <= 10, got " + Deg(max_increment_rad));
+  const geometry::Hand hand(scene.hand);
+  if (static_cast<int>(target.size()) != hand.num_joints())
+    throw InputError("--joints-deg: expected " + std::to_string(hand.num_joints()) +
+                     " angles (one per joint), got " + std::to_string(target.size()));
+  for (int k = 0; k < hand.num_joints(); ++k) {
+    const geometry::JointRange r = hand.limits(k);
+    if (!std::isfinite(target[k]) || !r.Contains(target[k]))
+      throw InputError("--joints-deg: joint " + std::to_string(k) + " = " + Deg(target[k]) +
+                       " deg is outside its limits [" + Deg(r.lower_rad) + ", " + Deg(r.upper_rad) + "]");
+  }
+  const contact::ContactFinder finder(geometry::ConvexPolygon(scene.object), hand.polygons(),
+                                      contact::ContactOptions{scene.planner.contact_epsilon});
+  const mechanics::GraspDef& grasp = from == "start" ? scene.start : scene.goal;
+  const mechanics::PlacementResult placed =
+      mechanics::PlaceGrasp(hand, finder.object(), grasp, finder.options().epsilon);
+  if (!placed.ok()) throw InputError(from + ": " + placed.message);
+  mechanics::MotionOptions options;
+  options.max_increment_rad = max_increment_rad;
+  const mechanics::MotionResult motion =
+      mechanics::MoveFingers(hand, finder, scene.g_ext_W, placed.state, target, options);
+  StepReport report;
+  report.scene = scene.name;
+  report.from = from;
+  report.target_joints_rad = target;
+  report.outcome = std::string(mechanics::ToString(motion.outcome));
+  report.message = motion.message;
+  report.steps = motion.steps;
+  report.newton_solves = motion.newton_solves;
+  report.ipopt_solves = motion.ipopt_solves;
+  report.max_residual = motion.max_residual;
+  report.final = DescribeState(hand, finder, scene.g_ext_W, motion.state);
+  return report;
+}
 
 InspectReport InspectScene(const Scene& scene) {
   const geometry::Hand hand(scene.hand);
@@ -42,8 +96,8 @@ InspectReport InspectScene(const Scene& scene) {
                                       contact::ContactOptions{scene.planner.contact_epsilon});
   InspectReport report;
   report.scene = scene.name;
-  report.start = Describe(hand, finder, scene.g_ext_W, scene.start, "start");
-  report.goal = Describe(hand, finder, scene.g_ext_W, scene.goal, "goal");
+  report.start = Place(hand, finder, scene.g_ext_W, scene.start, "start");
+  report.goal = Place(hand, finder, scene.g_ext_W, scene.goal, "goal");
   return report;
 }
 

@@ -15,4 +15,10 @@ std::string InspectJson(const planner::InspectReport& report);
 /// A human-readable report (degrees for joints and angles).
 std::string InspectText(const planner::InspectReport& report);
 
+/// `regrasp step --json`: {"format": "regrasp.step/1", "scene", "from", "target_joints_rad",
+/// "outcome", "message", "steps", "solves": {"newton", "ipopt"}, "max_residual", "final": GRASP}
+/// where GRASP is an inspect grasp object (formats.md §2).
+std::string StepJson(const planner::StepReport& report);
+std::string StepText(const planner::StepReport& report);
+
 }  // namespace regrasp::io

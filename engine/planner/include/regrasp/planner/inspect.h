@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "regrasp/contact/contact.h"
+#include "regrasp/contact/contact_finder.h"
 #include "regrasp/contact/contact_formation.h"
 #include "regrasp/mechanics/grasp.h"
 #include "regrasp/planner/scene.h"
@@ -35,5 +36,33 @@ struct InspectReport {
 /// Builds both grasps. Throws InputError (naming `start` or `goal`) when a grasp cannot be
 /// built, e.g. a finger cannot reach the object.
 InspectReport InspectScene(const Scene& scene);
+
+/// Contacts, CF, grasp condition, balancing forces and penetration of one configuration.
+GraspReport DescribeState(const geometry::Hand& hand, const contact::ContactFinder& finder,
+                          const geometry::Vec2& g_ext_W, const mechanics::HandObjectState& state);
+
+/// `regrasp step`: from the scene's `start` or `goal` grasp, move the fingers quasi-statically
+/// toward target joint angles (mechanics/quasi_static.h).
+struct StepReport {
+  std::string scene;
+  /// "start" or "goal": the grasp the motion began from.
+  std::string from;
+  std::vector<double> target_joints_rad;
+  /// mechanics::MotionOutcome as a string: "reached", "lost_stability", "inadmissible",
+  /// "pose_failed".
+  std::string outcome;
+  std::string message;
+  int steps = 0;
+  int newton_solves = 0;
+  int ipopt_solves = 0;
+  double max_residual = 0.0;
+  /// The last configuration that passed every check.
+  GraspReport final;
+};
+
+/// Throws InputError for a bad `from`, a wrong number of angles or angles outside the limits
+/// (naming `--grasp` / `--joints-deg`), or a grasp that cannot be built.
+StepReport StepScene(const Scene& scene, const std::string& from, const std::vector<double>& target_joints_rad,
+                     double max_increment_rad);
 
 }  // namespace regrasp::planner

@@ -1,0 +1,71 @@
+// Quasi-static finger motion (thesis §3.5-3.6): move the fingers from a configuration toward
+// target joint angles in small increments. Each increment:
+//   1. find the contacts (contact::ContactFinder) at the current configuration;
+//   2. solve the object motion LP (object_motion.h) for the increment's joint velocity: stop if
+//      the motion loses stability or is kinematically inadmissible;
+//   3. solve the object pose at the new joint angles keeping the LP's maintained contacts
+//      (pose_solve.h: Newton for three, Ipopt otherwise or when Newton fails);
+//   4. check the new configuration: no penetration deeper than contact epsilon, every
+//      maintained contact still within epsilon, joint limits held.
+// The result is the last configuration that passed, with why the motion stopped.
+#pragma once
+
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "regrasp/contact/contact_finder.h"
+#include "regrasp/geometry/hand.h"
+#include "regrasp/mechanics/grasp.h"
+#include "regrasp/mechanics/lp.h"
+#include "regrasp/mechanics/pose_solve.h"
+
+namespace regrasp::mechanics {
+
+struct MotionOptions {
+  /// Largest joint increment per step (any joint), radians.
+  double max_increment_rad = geometry::DegToRad(0.1);
+  LpBackend lp_backend = LpBackend::kClp;
+  /// Upper bound on the number of increments (a bug guard; the motion needs
+  /// max |target - start| / max_increment_rad of them).
+  int max_steps = 1000000;
+};
+
+enum class MotionOutcome {
+  /// The target joint angles were reached.
+  kReached,
+  /// The object motion LP was infeasible: no non-negative forces balance g_ext.
+  kLostStability,
+  /// The LP was unbounded: the fingers would have to penetrate (form closure squeezed).
+  kInadmissible,
+  /// The pose solve failed, or its answer penetrated or lost a maintained contact.
+  kPoseFailed,
+  /// The target lies outside the joint limits.
+  kJointLimit,
+};
+
+std::string_view ToString(MotionOutcome outcome);
+
+struct MotionResult {
+  MotionOutcome outcome = MotionOutcome::kReached;
+  /// The last configuration that passed every check.
+  HandObjectState state;
+  /// Increments taken successfully.
+  int steps = 0;
+  /// Which pose solver answered each step (counts).
+  int newton_solves = 0;
+  int ipopt_solves = 0;
+  /// Largest pose-solve residual seen (scene length unit).
+  double max_residual = 0.0;
+  /// Why the motion stopped early (empty when kReached).
+  std::string message;
+};
+
+/// Moves from `start` toward `target_joints_rad` along the straight joint-space line.
+[[nodiscard]] MotionResult MoveFingers(const geometry::Hand& hand, const contact::ContactFinder& finder,
+                                       const geometry::Vec2& g_ext_W, const HandObjectState& start,
+                                       std::span<const double> target_joints_rad,
+                                       const MotionOptions& options = {});
+
+}  // namespace regrasp::mechanics

@@ -1,0 +1,121 @@
+#include "regrasp/mechanics/quasi_static.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "regrasp/geometry/check.h"
+#include "regrasp/mechanics/object_motion.h"
+#include "regrasp/mechanics/wrench.h"
+
+namespace regrasp::mechanics {
+
+std::string_view ToString(MotionOutcome outcome) {
+  switch (outcome) {
+    case MotionOutcome::kReached: return "reached";
+    case MotionOutcome::kLostStability: return "lost_stability";
+    case MotionOutcome::kInadmissible: return "inadmissible";
+    case MotionOutcome::kPoseFailed: return "pose_failed";
+    case MotionOutcome::kJointLimit: return "joint_limit";
+  }
+  return "?";
+}
+
+namespace {
+
+bool SameFeatures(const contact::Contact& a, const contact::Contact& b) {
+  return a.hand_polygon == b.hand_polygon && a.kind == b.kind && a.object_feature == b.object_feature &&
+         a.hand_feature == b.hand_feature;
+}
+
+}  // namespace
+
+MotionResult MoveFingers(const geometry::Hand& hand, const contact::ContactFinder& finder,
+                         const geometry::Vec2& g_ext_W, const HandObjectState& start,
+                         std::span<const double> target, const MotionOptions& options) {
+  REGRASP_DEMAND(static_cast<int>(target.size()) == hand.num_joints());
+  REGRASP_DEMAND(options.max_increment_rad > 0.0);
+  MotionResult result;
+  result.state = start;
+  if (!hand.WithinLimits(target)) {
+    result.outcome = MotionOutcome::kJointLimit;
+    result.message = "the target joint angles are outside the joint limits";
+    return result;
+  }
+  const double eps = finder.options().epsilon;
+  const int n = hand.num_joints();
+  double span = 0.0;
+  for (int k = 0; k < n; ++k) span = std::max(span, std::abs(target[k] - start.joints_rad[k]));
+  const int increments = std::max(1, static_cast<int>(std::ceil(span / options.max_increment_rad)));
+  REGRASP_DEMAND(increments <= options.max_steps);
+
+  for (int step = 1; step <= increments; ++step) {
+    HandObjectState& s = result.state;
+    // Joint angles on the straight line, computed from the start (no drift).
+    std::vector<double> q_next(n);
+    const double t = static_cast<double>(step) / increments;
+    for (int k = 0; k < n; ++k) q_next[k] = start.joints_rad[k] + t * (target[k] - start.joints_rad[k]);
+
+    const std::vector<geometry::Pose2> X_WH = hand.PolygonPoses(s.joints_rad);
+    const std::vector<contact::Contact> contacts = finder.Find(s.X_WO, X_WH);
+    const Eigen::Matrix3Xd W = WrenchMatrix(contacts, s.X_WO.translation());
+    Eigen::VectorXd dq(n);
+    for (int k = 0; k < n; ++k) dq(k) = q_next[k] - s.joints_rad[k];
+    const Eigen::VectorXd normal_velocity = NormalJacobian(hand, s.joints_rad, contacts) * dq;
+    const ObjectMotion motion = SolveObjectMotion(W, g_ext_W, normal_velocity, options.lp_backend);
+    std::ostringstream where;
+    where << "at step " << step << " of " << increments;
+    if (motion.status == MotionStatus::kLosesStability) {
+      result.outcome = MotionOutcome::kLostStability;
+      result.message = where.str() + ": no non-negative contact forces balance g_ext (the object would fall)";
+      return result;
+    }
+    if (motion.status == MotionStatus::kInadmissible) {
+      result.outcome = MotionOutcome::kInadmissible;
+      result.message = where.str() + ": the fingers would have to penetrate the object (form closure)";
+      return result;
+    }
+    if (motion.status == MotionStatus::kFailed) {
+      result.outcome = MotionOutcome::kPoseFailed;
+      result.message = where.str() + ": object motion LP failed: " + motion.lp.message;
+      return result;
+    }
+    PoseProblem problem;
+    problem.hand = &hand;
+    problem.object = &finder.object();
+    problem.joints_rad = q_next;
+    problem.X_WO_guess = s.X_WO;
+    problem.g_ext_W = g_ext_W;
+    problem.search_radius = std::max(10.0 * eps, 4.0 * options.max_increment_rad * finder.object().BoundingRadius());
+    for (int i : motion.maintained) problem.maintained.push_back(contacts[i]);
+    const PoseResult pose = SolvePose(problem);
+    if (pose.status != PoseStatus::kSolved) {
+      result.outcome = MotionOutcome::kPoseFailed;
+      result.message = where.str() + ": pose solve failed: " + pose.message;
+      return result;
+    }
+    // Check the new configuration before accepting it.
+    const std::vector<geometry::Pose2> X_WH_next = hand.PolygonPoses(q_next);
+    const double penetration = contact::MaxPenetration(finder.object(), pose.X_WO, finder.hand_polygons(), X_WH_next);
+    const std::vector<contact::Contact> after = finder.Find(pose.X_WO, X_WH_next);
+    bool kept = true;
+    for (const auto& m : problem.maintained)
+      kept = kept && std::any_of(after.begin(), after.end(), [&](const auto& c) { return SameFeatures(c, m); });
+    if (penetration > eps || !kept) {
+      result.outcome = MotionOutcome::kPoseFailed;
+      std::ostringstream out;
+      out << where.str() << ": the solved pose " << (kept ? "" : "lost a maintained contact")
+          << (kept ? "" : " and ") << "penetrates by " << penetration;
+      result.message = out.str();
+      return result;
+    }
+    (pose.solver == PoseSolver::kNewton ? result.newton_solves : result.ipopt_solves)++;
+    result.max_residual = std::max(result.max_residual, pose.residual);
+    s.joints_rad = q_next;
+    s.X_WO = pose.X_WO;
+    result.steps = step;
+  }
+  return result;
+}
+
+}  // namespace regrasp::mechanics
