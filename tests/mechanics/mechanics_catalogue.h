@@ -18,6 +18,8 @@ struct MotionCase {
   std::vector<double> normal_velocity;  // J_n qdot, one per contact
   MotionStatus status;
   std::optional<std::vector<double>> c;  // expected forces when stable and unique
+  std::optional<std::vector<double>> nu;  // expected laziest object motion (dx, dy, dtheta)
+  std::optional<std::vector<int>> maintained;
 };
 
 struct MechanicsCase {
@@ -52,12 +54,17 @@ inline std::vector<MechanicsCase> Catalogue() {
   // The block with a finger touching its right face at (1, 1.5), normal (-1, 0): third column
   // (-1, 0, r x n) with r = (1, 0.5): r x n = 1*0 - 0.5*(-1) = 0.5. x-balance forces c3 = 0,
   // then c1 = c2 = 0.5. Rank 3, balanced: force closure. Pushing with the finger (J_n qdot =
-  // (0,0,1)) keeps c3 = 0 (frictionless sliding): stable, objective 0.
+  // (0,0,1)) keeps c3 = 0 (frictionless sliding): stable. The motion: palm rows nu_y -+ nu_t >= 0,
+  // finger row -nu_x + 0.5 nu_t >= 1, least rate nu_y = 0 forces nu_t = 0, so nu_x <= -1: the
+  // laziest motion slides the block by (-1, 0, 0) and all three contacts stay tight. Retreating
+  // (-1): nu = 0, the finger contact breaks.
   cases.push_back({"block_with_side_finger",
                    {At(-1, 0, 0, 1), At(1, 0, 0, 1), At(1, 1.5, -1, 0)}, {0, 1}, {0, -1}, 1.0,
                    GraspCondition::kForceClosure, std::vector<double>{0.5, 0.5, 0.0},
-                   {{{0, 0, 1}, MotionStatus::kStable, std::vector<double>{0.5, 0.5, 0.0}},
-                    {{0, 0, -1}, MotionStatus::kStable, std::vector<double>{0.5, 0.5, 0.0}}}});
+                   {{{0, 0, 1}, MotionStatus::kStable, std::vector<double>{0.5, 0.5, 0.0},
+                     std::vector<double>{-1, 0, 0}, std::vector<int>{0, 1, 2}},
+                    {{0, 0, -1}, MotionStatus::kStable, std::vector<double>{0.5, 0.5, 0.0},
+                     std::vector<double>{0, 0, 0}, std::vector<int>{0, 1}}}});
   // Two fingers press the top corners inward and down: left at (-1, 2) normal (1,-1)/sqrt2,
   // right at (1, 2) normal (-1,-1)/sqrt2; both moments r x n = 0. a(0,1,-1) + b(0,1,1) +
   // c(h,-h,0) + d(-h,-h,0) = 0 with a = b = h c, c = d > 0: positive spanning, form closure.
@@ -68,7 +75,8 @@ inline std::vector<MechanicsCase> Catalogue() {
                    {At(-1, 0, 0, 1), At(1, 0, 0, 1), At(-1, 2, 1, -1), At(1, 2, -1, -1)}, {0, 1}, {0, -1}, 1.0,
                    GraspCondition::kFormClosure, std::vector<double>{0.5, 0.5, 0.0, 0.0},
                    {{{0, 0, 1, 1}, MotionStatus::kInadmissible, std::nullopt},
-                    {{0, 0, -1, -1}, MotionStatus::kStable, std::vector<double>{0.5, 0.5, 0.0, 0.0}}}});
+                    {{0, 0, -1, -1}, MotionStatus::kStable, std::vector<double>{0.5, 0.5, 0.0, 0.0},
+                     std::vector<double>{0, 0, 0}, std::vector<int>{0, 1}}}});
   // A triangle balanced on its apex, contact (0,0) normal (0,1), centre (0,1): c = 1 balances,
   // but rank 1: it topples (unstable).
   cases.push_back({"balance_on_vertex", {At(0, 0, 0, 1)}, {0, 1}, {0, -1}, 1.0, GraspCondition::kUnstable,

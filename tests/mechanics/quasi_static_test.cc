@@ -1,1 +1,123 @@
+#include "regrasp/mechanics/quasi_static.h"
+
 #include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace regrasp::mechanics {
+namespace {
+
+using geometry::DegToRad;
+using geometry::Vec2;
+
+struct Heptagon {
+  geometry::Hand hand{geometry::ThesisHand()};
+  geometry::ConvexPolygon object{[] {
+    std::vector<Vec2> v;
+    for (int k = 0; k < 7; ++k) v.push_back({22 * std::cos(2 * geometry::kPi * k / 7), 22 * std::sin(2 * geometry::kPi * k / 7)});
+    return v;
+  }()};
+  contact::ContactFinder finder{object, hand.polygons(), contact::ContactOptions{0.05}};
+  HandObjectState start = [this] {
+    const PlacementResult r = PlaceGrasp(hand, object, GraspDef{1, 0.0}, 0.05);
+    EXPECT_TRUE(r.ok());
+    return r.state;
+  }();
+};
+
+// Opening the right finger of the thesis start grasp: the palm and the still left finger hold
+// the object, which therefore does not move (pose unchanged to 1e-9); the right contact breaks.
+TEST(MoveFingersTest, OpeningOneFingerLeavesObjectInPlace) {
+  Heptagon h;
+  const std::vector<double> target = {DegToRad(100.0), h.start.joints_rad[1]};
+  const MotionResult r = MoveFingers(h.hand, h.finder, {0, -1}, h.start, target);
+  ASSERT_EQ(r.outcome, MotionOutcome::kReached) << r.message;
+  EXPECT_NEAR(r.state.joints_rad[0], target[0], 1e-15);
+  EXPECT_NEAR(r.state.X_WO.translation().x, h.start.X_WO.translation().x, 1e-9);
+  EXPECT_NEAR(r.state.X_WO.translation().y, h.start.X_WO.translation().y, 1e-9);
+  EXPECT_NEAR(r.state.X_WO.angle_rad(), h.start.X_WO.angle_rad(), 1e-9);
+  const auto contacts = h.finder.Find(r.state.X_WO, h.hand.PolygonPoses(r.state.joints_rad));
+  for (const auto& c : contacts) EXPECT_NE(c.hand_polygon, 1);
+  EXPECT_GT(r.steps, 100);
+  EXPECT_LT(r.max_residual, 1e-9);
+}
+
+// The left finger pushes while the right one retreats faster: the object slides right along
+// the palm (frictionless): y and theta unchanged, x > 0, and the left finger's face still
+// touches the object vertex it pushes (distance from that vertex to the face's line < 1e-9,
+// computed here from the link pose, not from the engine's contact).
+TEST(MoveFingersTest, PushSlidesObjectAlongPalm) {
+  Heptagon h;
+  const std::vector<double> target = {DegToRad(105.0), DegToRad(63.0)};
+  const MotionResult r = MoveFingers(h.hand, h.finder, {0, -1}, h.start, target);
+  ASSERT_EQ(r.outcome, MotionOutcome::kReached) << r.message;
+  EXPECT_GT(r.state.X_WO.translation().x, 1.0);
+  EXPECT_NEAR(r.state.X_WO.translation().y, h.start.X_WO.translation().y, 1e-9);
+  EXPECT_NEAR(r.state.X_WO.angle_rad(), h.start.X_WO.angle_rad(), 1e-9);
+  // The left link's +x axis from (-35, 0) at angle q1; its face e0 is the line y_L = -3.
+  const double q1 = r.state.joints_rad[1];
+  const Vec2 axis{std::cos(q1), std::sin(q1)};
+  const Vec2 face_normal{std::sin(q1), -std::cos(q1)};  // outward normal of e0, W
+  double closest = 1e9;
+  for (const Vec2& v : h.object.Transformed(r.state.X_WO))
+    closest = std::min(closest, std::abs(geometry::Dot(v - Vec2{-35, 0}, face_normal) - 3.0) +
+                                    (geometry::Dot(v - Vec2{-35, 0}, axis) > 60 ? 1e9 : 0.0));
+  EXPECT_LT(closest, 1e-9);
+}
+
+// Both fingers closing on a form-closure grasp: the first increment is inadmissible and the
+// state stays the start.
+TEST(MoveFingersTest, SqueezingIsInadmissible) {
+  Heptagon h;
+  const std::vector<double> target = {DegToRad(116.0), DegToRad(63.0)};
+  const MotionResult r = MoveFingers(h.hand, h.finder, {0, -1}, h.start, target);
+  EXPECT_EQ(r.outcome, MotionOutcome::kInadmissible);
+  EXPECT_EQ(r.steps, 0);
+  EXPECT_EQ(r.state.joints_rad, h.start.joints_rad);
+  EXPECT_NE(r.message.find("penetrate"), std::string::npos);
+}
+
+// Gravity pulling up (0, +1): only the fingers hold the object; as one opens the object follows
+// it off the palm for a little while, then nothing balances the pull any more.
+TEST(MoveFingersTest, UpwardPullLosesStabilityWhenAFingerOpens) {
+  Heptagon h;
+  const std::vector<double> target = {DegToRad(100.0), h.start.joints_rad[1]};
+  const MotionResult r = MoveFingers(h.hand, h.finder, {0, 1}, h.start, target);
+  EXPECT_EQ(r.outcome, MotionOutcome::kLostStability) << r.message;
+  EXPECT_LT(r.steps, 20);
+  // Until then the object was lifted, never pushed into the palm.
+  EXPECT_GE(r.state.X_WO.translation().y, h.start.X_WO.translation().y - 1e-9);
+}
+
+// A target outside the joint limits is refused before moving.
+TEST(MoveFingersTest, TargetOutsideLimits) {
+  Heptagon h;
+  const MotionResult r = MoveFingers(h.hand, h.finder, {0, -1}, h.start, std::vector<double>{DegToRad(175.0), 1.0});
+  EXPECT_EQ(r.outcome, MotionOutcome::kJointLimit);
+}
+
+// Both LP backends drive the same motion to the same final pose.
+TEST(MoveFingersTest, BackendsGiveSameMotion) {
+  Heptagon h;
+  const std::vector<double> target = {DegToRad(105.0), DegToRad(63.0)};
+  MotionOptions clp, enumeration;
+  enumeration.lp_backend = LpBackend::kEnumeration;
+  const MotionResult a = MoveFingers(h.hand, h.finder, {0, -1}, h.start, target, clp);
+  const MotionResult b = MoveFingers(h.hand, h.finder, {0, -1}, h.start, target, enumeration);
+  ASSERT_EQ(a.outcome, MotionOutcome::kReached);
+  ASSERT_EQ(b.outcome, MotionOutcome::kReached);
+  EXPECT_NEAR(a.state.X_WO.translation().x, b.state.X_WO.translation().x, 1e-9);
+  EXPECT_NEAR(a.state.X_WO.angle_rad(), b.state.X_WO.angle_rad(), 1e-12);
+}
+
+// The outcome names are stable strings (used in regrasp.step/1).
+TEST(MoveFingersTest, OutcomeNames) {
+  EXPECT_EQ(ToString(MotionOutcome::kReached), "reached");
+  EXPECT_EQ(ToString(MotionOutcome::kLostStability), "lost_stability");
+  EXPECT_EQ(ToString(MotionOutcome::kInadmissible), "inadmissible");
+  EXPECT_EQ(ToString(MotionOutcome::kPoseFailed), "pose_failed");
+  EXPECT_EQ(ToString(MotionOutcome::kJointLimit), "joint_limit");
+}
+
+}  // namespace
+}  // namespace regrasp::mechanics

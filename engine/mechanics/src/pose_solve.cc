@@ -55,21 +55,26 @@ ContactGap EvaluateGap(const contact::Contact& f, const ConvexPolygon& object, c
 
 namespace {
 
-// Contacts with point and normal refreshed at the given poses; returns the gaps.
-Eigen::Vector3d Gaps(const PoseProblem& p, const std::vector<Pose2>& X_WH, const Pose2& X_WO,
+// Gaps of the maintained contacts at the given poses, with their point and normal refreshed.
+Eigen::VectorXd Gaps(const PoseProblem& p, const std::vector<Pose2>& X_WH, const Pose2& X_WO,
                      std::vector<contact::Contact>* refreshed) {
-  Eigen::Vector3d gaps;
-  for (int i = 0; i < 3; ++i) {
+  const std::size_t m = p.maintained.size();
+  Eigen::VectorXd gaps(static_cast<Eigen::Index>(m));
+  refreshed->resize(m);
+  for (std::size_t i = 0; i < m; ++i) {
     contact::Contact c = p.maintained[i];
     const ContactGap g = EvaluateGap(c, *p.object, X_WO, p.hand->polygon(c.hand_polygon), X_WH[c.hand_polygon]);
     c.p_WC = g.p_WC;
     c.n_C_W = g.n_C_W;
     c.gap = g.gap;
     (*refreshed)[i] = c;
-    gaps[i] = g.gap;
+    gaps(static_cast<Eigen::Index>(i)) = g.gap;
   }
   return gaps;
 }
+
+// Singular values below this fraction of the largest are neutral directions (no correction).
+constexpr double kNeutralRatio = 1e-9;
 
 }  // namespace
 
@@ -77,17 +82,20 @@ PoseResult SolvePoseNewton(const PoseProblem& p) {
   REGRASP_DEMAND(p.hand != nullptr && p.object != nullptr);
   PoseResult r;
   r.solver = PoseSolver::kNewton;
-  if (p.maintained.size() != 3) {
+  if (p.maintained.empty()) {
     r.status = PoseStatus::kFailed;
-    r.message = "newton needs exactly 3 maintained contacts, got " + std::to_string(p.maintained.size());
+    r.message = "no maintained contacts to solve for";
+    r.X_WO = p.X_WO_guess;
     return r;
   }
   const std::vector<Pose2> X_WH = p.hand->PolygonPoses(p.joints_rad);
   const double scale = std::max(1.0, p.object->BoundingRadius());
   Vec2 xy = p.X_WO_guess.translation();
   double theta = p.X_WO_guess.angle_rad();
-  std::vector<contact::Contact> contacts(3);
-  Eigen::Vector3d gaps = Gaps(p, X_WH, Pose2(xy, theta), &contacts);
+  std::vector<contact::Contact> contacts;
+  Eigen::VectorXd gaps = Gaps(p, X_WH, Pose2(xy, theta), &contacts);
+  bool degenerate = false;
+  double worst_ratio = 1.0;
   for (int it = 0; it <= p.max_iterations; ++it) {
     r.iterations = it;
     r.residual = gaps.cwiseAbs().maxCoeff();
@@ -97,53 +105,63 @@ PoseResult SolvePoseNewton(const PoseProblem& p) {
       return r;
     }
     if (it == p.max_iterations) break;
-    // d gap / d (x, y, theta) = W^T; scale theta so the system is unit-free.
-    Eigen::Matrix3d J = WrenchMatrix(contacts, xy).transpose();
+    // d gap / d (x, y, theta) = W^T (one row per contact); theta scaled so the system is
+    // unit-free. Least-squares step with the smallest norm: neutral directions stay put.
+    Eigen::MatrixXd J = WrenchMatrix(contacts, xy).transpose();
     J.col(2) /= scale;
-    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(J, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    const double ratio = svd.singularValues()(2) / svd.singularValues()(0);
-    if (!(ratio > 1e-10)) {
-      std::ostringstream out;
-      out << "wrench matrix of the maintained contacts is near-singular (sigma ratio " << ratio << ")";
-      r.status = PoseStatus::kIllConditioned;
-      r.message = out.str();
-      r.X_WO = Pose2(xy, theta);
-      return r;
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeThinU | Eigen::ComputeThinV);
+    const Eigen::VectorXd sv = svd.singularValues();
+    Eigen::Vector3d step = Eigen::Vector3d::Zero();
+    const Eigen::VectorXd rhs = svd.matrixU().transpose() * (-gaps);
+    for (Eigen::Index k = 0; k < sv.size(); ++k) {
+      const double ratio = sv(0) > 0.0 ? sv(k) / sv(0) : 0.0;
+      worst_ratio = std::min(worst_ratio, ratio);
+      if (ratio < kNeutralRatio) {
+        degenerate = degenerate || (ratio > 0.0 && p.maintained.size() >= 3);
+        continue;
+      }
+      step += svd.matrixV().col(k) * (rhs(k) / sv(k));
     }
-    const Eigen::Vector3d step = svd.solve(-gaps);
     // Backtracking on the residual keeps Newton from jumping to another root.
     double alpha = 1.0;
-    for (int k = 0; k < 30; ++k) {
+    bool improved = false;
+    for (int k = 0; k < 30 && !improved; ++k, alpha *= 0.5) {
       const Vec2 xy_try = xy + alpha * Vec2{step[0], step[1]};
       const double theta_try = theta + alpha * step[2] / scale;
-      std::vector<contact::Contact> tried(3);
-      const Eigen::Vector3d g_try = Gaps(p, X_WH, Pose2(xy_try, theta_try), &tried);
-      if (g_try.cwiseAbs().maxCoeff() < gaps.cwiseAbs().maxCoeff() || k == 29) {
+      std::vector<contact::Contact> tried;
+      const Eigen::VectorXd g_try = Gaps(p, X_WH, Pose2(xy_try, theta_try), &tried);
+      if (g_try.cwiseAbs().maxCoeff() < gaps.cwiseAbs().maxCoeff()) {
         xy = xy_try;
         theta = theta_try;
         gaps = g_try;
         contacts = tried;
-        break;
+        improved = true;
       }
-      alpha *= 0.5;
     }
+    if (!improved) break;  // the maintained gaps cannot all close (inconsistent contacts)
   }
-  r.status = PoseStatus::kNoConvergence;
-  std::ostringstream out;
-  out << "newton did not converge in " << p.max_iterations << " iterations (residual " << r.residual << ")";
-  r.message = out.str();
+  r.residual = gaps.cwiseAbs().maxCoeff();
   r.X_WO = Pose2(xy, theta);
+  std::ostringstream out;
+  if (degenerate) {
+    r.status = PoseStatus::kIllConditioned;
+    out << "the maintained contacts' wrench matrix is near-singular (sigma ratio " << worst_ratio
+        << "); residual " << r.residual;
+  } else {
+    r.status = PoseStatus::kNoConvergence;
+    out << "newton stopped after " << r.iterations << " iterations with residual " << r.residual
+        << " (the maintained contacts cannot all be kept)";
+  }
+  r.message = out.str();
   return r;
 }
 
 PoseResult SolvePose(const PoseProblem& p) {
   std::string newton_reason;
-  if (p.maintained.size() == 3) {
+  {
     PoseResult r = SolvePoseNewton(p);
     if (r.status == PoseStatus::kSolved) return r;
     newton_reason = "newton: " + r.message;
-  } else {
-    newton_reason = "newton skipped: " + std::to_string(p.maintained.size()) + " maintained contacts";
   }
   PoseResult r = SolvePoseIpopt(p);
   if (r.status != PoseStatus::kSolved)

@@ -25,6 +25,8 @@
 #include <coin/IpIpoptApplication.hpp>
 #include <coin/IpTNLP.hpp>
 
+#include <Eigen/Dense>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -298,6 +300,72 @@ std::string PoseText(const Pose2& X) {
   return out.str();
 }
 
+// An interior-point optimum leaves each active gap at about mu / force, so a lightly loaded
+// contact (force 1e-5) sits some 1e-7 off its edge. Gauss-Newton steps on the active gaps close
+// them to round-off; the steps are minimum-norm, so directions nothing constrains (x of a block
+// on a flat palm) stay where Ipopt left them. The forces then get the minimum-norm correction
+// that balances g_ext again at the refined pose. The refinement is kept only if it closes the
+// gaps, stays tiny, violates no other pair beyond Ipopt's own residual and keeps every force
+// positive.
+void Refine(const PoseNlp& nlp, const std::vector<Contact>& pairs, const std::vector<int>& active,
+            const Vec2& g_ext, double scale, Pose2* X_WO, std::vector<double>* forces, double* residual) {
+  if (active.empty()) return;
+  const Eigen::Index k = static_cast<Eigen::Index>(active.size());
+  auto evaluate = [&](const Eigen::Vector3d& z, Eigen::VectorXd* gaps, Eigen::MatrixXd* jacobian) {
+    const Pose2 X = nlp.PoseOf(z.data());
+    gaps->resize(k);
+    jacobian->resize(k, 3);
+    for (Eigen::Index i = 0; i < k; ++i) {
+      const ContactGap g = nlp.Gap(active[i], X);
+      const Vec2 r = g.p_WC - X.translation();
+      (*gaps)[i] = g.gap;
+      jacobian->row(i) << g.n_C_W.x, g.n_C_W.y, geometry::Cross(r, g.n_C_W) / scale;
+    }
+  };
+  const Eigen::Vector3d z0(X_WO->translation().x, X_WO->translation().y, scale * X_WO->angle_rad());
+  Eigen::Vector3d z = z0;
+  Eigen::VectorXd gaps;
+  Eigen::MatrixXd J;
+  evaluate(z, &gaps, &J);
+  const double error0 = gaps.cwiseAbs().maxCoeff();
+  double error = error0;
+  for (int it = 0; it < 5 && error > 1e-15 * scale; ++it) {
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeThinU | Eigen::ComputeThinV);
+    svd.setThreshold(1e-9);
+    const Eigen::Vector3d z_try = z - svd.solve(gaps);
+    Eigen::VectorXd gaps_try;
+    Eigen::MatrixXd J_try;
+    evaluate(z_try, &gaps_try, &J_try);
+    const double error_try = gaps_try.cwiseAbs().maxCoeff();
+    if (!(error_try < error)) break;
+    z = z_try;
+    gaps = gaps_try;
+    J = J_try;
+    error = error_try;
+  }
+  if (!(error < error0) || (z - z0).cwiseAbs().maxCoeff() > 1e-6 * scale) return;
+  const Pose2 X_refined = nlp.PoseOf(z.data());
+  double residual_refined = 0.0;
+  for (std::size_t j = 0; j < pairs.size(); ++j)
+    residual_refined = std::max(residual_refined, -nlp.Gap(static_cast<int>(j), X_refined).gap);
+  if (residual_refined > std::max(*residual, 1e-13 * scale)) return;
+  // Forces: c = c0 + W^+ (-g - W c0) at the refined pose.
+  Eigen::Matrix3Xd W(3, k);
+  for (Eigen::Index i = 0; i < k; ++i) {
+    const ContactGap g = nlp.Gap(active[i], X_refined);
+    W.col(i) << g.n_C_W.x, g.n_C_W.y, geometry::Cross(g.p_WC - X_refined.translation(), g.n_C_W);
+  }
+  const Eigen::VectorXd c0 = Eigen::Map<const Eigen::VectorXd>(forces->data(), k);
+  const Eigen::Vector3d imbalance = -Eigen::Vector3d(g_ext.x, g_ext.y, 0.0) - W * c0;
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(Eigen::MatrixXd(W), Eigen::ComputeThinU | Eigen::ComputeThinV);
+  svd.setThreshold(1e-9);
+  const Eigen::VectorXd c = c0 + svd.solve(imbalance);
+  if (!(c.minCoeff() > 0.0)) return;
+  *X_WO = X_refined;
+  *residual = residual_refined;
+  for (Eigen::Index i = 0; i < k; ++i) (*forces)[i] = c[i];
+}
+
 }  // namespace
 
 PoseResult SolvePoseIpopt(const PoseProblem& p) {
@@ -332,6 +400,9 @@ PoseResult SolvePoseIpopt(const PoseProblem& p) {
   // Ipopt relaxes the bounds by 1e-8 by default, which would let contacts penetrate that much.
   o.SetNumericValue("bound_relax_factor", 0.0);
   o.SetIntegerValue("max_iter", 200);
+  // The restoration phase could never meet tol 1e-12 at a point of local infeasibility (its dual
+  // error stalls near 1e-10), so it would spin to max_iter instead of reporting infeasibility.
+  o.SetNumericValue("resto.tol", 1e-8);
   if (app->Initialize("") != Ipopt::Solve_Succeeded) {
     r.message = "ipopt failed to initialise";
     return r;
@@ -374,16 +445,24 @@ PoseResult SolvePoseIpopt(const PoseProblem& p) {
   r.status = PoseStatus::kSolved;
   const double g_norm = geometry::Norm(p.g_ext_W);
   const double threshold = kActiveForce * (g_norm > 0.0 ? g_norm : 1.0);
+  std::vector<int> active;
+  std::vector<double> forces;
   for (std::size_t j = 0; j < pairs.size(); ++j) {
     const double force = -nlp->multipliers[j];  // see the sign convention at the top
-    if (!(force > threshold)) continue;
-    Contact c = pairs[j];
-    const ContactGap g = nlp->Gap(static_cast<int>(j), r.X_WO);
+    if (force > threshold) {
+      active.push_back(static_cast<int>(j));
+      forces.push_back(force);
+    }
+  }
+  Refine(*nlp, pairs, active, p.g_ext_W, scale, &r.X_WO, &forces, &r.residual);
+  for (std::size_t k = 0; k < active.size(); ++k) {
+    Contact c = pairs[active[k]];
+    const ContactGap g = nlp->Gap(active[k], r.X_WO);
     c.p_WC = g.p_WC;
     c.n_C_W = g.n_C_W;
     c.gap = g.gap;
     r.active.push_back(c);
-    r.forces.push_back(force);
+    r.forces.push_back(forces[k]);
   }
   return r;
 }

@@ -62,7 +62,8 @@ MotionResult MoveFingers(const geometry::Hand& hand, const contact::ContactFinde
     Eigen::VectorXd dq(n);
     for (int k = 0; k < n; ++k) dq(k) = q_next[k] - s.joints_rad[k];
     const Eigen::VectorXd normal_velocity = NormalJacobian(hand, s.joints_rad, contacts) * dq;
-    const ObjectMotion motion = SolveObjectMotion(W, g_ext_W, normal_velocity, options.lp_backend);
+    const ObjectMotion motion =
+        SolveObjectMotion(W, g_ext_W, normal_velocity, options.lp_backend, finder.object().BoundingRadius());
     std::ostringstream where;
     where << "at step " << step << " of " << increments;
     if (motion.status == MotionStatus::kLosesStability) {
@@ -84,11 +85,18 @@ MotionResult MoveFingers(const geometry::Hand& hand, const contact::ContactFinde
     problem.hand = &hand;
     problem.object = &finder.object();
     problem.joints_rad = q_next;
-    problem.X_WO_guess = s.X_WO;
+    // Predictor: the LP's first-order object motion; Newton corrects it.
+    problem.X_WO_guess = geometry::Pose2(s.X_WO.translation() + geometry::Vec2{motion.nu(0), motion.nu(1)},
+                                         s.X_WO.angle_rad() + motion.nu(2));
     problem.g_ext_W = g_ext_W;
     problem.search_radius = std::max(10.0 * eps, 4.0 * options.max_increment_rad * finder.object().BoundingRadius());
     for (int i : motion.maintained) problem.maintained.push_back(contacts[i]);
     const PoseResult pose = SolvePose(problem);
+    if (pose.status == PoseStatus::kLostContact) {
+      result.outcome = MotionOutcome::kLostStability;
+      result.message = where.str() + ": the object is no longer held: " + pose.message;
+      return result;
+    }
     if (pose.status != PoseStatus::kSolved) {
       result.outcome = MotionOutcome::kPoseFailed;
       result.message = where.str() + ": pose solve failed: " + pose.message;

@@ -6,7 +6,14 @@
 //   infeasible -> no non-negative forces balance g_ext: the motion loses stability;
 //   unbounded  -> no object motion avoids penetration (form closure squeezed): the joint
 //                 velocity is kinematically inadmissible;
-//   optimal    -> stable and admissible; the basic contacts are maintained, the others break.
+//   optimal    -> stable and admissible.
+// Which contacts are maintained is decided by the object's motion, not by the LP basis (at a
+// degenerate optimum, e.g. a finger retreating from a contact that carries no force, a basis
+// can hold a contact that in fact separates). A second LP picks the object twist nu over the
+// increment: among the motions that attain the optimal potential-energy rate, the one with the
+// smallest |nu|_1 (theta weighted by length_scale) — the object does not move where nothing
+// makes it. A contact is maintained where its non-penetration constraint is tight,
+// W_i^T nu = (J_n qdot)_i, and breaks where it is slack.
 #pragma once
 
 #include <Eigen/Core>
@@ -26,7 +33,10 @@ struct ObjectMotion {
   MotionStatus status = MotionStatus::kFailed;
   /// Contact force magnitudes (units of |g_ext|) when kStable.
   Eigen::VectorXd c;
-  /// Contacts (indices into W's columns) in the optimal basis: maintained during the motion.
+  /// The object's first-order motion over the increment when kStable: (dx, dy, dtheta) of its
+  /// centre of gravity in W, for the joint increment whose normal velocities were given.
+  Eigen::Vector3d nu = Eigen::Vector3d::Zero();
+  /// Contacts (indices into W's columns) whose constraint is tight under nu: maintained.
   std::vector<int> maintained;
   /// The other contacts: they break.
   std::vector<int> broken;
@@ -34,9 +44,10 @@ struct ObjectMotion {
   LpResult lp;
 };
 
-/// `normal_velocity` = J_n qdot (one entry per column of W).
+/// `normal_velocity` = J_n qdot (one entry per column of W) for a joint increment qdot;
+/// `length_scale` (> 0, e.g. the object's bounding radius) weights rotation against translation.
 [[nodiscard]] ObjectMotion SolveObjectMotion(const Eigen::Matrix3Xd& W, const geometry::Vec2& g_ext_W,
                                              const Eigen::VectorXd& normal_velocity,
-                                             LpBackend backend = LpBackend::kClp);
+                                             LpBackend backend = LpBackend::kClp, double length_scale = 1.0);
 
 }  // namespace regrasp::mechanics

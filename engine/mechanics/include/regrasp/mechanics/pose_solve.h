@@ -1,20 +1,23 @@
 // Quasi-static pose solve (thesis §3.5): given new joint angles, the object pose.
 //
 // Two solvers behind one problem description:
-//  kNewton  the thesis' method: the maintained contacts (exactly three) each give one contact
-//           geometric equation, gap_i(x, y, theta) = 0 (the contacting vertex stays on the
-//           edge's line). The Jacobian of the gaps is W^T (wrench.h), so each Newton step solves
-//           a 3x3 system; converged when max |gap_i| <= residual_tol. Fails as kIllConditioned
-//           when W is near-singular (the failure the thesis reports in §5.2) and as
-//           kNoConvergence after max_iterations.
+//  kNewton  the thesis' method: each maintained contact gives one contact geometric equation,
+//           gap_i(x, y, theta) = 0 (the contacting vertex stays on the edge's line). The
+//           Jacobian of the gaps is W^T (wrench.h). With three independent contacts this is the
+//           thesis' 3x3 Newton iteration; with more (consistent) or fewer contacts each step is
+//           the least-squares step of smallest norm, so directions no contact constrains (a
+//           frictionless slide) do not move. Converged when max |gap_i| <= residual_tol.
+//           kIllConditioned when a direction was nearly but not exactly unconstrained (singular
+//           value ratio below 1e-9; the failure the thesis reports in §5.2) and the gaps did not
+//           close; kNoConvergence when the contacts cannot all be kept.
 //  kIpopt   the object pose as the minimum of its potential energy U = -g_ext . p_WOo under
 //           non-penetration gap_j >= 0 for every nearby feature pair j (every object-vertex /
 //           hand-edge and hand-vertex / object-edge pair within `search_radius` at the guess
 //           whose projection falls on the edge). At the optimum the multipliers balance g_ext,
 //           W lambda + g_ext = 0, so they are the contact forces, and the pairs with a positive
 //           multiplier are the maintained contacts.
-// SolvePose() runs Newton when given three maintained contacts and falls back to Ipopt when
-// Newton fails; PoseResult says which solver answered, the residual, and why a solve failed.
+// SolvePose() runs Newton and falls back to Ipopt when Newton fails; PoseResult says which solver
+// answered, the residual, and why a solve failed.
 #pragma once
 
 #include <string>
@@ -36,8 +39,8 @@ struct PoseProblem {
   std::vector<double> joints_rad;
   /// Starting guess (usually the previous pose).
   geometry::Pose2 X_WO_guess;
-  /// Contacts to keep (features matter; point, normal and gap are recomputed). Newton needs
-  /// exactly three.
+  /// Contacts to keep (features matter; point, normal and gap are recomputed). Newton needs at
+  /// least one.
   std::vector<contact::Contact> maintained;
   /// External force on the object at its centre of gravity, W.
   geometry::Vec2 g_ext_W{0.0, -1.0};
@@ -72,7 +75,7 @@ struct PoseResult {
 
 [[nodiscard]] PoseResult SolvePoseNewton(const PoseProblem& problem);
 [[nodiscard]] PoseResult SolvePoseIpopt(const PoseProblem& problem);
-/// Newton (when problem.maintained has three contacts), else or on failure Ipopt.
+/// Newton, and Ipopt when Newton fails.
 [[nodiscard]] PoseResult SolvePose(const PoseProblem& problem);
 
 /// Signed gap of a contact's features at the given poses (positive: apart), and its gradient
