@@ -58,5 +58,5 @@ add_test(NAME cli_inspect COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/
          $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR})
 
 # Benchmarks (run with `make bench`, never as a test).
-add_executable(regrasp-bench benchmarks/contact_finder_bench.cc)
+add_executable(regrasp-bench benchmarks/contact_finder_bench.cc benchmarks/mechanics_bench.cc)
 target_link_libraries(regrasp-bench PRIVATE regrasp::mechanics benchmark::benchmark)

@@ -357,6 +357,31 @@ inline std::vector<LpCase> LpCatalogue() {
       {Vec({0.0, 0.0, -1.0, -1.0}), Mat({{1.0, 1.0, 0.0, 0.0}, {0.0, 0.0, 1.0, -1.0}}),
        Vec({-1.0, 0.0})},
       kInfeasible);
+  // Nearly dependent rows, slightly inconsistent: x = 1 and (1 + 1e-6) x = 1 need x = 1 and
+  // x = 1 - 1e-6 + ..., 1e-6 apart (far beyond the 1e-9 tolerance): infeasible, whatever the
+  // cost. (Clp's primal simplex abandons this one with status 4.)
+  add("NearlyDependentRowsInfeasibleMinimise",
+      {Vec({1.0}), Mat({{1.0}, {1.0 + 1e-6}}), Vec({1.0, 1.0})}, kInfeasible);
+  add("NearlyDependentRowsInfeasibleMaximise",
+      {Vec({-1.0}), Mat({{1.0}, {1.0 + 1e-6}}), Vec({1.0, 1.0})}, kInfeasible);
+  // ... and 1e-12 apart: consistent within tolerance, x = 1 (to 1e-12), cost -1.
+  add("NearlyDependentRowsWithinTolerance",
+      {Vec({-1.0}), Mat({{1.0}, {1.0 + 1e-12}}), Vec({1.0, 1.0})}, kOptimal, -1.0, Vec({1.0}),
+      {0});
+  // A seeded random LP on which Clp's primal simplex reports "dual infeasible" although no
+  // x >= 0 exists (bit-exact constants). Columns 3 and 4 are a and -a, a = (A_02, A_12): the
+  // ray x_3 = x_4 has cost 0.702 - 0.956 < 0. Farkas certificate: y = (A_12, -A_02) =
+  // (0.9578, -0.2735) is orthogonal to a, and y^T A_0 = 0.7331, y^T A_1 = 0.4969 >= 0 while
+  // y^T b = 0.9578 (0.1976) - 0.2735 (0.7026) = -0.00287 < 0: infeasible.
+  add("RandomPrimalSaysDualInfeasibleButInfeasible",
+      {Vec({-0x1.d0d6ca1899db6p-1, 0x1.8fb28096d043p-3, -0x1.e9403c094fc2cp-1,
+            0x1.67880b79882eap-1}),
+       Mat({{0x1.0c738fb8c4334p-1, 0x1.659e3d444c69p-1, 0x1.181515e55bf1cp-2,
+             -0x1.181515e55bf1cp-2},
+            {-0x1.b053fb18a7604p-1, 0x1.42274cab25f2cp-1, 0x1.ea64c41d67766p-1,
+             -0x1.ea64c41d67766p-1}}),
+       Vec({0x1.94c1ec89fb828p-3, 0x1.67b692637808ep-1})},
+      kInfeasible);
   return cases;
 }
 

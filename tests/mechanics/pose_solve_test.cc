@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "regrasp/contact/contact_finder.h"
+#include "regrasp/geometry/check.h"
 #include "regrasp/mechanics/grasp.h"
 #include "regrasp/mechanics/wrench.h"
 
@@ -392,43 +393,73 @@ TEST(SolvePoseIpoptTest, SqueezedSquareIsInfeasible) {
 // ---------------------------------------------------------------------------------------------
 // SolvePoseNewton
 
-// Newton needs exactly three maintained contacts: two give kFailed with a message naming the count.
-TEST(SolvePoseNewtonTest, TwoContactsFail) {
+// Nothing to keep: kFailed with a message.
+TEST(SolvePoseNewtonTest, NoMaintainedContactsFail) {
+  const Hand hand(geometry::ThesisHand());
+  const ConvexPolygon square = Square(10.0);
+  const PoseResult r = SolvePoseNewton(
+      Problem(hand, square, {DegToRad(20.0), DegToRad(160.0)}, Pose2(Vec2{0.0, 10.2}, 0.01)));
+  EXPECT_EQ(r.status, PoseStatus::kFailed);
+  EXPECT_EQ(r.solver, PoseSolver::kNewton);
+  EXPECT_NE(r.message.find("no maintained contacts"), std::string::npos) << r.message;
+}
+
+// Two palm contacts: the minimum-norm steps close both gaps (residual 1e-10) and leave the
+// unconstrained slide alone: x stays at the guess to 1e-12.
+TEST(SolvePoseNewtonTest, TwoContactsLeaveTheSlideAlone) {
   const Hand hand(geometry::ThesisHand());
   const ConvexPolygon square = Square(10.0);
   const PoseResult r = SolvePoseNewton(Problem(
-      hand, square, {DegToRad(20.0), DegToRad(160.0)}, Pose2(Vec2{0.0, 10.0}, 0.0),
+      hand, square, {DegToRad(20.0), DegToRad(160.0)}, Pose2(Vec2{3.0, 10.2}, 0.01),
       {Pair(0, ContactKind::kVertexEdge, 0, 2), Pair(0, ContactKind::kVertexEdge, 1, 2)}));
-  EXPECT_EQ(r.status, PoseStatus::kFailed);
-  EXPECT_EQ(r.solver, PoseSolver::kNewton);
-  EXPECT_NE(r.message.find("exactly 3 maintained contacts, got 2"), std::string::npos) << r.message;
+  ASSERT_EQ(r.status, PoseStatus::kSolved) << r.message;
+  EXPECT_LE(r.residual, 1e-10);
+  EXPECT_NEAR(r.X_WO.translation().x, 3.0, 1e-12);
+  EXPECT_NEAR(r.X_WO.translation().y, 10.0, 1e-9);
+  EXPECT_NEAR(r.X_WO.angle_rad(), 0.0, 1e-10);
 }
 
-// A square clamped between the palm and a bar above it: three parallel normals (rank-2 W, no
-// horizontal force) give kIllConditioned with the singular-value ratio in the message.
-TEST(SolvePoseNewtonTest, ParallelNormalsAreIllConditioned) {
+// A square clamped between the palm and a bar exactly 20 above it: three parallel normals, yet
+// consistent gaps, so Newton closes them (1e-10) without moving along the free x.
+TEST(SolvePoseNewtonTest, ParallelNormalsWithConsistentGapsSolve) {
   const Hand hand = FixedHand(kThesisPalm, {{{-30, 20}, {30, 20}, {30, 26}, {-30, 26}}});
+  const ConvexPolygon square = Square(10.0);
+  const PoseResult r = SolvePoseNewton(Problem(
+      hand, square, {0.0}, Pose2(Vec2{1.0, 10.1}, 0.0),
+      {Pair(0, ContactKind::kVertexEdge, 0, 2), Pair(0, ContactKind::kVertexEdge, 1, 2),
+       Pair(1, ContactKind::kVertexEdge, 2, 0)}));
+  ASSERT_EQ(r.status, PoseStatus::kSolved) << r.message;
+  EXPECT_LE(r.residual, 1e-10);
+  EXPECT_NEAR(r.X_WO.translation().x, 1.0, 1e-12);
+  EXPECT_NEAR(r.X_WO.translation().y, 10.0, 1e-9);
+}
+
+// The same clamp 20.5 high cannot keep all three contacts: kNoConvergence with the reason.
+TEST(SolvePoseNewtonTest, InconsistentContactsGiveNoConvergence) {
+  const Hand hand = FixedHand(kThesisPalm, {{{-30, 20.5}, {30, 20.5}, {30, 26}, {-30, 26}}});
   const ConvexPolygon square = Square(10.0);
   const PoseResult r = SolvePoseNewton(Problem(
       hand, square, {0.0}, Pose2(Vec2{0.0, 10.1}, 0.0),
       {Pair(0, ContactKind::kVertexEdge, 0, 2), Pair(0, ContactKind::kVertexEdge, 1, 2),
        Pair(1, ContactKind::kVertexEdge, 2, 0)}));
-  EXPECT_EQ(r.status, PoseStatus::kIllConditioned);
-  EXPECT_NE(r.message.find("near-singular"), std::string::npos) << r.message;
+  EXPECT_EQ(r.status, PoseStatus::kNoConvergence);
+  EXPECT_NE(r.message.find("cannot all be kept"), std::string::npos) << r.message;
+  EXPECT_GT(r.residual, 0.1);
 }
 
-// Hand vertices at the midpoints of an equilateral triangle's edges: the three normals pass
-// through one point (the centroid), so W has no moment row of its own: kIllConditioned.
+// Hand vertices 0.1 inside the midpoints of an equilateral triangle's edges: the three normals
+// pass through one point (the centroid), so W is singular to round-off, and the squeeze cannot
+// be relieved: kIllConditioned naming the singular-value ratio.
 TEST(SolvePoseNewtonTest, ConcurrentNormalsAreIllConditioned) {
   const ConvexPolygon triangle = Regular(3, 20.0, 90.0);
   std::vector<std::vector<Vec2>> tips;
   std::vector<Contact> maintained;
   for (int e = 0; e < 3; ++e) {
-    const Vec2 mid = (triangle.vertex(e) + triangle.vertex(e + 1)) / 2.0;
     const Vec2 out = triangle.OutwardNormal(e);
+    const Vec2 tip = (triangle.vertex(e) + triangle.vertex(e + 1)) / 2.0 - 0.1 * out;
     const Vec2 side = geometry::Perp(out);
-    // A small triangle whose vertex 0 touches the edge midpoint from outside.
-    tips.push_back({mid, mid + 5.0 * out - 3.0 * side, mid + 5.0 * out + 3.0 * side});
+    // A small triangle whose vertex 0 pokes 0.1 into the object at the edge's midpoint.
+    tips.push_back({tip, tip + 5.0 * out - 3.0 * side, tip + 5.0 * out + 3.0 * side});
     maintained.push_back(Pair(e, ContactKind::kEdgeVertex, e, 0));
   }
   const Hand hand = FixedHand(tips[0], {tips[1], tips[2]});
@@ -438,8 +469,9 @@ TEST(SolvePoseNewtonTest, ConcurrentNormalsAreIllConditioned) {
   EXPECT_NE(r.message.find("near-singular"), std::string::npos) << r.message;
 }
 
-// Zero iterations allowed from a guess with non-zero gaps: kNoConvergence naming the limit.
-TEST(SolvePoseNewtonTest, IterationLimitGivesNoConvergence) {
+// Zero iterations allowed from a guess with non-zero gaps: kNoConvergence; with the default
+// limit the same problem converges to the corner (x = 2, y = 10, theta = 0) to 1e-9.
+TEST(SolvePoseNewtonTest, IterationLimit) {
   const Hand hand = FixedHand(kThesisPalm, {{{12, 10}, {20, 5}, {20, 15}}});
   const ConvexPolygon square = Square(10.0);
   PoseProblem p = Problem(hand, square, {0.0}, Pose2(Vec2{1.8, 10.2}, 0.01),
@@ -448,8 +480,7 @@ TEST(SolvePoseNewtonTest, IterationLimitGivesNoConvergence) {
   p.max_iterations = 0;
   const PoseResult r = SolvePoseNewton(p);
   EXPECT_EQ(r.status, PoseStatus::kNoConvergence);
-  EXPECT_NE(r.message.find("did not converge in 0 iterations"), std::string::npos) << r.message;
-  // With the default limit the same problem converges to the corner (x = 2, y = 10) to 1e-10.
+  EXPECT_NE(r.message.find("after 0 iterations"), std::string::npos) << r.message;
   p.max_iterations = 50;
   const PoseResult ok = SolvePoseNewton(p);
   ASSERT_EQ(ok.status, PoseStatus::kSolved) << ok.message;
@@ -457,6 +488,204 @@ TEST(SolvePoseNewtonTest, IterationLimitGivesNoConvergence) {
   EXPECT_NEAR(ok.X_WO.translation().x, 2.0, 1e-9);
   EXPECT_NEAR(ok.X_WO.translation().y, 10.0, 1e-9);
   EXPECT_NEAR(ok.X_WO.angle_rad(), 0.0, 1e-9);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Grasps placed by PlaceGrasp (thesis hand), solved by both backends.
+
+struct PlacedGrasp {
+  Hand hand;
+  ConvexPolygon object;
+  HandObjectState state;
+  std::vector<Contact> contacts;  // ContactFinder, epsilon 0.05
+};
+
+PlacedGrasp Place(ConvexPolygon object, int palm_edge) {
+  Hand hand(geometry::ThesisHand());
+  const PlacementResult placed = PlaceGrasp(hand, object, GraspDef{palm_edge, 0.0}, kEpsilon);
+  REGRASP_DEMAND_MSG(placed.ok(), placed.message);
+  const contact::ContactFinder finder(object, hand.polygons(), {kEpsilon});
+  std::vector<Contact> contacts = finder.Find(placed.state.X_WO, hand.PolygonPoses(placed.state.joints_rad));
+  return PlacedGrasp{std::move(hand), std::move(object), placed.state, std::move(contacts)};
+}
+
+// The thesis' seven-sided object (circumradius 22, vertex k at 2 pi k / 7) on palm edge 1.
+const PlacedGrasp& Heptagon() {
+  static const PlacedGrasp grasp = Place(Regular(7, 22.0, 0.0), 1);
+  return grasp;
+}
+
+// Gravity of the hand turned by 15 deg: it pulls the object toward the right finger.
+const Vec2 kTilted{std::sin(DegToRad(15.0)), -std::cos(DegToRad(15.0))};
+
+// The reference LP's maintained contacts for joint increment dq at state (joints, X_WO), or
+// nullopt (infeasible / unbounded).
+std::optional<std::vector<Contact>> MaintainedByLp(const Hand& hand, const std::vector<Contact>& contacts,
+                                                   const std::vector<double>& joints, const Pose2& X_WO,
+                                                   const Vec2& g, const std::vector<double>& dq) {
+  const Eigen::Matrix3Xd W = WrenchMatrix(contacts, X_WO.translation());
+  const Eigen::VectorXd Jq = NormalJacobian(hand, joints, contacts) *
+                             Eigen::Map<const Eigen::VectorXd>(dq.data(), static_cast<Eigen::Index>(dq.size()));
+  const std::optional<std::vector<int>> basis = ReferenceMotionLp(W, g, Jq);
+  if (!basis) return std::nullopt;
+  std::vector<Contact> kept;
+  for (int i : *basis) kept.push_back(contacts[i]);
+  return kept;
+}
+
+// Forces -W^-1 g of three contacts refreshed at a pose (nullopt when W is singular).
+std::optional<Eigen::Vector3d> ThreeContactForces(const std::vector<Contact>& features, const PoseProblem& p,
+                                                  const Pose2& X_WO) {
+  const std::vector<Pose2> X_WH = p.hand->PolygonPoses(p.joints_rad);
+  std::vector<Contact> at;
+  for (const Contact& c : features) at.push_back(Refreshed(c, *p.object, X_WO, *p.hand, X_WH));
+  const Eigen::Matrix3d W = WrenchMatrix(at, X_WO.translation());
+  if (std::abs(W.determinant()) < 1e-9) return std::nullopt;
+  return Eigen::Vector3d(-W.partialPivLu().solve(ExternalWrench(p.g_ext_W)));
+}
+
+// Solves one three-contact increment with both backends and checks they agree: Newton residual
+// 1e-9, poses to 1e-8, Ipopt's active set = the maintained contacts, its forces = Newton's
+// -W^-1 g (1e-7) and balanced (1e-9), no penetration beyond 1e-9.
+void ExpectBackendsAgree(const PoseProblem& p) {
+  const PoseResult newton = SolvePoseNewton(p);
+  const PoseResult ipopt = SolvePoseIpopt(p);
+  ASSERT_EQ(newton.status, PoseStatus::kSolved) << newton.message;
+  ASSERT_EQ(ipopt.status, PoseStatus::kSolved) << ipopt.message;
+  EXPECT_EQ(newton.solver, PoseSolver::kNewton);
+  EXPECT_EQ(ipopt.solver, PoseSolver::kIpopt);
+  EXPECT_LT(newton.residual, 1e-9);
+  EXPECT_LE(PoseDifference(newton.X_WO, ipopt.X_WO), 1e-8);
+  EXPECT_EQ(FeatureList(ipopt.active), FeatureList(p.maintained));
+  EXPECT_LE(Imbalance(ipopt, p.g_ext_W), 1e-9);
+  const std::optional<Eigen::Vector3d> c = ThreeContactForces(ipopt.active, p, newton.X_WO);
+  ASSERT_TRUE(c.has_value());
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(ipopt.forces[i], (*c)[i], 1e-7);
+  const std::vector<Pose2> X_WH = p.hand->PolygonPoses(p.joints_rad);
+  EXPECT_LE(contact::MaxPenetration(*p.object, ipopt.X_WO, p.hand->polygons(), X_WH), 1e-9);
+  EXPECT_LE(contact::MaxPenetration(*p.object, newton.X_WO, p.hand->polygons(), X_WH), 1e-9);
+}
+
+// The placed heptagon touches palm (vertices 1, 2), right finger (vertex 4) and left finger
+// (vertex 6); Newton keeps all four consistent contacts from a perturbed guess (1e-9).
+TEST(PlacedGraspTest, NewtonKeepsFourConsistentContacts) {
+  const PlacedGrasp& g = Heptagon();
+  ASSERT_EQ(FeatureList(g.contacts),
+            FeatureList({Pair(0, ContactKind::kVertexEdge, 1, 2), Pair(0, ContactKind::kVertexEdge, 2, 2),
+                         Pair(1, ContactKind::kVertexEdge, 4, 2), Pair(2, ContactKind::kVertexEdge, 6, 0)}));
+  const Pose2 guess(g.state.X_WO.translation() + Vec2{0.01, -0.02}, g.state.X_WO.angle_rad() + 0.003);
+  const PoseResult r = SolvePoseNewton(Problem(g.hand, g.object, g.state.joints_rad, guess, g.contacts));
+  ASSERT_EQ(r.status, PoseStatus::kSolved) << r.message;
+  EXPECT_LE(PoseDifference(r.X_WO, g.state.X_WO), 1e-9);
+}
+
+// Hand turned 15 deg, the right finger retreats 0.2 deg: the object slides after it on the palm.
+// The LP keeps palm vertices 1, 2 and the right finger; Newton and Ipopt agree.
+TEST(PlacedGraspTest, HeptagonFollowsARetreatingFinger) {
+  const PlacedGrasp& g = Heptagon();
+  const std::vector<double> dq{-DegToRad(0.2), 0.0};
+  const auto maintained = MaintainedByLp(g.hand, g.contacts, g.state.joints_rad, g.state.X_WO, kTilted, dq);
+  ASSERT_TRUE(maintained.has_value());
+  EXPECT_EQ(FeatureList(*maintained),
+            FeatureList({Pair(0, ContactKind::kVertexEdge, 1, 2), Pair(0, ContactKind::kVertexEdge, 2, 2),
+                         Pair(1, ContactKind::kVertexEdge, 4, 2)}));
+  const std::vector<double> joints{g.state.joints_rad[0] + dq[0], g.state.joints_rad[1]};
+  ExpectBackendsAgree(Problem(g.hand, g.object, joints, g.state.X_WO, *maintained, kTilted));
+}
+
+// Hand turned 15 deg, left finger opened 3 deg (three contacts left), then the right finger
+// pushes 0.2 deg toward the object: it slides up the tilted palm; Newton and Ipopt agree.
+TEST(PlacedGraspTest, HeptagonPushedByOneFinger) {
+  const PlacedGrasp& g = Heptagon();
+  const std::vector<double> opened{g.state.joints_rad[0], g.state.joints_rad[1] + DegToRad(3.0)};
+  const contact::ContactFinder finder(g.object, g.hand.polygons(), {kEpsilon});
+  const std::vector<Contact> contacts = finder.Find(g.state.X_WO, g.hand.PolygonPoses(opened));
+  ASSERT_EQ(contacts.size(), 3u);
+  const std::vector<double> dq{DegToRad(0.2), 0.0};
+  const auto maintained = MaintainedByLp(g.hand, contacts, opened, g.state.X_WO, kTilted, dq);
+  ASSERT_TRUE(maintained.has_value());
+  EXPECT_EQ(FeatureList(*maintained), FeatureList(contacts));
+  const std::vector<double> joints{opened[0] + dq[0], opened[1]};
+  ExpectBackendsAgree(Problem(g.hand, g.object, joints, g.state.X_WO, *maintained, kTilted));
+}
+
+// In the four-contact grasp the right finger pushing 0.2 deg in squeezes a form closure: the LP
+// is unbounded (inadmissible); Newton, told to keep three contacts, "solves" into the left
+// finger (penetration > 1e-3), while Ipopt reports the squeeze as infeasible.
+TEST(PlacedGraspTest, SqueezingAFormClosureIsInfeasibleForIpopt) {
+  const PlacedGrasp& g = Heptagon();
+  const std::vector<double> dq{DegToRad(0.2), 0.0};
+  EXPECT_FALSE(MaintainedByLp(g.hand, g.contacts, g.state.joints_rad, g.state.X_WO, kTilted, dq).has_value());
+  const std::vector<double> joints{g.state.joints_rad[0] + dq[0], g.state.joints_rad[1]};
+  const PoseProblem p = Problem(g.hand, g.object, joints, g.state.X_WO,
+                                {g.contacts[0], g.contacts[1], g.contacts[2]}, kTilted);
+  const PoseResult newton = SolvePoseNewton(p);
+  ASSERT_EQ(newton.status, PoseStatus::kSolved) << newton.message;
+  const std::vector<Pose2> X_WH = g.hand.PolygonPoses(joints);
+  EXPECT_GT(contact::MaxPenetration(g.object, newton.X_WO, g.hand.polygons(), X_WH), 1e-3);
+  const PoseResult ipopt = SolvePoseIpopt(p);
+  EXPECT_EQ(ipopt.status, PoseStatus::kFailed);
+  EXPECT_EQ(ipopt.message.rfind("infeasible: ", 0), 0u) << ipopt.message;
+}
+
+// Seeded property test over 240 random increments (each joint within +-0.3 deg, hand turned
+// within +-25 deg) from the six shipped scenes' start grasps:
+//  - wherever Ipopt solves, nothing penetrates by more than 1e-9, forces are positive and
+//    balance g_ext to 1e-9;
+//  - where the reference LP calls the increment inadmissible, Ipopt reports it infeasible;
+//  - wherever Newton (on the LP's three contacts) solves to a pose that penetrates nothing and
+//    whose three forces are strictly positive, Ipopt agrees to 1e-8 with the same active set.
+TEST(PlacedGraspTest, RandomIncrementsBackendsAgree) {
+  const std::vector<PlacedGrasp> grasps = {
+      Place(Regular(7, 22.0, 0.0), 1),  Place(Regular(5, 22.0, 18.0), 1), Place(Regular(4, 21.0, 45.0), 0),
+      Place(Regular(3, 24.0, 90.0), 0), Place(ConvexPolygon({{-18, -12}, {6, -16}, {20, -4}, {16, 12}, {-2, 18}, {-20, 4}}), 0),
+      Place(Regular(12, 22.0, 0.0), 0)};
+  std::mt19937_64 rng(0x5eed2024);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int ipopt_solved = 0, inadmissible = 0, compared = 0;
+  for (int trial = 0; trial < 240; ++trial) {
+    const PlacedGrasp& g = grasps[trial % grasps.size()];
+    const double tilt = DegToRad(25.0) * u(rng);
+    const Vec2 gravity{std::sin(tilt), -std::cos(tilt)};
+    const std::vector<double> dq{DegToRad(0.3) * u(rng), DegToRad(0.3) * u(rng)};
+    const std::vector<double> joints{g.state.joints_rad[0] + dq[0], g.state.joints_rad[1] + dq[1]};
+    const std::vector<Pose2> X_WH = g.hand.PolygonPoses(joints);
+    const auto maintained = MaintainedByLp(g.hand, g.contacts, g.state.joints_rad, g.state.X_WO, gravity, dq);
+    const PoseProblem p =
+        Problem(g.hand, g.object, joints, g.state.X_WO, maintained.value_or(std::vector<Contact>{}), gravity);
+    const PoseResult ipopt = SolvePoseIpopt(p);
+    SCOPED_TRACE("trial " + std::to_string(trial) + ": " + ipopt.message);
+    if (ipopt.status == PoseStatus::kSolved) {
+      ++ipopt_solved;
+      EXPECT_LE(contact::MaxPenetration(g.object, ipopt.X_WO, g.hand.polygons(), X_WH), 1e-9);
+      EXPECT_LE(ipopt.residual, 1e-9);
+      for (double f : ipopt.forces) EXPECT_GT(f, 0.0);
+      EXPECT_LE(Imbalance(ipopt, gravity), 1e-9);
+    }
+    const Eigen::VectorXd Jq = NormalJacobian(g.hand, g.state.joints_rad, g.contacts) * Eigen::Vector2d(dq[0], dq[1]);
+    if (!maintained && !ReferenceMotionLp(WrenchMatrix(g.contacts, g.state.X_WO.translation()), gravity, Jq)) {
+      // Infeasible or unbounded; the start grasps always balance g_ext, so unbounded.
+      ++inadmissible;
+      EXPECT_EQ(ipopt.status, PoseStatus::kFailed);
+      EXPECT_EQ(ipopt.message.rfind("infeasible: ", 0), 0u);
+      continue;
+    }
+    const PoseResult newton = SolvePoseNewton(p);
+    if (newton.status != PoseStatus::kSolved) continue;
+    if (contact::MaxPenetration(g.object, newton.X_WO, g.hand.polygons(), X_WH) > 1e-9) continue;
+    const std::optional<Eigen::Vector3d> c = ThreeContactForces(p.maintained, p, newton.X_WO);
+    if (!c || !(c->minCoeff() > 1e-6)) continue;
+    ++compared;
+    ASSERT_EQ(ipopt.status, PoseStatus::kSolved);
+    EXPECT_LE(PoseDifference(newton.X_WO, ipopt.X_WO), 1e-8);
+    EXPECT_EQ(FeatureList(ipopt.active), FeatureList(p.maintained));
+  }
+  // Enough of each kind of case to mean something (the split is fixed by the seed).
+  EXPECT_GE(ipopt_solved, 80);
+  EXPECT_GE(inadmissible, 40);
+  EXPECT_GE(compared, 80);
+  std::printf("[ stats    ] ipopt solved %d, inadmissible %d, compared with newton %d of 240\n", ipopt_solved,
+              inadmissible, compared);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -475,8 +704,8 @@ TEST(SolvePoseTest, UsesNewtonWhenItSolves) {
   EXPECT_TRUE(r.message.empty());
 }
 
-// Newton fails on the clamp's parallel normals; SolvePose falls back to Ipopt, which settles the
-// square on the palm (the bar 0.5 above it carries nothing): solver kIpopt, kSolved.
+// Newton cannot keep the 20.5-high clamp's three contacts; SolvePose falls back to Ipopt, which
+// settles the square on the palm (the bar carries nothing): solver kIpopt, kSolved, y = 10 (1e-8).
 TEST(SolvePoseTest, FallsBackToIpoptWhenNewtonFails) {
   const Hand hand = FixedHand(kThesisPalm, {{{-30, 20.5}, {30, 20.5}, {30, 26}, {-30, 26}}});
   const ConvexPolygon square = Square(10.0);
@@ -484,17 +713,18 @@ TEST(SolvePoseTest, FallsBackToIpoptWhenNewtonFails) {
       hand, square, {0.0}, Pose2(Vec2{0.0, 10.1}, 0.0),
       {Pair(0, ContactKind::kVertexEdge, 0, 2), Pair(0, ContactKind::kVertexEdge, 1, 2),
        Pair(1, ContactKind::kVertexEdge, 2, 0)});
-  ASSERT_EQ(SolvePoseNewton(p).status, PoseStatus::kIllConditioned);
+  ASSERT_NE(SolvePoseNewton(p).status, PoseStatus::kSolved);
   const PoseResult r = SolvePose(p);
   ASSERT_EQ(r.status, PoseStatus::kSolved) << r.message;
   EXPECT_EQ(r.solver, PoseSolver::kIpopt);
+  EXPECT_TRUE(r.message.empty());
   EXPECT_NEAR(r.X_WO.translation().y, 10.0, 1e-8);
   ASSERT_EQ(r.active.size(), 2u);
   EXPECT_EQ(r.active[0].hand_polygon, 0);
   EXPECT_EQ(r.active[1].hand_polygon, 0);
 }
 
-// When both fail, the message gives Newton's reason and Ipopt's.
+// When both fail, the message gives Newton's reason and then Ipopt's.
 TEST(SolvePoseTest, FallbackFailureReportsBothReasons) {
   const Hand hand = FixedHand(kThesisPalm, {{{-30, 15}, {30, 15}, {30, 38}, {-30, 38}}});
   const ConvexPolygon square = Square(10.0);
@@ -509,19 +739,20 @@ TEST(SolvePoseTest, FallbackFailureReportsBothReasons) {
   EXPECT_NE(r.message.find("; ipopt: infeasible: "), std::string::npos) << r.message;
 }
 
-// Without three maintained contacts Newton is skipped and Ipopt answers.
-TEST(SolvePoseTest, SkipsNewtonWithoutThreeContacts) {
+// Without maintained contacts Newton has nothing to do and Ipopt answers; a lost object's
+// message carries both reasons.
+TEST(SolvePoseTest, NoMaintainedContactsGoToIpopt) {
   const Hand hand(geometry::ThesisHand());
   const ConvexPolygon square = Square(10.0);
-  const PoseResult r = SolvePose(Problem(hand, square, {DegToRad(20.0), DegToRad(160.0)},
-                                         Pose2(Vec2{0.0, 10.3}, 0.01),
-                                         {Pair(0, ContactKind::kVertexEdge, 0, 2)}));
+  const PoseResult r = SolvePose(
+      Problem(hand, square, {DegToRad(20.0), DegToRad(160.0)}, Pose2(Vec2{0.0, 10.3}, 0.01)));
   ASSERT_EQ(r.status, PoseStatus::kSolved) << r.message;
   EXPECT_EQ(r.solver, PoseSolver::kIpopt);
   const PoseResult lost = SolvePose(Problem(hand, square, {DegToRad(20.0), DegToRad(160.0)},
                                             Pose2(Vec2{0.0, 10.5}, 0.0), {}, {1.0, 0.0}));
   EXPECT_EQ(lost.status, PoseStatus::kLostContact);
-  EXPECT_EQ(lost.message.rfind("newton skipped: 0 maintained contacts; ipopt: ", 0), 0u) << lost.message;
+  EXPECT_EQ(lost.message.rfind("newton: no maintained contacts", 0), 0u) << lost.message;
+  EXPECT_NE(lost.message.find("; ipopt: object not held"), std::string::npos) << lost.message;
 }
 
 // ToString names every solver and status.

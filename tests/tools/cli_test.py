@@ -77,7 +77,7 @@ def separation(a, b):
     return best
 
 
-def check_grasp(scene, which, g, failures):
+def check_grasp(scene, which, g, failures, fingers_touch=True):
     eps = scene.get("planner", {}).get("contact_epsilon", 0.05)
     joints = g["joints_rad"]
     obj = transform(g["object"]["x"], g["object"]["y"], g["object"]["theta_rad"], object_vertices(scene["object"]))
@@ -119,7 +119,7 @@ def check_grasp(scene, which, g, failures):
             failures.append(f"{tag}: hand polygon {i} penetrates the object by {pen}")
     # Every finger touches the object with at least one of its links.
     first = 1
-    for finger in scene["hand"]["fingers"]:
+    for finger in scene["hand"]["fingers"] if fingers_touch else []:
         links = range(first, first + len(finger["links"]))
         if not touched.intersection(links):
             failures.append(f"{tag}: finger {finger['name']} has no contact")
@@ -174,6 +174,33 @@ def main():
             failures.append(f"{path.name}: text report failed")
         checked += 1
 
+    # regrasp step: reached, stopped and refused motions.
+    hept = root / "scenes" / "heptagon.yaml"
+    hscene = yaml.safe_load(hept.read_text())
+    start = json.loads(run(binary, "inspect", str(hept), "--json").stdout)["grasps"]["start"]
+    q_left = math.degrees(start["joints_rad"][1])
+    opened = run(binary, "step", str(hept), "--joints-deg", "100", f"{q_left:.12f}", "--json")
+    if opened.returncode != 0:
+        failures.append(f"step (open right finger): exit {opened.returncode}: {opened.stderr.strip()}")
+    else:
+        rep = json.loads(opened.stdout)
+        if rep["format"] != "regrasp.step/1" or rep["outcome"] != "reached":
+            failures.append(f"step (open right finger): {rep['outcome']} {rep['message']}")
+        final = rep["final"]
+        if abs(final["joints_rad"][0] - math.radians(100)) > 1e-12:
+            failures.append(f"step: final joint {final['joints_rad'][0]} is not the target")
+        # The palm and the unmoved left finger hold the object where it was.
+        for key in ("x", "y", "theta_rad"):
+            if abs(final["object"][key] - start["object"][key]) > 1e-9:
+                failures.append(f"step: object {key} moved from {start['object'][key]} to {final['object'][key]}")
+        check_grasp(hscene, "start", final, failures, fingers_touch=False)
+        if any(c["hand_polygon"] == 1 for c in final["contacts"]):
+            failures.append("step: the opened right finger still touches the object")
+    squeezed = run(binary, "step", str(hept), "--joints-deg", "116", "63", "--json")
+    rep = json.loads(squeezed.stdout) if squeezed.stdout else {}
+    if squeezed.returncode != 3 or rep.get("outcome") != "inadmissible" or rep["final"]["joints_rad"] != start["joints_rad"]:
+        failures.append(f"step (squeeze): exit {squeezed.returncode}, {rep.get('outcome')}")
+
     # Bad input: exit 1 and exactly one line on stderr, naming the problem.
     with tempfile.TemporaryDirectory() as tmp:
         bad = pathlib.Path(tmp) / "bad.yaml"
@@ -183,6 +210,9 @@ def main():
             (["inspect", str(pathlib.Path(tmp) / "missing.yaml")], "missing.yaml"),
             (["inspect"], "SCENE"),
             (["frobnicate"], "frobnicate"),
+            (["step", str(root / "scenes" / "heptagon.yaml"), "--joints-deg", "100"], "expected 2 angles"),
+            (["step", str(root / "scenes" / "heptagon.yaml"), "--joints-deg", "100", "300"], "outside its limits"),
+            (["step", str(root / "scenes" / "heptagon.yaml"), "--grasp", "middle", "--joints-deg", "1", "2"], "--grasp"),
             ([], "subcommand"),
         ]
         for args, needle in cases:
@@ -192,9 +222,9 @@ def main():
                 failures.append(f"regrasp {' '.join(args)}: exit {r.returncode}, stderr {r.stderr!r}")
             if "terminate called" in r.stderr or "Traceback" in r.stderr:
                 failures.append(f"regrasp {' '.join(args)}: crashed: {r.stderr!r}")
-    for args in (["--help"], ["inspect", "--help"]):
+    for args, needle in ((["--help"], "inspect"), (["inspect", "--help"], "SCENE"), (["step", "--help"], "--joints-deg")):
         r = run(binary, *args)
-        if r.returncode != 0 or "inspect" not in r.stdout:
+        if r.returncode != 0 or needle not in r.stdout:
             failures.append(f"regrasp {' '.join(args)}: exit {r.returncode}")
 
     for f in failures:

@@ -238,6 +238,8 @@ class SilentMessageHandler final : public CoinMessageHandler {
   CoinMessageHandler* clone() const override { return new SilentMessageHandler(*this); }
 };
 
+enum class ClpAlgorithm { kPrimal, kDual };
+
 struct ClpOutcome {
   int status = -1;  // ClpModel::status(): 0 optimal, 1 infeasible, 2 dual infeasible, ...
   int secondary_status = 0;
@@ -246,7 +248,8 @@ struct ClpOutcome {
 };
 
 // One fresh model per call: Clp keeps all its state in the model, so concurrent calls are safe.
-ClpOutcome RunClp(const ScaledLp& s, const VectorXd& cost, const LpOptions& options) {
+ClpOutcome RunClp(const ScaledLp& s, const VectorXd& cost, const LpOptions& options,
+                  ClpAlgorithm algorithm) {
   const int m = static_cast<int>(s.A.rows());
   const int n = static_cast<int>(s.A.cols());
   std::vector<int> starts(n + 1, 0);
@@ -276,7 +279,11 @@ ClpOutcome RunClp(const ScaledLp& s, const VectorXd& cost, const LpOptions& opti
   model.setDualTolerance(options.optimality_tol);
   model.scaling(0);  // the rows are scaled already; Clp's own scaling would re-state the tolerances
   model.setMaximumIterations(1000 + 50 * (m + n));
-  model.primal();
+  if (algorithm == ClpAlgorithm::kPrimal) {
+    model.primal();
+  } else {
+    model.dual();
+  }
 
   ClpOutcome out;
   out.status = model.status();
@@ -290,9 +297,24 @@ ClpOutcome RunClp(const ScaledLp& s, const VectorXd& cost, const LpOptions& opti
   return out;
 }
 
-std::string ClpStatusText(const ClpOutcome& o) {
-  return "status " + std::to_string(o.status) + ", secondary status " +
-         std::to_string(o.secondary_status);
+const char* AlgorithmName(ClpAlgorithm algorithm) {
+  return algorithm == ClpAlgorithm::kPrimal ? "primal" : "dual";
+}
+
+std::string ClpStatusText(ClpAlgorithm algorithm, const ClpOutcome& o) {
+  return std::string(AlgorithmName(algorithm)) + " simplex stopped with status " +
+         std::to_string(o.status) + " (secondary " + std::to_string(o.secondary_status) + ")";
+}
+
+// Clp's optimality checks are on its internal, perturbed problem; hold its x to ours.
+bool AcceptableOptimum(const ScaledLp& s, const ClpOutcome& o, const LpOptions& options) {
+  return o.status == 0 && MaxResidual(s.A, s.b, o.x) <= options.feasibility_tol &&
+         o.x.minCoeff() >= -options.feasibility_tol;
+}
+
+// A proven answer: an acceptable optimum, infeasible (1) or dual infeasible (2).
+bool Conclusive(const ScaledLp& s, const ClpOutcome& o, const LpOptions& options) {
+  return o.status == 1 || o.status == 2 || AcceptableOptimum(s, o, options);
 }
 
 LpResult SolveByClp(const LinearProgram& lp, const ScaledLp& s, const LpOptions& options) {
@@ -303,32 +325,34 @@ LpResult SolveByClp(const LinearProgram& lp, const ScaledLp& s, const LpOptions&
     if (s.cost.minCoeff() < -options.optimality_tol) return WithStatus(kBackend, LpStatus::kUnbounded);
     return Optimal(kBackend, lp, VectorXd::Zero(n), {});
   }
-  const ClpOutcome o = RunClp(s, s.cost, options);
-  switch (o.status) {
-    case 0: {
-      // Clp's own checks are on its internal, perturbed problem; hold its answer to ours.
-      const double residual = MaxResidual(s.A, s.b, o.x);
-      if (residual > options.feasibility_tol || o.x.minCoeff() < -options.feasibility_tol)
-        return Failed(kBackend, "Clp reported optimal but |A x - b| = " + std::to_string(residual) +
-                                    " and min x = " + std::to_string(o.x.minCoeff()) +
-                                    " (scaled units)");
-      return Optimal(kBackend, lp, o.x, o.basis);
+  // Primal simplex first. On nearly dependent rows that are slightly inconsistent (x = 1 and
+  // (1 + 1e-6) x = 1) it abandons with status 4; the dual simplex then proves infeasibility.
+  ClpOutcome o = RunClp(s, s.cost, options, ClpAlgorithm::kPrimal);
+  std::string history;
+  if (!Conclusive(s, o, options)) {
+    history = ClpStatusText(ClpAlgorithm::kPrimal, o) + "; ";
+    o = RunClp(s, s.cost, options, ClpAlgorithm::kDual);
+    if (!Conclusive(s, o, options)) {
+      history += ClpStatusText(ClpAlgorithm::kDual, o);
+      if (o.status == 0)
+        history += ", and its x misses |A x - b| <= " + std::to_string(options.feasibility_tol) +
+                   " or x >= 0 (scaled units)";
+      return Failed(kBackend, "Clp gave no proven answer: " + history);
     }
-    case 1:
-      return WithStatus(kBackend, LpStatus::kInfeasible);
-    case 2: {
-      // Started from the all-slack basis, primal() can report "dual infeasible" for a problem
-      // that has no feasible point at all. Unbounded needs feasibility: decide it with a
-      // phase-1 solve (zero cost), whose only possible outcomes are optimal and infeasible.
-      const ClpOutcome phase1 = RunClp(s, VectorXd::Zero(n), options);
-      if (phase1.status == 0) return WithStatus(kBackend, LpStatus::kUnbounded);
-      if (phase1.status == 1) return WithStatus(kBackend, LpStatus::kInfeasible);
-      return Failed(kBackend, "Clp reported dual infeasible, and the phase-1 check stopped with " +
-                                  ClpStatusText(phase1));
-    }
-    default:
-      return Failed(kBackend, "Clp stopped without a proven answer: " + ClpStatusText(o));
   }
+  if (o.status == 0) return Optimal(kBackend, lp, o.x, o.basis);
+  if (o.status == 1) return WithStatus(kBackend, LpStatus::kInfeasible);
+  // Dual infeasible. Started from the all-slack basis, primal() can say so of a problem with
+  // no feasible point at all, and unbounded needs feasibility: decide it with a phase-1 solve
+  // (zero cost, so the only proper outcomes are optimal and infeasible), dual simplex first.
+  for (const ClpAlgorithm algorithm : {ClpAlgorithm::kDual, ClpAlgorithm::kPrimal}) {
+    const ClpOutcome phase1 = RunClp(s, VectorXd::Zero(n), options, algorithm);
+    if (AcceptableOptimum(s, phase1, options)) return WithStatus(kBackend, LpStatus::kUnbounded);
+    if (phase1.status == 1) return WithStatus(kBackend, LpStatus::kInfeasible);
+    history += "phase 1: " + ClpStatusText(algorithm, phase1) + "; ";
+  }
+  return Failed(kBackend, "Clp reported dual infeasible but could not decide feasibility: " +
+                              history);
 }
 
 void Validate(const LinearProgram& lp, const LpOptions& options) {

@@ -47,7 +47,7 @@ struct PoseProblem {
   /// Feature pairs closer than this at the guess enter the Ipopt problem (scene length unit).
   double search_radius = 1.0;
   /// Convergence: largest |gap| of the maintained contacts (scene length unit).
-  double residual_tol = 1e-10;
+  double residual_tol = 1e-12;
   int max_iterations = 50;
 };
 
