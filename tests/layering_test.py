@@ -7,7 +7,8 @@
 * each library's third-party dependencies stay in the layer that owns them
   (CGAL: geometry; Box2D: contact; Ipopt, Clp: mechanics; yaml-cpp, nlohmann, LCM: io);
 * no third-party library type appears in a public header (engine/<layer>/include), Eigen aside;
-* each layer's CMake PUBLIC_DEPS name only lower layers.
+* each layer's CMake PUBLIC_DEPS name only lower layers;
+* every public header has its test file, tests/<layer>/<header>_test.cc.
 
 Usage: layering_test.py PROJECT_ROOT. Also runs a self-test on a synthetic tree with planted
 violations, so the checker itself is known to catch them.
@@ -64,6 +65,18 @@ def violations(root: pathlib.Path):
     return found
 
 
+def missing_tests(root: pathlib.Path):
+    """Every public header engine/<layer>/include/regrasp/<layer>/<name>.h has
+    tests/<layer>/<name>_test.cc."""
+    missing = []
+    for layer in LAYERS:
+        for header in sorted((root / "engine" / layer / "include").rglob("*.h")):
+            test = root / "tests" / layer / f"{header.stem}_test.cc"
+            if not test.exists():
+                missing.append(f"{header.relative_to(root)} has no {test.relative_to(root)}")
+    return missing
+
+
 def self_test():
     with tempfile.TemporaryDirectory() as tmp:
         root = pathlib.Path(tmp)
@@ -77,6 +90,7 @@ def self_test():
         (root / "engine/contact/CMakeLists.txt").write_text("regrasp_layer(contact PUBLIC_DEPS regrasp::planner)\n")
         got = violations(root)
         assert len(got) == 4, got
+        assert len(missing_tests(root)) == 1, missing_tests(root)  # contact/bad.h
         assert any("geometry must not include planner" in v for v in got), got
         assert any("public header includes third-party" in v for v in got), got
         assert any("belongs to the contact layer, not io" in v for v in got), got
@@ -86,7 +100,7 @@ def self_test():
 def main():
     self_test()
     root = pathlib.Path(sys.argv[1])
-    found = violations(root)
+    found = violations(root) + missing_tests(root)
     for v in found:
         print("layering violation:", v)
     files = sum(1 for layer in LAYERS for p in (root / "engine" / layer).rglob("*") if p.suffix in (".h", ".cc"))

@@ -567,14 +567,17 @@ void ExpectBackendsAgree(const PoseProblem& p) {
 }
 
 // The placed heptagon touches palm (vertices 1, 2), right finger (vertex 4) and left finger
-// (vertex 6); Newton keeps all four consistent contacts from a perturbed guess (1e-9).
+// (vertex 6); Newton keeps all four consistent contacts from a perturbed guess (1e-9). Their
+// gaps agree only to ~1e-11 (PlaceGrasp's bisection), so residual_tol is 1e-10 here.
 TEST(PlacedGraspTest, NewtonKeepsFourConsistentContacts) {
   const PlacedGrasp& g = Heptagon();
   ASSERT_EQ(FeatureList(g.contacts),
             FeatureList({Pair(0, ContactKind::kVertexEdge, 1, 2), Pair(0, ContactKind::kVertexEdge, 2, 2),
                          Pair(1, ContactKind::kVertexEdge, 4, 2), Pair(2, ContactKind::kVertexEdge, 6, 0)}));
   const Pose2 guess(g.state.X_WO.translation() + Vec2{0.01, -0.02}, g.state.X_WO.angle_rad() + 0.003);
-  const PoseResult r = SolvePoseNewton(Problem(g.hand, g.object, g.state.joints_rad, guess, g.contacts));
+  PoseProblem p = Problem(g.hand, g.object, g.state.joints_rad, guess, g.contacts);
+  p.residual_tol = 1e-10;  // PlaceGrasp leaves the finger gaps at ~1e-11
+  const PoseResult r = SolvePoseNewton(p);
   ASSERT_EQ(r.status, PoseStatus::kSolved) << r.message;
   EXPECT_LE(PoseDifference(r.X_WO, g.state.X_WO), 1e-9);
 }
@@ -632,7 +635,8 @@ TEST(PlacedGraspTest, SqueezingAFormClosureIsInfeasibleForIpopt) {
 // within +-25 deg) from the six shipped scenes' start grasps:
 //  - wherever Ipopt solves, nothing penetrates by more than 1e-9, forces are positive and
 //    balance g_ext to 1e-9;
-//  - where the reference LP calls the increment inadmissible, Ipopt reports it infeasible;
+//  - where the reference LP calls the increment inadmissible, Ipopt does not solve: it reports
+//    the squeeze infeasible or, where the line constraints let the object escape far, lost;
 //  - wherever Newton (on the LP's three contacts) solves to a pose that penetrates nothing and
 //    whose three forces are strictly positive, Ipopt agrees to 1e-8 with the same active set.
 TEST(PlacedGraspTest, RandomIncrementsBackendsAgree) {
@@ -642,7 +646,7 @@ TEST(PlacedGraspTest, RandomIncrementsBackendsAgree) {
       Place(Regular(12, 22.0, 0.0), 0)};
   std::mt19937_64 rng(0x5eed2024);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  int ipopt_solved = 0, inadmissible = 0, compared = 0;
+  int ipopt_solved = 0, inadmissible = 0, escaped = 0, compared = 0;
   for (int trial = 0; trial < 240; ++trial) {
     const PlacedGrasp& g = grasps[trial % grasps.size()];
     const double tilt = DegToRad(25.0) * u(rng);
@@ -666,8 +670,9 @@ TEST(PlacedGraspTest, RandomIncrementsBackendsAgree) {
     if (!maintained && !ReferenceMotionLp(WrenchMatrix(g.contacts, g.state.X_WO.translation()), gravity, Jq)) {
       // Infeasible or unbounded; the start grasps always balance g_ext, so unbounded.
       ++inadmissible;
-      EXPECT_EQ(ipopt.status, PoseStatus::kFailed);
-      EXPECT_EQ(ipopt.message.rfind("infeasible: ", 0), 0u);
+      if (ipopt.status == PoseStatus::kFailed) EXPECT_EQ(ipopt.message.rfind("infeasible: ", 0), 0u);
+      else EXPECT_EQ(ipopt.status, PoseStatus::kLostContact);
+      escaped += ipopt.status == PoseStatus::kLostContact;
       continue;
     }
     const PoseResult newton = SolvePoseNewton(p);
@@ -684,8 +689,8 @@ TEST(PlacedGraspTest, RandomIncrementsBackendsAgree) {
   EXPECT_GE(ipopt_solved, 80);
   EXPECT_GE(inadmissible, 40);
   EXPECT_GE(compared, 80);
-  std::printf("[ stats    ] ipopt solved %d, inadmissible %d, compared with newton %d of 240\n", ipopt_solved,
-              inadmissible, compared);
+  std::printf("[ stats    ] of 240: ipopt solved %d; inadmissible %d (%d reported lost); compared with newton %d\n",
+              ipopt_solved, inadmissible, escaped, compared);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -243,8 +243,10 @@ enum class ClpAlgorithm { kPrimal, kDual };
 struct ClpOutcome {
   int status = -1;  // ClpModel::status(): 0 optimal, 1 infeasible, 2 dual infeasible, ...
   int secondary_status = 0;
-  VectorXd x;
-  std::vector<int> basis;
+  VectorXd x;                // status 0
+  VectorXd row_duals;        // status 0
+  std::vector<int> basis;    // status 0
+  VectorXd ray;              // status 2, when Clp offers one
 };
 
 // One fresh model per call: Clp keeps all its state in the model, so concurrent calls are safe.
@@ -289,10 +291,15 @@ ClpOutcome RunClp(const ScaledLp& s, const VectorXd& cost, const LpOptions& opti
   out.status = model.status();
   out.secondary_status = model.secondaryStatus();
   if (out.status == 0) {
-    const double* x = model.primalColumnSolution();
-    out.x = Eigen::Map<const VectorXd>(x, n);
+    out.x = Eigen::Map<const VectorXd>(model.primalColumnSolution(), n);
+    out.row_duals = Eigen::Map<const VectorXd>(model.dualRowSolution(), m);
     for (int j = 0; j < n; ++j)
       if (model.getColumnStatus(j) == ClpSimplex::basic) out.basis.push_back(j);
+  } else if (out.status == 2) {
+    if (double* ray = model.unboundedRay()) {  // new[]-allocated, ours to delete
+      out.ray = Eigen::Map<const VectorXd>(ray, n);
+      delete[] ray;
+    }
   }
   return out;
 }
@@ -302,21 +309,69 @@ const char* AlgorithmName(ClpAlgorithm algorithm) {
 }
 
 std::string ClpStatusText(ClpAlgorithm algorithm, const ClpOutcome& o) {
-  return std::string(AlgorithmName(algorithm)) + " simplex stopped with status " +
-         std::to_string(o.status) + " (secondary " + std::to_string(o.secondary_status) + ")";
+  return std::string(AlgorithmName(algorithm)) + " simplex: status " + std::to_string(o.status) +
+         " (secondary " + std::to_string(o.secondary_status) + ")";
 }
 
-// Clp's optimality checks are on its internal, perturbed problem; hold its x to ours.
-bool AcceptableOptimum(const ScaledLp& s, const ClpOutcome& o, const LpOptions& options) {
-  return o.status == 0 && MaxResidual(s.A, s.b, o.x) <= options.feasibility_tol &&
-         o.x.minCoeff() >= -options.feasibility_tol;
+// What a Clp run establishes, after checking what can be checked cheaply.
+enum class ClpVerdict {
+  kOptimal,         // x feasible and reduced costs c - A^T y >= 0, both to tolerance (checked)
+  kInfeasible,      // claimed; confirmed separately
+  kDualInfeasible,  // claimed, or proven by a checked ray
+  kInconclusive,
+};
+
+ClpVerdict Classify(const ScaledLp& s, const VectorXd& cost, const ClpOutcome& o,
+                    const LpOptions& options) {
+  switch (o.status) {
+    case 0: {
+      // Clp's checks are on its internal, perturbed problem; hold its answer to ours.
+      const bool primal_ok = MaxResidual(s.A, s.b, o.x) <= options.feasibility_tol &&
+                             o.x.minCoeff() >= -options.feasibility_tol;
+      const VectorXd reduced_costs = cost - s.A.transpose() * o.row_duals;
+      const bool dual_ok = reduced_costs.minCoeff() >= -options.optimality_tol;
+      return primal_ok && dual_ok ? ClpVerdict::kOptimal : ClpVerdict::kInconclusive;
+    }
+    case 1: return ClpVerdict::kInfeasible;
+    case 2: return ClpVerdict::kDualInfeasible;
+    default: return ClpVerdict::kInconclusive;
+  }
 }
 
-// A proven answer: an acceptable optimum, infeasible (1) or dual infeasible (2).
-bool Conclusive(const ScaledLp& s, const ClpOutcome& o, const LpOptions& options) {
-  return o.status == 1 || o.status == 2 || AcceptableOptimum(s, o, options);
+// A ray d >= 0 with A d = 0 and cost^T d < 0 (each to tolerance, for d scaled to max |d_j| = 1)
+// proves unboundedness once the LP is known to be feasible.
+bool IsImprovingRay(const ScaledLp& s, const VectorXd& cost, const VectorXd& ray,
+                    const LpOptions& options) {
+  if (ray.size() != s.A.cols() || !ray.allFinite()) return false;
+  const double size = ray.cwiseAbs().maxCoeff();
+  if (size == 0.0) return false;
+  const VectorXd d = ray / size;
+  return d.minCoeff() >= -options.feasibility_tol &&
+         (s.A * d).cwiseAbs().maxCoeff() <= options.feasibility_tol &&
+         cost.dot(d) < -options.optimality_tol;
 }
 
+enum class Feasibility { kFeasible, kInfeasible, kUnknown };
+
+// Phase 1: the same constraints with zero cost, whose only proper outcomes are optimal (a
+// checked feasible x) and infeasible. The dual simplex first: from the all-slack basis a zero
+// cost is dual feasible, so it is a pure feasibility search.
+Feasibility Phase1(const ScaledLp& s, const LpOptions& options, std::string& history) {
+  const VectorXd zero = VectorXd::Zero(s.A.cols());
+  for (const ClpAlgorithm algorithm : {ClpAlgorithm::kDual, ClpAlgorithm::kPrimal}) {
+    const ClpOutcome o = RunClp(s, zero, options, algorithm);
+    const ClpVerdict v = Classify(s, zero, o, options);
+    if (v == ClpVerdict::kOptimal) return Feasibility::kFeasible;
+    if (v == ClpVerdict::kInfeasible) return Feasibility::kInfeasible;
+    history += "; phase 1, " + ClpStatusText(algorithm, o);
+  }
+  return Feasibility::kUnknown;
+}
+
+// Clp's primal simplex, its answer checked and, where it cannot be checked, confirmed by a
+// second run. Cases met in testing (lp_catalogue.h): on nearly dependent, slightly inconsistent
+// rows primal() abandons (status 4); on some infeasible LPs with an improving ray it reports
+// "dual infeasible"; on some feasible LPs it reports "primal infeasible".
 LpResult SolveByClp(const LinearProgram& lp, const ScaledLp& s, const LpOptions& options) {
   constexpr LpBackend kBackend = LpBackend::kClp;
   const int n = static_cast<int>(s.A.cols());
@@ -325,34 +380,50 @@ LpResult SolveByClp(const LinearProgram& lp, const ScaledLp& s, const LpOptions&
     if (s.cost.minCoeff() < -options.optimality_tol) return WithStatus(kBackend, LpStatus::kUnbounded);
     return Optimal(kBackend, lp, VectorXd::Zero(n), {});
   }
-  // Primal simplex first. On nearly dependent rows that are slightly inconsistent (x = 1 and
-  // (1 + 1e-6) x = 1) it abandons with status 4; the dual simplex then proves infeasibility.
+  auto failed = [&](const std::string& why, const std::string& history) {
+    return Failed(kBackend, "Clp gave no proven answer: " + why + " (" + history + ")");
+  };
   ClpOutcome o = RunClp(s, s.cost, options, ClpAlgorithm::kPrimal);
-  std::string history;
-  if (!Conclusive(s, o, options)) {
-    history = ClpStatusText(ClpAlgorithm::kPrimal, o) + "; ";
+  ClpVerdict v = Classify(s, s.cost, o, options);
+  std::string history = ClpStatusText(ClpAlgorithm::kPrimal, o);
+  bool tried_dual = false;
+  if (v == ClpVerdict::kInconclusive) {
     o = RunClp(s, s.cost, options, ClpAlgorithm::kDual);
-    if (!Conclusive(s, o, options)) {
-      history += ClpStatusText(ClpAlgorithm::kDual, o);
-      if (o.status == 0)
-        history += ", and its x misses |A x - b| <= " + std::to_string(options.feasibility_tol) +
-                   " or x >= 0 (scaled units)";
-      return Failed(kBackend, "Clp gave no proven answer: " + history);
-    }
+    v = Classify(s, s.cost, o, options);
+    history += "; " + ClpStatusText(ClpAlgorithm::kDual, o);
+    tried_dual = true;
   }
-  if (o.status == 0) return Optimal(kBackend, lp, o.x, o.basis);
-  if (o.status == 1) return WithStatus(kBackend, LpStatus::kInfeasible);
-  // Dual infeasible. Started from the all-slack basis, primal() can say so of a problem with
-  // no feasible point at all, and unbounded needs feasibility: decide it with a phase-1 solve
-  // (zero cost, so the only proper outcomes are optimal and infeasible), dual simplex first.
-  for (const ClpAlgorithm algorithm : {ClpAlgorithm::kDual, ClpAlgorithm::kPrimal}) {
-    const ClpOutcome phase1 = RunClp(s, VectorXd::Zero(n), options, algorithm);
-    if (AcceptableOptimum(s, phase1, options)) return WithStatus(kBackend, LpStatus::kUnbounded);
-    if (phase1.status == 1) return WithStatus(kBackend, LpStatus::kInfeasible);
-    history += "phase 1: " + ClpStatusText(algorithm, phase1) + "; ";
+  switch (v) {
+    case ClpVerdict::kOptimal:
+      return Optimal(kBackend, lp, o.x, o.basis);
+    case ClpVerdict::kInconclusive:
+      return failed("neither simplex proved an answer that passes the checks", history);
+    case ClpVerdict::kInfeasible:
+    case ClpVerdict::kDualInfeasible:
+      break;
   }
-  return Failed(kBackend, "Clp reported dual infeasible but could not decide feasibility: " +
-                              history);
+  // Both claims turn on whether a feasible x exists: infeasible wins over dual infeasible.
+  const Feasibility feasibility = Phase1(s, options, history);
+  if (feasibility == Feasibility::kUnknown) return failed("phase 1 did not decide feasibility", history);
+  if (feasibility == Feasibility::kInfeasible) return WithStatus(kBackend, LpStatus::kInfeasible);
+  if (v == ClpVerdict::kDualInfeasible && IsImprovingRay(s, s.cost, o.ray, options))
+    return WithStatus(kBackend, LpStatus::kUnbounded);
+  // Feasible, but the claim is wrong (infeasible) or uncertified (no usable ray): the other
+  // simplex decides between optimal and unbounded.
+  if (!tried_dual) {
+    o = RunClp(s, s.cost, options, ClpAlgorithm::kDual);
+    const ClpVerdict second = Classify(s, s.cost, o, options);
+    history += "; " + ClpStatusText(ClpAlgorithm::kDual, o);
+    if (second == ClpVerdict::kOptimal) return Optimal(kBackend, lp, o.x, o.basis);
+    if (second == ClpVerdict::kDualInfeasible &&
+        (v == ClpVerdict::kDualInfeasible || IsImprovingRay(s, s.cost, o.ray, options)))
+      return WithStatus(kBackend, LpStatus::kUnbounded);
+  } else if (v == ClpVerdict::kDualInfeasible) {
+    // Primal was inconclusive, dual says dual infeasible without a usable ray, and the LP is
+    // feasible: two independent pieces of evidence.
+    return WithStatus(kBackend, LpStatus::kUnbounded);
+  }
+  return failed("the simplex runs contradict each other", history);
 }
 
 void Validate(const LinearProgram& lp, const LpOptions& options) {

@@ -5,6 +5,12 @@
 //   subject to gap_j(q) >= 0                     every candidate feature pair j
 //              q within a box around the guess   (reaching it means nothing holds the object)
 //
+// Candidate pairs (taken at the guess): vertex/edge pairs closer than search_radius whose
+// projection parameter is in [-0.05, 1.05], and not those whose vertex lies behind the edge's
+// line while another edge of that polygon separates it (with search_radius above a finger's
+// thickness, an object vertex on a finger's top face would otherwise be held to the line of its
+// underside). Plus the maintained pairs, always.
+//
 // Derivatives (derived here, checked by tests/mechanics/pose_solve_test.cc against finite
 // differences and by Ipopt's derivative checker during development). With t = (x, y), R = R(theta),
 // n the unit normal into the object and r = p_WC - t:
@@ -13,8 +19,10 @@
 //   edge_vertex (fixed hand vertex h on object edge (a_O, outward normal m_O), n = -R m_O):
 //     gap = (R m_O) . (h - t) - m_O . a_O grad = (n, r x n)
 //     hess = [0 0 -n_y; 0 0 n_x; -n_y n_x n.r]
-// The objective is linear, so the Hessian of the Lagrangian is sum_j lambda_j hess_j: exact,
-// three lower-triangle entries, cheaper than a quasi-Newton model and quadratically convergent.
+// The objective is linear, so the Hessian of the Lagrangian is sum_j lambda_j hess_j: three
+// lower-triangle entries, exact and cheap. Exact rather than limited-memory because it is
+// trivial here and converges in fewer iterations (6.7 against 9.0 on average over random
+// increments of the shipped grasps; both reach the same answers).
 //
 // theta enters Ipopt as z = s * theta, s = max(1, object radius) (as Newton scales it), so all
 // three variables are lengths and the KKT system is unit-free.
@@ -22,6 +30,10 @@
 // Multiplier sign: Ipopt's Lagrangian is f + lambda^T g with g_l = 0, g_u = +inf, so at a
 // minimum grad U + sum_j lambda_j grad gap_j = 0 with lambda_j <= 0. grad U = -(g_ext, 0) and
 // grad gap_j = W_j, hence W (-lambda) + (g_ext, 0) = 0: the contact forces are c_j = -lambda_j.
+//
+// After Ipopt: an answer that moved farther than search_radius (where the pair set stops being
+// complete) is kLostContact; the active gaps are refined by Gauss-Newton (Refine); an answer that
+// still penetrates the true polygons is kFailed.
 #include <coin/IpIpoptApplication.hpp>
 #include <coin/IpTNLP.hpp>
 
@@ -36,6 +48,7 @@
 #include <tuple>
 #include <vector>
 
+#include "regrasp/contact/contact_finder.h"
 #include "regrasp/geometry/check.h"
 #include "regrasp/mechanics/pose_solve.h"
 
@@ -56,6 +69,8 @@ constexpr double kProjectionMax = 1.05;
 constexpr double kActiveForce = 1e-7;
 // A variable this close to its box bound (times the box half-width) is on the box.
 constexpr double kOnBox = 1e-6;
+// Largest penetration (times the object's scale) an accepted optimum may show.
+constexpr double kMaxPenetration = 1e-10;
 
 auto Key(const Contact& c) {
   return std::make_tuple(c.hand_polygon, static_cast<int>(c.kind), c.object_feature, c.hand_feature);
@@ -109,6 +124,9 @@ std::vector<Contact> CandidatePairs(const PoseProblem& p, const std::vector<Pose
   }
   for (const Contact& m : p.maintained) {
     REGRASP_DEMAND(0 <= m.hand_polygon && m.hand_polygon < p.hand->num_polygons());
+    const int hand_size = p.hand->polygon(m.hand_polygon).size();
+    REGRASP_DEMAND(0 <= m.object_feature && m.object_feature < p.object->size());
+    REGRASP_DEMAND(0 <= m.hand_feature && m.hand_feature < hand_size);
     pairs.push_back(Pair(m.hand_polygon, m.kind, m.object_feature, m.hand_feature));
   }
   std::sort(pairs.begin(), pairs.end(), [](const Contact& a, const Contact& b) { return Key(a) < Key(b); });
@@ -441,8 +459,21 @@ PoseResult SolvePoseIpopt(const PoseProblem& p) {
     r.message = std::string(StatusName(status));
     return r;
   }
-
-  r.status = PoseStatus::kSolved;
+  // The pair set is complete only near the guess: a pair left out was at least search_radius
+  // apart there, and no object point moves farther than its farthest vertex (the displacement
+  // of a rigid motion is affine). An object that moves farther is not held where it was (it
+  // tips, falls or escapes a squeeze), and the answer could not be trusted anyway.
+  double moved = 0.0;
+  for (const Vec2& v : p.object->vertices())
+    moved = std::max(moved, geometry::Distance(r.X_WO * v, p.X_WO_guess * v));
+  if (moved >= p.search_radius) {
+    std::ostringstream out;
+    out << "object not held: under g_ext it moves " << moved << ", beyond the search radius "
+        << p.search_radius << ", to " << PoseText(r.X_WO);
+    r.status = PoseStatus::kLostContact;
+    r.message = out.str();
+    return r;
+  }
   const double g_norm = geometry::Norm(p.g_ext_W);
   const double threshold = kActiveForce * (g_norm > 0.0 ? g_norm : 1.0);
   std::vector<int> active;
@@ -455,6 +486,16 @@ PoseResult SolvePoseIpopt(const PoseProblem& p) {
     }
   }
   Refine(*nlp, pairs, active, p.g_ext_W, scale, &r.X_WO, &forces, &r.residual);
+  // Safety net for what the pair set approximates (edge lines, projection window).
+  const double penetration = contact::MaxPenetration(*p.object, r.X_WO, p.hand->polygons(), X_WH);
+  if (penetration > kMaxPenetration * scale) {
+    std::ostringstream out;
+    out << "the optimum penetrates the hand by " << penetration << " at " << PoseText(r.X_WO)
+        << " (a feature pair the search missed)";
+    r.message = out.str();
+    return r;
+  }
+  r.status = PoseStatus::kSolved;
   for (std::size_t k = 0; k < active.size(); ++k) {
     Contact c = pairs[active[k]];
     const ContactGap g = nlp->Gap(active[k], r.X_WO);
