@@ -382,6 +382,24 @@ inline std::vector<LpCase> LpCatalogue() {
              -0x1.ea64c41d67766p-1}}),
        Vec({0x1.94c1ec89fb828p-3, 0x1.67b692637808ep-1})},
       kInfeasible);
+  // A seeded random LP, built feasible (b = A x0, x0 >= 0), on which Clp's primal simplex
+  // reports "primal infeasible" (bit-exact constants). In exact rational arithmetic the basis
+  // {0, 4, 5} gives x_B = (0.07117041144045096, 0.5331279068296437, 0.3782901208901114) > 0 and,
+  // with y = B^-T c_B = (-31620.76, 44604.76, 43394.74), reduced costs c - A^T y =
+  // (0, 9258.65, 1677.32, 697.12, 0, 0) >= 0: the unique optimum, cost 0.663304296510321. (The
+  // duals are ~4e4: the dual problem is ill-conditioned.)
+  add("RandomPrimalSaysInfeasibleButFeasible",
+      {Vec({0x1.fc05f9e0d5aa3p-1, 0x1.1cfdf4899a345p-1, 0x1.05c3a4002c9ecp-3, 0x1.82b751084b524p-2,
+            0x1.b34658e88815ep-2, 0x1.ef75567b91825p-1}),
+       Mat({{-0x1.75a544fcaf75p-3, -0x1.f23bdf115165p-2, 0x1.a0f4c02a0fe7cp-1,
+             -0x1.712e3f0ef133p-4, -0x1.7295259365a1p-1, 0x1.edbb3f960dad8p-1},
+            {-0x1.3cca17cd983cap-1, -0x1.f6d2c95b98254p-1, 0x1.3e1698f5b2b2p-5,
+             -0x1.f9063b3cfe2d8p-2, -0x1.04ef30cd9261ap-1, 0x1.eb29728de659cp-2},
+            {0x1.01915390c3c76p-1, 0x1.c42b8587a59dp-2, 0x1.079a5736d627ep-1,
+             0x1.b3696d3a03674p-2, -0x1.d1e59451fd6p-9, 0x1.ad6a14d9c1978p-3}}),
+       Vec({-0x1.1713c8aac347p-5, -0x1.1306b88c6e791p-3, 0x1.cfc628ff68621p-4})},
+      kOptimal, 0.663304296510321,
+      Vec({0.07117041144045096, 0.0, 0.0, 0.0, 0.5331279068296437, 0.3782901208901114}), {0, 4, 5});
   return cases;
 }
 

@@ -17,6 +17,7 @@
 #include "regrasp/contact/contact_finder.h"
 #include "regrasp/geometry/check.h"
 #include "regrasp/mechanics/grasp.h"
+#include "regrasp/mechanics/object_motion.h"
 #include "regrasp/mechanics/wrench.h"
 
 namespace regrasp::mechanics {
@@ -131,7 +132,10 @@ double PoseDifference(const Pose2& a, const Pose2& b) {
 // The object-motion LP (thesis §4.4) by enumerating bases, as a reference for choosing the three
 // maintained contacts: maximise Jq . c subject to W c + g = 0, c >= 0. Returns the optimal basis
 // (three column indices), or nullopt when infeasible or unbounded (a ray d >= 0, W d = 0,
-// Jq . d > 0 exists among the 4-column supports, which carry every extreme ray).
+// Jq . d > 0 exists among the 4-column supports, which carry every extreme ray). Used instead
+// of SolveObjectMotion's `maintained` to pick the contacts, because that set comes from a
+// relaxed second LP and can drop a contact the object in fact follows (a retreating finger);
+// where SolveObjectMotion agrees, the tests below say so.
 std::optional<std::vector<int>> ReferenceMotionLp(const Eigen::Matrix3Xd& W, const Vec2& g,
                                                   const Eigen::VectorXd& Jq) {
   const int k = static_cast<int>(W.cols());
@@ -298,6 +302,7 @@ TEST(SolvePoseIpoptTest, PrintsNothingToStdout) {
   const Hand hand(geometry::ThesisHand());
   const ConvexPolygon square = Square(10.0);
   const PoseProblem p = Problem(hand, square, {DegToRad(20.0), DegToRad(160.0)}, Pose2(Vec2{0.0, 10.3}, 0.01));
+  const std::string style = GTEST_FLAG_GET(death_test_style);
   GTEST_FLAG_SET(death_test_style, "threadsafe");  // re-executes the binary: a fresh process
   EXPECT_EXIT(
       {
@@ -308,6 +313,7 @@ TEST(SolvePoseIpoptTest, PrintsNothingToStdout) {
         std::exit(out.empty() && r.status == PoseStatus::kSolved ? 0 : 1);
       },
       testing::ExitedWithCode(0), "");
+  GTEST_FLAG_SET(death_test_style, style);
   testing::internal::CaptureStdout();
   const PoseResult r = SolvePoseIpopt(p);
   EXPECT_EQ(testing::internal::GetCapturedStdout(), "");
@@ -434,15 +440,31 @@ TEST(SolvePoseNewtonTest, ParallelNormalsWithConsistentGapsSolve) {
   EXPECT_NEAR(r.X_WO.translation().y, 10.0, 1e-9);
 }
 
-// The same clamp 20.5 high cannot keep all three contacts: kNoConvergence with the reason.
-TEST(SolvePoseNewtonTest, InconsistentContactsGiveNoConvergence) {
+// The same clamp 20.5 high cannot keep all three contacts, and the three parallel normals leave
+// W singular: kIllConditioned naming the singular-value ratio.
+TEST(SolvePoseNewtonTest, InconsistentParallelContactsAreIllConditioned) {
   const Hand hand = FixedHand(kThesisPalm, {{{-30, 20.5}, {30, 20.5}, {30, 26}, {-30, 26}}});
   const ConvexPolygon square = Square(10.0);
   const PoseResult r = SolvePoseNewton(Problem(
       hand, square, {0.0}, Pose2(Vec2{0.0, 10.1}, 0.0),
       {Pair(0, ContactKind::kVertexEdge, 0, 2), Pair(0, ContactKind::kVertexEdge, 1, 2),
        Pair(1, ContactKind::kVertexEdge, 2, 0)}));
-  EXPECT_EQ(r.status, PoseStatus::kNoConvergence);
+  EXPECT_EQ(r.status, PoseStatus::kIllConditioned);
+  EXPECT_NE(r.message.find("near-singular"), std::string::npos) << r.message;
+  EXPECT_GT(r.residual, 0.1);
+}
+
+// A square of side 20 between two walls 19.5 apart, resting on the palm: the four contacts are
+// independent (rank 3) but cannot all be kept: kNoConvergence with the reason.
+TEST(SolvePoseNewtonTest, InconsistentIndependentContactsGiveNoConvergence) {
+  const Hand hand = FixedHand(kThesisPalm, {{{-19.75, 0}, {-9.75, 0}, {-9.75, 30}, {-19.75, 30}},
+                                            {{9.75, 0}, {19.75, 0}, {19.75, 30}, {9.75, 30}}});
+  const ConvexPolygon square = Square(10.0);
+  const PoseResult r = SolvePoseNewton(Problem(
+      hand, square, {0.0, 0.0}, Pose2(Vec2{0.0, 10.0}, 0.0),
+      {Pair(0, ContactKind::kVertexEdge, 0, 2), Pair(0, ContactKind::kVertexEdge, 1, 2),
+       Pair(1, ContactKind::kVertexEdge, 0, 1), Pair(2, ContactKind::kVertexEdge, 1, 3)}));
+  EXPECT_EQ(r.status, PoseStatus::kNoConvergence) << r.message;
   EXPECT_NE(r.message.find("cannot all be kept"), std::string::npos) << r.message;
   EXPECT_GT(r.residual, 0.1);
 }
@@ -569,7 +591,7 @@ void ExpectBackendsAgree(const PoseProblem& p) {
 // The placed heptagon touches palm (vertices 1, 2), right finger (vertex 4) and left finger
 // (vertex 6); Newton keeps all four consistent contacts from a perturbed guess (1e-9). Their
 // gaps agree only to ~1e-11 (PlaceGrasp's bisection), so residual_tol is 1e-10 here.
-TEST(PlacedGraspTest, NewtonKeepsFourConsistentContacts) {
+TEST(PoseSolveGraspTest, NewtonKeepsFourConsistentContacts) {
   const PlacedGrasp& g = Heptagon();
   ASSERT_EQ(FeatureList(g.contacts),
             FeatureList({Pair(0, ContactKind::kVertexEdge, 1, 2), Pair(0, ContactKind::kVertexEdge, 2, 2),
@@ -583,8 +605,9 @@ TEST(PlacedGraspTest, NewtonKeepsFourConsistentContacts) {
 }
 
 // Hand turned 15 deg, the right finger retreats 0.2 deg: the object slides after it on the palm.
-// The LP keeps palm vertices 1, 2 and the right finger; Newton and Ipopt agree.
-TEST(PlacedGraspTest, HeptagonFollowsARetreatingFinger) {
+// The reference LP keeps palm vertices 1, 2 and the right finger (SolveObjectMotion's maintained
+// set drops the finger here, see ReferenceMotionLp); Newton and Ipopt agree.
+TEST(PoseSolveGraspTest, HeptagonFollowsARetreatingFinger) {
   const PlacedGrasp& g = Heptagon();
   const std::vector<double> dq{-DegToRad(0.2), 0.0};
   const auto maintained = MaintainedByLp(g.hand, g.contacts, g.state.joints_rad, g.state.X_WO, kTilted, dq);
@@ -597,8 +620,9 @@ TEST(PlacedGraspTest, HeptagonFollowsARetreatingFinger) {
 }
 
 // Hand turned 15 deg, left finger opened 3 deg (three contacts left), then the right finger
-// pushes 0.2 deg toward the object: it slides up the tilted palm; Newton and Ipopt agree.
-TEST(PlacedGraspTest, HeptagonPushedByOneFinger) {
+// pushes 0.2 deg toward the object: it slides up the tilted palm. The reference LP and
+// SolveObjectMotion both keep all three contacts; Newton and Ipopt agree.
+TEST(PoseSolveGraspTest, HeptagonPushedByOneFinger) {
   const PlacedGrasp& g = Heptagon();
   const std::vector<double> opened{g.state.joints_rad[0], g.state.joints_rad[1] + DegToRad(3.0)};
   const contact::ContactFinder finder(g.object, g.hand.polygons(), {kEpsilon});
@@ -608,17 +632,29 @@ TEST(PlacedGraspTest, HeptagonPushedByOneFinger) {
   const auto maintained = MaintainedByLp(g.hand, contacts, opened, g.state.X_WO, kTilted, dq);
   ASSERT_TRUE(maintained.has_value());
   EXPECT_EQ(FeatureList(*maintained), FeatureList(contacts));
+  // The object-motion LP agrees: stable, all three maintained.
+  const ObjectMotion lp = SolveObjectMotion(WrenchMatrix(contacts, g.state.X_WO.translation()), kTilted,
+                                            NormalJacobian(g.hand, opened, contacts) * Eigen::Vector2d(dq[0], dq[1]),
+                                            LpBackend::kClp, g.object.BoundingRadius());
+  EXPECT_EQ(lp.status, MotionStatus::kStable);
+  EXPECT_EQ(lp.maintained, (std::vector<int>{0, 1, 2}));
   const std::vector<double> joints{opened[0] + dq[0], opened[1]};
   ExpectBackendsAgree(Problem(g.hand, g.object, joints, g.state.X_WO, *maintained, kTilted));
 }
 
 // In the four-contact grasp the right finger pushing 0.2 deg in squeezes a form closure: the LP
-// is unbounded (inadmissible); Newton, told to keep three contacts, "solves" into the left
-// finger (penetration > 1e-3), while Ipopt reports the squeeze as infeasible.
-TEST(PlacedGraspTest, SqueezingAFormClosureIsInfeasibleForIpopt) {
+// is unbounded (inadmissible, for the reference and SolveObjectMotion alike); Newton, told to
+// keep three contacts, "solves" into the left finger (penetration > 1e-3), while Ipopt reports
+// the squeeze as infeasible.
+TEST(PoseSolveGraspTest, SqueezingAFormClosureIsInfeasibleForIpopt) {
   const PlacedGrasp& g = Heptagon();
   const std::vector<double> dq{DegToRad(0.2), 0.0};
   EXPECT_FALSE(MaintainedByLp(g.hand, g.contacts, g.state.joints_rad, g.state.X_WO, kTilted, dq).has_value());
+  const ObjectMotion lp = SolveObjectMotion(
+      WrenchMatrix(g.contacts, g.state.X_WO.translation()), kTilted,
+      NormalJacobian(g.hand, g.state.joints_rad, g.contacts) * Eigen::Vector2d(dq[0], dq[1]), LpBackend::kClp,
+      g.object.BoundingRadius());
+  EXPECT_EQ(lp.status, MotionStatus::kInadmissible);
   const std::vector<double> joints{g.state.joints_rad[0] + dq[0], g.state.joints_rad[1]};
   const PoseProblem p = Problem(g.hand, g.object, joints, g.state.X_WO,
                                 {g.contacts[0], g.contacts[1], g.contacts[2]}, kTilted);
@@ -639,7 +675,7 @@ TEST(PlacedGraspTest, SqueezingAFormClosureIsInfeasibleForIpopt) {
 //    the squeeze infeasible or, where the line constraints let the object escape far, lost;
 //  - wherever Newton (on the LP's three contacts) solves to a pose that penetrates nothing and
 //    whose three forces are strictly positive, Ipopt agrees to 1e-8 with the same active set.
-TEST(PlacedGraspTest, RandomIncrementsBackendsAgree) {
+TEST(PoseSolveGraspTest, RandomIncrementsBackendsAgree) {
   const std::vector<PlacedGrasp> grasps = {
       Place(Regular(7, 22.0, 0.0), 1),  Place(Regular(5, 22.0, 18.0), 1), Place(Regular(4, 21.0, 45.0), 0),
       Place(Regular(3, 24.0, 90.0), 0), Place(ConvexPolygon({{-18, -12}, {6, -16}, {20, -4}, {16, 12}, {-2, 18}, {-20, 4}}), 0),

@@ -14,7 +14,6 @@ using geometry::ConvexPolygon;
 using geometry::Pose2;
 using geometry::Vec2;
 
-constexpr double kBisectionTolRad = 1e-12;
 // At most this many advancement steps per sweep (the step floor is range / kMaxSamples).
 constexpr double kMaxSamples = 100000;
 // A finger closer than kTouchTol * (1 + reach) to the object touches it.
@@ -177,9 +176,11 @@ PlacementResult PlaceGrasp(const geometry::Hand& hand, const ConvexPolygon& obje
                        Deg(open) + " to " + Deg(closed) + " deg without touching it";
       return result;
     }
-    // Bisection on the separating-axis value; `lo` stays on the side where they are apart.
-    while (std::abs(hi - lo) > kBisectionTolRad) {
+    // Bisection on the separating-axis value down to adjacent doubles; `lo` stays on the side
+    // where they are apart.
+    for (int it = 0; it < 200; ++it) {
       const double mid = 0.5 * (lo + hi);
+      if (mid == lo || mid == hi) break;
       if (separation_at(mid) > 0.0) lo = mid;
       else hi = mid;
     }

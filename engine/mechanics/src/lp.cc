@@ -249,6 +249,25 @@ struct ClpOutcome {
   VectorXd ray;              // status 2, when Clp offers one
 };
 
+// The basic solution of `basis` (x_B solving B x_B = b, the rest 0) if it is feasible to
+// tolerance, else `clp_x`. Clp's x comes from its bound-perturbed problem: a degenerate basic
+// variable can sit at 1e-9 instead of 0, and where the basis is ill-conditioned (duals ~1e4) that
+// shifts the objective by more than 1e-9 while A x = b still holds to 1e-12. Recomputing x from
+// the basis gives the vertex itself, as the enumeration backend does.
+VectorXd BasicSolution(const ScaledLp& s, const std::vector<int>& basis, const VectorXd& clp_x,
+                       const LpOptions& options) {
+  VectorXd x = VectorXd::Zero(s.A.cols());
+  if (!basis.empty()) {
+    MatrixXd B(s.A.rows(), static_cast<Eigen::Index>(basis.size()));
+    for (size_t k = 0; k < basis.size(); ++k) B.col(static_cast<Eigen::Index>(k)) = s.A.col(basis[k]);
+    const VectorXd x_b = B.colPivHouseholderQr().solve(s.b);
+    for (size_t k = 0; k < basis.size(); ++k) x(basis[k]) = x_b(static_cast<Eigen::Index>(k));
+  }
+  const bool feasible = x.allFinite() && MaxResidual(s.A, s.b, x) <= options.feasibility_tol &&
+                        x.minCoeff() >= -options.feasibility_tol;
+  return feasible ? x : clp_x;
+}
+
 // One fresh model per call: Clp keeps all its state in the model, so concurrent calls are safe.
 ClpOutcome RunClp(const ScaledLp& s, const VectorXd& cost, const LpOptions& options,
                   ClpAlgorithm algorithm) {
@@ -295,6 +314,7 @@ ClpOutcome RunClp(const ScaledLp& s, const VectorXd& cost, const LpOptions& opti
     out.row_duals = Eigen::Map<const VectorXd>(model.dualRowSolution(), m);
     for (int j = 0; j < n; ++j)
       if (model.getColumnStatus(j) == ClpSimplex::basic) out.basis.push_back(j);
+    out.x = BasicSolution(s, out.basis, out.x, options);
   } else if (out.status == 2) {
     if (double* ray = model.unboundedRay()) {  // new[]-allocated, ours to delete
       out.ray = Eigen::Map<const VectorXd>(ray, n);
@@ -338,12 +358,13 @@ ClpVerdict Classify(const ScaledLp& s, const VectorXd& cost, const ClpOutcome& o
   }
 }
 
-// A ray d >= 0 with A d = 0 and cost^T d < 0 (each to tolerance, for d scaled to max |d_j| = 1)
-// proves unboundedness once the LP is known to be feasible.
+// A ray d >= 0 with A d = 0 and cost^T d < 0 (each to tolerance, for d scaled to sum |d_j| = 1,
+// the normalisation the enumeration backend uses) proves unboundedness once the LP is known to
+// be feasible.
 bool IsImprovingRay(const ScaledLp& s, const VectorXd& cost, const VectorXd& ray,
                     const LpOptions& options) {
   if (ray.size() != s.A.cols() || !ray.allFinite()) return false;
-  const double size = ray.cwiseAbs().maxCoeff();
+  const double size = ray.cwiseAbs().sum();
   if (size == 0.0) return false;
   const VectorXd d = ray / size;
   return d.minCoeff() >= -options.feasibility_tol &&

@@ -37,7 +37,7 @@ std::optional<Eigen::Vector3d> LaziestMotion(const Eigen::Matrix3Xd& W, const Ei
   lp.A_eq(n, 6 + n) = 1.0;
   lp.b_eq.resize(n + 1);
   lp.b_eq.head(n) = v;
-  lp.b_eq(n) = best + 1e-9 * (1.0 + std::abs(best));
+  lp.b_eq(n) = best + 1e-12 * (1.0 + std::abs(best));
   lp.cost = Eigen::VectorXd::Zero(6 + n + 1);
   lp.cost.head(6) << 1, 1, length_scale, 1, 1, length_scale;
   const LpResult r = SolveLp(lp, backend);
@@ -76,9 +76,12 @@ ObjectMotion SolveObjectMotion(const Eigen::Matrix3Xd& W, const geometry::Vec2& 
       }
       motion.status = MotionStatus::kStable;
       motion.nu = *nu;
+      // Tight under nu, or carrying force (complementary slackness: c_i > 0 forces tightness).
       const Eigen::VectorXd slack = W.transpose() * motion.nu - normal_velocity;
-      const double tol = 1e-9 * (1.0 + normal_velocity.cwiseAbs().maxCoeff() + motion.nu.norm());
-      for (int i = 0; i < W.cols(); ++i) (slack(i) <= tol ? motion.maintained : motion.broken).push_back(i);
+      const double tol = 1e-8 * (1.0 + normal_velocity.cwiseAbs().maxCoeff() + motion.nu.norm());
+      const double force_tol = 1e-9 * (1.0 + motion.c.cwiseAbs().maxCoeff());
+      for (int i = 0; i < W.cols(); ++i)
+        (slack(i) <= tol || motion.c(i) > force_tol ? motion.maintained : motion.broken).push_back(i);
       break;
     }
     case LpStatus::kInfeasible: motion.status = MotionStatus::kLosesStability; break;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "regrasp/contact/contact_finder.h"
 #include "regrasp/geometry/check.h"
 #include "regrasp/mechanics/wrench.h"
 
@@ -73,6 +74,10 @@ Eigen::VectorXd Gaps(const PoseProblem& p, const std::vector<Pose2>& X_WH, const
   return gaps;
 }
 
+// Newton's answer may penetrate by this much (relative to the object's size) before SolvePose
+// hands the problem to Ipopt.
+constexpr double kPenetrationTol = 1e-9;
+
 // Singular values below this fraction of the largest are neutral directions (no correction).
 constexpr double kNeutralRatio = 1e-9;
 
@@ -97,6 +102,7 @@ PoseResult SolvePoseNewton(const PoseProblem& p) {
   bool degenerate = false;
   double worst_ratio = 1.0;
   for (int it = 0; it <= p.max_iterations; ++it) {
+    degenerate = false;  // judged on the last iteration's Jacobian
     r.iterations = it;
     r.residual = gaps.cwiseAbs().maxCoeff();
     if (r.residual <= p.residual_tol) {
@@ -117,7 +123,7 @@ PoseResult SolvePoseNewton(const PoseProblem& p) {
       const double ratio = sv(0) > 0.0 ? sv(k) / sv(0) : 0.0;
       worst_ratio = std::min(worst_ratio, ratio);
       if (ratio < kNeutralRatio) {
-        degenerate = degenerate || (ratio > 0.0 && p.maintained.size() >= 3);
+        degenerate = degenerate || p.maintained.size() >= 3;
         continue;
       }
       step += svd.matrixV().col(k) * (rhs(k) / sv(k));
@@ -160,8 +166,17 @@ PoseResult SolvePose(const PoseProblem& p) {
   std::string newton_reason;
   {
     PoseResult r = SolvePoseNewton(p);
-    if (r.status == PoseStatus::kSolved) return r;
-    newton_reason = "newton: " + r.message;
+    if (r.status == PoseStatus::kSolved) {
+      // Newton keeps only the maintained contacts; anything else it pushes into hands it over.
+      const std::vector<Pose2> X_WH = p.hand->PolygonPoses(p.joints_rad);
+      const double penetration = contact::MaxPenetration(*p.object, r.X_WO, p.hand->polygons(), X_WH);
+      if (penetration <= kPenetrationTol * std::max(1.0, p.object->BoundingRadius())) return r;
+      std::ostringstream out;
+      out << "newton's pose penetrates a feature it does not keep by " << penetration;
+      newton_reason = "newton: " + out.str();
+    } else {
+      newton_reason = "newton: " + r.message;
+    }
   }
   PoseResult r = SolvePoseIpopt(p);
   if (r.status != PoseStatus::kSolved)

@@ -58,7 +58,7 @@ struct PlacementResult {
 ///    base, toward the other limit, and stops where the finger first touches the object. The
 ///    sweep advances conservatively (each step is the finger-object distance divided by the
 ///    finger's reach, so no point of the finger can pass through the object; at least 1/100000
-///    of the range), then bisects on the separating-axis value to 1e-12 rad, keeping the side
+///    of the range), then bisects on the separating-axis value to adjacent doubles, keeping the side
 ///    where finger and object do not overlap.
 /// `contact_epsilon` (> 0): the finger must end closer than this to the object (checked).
 /// Fingers are placed independently; collisions between hand polygons are not considered (as in

@@ -13,7 +13,8 @@
 // increment: among the motions that attain the optimal potential-energy rate, the one with the
 // smallest |nu|_1 (theta weighted by length_scale) — the object does not move where nothing
 // makes it. A contact is maintained where its non-penetration constraint is tight,
-// W_i^T nu = (J_n qdot)_i, and breaks where it is slack.
+// W_i^T nu = (J_n qdot)_i, or where it carries force (c_i > 0, which by complementary
+// slackness makes it tight), and breaks where it is slack.
 #pragma once
 
 #include <Eigen/Core>

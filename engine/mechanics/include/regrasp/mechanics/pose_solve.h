@@ -7,9 +7,10 @@
 //           thesis' 3x3 Newton iteration; with more (consistent) or fewer contacts each step is
 //           the least-squares step of smallest norm, so directions no contact constrains (a
 //           frictionless slide) do not move. Converged when max |gap_i| <= residual_tol.
-//           kIllConditioned when a direction was nearly but not exactly unconstrained (singular
-//           value ratio below 1e-9; the failure the thesis reports in §5.2) and the gaps did not
-//           close; kNoConvergence when the contacts cannot all be kept.
+//           kIllConditioned when three or more contacts leave a direction (nearly) unconstrained
+//           (singular value ratio below 1e-9 on the last iteration; the failure the thesis
+//           reports in §5.2) and the gaps did not close; kNoConvergence when the contacts
+//           cannot all be kept.
 //  kIpopt   the object pose as the minimum of its potential energy U = -g_ext . p_WOo under
 //           non-penetration gap_j >= 0 for every nearby feature pair j (every object-vertex /
 //           hand-edge and hand-vertex / object-edge pair within `search_radius` at the guess
@@ -47,7 +48,7 @@ struct PoseProblem {
   /// Feature pairs closer than this at the guess enter the Ipopt problem (scene length unit).
   double search_radius = 1.0;
   /// Convergence: largest |gap| of the maintained contacts (scene length unit).
-  double residual_tol = 1e-12;
+  double residual_tol = 1e-11;
   int max_iterations = 50;
 };
 
@@ -62,7 +63,7 @@ struct PoseResult {
   PoseSolver solver = PoseSolver::kNewton;
   geometry::Pose2 X_WO;
   /// Largest |gap| over the maintained contacts (Newton) or largest constraint violation over
-  /// the active pairs (Ipopt), scene length unit.
+  /// all candidate pairs (Ipopt), scene length unit.
   double residual = 0.0;
   int iterations = 0;
   /// Ipopt only: the feature pairs with positive multipliers, with their multipliers (the
@@ -75,7 +76,8 @@ struct PoseResult {
 
 [[nodiscard]] PoseResult SolvePoseNewton(const PoseProblem& problem);
 [[nodiscard]] PoseResult SolvePoseIpopt(const PoseProblem& problem);
-/// Newton, and Ipopt when Newton fails.
+/// Newton, and Ipopt when Newton fails or its pose penetrates a feature pair it does not keep
+/// (deeper than 1e-9 times the object's size).
 [[nodiscard]] PoseResult SolvePose(const PoseProblem& problem);
 
 /// Signed gap of a contact's features at the given poses (positive: apart), and its gradient
