@@ -132,10 +132,9 @@ double PoseDifference(const Pose2& a, const Pose2& b) {
 // The object-motion LP (thesis §4.4) by enumerating bases, as a reference for choosing the three
 // maintained contacts: maximise Jq . c subject to W c + g = 0, c >= 0. Returns the optimal basis
 // (three column indices), or nullopt when infeasible or unbounded (a ray d >= 0, W d = 0,
-// Jq . d > 0 exists among the 4-column supports, which carry every extreme ray). Used instead
-// of SolveObjectMotion's `maintained` to pick the contacts, because that set comes from a
-// relaxed second LP and can drop a contact the object in fact follows (a retreating finger);
-// where SolveObjectMotion agrees, the tests below say so.
+// Jq . d > 0 exists among the 4-column supports, which carry every extreme ray). An
+// independent second answer for the contacts to maintain; the tests below check that
+// SolveObjectMotion keeps the same force-carrying contacts.
 std::optional<std::vector<int>> ReferenceMotionLp(const Eigen::Matrix3Xd& W, const Vec2& g,
                                                   const Eigen::VectorXd& Jq) {
   const int k = static_cast<int>(W.cols());
@@ -605,8 +604,8 @@ TEST(PoseSolveGraspTest, NewtonKeepsFourConsistentContacts) {
 }
 
 // Hand turned 15 deg, the right finger retreats 0.2 deg: the object slides after it on the palm.
-// The reference LP keeps palm vertices 1, 2 and the right finger (SolveObjectMotion's maintained
-// set drops the finger here, see ReferenceMotionLp); Newton and Ipopt agree.
+// The reference LP keeps palm vertices 1, 2 and the right finger, and so does SolveObjectMotion
+// (the finger carries force, so it is maintained though it retreats); Newton and Ipopt agree.
 TEST(PoseSolveGraspTest, HeptagonFollowsARetreatingFinger) {
   const PlacedGrasp& g = Heptagon();
   const std::vector<double> dq{-DegToRad(0.2), 0.0};
@@ -615,6 +614,13 @@ TEST(PoseSolveGraspTest, HeptagonFollowsARetreatingFinger) {
   EXPECT_EQ(FeatureList(*maintained),
             FeatureList({Pair(0, ContactKind::kVertexEdge, 1, 2), Pair(0, ContactKind::kVertexEdge, 2, 2),
                          Pair(1, ContactKind::kVertexEdge, 4, 2)}));
+  const ObjectMotion lp = SolveObjectMotion(
+      WrenchMatrix(g.contacts, g.state.X_WO.translation()), kTilted,
+      NormalJacobian(g.hand, g.state.joints_rad, g.contacts) * Eigen::Vector2d(dq[0], dq[1]), LpBackend::kClp, 22.0);
+  ASSERT_EQ(lp.status, MotionStatus::kStable);
+  std::vector<Contact> by_motion;
+  for (int i : lp.maintained) by_motion.push_back(g.contacts[i]);
+  EXPECT_EQ(FeatureList(by_motion), FeatureList(*maintained));
   const std::vector<double> joints{g.state.joints_rad[0] + dq[0], g.state.joints_rad[1]};
   ExpectBackendsAgree(Problem(g.hand, g.object, joints, g.state.X_WO, *maintained, kTilted));
 }
@@ -720,6 +726,16 @@ TEST(PoseSolveGraspTest, RandomIncrementsBackendsAgree) {
     ASSERT_EQ(ipopt.status, PoseStatus::kSolved);
     EXPECT_LE(PoseDifference(newton.X_WO, ipopt.X_WO), 1e-8);
     EXPECT_EQ(FeatureList(ipopt.active), FeatureList(p.maintained));
+    // The engine's object-motion LP maintains the same contacts: every one that carries force,
+    // plus only contacts the object stays on with zero force (tight, c = 0).
+    const ObjectMotion om = SolveObjectMotion(WrenchMatrix(g.contacts, g.state.X_WO.translation()), gravity, Jq,
+                                              LpBackend::kClp, g.object.BoundingRadius());
+    ASSERT_EQ(om.status, MotionStatus::kStable);
+    std::vector<Contact> kept;
+    for (int i : om.maintained) {
+      if (om.c(i) > 1e-9) kept.push_back(g.contacts[i]);
+    }
+    EXPECT_EQ(FeatureList(kept), FeatureList(p.maintained));
   }
   // Enough of each kind of case to mean something (the split is fixed by the seed).
   EXPECT_GE(ipopt_solved, 80);

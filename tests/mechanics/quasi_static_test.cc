@@ -65,6 +65,28 @@ TEST(MoveFingersTest, PushSlidesObjectAlongPalm) {
   EXPECT_LT(closest, 1e-9);
 }
 
+// The pose solves are accurate to ~1e-11, so a contact epsilon of 1e-6 (the thesis could not go
+// below 1e-4) still finds every contact along the push: the same motion as with 0.05.
+TEST(MoveFingersTest, TinyContactEpsilonStillFindsContacts) {
+  Heptagon h;
+  const contact::ContactFinder fine(h.object, h.hand.polygons(), contact::ContactOptions{1e-6});
+  const std::vector<double> target = {DegToRad(105.0), DegToRad(63.0)};
+  const MotionResult coarse = MoveFingers(h.hand, h.finder, {0, -1}, h.start, target);
+  const MotionResult r = MoveFingers(h.hand, fine, {0, -1}, h.start, target);
+  ASSERT_EQ(r.outcome, MotionOutcome::kReached) << r.message;
+  EXPECT_LT(r.max_residual, 1e-9);
+  EXPECT_NEAR(r.state.X_WO.translation().x, coarse.state.X_WO.translation().x, 1e-9);
+  const auto contacts = fine.Find(r.state.X_WO, h.hand.PolygonPoses(r.state.joints_rad));
+  int palm = 0, left = 0;
+  for (const auto& c : contacts) {
+    palm += c.hand_polygon == 0;
+    left += c.hand_polygon == 2;
+    EXPECT_LT(std::abs(c.gap), 1e-9);
+  }
+  EXPECT_EQ(palm, 2);
+  EXPECT_EQ(left, 1);
+}
+
 // Both fingers closing on a form-closure grasp: the first increment is inadmissible and the
 // state stays the start.
 TEST(MoveFingersTest, SqueezingIsInadmissible) {

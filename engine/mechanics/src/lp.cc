@@ -3,7 +3,6 @@
 #include <coin/ClpSimplex.hpp>
 #include <coin/CoinFinite.hpp>
 #include <coin/CoinMessageHandler.hpp>
-#include <coin/CoinPackedMatrix.hpp>
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -99,8 +98,22 @@ LpResult Optimal(LpBackend backend, const LinearProgram& lp, VectorXd x, std::ve
   return r;
 }
 
-double MaxResidual(const MatrixXd& A, const VectorXd& b, const VectorXd& x) {
-  return A.rows() == 0 ? 0.0 : (A * x - b).cwiseAbs().maxCoeff();
+// Rounding allowance of a computed dot product: a few ulps of the sum of |terms|.
+constexpr double kRoundingUlps = 64.0 * std::numeric_limits<double>::epsilon();
+
+// |A_i x - b_i| <= tol for every row, up to the rounding of computing A_i x - b_i (which
+// matters only when x or the duals are huge).
+bool SatisfiesRows(const MatrixXd& A, const VectorXd& b, const VectorXd& x, double tol) {
+  if (A.rows() == 0) return true;
+  if (!x.allFinite()) return false;
+  const VectorXd residual = (A * x - b).cwiseAbs();
+  const VectorXd magnitude = A.cwiseAbs() * x.cwiseAbs() + b.cwiseAbs();
+  return (residual.array() <= tol + kRoundingUlps * magnitude.array()).all();
+}
+
+// x >= 0 and A x = b, both to tol.
+bool IsFeasible(const MatrixXd& A, const VectorXd& b, const VectorXd& x, double tol) {
+  return x.size() == A.cols() && SatisfiesRows(A, b, x, tol) && (x.size() == 0 || x.minCoeff() >= -tol);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -187,7 +200,7 @@ Vertex CheapestVertex(const MatrixXd& A, const VectorXd& b, const VectorXd& cost
       if (x_b.minCoeff() < -feasibility_tol) continue;
       for (int k = 0; k < r; ++k) x(cols[k]) = x_b(k);
     }
-    if (MaxResidual(A, b, x) > feasibility_tol) continue;
+    if (!SatisfiesRows(A, b, x, feasibility_tol)) continue;
     ClampTinyNegatives(x);
     const double c = cost.dot(x);
     if (!best.found || c < best.cost - tie_tol * (1.0 + std::abs(best.cost))) {
@@ -263,9 +276,7 @@ VectorXd BasicSolution(const ScaledLp& s, const std::vector<int>& basis, const V
     const VectorXd x_b = B.colPivHouseholderQr().solve(s.b);
     for (size_t k = 0; k < basis.size(); ++k) x(basis[k]) = x_b(static_cast<Eigen::Index>(k));
   }
-  const bool feasible = x.allFinite() && MaxResidual(s.A, s.b, x) <= options.feasibility_tol &&
-                        x.minCoeff() >= -options.feasibility_tol;
-  return feasible ? x : clp_x;
+  return IsFeasible(s.A, s.b, x, options.feasibility_tol) ? x : clp_x;
 }
 
 // One fresh model per call: Clp keeps all its state in the model, so concurrent calls are safe.
@@ -346,10 +357,14 @@ ClpVerdict Classify(const ScaledLp& s, const VectorXd& cost, const ClpOutcome& o
   switch (o.status) {
     case 0: {
       // Clp's checks are on its internal, perturbed problem; hold its answer to ours.
-      const bool primal_ok = MaxResidual(s.A, s.b, o.x) <= options.feasibility_tol &&
-                             o.x.minCoeff() >= -options.feasibility_tol;
+      const bool primal_ok = IsFeasible(s.A, s.b, o.x, options.feasibility_tol);
+      // Reduced costs c - A^T y >= 0 (y: Clp's row duals; for a minimisation Clp's d = c - A^T y).
       const VectorXd reduced_costs = cost - s.A.transpose() * o.row_duals;
-      const bool dual_ok = reduced_costs.minCoeff() >= -options.optimality_tol;
+      const VectorXd magnitude = cost.cwiseAbs() + s.A.cwiseAbs().transpose() * o.row_duals.cwiseAbs();
+      const bool dual_ok = o.row_duals.allFinite() &&
+                           (reduced_costs.array() >=
+                            -options.optimality_tol - kRoundingUlps * magnitude.array())
+                               .all();
       return primal_ok && dual_ok ? ClpVerdict::kOptimal : ClpVerdict::kInconclusive;
     }
     case 1: return ClpVerdict::kInfeasible;
@@ -367,8 +382,7 @@ bool IsImprovingRay(const ScaledLp& s, const VectorXd& cost, const VectorXd& ray
   const double size = ray.cwiseAbs().sum();
   if (size == 0.0) return false;
   const VectorXd d = ray / size;
-  return d.minCoeff() >= -options.feasibility_tol &&
-         (s.A * d).cwiseAbs().maxCoeff() <= options.feasibility_tol &&
+  return IsFeasible(s.A, VectorXd::Zero(s.A.rows()), d, options.feasibility_tol) &&
          cost.dot(d) < -options.optimality_tol;
 }
 
