@@ -43,7 +43,7 @@ regrasp_test_binary(planner_tests
   SOURCES
     planner/scene_test.cc
     planner/inspect_test.cc
-  DEPS regrasp::planner)
+  DEPS regrasp::planner regrasp::io)
 
 regrasp_test_binary(io_tests
   SOURCES

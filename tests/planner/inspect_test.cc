@@ -5,7 +5,11 @@
 #include <cmath>
 #include <regex>
 
+#include <filesystem>
+
+#include "regrasp/contact/contact_finder.h"
 #include "regrasp/geometry/check.h"
+#include "regrasp/io/scene_file.h"
 
 namespace regrasp::planner {
 namespace {
@@ -65,6 +69,41 @@ TEST(InspectTest, HeptagonGrasps) {
       << r.goal.cf.ToString();
   // The regular heptagon's resting height is its inradius, 22 cos(pi/7).
   EXPECT_NEAR(r.start.state.X_WO.translation().y, 22.0 * std::cos(geometry::kPi / 7), 1e-12);
+}
+
+// Every shipped scene: both grasps have each finger touching (some link within 1e-9 of the
+// object), nothing penetrating deeper than 1e-9 (far below epsilon), at least three contacts,
+// every contact's gap within epsilon, and the resting edge on the palm.
+TEST(InspectTest, EveryShippedSceneGraspsTouchWithoutPenetration) {
+  int scenes = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(std::string(REGRASP_SOURCE_DIR) + "/scenes")) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++scenes;
+    const Scene scene = io::LoadSceneFile(entry.path());
+    const geometry::Hand hand(scene.hand);
+    const geometry::ConvexPolygon object(scene.object);
+    const InspectReport r = InspectScene(scene);
+    for (const auto* g : {&r.start, &r.goal}) {
+      SCOPED_TRACE(entry.path().filename().string() + (g == &r.start ? " start" : " goal"));
+      EXPECT_LE(g->max_penetration, 1e-9);
+      EXPECT_GE(g->contacts.size(), 3u);
+      const auto X_WH = hand.PolygonPoses(g->state.joints_rad);
+      const auto object_W = object.Transformed(g->state.X_WO);
+      for (int f = 0; f < hand.num_fingers(); ++f) {
+        double d = 1e300;
+        for (std::size_t j = 0; j < scene.hand.fingers[f].links.size(); ++j) {
+          const int h = hand.PolygonIndex(f, static_cast<int>(j));
+          d = std::min(d, geometry::PolygonDistance(object_W, hand.polygon(h).Transformed(X_WH[h])));
+        }
+        EXPECT_LE(d, 1e-9) << "finger " << scene.hand.fingers[f].name;
+      }
+      for (const auto& c : g->contacts) EXPECT_LT(std::abs(c.gap), scene.planner.contact_epsilon);
+      const int edge = g == &r.start ? scene.start.palm_edge : scene.goal.palm_edge;
+      EXPECT_EQ(g->cf.ToString().rfind("P0:ee(e" + std::to_string(edge) + ")", 0), 0u) << g->cf.ToString();
+      EXPECT_TRUE(hand.WithinLimits(g->state.joints_rad));
+    }
+  }
+  EXPECT_GE(scenes, 6);
 }
 
 // A grasp that cannot be built is bad input naming `goal`.
