@@ -49,6 +49,7 @@ regrasp_test_binary(io_tests
   SOURCES
     io/scene_file_test.cc
     io/report_test.cc
+    io/plan_file_test.cc
   DEPS regrasp::io nlohmann_json::nlohmann_json)
 
 # Python checks run with the project virtualenv.
@@ -56,6 +57,7 @@ add_test(NAME layering COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/lay
          ${PROJECT_SOURCE_DIR})
 add_test(NAME cli_inspect COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli_test.py
          $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR})
+add_test(NAME plan_check_self_test COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/plan_check.py --self-test)
 
 # Benchmarks (run with `make bench`, never as a test).
 add_executable(regrasp-bench benchmarks/contact_finder_bench.cc benchmarks/mechanics_bench.cc)

@@ -1,4 +1,6 @@
 regrasp_layer(planner
   SOURCES
     src/inspect.cc
+    src/cf_tree.cc
+    src/planner.cc
   PUBLIC_DEPS regrasp::mechanics)

@@ -196,7 +196,9 @@ inline std::vector<LpCase> LpCatalogue() {
   // cost -2 < 0 (the problem is also dual infeasible: infeasible must win).
   add("PullWithSqueezeInfeasibleAndDualInfeasible",
       ObjectMotionLp(kBlockCentre,
-                     {{{-1.0, 1.0}, {1.0, 0.0}}, {{1.0, 1.0}, {-1.0, 0.0}}, {{0.0, 2.0}, {0.0, -1.0}}},
+                     {{{-1.0, 1.0}, {1.0, 0.0}},
+                      {{1.0, 1.0}, {-1.0, 0.0}},
+                      {{0.0, 2.0}, {0.0, -1.0}}},
                      kUnitGravity, Vec({-1.0, -1.0, -1.0})),
       kInfeasible);
   // The same squeeze pair on the palm block: W = [[0, 0, 1, -1], [1, 1, 0, 0], [-1, 1, 0, 0]]
@@ -266,7 +268,8 @@ inline std::vector<LpCase> LpCatalogue() {
   // n = (0, -1) about the centre (0, 1): moments 0.5 (1) - (-1)(0) = 0.5 and 0.5 (-1) - (1)(0) =
   // -0.5. W = [[0, 0], [1, -1], [0.5, -0.5]]: row 2 = 0.5 row 1.
   {
-    const std::vector<PlanarContact> contacts = {{{0.5, 0.0}, {0.0, 1.0}}, {{0.5, 2.0}, {0.0, -1.0}}};
+    const std::vector<PlanarContact> contacts = {{{0.5, 0.0}, {0.0, 1.0}},
+                                                 {{0.5, 2.0}, {0.0, -1.0}}};
     // Gravity through the centre needs moment 0 but 0.5 (c_1 - c_2) = 0.5 (c_1 - c_2 = 1): no.
     add("CollinearNormalsGravityInfeasible",
         ObjectMotionLp(kBlockCentre, contacts, kUnitGravity, Vec({1.0, 1.0})), kInfeasible);
@@ -307,10 +310,11 @@ inline std::vector<LpCase> LpCatalogue() {
         Vec({1.0, 0.0, 0.0}));
   }
   // Rows of zeros: all rows zero with b = 0 leaves min cost^T x over x >= 0.
-  add("AllRowsZeroNonNegativeCost", {Vec({1.0, 2.0}), Mat({{0.0, 0.0}, {0.0, 0.0}}), Vec({0.0, 0.0})},
-      kOptimal, 0.0, Vec({0.0, 0.0}));
-  add("AllRowsZeroNegativeCost", {Vec({1.0, -1.0}), Mat({{0.0, 0.0}, {0.0, 0.0}}), Vec({0.0, 0.0})},
-      kUnbounded);
+  add("AllRowsZeroNonNegativeCost",
+      {Vec({1.0, 2.0}), Mat({{0.0, 0.0}, {0.0, 0.0}}), Vec({0.0, 0.0})}, kOptimal, 0.0,
+      Vec({0.0, 0.0}));
+  add("AllRowsZeroNegativeCost",
+      {Vec({1.0, -1.0}), Mat({{0.0, 0.0}, {0.0, 0.0}}), Vec({0.0, 0.0})}, kUnbounded);
   // A zero row with b = 1e-300 (tiny but not zero): infeasible.
   add("ZeroRowTinyRightHandSide",
       {Vec({1.0}), Mat({{1.0}, {0.0}}), Vec({1.0, 1e-300})}, kInfeasible);

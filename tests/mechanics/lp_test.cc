@@ -12,6 +12,7 @@
 #include <string>
 #include <thread>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include "lp_catalogue.h"
@@ -217,8 +218,7 @@ TEST(LpBackendAgreementTest, Catalogue) {
   }
 }
 
-// Clp and enumeration agree on 2,000 seeded random 3-row LPs, and every optimum is valid; each
-// status occurs often enough for the comparison to mean something.
+// Clp and enumeration agree on 2,000 seeded random 3-row LPs, and every optimum is valid.
 TEST(LpBackendAgreementTest, TwoThousandSeededRandomLps) {
   constexpr std::uint64_t kSeed = 20240611;
   constexpr int kCount = 2000;
@@ -241,6 +241,7 @@ TEST(LpBackendAgreementTest, TwoThousandSeededRandomLps) {
     }
     if (::testing::Test::HasFailure()) break;  // one diagnosed LP beats 2,000 repeats
   }
+  // Each status occurs often enough for the comparison to mean something.
   EXPECT_GE(optimal, 400);
   EXPECT_GE(infeasible, 200);
   EXPECT_GE(unbounded, 200);
@@ -300,8 +301,30 @@ TEST_P(LpBackendTest, Silent) {
   EXPECT_EQ(err, "");
 }
 
-// A violation within feasibility_tol (after scaling) counts as feasible and is reported as
-// x = 0; one well beyond it is infeasible.
+// Scaling rows and cost by powers of two scales the objective and changes nothing else, bitwise.
+TEST_P(LpBackendTest, PowerOfTwoScalingIsExact) {
+  std::mt19937_64 rng(13);
+  for (int k = 0; k < 200; ++k) {
+    const LinearProgram lp = RandomLp(rng, static_cast<RandomKind>(k % kRandomKinds));
+    LinearProgram scaled = lp;
+    for (Eigen::Index i = 0; i < lp.A_eq.rows(); ++i) {
+      const double f = std::ldexp(1.0, UniformInt(rng, -40, 40));
+      scaled.A_eq.row(i) *= f;
+      scaled.b_eq(i) *= f;
+    }
+    const double g = std::ldexp(1.0, UniformInt(rng, -40, 40));
+    scaled.cost *= g;
+    const LpResult a = SolveLp(lp, GetParam());
+    const LpResult b = SolveLp(scaled, GetParam());
+    ASSERT_EQ(a.status, b.status) << "random " << k;
+    EXPECT_TRUE(SameBits(g * a.objective, b.objective)) << "random " << k;
+    EXPECT_EQ(a.basis, b.basis) << "random " << k;
+    ASSERT_EQ(a.x.size(), b.x.size());
+    for (Eigen::Index j = 0; j < a.x.size(); ++j) EXPECT_TRUE(SameBits(a.x(j), b.x(j)));
+  }
+}
+
+// A violation within feasibility_tol counts as feasible (reported x = 0); 1e-6 is infeasible.
 TEST_P(LpBackendTest, FeasibilityTolerance) {
   const LpResult within = SolveLp({Vec({1.0}), Mat({{1.0}}), Vec({-1e-12})}, GetParam());
   ASSERT_EQ(within.status, LpStatus::kOptimal) << within.message;
@@ -311,16 +334,14 @@ TEST_P(LpBackendTest, FeasibilityTolerance) {
   EXPECT_EQ(beyond.status, LpStatus::kInfeasible);
 }
 
-// The tolerance is relative to the row's largest entry: the same LP in units 1e8 times larger
-// has the same answer.
+// The tolerance is relative to the row's scale: 1e8 x = -1e-4 is within it, so x = 0.
 TEST_P(LpBackendTest, ToleranceIsRelativeToRowScale) {
   const LpResult r = SolveLp({Vec({1.0}), Mat({{1e8}}), Vec({-1e-4})}, GetParam());
   ASSERT_EQ(r.status, LpStatus::kOptimal) << r.message;
   EXPECT_EQ(r.x(0), 0.0);
 }
 
-// The enumeration backend refuses more than max_enumeration_columns columns with kFailed and a
-// message naming the limit; Clp solves the same LP.
+// Enumeration refuses more than max_enumeration_columns columns (kFailed); Clp solves the LP.
 TEST_P(LpBackendTest, EnumerationColumnLimit) {
   // The palm block with its right contact copied 16 times: c_left = 0.5 and the copies share
   // 0.5; cost 1 each: objective 1.
@@ -392,6 +413,25 @@ INSTANTIATE_TEST_SUITE_P(Lp, LpBackendTest, ::testing::ValuesIn(kBackends),
                          [](const ::testing::TestParamInfo<LpBackend>& info) {
                            return std::string(ToString(info.param));
                          });
+
+// Enumeration breaks ties (degenerate vertex, duplicates, 1e-10 near-tie) by smallest basis.
+TEST(LpEnumerationTest, BreaksTiesByLexicographicallySmallestBasis) {
+  const std::vector<std::pair<std::string, std::vector<int>>> expected = {
+      {"DuplicateColumnsTie", {0, 1}},                // {0, 1} and {0, 2}: cost 1
+      {"ConcurrentNormalsDegenerateVertex", {0, 1}},  // {0, 1} and {0, 2}: x = (1, 0, 0)
+      {"NearlyParallelColumnsTie", {0, 1}},           // {0, 1} and {0, 2}: cost -1
+      {"BlockOnPalmSqueezedMinForce", {0, 1, 2}},     // {0, 1, 2} and {0, 1, 3}: x = (.5, .5, 0, 0)
+  };
+  for (const auto& [name, basis] : expected) {
+    SCOPED_TRACE(name);
+    const auto it = std::find_if(Catalogue().begin(), Catalogue().end(),
+                                 [&](const LpCase& c) { return c.name == name; });
+    ASSERT_NE(it, Catalogue().end());
+    const LpResult r = SolveLp(it->lp, LpBackend::kEnumeration);
+    ASSERT_EQ(r.status, LpStatus::kOptimal);
+    EXPECT_EQ(r.basis, basis);
+  }
+}
 
 // Statuses and backends have stable names (they appear in reports).
 TEST(LpToStringTest, Names) {

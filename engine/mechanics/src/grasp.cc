@@ -67,6 +67,64 @@ double FingerReach(const geometry::Hand& hand, int finger, std::span<const doubl
 
 }  // namespace
 
+CloseResult CloseFinger(const geometry::Hand& hand, const ConvexPolygon& object, const Pose2& X_WO,
+                        std::vector<double> joints, int f, double open, double closed) {
+  REGRASP_DEMAND(0 <= f && f < hand.num_fingers());
+  const int j0 = hand.FirstJoint(f);
+  const std::vector<Vec2> object_W = object.Transformed(X_WO);
+  const double dir = closed >= open ? 1.0 : -1.0;
+  auto separation_at = [&](double angle) {
+    joints[j0] = angle;
+    return FingerSeparation(hand, f, joints, object_W);
+  };
+  CloseResult result;
+  if (separation_at(open) <= 0.0) {
+    result.status = CloseStatus::kOverlapsAtOpen;
+    return result;
+  }
+  joints[j0] = open;
+  const double reach = std::max(FingerReach(hand, f, joints), 1e-300);
+  // Conservative advancement: no point of the finger moves more than reach * |step|, so a step
+  // of distance / reach cannot pass through the object. A floor on the step bounds the work
+  // for fingers that pass close by without touching.
+  const double floor_step = std::max(std::abs(closed - open) / kMaxSamples, 1e-300);
+  const double touch_tol = kTouchTol * (1.0 + reach);
+  double lo = open;
+  double hi = open;
+  bool touched = false;
+  while (dir * (closed - lo) > 0.0) {
+    joints[j0] = lo;
+    const double d = FingerDistance(hand, f, joints, object_W);
+    if (d <= touch_tol) {
+      hi = lo;
+      touched = true;
+      break;
+    }
+    hi = lo + dir * std::max(d / reach, floor_step);
+    if (dir * (hi - closed) > 0.0) hi = closed;
+    if (separation_at(hi) <= 0.0) {
+      touched = true;
+      break;
+    }
+    lo = hi;
+  }
+  if (!touched) {
+    result.status = CloseStatus::kNoTouch;
+    return result;
+  }
+  // Bisection on the separating-axis value down to adjacent doubles; `lo` stays on the side
+  // where they are apart.
+  for (int it = 0; it < 200; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    if (mid == lo || mid == hi) break;
+    if (separation_at(mid) > 0.0) lo = mid;
+    else hi = mid;
+  }
+  result.status = CloseStatus::kTouched;
+  result.angle_rad = lo;
+  return result;
+}
+
 int PalmTopEdge(const ConvexPolygon& palm) {
   for (int i = 0; i < palm.size(); ++i) {
     const Vec2 n = palm.OutwardNormal(i);
@@ -130,60 +188,24 @@ PlacementResult PlaceGrasp(const geometry::Hand& hand, const ConvexPolygon& obje
     const bool from_lower = to_lower >= to_upper;
     const double open = from_lower ? finger.lower_rad : finger.upper_rad;
     const double closed = from_lower ? finger.upper_rad : finger.lower_rad;
-    const double dir = from_lower ? 1.0 : -1.0;
 
-    auto separation_at = [&](double angle) {
-      joints[j0] = angle;
-      return FingerSeparation(hand, f, joints, object_W);
-    };
-    if (separation_at(open) <= 0.0) {
+    const CloseResult closed_on =
+        CloseFinger(hand, object, result.state.X_WO, joints, f, open, closed);
+    if (closed_on.status == CloseStatus::kOverlapsAtOpen) {
       result.status = PlacementStatus::kFingerOverlapsAtOpen;
       result.finger = f;
       result.message = "finger '" + finger.name + "' already overlaps the object at the limit it "
                        "closes from (" + Deg(open) + " deg)";
       return result;
     }
-    joints[j0] = open;
-    const double reach = std::max(FingerReach(hand, f, joints), 1e-300);
-    // Conservative advancement: no point of the finger moves more than reach * |step|, so a step
-    // of distance / reach cannot pass through the object. A floor on the step bounds the work
-    // for fingers that pass close by without touching.
-    const double floor_step = std::abs(closed - open) / kMaxSamples;
-    const double touch_tol = kTouchTol * (1.0 + reach);
-    double lo = open;
-    double hi = open;
-    bool touched = false;
-    while (dir * (closed - lo) > 0.0) {
-      joints[j0] = lo;
-      const double d = FingerDistance(hand, f, joints, object_W);
-      if (d <= touch_tol) {
-        hi = lo;
-        touched = true;
-        break;
-      }
-      hi = lo + dir * std::max(d / reach, floor_step);
-      if (dir * (hi - closed) > 0.0) hi = closed;
-      if (separation_at(hi) <= 0.0) {
-        touched = true;
-        break;
-      }
-      lo = hi;
-    }
-    if (!touched) {
+    if (closed_on.status == CloseStatus::kNoTouch) {
       result.status = PlacementStatus::kFingerCannotReach;
       result.finger = f;
       result.message = "finger '" + finger.name + "' cannot reach the object: joint 0 swept " +
                        Deg(open) + " to " + Deg(closed) + " deg without touching it";
       return result;
     }
-    // Bisection on the separating-axis value down to adjacent doubles; `lo` stays on the side
-    // where they are apart.
-    for (int it = 0; it < 200; ++it) {
-      const double mid = 0.5 * (lo + hi);
-      if (mid == lo || mid == hi) break;
-      if (separation_at(mid) > 0.0) lo = mid;
-      else hi = mid;
-    }
+    const double lo = closed_on.angle_rad;
     joints[j0] = lo;
     REGRASP_DEMAND_MSG(FingerDistance(hand, f, joints, object_W) < contact_epsilon,
                        "finger '" + finger.name + "' placed but not within contact epsilon");

@@ -113,7 +113,8 @@ bool SatisfiesRows(const MatrixXd& A, const VectorXd& b, const VectorXd& x, doub
 
 // x >= 0 and A x = b, both to tol.
 bool IsFeasible(const MatrixXd& A, const VectorXd& b, const VectorXd& x, double tol) {
-  return x.size() == A.cols() && SatisfiesRows(A, b, x, tol) && (x.size() == 0 || x.minCoeff() >= -tol);
+  return x.size() == A.cols() && SatisfiesRows(A, b, x, tol) &&
+         (x.size() == 0 || x.minCoeff() >= -tol);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -241,7 +242,9 @@ LpResult SolveByEnumeration(const LinearProgram& lp, const ScaledLp& s, const Lp
 }
 
 // ---------------------------------------------------------------------------------------------
-// kClp: Clp's primal simplex on the scaled problem.
+// kClp: Clp's primal simplex on the scaled problem. Every verdict is either checked here (x
+// feasible with reduced costs >= 0; an improving ray) or confirmed by a second run (a phase-1
+// feasibility solve; the dual simplex), because primal() alone is wrong on rare inputs.
 
 // Clp writes through its message handler; this one never prints, whatever the log level.
 class SilentMessageHandler final : public CoinMessageHandler {
@@ -272,7 +275,8 @@ VectorXd BasicSolution(const ScaledLp& s, const std::vector<int>& basis, const V
   VectorXd x = VectorXd::Zero(s.A.cols());
   if (!basis.empty()) {
     MatrixXd B(s.A.rows(), static_cast<Eigen::Index>(basis.size()));
-    for (size_t k = 0; k < basis.size(); ++k) B.col(static_cast<Eigen::Index>(k)) = s.A.col(basis[k]);
+    for (size_t k = 0; k < basis.size(); ++k)
+      B.col(static_cast<Eigen::Index>(k)) = s.A.col(basis[k]);
     const VectorXd x_b = B.colPivHouseholderQr().solve(s.b);
     for (size_t k = 0; k < basis.size(); ++k) x(basis[k]) = x_b(static_cast<Eigen::Index>(k));
   }
@@ -360,7 +364,8 @@ ClpVerdict Classify(const ScaledLp& s, const VectorXd& cost, const ClpOutcome& o
       const bool primal_ok = IsFeasible(s.A, s.b, o.x, options.feasibility_tol);
       // Reduced costs c - A^T y >= 0 (y: Clp's row duals; for a minimisation Clp's d = c - A^T y).
       const VectorXd reduced_costs = cost - s.A.transpose() * o.row_duals;
-      const VectorXd magnitude = cost.cwiseAbs() + s.A.cwiseAbs().transpose() * o.row_duals.cwiseAbs();
+      const VectorXd magnitude =
+          cost.cwiseAbs() + s.A.cwiseAbs().transpose() * o.row_duals.cwiseAbs();
       const bool dual_ok = o.row_duals.allFinite() &&
                            (reduced_costs.array() >=
                             -options.optimality_tol - kRoundingUlps * magnitude.array())
@@ -412,7 +417,8 @@ LpResult SolveByClp(const LinearProgram& lp, const ScaledLp& s, const LpOptions&
   const int n = static_cast<int>(s.A.cols());
   if (s.A.rows() == 0) {
     // No constraint is left: x = 0 is optimal unless some column has negative cost.
-    if (s.cost.minCoeff() < -options.optimality_tol) return WithStatus(kBackend, LpStatus::kUnbounded);
+    if (s.cost.minCoeff() < -options.optimality_tol)
+      return WithStatus(kBackend, LpStatus::kUnbounded);
     return Optimal(kBackend, lp, VectorXd::Zero(n), {});
   }
   auto failed = [&](const std::string& why, const std::string& history) {
@@ -439,7 +445,8 @@ LpResult SolveByClp(const LinearProgram& lp, const ScaledLp& s, const LpOptions&
   }
   // Both claims turn on whether a feasible x exists: infeasible wins over dual infeasible.
   const Feasibility feasibility = Phase1(s, options, history);
-  if (feasibility == Feasibility::kUnknown) return failed("phase 1 did not decide feasibility", history);
+  if (feasibility == Feasibility::kUnknown)
+    return failed("phase 1 did not decide feasibility", history);
   if (feasibility == Feasibility::kInfeasible) return WithStatus(kBackend, LpStatus::kInfeasible);
   if (v == ClpVerdict::kDualInfeasible && IsImprovingRay(s, s.cost, o.ray, options))
     return WithStatus(kBackend, LpStatus::kUnbounded);

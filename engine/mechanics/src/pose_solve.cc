@@ -174,6 +174,11 @@ PoseResult SolvePose(const PoseProblem& p) {
       std::ostringstream out;
       out << "newton's pose penetrates a feature it does not keep by " << penetration;
       newton_reason = "newton: " + out.str();
+      if (!p.fallback_on_penetration) {
+        r.status = PoseStatus::kFailed;
+        r.message = newton_reason;
+        return r;
+      }
     } else {
       newton_reason = "newton: " + r.message;
     }

@@ -30,6 +30,94 @@ bool SameFeatures(const contact::Contact& a, const contact::Contact& b) {
 
 }  // namespace
 
+StepResult QuasiStaticStep(const geometry::Hand& hand, const contact::ContactFinder& finder,
+                           const geometry::Vec2& g_ext_W, const HandObjectState& from,
+                           std::span<const double> q_next_span, LpBackend backend,
+                           bool fallback_on_penetration) {
+  const int n = hand.num_joints();
+  REGRASP_DEMAND(static_cast<int>(q_next_span.size()) == n);
+  const std::vector<double> q_next(q_next_span.begin(), q_next_span.end());
+  StepResult result;
+  result.state = from;
+  if (!hand.WithinLimits(q_next)) {
+    result.outcome = MotionOutcome::kJointLimit;
+    result.message = "the joint angles leave the joint limits";
+    return result;
+  }
+  const double eps = finder.options().epsilon;
+  const std::vector<geometry::Pose2> X_WH = hand.PolygonPoses(from.joints_rad);
+  const std::vector<contact::Contact> contacts = finder.Find(from.X_WO, X_WH);
+  const Eigen::Matrix3Xd W = WrenchMatrix(contacts, from.X_WO.translation());
+  Eigen::VectorXd dq(n);
+  double largest = 0.0;
+  for (int k = 0; k < n; ++k) {
+    dq(k) = q_next[k] - from.joints_rad[k];
+    largest = std::max(largest, std::abs(dq(k)));
+  }
+  const Eigen::VectorXd normal_velocity = NormalJacobian(hand, from.joints_rad, contacts) * dq;
+  const ObjectMotion motion =
+      SolveObjectMotion(W, g_ext_W, normal_velocity, backend, finder.object().BoundingRadius());
+  if (motion.status == MotionStatus::kLosesStability) {
+    result.outcome = MotionOutcome::kLostStability;
+    result.message = "no non-negative contact forces balance g_ext (the object would fall)";
+    return result;
+  }
+  if (motion.status == MotionStatus::kInadmissible) {
+    result.outcome = MotionOutcome::kInadmissible;
+    result.message = "the fingers would have to penetrate the object (form closure)";
+    return result;
+  }
+  if (motion.status == MotionStatus::kFailed) {
+    result.outcome = MotionOutcome::kPoseFailed;
+    result.message = "object motion LP failed: " + motion.lp.message;
+    return result;
+  }
+  PoseProblem problem;
+  problem.hand = &hand;
+  problem.object = &finder.object();
+  problem.joints_rad = q_next;
+  // Predictor: the LP's first-order object motion; Newton corrects it.
+  problem.X_WO_guess = geometry::Pose2(from.X_WO.translation() + geometry::Vec2{motion.nu(0), motion.nu(1)},
+                                       from.X_WO.angle_rad() + motion.nu(2));
+  problem.g_ext_W = g_ext_W;
+  problem.fallback_on_penetration = fallback_on_penetration;
+  problem.search_radius = std::max(10.0 * eps, 4.0 * largest * finder.object().BoundingRadius());
+  for (int i : motion.maintained) problem.maintained.push_back(contacts[i]);
+  const PoseResult pose = SolvePose(problem);
+  result.solver = pose.solver;
+  result.residual = pose.residual;
+  if (pose.status == PoseStatus::kLostContact) {
+    result.outcome = MotionOutcome::kPoseFailed;
+    result.message = "the object is no longer held: " + pose.message;
+    return result;
+  }
+  if (pose.status != PoseStatus::kSolved) {
+    result.outcome = MotionOutcome::kPoseFailed;
+    result.message = "pose solve failed: " + pose.message;
+    return result;
+  }
+  // Check the new configuration before accepting it.
+  const std::vector<geometry::Pose2> X_WH_next = hand.PolygonPoses(q_next);
+  const double penetration = contact::MaxPenetration(finder.object(), pose.X_WO, finder.hand_polygons(), X_WH_next);
+  std::vector<contact::Contact> after = finder.Find(pose.X_WO, X_WH_next);
+  bool kept = true;
+  for (const auto& m : problem.maintained)
+    kept = kept && std::any_of(after.begin(), after.end(), [&](const auto& c) { return SameFeatures(c, m); });
+  if (penetration > eps || !kept) {
+    result.outcome = MotionOutcome::kPoseFailed;
+    std::ostringstream out;
+    out << "the solved pose " << (kept ? "" : "lost a maintained contact and ") << "penetrates by "
+        << penetration;
+    result.message = out.str();
+    return result;
+  }
+  result.outcome = MotionOutcome::kReached;
+  result.state.joints_rad = q_next;
+  result.state.X_WO = pose.X_WO;
+  result.contacts = std::move(after);
+  return result;
+}
+
 MotionResult MoveFingers(const geometry::Hand& hand, const contact::ContactFinder& finder,
                          const geometry::Vec2& g_ext_W, const HandObjectState& start,
                          std::span<const double> target, const MotionOptions& options) {
@@ -42,85 +130,25 @@ MotionResult MoveFingers(const geometry::Hand& hand, const contact::ContactFinde
     result.message = "the target joint angles are outside the joint limits";
     return result;
   }
-  const double eps = finder.options().epsilon;
   const int n = hand.num_joints();
   double span = 0.0;
   for (int k = 0; k < n; ++k) span = std::max(span, std::abs(target[k] - start.joints_rad[k]));
   const int increments = std::max(1, static_cast<int>(std::ceil(span / options.max_increment_rad)));
   REGRASP_DEMAND(increments <= options.max_steps);
-
   for (int step = 1; step <= increments; ++step) {
-    HandObjectState& s = result.state;
     // Joint angles on the straight line, computed from the start (no drift).
     std::vector<double> q_next(n);
     const double t = static_cast<double>(step) / increments;
     for (int k = 0; k < n; ++k) q_next[k] = start.joints_rad[k] + t * (target[k] - start.joints_rad[k]);
-
-    const std::vector<geometry::Pose2> X_WH = hand.PolygonPoses(s.joints_rad);
-    const std::vector<contact::Contact> contacts = finder.Find(s.X_WO, X_WH);
-    const Eigen::Matrix3Xd W = WrenchMatrix(contacts, s.X_WO.translation());
-    Eigen::VectorXd dq(n);
-    for (int k = 0; k < n; ++k) dq(k) = q_next[k] - s.joints_rad[k];
-    const Eigen::VectorXd normal_velocity = NormalJacobian(hand, s.joints_rad, contacts) * dq;
-    const ObjectMotion motion =
-        SolveObjectMotion(W, g_ext_W, normal_velocity, options.lp_backend, finder.object().BoundingRadius());
-    std::ostringstream where;
-    where << "at step " << step << " of " << increments;
-    if (motion.status == MotionStatus::kLosesStability) {
-      result.outcome = MotionOutcome::kLostStability;
-      result.message = where.str() + ": no non-negative contact forces balance g_ext (the object would fall)";
+    const StepResult r = QuasiStaticStep(hand, finder, g_ext_W, result.state, q_next, options.lp_backend);
+    if (r.outcome != MotionOutcome::kReached) {
+      result.outcome = r.outcome;
+      result.message = "at step " + std::to_string(step) + " of " + std::to_string(increments) + ": " + r.message;
       return result;
     }
-    if (motion.status == MotionStatus::kInadmissible) {
-      result.outcome = MotionOutcome::kInadmissible;
-      result.message = where.str() + ": the fingers would have to penetrate the object (form closure)";
-      return result;
-    }
-    if (motion.status == MotionStatus::kFailed) {
-      result.outcome = MotionOutcome::kPoseFailed;
-      result.message = where.str() + ": object motion LP failed: " + motion.lp.message;
-      return result;
-    }
-    PoseProblem problem;
-    problem.hand = &hand;
-    problem.object = &finder.object();
-    problem.joints_rad = q_next;
-    // Predictor: the LP's first-order object motion; Newton corrects it.
-    problem.X_WO_guess = geometry::Pose2(s.X_WO.translation() + geometry::Vec2{motion.nu(0), motion.nu(1)},
-                                         s.X_WO.angle_rad() + motion.nu(2));
-    problem.g_ext_W = g_ext_W;
-    problem.search_radius = std::max(10.0 * eps, 4.0 * options.max_increment_rad * finder.object().BoundingRadius());
-    for (int i : motion.maintained) problem.maintained.push_back(contacts[i]);
-    const PoseResult pose = SolvePose(problem);
-    if (pose.status == PoseStatus::kLostContact) {
-      result.outcome = MotionOutcome::kLostStability;
-      result.message = where.str() + ": the object is no longer held: " + pose.message;
-      return result;
-    }
-    if (pose.status != PoseStatus::kSolved) {
-      result.outcome = MotionOutcome::kPoseFailed;
-      result.message = where.str() + ": pose solve failed: " + pose.message;
-      return result;
-    }
-    // Check the new configuration before accepting it.
-    const std::vector<geometry::Pose2> X_WH_next = hand.PolygonPoses(q_next);
-    const double penetration = contact::MaxPenetration(finder.object(), pose.X_WO, finder.hand_polygons(), X_WH_next);
-    const std::vector<contact::Contact> after = finder.Find(pose.X_WO, X_WH_next);
-    bool kept = true;
-    for (const auto& m : problem.maintained)
-      kept = kept && std::any_of(after.begin(), after.end(), [&](const auto& c) { return SameFeatures(c, m); });
-    if (penetration > eps || !kept) {
-      result.outcome = MotionOutcome::kPoseFailed;
-      std::ostringstream out;
-      out << where.str() << ": the solved pose " << (kept ? "" : "lost a maintained contact")
-          << (kept ? "" : " and ") << "penetrates by " << penetration;
-      result.message = out.str();
-      return result;
-    }
-    (pose.solver == PoseSolver::kNewton ? result.newton_solves : result.ipopt_solves)++;
-    result.max_residual = std::max(result.max_residual, pose.residual);
-    s.joints_rad = q_next;
-    s.X_WO = pose.X_WO;
+    (r.solver == PoseSolver::kNewton ? result.newton_solves : result.ipopt_solves)++;
+    result.max_residual = std::max(result.max_residual, r.residual);
+    result.state = r.state;
     result.steps = step;
   }
   return result;

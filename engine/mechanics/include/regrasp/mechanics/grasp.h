@@ -67,6 +67,22 @@ struct PlacementResult {
                                          const geometry::ConvexPolygon& object,
                                          const GraspDef& grasp, double contact_epsilon);
 
+enum class CloseStatus { kTouched, kOverlapsAtOpen, kNoTouch };
+
+struct CloseResult {
+  CloseStatus status = CloseStatus::kNoTouch;
+  /// Joint-0 angle where the finger touches (kTouched), radians.
+  double angle_rad = 0.0;
+};
+
+/// Closes one finger onto the object at X_WO: joint 0 of `finger` sweeps from `open_rad` toward
+/// `closed_rad` (the other joints as in `joints_rad`) and stops where the finger first touches
+/// the object, by the conservative advancement and bisection PlaceGrasp uses. Used by grasp
+/// placement and by the planner's compliant edge search (placing a finger back on the object).
+[[nodiscard]] CloseResult CloseFinger(const geometry::Hand& hand, const geometry::ConvexPolygon& object,
+                                      const geometry::Pose2& X_WO, std::vector<double> joints_rad,
+                                      int finger, double open_rad, double closed_rad);
+
 /// Index of the palm's top face: the edge whose outward normal is +y in P (within 1e-9), or -1.
 int PalmTopEdge(const geometry::ConvexPolygon& palm);
 

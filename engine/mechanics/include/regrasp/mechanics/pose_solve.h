@@ -50,6 +50,9 @@ struct PoseProblem {
   /// Convergence: largest |gap| of the maintained contacts (scene length unit).
   double residual_tol = 1e-11;
   int max_iterations = 50;
+  /// SolvePose: when Newton's pose penetrates a feature it does not keep, try Ipopt (true) or
+  /// report kFailed (false: the caller will take a smaller step, as the planner does).
+  bool fallback_on_penetration = true;
 };
 
 enum class PoseSolver { kNewton, kIpopt };

@@ -39,7 +39,8 @@ enum class MotionOutcome {
   kLostStability,
   /// The LP was unbounded: the fingers would have to penetrate (form closure squeezed).
   kInadmissible,
-  /// The pose solve failed, or its answer penetrated or lost a maintained contact.
+  /// The pose solve failed (or found the object no longer held), or its answer penetrated or
+  /// lost a maintained contact.
   kPoseFailed,
   /// The target lies outside the joint limits.
   kJointLimit,
@@ -61,6 +62,25 @@ struct MotionResult {
   /// Why the motion stopped early (empty when kReached).
   std::string message;
 };
+
+/// One increment from `from` to joint angles `q_next` (steps 1-4 above). outcome kReached means
+/// the step was accepted; any other outcome leaves `state` = `from`.
+struct StepResult {
+  MotionOutcome outcome = MotionOutcome::kReached;
+  HandObjectState state;
+  /// Contacts at the new state (when accepted).
+  std::vector<contact::Contact> contacts;
+  PoseSolver solver = PoseSolver::kNewton;
+  double residual = 0.0;
+  std::string message;
+};
+/// kLostStability and kInadmissible come from the LP (first order, whatever the step size);
+/// kPoseFailed — including a pose solve that finds the object no longer held — may succeed with
+/// a smaller step. `fallback_on_penetration`: see PoseProblem.
+[[nodiscard]] StepResult QuasiStaticStep(const geometry::Hand& hand, const contact::ContactFinder& finder,
+                                         const geometry::Vec2& g_ext_W, const HandObjectState& from,
+                                         std::span<const double> q_next, LpBackend backend = LpBackend::kClp,
+                                         bool fallback_on_penetration = true);
 
 /// Moves from `start` toward `target_joints_rad` along the straight joint-space line.
 [[nodiscard]] MotionResult MoveFingers(const geometry::Hand& hand, const contact::ContactFinder& finder,

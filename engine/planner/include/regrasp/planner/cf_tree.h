@@ -1,0 +1,71 @@
+// CF trees (thesis §4.4-4.5). A node is a contact formation entered at a configuration; a child
+// is added where a motion from its parent reached a new CF or moved between form and force
+// closure. Nodes live in a vector and refer to their parent by index.
+//
+// Duplicate detection (the thesis program's checks against parent, ancestors and siblings,
+// made tree-wide): a node is a duplicate when the tree already holds the same (CF, grasp
+// condition) at about the same configuration — every joint within `joint_tol_rad` and the
+// object within `position_tol` and `joint_tol_rad` of rotation. The same CF entered far from
+// its earlier entries is kept (a CF region can be entered at several places). Breadth-first
+// growth keeps the shallowest entry.
+#pragma once
+
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "regrasp/contact/contact_formation.h"
+#include "regrasp/mechanics/grasp.h"
+#include "regrasp/mechanics/grasp_condition.h"
+
+namespace regrasp::planner {
+
+struct CfNode {
+  int id = 0;
+  /// Index of the parent node, -1 for the root.
+  int parent = -1;
+  /// Breadth-first row: root 0, its children 1, ...
+  int row = 0;
+  contact::ContactFormation cf;
+  mechanics::GraspCondition grasp = mechanics::GraspCondition::kUnstable;
+  /// The configuration where the node's CF was entered.
+  mechanics::HandObjectState state;
+  /// How it was reached: "root", "spoke K" (joint-velocity direction K), or
+  /// "edge F+" / "edge F-" (compliant edge search pushing with finger F).
+  std::string move = "root";
+  /// The quasi-static states from the parent's state (excluded) to this node's (included).
+  std::vector<mechanics::HandObjectState> segment;
+};
+
+class CfTree {
+ public:
+  struct Tolerance {
+    double joint_tol_rad = 0.0;
+    double position_tol = 0.0;
+  };
+  CfTree(CfNode root, Tolerance tolerance);
+
+  int size() const { return static_cast<int>(nodes_.size()); }
+  const CfNode& node(int id) const { return nodes_.at(static_cast<std::size_t>(id)); }
+  const std::vector<CfNode>& nodes() const { return nodes_; }
+
+  /// The nodes holding (cf, grasp), in the order they were added.
+  const std::vector<int>& Find(const contact::ContactFormation& cf, mechanics::GraspCondition grasp) const;
+  /// Whether `node` duplicates one already in the tree (see above).
+  bool IsDuplicate(const CfNode& node) const;
+  /// Adds `node` under node.parent (id and row are set here) unless it is a duplicate; returns
+  /// the new id, or -1.
+  int Add(CfNode node);
+  /// Ids of the nodes in one row, in the order they were added.
+  std::vector<int> Row(int row) const;
+  /// Ids from the root to `id`, both included.
+  std::vector<int> PathFromRoot(int id) const;
+
+ private:
+  static std::string Key(const contact::ContactFormation& cf, mechanics::GraspCondition grasp);
+  std::vector<CfNode> nodes_;
+  Tolerance tolerance_;
+  std::unordered_map<std::string, std::vector<int>> index_;
+};
+
+}  // namespace regrasp::planner

@@ -1,0 +1,72 @@
+// A plan (formats.md §3): the path of CF nodes from the start grasp to the goal grasp and the
+// trajectory a finger controller is fed — every sample a quasi-static equilibrium the mechanics
+// actually solved, with its contacts and balancing forces.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "regrasp/contact/contact.h"
+#include "regrasp/mechanics/grasp.h"
+
+namespace regrasp::planner {
+
+enum class PlanStatus {
+  /// A plan from start to goal.
+  kFound,
+  /// Neither tree can add a node: no plan exists at this resolution.
+  kExhausted,
+  /// max_nodes or time_limit_s ran out first.
+  kBudget,
+};
+
+/// "found", "exhausted", "budget".
+std::string_view ToString(PlanStatus status);
+
+/// One sample of the trajectory.
+struct TrajectorySample {
+  /// Seconds from the start at the scene's joint speed: t advances by max_k |dq_k| / speed.
+  double t_s = 0.0;
+  mechanics::HandObjectState state;
+  /// "form_closure" or "force_closure".
+  std::string grasp;
+  std::vector<contact::Contact> contacts;
+  /// Force magnitude per contact (units of |g_ext|), balancing g_ext.
+  std::vector<double> forces;
+};
+
+/// One CF node on the path.
+struct PathNode {
+  /// "start" or "goal": the tree the node belongs to.
+  std::string tree;
+  /// Node id in that tree.
+  int node = 0;
+  /// ContactFormation::ToString().
+  std::string cf;
+  std::string grasp;
+};
+
+struct PlanStats {
+  int nodes_start_tree = 0;
+  int nodes_goal_tree = 0;
+  /// CF changes along the path (path length - 1 when found).
+  int cf_transitions = 0;
+  /// Quasi-static increments solved while searching.
+  long long steps = 0;
+  double wall_time_s = 0.0;
+};
+
+struct Plan {
+  std::string scene;
+  PlanStatus status = PlanStatus::kExhausted;
+  /// Why the search ended, one line (e.g. "budget: max_nodes 20000 reached in the start tree").
+  std::string message;
+  PlanStats stats;
+  /// Empty unless kFound.
+  std::vector<PathNode> path;
+  /// Empty unless kFound. First sample: the start grasp; last: the goal grasp.
+  std::vector<TrajectorySample> trajectory;
+};
+
+}  // namespace regrasp::planner

@@ -1,0 +1,42 @@
+// The CF-tree planner (thesis ch. 4): two trees grown one row at a time from the start and the
+// goal grasp until they share a contact formation, then stitched into one trajectory.
+//
+// Expanding a node (§4.4):
+//  - force closure: for each of `spokes` joint-velocity directions (cos a_k, sin a_k),
+//    a_k = 2 pi k / spokes, in the plane of the first two fingers' joint 0, step the fingers by
+//    step_rad, each step a quasi-static increment (mechanics::QuasiStaticStep), until the CF or
+//    the grasp condition changes (a child), the motion loses stability or is inadmissible, or a
+//    joint limit is met; an illegal step (pose solve failure, penetration deeper than epsilon)
+//    is halved, down to min_step_rad;
+//  - form closure: the compliant edge search — for each of the first two fingers and both
+//    directions, the finger moves by one step while the other is opened by one step and then
+//    closed back onto the object (mechanics::CloseFinger), until the CF or grasp changes.
+//  A child must be a legal grasp (the program's rejections): at least three contacts, a palm
+//  contact, no finger contact within epsilon of a palm contact, form or force closure.
+// Connecting (§4.5): after each row, for each CF in both trees, the straight joint-space line
+// between the two entry configurations is followed quasi-statically; it connects if it stays in
+// that CF and ends at the other tree's configuration. The plan is start root -> shared CF
+// (start tree) -> shared CF (goal tree) -> goal root, the goal side reversed (quasi-static
+// frictionless motion is reversible).
+// Ends: `found`; `exhausted` when neither tree can add a node; `budget` when max_nodes (per
+// tree) or time_limit_s runs out. Before a found plan is returned every trajectory sample is
+// re-verified (penetration, contacts, at least three, equilibrium, joint limits, continuity);
+// a failure there is a bug and throws InternalError.
+#pragma once
+
+#include "regrasp/mechanics/lp.h"
+#include "regrasp/planner/plan.h"
+#include "regrasp/planner/scene.h"
+
+namespace regrasp::planner {
+
+struct PlanOptions {
+  mechanics::LpBackend lp_backend = mechanics::LpBackend::kClp;
+  /// When false, only max_nodes bounds the search (tests end on node counts, never on time).
+  bool use_time_limit = true;
+};
+
+/// Plans the scene. Throws InputError when a grasp cannot be built (as inspect does).
+[[nodiscard]] Plan PlanScene(const Scene& scene, const PlanOptions& options = {});
+
+}  // namespace regrasp::planner

@@ -1,0 +1,437 @@
+#include "regrasp/planner/planner.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <optional>
+#include <set>
+#include <utility>
+#include <sstream>
+
+#include "regrasp/contact/contact_finder.h"
+#include "regrasp/geometry/check.h"
+#include "regrasp/mechanics/contact_forces.h"
+#include "regrasp/mechanics/grasp_condition.h"
+#include "regrasp/mechanics/quasi_static.h"
+#include "regrasp/mechanics/wrench.h"
+#include "regrasp/planner/cf_tree.h"
+#include "regrasp/planner/inspect.h"
+
+namespace regrasp::planner {
+
+std::string_view ToString(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::kFound: return "found";
+    case PlanStatus::kExhausted: return "exhausted";
+    case PlanStatus::kBudget: return "budget";
+  }
+  return "?";
+}
+
+namespace {
+
+using mechanics::GraspCondition;
+using mechanics::HandObjectState;
+using mechanics::MotionOutcome;
+
+// Spokes and edge searches give up after this many accepted increments (a spoke that never
+// changes CF is walking in circles; joint limits normally end it long before).
+constexpr int kMaxIncrementsPerMove = 4000;
+
+class Search {
+ public:
+  Search(const Scene& scene, const PlanOptions& options)
+      : scene_(scene),
+        options_(options),
+        hand_(scene.hand),
+        finder_(geometry::ConvexPolygon(scene.object), hand_.polygons(),
+                contact::ContactOptions{scene.planner.contact_epsilon}),
+        started_(std::chrono::steady_clock::now()) {
+    for (const auto& p : hand_.polygons()) sizes_.push_back(p.size());
+  }
+
+  Plan Run();
+
+ private:
+  struct Description {
+    contact::ContactFormation cf;
+    GraspCondition grasp = GraspCondition::kUnstable;
+    bool legal = false;
+  };
+
+  Description Describe(const HandObjectState& s, const std::vector<contact::Contact>& contacts) const;
+  HandObjectState Root(const mechanics::GraspDef& grasp, const char* which) const;
+  double ClosingSign(const HandObjectState& s, int finger) const;
+  std::optional<CfNode> Spoke(const CfNode& node, int k);
+  std::optional<CfNode> EdgeSearch(const CfNode& node, int finger, double sign);
+  std::vector<CfNode> Expand(const CfNode& node);
+  std::optional<std::vector<HandObjectState>> Connect(const CfNode& a, const CfNode& b);
+  bool OutOfTime() const {
+    return options_.use_time_limit &&
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count() >
+               scene_.planner.time_limit_s;
+  }
+  Plan Finish(Plan plan, const CfTree& start, const CfTree& goal) const;
+  CfTree::Tolerance Tolerance() const {
+    // Two entries of one CF are the same node when every joint is within two steps and the
+    // object within that rotation and a tenth of its size.
+    return {2.0 * scene_.planner.step_rad, 0.1 * finder_.object().BoundingRadius()};
+  }
+  std::vector<TrajectorySample> Sample(const std::vector<HandObjectState>& states) const;
+  void Verify(const std::vector<TrajectorySample>& trajectory, const HandObjectState& first,
+              const HandObjectState& last) const;
+
+  const Scene& scene_;
+  PlanOptions options_;
+  geometry::Hand hand_;
+  contact::ContactFinder finder_;
+  std::vector<int> sizes_;
+  std::chrono::steady_clock::time_point started_;
+  long long steps_ = 0;
+  std::set<std::pair<int, int>> tried_;  // (start node, goal node) pairs whose connection failed
+};
+
+Search::Description Search::Describe(const HandObjectState& s, const std::vector<contact::Contact>& contacts) const {
+  Description d;
+  d.cf = contact::ContactFormation::FromContacts(contacts, finder_.object().size(), sizes_);
+  const Eigen::Matrix3Xd W = mechanics::WrenchMatrix(contacts, s.X_WO.translation());
+  d.grasp = mechanics::ClassifyGrasp(W, scene_.g_ext_W, finder_.object().BoundingRadius(), options_.lp_backend).condition;
+  // The thesis program's rejections.
+  bool palm = false;
+  for (const auto& c : contacts) palm = palm || c.hand_polygon == 0;
+  bool coincides = false;
+  for (const auto& f : contacts) {
+    if (f.hand_polygon == 0) continue;
+    for (const auto& p : contacts)
+      if (p.hand_polygon == 0 && geometry::Distance(f.p_WC, p.p_WC) < finder_.options().epsilon) coincides = true;
+  }
+  d.legal = contacts.size() >= 3 && palm && !coincides && d.grasp != GraspCondition::kUnstable;
+  return d;
+}
+
+HandObjectState Search::Root(const mechanics::GraspDef& grasp, const char* which) const {
+  const mechanics::PlacementResult placed =
+      mechanics::PlaceGrasp(hand_, finder_.object(), grasp, finder_.options().epsilon);
+  if (!placed.ok()) throw InputError(std::string(which) + ": " + placed.message);
+  return placed.state;
+}
+
+// +1 when closing finger `f` onto the object increases its joint 0, -1 otherwise (the rule of
+// mechanics::PlaceGrasp: a finger closes from the limit farther from the object's direction).
+double Search::ClosingSign(const HandObjectState& s, int f) const {
+  const geometry::FingerDef& finger = hand_.def().fingers[f];
+  const geometry::Vec2 p_P = hand_.def().palm.X_WP.Inverse() * s.X_WO.translation();
+  const geometry::Vec2 d = p_P - finger.p_PoJ_P;
+  const double phi = std::atan2(d.y, d.x);
+  const double to_lower = std::abs(geometry::WrapAngle(phi - finger.lower_rad));
+  const double to_upper = std::abs(geometry::WrapAngle(phi - finger.upper_rad));
+  return to_lower >= to_upper ? 1.0 : -1.0;
+}
+
+std::optional<CfNode> Search::Spoke(const CfNode& node, int k) {
+  const double a = 2.0 * geometry::kPi * k / scene_.planner.spokes;
+  std::vector<double> dir(static_cast<std::size_t>(hand_.num_joints()), 0.0);
+  dir[static_cast<std::size_t>(hand_.FirstJoint(0))] = std::cos(a);
+  if (hand_.num_fingers() > 1) dir[static_cast<std::size_t>(hand_.FirstJoint(1))] = std::sin(a);
+  HandObjectState s = node.state;
+  std::vector<HandObjectState> segment;
+  double step = scene_.planner.step_rad;
+  for (int accepted = 0; accepted < kMaxIncrementsPerMove && !OutOfTime();) {
+    std::vector<double> q = s.joints_rad;
+    for (std::size_t j = 0; j < q.size(); ++j) q[j] += step * dir[j];
+    mechanics::StepResult r;
+    if (!hand_.WithinLimits(q)) {
+      r.outcome = MotionOutcome::kJointLimit;
+    } else {
+      ++steps_;
+      r = mechanics::QuasiStaticStep(hand_, finder_, scene_.g_ext_W, s, q, options_.lp_backend, false);
+    }
+    if (r.outcome == MotionOutcome::kLostStability || r.outcome == MotionOutcome::kInadmissible) return std::nullopt;
+    if (r.outcome != MotionOutcome::kReached) {  // illegal: halve
+      step *= 0.5;
+      if (step < scene_.planner.min_step_rad) return std::nullopt;
+      continue;
+    }
+    ++accepted;
+    s = r.state;
+    segment.push_back(s);
+    const Description d = Describe(s, r.contacts);
+    if (d.cf == node.cf && d.grasp == node.grasp) continue;
+    if (!d.legal) return std::nullopt;
+    CfNode child;
+    child.parent = node.id;
+    child.cf = d.cf;
+    child.grasp = d.grasp;
+    child.state = s;
+    child.move = "spoke " + std::to_string(k);
+    child.segment = std::move(segment);
+    return child;
+  }
+  return std::nullopt;
+}
+
+std::optional<CfNode> Search::EdgeSearch(const CfNode& node, int f, double sign) {
+  const int g = 1 - f;
+  const std::size_t jf = static_cast<std::size_t>(hand_.FirstJoint(f));
+  const std::size_t jg = static_cast<std::size_t>(hand_.FirstJoint(g));
+  const double close_f = ClosingSign(node.state, f);
+  const double close_g = ClosingSign(node.state, g);
+  const double step = scene_.planner.step_rad;
+  HandObjectState s = node.state;
+  std::vector<HandObjectState> segment;
+  for (int accepted = 0; accepted < kMaxIncrementsPerMove && !OutOfTime(); ++accepted) {
+    // 1. The compliant finger yields by one step.
+    std::vector<double> q = s.joints_rad;
+    q[jg] -= close_g * step;
+    if (!hand_.WithinLimits(q)) return std::nullopt;
+    ++steps_;
+    mechanics::StepResult r = mechanics::QuasiStaticStep(hand_, finder_, scene_.g_ext_W, s, q, options_.lp_backend, false);
+    if (r.outcome != MotionOutcome::kReached) return std::nullopt;
+    std::vector<HandObjectState> part = {r.state};
+    // 2. The searching finger moves by one step (halving an illegal step).
+    double sub = step;
+    for (;;) {
+      std::vector<double> q2 = r.state.joints_rad;
+      q2[jf] += sign * close_f * sub;
+      mechanics::StepResult r2;
+      if (!hand_.WithinLimits(q2)) {
+        r2.outcome = MotionOutcome::kJointLimit;
+      } else {
+        ++steps_;
+        r2 = mechanics::QuasiStaticStep(hand_, finder_, scene_.g_ext_W, r.state, q2, options_.lp_backend, false);
+      }
+      if (r2.outcome == MotionOutcome::kReached) {
+        r = r2;
+        break;
+      }
+      if (r2.outcome == MotionOutcome::kLostStability || r2.outcome == MotionOutcome::kInadmissible) return std::nullopt;
+      sub *= 0.5;
+      if (sub < scene_.planner.min_step_rad) return std::nullopt;
+    }
+    part.push_back(r.state);
+    // 3. The compliant finger is placed back on the object, in steps of at most one step.
+    const geometry::JointRange range = hand_.limits(static_cast<int>(jg));
+    const double limit = close_g > 0 ? range.upper_rad : range.lower_rad;
+    const mechanics::CloseResult closed =
+        mechanics::CloseFinger(hand_, finder_.object(), r.state.X_WO, r.state.joints_rad, g, r.state.joints_rad[jg], limit);
+    if (closed.status != mechanics::CloseStatus::kTouched) return std::nullopt;
+    const double from = r.state.joints_rad[jg];
+    const int pieces = std::max(1, static_cast<int>(std::ceil(std::abs(closed.angle_rad - from) / step)));
+    for (int i = 1; i <= pieces; ++i) {
+      HandObjectState t = r.state;
+      t.joints_rad[jg] = i == pieces ? closed.angle_rad : from + (closed.angle_rad - from) * i / pieces;
+      part.push_back(t);
+    }
+    s = part.back();
+    segment.insert(segment.end(), part.begin(), part.end());
+    const std::vector<contact::Contact> contacts = finder_.Find(s.X_WO, hand_.PolygonPoses(s.joints_rad));
+    const Description d = Describe(s, contacts);
+    if (d.cf == node.cf && d.grasp == node.grasp) continue;
+    if (!d.legal) return std::nullopt;
+    CfNode child;
+    child.parent = node.id;
+    child.cf = d.cf;
+    child.grasp = d.grasp;
+    child.state = s;
+    child.move = "edge " + std::to_string(f) + (sign > 0 ? "+" : "-");
+    child.segment = std::move(segment);
+    return child;
+  }
+  return std::nullopt;
+}
+
+std::vector<CfNode> Search::Expand(const CfNode& node) {
+  std::vector<CfNode> children;
+  if (node.grasp == GraspCondition::kForceClosure) {
+    for (int k = 0; k < scene_.planner.spokes; ++k)
+      if (auto c = Spoke(node, k)) children.push_back(std::move(*c));
+  } else if (node.grasp == GraspCondition::kFormClosure && hand_.num_fingers() >= 2) {
+    for (int f = 0; f < 2; ++f)
+      for (double sign : {1.0, -1.0})
+        if (auto c = EdgeSearch(node, f, sign)) children.push_back(std::move(*c));
+  }
+  return children;
+}
+
+std::optional<std::vector<HandObjectState>> Search::Connect(const CfNode& a, const CfNode& b) {
+  const int n = hand_.num_joints();
+  double span = 0.0;
+  for (int k = 0; k < n; ++k) span = std::max(span, std::abs(b.state.joints_rad[k] - a.state.joints_rad[k]));
+  const int pieces = std::max(1, static_cast<int>(std::ceil(span / scene_.planner.step_rad)));
+  std::vector<HandObjectState> states;
+  HandObjectState s = a.state;
+  for (int i = 1; i <= pieces; ++i) {
+    std::vector<double> q(static_cast<std::size_t>(n));
+    for (int k = 0; k < n; ++k)
+      q[k] = i == pieces ? b.state.joints_rad[k]
+                         : a.state.joints_rad[k] + (b.state.joints_rad[k] - a.state.joints_rad[k]) * i / pieces;
+    ++steps_;
+    const mechanics::StepResult r = mechanics::QuasiStaticStep(hand_, finder_, scene_.g_ext_W, s, q, options_.lp_backend, false);
+    if (r.outcome != MotionOutcome::kReached) return std::nullopt;
+    const Description d = Describe(r.state, r.contacts);
+    if (!(d.cf == a.cf) || !d.legal) return std::nullopt;
+    s = r.state;
+    states.push_back(s);
+  }
+  // The line must end where the other tree entered the CF.
+  const double scale = std::max(1.0, finder_.object().BoundingRadius());
+  const geometry::Vec2 dp = s.X_WO.translation() - b.state.X_WO.translation();
+  if (geometry::Norm(dp) > 1e-7 * scale || std::abs(geometry::WrapAngle(s.X_WO.angle_rad() - b.state.X_WO.angle_rad())) > 1e-7)
+    return std::nullopt;
+  if (!states.empty()) states.back() = b.state;  // the goal tree's own state, bit for bit
+  return states;
+}
+
+std::vector<TrajectorySample> Search::Sample(const std::vector<HandObjectState>& states) const {
+  std::vector<TrajectorySample> out;
+  double t = 0.0;
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    if (i > 0) {
+      double dq = 0.0;
+      for (std::size_t k = 0; k < states[i].joints_rad.size(); ++k)
+        dq = std::max(dq, std::abs(states[i].joints_rad[k] - states[i - 1].joints_rad[k]));
+      t += dq / scene_.planner.joint_speed_rad_s;
+    }
+    const GraspReport g = DescribeState(hand_, finder_, scene_.g_ext_W, states[i]);
+    TrajectorySample sample;
+    sample.t_s = t;
+    sample.state = states[i];
+    sample.grasp = g.grasp;
+    sample.contacts = g.contacts;
+    sample.forces = g.forces;
+    out.push_back(std::move(sample));
+  }
+  return out;
+}
+
+// The self-check (formats.md §3): a failure is a bug in the planner, never a written plan.
+void Search::Verify(const std::vector<TrajectorySample>& trajectory, const HandObjectState& first,
+                    const HandObjectState& last) const {
+  const double eps = finder_.options().epsilon;
+  REGRASP_DEMAND(!trajectory.empty());
+  REGRASP_DEMAND(trajectory.front().state.joints_rad == first.joints_rad);
+  REGRASP_DEMAND(trajectory.back().state.joints_rad == last.joints_rad);
+  for (std::size_t i = 0; i < trajectory.size(); ++i) {
+    const TrajectorySample& s = trajectory[i];
+    const std::string at = "trajectory sample " + std::to_string(i);
+    REGRASP_DEMAND_MSG(hand_.WithinLimits(s.state.joints_rad), at + " leaves the joint limits");
+    const auto X_WH = hand_.PolygonPoses(s.state.joints_rad);
+    const double pen = contact::MaxPenetration(finder_.object(), s.state.X_WO, hand_.polygons(), X_WH);
+    REGRASP_DEMAND_MSG(pen <= eps, at + " penetrates by " + std::to_string(pen));
+    REGRASP_DEMAND_MSG(s.contacts.size() >= 3, at + " has fewer than three contacts");
+    for (const auto& c : s.contacts) REGRASP_DEMAND_MSG(std::abs(c.gap) < eps, at + " has a contact beyond epsilon");
+    REGRASP_DEMAND_MSG(s.grasp == "form_closure" || s.grasp == "force_closure", at + " is " + s.grasp);
+    const Eigen::Matrix3Xd W = mechanics::WrenchMatrix(s.contacts, s.state.X_WO.translation());
+    const Eigen::VectorXd c = Eigen::Map<const Eigen::VectorXd>(s.forces.data(), static_cast<Eigen::Index>(s.forces.size()));
+    const double imbalance = (W * c + mechanics::ExternalWrench(scene_.g_ext_W)).norm();
+    REGRASP_DEMAND_MSG(imbalance <= 1e-9 * geometry::Norm(scene_.g_ext_W) * std::max(1.0, finder_.object().BoundingRadius()),
+                       at + " is not in equilibrium (" + std::to_string(imbalance) + ")");
+    if (i > 0) {
+      for (std::size_t k = 0; k < s.state.joints_rad.size(); ++k)
+        REGRASP_DEMAND_MSG(std::abs(s.state.joints_rad[k] - trajectory[i - 1].state.joints_rad[k]) <=
+                               scene_.planner.step_rad * (1.0 + 1e-9),
+                           at + ": joint " + std::to_string(k) + " jumps more than step_deg");
+    }
+  }
+}
+
+Plan Search::Run() {
+  Plan plan;
+  plan.scene = scene_.name;
+  CfNode start_root, goal_root;
+  start_root.state = Root(scene_.start, "start");
+  goal_root.state = Root(scene_.goal, "goal");
+  for (CfNode* root : {&start_root, &goal_root}) {
+    const auto contacts = finder_.Find(root->state.X_WO, hand_.PolygonPoses(root->state.joints_rad));
+    const Description d = Describe(root->state, contacts);
+    root->cf = d.cf;
+    root->grasp = d.grasp;
+    if (!d.legal) {
+      plan.status = PlanStatus::kExhausted;
+      plan.message = std::string(root == &start_root ? "start" : "goal") + " grasp is not a legal stable grasp (" +
+                     std::string(mechanics::ToString(d.grasp)) + ", " + d.cf.ToString() + ")";
+      return Finish(plan, CfTree(start_root, Tolerance()), CfTree(goal_root, Tolerance()));
+    }
+  }
+  CfTree trees[2] = {CfTree(start_root, Tolerance()), CfTree(goal_root, Tolerance())};
+  bool growing[2] = {true, true};
+  for (int row = 0;; ++row) {
+    // Connect through every CF both trees hold, in the start tree's node order.
+    for (const CfNode& a : trees[0].nodes()) {
+     for (int b_id : trees[1].Find(a.cf, a.grasp)) {
+      if (tried_.count({a.id, b_id})) continue;
+      tried_.insert({a.id, b_id});
+      const CfNode& b = trees[1].node(b_id);
+      const auto line = Connect(a, b);
+      if (!line) continue;
+      std::vector<HandObjectState> states = {trees[0].node(0).state};
+      const std::vector<int> up = trees[0].PathFromRoot(a.id);
+      for (std::size_t i = 1; i < up.size(); ++i) {
+        const auto& seg = trees[0].node(up[i]).segment;
+        states.insert(states.end(), seg.begin(), seg.end());
+      }
+      states.insert(states.end(), line->begin(), line->end());
+      for (int x = b.id; x != 0; x = trees[1].node(x).parent) {
+        const auto& seg = trees[1].node(x).segment;
+        for (int i = static_cast<int>(seg.size()) - 2; i >= 0; --i) states.push_back(seg[static_cast<std::size_t>(i)]);
+        states.push_back(trees[1].node(trees[1].node(x).parent).state);
+      }
+      for (int id : up) plan.path.push_back({"start", id, trees[0].node(id).cf.ToString(),
+                                             std::string(mechanics::ToString(trees[0].node(id).grasp))});
+      for (int x = b.id; x >= 0; x = trees[1].node(x).parent)
+        plan.path.push_back({"goal", x, trees[1].node(x).cf.ToString(), std::string(mechanics::ToString(trees[1].node(x).grasp))});
+      plan.trajectory = Sample(states);
+      Verify(plan.trajectory, trees[0].node(0).state, trees[1].node(0).state);
+      plan.status = PlanStatus::kFound;
+      plan.message = "found: the trees meet in " + a.cf.ToString();
+      return Finish(plan, trees[0], trees[1]);
+     }
+    }
+    if (!growing[0] && !growing[1]) {
+      plan.status = PlanStatus::kExhausted;
+      plan.message = "exhausted: neither tree can add a node (no plan at this resolution)";
+      return Finish(plan, trees[0], trees[1]);
+    }
+    // Grow one row of each tree.
+    for (int t = 0; t < 2; ++t) {
+      if (!growing[t]) continue;
+      bool added = false;
+      for (int id : trees[t].Row(row)) {
+        const CfNode parent = trees[t].node(id);
+        for (CfNode& child : Expand(parent)) {
+          if (trees[t].Add(std::move(child)) >= 0) added = true;
+          if (trees[t].size() >= scene_.planner.max_nodes) {
+            plan.status = PlanStatus::kBudget;
+            plan.message = std::string("budget: max_nodes ") + std::to_string(scene_.planner.max_nodes) +
+                           " reached in the " + (t == 0 ? "start" : "goal") + " tree";
+            return Finish(plan, trees[0], trees[1]);
+          }
+        }
+        if (OutOfTime()) {
+          plan.status = PlanStatus::kBudget;
+          plan.message = "budget: time_limit_s " + std::to_string(scene_.planner.time_limit_s) + " ran out";
+          return Finish(plan, trees[0], trees[1]);
+        }
+      }
+      growing[t] = added;
+    }
+  }
+}
+
+Plan Search::Finish(Plan plan, const CfTree& start, const CfTree& goal) const {
+  plan.stats.nodes_start_tree = start.size();
+  plan.stats.nodes_goal_tree = goal.size();
+  plan.stats.cf_transitions = plan.path.empty() ? 0 : static_cast<int>(plan.path.size()) - 2;
+  plan.stats.steps = steps_;
+  plan.stats.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+  return plan;
+}
+
+}  // namespace
+
+Plan PlanScene(const Scene& scene, const PlanOptions& options) {
+  Search search(scene, options);
+  return search.Run();
+}
+
+}  // namespace regrasp::planner

@@ -1,0 +1,427 @@
+#!/usr/bin/env python3
+"""An independent check of a `regrasp.plan/1` document against formats.md §3's trajectory rules.
+
+Everything is recomputed from the scene file with tests/tools/geometry_model.py and numpy; the
+engine's numbers are only the data under test:
+
+* header: format, scene name, status (found / exhausted / budget), the stats keys;
+* `found` has a non-empty path from a "start" node to a "goal" node with cf_transitions =
+  len(path) - 1 and a non-empty trajectory; other statuses have an empty path and trajectory;
+  every path entry has tree, node, cf and grasp;
+* the first sample is the inspect start grasp, the last the inspect goal grasp (joints and object
+  pose to 1e-9);
+* between consecutive samples no joint moves more than step_deg (+1e-9 rad), and t starts at 0
+  and advances by max_k |dq_k| / joint_speed (to 1e-9);
+* every sample: theta_rad in (-pi, pi], joint limits hold, no hand polygon penetrates the object
+  deeper than contact_epsilon (separating axes), at least three contacts, each a real contact
+  (its two features closer than contact_epsilon) whose point is the contacting vertex (1e-9) and
+  whose normal is the unit inward normal (1e-9), no contact listed twice, forces >= 0 that
+  balance g_ext in force (1e-9 |g|) and in moment about the centre of gravity (1e-9 |g| times the
+  object's radius), grasp form_closure or force_closure.
+
+Usage:
+  plan_check.py SCENE.yaml PLAN.json INSPECT.json   exit 1 listing failures, 0 "plan ok: N samples",
+                                                     2 on a usage error
+  plan_check.py --self-test                          checks the checker on valid and broken plans
+As a module: check_plan(scene, plan, inspect) -> list of failure strings (empty: the plan is ok),
+with scene the parsed YAML, plan the parsed plan.json and inspect the parsed
+`regrasp inspect --json` output.
+"""
+import copy
+import json
+import math
+import pathlib
+import sys
+
+import numpy as np
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+from geometry_model import hand_polygons_world, object_vertices, outward, separation, seg_dist, transform  # noqa: E402
+
+POSE_TOL = 1e-9  # joints (rad) and object pose against inspect
+STEP_TOL = 1e-9  # rad over step_deg
+TIME_TOL = 1e-9  # s
+POINT_TOL = 1e-9  # scene length unit
+NORMAL_TOL = 1e-9
+BALANCE_TOL = 1e-9  # relative to |g| (force) and |g| * object radius (moment)
+LIMIT_TOL = 1e-12  # rad
+
+STATUSES = ("found", "exhausted", "budget")
+STATS_KEYS = ("nodes_start_tree", "nodes_goal_tree", "cf_transitions", "steps", "wall_time_s")
+PATH_KEYS = ("tree", "node", "cf", "grasp")
+CONTACT_KEYS = ("hand_polygon", "kind", "object_feature", "hand_feature", "point", "normal", "force")
+
+
+def wrap(angle):
+    """angle wrapped to (-pi, pi]."""
+    a = math.remainder(angle, 2 * math.pi)
+    return a + 2 * math.pi if a <= -math.pi else a
+
+
+def options(scene):
+    """(contact_epsilon, step_rad, joint_speed_rad_s) with formats.md §1's defaults."""
+    p = scene.get("planner") or {}
+    return (float(p.get("contact_epsilon", 0.05)), math.radians(p.get("step_deg", 1.5)),
+            math.radians(p.get("joint_speed_deg_s", 10.0)))
+
+
+def joint_limits(scene):
+    """[(lo_rad, hi_rad)] per joint: the finger's limits_deg for joint 0, the link's (default
+    +-180) for later joints."""
+    out = []
+    for finger in scene["hand"]["fingers"]:
+        for j, link in enumerate(finger["links"]):
+            lo, hi = finger["limits_deg"] if j == 0 else link.get("limits_deg", [-180, 180])
+            out.append((math.radians(lo), math.radians(hi)))
+    return out
+
+
+def same_grasp(sample, grasp):
+    """The largest difference between a sample's joints/pose and an inspect grasp, or inf."""
+    q, g = sample["joints_rad"], grasp["joints_rad"]
+    if len(q) != len(g):
+        return math.inf
+    d = [abs(a - b) for a, b in zip(q, g)]
+    so, go = sample["object"], grasp["object"]
+    d += [abs(so["x"] - go["x"]), abs(so["y"] - go["y"]), abs(wrap(so["theta_rad"] - go["theta_rad"]))]
+    return max(d)
+
+
+def check_sample(scene, tag, s, failures):
+    """formats.md §3's rules for one sample (everything but its neighbours)."""
+    eps, _, _ = options(scene)
+    limits = joint_limits(scene)
+    joints = s["joints_rad"]
+    if len(joints) != len(limits):
+        failures.append(f"{tag}: {len(joints)} joints, the hand has {len(limits)}")
+        return
+    for k, ((lo, hi), q) in enumerate(zip(limits, joints)):
+        if not lo - LIMIT_TOL <= q <= hi + LIMIT_TOL:
+            failures.append(f"{tag}: joint {k} = {q} rad outside its limits [{lo}, {hi}]")
+    o = s["object"]
+    if not -math.pi < o["theta_rad"] <= math.pi:
+        failures.append(f"{tag}: object theta_rad {o['theta_rad']} is not wrapped to (-pi, pi]")
+    local = object_vertices(scene["object"])
+    obj = transform(o["x"], o["y"], o["theta_rad"], local)
+    hand = hand_polygons_world(scene["hand"], joints)
+    for i, h in enumerate(hand):
+        pen = -separation(obj, h)
+        if pen > eps:
+            failures.append(f"{tag}: hand polygon {i} penetrates the object by {pen} (epsilon {eps})")
+    if s["grasp"] not in ("form_closure", "force_closure"):
+        failures.append(f"{tag}: grasp {s['grasp']!r} is not form_closure or force_closure")
+
+    contacts = s["contacts"]
+    if len(contacts) < 3:
+        failures.append(f"{tag}: {len(contacts)} contacts, fewer than 3")
+    gx, gy = (float(v) for v in scene.get("gravity", [0.0, -1.0]))
+    g_norm = math.hypot(gx, gy)
+    radius = max(float(np.linalg.norm(v)) for v in local)
+    fx, fy, m = gx, gy, 0.0
+    cg = np.array([o["x"], o["y"]])
+    seen = set()
+    for n, c in enumerate(contacts):
+        ctag = f"{tag} contact {n}"
+        missing = [k for k in CONTACT_KEYS if k not in c]
+        if missing:
+            failures.append(f"{ctag}: missing {', '.join(missing)}")
+            continue
+        key = (c["hand_polygon"], c["kind"], c["object_feature"], c["hand_feature"])
+        if key in seen:
+            failures.append(f"{ctag}: {key} listed twice")
+        seen.add(key)
+        if not 0 <= c["hand_polygon"] < len(hand):
+            failures.append(f"{ctag}: hand_polygon {c['hand_polygon']} out of range")
+            continue
+        h = hand[c["hand_polygon"]]
+        if c["kind"] == "vertex_edge":
+            vs, es, vname, ename = obj, h, "object vertex", "hand edge"
+            v_i, e_i = c["object_feature"], c["hand_feature"]
+        elif c["kind"] == "edge_vertex":
+            vs, es, vname, ename = h, obj, "hand vertex", "object edge"
+            v_i, e_i = c["hand_feature"], c["object_feature"]
+        else:
+            failures.append(f"{ctag}: kind {c['kind']!r}")
+            continue
+        if not (0 <= v_i < len(vs) and 0 <= e_i < len(es)):
+            failures.append(f"{ctag}: {vname} {v_i} or {ename} {e_i} out of range")
+            continue
+        v = vs[v_i]
+        # The force the hand applies points into the object: the hand edge's outward normal, or
+        # the object edge's inward normal.
+        want_normal = outward(h, e_i) if c["kind"] == "vertex_edge" else -outward(obj, e_i)
+        d = seg_dist(v, es[e_i], es[(e_i + 1) % len(es)])
+        if not d < eps:
+            failures.append(f"{ctag}: {vname} {v_i} and {ename} {e_i} are {d} apart (epsilon {eps}): not a contact")
+        point, normal = np.array(c["point"], dtype=float), np.array(c["normal"], dtype=float)
+        if np.linalg.norm(point - v) > POINT_TOL:
+            failures.append(f"{ctag}: point {point.tolist()} is not the contacting {vname} {v.tolist()}")
+        if abs(np.linalg.norm(normal) - 1) > NORMAL_TOL or np.linalg.norm(normal - want_normal) > NORMAL_TOL:
+            failures.append(f"{ctag}: normal {normal.tolist()} is not the unit inward normal {want_normal.tolist()}")
+        if not c["force"] >= 0:
+            failures.append(f"{ctag}: negative force {c['force']}")
+        f = c["force"] * normal
+        r = point - cg
+        fx, fy, m = fx + f[0], fy + f[1], m + r[0] * f[1] - r[1] * f[0]
+    if max(abs(fx), abs(fy)) > BALANCE_TOL * g_norm or abs(m) > BALANCE_TOL * g_norm * radius:
+        failures.append(f"{tag}: forces do not balance g_ext: residual force ({fx}, {fy}), moment {m}")
+
+
+def check_plan(scene, plan, inspect):
+    """Failures of `plan` (parsed plan.json) against formats.md §3 for `scene` (parsed YAML) whose
+    start and goal grasps are `inspect` (parsed `regrasp inspect --json`). Empty: ok."""
+    failures = []
+    add = failures.append
+    if plan.get("format") != "regrasp.plan/1":
+        add(f"format {plan.get('format')!r}, expected 'regrasp.plan/1'")
+    if plan.get("scene") != scene.get("name"):
+        add(f"scene {plan.get('scene')!r}, expected {scene.get('name')!r}")
+    status = plan.get("status")
+    if status not in STATUSES:
+        add(f"status {status!r} is not one of {', '.join(STATUSES)}")
+    if not isinstance(plan.get("message"), str):
+        add("message missing or not a string")
+    stats = plan.get("stats") or {}
+    for key in STATS_KEYS:
+        if not isinstance(stats.get(key), (int, float)):
+            add(f"stats.{key} missing or not a number")
+    path, traj = plan.get("path"), plan.get("trajectory")
+    if not isinstance(path, list) or not isinstance(traj, list):
+        add("path and trajectory must be arrays")
+        return failures
+    for i, node in enumerate(path):
+        missing = [k for k in PATH_KEYS if k not in node]
+        if missing:
+            add(f"path[{i}]: missing {', '.join(missing)}")
+        elif node["tree"] not in ("start", "goal"):
+            add(f"path[{i}]: tree {node['tree']!r} is not start or goal")
+    if status == "found":
+        if not path:
+            add("status found with an empty path")
+        if not traj:
+            add("status found with an empty trajectory")
+        if path and path[0].get("tree") != "start":
+            add(f"path[0] is in tree {path[0].get('tree')!r}, expected 'start'")
+        if path and path[-1].get("tree") != "goal":
+            add(f"path[{len(path) - 1}] (the last) is in tree {path[-1].get('tree')!r}, expected 'goal'")
+        if path and stats.get("cf_transitions") != len(path) - 1:
+            add(f"stats.cf_transitions {stats.get('cf_transitions')} != len(path) - 1 = {len(path) - 1}")
+    elif path or traj:
+        add(f"status {status!r}: path and trajectory must be empty (have {len(path)} and {len(traj)})")
+    if not traj:
+        return failures
+
+    try:
+        grasps = inspect["grasps"]
+        for which, index in (("start", 0), ("goal", len(traj) - 1)):
+            d = same_grasp(traj[index], grasps[which])
+            if not d <= POSE_TOL:
+                add(f"{'first' if index == 0 else 'last'} sample is not the {which} grasp: differs by {d}")
+    except (KeyError, TypeError, IndexError) as e:
+        add(f"cannot compare with the inspect grasps: {type(e).__name__} {e}")
+
+    _, step_rad, speed = options(scene)
+    for i, s in enumerate(traj):
+        tag = f"sample {i}"
+        try:
+            check_sample(scene, tag, s, failures)
+            if i == 0:
+                if abs(s["t"]) > TIME_TOL:
+                    add(f"{tag}: t = {s['t']}, expected 0")
+                continue
+            prev = traj[i - 1]
+            dq = max((abs(a - b) for a, b in zip(s["joints_rad"], prev["joints_rad"])), default=0.0)
+            if dq > step_rad + STEP_TOL:
+                add(f"{tag}: a joint moves {dq} rad from sample {i - 1}, more than step_deg ({step_rad} rad)")
+            dt = s["t"] - prev["t"]
+            if abs(dt - dq / speed) > TIME_TOL:
+                add(f"{tag}: t advances by {dt} s, expected max |dq| / joint_speed = {dq / speed} s")
+        except (KeyError, TypeError, IndexError, ValueError) as e:
+            add(f"{tag}: malformed: {type(e).__name__} {e}")
+    return failures
+
+
+# --- self-test -------------------------------------------------------------------------------
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+
+
+def _plan(scene, samples, path_cfs=("start-cf", "goal-cf")):
+    path = [{"tree": "start" if i == 0 else "goal", "node": 0, "cf": cf, "grasp": "form_closure"}
+            for i, cf in enumerate(path_cfs)]
+    return {"format": "regrasp.plan/1", "scene": scene["name"], "status": "found", "message": "found",
+            "stats": {"nodes_start_tree": 1, "nodes_goal_tree": 1, "cf_transitions": len(path) - 1,
+                      "steps": 0, "wall_time_s": 0.0},
+            "path": path, "trajectory": samples}
+
+
+def _sample(grasp, t):
+    return {"t": t, "joints_rad": list(grasp["joints_rad"]), "object": dict(grasp["object"]),
+            "grasp": grasp["grasp"], "contacts": copy.deepcopy(grasp["contacts"])}
+
+
+def _heptagon():
+    """scenes/heptagon.yaml with its goal set to its start, the stored inspect output likewise, and
+    a found plan that holds the start grasp for three samples (corruptions go to the middle one)."""
+    import yaml
+    scene = yaml.safe_load((ROOT / "scenes" / "heptagon.yaml").read_text())
+    real_inspect = json.loads((ROOT / "tests" / "testdata" / "heptagon_inspect.json").read_text())
+    start = real_inspect["grasps"]["start"]
+    scene["goal"] = dict(scene["start"])
+    inspect = copy.deepcopy(real_inspect)
+    inspect["grasps"]["goal"] = copy.deepcopy(start)
+    plan = _plan(scene, [_sample(start, 0.0) for _ in range(3)], (start["cf"], start["cf"]))
+    return scene, plan, inspect, real_inspect
+
+
+def _square():
+    """A square resting on the palm, one finger lying horizontally with its tip edge flat against
+    the square's right side (two edge_vertex contacts). The plan rotates the finger by delta and
+    back: the tip stays within epsilon of the side, the palm carries the weight."""
+    scene = {
+        "format": "regrasp.scene/1", "name": "square-tip", "gravity": [0.0, -1.0],
+        "hand": {"palm": {"polygon": [[-50, -10], [50, -10], [50, 0], [-50, 0]]},
+                 "fingers": [{"name": "tip", "base": [70, 15], "limits_deg": [90, 190],
+                              "links": [{"length": 60, "polygon": [[0, -3], [60, -3], [60, 3], [0, 3]]}]}]},
+        "object": {"polygon": [[-10, -10], [10, -10], [10, 10], [-10, 10]]},
+        "start": {"palm_edge": 0, "x": 0}, "goal": {"palm_edge": 0, "x": 0},
+        "planner": {"contact_epsilon": 0.05, "step_deg": 1.5, "joint_speed_deg_s": 10},
+    }
+    _, _, speed = options(scene)
+
+    def grasp(q):
+        hand = hand_polygons_world(scene["hand"], [q])
+        cs = [{"hand_polygon": 0, "kind": "vertex_edge", "object_feature": k, "hand_feature": 2,
+               "point": [[-10.0, 0.0], [10.0, 0.0]][k], "normal": [0.0, 1.0], "force": 0.5} for k in (0, 1)]
+        cs += [{"hand_polygon": 1, "kind": "edge_vertex", "object_feature": 1, "hand_feature": k,
+                "point": hand[1][k].tolist(), "normal": [-1.0, 0.0], "force": 0.0} for k in (1, 2)]
+        return {"joints_rad": [q], "object": {"x": 0.0, "y": 10.0, "theta_rad": 0.0}, "contacts": cs,
+                "grasp": "force_closure"}
+
+    delta = 4e-4
+    g0, g1 = grasp(math.pi), grasp(math.pi + delta)
+    inspect = {"format": "regrasp.inspect/1", "scene": scene["name"], "grasps": {"start": g0, "goal": g0}}
+    plan = _plan(scene, [_sample(g0, 0.0), _sample(g1, delta / speed), _sample(g0, 2 * delta / speed)])
+    return scene, plan, inspect
+
+
+def self_test():
+    failures = []
+    h_scene, h_plan, h_inspect, h_real = _heptagon()
+    s_scene, s_plan, s_inspect = _square()
+    for name, (scene, plan, inspect) in (("heptagon start held", (h_scene, h_plan, h_inspect)),
+                                         ("square finger rocks", (s_scene, s_plan, s_inspect))):
+        got = check_plan(scene, plan, inspect)
+        print(f"{'ok  ' if not got else 'FAIL'} valid plan accepted: {name}")
+        failures += [f"valid plan ({name}) rejected: {f}" for f in got]
+
+    h_step = options(h_scene)[1]
+
+    def s1(p):
+        return p["trajectory"][1]
+
+    def fake_contact(p):
+        # Object vertex 0 against the right finger's edge 0: the point is the true vertex, but the
+        # features are far apart.
+        o = s1(p)["object"]
+        v = transform(o["x"], o["y"], o["theta_rad"], object_vertices(h_scene["object"]))[0]
+        s1(p)["contacts"].append({"hand_polygon": 1, "kind": "vertex_edge", "object_feature": 0,
+                                  "hand_feature": 0, "point": v.tolist(), "normal": [0.0, 1.0], "force": 0.0})
+
+    # (name, mutation of the heptagon plan, a substring one of the failures must contain)
+    cases = [
+        ("joint jump over step_deg", lambda p: s1(p)["joints_rad"].__setitem__(0, s1(p)["joints_rad"][0] - h_step - 1e-6),
+         "more than step_deg"),
+        ("penetrating pose", lambda p: s1(p)["object"].__setitem__("y", s1(p)["object"]["y"] - 1.0), "penetrates"),
+        ("unbalanced force", lambda p: s1(p)["contacts"][0].__setitem__("force", 0.75), "do not balance"),
+        ("unbalanced moment", lambda p: (s1(p)["contacts"][0].__setitem__("force", 0.6),
+                                         s1(p)["contacts"][1].__setitem__("force", 0.4)), "moment"),
+        ("fake contact", fake_contact, "not a contact"),
+        ("contacts fewer than 3", lambda p: s1(p).__setitem__("contacts", s1(p)["contacts"][:2]), "fewer than 3"),
+        ("t wrong", lambda p: s1(p).__setitem__("t", 0.5), "t advances"),
+        ("t not starting at 0", lambda p: p["trajectory"][0].__setitem__("t", 0.1), "expected 0"),
+        ("negative force", lambda p: s1(p)["contacts"][2].__setitem__("force", -0.1), "negative force"),
+        ("wrong normal", lambda p: s1(p)["contacts"][3].__setitem__("normal", [0.0, 1.0]), "normal"),
+        ("wrong point", lambda p: s1(p)["contacts"][2]["point"].__setitem__(0, s1(p)["contacts"][2]["point"][0] + 1e-6),
+         "not the contacting"),
+        ("duplicate contact", lambda p: s1(p)["contacts"].append(copy.deepcopy(s1(p)["contacts"][3])), "listed twice"),
+        ("joint limit", lambda p: s1(p)["joints_rad"].__setitem__(1, math.radians(5)), "outside its limits"),
+        ("unstable grasp", lambda p: s1(p).__setitem__("grasp", "unstable"), "grasp 'unstable'"),
+        ("angle not wrapped", lambda p: s1(p)["object"].__setitem__("theta_rad", s1(p)["object"]["theta_rad"] + 2 * math.pi),
+         "not wrapped"),
+        ("first sample not start", lambda p: p["trajectory"][0]["object"].__setitem__("x", 1e-6),
+         "first sample is not the start"),
+        ("empty path", lambda p: p.__setitem__("path", []), "empty path"),
+        ("empty trajectory", lambda p: p.__setitem__("trajectory", []), "empty trajectory"),
+        ("path starts in the goal tree", lambda p: p["path"][0].__setitem__("tree", "goal"), "path[0]"),
+        ("path ends in the start tree", lambda p: p["path"][1].__setitem__("tree", "start"), "the last"),
+        ("cf_transitions", lambda p: p["stats"].__setitem__("cf_transitions", 4), "cf_transitions"),
+        ("path key missing", lambda p: p["path"][1].pop("cf"), "path[1]: missing cf"),
+        ("budget with a trajectory", lambda p: p.__setitem__("status", "budget"), "must be empty"),
+        ("wrong format", lambda p: p.__setitem__("format", "regrasp.plan/0"), "format 'regrasp.plan/0'"),
+        ("unknown status", lambda p: p.__setitem__("status", "done"), "status 'done'"),
+        ("stats key missing", lambda p: p["stats"].pop("steps"), "stats.steps"),
+        ("wrong scene name", lambda p: p.__setitem__("scene", "other"), "scene 'other'"),
+        ("contact key missing", lambda p: s1(p)["contacts"][0].pop("force"), "missing force"),
+        ("malformed sample", lambda p: s1(p).pop("joints_rad"), "malformed"),
+    ]
+    for name, mutate, needle in cases:
+        plan = copy.deepcopy(h_plan)
+        mutate(plan)
+        got = check_plan(h_scene, plan, h_inspect)
+        hit = next((f for f in got if needle in f), None)
+        print(f"{'ok  ' if hit else 'FAIL'} {name}: {hit or got or 'accepted'}")
+        if not hit:
+            failures.append(f"{name}: no failure containing {needle!r}; got {got}")
+
+    # The real inspect output's goal differs from the start: a plan holding the start is not a plan.
+    got = check_plan(h_scene, h_plan, h_real)
+    hit = next((f for f in got if "last sample is not the goal" in f), None)
+    print(f"{'ok  ' if hit else 'FAIL'} last sample not goal: {hit or got or 'accepted'}")
+    if not hit:
+        failures.append(f"last sample not goal: got {got}")
+
+    # edge_vertex contacts: a hand vertex on the wrong object edge, and a wrong inward normal.
+    for name, mutate, needle in (
+            ("edge_vertex on the wrong edge", lambda p: s1(p)["contacts"][2].__setitem__("object_feature", 3),
+             "not a contact"),
+            ("edge_vertex outward normal", lambda p: s1(p)["contacts"][3].__setitem__("normal", [1.0, 0.0]), "normal"),
+            ("finger jumps", lambda p: (s1(p)["joints_rad"].__setitem__(0, math.pi + 0.03),
+                                        s1(p).__setitem__("t", 0.03 / options(s_scene)[2])), "more than step_deg")):
+        plan = copy.deepcopy(s_plan)
+        mutate(plan)
+        got = check_plan(s_scene, plan, s_inspect)
+        hit = next((f for f in got if needle in f), None)
+        print(f"{'ok  ' if hit else 'FAIL'} {name}: {hit or got or 'accepted'}")
+        if not hit:
+            failures.append(f"{name}: no failure containing {needle!r}; got {got}")
+
+    n = 2 + len(cases) + 1 + 3
+    for f in failures:
+        print("FAIL:", f)
+    print(f"self-test: {n} cases, {len(failures)} failures")
+    return 1 if failures else 0
+
+
+def main(argv):
+    if argv[1:] == ["--self-test"]:
+        return self_test()
+    if len(argv) != 4:
+        print("usage: plan_check.py SCENE.yaml PLAN.json INSPECT.json | --self-test", file=sys.stderr)
+        return 2
+    import yaml
+    scene = yaml.safe_load(pathlib.Path(argv[1]).read_text())
+    plan = json.loads(pathlib.Path(argv[2]).read_text())
+    inspect = json.loads(pathlib.Path(argv[3]).read_text())
+    failures = check_plan(scene, plan, inspect)
+    for f in failures:
+        print("FAIL:", f)
+    if failures:
+        print(f"{len(failures)} failures")
+        return 1
+    print(f"plan ok: {len(plan['trajectory'])} samples")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
