@@ -43,6 +43,9 @@ regrasp_test_binary(planner_tests
   SOURCES
     planner/scene_test.cc
     planner/inspect_test.cc
+    planner/cf_tree_test.cc
+    planner/plan_test.cc
+    planner/planner_test.cc
   DEPS regrasp::planner regrasp::io)
 
 regrasp_test_binary(io_tests

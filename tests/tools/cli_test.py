@@ -151,6 +151,36 @@ def main():
     if squeezed.returncode != 3 or rep.get("outcome") != "inadmissible" or rep["final"]["joints_rad"] != start["joints_rad"]:
         failures.append(f"step (squeeze): exit {squeezed.returncode}, {rep.get('outcome')}")
 
+    # regrasp plan: a plan whose start and goal are the same grasp is found at once and passes the
+    # independent check of formats.md §3; a tiny node budget ends with exit 3 and status budget.
+    from plan_check import check_plan
+    with tempfile.TemporaryDirectory() as tmp:
+        same = pathlib.Path(tmp) / "same.yaml"
+        same.write_text(hept.read_text().replace("goal:  {palm_edge: 2, x: 0}", "goal:  {palm_edge: 1, x: 0}"))
+        out = pathlib.Path(tmp) / "out" / "same"
+        r = run(binary, "plan", str(same), "--out", str(out), "--json")
+        if r.returncode != 0:
+            failures.append(f"plan (same grasp): exit {r.returncode}: {r.stderr.strip()}")
+        else:
+            summary = json.loads(r.stdout)
+            plan = json.loads((out / "plan.json").read_text())
+            inspect = json.loads(run(binary, "inspect", str(same), "--json").stdout)
+            problems = check_plan(yaml.safe_load(same.read_text()), plan, inspect)
+            failures += [f"plan (same grasp): {p}" for p in problems]
+            if summary["status"] != "found" or not (out / "trajectory.csv").exists():
+                failures.append(f"plan (same grasp): summary {summary}")
+        tiny = pathlib.Path(tmp) / "tiny.yaml"
+        tiny.write_text(hept.read_text().replace("max_nodes: 20000", "max_nodes: 3"))
+        r = run(binary, "plan", str(tiny), "--out", str(pathlib.Path(tmp) / "tiny"))
+        plan = json.loads((pathlib.Path(tmp) / "tiny" / "plan.json").read_text()) if r.returncode == 3 else {}
+        if r.returncode != 3 or plan.get("status") != "budget" or plan.get("trajectory") != []:
+            failures.append(f"plan (budget): exit {r.returncode}, status {plan.get('status')}: {r.stderr.strip()}")
+        blocker = pathlib.Path(tmp) / "file"
+        blocker.write_text("mine")
+        r = run(binary, "plan", str(hept), "--out", str(blocker))
+        if r.returncode != 1 or len(r.stderr.strip().splitlines()) != 1 or blocker.read_text() != "mine":
+            failures.append(f"plan --out onto a file: exit {r.returncode}, {r.stderr!r}")
+
     # Bad input: exit 1 and exactly one line on stderr, naming the problem.
     with tempfile.TemporaryDirectory() as tmp:
         bad = pathlib.Path(tmp) / "bad.yaml"

@@ -6,7 +6,9 @@ engine's numbers are only the data under test:
 
 * header: format, scene name, status (found / exhausted / budget), the stats keys;
 * `found` has a non-empty path from a "start" node to a "goal" node with cf_transitions =
-  len(path) - 1 and a non-empty trajectory; other statuses have an empty path and trajectory;
+  len(path) - 2 (the shared CF is listed once per tree, as the start tree's node and as the
+  goal tree's) and a non-empty trajectory, and exactly one start->goal switch in the path whose
+  two nodes have the same CF; other statuses have an empty path and trajectory;
   every path entry has tree, node, cf and grasp;
 * the first sample is the inspect start grasp, the last the inspect goal grasp (joints and object
   pose to 1e-9);
@@ -204,8 +206,15 @@ def check_plan(scene, plan, inspect):
             add(f"path[0] is in tree {path[0].get('tree')!r}, expected 'start'")
         if path and path[-1].get("tree") != "goal":
             add(f"path[{len(path) - 1}] (the last) is in tree {path[-1].get('tree')!r}, expected 'goal'")
-        if path and stats.get("cf_transitions") != len(path) - 1:
-            add(f"stats.cf_transitions {stats.get('cf_transitions')} != len(path) - 1 = {len(path) - 1}")
+        if path and stats.get("cf_transitions") != len(path) - 2:
+            add(f"stats.cf_transitions {stats.get('cf_transitions')} != len(path) - 2 = {len(path) - 2}")
+        trees = [p.get("tree") for p in path]
+        switches = [i for i in range(1, len(trees)) if trees[i - 1] != trees[i]]
+        if len(switches) != 1 or trees[switches[0] - 1] != "start":
+            add(f"path trees {trees}: expected start nodes, then goal nodes")
+        elif path[switches[0] - 1].get("cf") != path[switches[0]].get("cf"):
+            add(f"path: the trees meet in different CFs {path[switches[0] - 1].get('cf')!r} and "
+                f"{path[switches[0]].get('cf')!r}")
     elif path or traj:
         add(f"status {status!r}: path and trajectory must be empty (have {len(path)} and {len(traj)})")
     if not traj:
@@ -246,11 +255,11 @@ def check_plan(scene, plan, inspect):
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 
 
-def _plan(scene, samples, path_cfs=("start-cf", "goal-cf")):
+def _plan(scene, samples, path_cfs=("shared-cf", "shared-cf")):
     path = [{"tree": "start" if i == 0 else "goal", "node": 0, "cf": cf, "grasp": "form_closure"}
             for i, cf in enumerate(path_cfs)]
     return {"format": "regrasp.plan/1", "scene": scene["name"], "status": "found", "message": "found",
-            "stats": {"nodes_start_tree": 1, "nodes_goal_tree": 1, "cf_transitions": len(path) - 1,
+            "stats": {"nodes_start_tree": 1, "nodes_goal_tree": 1, "cf_transitions": len(path) - 2,
                       "steps": 0, "wall_time_s": 0.0},
             "path": path, "trajectory": samples}
 

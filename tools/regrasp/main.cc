@@ -4,15 +4,18 @@
 
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include "regrasp/geometry/check.h"
 #include "regrasp/geometry/pose2.h"
+#include "regrasp/io/plan_file.h"
 #include "regrasp/io/report.h"
 #include "regrasp/io/scene_file.h"
 #include "regrasp/planner/inspect.h"
+#include "regrasp/planner/planner.h"
 
 namespace {
 
@@ -43,6 +46,27 @@ int RunStep(const std::string& scene_path, const std::string& from, const std::v
   return report.outcome == "reached" ? 0 : kExitStopped;
 }
 
+int RunPlan(const std::string& scene_path, const std::string& out_dir, bool json) {
+  const regrasp::planner::Scene scene = regrasp::io::LoadSceneFile(scene_path);
+  // Refuse an unusable --out before spending the planning time.
+  std::error_code ec;
+  if (std::filesystem::exists(out_dir, ec) && !std::filesystem::is_directory(out_dir, ec))
+    throw regrasp::InputError("--out " + out_dir + ": exists and is not a directory");
+  const regrasp::planner::Plan plan = regrasp::planner::PlanScene(scene);
+  regrasp::io::WritePlanFiles(plan, out_dir);
+  if (json) {
+    std::cout << regrasp::io::PlanSummaryJson(plan);
+  } else {
+    std::cout << "scene " << plan.scene << ": " << plan.message << "\n"
+              << "nodes " << plan.stats.nodes_start_tree << " (start tree) + " << plan.stats.nodes_goal_tree
+              << " (goal tree), " << plan.stats.steps << " steps, " << plan.stats.wall_time_s << " s\n";
+    if (plan.status == regrasp::planner::PlanStatus::kFound)
+      std::cout << plan.stats.cf_transitions << " CF transitions, " << plan.trajectory.size() << " samples\n";
+    std::cout << "wrote " << out_dir << "/plan.json and " << out_dir << "/trajectory.csv\n";
+  }
+  return plan.status == regrasp::planner::PlanStatus::kFound ? 0 : kExitStopped;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -70,6 +94,14 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   step->add_flag("--json", json, "Print one regrasp.step/1 JSON object");
 
+  std::string out_dir;
+  CLI::App* plan = app.add_subcommand(
+      "plan", "Plan the reconfiguration from the start grasp to the goal grasp; writes "
+              "OUT/plan.json and OUT/trajectory.csv; exit 0 found, 3 no plan (exhausted or budget)");
+  plan->add_option("SCENE", scene_path, "Scene file (YAML, format regrasp.scene/1)")->required();
+  plan->add_option("--out", out_dir, "Output directory (created if missing)")->required();
+  plan->add_flag("--json", json, "Also print a summary JSON object on stdout");
+
   if (argc > 1 && argv[1][0] != '-') {
     try {
       (void)app.get_subcommand(argv[1]);
@@ -94,6 +126,7 @@ int main(int argc, char** argv) {
   try {
     if (*inspect) return RunInspect(scene_path, json);
     if (*step) return RunStep(scene_path, from, joints_deg, increment_deg, json);
+    if (*plan) return RunPlan(scene_path, out_dir, json);
   } catch (const regrasp::InputError& e) {
     std::cerr << "regrasp: error: " << e.what() << "\n";
     return kExitInputError;

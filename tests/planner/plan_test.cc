@@ -1,0 +1,20 @@
+#include "regrasp/planner/plan.h"
+
+#include <gtest/gtest.h>
+
+namespace regrasp::planner {
+namespace {
+
+// Status names are the formats.md §3 strings; a default plan has nothing to show.
+TEST(PlanTest, StatusNamesAndDefaults) {
+  EXPECT_EQ(ToString(PlanStatus::kFound), "found");
+  EXPECT_EQ(ToString(PlanStatus::kExhausted), "exhausted");
+  EXPECT_EQ(ToString(PlanStatus::kBudget), "budget");
+  const Plan plan;
+  EXPECT_TRUE(plan.path.empty());
+  EXPECT_TRUE(plan.trajectory.empty());
+  EXPECT_EQ(plan.stats.cf_transitions, 0);
+}
+
+}  // namespace
+}  // namespace regrasp::planner
