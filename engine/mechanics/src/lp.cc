@@ -23,7 +23,7 @@ using Eigen::VectorXd;
 // the column-pivoted QR as zero when it is below this fraction of the largest pivot. Every row
 // of the scaled problem has max |entry| = 1, so this is also an absolute level.
 constexpr double kRankTol = 1e-10;
-// A basis whose smallest singular value is below this fraction of its largest is skipped: its
+// A basis whose reciprocal condition number (FullPivLU's estimate) is below this is skipped: its
 // x_B = B^-1 b would carry no correct digits.
 constexpr double kMinBasisConditioning = 1e-12;
 
@@ -195,9 +195,10 @@ Vertex CheapestVertex(const MatrixXd& A, const VectorXd& b, const VectorXd& cost
     if (r > 0) {
       MatrixXd B(r, r);
       for (int k = 0; k < r; ++k) B.col(k) = A_r.col(cols[k]);
-      const VectorXd sv = Eigen::JacobiSVD<MatrixXd>(B).singularValues();
-      if (!(sv(r - 1) >= kMinBasisConditioning * sv(0)) || sv(0) == 0.0) continue;
-      const VectorXd x_b = B.fullPivLu().solve(b_r);
+      // One LU both judges the basis (its reciprocal condition estimate) and solves it.
+      const Eigen::FullPivLU<MatrixXd> lu(B);
+      if (!(lu.rcond() >= kMinBasisConditioning)) continue;
+      const VectorXd x_b = lu.solve(b_r);
       if (x_b.minCoeff() < -feasibility_tol) continue;
       for (int k = 0; k < r; ++k) x(cols[k]) = x_b(k);
     }
@@ -502,6 +503,7 @@ std::string_view ToString(LpBackend backend) {
   switch (backend) {
     case LpBackend::kClp: return "clp";
     case LpBackend::kEnumeration: return "enumeration";
+    case LpBackend::kAuto: return "auto";
   }
   return "unknown";
 }
@@ -509,6 +511,8 @@ std::string_view ToString(LpBackend backend) {
 LpResult SolveLp(const LinearProgram& lp, LpBackend backend, const LpOptions& options) {
   Validate(lp, options);
   const int n = static_cast<int>(lp.cost.size());
+  if (backend == LpBackend::kAuto)
+    backend = n <= kAutoEnumerationColumns && lp.b_eq.size() <= 4 ? LpBackend::kEnumeration : LpBackend::kClp;
   if (backend == LpBackend::kEnumeration && n > options.max_enumeration_columns)
     return Failed(backend, "enumeration is limited to " +
                                std::to_string(options.max_enumeration_columns) +
@@ -519,6 +523,7 @@ LpResult SolveLp(const LinearProgram& lp, LpBackend backend, const LpOptions& op
   switch (backend) {
     case LpBackend::kClp: return SolveByClp(lp, s, options);
     case LpBackend::kEnumeration: return SolveByEnumeration(lp, s, options);
+    case LpBackend::kAuto: break;
   }
   REGRASP_DEMAND_MSG(false, "unknown LpBackend " + std::to_string(static_cast<int>(backend)));
   return {};

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <Eigen/Dense>
 #include <optional>
+#include <vector>
 
 #include "regrasp/geometry/check.h"
 #include "regrasp/mechanics/wrench.h"
@@ -21,28 +23,66 @@ std::string_view ToString(MotionStatus status) {
 
 namespace {
 
-// The laziest optimal motion: minimise |nu|_1 (theta weighted) s.t. W^T nu >= v and
-// -g^T nu <= best + slack. Standard form with nu = p - m, slacks s (n) and t (1).
+// The laziest optimal motion: the nu of least weighted norm |D nu|, D = diag(1, 1, L), among
+// those with W^T nu >= v and -g^T nu <= best (+ a round-off allowance). With u = D nu this is
+// the projection of the origin onto a polyhedron in R^3: its KKT point u = sum_S lambda_i a_i,
+// lambda >= 0, over an active set S of at most three independent constraints, found here by
+// enumerating the active sets (exact up to the 3x3 solves, and fast for the handful of
+// contacts a grasp has).
 std::optional<Eigen::Vector3d> LaziestMotion(const Eigen::Matrix3Xd& W, const Eigen::Vector3d& g,
-                                             const Eigen::VectorXd& v, double best, double length_scale,
-                                             LpBackend backend) {
-  const Eigen::Index n = W.cols();
-  LinearProgram lp;
-  lp.A_eq = Eigen::MatrixXd::Zero(n + 1, 6 + n + 1);
-  lp.A_eq.block(0, 0, n, 3) = W.transpose();
-  lp.A_eq.block(0, 3, n, 3) = -W.transpose();
-  lp.A_eq.block(0, 6, n, n) = -Eigen::MatrixXd::Identity(n, n);
-  lp.A_eq.block(n, 0, 1, 3) = -g.transpose();
-  lp.A_eq.block(n, 3, 1, 3) = g.transpose();
-  lp.A_eq(n, 6 + n) = 1.0;
-  lp.b_eq.resize(n + 1);
-  lp.b_eq.head(n) = v;
-  lp.b_eq(n) = best + 1e-12 * (1.0 + std::abs(best));
-  lp.cost = Eigen::VectorXd::Zero(6 + n + 1);
-  lp.cost.head(6) << 1, 1, length_scale, 1, 1, length_scale;
-  const LpResult r = SolveLp(lp, backend);
-  if (r.status != LpStatus::kOptimal) return std::nullopt;
-  return Eigen::Vector3d(r.x.head(3) - r.x.segment(3, 3));
+                                             const Eigen::VectorXd& v, double best, double length_scale) {
+  const int n = static_cast<int>(W.cols());
+  const int m = n + 1;
+  // Constraints a_i^T u >= b_i in the scaled variable u = D nu (rows of W^T, theta divided by L).
+  Eigen::Matrix3Xd A(3, m);
+  Eigen::VectorXd b(m);
+  A.leftCols(n) = W;
+  b.head(n) = v;
+  A.col(n) = g;  // g^T nu >= -(best + allowance)
+  b(n) = -(best + 1e-12 * (1.0 + std::abs(best)));
+  A.row(2) /= length_scale;
+  const double scale = 1.0 + b.cwiseAbs().maxCoeff();
+  const double tol = 1e-10 * scale;
+  auto feasible = [&](const Eigen::Vector3d& u) { return ((A.transpose() * u - b).array() >= -tol).all(); };
+  if (feasible(Eigen::Vector3d::Zero())) return Eigen::Vector3d::Zero();
+  std::vector<int> S;
+  std::optional<Eigen::Vector3d> found;
+  // Active sets by size, in index order: the first KKT point found is the (unique) optimum.
+  auto try_set = [&]() {
+    const int k = static_cast<int>(S.size());
+    Eigen::MatrixXd As(3, k);
+    Eigen::VectorXd bs(k);
+    for (int j = 0; j < k; ++j) {
+      As.col(j) = A.col(S[j]);
+      bs(j) = b(S[j]);
+    }
+    const Eigen::MatrixXd G = As.transpose() * As;
+    const Eigen::FullPivLU<Eigen::MatrixXd> lu(G);
+    if (lu.rank() < k) return;
+    const Eigen::VectorXd lambda = lu.solve(bs);
+    if ((lambda.array() < -1e-12 * (1.0 + lambda.cwiseAbs().maxCoeff())).any()) return;
+    const Eigen::Vector3d u = As * lambda;
+    if (feasible(u)) found = u;
+  };
+  for (int i = 0; i < m && !found; ++i) {
+    S = {i};
+    try_set();
+  }
+  for (int i = 0; i < m && !found; ++i)
+    for (int j = i + 1; j < m && !found; ++j) {
+      S = {i, j};
+      try_set();
+    }
+  for (int i = 0; i < m && !found; ++i)
+    for (int j = i + 1; j < m && !found; ++j)
+      for (int k = j + 1; k < m && !found; ++k) {
+        S = {i, j, k};
+        try_set();
+      }
+  if (!found) return std::nullopt;
+  Eigen::Vector3d nu = *found;
+  nu(2) /= length_scale;
+  return nu;
 }
 
 }  // namespace
@@ -68,10 +108,10 @@ ObjectMotion SolveObjectMotion(const Eigen::Matrix3Xd& W, const geometry::Vec2& 
       motion.c = motion.lp.x;
       // Strong duality: the least potential-energy rate -g^T nu equals the primal optimum.
       const double best = -motion.lp.objective;
-      const auto nu = LaziestMotion(W, ExternalWrench(g_ext_W), normal_velocity, best, length_scale, backend);
+      const auto nu = LaziestMotion(W, ExternalWrench(g_ext_W), normal_velocity, best, length_scale);
       if (!nu) {
         motion.status = MotionStatus::kFailed;
-        motion.lp.message = "no object motion attains the optimal rate (second LP failed)";
+        motion.lp.message = "no object motion attains the optimal rate (least-motion projection failed)";
         break;
       }
       motion.status = MotionStatus::kStable;

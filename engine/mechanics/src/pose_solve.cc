@@ -182,6 +182,11 @@ PoseResult SolvePose(const PoseProblem& p) {
     } else {
       newton_reason = "newton: " + r.message;
     }
+    if (!p.allow_ipopt) {
+      r.status = r.status == PoseStatus::kSolved ? PoseStatus::kFailed : r.status;
+      r.message = newton_reason;
+      return r;
+    }
   }
   PoseResult r = SolvePoseIpopt(p);
   if (r.status != PoseStatus::kSolved)

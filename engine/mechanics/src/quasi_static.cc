@@ -33,7 +33,7 @@ bool SameFeatures(const contact::Contact& a, const contact::Contact& b) {
 StepResult QuasiStaticStep(const geometry::Hand& hand, const contact::ContactFinder& finder,
                            const geometry::Vec2& g_ext_W, const HandObjectState& from,
                            std::span<const double> q_next_span, LpBackend backend,
-                           bool fallback_on_penetration) {
+                           bool fallback_on_penetration, bool allow_ipopt) {
   const int n = hand.num_joints();
   REGRASP_DEMAND(static_cast<int>(q_next_span.size()) == n);
   const std::vector<double> q_next(q_next_span.begin(), q_next_span.end());
@@ -81,6 +81,7 @@ StepResult QuasiStaticStep(const geometry::Hand& hand, const contact::ContactFin
                                        from.X_WO.angle_rad() + motion.nu(2));
   problem.g_ext_W = g_ext_W;
   problem.fallback_on_penetration = fallback_on_penetration;
+  problem.allow_ipopt = allow_ipopt;
   problem.search_radius = std::max(10.0 * eps, 4.0 * largest * finder.object().BoundingRadius());
   for (int i : motion.maintained) problem.maintained.push_back(contacts[i]);
   const PoseResult pose = SolvePose(problem);

@@ -144,7 +144,9 @@ std::optional<CfNode> Search::Spoke(const CfNode& node, int k) {
       r.outcome = MotionOutcome::kJointLimit;
     } else {
       ++steps_;
-      r = mechanics::QuasiStaticStep(hand_, finder_, scene_.g_ext_W, s, q, options_.lp_backend, false);
+      // Newton alone while a smaller step can still help; Ipopt as the last resort.
+      const bool last_resort = 0.5 * step < scene_.planner.min_step_rad;
+      r = mechanics::QuasiStaticStep(hand_, finder_, scene_.g_ext_W, s, q, options_.lp_backend, false, last_resort);
     }
     if (r.outcome == MotionOutcome::kLostStability || r.outcome == MotionOutcome::kInadmissible) return std::nullopt;
     if (r.outcome != MotionOutcome::kReached) {  // illegal: halve
@@ -180,14 +182,20 @@ std::optional<CfNode> Search::EdgeSearch(const CfNode& node, int f, double sign)
   HandObjectState s = node.state;
   std::vector<HandObjectState> segment;
   for (int accepted = 0; accepted < kMaxIncrementsPerMove && !OutOfTime(); ++accepted) {
-    // 1. The compliant finger yields by one step.
-    std::vector<double> q = s.joints_rad;
-    q[jg] -= close_g * step;
-    if (!hand_.WithinLimits(q)) return std::nullopt;
-    ++steps_;
-    mechanics::StepResult r = mechanics::QuasiStaticStep(hand_, finder_, scene_.g_ext_W, s, q, options_.lp_backend, false);
-    if (r.outcome != MotionOutcome::kReached) return std::nullopt;
-    std::vector<HandObjectState> part = {r.state};
+    // 1. Pushing (sign +1): the compliant finger first yields by one step. Retreating (sign -1)
+    //    needs no room.
+    mechanics::StepResult r;
+    r.state = s;
+    std::vector<HandObjectState> part;
+    if (sign > 0) {
+      std::vector<double> q = s.joints_rad;
+      q[jg] -= close_g * step;
+      if (!hand_.WithinLimits(q)) return std::nullopt;
+      ++steps_;
+      r = mechanics::QuasiStaticStep(hand_, finder_, scene_.g_ext_W, s, q, options_.lp_backend, false);
+      if (r.outcome != MotionOutcome::kReached || !Describe(r.state, r.contacts).legal) return std::nullopt;
+      part.push_back(r.state);
+    }
     // 2. The searching finger moves by one step (halving an illegal step).
     double sub = step;
     for (;;) {
@@ -198,7 +206,9 @@ std::optional<CfNode> Search::EdgeSearch(const CfNode& node, int f, double sign)
         r2.outcome = MotionOutcome::kJointLimit;
       } else {
         ++steps_;
-        r2 = mechanics::QuasiStaticStep(hand_, finder_, scene_.g_ext_W, r.state, q2, options_.lp_backend, false);
+        const bool last_resort = 0.5 * sub < scene_.planner.min_step_rad;
+        r2 = mechanics::QuasiStaticStep(hand_, finder_, scene_.g_ext_W, r.state, q2, options_.lp_backend, false,
+                                        last_resort);
       }
       if (r2.outcome == MotionOutcome::kReached) {
         r = r2;
@@ -208,6 +218,8 @@ std::optional<CfNode> Search::EdgeSearch(const CfNode& node, int f, double sign)
       sub *= 0.5;
       if (sub < scene_.planner.min_step_rad) return std::nullopt;
     }
+    // Every state the search passes through must itself be a legal grasp (a trajectory sample).
+    if (!Describe(r.state, r.contacts).legal) return std::nullopt;
     part.push_back(r.state);
     // 3. The compliant finger is placed back on the object, in steps of at most one step.
     const geometry::JointRange range = hand_.limits(static_cast<int>(jg));

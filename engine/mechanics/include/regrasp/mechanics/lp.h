@@ -7,7 +7,13 @@
 //   kClp          COIN-OR Clp's primal simplex — the production path;
 //   kEnumeration  exhaustive basis enumeration in double precision with an explicit tolerance —
 //                 only for tiny problems (the object-motion LP has 3 rows and a handful of
-//                 columns); it is the independent second answer the tests hold Clp to.
+//                 columns); it is the independent second answer the tests hold Clp to, and
+//                 several times faster than Clp there;
+//   kAuto         kEnumeration for problems of at most 4 rows and kAutoEnumerationColumns
+//                 columns, kClp otherwise — what the planner uses. LpResult::backend says which
+//                 one answered.
+// The Clp backend checks every verdict (it recomputes x from Clp's basis, checks reduced costs,
+// and confirms infeasible/unbounded answers with a phase-1 or dual-simplex solve).
 // Expected outcomes (infeasible, unbounded) are statuses, never exceptions.
 #pragma once
 
@@ -37,7 +43,10 @@ enum class LpStatus {
   kFailed,
 };
 
-enum class LpBackend { kClp, kEnumeration };
+enum class LpBackend { kClp, kEnumeration, kAuto };
+
+/// kAuto enumerates problems up to this many columns.
+inline constexpr int kAutoEnumerationColumns = 10;
 
 std::string_view ToString(LpStatus status);
 std::string_view ToString(LpBackend backend);

@@ -9,10 +9,10 @@
 //   optimal    -> stable and admissible.
 // Which contacts are maintained is decided by the object's motion, not by the LP basis (at a
 // degenerate optimum, e.g. a finger retreating from a contact that carries no force, a basis
-// can hold a contact that in fact separates). A second LP picks the object twist nu over the
-// increment: among the motions that attain the optimal potential-energy rate, the one with the
-// smallest |nu|_1 (theta weighted by length_scale) — the object does not move where nothing
-// makes it. A contact is maintained where its non-penetration constraint is tight,
+// can hold a contact that in fact separates). A second, small problem picks the object twist
+// nu over the increment: among the motions that attain the optimal potential-energy rate, the
+// one of least norm |(dx, dy, length_scale * dtheta)| — the object does not move where nothing
+// makes it. It is a projection in R^3, solved exactly by enumerating active sets. A contact is maintained where its non-penetration constraint is tight,
 // W_i^T nu = (J_n qdot)_i, or where it carries force (c_i > 0, which by complementary
 // slackness makes it tight), and breaks where it is slack.
 #pragma once

@@ -53,6 +53,8 @@ struct PoseProblem {
   /// SolvePose: when Newton's pose penetrates a feature it does not keep, try Ipopt (true) or
   /// report kFailed (false: the caller will take a smaller step, as the planner does).
   bool fallback_on_penetration = true;
+  /// SolvePose: whether Ipopt may answer at all when Newton fails.
+  bool allow_ipopt = true;
 };
 
 enum class PoseSolver { kNewton, kIpopt };

@@ -76,11 +76,11 @@ struct StepResult {
 };
 /// kLostStability and kInadmissible come from the LP (first order, whatever the step size);
 /// kPoseFailed — including a pose solve that finds the object no longer held — may succeed with
-/// a smaller step. `fallback_on_penetration`: see PoseProblem.
+/// a smaller step. `fallback_on_penetration`, `allow_ipopt`: see PoseProblem.
 [[nodiscard]] StepResult QuasiStaticStep(const geometry::Hand& hand, const contact::ContactFinder& finder,
                                          const geometry::Vec2& g_ext_W, const HandObjectState& from,
                                          std::span<const double> q_next, LpBackend backend = LpBackend::kClp,
-                                         bool fallback_on_penetration = true);
+                                         bool fallback_on_penetration = true, bool allow_ipopt = true);
 
 /// Moves from `start` toward `target_joints_rad` along the straight joint-space line.
 [[nodiscard]] MotionResult MoveFingers(const geometry::Hand& hand, const contact::ContactFinder& finder,

@@ -31,7 +31,7 @@
 namespace regrasp::planner {
 
 struct PlanOptions {
-  mechanics::LpBackend lp_backend = mechanics::LpBackend::kClp;
+  mechanics::LpBackend lp_backend = mechanics::LpBackend::kAuto;
   /// When false, only max_nodes bounds the search (tests end on node counts, never on time).
   bool use_time_limit = true;
 };
