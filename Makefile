@@ -23,6 +23,7 @@ test: build
 
 demo: build
 	$(BUILD_DIR)/bin/regrasp inspect $(SCENE)
+	$(BUILD_DIR)/bin/regrasp plan $(SCENE) --out out/$(basename $(notdir $(SCENE)))
 
 bench: build
 	$(BUILD_DIR)/bin/regrasp-bench --benchmark_min_time=0.5

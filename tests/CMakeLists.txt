@@ -62,6 +62,9 @@ add_test(NAME cli_inspect COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/
          $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR})
 add_test(NAME plan_check_self_test COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/plan_check.py --self-test)
 
+add_test(NAME cli_plan COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/plan_test.py
+         $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR})
+
 # Benchmarks (run with `make bench`, never as a test).
 add_executable(regrasp-bench benchmarks/contact_finder_bench.cc benchmarks/mechanics_bench.cc)
 target_link_libraries(regrasp-bench PRIVATE regrasp::mechanics benchmark::benchmark)

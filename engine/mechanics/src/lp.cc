@@ -23,8 +23,8 @@ using Eigen::VectorXd;
 // the column-pivoted QR as zero when it is below this fraction of the largest pivot. Every row
 // of the scaled problem has max |entry| = 1, so this is also an absolute level.
 constexpr double kRankTol = 1e-10;
-// A basis whose reciprocal condition number (FullPivLU's estimate) is below this is skipped: its
-// x_B = B^-1 b would carry no correct digits.
+// A basis whose |det B| is below this fraction of the product of its column norms is skipped:
+// its x_B = B^-1 b would carry no correct digits.
 constexpr double kMinBasisConditioning = 1e-12;
 
 // The problem after scaling (STYLE.md: tolerances are stated for this form). Rows of A that were
@@ -183,33 +183,60 @@ struct Vertex {
 // choice between the bases of a degenerate vertex.
 Vertex CheapestVertex(const MatrixXd& A, const VectorXd& b, const VectorXd& cost,
                       const RowReduction& red, double feasibility_tol, double tie_tol) {
+  // The basis loop runs C(n, r) times: keep it free of heap allocation (fixed-capacity
+  // matrices for up to kMaxSmallRows rows) and check the rows on the basis columns only.
+  constexpr int kMaxSmallRows = 8;
+  using SmallMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxSmallRows, kMaxSmallRows>;
+  using SmallVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxSmallRows, 1>;
   const int n = static_cast<int>(A.cols());
+  const int m = static_cast<int>(A.rows());
   const int r = static_cast<int>(red.rows.size());
+  REGRASP_DEMAND_MSG(r <= kMaxSmallRows, "enumeration supports at most 8 independent rows");
   const MatrixXd A_r = SelectRows(A, red.rows);
   const VectorXd b_r = SelectEntries(b, red.rows);
+  const SmallVec b_small = b_r;
+  VectorXd col_norm(n);
+  for (int j = 0; j < n; ++j) col_norm(j) = A_r.col(j).norm();
   Vertex best;
   std::vector<int> cols(r);
   for (int k = 0; k < r; ++k) cols[k] = k;
+  SmallMat B(r, r);
   do {
-    VectorXd x = VectorXd::Zero(n);
+    SmallVec x_b(r);
     if (r > 0) {
-      MatrixXd B(r, r);
-      for (int k = 0; k < r; ++k) B.col(k) = A_r.col(cols[k]);
-      // One LU both judges the basis (its reciprocal condition estimate) and solves it.
-      const Eigen::FullPivLU<MatrixXd> lu(B);
-      if (!(lu.rcond() >= kMinBasisConditioning)) continue;
-      const VectorXd x_b = lu.solve(b_r);
-      if (x_b.minCoeff() < -feasibility_tol) continue;
-      for (int k = 0; k < r; ++k) x(cols[k]) = x_b(k);
+      double norms = 1.0;
+      for (int k = 0; k < r; ++k) {
+        B.col(k) = A_r.col(cols[k]);
+        norms *= col_norm(cols[k]);
+      }
+      if (!(norms > 0.0)) continue;
+      // One LU both judges the basis (|det B| against the product of its column norms, a
+      // scale-free measure of how far from singular it is) and solves it.
+      const Eigen::FullPivLU<SmallMat> lu(B);
+      if (!(std::abs(lu.determinant()) >= kMinBasisConditioning * norms)) continue;
+      x_b = lu.solve(b_small);
+      if (!(x_b.minCoeff() >= -feasibility_tol)) continue;
     }
-    if (!SatisfiesRows(A, b, x, feasibility_tol)) continue;
-    ClampTinyNegatives(x);
-    const double c = cost.dot(x);
+    // Every original row (also the dependent ones) must hold, on the basis columns alone.
+    bool rows_hold = x_b.allFinite();
+    for (int i = 0; i < m && rows_hold; ++i) {
+      double value = -b(i), magnitude = std::abs(b(i));
+      for (int k = 0; k < r; ++k) {
+        value += A(i, cols[k]) * x_b(k);
+        magnitude += std::abs(A(i, cols[k]) * x_b(k));
+      }
+      rows_hold = std::abs(value) <= feasibility_tol + kRoundingUlps * magnitude;
+    }
+    if (!rows_hold) continue;
+    double c = 0.0;
+    for (int k = 0; k < r; ++k) c += cost(cols[k]) * std::max(0.0, x_b(k));
     if (!best.found || c < best.cost - tie_tol * (1.0 + std::abs(best.cost))) {
       best.found = true;
       best.basis = cols;
-      best.x = std::move(x);
-      best.cost = c;
+      best.x = VectorXd::Zero(n);
+      for (int k = 0; k < r; ++k) best.x(cols[k]) = x_b(k);
+      ClampTinyNegatives(best.x);
+      best.cost = cost.dot(best.x);
     }
   } while (NextCombination(cols, n));
   return best;

@@ -144,8 +144,8 @@ std::optional<CfNode> Search::Spoke(const CfNode& node, int k) {
       r.outcome = MotionOutcome::kJointLimit;
     } else {
       ++steps_;
-      // Newton alone while a smaller step can still help; Ipopt as the last resort.
-      const bool last_resort = 0.5 * step < scene_.planner.min_step_rad;
+      // Newton alone while a smaller step can still help; Ipopt (optionally) as the last resort.
+      const bool last_resort = options_.ipopt_last_resort && 0.5 * step < scene_.planner.min_step_rad;
       r = mechanics::QuasiStaticStep(hand_, finder_, scene_.g_ext_W, s, q, options_.lp_backend, false, last_resort);
     }
     if (r.outcome == MotionOutcome::kLostStability || r.outcome == MotionOutcome::kInadmissible) return std::nullopt;
@@ -192,7 +192,7 @@ std::optional<CfNode> Search::EdgeSearch(const CfNode& node, int f, double sign)
       q[jg] -= close_g * step;
       if (!hand_.WithinLimits(q)) return std::nullopt;
       ++steps_;
-      r = mechanics::QuasiStaticStep(hand_, finder_, scene_.g_ext_W, s, q, options_.lp_backend, false);
+      r = mechanics::QuasiStaticStep(hand_, finder_, scene_.g_ext_W, s, q, options_.lp_backend, false, false);
       if (r.outcome != MotionOutcome::kReached || !Describe(r.state, r.contacts).legal) return std::nullopt;
       part.push_back(r.state);
     }
@@ -206,7 +206,7 @@ std::optional<CfNode> Search::EdgeSearch(const CfNode& node, int f, double sign)
         r2.outcome = MotionOutcome::kJointLimit;
       } else {
         ++steps_;
-        const bool last_resort = 0.5 * sub < scene_.planner.min_step_rad;
+        const bool last_resort = options_.ipopt_last_resort && 0.5 * sub < scene_.planner.min_step_rad;
         r2 = mechanics::QuasiStaticStep(hand_, finder_, scene_.g_ext_W, r.state, q2, options_.lp_backend, false,
                                         last_resort);
       }
@@ -278,7 +278,7 @@ std::optional<std::vector<HandObjectState>> Search::Connect(const CfNode& a, con
       q[k] = i == pieces ? b.state.joints_rad[k]
                          : a.state.joints_rad[k] + (b.state.joints_rad[k] - a.state.joints_rad[k]) * i / pieces;
     ++steps_;
-    const mechanics::StepResult r = mechanics::QuasiStaticStep(hand_, finder_, scene_.g_ext_W, s, q, options_.lp_backend, false);
+    const mechanics::StepResult r = mechanics::QuasiStaticStep(hand_, finder_, scene_.g_ext_W, s, q, options_.lp_backend, false, false);
     if (r.outcome != MotionOutcome::kReached) return std::nullopt;
     const Description d = Describe(r.state, r.contacts);
     if (!(d.cf == a.cf) || !d.legal) return std::nullopt;

@@ -7,7 +7,7 @@
 //    step_rad, each step a quasi-static increment (mechanics::QuasiStaticStep), until the CF or
 //    the grasp condition changes (a child), the motion loses stability or is inadmissible, or a
 //    joint limit is met; an illegal step (pose solve failure, penetration deeper than epsilon)
-//    is halved, down to min_step_rad;
+//    is halved, down to min_step_rad (poses by Newton; Ipopt only if ipopt_last_resort);
 //  - form closure: the compliant edge search — for each of the first two fingers and both
 //    directions, the finger moves by one step while the other is opened by one step and then
 //    closed back onto the object (mechanics::CloseFinger), until the CF or grasp changes.
@@ -34,6 +34,10 @@ struct PlanOptions {
   mechanics::LpBackend lp_backend = mechanics::LpBackend::kAuto;
   /// When false, only max_nodes bounds the search (tests end on node counts, never on time).
   bool use_time_limit = true;
+  /// Try Ipopt's pose solve when Newton still fails at the smallest step. Off by default: on
+  /// the heptagon it quadruples the planning time (15.4 s against 3.9 s) and yields the same
+  /// plan, because a step Newton cannot take at 0.005 deg is a real dead end there.
+  bool ipopt_last_resort = false;
 };
 
 /// Plans the scene. Throws InputError when a grasp cannot be built (as inspect does).
