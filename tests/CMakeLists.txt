@@ -66,5 +66,7 @@ add_test(NAME cli_plan COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/too
          $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR})
 
 # Benchmarks (run with `make bench`, never as a test).
-add_executable(regrasp-bench benchmarks/contact_finder_bench.cc benchmarks/mechanics_bench.cc)
-target_link_libraries(regrasp-bench PRIVATE regrasp::mechanics benchmark::benchmark)
+add_executable(regrasp-bench benchmarks/contact_finder_bench.cc benchmarks/mechanics_bench.cc
+               benchmarks/planner_bench.cc)
+target_link_libraries(regrasp-bench PRIVATE regrasp::io benchmark::benchmark)
+target_compile_definitions(regrasp-bench PRIVATE REGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

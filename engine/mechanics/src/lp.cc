@@ -210,11 +210,22 @@ Vertex CheapestVertex(const MatrixXd& A, const VectorXd& b, const VectorXd& cost
         norms *= col_norm(cols[k]);
       }
       if (!(norms > 0.0)) continue;
-      // One LU both judges the basis (|det B| against the product of its column norms, a
-      // scale-free measure of how far from singular it is) and solves it.
-      const Eigen::FullPivLU<SmallMat> lu(B);
-      if (!(std::abs(lu.determinant()) >= kMinBasisConditioning * norms)) continue;
-      x_b = lu.solve(b_small);
+      // The basis is judged by |det B| against the product of its column norms (a scale-free
+      // measure of how far from singular it is). Three rows — the object-motion LP — get a
+      // closed form (adjugate, rows of B^-1 = cross products / det); others one LU.
+      if (r == 3) {
+        const Eigen::Vector3d c0 = B.col(0), c1 = B.col(1), c2 = B.col(2);
+        const Eigen::Vector3d r0 = c1.cross(c2), r1 = c2.cross(c0), r2 = c0.cross(c1);
+        const double det = c0.dot(r0);
+        if (!(std::abs(det) >= kMinBasisConditioning * norms)) continue;
+        const Eigen::Vector3d rhs = b_small;
+        x_b.resize(3);
+        x_b << r0.dot(rhs) / det, r1.dot(rhs) / det, r2.dot(rhs) / det;
+      } else {
+        const Eigen::FullPivLU<SmallMat> lu(B);
+        if (!(std::abs(lu.determinant()) >= kMinBasisConditioning * norms)) continue;
+        x_b = lu.solve(b_small);
+      }
       if (!(x_b.minCoeff() >= -feasibility_tol)) continue;
     }
     // Every original row (also the dependent ones) must hold, on the basis columns alone.

@@ -30,7 +30,9 @@ constexpr double Dot(const Vec2& a, const Vec2& b) { return a.x * b.x + a.y * b.
 constexpr double Cross(const Vec2& a, const Vec2& b) { return a.x * b.y - a.y * b.x; }
 /// a rotated by +90 degrees.
 constexpr Vec2 Perp(const Vec2& a) { return {-a.y, a.x}; }
-inline double Norm(const Vec2& a) { return std::hypot(a.x, a.y); }
+/// |a|. sqrt(x^2 + y^2) rather than std::hypot: scene coordinates are bounded (<= 1e6), so the
+/// overflow hypot guards against cannot happen, and this is on every hot path.
+inline double Norm(const Vec2& a) { return std::sqrt(a.x * a.x + a.y * a.y); }
 constexpr double SquaredNorm(const Vec2& a) { return a.x * a.x + a.y * a.y; }
 inline double Distance(const Vec2& a, const Vec2& b) { return Norm(a - b); }
 /// a / |a|. Precondition (checked by callers): |a| > 0.
