@@ -25,7 +25,7 @@ void BM_PlanScene(benchmark::State& st, const std::string& file) {
   st.SetLabel(std::string(ToString(plan.status)));
 }
 
-#define REGRASP_PLAN_BENCH(name) \\
+#define REGRASP_PLAN_BENCH(name) \
   BENCHMARK_CAPTURE(BM_PlanScene, name, std::string(#name ".yaml"))->Unit(benchmark::kMillisecond)->Iterations(3)
 
 REGRASP_PLAN_BENCH(heptagon);
