@@ -60,6 +60,49 @@ TEST(CfTreeTest, DuplicateDetection) {
   EXPECT_TRUE(tree.Find(Cf(5), mechanics::GraspCondition::kForceClosure).empty());
 }
 
+// A state labelled by one number (joint 0), for following states through Stitch.
+mechanics::HandObjectState S(double q0) {
+  mechanics::HandObjectState s;
+  s.joints_rad = {q0, 0.0};
+  return s;
+}
+
+// Stitching hand-made trees: start root 0 -> node 1 (segment 1, 2) -> node 2 (segment 3);
+// line 4, 5; goal root 9 <- node 1 (segment 8, 7, 6 from the root's side) <- node 2 (segment 5).
+// The plan runs 0 1 2 3 4 5, then the goal side reversed: 6 7 8 9.
+TEST(CfTreeTest, StitchFollowsStartDownAndGoalUpReversed) {
+  CfNode root = Node(-1, 0, 0.0);
+  root.state = S(0);
+  CfTree start(root, kTol);
+  CfNode n1 = Node(0, 1, 0.0);
+  n1.state = S(2);
+  n1.segment = {S(1), S(2)};
+  ASSERT_EQ(start.Add(n1), 1);
+  CfNode n2 = Node(1, 2, 0.0);
+  n2.state = S(3);
+  n2.segment = {S(3)};
+  ASSERT_EQ(start.Add(n2), 2);
+  CfNode groot = Node(-1, 0, 0.0);
+  groot.state = S(9);
+  CfTree goal(groot, kTol);
+  CfNode g1 = Node(0, 1, 0.0);
+  g1.state = S(6);
+  g1.segment = {S(8), S(7), S(6)};
+  ASSERT_EQ(goal.Add(g1), 1);
+  CfNode g2 = Node(1, 2, 0.0);
+  g2.state = S(5);
+  g2.segment = {S(5)};
+  ASSERT_EQ(goal.Add(g2), 2);
+  const auto states = Stitch(start, 2, {S(4), S(5)}, goal, 2);
+  std::vector<double> labels;
+  for (const auto& s : states) labels.push_back(s.joints_rad[0]);
+  EXPECT_EQ(labels, (std::vector<double>{0, 1, 2, 3, 4, 5, 6, 7, 8, 9}));
+  // Meeting at both roots with an empty line: just the two roots.
+  const auto roots = Stitch(start, 0, {}, goal, 0);
+  ASSERT_EQ(roots.size(), 1u);  // the line is empty and both trees contribute nothing more
+  EXPECT_EQ(roots[0].joints_rad[0], 0.0);
+}
+
 // Adding under a parent that does not exist is a bug.
 TEST(CfTreeTest, BadParentIsABug) {
   CfTree tree(Node(-1, 0, 0.0), kTol);

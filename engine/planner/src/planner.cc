@@ -376,18 +376,8 @@ Plan Search::Run() {
       const CfNode& b = trees[1].node(b_id);
       const auto line = Connect(a, b);
       if (!line) continue;
-      std::vector<HandObjectState> states = {trees[0].node(0).state};
+      const std::vector<HandObjectState> states = Stitch(trees[0], a.id, *line, trees[1], b.id);
       const std::vector<int> up = trees[0].PathFromRoot(a.id);
-      for (std::size_t i = 1; i < up.size(); ++i) {
-        const auto& seg = trees[0].node(up[i]).segment;
-        states.insert(states.end(), seg.begin(), seg.end());
-      }
-      states.insert(states.end(), line->begin(), line->end());
-      for (int x = b.id; x != 0; x = trees[1].node(x).parent) {
-        const auto& seg = trees[1].node(x).segment;
-        for (int i = static_cast<int>(seg.size()) - 2; i >= 0; --i) states.push_back(seg[static_cast<std::size_t>(i)]);
-        states.push_back(trees[1].node(trees[1].node(x).parent).state);
-      }
       for (int id : up) plan.path.push_back({"start", id, trees[0].node(id).cf.ToString(),
                                              std::string(mechanics::ToString(trees[0].node(id).grasp))});
       for (int x = b.id; x >= 0; x = trees[1].node(x).parent)

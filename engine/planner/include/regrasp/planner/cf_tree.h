@@ -68,4 +68,12 @@ class CfTree {
   std::unordered_map<std::string, std::vector<int>> index_;
 };
 
+/// The states of a plan through a shared CF (thesis §4.5): the start tree's root, the segments
+/// down to node `a`, the connecting line (its states after a's, ending at b's), then the goal
+/// tree's segments from node `b` up to its root, each reversed (quasi-static frictionless motion
+/// is reversible). The first state is start's root state and the last goal's root state.
+std::vector<mechanics::HandObjectState> Stitch(const CfTree& start, int a,
+                                               const std::vector<mechanics::HandObjectState>& line,
+                                               const CfTree& goal, int b);
+
 }  // namespace regrasp::planner
