@@ -22,6 +22,7 @@ import numpy as np
 import yaml
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "tools"))
 from geometry_model import hand_polygons_world, object_vertices, outward, separation, seg_dist, transform  # noqa: E402
 
 TOUCH_TOL = 1e-9

@@ -38,6 +38,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "tools"))
 from geometry_model import hand_polygons_world, object_vertices, outward, separation, seg_dist, transform  # noqa: E402
 
 POSE_TOL = 1e-9  # joints (rad) and object pose against inspect

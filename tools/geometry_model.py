@@ -2,7 +2,7 @@
 (numpy only): object outlines, planar transforms, the hand's forward kinematics, point-segment
 distance, outward edge normals and the separating-axis separation of two convex polygons.
 
-Shared by the Python checks in tests/tools (cli_test.py, plan_check.py). Conventions: points are
+Shared by the Python checks in tests/tools (cli_test.py, plan_check.py) and tools/plot_plan.py. Conventions: points are
 rows of an (n, 2) array, angles are radians, polygons are convex and counter-clockwise.
 """
 import math

@@ -1,0 +1,90 @@
+#!/usr/bin/env python3
+"""Draws a regrasp plan: snapshots of hand and object along the trajectory, and the joint angles
+and object rotation against time.
+
+Usage: plot_plan.py SCENE.yaml PLAN.json OUT.png [--frames N]
+
+Geometry comes from the scene file and each sample's joints and object pose
+(tools/geometry_model.py), so the picture shows exactly what plan.json says.
+"""
+import argparse
+import json
+import math
+import pathlib
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import yaml  # noqa: E402
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+from geometry_model import hand_polygons_world, object_vertices, transform  # noqa: E402
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("scene")
+    parser.add_argument("plan")
+    parser.add_argument("out")
+    parser.add_argument("--frames", type=int, default=8)
+    args = parser.parse_args()
+    try:
+        scene = yaml.safe_load(pathlib.Path(args.scene).read_text())
+        plan = json.loads(pathlib.Path(args.plan).read_text())
+    except (OSError, ValueError, yaml.YAMLError) as e:
+        print(f"plot_plan: error: {e}", file=sys.stderr)
+        return 1
+    samples = plan.get("trajectory") or []
+    if not samples:
+        print(f"plot_plan: error: {args.plan}: no trajectory (status {plan.get('status')})", file=sys.stderr)
+        return 1
+    frames = max(2, args.frames)
+    picks = sorted({round(i * (len(samples) - 1) / (frames - 1)) for i in range(frames)})
+    outline = object_vertices(scene["object"])
+    fig = plt.figure(figsize=(3.0 * len(picks) / 2, 8.5))
+    cols = (len(picks) + 1) // 2
+    for k, i in enumerate(picks):
+        ax = fig.add_subplot(3, cols, k + 1)
+        s = samples[i]
+        for j, poly in enumerate(hand_polygons_world(scene["hand"], s["joints_rad"])):
+            ax.fill(poly[:, 0], poly[:, 1], color="0.55" if j == 0 else "0.75", ec="0.2", lw=0.6)
+        o = s["object"]
+        obj = transform(o["x"], o["y"], o["theta_rad"], outline)
+        ax.fill(obj[:, 0], obj[:, 1], color="#7fb3d5", ec="#1b4f72", lw=0.8)
+        for c in s["contacts"]:
+            px, py = c["point"]
+            nx, ny = c["normal"]
+            ax.plot(px, py, "o", ms=2.5, color="#c0392b")
+            if c["force"] > 1e-9:
+                L = 12 * c["force"]
+                ax.arrow(px, py, L * nx, L * ny, width=0.4, color="#c0392b", length_includes_head=True)
+        ax.set_title(f"t = {s['t']:.2f} s\n{s['grasp'].replace('_', ' ')}", fontsize=8)
+        ax.set_aspect("equal")
+        ax.set_xlim(-70, 70)
+        ax.set_ylim(-12, 70)
+        ax.axis("off")
+    ax = fig.add_subplot(3, 1, 3)
+    t = [s["t"] for s in samples]
+    names = [f["name"] for f in scene["hand"]["fingers"]]
+    for k in range(len(samples[0]["joints_rad"])):
+        label = names[k] if k < len(names) and len(names) == len(samples[0]["joints_rad"]) else f"joint {k}"
+        ax.plot(t, [math.degrees(s["joints_rad"][k]) for s in samples], label=f"{label} joint (deg)")
+    theta = np.degrees(np.unwrap([s["object"]["theta_rad"] for s in samples]))
+    ax.plot(t, theta, "--", label="object theta (deg, unwrapped)")
+    ax.set_xlabel("t (s)")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    st = plan["stats"]
+    fig.suptitle(f"{plan['scene']}: {plan['status']}, {st['cf_transitions']} CF transitions, "
+                 f"{len(samples)} samples", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(args.out, dpi=110)
+    print(f"wrote {args.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
