@@ -36,9 +36,14 @@ GraspClassification ClassifyGrasp(const Eigen::Matrix3Xd& W, const geometry::Vec
     out.rank_ratio = s(0) > 0.0 ? s(2) / s(0) : 0.0;
   }
   const bool full_rank = out.rank_ratio > kRankTolerance;
+  if (!full_rank) {  // a direction no contact resists: unstable whatever the LPs would say
+    out.balance_residual = 1.0;
+    return out;
+  }
 
   // Form closure margin: variables (t, s) >= 0, c = t 1 + s; W c = 0, sum c = 1; maximise t.
-  {
+  // Positively spanning R^3 takes at least four wrenches.
+  if (n >= 4) {
     LinearProgram lp;
     lp.A_eq = Eigen::MatrixXd::Zero(4, n + 1);
     lp.A_eq.block(0, 0, 3, 1) = Ws.rowwise().sum();
@@ -51,11 +56,22 @@ GraspClassification ClassifyGrasp(const Eigen::Matrix3Xd& W, const geometry::Vec
     const LpResult r = SolveLp(lp, backend);
     out.form_closure_margin = r.status == LpStatus::kOptimal ? r.x(0) : 0.0;
   }
-  if (full_rank && out.form_closure_margin > kFormClosureMargin) {
+  if (out.form_closure_margin > kFormClosureMargin) {
     out.condition = GraspCondition::kFormClosure;
     return out;
   }
-  // Balance residual: W c + u - v = -g, all >= 0, minimise sum(u + v).
+  // Balance: first the plain feasibility LP W c = -g, c >= 0 (small: 3 x n); only when that
+  // fails, the residual LP W c + u - v = -g, all >= 0, minimise sum(u + v), to say by how much.
+  {
+    const LinearProgram feasibility{Eigen::VectorXd::Zero(n), Ws, -ExternalWrench(g_ext_W)};
+    const LpResult r = SolveLp(feasibility, backend);
+    if (r.status == LpStatus::kOptimal) {
+      out.balance_residual = (Ws * r.x + ExternalWrench(g_ext_W)).cwiseAbs().sum() / g_norm;
+      out.condition = out.balance_residual < kBalanceTolerance ? GraspCondition::kForceClosure
+                                                                : GraspCondition::kUnstable;
+      return out;
+    }
+  }
   {
     LinearProgram lp;
     lp.A_eq = Eigen::MatrixXd::Zero(3, n + 6);
@@ -68,8 +84,8 @@ GraspClassification ClassifyGrasp(const Eigen::Matrix3Xd& W, const geometry::Vec
     const LpResult r = SolveLp(lp, backend);
     out.balance_residual = r.status == LpStatus::kOptimal ? r.objective / g_norm : 1.0;
   }
-  out.condition = (full_rank && out.balance_residual < kBalanceTolerance) ? GraspCondition::kForceClosure
-                                                                          : GraspCondition::kUnstable;
+  out.condition = out.balance_residual < kBalanceTolerance ? GraspCondition::kForceClosure
+                                                            : GraspCondition::kUnstable;
   return out;
 }
 

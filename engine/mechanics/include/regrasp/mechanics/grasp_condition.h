@@ -33,11 +33,13 @@ inline constexpr double kBalanceTolerance = 1e-9;
 
 struct GraspClassification {
   GraspCondition condition = GraspCondition::kUnstable;
-  /// t* of the form-closure LP (0 when infeasible).
+  /// t* of the form-closure LP (0 when infeasible; not computed — 0 — with fewer than four
+  /// contacts, which cannot positively span R^3, or when rank W < 3).
   double form_closure_margin = 0.0;
   /// sigma_min / sigma_max of the scaled wrench matrix (0 for fewer than 3 contacts).
   double rank_ratio = 0.0;
-  /// Relative residual of the best non-negative balance of g_ext.
+  /// Relative residual of the best non-negative balance of g_ext (1 when rank W < 3: not
+  /// computed). Not computed either (0) for form closure.
   double balance_residual = 0.0;
 };
 
