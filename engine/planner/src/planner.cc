@@ -88,7 +88,8 @@ class Search {
   std::vector<int> sizes_;
   std::chrono::steady_clock::time_point started_;
   long long steps_ = 0;
-  std::set<std::pair<int, int>> tried_;  // (start node, goal node) pairs whose connection failed
+  std::set<std::pair<int, int>> tried_;  // (start node, goal node) pairs already tried
+  int failed_connections_ = 0;
 };
 
 Search::Description Search::Describe(const HandObjectState& s, const std::vector<contact::Contact>& contacts) const {
@@ -375,7 +376,10 @@ Plan Search::Run() {
       tried_.insert({a.id, b_id});
       const CfNode& b = trees[1].node(b_id);
       const auto line = Connect(a, b);
-      if (!line) continue;
+      if (!line) {
+        ++failed_connections_;
+        continue;
+      }
       const std::vector<HandObjectState> states = Stitch(trees[0], a.id, *line, trees[1], b.id);
       const std::vector<int> up = trees[0].PathFromRoot(a.id);
       for (int id : up) plan.path.push_back({"start", id, trees[0].node(id).cf.ToString(),
@@ -386,12 +390,18 @@ Plan Search::Run() {
       Verify(plan.trajectory, trees[0].node(0).state, trees[1].node(0).state);
       plan.status = PlanStatus::kFound;
       plan.message = "found: the trees meet in " + a.cf.ToString();
+      if (failed_connections_ > 0)
+        plan.message += " (" + std::to_string(failed_connections_) +
+                        " straight-line connections through shared CFs failed before)";
       return Finish(plan, trees[0], trees[1]);
      }
     }
     if (!growing[0] && !growing[1]) {
       plan.status = PlanStatus::kExhausted;
       plan.message = "exhausted: neither tree can add a node (no plan at this resolution)";
+      if (failed_connections_ > 0)
+        plan.message += "; " + std::to_string(failed_connections_) +
+                        " straight-line connections through shared CFs failed";
       return Finish(plan, trees[0], trees[1]);
     }
     // Grow one row of each tree.
