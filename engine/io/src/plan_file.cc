@@ -11,6 +11,8 @@
 #include <cstring>
 #include <map>
 #include <nlohmann/json.hpp>
+
+#include "json_fields.h"
 #include <set>
 #include <string_view>
 #include <system_error>
@@ -69,19 +71,6 @@ void ValidatePlan(const planner::Plan& plan) {
   }
 }
 
-// The same CONTACT object as `regrasp inspect` (io/report.cc), formats.md §2.
-ordered_json ContactJson(const contact::Contact& c, double force) {
-  ordered_json j;
-  j["hand_polygon"] = c.hand_polygon;
-  j["kind"] = std::string(contact::ToString(c.kind));
-  j["object_feature"] = c.object_feature;
-  j["hand_feature"] = c.hand_feature;
-  j["point"] = {c.p_WC.x, c.p_WC.y};
-  j["normal"] = {c.n_C_W.x, c.n_C_W.y};
-  j["force"] = force;
-  return j;
-}
-
 ordered_json StatsJson(const planner::PlanStats& s) {
   ordered_json j;
   j["nodes_start_tree"] = s.nodes_start_tree;
@@ -96,13 +85,10 @@ ordered_json SampleJson(const planner::TrajectorySample& s) {
   ordered_json j;
   j["t"] = s.t_s;
   j["joints_rad"] = s.state.joints_rad;
-  const geometry::Pose2& X_WO = s.state.X_WO;
-  j["object"] = {{"x", X_WO.translation().x},
-                 {"y", X_WO.translation().y},
-                 {"theta_rad", geometry::WrapAngle(X_WO.angle_rad())}};
+  j["object"] = internal::PoseJson(s.state.X_WO);
   j["grasp"] = s.grasp;
   ordered_json contacts = ordered_json::array();
-  for (std::size_t i = 0; i < s.contacts.size(); ++i) contacts.push_back(ContactJson(s.contacts[i], s.forces[i]));
+  for (std::size_t i = 0; i < s.contacts.size(); ++i) contacts.push_back(internal::ContactJson(s.contacts[i], s.forces[i]));
   j["contacts"] = contacts;
   return j;
 }

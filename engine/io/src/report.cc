@@ -2,6 +2,8 @@
 
 #include <cstdio>
 #include <nlohmann/json.hpp>
+
+#include "json_fields.h"
 #include <sstream>
 
 #include "regrasp/geometry/pose2.h"
@@ -11,27 +13,12 @@ namespace {
 
 using nlohmann::ordered_json;
 
-ordered_json ContactJson(const contact::Contact& c, double force) {
-  ordered_json j;
-  j["hand_polygon"] = c.hand_polygon;
-  j["kind"] = std::string(contact::ToString(c.kind));
-  j["object_feature"] = c.object_feature;
-  j["hand_feature"] = c.hand_feature;
-  j["point"] = {c.p_WC.x, c.p_WC.y};
-  j["normal"] = {c.n_C_W.x, c.n_C_W.y};
-  j["force"] = force;
-  return j;
-}
-
 ordered_json GraspJson(const planner::GraspReport& g) {
   ordered_json j;
   j["joints_rad"] = g.state.joints_rad;
-  const geometry::Pose2& X_WO = g.state.X_WO;
-  j["object"] = {{"x", X_WO.translation().x},
-                 {"y", X_WO.translation().y},
-                 {"theta_rad", geometry::WrapAngle(X_WO.angle_rad())}};
+  j["object"] = internal::PoseJson(g.state.X_WO);
   ordered_json contacts = ordered_json::array();
-  for (std::size_t i = 0; i < g.contacts.size(); ++i) contacts.push_back(ContactJson(g.contacts[i], g.forces[i]));
+  for (std::size_t i = 0; i < g.contacts.size(); ++i) contacts.push_back(internal::ContactJson(g.contacts[i], g.forces[i]));
   j["contacts"] = contacts;
   j["cf"] = g.cf.ToString();
   j["grasp"] = g.grasp;

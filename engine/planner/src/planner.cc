@@ -62,6 +62,10 @@ class Search {
   Description Describe(const HandObjectState& s, const std::vector<contact::Contact>& contacts) const;
   HandObjectState Root(const mechanics::GraspDef& grasp, const char* which) const;
   double ClosingSign(const HandObjectState& s, int finger) const;
+  /// One accepted quasi-static increment from `s` along `dir` (joint change per unit step),
+  /// trying `*step` and halving an illegal one down to min_step_rad (`*step` keeps the size
+  /// that worked). nullopt when the motion cannot go on.
+  std::optional<mechanics::StepResult> Advance(const HandObjectState& s, const std::vector<double>& dir, double* step);
   std::optional<CfNode> Spoke(const CfNode& node, int k);
   std::optional<CfNode> EdgeSearch(const CfNode& node, int finger, double sign);
   std::vector<CfNode> Expand(const CfNode& node);
@@ -129,6 +133,28 @@ double Search::ClosingSign(const HandObjectState& s, int f) const {
   return to_lower >= to_upper ? 1.0 : -1.0;
 }
 
+std::optional<mechanics::StepResult> Search::Advance(const HandObjectState& s, const std::vector<double>& dir,
+                                                     double* step) {
+  for (;;) {
+    std::vector<double> q = s.joints_rad;
+    for (std::size_t j = 0; j < q.size(); ++j) q[j] += *step * dir[j];
+    mechanics::StepResult r;
+    if (!hand_.WithinLimits(q)) {
+      r.outcome = MotionOutcome::kJointLimit;
+    } else {
+      ++steps_;
+      // Newton alone while a smaller step can still help; Ipopt (optionally) as the last resort.
+      const bool last_resort = options_.ipopt_last_resort && 0.5 * *step < scene_.planner.min_step_rad;
+      r = mechanics::QuasiStaticStep(hand_, finder_, scene_.g_ext_W, s, q, options_.lp_backend, false, last_resort);
+    }
+    if (r.outcome == MotionOutcome::kReached) return r;
+    // The LP's verdicts are first-order: no smaller step changes them.
+    if (r.outcome == MotionOutcome::kLostStability || r.outcome == MotionOutcome::kInadmissible) return std::nullopt;
+    *step *= 0.5;  // illegal (pose failure, penetration, joint limit): halve
+    if (*step < scene_.planner.min_step_rad) return std::nullopt;
+  }
+}
+
 std::optional<CfNode> Search::Spoke(const CfNode& node, int k) {
   const double a = 2.0 * geometry::kPi * k / scene_.planner.spokes;
   std::vector<double> dir(static_cast<std::size_t>(hand_.num_joints()), 0.0);
@@ -137,25 +163,10 @@ std::optional<CfNode> Search::Spoke(const CfNode& node, int k) {
   HandObjectState s = node.state;
   std::vector<HandObjectState> segment;
   double step = scene_.planner.step_rad;
-  for (int accepted = 0; accepted < kMaxIncrementsPerMove && !OutOfTime();) {
-    std::vector<double> q = s.joints_rad;
-    for (std::size_t j = 0; j < q.size(); ++j) q[j] += step * dir[j];
-    mechanics::StepResult r;
-    if (!hand_.WithinLimits(q)) {
-      r.outcome = MotionOutcome::kJointLimit;
-    } else {
-      ++steps_;
-      // Newton alone while a smaller step can still help; Ipopt (optionally) as the last resort.
-      const bool last_resort = options_.ipopt_last_resort && 0.5 * step < scene_.planner.min_step_rad;
-      r = mechanics::QuasiStaticStep(hand_, finder_, scene_.g_ext_W, s, q, options_.lp_backend, false, last_resort);
-    }
-    if (r.outcome == MotionOutcome::kLostStability || r.outcome == MotionOutcome::kInadmissible) return std::nullopt;
-    if (r.outcome != MotionOutcome::kReached) {  // illegal: halve
-      step *= 0.5;
-      if (step < scene_.planner.min_step_rad) return std::nullopt;
-      continue;
-    }
-    ++accepted;
+  for (int accepted = 0; accepted < kMaxIncrementsPerMove && !OutOfTime(); ++accepted) {
+    const std::optional<mechanics::StepResult> advanced = Advance(s, dir, &step);
+    if (!advanced) return std::nullopt;
+    const mechanics::StepResult& r = *advanced;
     s = r.state;
     segment.push_back(s);
     const Description d = Describe(s, r.contacts);
@@ -198,27 +209,12 @@ std::optional<CfNode> Search::EdgeSearch(const CfNode& node, int f, double sign)
       part.push_back(r.state);
     }
     // 2. The searching finger moves by one step (halving an illegal step).
+    std::vector<double> dir(static_cast<std::size_t>(hand_.num_joints()), 0.0);
+    dir[jf] = sign * close_f;
     double sub = step;
-    for (;;) {
-      std::vector<double> q2 = r.state.joints_rad;
-      q2[jf] += sign * close_f * sub;
-      mechanics::StepResult r2;
-      if (!hand_.WithinLimits(q2)) {
-        r2.outcome = MotionOutcome::kJointLimit;
-      } else {
-        ++steps_;
-        const bool last_resort = options_.ipopt_last_resort && 0.5 * sub < scene_.planner.min_step_rad;
-        r2 = mechanics::QuasiStaticStep(hand_, finder_, scene_.g_ext_W, r.state, q2, options_.lp_backend, false,
-                                        last_resort);
-      }
-      if (r2.outcome == MotionOutcome::kReached) {
-        r = r2;
-        break;
-      }
-      if (r2.outcome == MotionOutcome::kLostStability || r2.outcome == MotionOutcome::kInadmissible) return std::nullopt;
-      sub *= 0.5;
-      if (sub < scene_.planner.min_step_rad) return std::nullopt;
-    }
+    const std::optional<mechanics::StepResult> advanced = Advance(r.state, dir, &sub);
+    if (!advanced) return std::nullopt;
+    r = *advanced;
     // Every state the search passes through must itself be a legal grasp (a trajectory sample).
     if (!Describe(r.state, r.contacts).legal) return std::nullopt;
     part.push_back(r.state);
