@@ -30,6 +30,13 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
+# LCM comes from the pinned wheel in .venv (its C/C++ SDK, CMake config and lcm-gen).
+execute_process(COMMAND ${REGRASP_PYTHON} -c "import sysconfig; print(sysconfig.get_paths()['purelib'])"
+                OUTPUT_VARIABLE REGRASP_VENV_SITE OUTPUT_STRIP_TRAILING_WHITESPACE)
+find_package(lcm 1.5.3 REQUIRED CONFIG PATHS ${REGRASP_VENV_SITE}/lib/lcm/cmake NO_DEFAULT_PATH)
+include(${LCM_USE_FILE})
+
+add_subdirectory(lcmtypes)
 
 add_subdirectory(engine)
 add_subdirectory(tools)

@@ -53,7 +53,9 @@ regrasp_test_binary(io_tests
     io/scene_file_test.cc
     io/report_test.cc
     io/plan_file_test.cc
-  DEPS regrasp::io nlohmann_json::nlohmann_json)
+    io/bus_test.cc
+    io/plan_messages_test.cc
+  DEPS regrasp::io nlohmann_json::nlohmann_json regrasp::lcmtypes lcm)
 
 # Python checks run with the project virtualenv.
 add_test(NAME layering COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.py

@@ -28,6 +28,8 @@ OWNERS = {  # include prefix -> the one layer allowed to include it (in src/ onl
     "nlohmann/": "io",
     "lcm/": "io",
 }
+# Generated LCM types (lcmtypes/regrasp/*.lcm -> "regrasp/<name>_t.hpp") belong to io too.
+GENERATED_LCM = re.compile(r"regrasp/[a-z0-9_]+_t\.hpp$")
 INCLUDE = re.compile(r'^\s*#\s*include\s*[<"]([^>"]+)[>"]', re.M)
 PUBLIC_DEPS = re.compile(r"PUBLIC_DEPS([^\n)]*)")
 
@@ -42,6 +44,12 @@ def violations(root: pathlib.Path):
             public = "include" in path.relative_to(base).parts
             for inc in INCLUDE.findall(path.read_text()):
                 rel = path.relative_to(root)
+                if GENERATED_LCM.match(inc):
+                    if public:
+                        found.append(f"{rel}: public header includes generated LCM type '{inc}'")
+                    elif layer != "io":
+                        found.append(f"{rel}: LCM type '{inc}' belongs to the io layer, not {layer}")
+                    continue
                 m = re.match(r"regrasp/([a-z_]+)/", inc)
                 if m:
                     other = m.group(1)
@@ -87,9 +95,11 @@ def self_test():
         (root / "engine/contact/include/regrasp/contact/bad.h").write_text("#include <box2d/b2_math.h>\n")
         (root / "engine/io/src/bad.cc").write_text("#include <box2d/box2d.h>\n")
         (root / "engine/mechanics/src/ok.cc").write_text('#include "regrasp/contact/contact.h"\n')
+        (root / "engine/planner/src/lcm.cc").write_text('#include "regrasp/plan_node_t.hpp"\n')
         (root / "engine/contact/CMakeLists.txt").write_text("regrasp_layer(contact PUBLIC_DEPS regrasp::planner)\n")
         got = violations(root)
-        assert len(got) == 4, got
+        assert len(got) == 5, got
+        assert any("belongs to the io layer, not planner" in v for v in got), got
         assert len(missing_tests(root)) == 1, missing_tests(root)  # contact/bad.h
         assert any("geometry must not include planner" in v for v in got), got
         assert any("public header includes third-party" in v for v in got), got

@@ -3,7 +3,9 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <cstdint>
 #include <exception>
+#include <memory>
 #include <filesystem>
 #include <iostream>
 #include <string>
@@ -11,7 +13,9 @@
 
 #include "regrasp/geometry/check.h"
 #include "regrasp/geometry/pose2.h"
+#include "regrasp/io/bus.h"
 #include "regrasp/io/plan_file.h"
+#include "regrasp/io/plan_messages.h"
 #include "regrasp/io/report.h"
 #include "regrasp/io/scene_file.h"
 #include "regrasp/planner/inspect.h"
@@ -46,13 +50,36 @@ int RunStep(const std::string& scene_path, const std::string& from, const std::v
   return report.outcome == "reached" ? 0 : kExitStopped;
 }
 
-int RunPlan(const std::string& scene_path, const std::string& out_dir, bool json) {
+// Publishes to several buses at once (the log file, and LCM when --lcm-url is given).
+class TeeBus : public regrasp::io::MessageBus {
+ public:
+  void Add(std::unique_ptr<regrasp::io::MessageBus> bus) { buses_.push_back(std::move(bus)); }
+  void Publish(const std::string& channel, const std::vector<std::uint8_t>& bytes, std::int64_t utime) override {
+    for (auto& b : buses_) b->Publish(channel, bytes, utime);
+  }
+
+ private:
+  std::vector<std::unique_ptr<regrasp::io::MessageBus>> buses_;
+};
+
+int RunPlan(const std::string& scene_path, const std::string& out_dir, const std::string& lcm_url,
+            const std::string& channel_suffix, bool json) {
   const regrasp::planner::Scene scene = regrasp::io::LoadSceneFile(scene_path);
   // Refuse an unusable --out before spending the planning time.
   std::error_code ec;
   if (std::filesystem::exists(out_dir, ec) && !std::filesystem::is_directory(out_dir, ec))
     throw regrasp::InputError("--out " + out_dir + ": exists and is not a directory");
-  const regrasp::planner::Plan plan = regrasp::planner::PlanScene(scene);
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) throw regrasp::InputError("--out " + out_dir + ": cannot create directory: " + ec.message());
+  // The broadcast: OUT/plan.lcmlog always, the LCM bus too when asked for.
+  TeeBus bus;
+  bus.Add(regrasp::io::OpenLogFileBus(std::filesystem::path(out_dir) / "plan.lcmlog"));
+  if (!lcm_url.empty()) bus.Add(regrasp::io::OpenLcmBus(lcm_url));
+  regrasp::io::PlanPublisher publisher(bus, regrasp::io::Channels{channel_suffix}, scene.name);
+  regrasp::planner::PlanOptions options;
+  options.on_node = [&publisher](int tree, const regrasp::planner::CfNode& node) { publisher.Node(tree, node); };
+  const regrasp::planner::Plan plan = regrasp::planner::PlanScene(scene, options);
+  publisher.Finish(plan);
   regrasp::io::WritePlanFiles(plan, out_dir);
   if (json) {
     std::cout << regrasp::io::PlanSummaryJson(plan);
@@ -62,7 +89,8 @@ int RunPlan(const std::string& scene_path, const std::string& out_dir, bool json
               << " (goal tree), " << plan.stats.steps << " steps, " << plan.stats.wall_time_s << " s\n";
     if (plan.status == regrasp::planner::PlanStatus::kFound)
       std::cout << plan.stats.cf_transitions << " CF transitions, " << plan.trajectory.size() << " samples\n";
-    std::cout << "wrote " << out_dir << "/plan.json and " << out_dir << "/trajectory.csv\n";
+    std::cout << "wrote " << out_dir << "/plan.json, " << out_dir << "/trajectory.csv and " << out_dir
+              << "/plan.lcmlog (" << publisher.nodes_published() << " nodes)\n";
   }
   return plan.status == regrasp::planner::PlanStatus::kFound ? 0 : kExitStopped;
 }
@@ -101,6 +129,10 @@ int main(int argc, char** argv) {
   plan->add_option("SCENE", scene_path, "Scene file (YAML, format regrasp.scene/1)")->required();
   plan->add_option("--out", out_dir, "Output directory (created if missing)")->required();
   plan->add_flag("--json", json, "Also print a summary JSON object on stdout");
+  std::string lcm_url;
+  std::string channel_suffix;
+  plan->add_option("--lcm-url", lcm_url, "Also publish nodes, trajectory and status on this LCM URL");
+  plan->add_option("--channel-suffix", channel_suffix, "Append _SUFFIX to every channel name");
 
   if (argc > 1 && argv[1][0] != '-') {
     try {
@@ -126,7 +158,7 @@ int main(int argc, char** argv) {
   try {
     if (*inspect) return RunInspect(scene_path, json);
     if (*step) return RunStep(scene_path, from, joints_deg, increment_deg, json);
-    if (*plan) return RunPlan(scene_path, out_dir, json);
+    if (*plan) return RunPlan(scene_path, out_dir, lcm_url, channel_suffix, json);
   } catch (const regrasp::InputError& e) {
     std::cerr << "regrasp: error: " << e.what() << "\n";
     return kExitInputError;

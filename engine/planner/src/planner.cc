@@ -363,6 +363,10 @@ Plan Search::Run() {
     }
   }
   CfTree trees[2] = {CfTree(start_root, Tolerance()), CfTree(goal_root, Tolerance())};
+  if (options_.on_node) {
+    options_.on_node(0, trees[0].node(0));
+    options_.on_node(1, trees[1].node(0));
+  }
   bool growing[2] = {true, true};
   for (int row = 0;; ++row) {
     // Connect through every CF both trees hold, in the start tree's node order.
@@ -407,7 +411,11 @@ Plan Search::Run() {
       for (int id : trees[t].Row(row)) {
         const CfNode parent = trees[t].node(id);
         for (CfNode& child : Expand(parent)) {
-          if (trees[t].Add(std::move(child)) >= 0) added = true;
+          const int added_id = trees[t].Add(std::move(child));
+          if (added_id >= 0) {
+            added = true;
+            if (options_.on_node) options_.on_node(t, trees[t].node(added_id));
+          }
           if (trees[t].size() >= scene_.planner.max_nodes) {
             plan.status = PlanStatus::kBudget;
             plan.message = std::string("budget: max_nodes ") + std::to_string(scene_.planner.max_nodes) +

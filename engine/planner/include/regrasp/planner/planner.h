@@ -24,7 +24,10 @@
 // a failure there is a bug and throws InternalError.
 #pragma once
 
+#include <functional>
+
 #include "regrasp/mechanics/lp.h"
+#include "regrasp/planner/cf_tree.h"
 #include "regrasp/planner/plan.h"
 #include "regrasp/planner/scene.h"
 
@@ -38,6 +41,9 @@ struct PlanOptions {
   /// the heptagon it quadruples the planning time (15.4 s against 3.9 s) and yields the same
   /// plan, because a step Newton cannot take at 0.005 deg is a real dead end there.
   bool ipopt_last_resort = false;
+  /// Called for every node as it enters a tree (the two roots first), with the tree (0 start,
+  /// 1 goal). Used to broadcast the search (io/plan_messages.h); must not throw.
+  std::function<void(int tree, const CfNode& node)> on_node;
 };
 
 /// Plans the scene. Throws InputError when a grasp cannot be built (as inspect does).

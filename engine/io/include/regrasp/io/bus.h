@@ -1,0 +1,71 @@
+// The message bus the engine publishes on (issue: the planner broadcasts its nodes and
+// trajectories over LCM). Messages are already-encoded LCM bytes on named channels; no LCM type
+// appears here, and no lcm::LCM call lives outside this layer's src/.
+//
+// Three implementations:
+//  - LCM (OpenLcmBus): a real lcm::LCM on a URL (udpm://..., file://...); the URL comes from
+//    --lcm-url or, if empty, LCM_DEFAULT_URL (LCM's own rule). A bus that is not good() is bad
+//    input and throws InputError naming the URL.
+//  - in-memory (InMemoryBus): records every message and hands it to subscribers synchronously;
+//    for unit tests (no network, no threads).
+//  - LCM log file (OpenLogFileBus): writes a standard LCM event log (lcm-logplayer replays it)
+//    with the timestamps the engine gives, not the wall clock at write time.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace regrasp::io {
+
+/// Channel names, with an optional suffix ("_<suffix>") for several engines on one network.
+struct Channels {
+  std::string suffix;
+  std::string Name(const std::string& base) const { return suffix.empty() ? base : base + "_" + suffix; }
+  std::string PlanRequest() const { return Name("REGRASP_PLAN_REQUEST"); }
+  std::string PlanNode() const { return Name("REGRASP_PLAN_NODE"); }
+  std::string PlanTrajectory() const { return Name("REGRASP_PLAN_TRAJECTORY"); }
+  std::string PlanStatus() const { return Name("REGRASP_PLAN_STATUS"); }
+  std::string PlanCancel() const { return Name("REGRASP_PLAN_CANCEL"); }
+  std::string Heartbeat() const { return Name("REGRASP_HEARTBEAT"); }
+};
+
+class MessageBus {
+ public:
+  virtual ~MessageBus() = default;
+  /// Publishes encoded bytes; `utime` (microseconds since the Unix epoch) is the message's own
+  /// time stamp, used by the log file bus.
+  virtual void Publish(const std::string& channel, const std::vector<std::uint8_t>& bytes, std::int64_t utime) = 0;
+};
+
+class InMemoryBus : public MessageBus {
+ public:
+  struct Message {
+    std::string channel;
+    std::vector<std::uint8_t> bytes;
+    std::int64_t utime = 0;
+  };
+  using Handler = std::function<void(const Message&)>;
+
+  void Publish(const std::string& channel, const std::vector<std::uint8_t>& bytes, std::int64_t utime) override;
+  /// Every later publish on `channel` calls `handler` before Publish returns.
+  void Subscribe(const std::string& channel, Handler handler);
+  /// Everything published so far, in order.
+  const std::vector<Message>& messages() const { return messages_; }
+
+ private:
+  std::vector<Message> messages_;
+  std::multimap<std::string, Handler> handlers_;
+};
+
+/// A real LCM bus. Throws InputError when LCM cannot be initialised on `url`.
+std::unique_ptr<MessageBus> OpenLcmBus(const std::string& url);
+
+/// An LCM log file at `path` (created or truncated). Throws InputError when it cannot be opened.
+std::unique_ptr<MessageBus> OpenLogFileBus(const std::filesystem::path& path);
+
+}  // namespace regrasp::io
