@@ -81,10 +81,22 @@ TEST(BusTest, BadTargetsAreInputErrors) {
   }
 }
 
-// An in-process LCM (memq://) takes publishes; nothing leaves the process.
-TEST(BusTest, LcmMemqPublishes) {
+// An in-process LCM (memq://): a subscriber gets exactly its channel's messages through
+// Handle(), and a channel name with regex characters matches only itself.
+TEST(BusTest, LcmMemqSubscribeAndHandle) {
   const auto bus = OpenLcmBus("memq://");
-  EXPECT_NO_THROW(bus->Publish("REGRASP_HEARTBEAT", {0, 1}, 0));
+  std::vector<BusMessage> got;
+  bus->Subscribe("REGRASP_HEARTBEAT", [&got](const BusMessage& m) { got.push_back(m); });
+  bus->Subscribe("A.B", [&got](const BusMessage& m) { got.push_back(m); });
+  bus->Publish("REGRASP_HEARTBEAT", {0, 1}, 0);
+  bus->Publish("AxB", {7}, 0);
+  bus->Publish("A.B", {5}, 0);
+  while (bus->Handle(50) > 0) {
+  }
+  ASSERT_EQ(got.size(), 2u);
+  EXPECT_EQ(got[0].channel, "REGRASP_HEARTBEAT");
+  EXPECT_EQ(got[0].bytes, (std::vector<std::uint8_t>{0, 1}));
+  EXPECT_EQ(got[1].channel, "A.B");
 }
 
 }  // namespace

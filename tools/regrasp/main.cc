@@ -57,6 +57,8 @@ class TeeBus : public regrasp::io::MessageBus {
   void Publish(const std::string& channel, const std::vector<std::uint8_t>& bytes, std::int64_t utime) override {
     for (auto& b : buses_) b->Publish(channel, bytes, utime);
   }
+  void Subscribe(const std::string&, Handler, int) override {}
+  int Handle(int) override { return 0; }
 
  private:
   std::vector<std::unique_ptr<regrasp::io::MessageBus>> buses_;

@@ -17,6 +17,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -34,30 +35,43 @@ struct Channels {
   std::string Heartbeat() const { return Name("REGRASP_HEARTBEAT"); }
 };
 
+struct BusMessage {
+  std::string channel;
+  std::vector<std::uint8_t> bytes;
+  /// Microseconds since the Unix epoch: the publisher's stamp (in-memory, log) or the receive
+  /// time (LCM).
+  std::int64_t utime = 0;
+};
+
 class MessageBus {
  public:
+  using Handler = std::function<void(const BusMessage&)>;
   virtual ~MessageBus() = default;
   /// Publishes encoded bytes; `utime` (microseconds since the Unix epoch) is the message's own
-  /// time stamp, used by the log file bus.
+  /// time stamp, used by the log file bus. Safe to call from several threads.
   virtual void Publish(const std::string& channel, const std::vector<std::uint8_t>& bytes, std::int64_t utime) = 0;
+  /// Calls `handler` for every later message on `channel` (an exact channel name). For LCM,
+  /// handlers run inside Handle(); `queue_capacity` messages wait there at most (LCM discards
+  /// the newest beyond it). Not supported by the log file bus (REGRASP_DEMAND).
+  virtual void Subscribe(const std::string& channel, Handler handler, int queue_capacity = 1000) = 0;
+  /// Dispatches waiting messages for up to `timeout_ms`; returns the number handled (0 on a
+  /// timeout). The in-memory bus delivers inside Publish and returns 0 here.
+  virtual int Handle(int timeout_ms) = 0;
 };
 
 class InMemoryBus : public MessageBus {
  public:
-  struct Message {
-    std::string channel;
-    std::vector<std::uint8_t> bytes;
-    std::int64_t utime = 0;
-  };
-  using Handler = std::function<void(const Message&)>;
+  using Message = BusMessage;
 
   void Publish(const std::string& channel, const std::vector<std::uint8_t>& bytes, std::int64_t utime) override;
   /// Every later publish on `channel` calls `handler` before Publish returns.
-  void Subscribe(const std::string& channel, Handler handler);
+  void Subscribe(const std::string& channel, Handler handler, int queue_capacity = 1000) override;
+  int Handle(int) override { return 0; }
   /// Everything published so far, in order.
   const std::vector<Message>& messages() const { return messages_; }
 
  private:
+  std::mutex mutex_;
   std::vector<Message> messages_;
   std::multimap<std::string, Handler> handlers_;
 };
