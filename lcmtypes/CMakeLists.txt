@@ -8,6 +8,7 @@ lcm_wrap_types(
   regrasp/plan_request_t.lcm
   regrasp/plan_node_t.lcm
   regrasp/trajectory_sample_t.lcm
+  regrasp/path_node_t.lcm
   regrasp/trajectory_t.lcm
   regrasp/plan_status_t.lcm
   regrasp/cancel_t.lcm

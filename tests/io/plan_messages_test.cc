@@ -69,10 +69,18 @@ TEST(PlanMessagesTest, FinishFound) {
   s.contacts = {c};
   s.forces = {0.3};
   plan.trajectory = {s, s};
+  plan.scene = "sc";
+  plan.path = {{"start", 0, "P0:ee(e1)", "form_closure"}, {"goal", 3, "P0:ee(e1)", "force_closure"}};
   pub.Finish(plan);
   ASSERT_EQ(bus.messages().size(), 2u);
   EXPECT_EQ(bus.messages()[0].channel, "REGRASP_PLAN_TRAJECTORY");
   const auto t = Decode<::regrasp::trajectory_t>(bus.messages()[0]);
+  EXPECT_EQ(t.scene, "sc");
+  ASSERT_EQ(t.num_path, 2);
+  EXPECT_EQ(t.path[1].tree, ::regrasp::plan_node_t::TREE_GOAL);
+  EXPECT_EQ(t.path[1].node_id, 3);
+  EXPECT_EQ(t.path[1].grasp, ::regrasp::plan_node_t::GRASP_FORCE_CLOSURE);
+  EXPECT_EQ(t.path[0].cf, "P0:ee(e1)");
   ASSERT_EQ(t.num_samples, 2);
   EXPECT_DOUBLE_EQ(t.samples[1].t_s, 0.75);
   EXPECT_EQ(t.samples[0].grasp, ::regrasp::plan_node_t::GRASP_FORM_CLOSURE);

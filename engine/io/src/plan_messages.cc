@@ -69,6 +69,16 @@ void PlanPublisher::Finish(const planner::Plan& plan) {
     ::regrasp::trajectory_t t;
     t.utime = now;
     t.request_id = request_id_;
+    t.scene = plan.scene;
+    for (const planner::PathNode& p : plan.path) {
+      ::regrasp::path_node_t n;
+      n.tree = p.tree == "start" ? ::regrasp::plan_node_t::TREE_START : ::regrasp::plan_node_t::TREE_GOAL;
+      n.node_id = p.node;
+      n.cf = p.cf;
+      n.grasp = Grasp(p.grasp);
+      t.path.push_back(n);
+    }
+    t.num_path = static_cast<std::int32_t>(t.path.size());
     for (const planner::TrajectorySample& s : plan.trajectory) {
       ::regrasp::trajectory_sample_t out;
       out.t_s = s.t_s;
