@@ -55,6 +55,7 @@ regrasp_test_binary(io_tests
     io/plan_file_test.cc
     io/bus_test.cc
     io/plan_messages_test.cc
+    io/daemon_test.cc
   DEPS regrasp::io nlohmann_json::nlohmann_json regrasp::lcmtypes lcm)
 
 # Python checks run with the project virtualenv.
@@ -66,6 +67,11 @@ add_test(NAME plan_check_self_test COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOU
 
 add_test(NAME cli_plan COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/plan_test.py
          $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR})
+add_test(NAME logger COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/logger_test.py $<TARGET_FILE_DIR:regrasp-logger> ${PROJECT_SOURCE_DIR})
+
+# Real LCM multicast, inside a private network namespace (unshare -n).
+add_test(NAME daemon_lcm COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/daemon_test.py
+         $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 
 # Benchmarks (run with `make bench`, never as a test).
 add_executable(regrasp-bench benchmarks/contact_finder_bench.cc benchmarks/mechanics_bench.cc

@@ -5,7 +5,8 @@ and object rotation against time.
 Usage: plot_plan.py SCENE.yaml PLAN.json OUT.png [--frames N]
 
 Geometry comes from the scene file and each sample's joints and object pose
-(tools/geometry_model.py), so the picture shows exactly what plan.json says.
+(tools/geometry_model.py), so the picture shows exactly what plan.json says. The frame
+drawing is shared with tools/regrasp_plot.py through tools/plot_common.py.
 """
 import argparse
 import json
@@ -21,7 +22,8 @@ import numpy as np  # noqa: E402
 import yaml  # noqa: E402
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
-from geometry_model import hand_polygons_world, object_vertices, transform  # noqa: E402
+from geometry_model import object_vertices  # noqa: E402
+from plot_common import draw_frame, pick_frames  # noqa: E402
 
 
 def main():
@@ -41,31 +43,17 @@ def main():
     if not samples:
         print(f"plot_plan: error: {args.plan}: no trajectory (status {plan.get('status')})", file=sys.stderr)
         return 1
-    frames = max(2, args.frames)
-    picks = sorted({round(i * (len(samples) - 1) / (frames - 1)) for i in range(frames)})
+    picks = pick_frames(len(samples), args.frames)
     outline = object_vertices(scene["object"])
     fig = plt.figure(figsize=(3.0 * len(picks) / 2, 8.5))
     cols = (len(picks) + 1) // 2
     for k, i in enumerate(picks):
         ax = fig.add_subplot(3, cols, k + 1)
         s = samples[i]
-        for j, poly in enumerate(hand_polygons_world(scene["hand"], s["joints_rad"])):
-            ax.fill(poly[:, 0], poly[:, 1], color="0.55" if j == 0 else "0.75", ec="0.2", lw=0.6)
         o = s["object"]
-        obj = transform(o["x"], o["y"], o["theta_rad"], outline)
-        ax.fill(obj[:, 0], obj[:, 1], color="#7fb3d5", ec="#1b4f72", lw=0.8)
-        for c in s["contacts"]:
-            px, py = c["point"]
-            nx, ny = c["normal"]
-            ax.plot(px, py, "o", ms=2.5, color="#c0392b")
-            if c["force"] > 1e-9:
-                L = 12 * c["force"]
-                ax.arrow(px, py, L * nx, L * ny, width=0.4, color="#c0392b", length_includes_head=True)
-        ax.set_title(f"t = {s['t']:.2f} s\n{s['grasp'].replace('_', ' ')}", fontsize=8)
-        ax.set_aspect("equal")
-        ax.set_xlim(-70, 70)
-        ax.set_ylim(-12, 70)
-        ax.axis("off")
+        draw_frame(ax, scene["hand"], outline, s["joints_rad"], (o["x"], o["y"], o["theta_rad"]),
+                   [(c["point"], c["normal"], c["force"]) for c in s["contacts"]],
+                   f"t = {s['t']:.2f} s\n{s['grasp'].replace('_', ' ')}", (-70, 70), (-12, 70))
     ax = fig.add_subplot(3, 1, 3)
     t = [s["t"] for s in samples]
     names = [f["name"] for f in scene["hand"]["fingers"]]

@@ -5,6 +5,7 @@ regrasp_layer(io
     src/plan_file.cc
     src/bus.cc
     src/plan_messages.cc
+    src/daemon.cc
   PUBLIC_DEPS regrasp::planner
   PRIVATE_DEPS yaml-cpp nlohmann_json::nlohmann_json regrasp::lcmtypes lcm)
 add_dependencies(regrasp_io regrasp_lcmtypes_gen)

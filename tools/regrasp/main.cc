@@ -3,7 +3,15 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <signal.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
 #include <cstdint>
+#include <fstream>
+#include <optional>
+#include <sstream>
 #include <exception>
 #include <memory>
 #include <filesystem>
@@ -14,11 +22,14 @@
 #include "regrasp/geometry/check.h"
 #include "regrasp/geometry/pose2.h"
 #include "regrasp/io/bus.h"
+#include "regrasp/io/daemon.h"
 #include "regrasp/io/plan_file.h"
 #include "regrasp/io/plan_messages.h"
 #include "regrasp/io/report.h"
 #include "regrasp/io/scene_file.h"
 #include "regrasp/planner/inspect.h"
+#include "regrasp/plan_request_t.hpp"
+#include "regrasp/plan_status_t.hpp"
 #include "regrasp/planner/planner.h"
 
 namespace {
@@ -97,6 +108,83 @@ int RunPlan(const std::string& scene_path, const std::string& out_dir, const std
   return plan.status == regrasp::planner::PlanStatus::kFound ? 0 : kExitStopped;
 }
 
+std::atomic<bool> g_stop{false};  // set by SIGTERM/SIGINT only (lock-free atomic: signal-safe)
+extern "C" void OnSignal(int) { g_stop.store(true); }
+
+int RunServe(const std::string& lcm_url, const std::string& channel_suffix, int workers,
+             const std::string& ready_file) {
+  if (workers < 1 || workers > 64) throw regrasp::InputError("--workers: must be 1..64, got " + std::to_string(workers));
+  const auto bus = regrasp::io::OpenLcmBus(lcm_url);
+  regrasp::io::DaemonOptions options;
+  options.channels.suffix = channel_suffix;
+  options.workers = workers;
+  struct sigaction action {};
+  action.sa_handler = OnSignal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGTERM, &action, nullptr);
+  sigaction(SIGINT, &action, nullptr);
+  regrasp::io::PlanDaemon daemon(*bus, options);
+  if (!ready_file.empty()) std::ofstream(ready_file) << "ready\n";
+  std::cerr << "regrasp serve: listening on " << options.channels.PlanRequest() << " with " << workers
+            << " worker(s)\n";
+  daemon.Run(g_stop);
+  daemon.Shutdown();
+  const auto c = daemon.counters();
+  std::cerr << "regrasp serve: stopped; " << c.received << " requests, " << c.finished << " planned, "
+            << c.rejected << " refused, " << c.undecodable << " undecodable messages\n";
+  return 0;
+}
+
+int RunRequest(const std::string& scene_path, const std::string& lcm_url, const std::string& channel_suffix,
+               double timeout_s, std::string request_id, bool json) {
+  // Validate locally first: a bad scene is reported here, with its file and line.
+  const regrasp::planner::Scene scene = regrasp::io::LoadSceneFile(scene_path);
+  std::ifstream in(scene_path);
+  std::stringstream text;
+  text << in.rdbuf();
+  if (request_id.empty()) request_id = scene.name + "-" + std::to_string(::getpid());
+  const auto bus = regrasp::io::OpenLcmBus(lcm_url);
+  const regrasp::io::Channels channels{channel_suffix};
+  std::optional<::regrasp::plan_status_t> final_status;
+  int nodes = 0;
+  bus->Subscribe(channels.PlanStatus(), [&](const regrasp::io::BusMessage& m) {
+    ::regrasp::plan_status_t st;
+    if (st.decode(m.bytes.data(), 0, static_cast<int>(m.bytes.size())) != static_cast<int>(m.bytes.size())) return;
+    if (st.request_id == request_id && st.state >= ::regrasp::plan_status_t::STATE_FOUND) final_status = st;
+  });
+  bus->Subscribe(channels.PlanNode(), [&](const regrasp::io::BusMessage&) { ++nodes; }, 100000);
+  ::regrasp::plan_request_t req;
+  req.utime = regrasp::io::NowUtime();
+  req.request_id = request_id;
+  req.scene_yaml = text.str();
+  req.max_nodes = 0;
+  req.time_limit_s = 0;
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(req.getEncodedSize()));
+  req.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+  bus->Publish(channels.PlanRequest(), bytes, req.utime);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (!final_status && std::chrono::steady_clock::now() < deadline) bus->Handle(100);
+  if (!final_status)
+    throw regrasp::InputError("request " + request_id + ": no answer from a daemon on " + channels.PlanRequest() +
+                              " within " + std::to_string(timeout_s) + " s");
+  const auto& st = *final_status;
+  static const char* kStates[] = {"queued", "running", "found", "exhausted", "budget", "error", "cancelled"};
+  const std::string state = st.state >= 0 && st.state <= 6 ? kStates[st.state] : "unknown";
+  if (json) {
+    std::cout << "{\"format\": \"regrasp.request-summary/1\", \"request_id\": \"" << request_id
+              << "\", \"status\": \"" << state << "\", \"nodes_start_tree\": " << st.nodes_start_tree
+              << ", \"nodes_goal_tree\": " << st.nodes_goal_tree << ", \"cf_transitions\": " << st.cf_transitions
+              << ", \"node_messages\": " << nodes << "}\n";
+  } else {
+    std::cout << "request " << request_id << ": " << state << ": " << st.message << "\n";
+  }
+  if (st.state == ::regrasp::plan_status_t::STATE_ERROR) {
+    std::cerr << "regrasp: error: request " << request_id << ": " << st.message << "\n";
+    return kExitInputError;
+  }
+  return st.state == ::regrasp::plan_status_t::STATE_FOUND ? 0 : kExitStopped;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -136,6 +224,26 @@ int main(int argc, char** argv) {
   plan->add_option("--lcm-url", lcm_url, "Also publish nodes, trajectory and status on this LCM URL");
   plan->add_option("--channel-suffix", channel_suffix, "Append _SUFFIX to every channel name");
 
+  int workers = 1;
+  std::string ready_file;
+  CLI::App* serve = app.add_subcommand(
+      "serve", "The headless daemon: plans requests from LCM, publishes nodes, trajectories, status and "
+               "a heartbeat; runs until SIGTERM/SIGINT");
+  serve->add_option("--lcm-url", lcm_url, "LCM URL (default: LCM_DEFAULT_URL, else LCM's default)");
+  serve->add_option("--channel-suffix", channel_suffix, "Append _SUFFIX to every channel name");
+  serve->add_option("--workers", workers, "Concurrent jobs")->capture_default_str();
+  serve->add_option("--ready-file", ready_file, "Create this file once subscribed (for supervisors and tests)");
+  double timeout_s = 600;
+  std::string request_id;
+  CLI::App* request = app.add_subcommand(
+      "request", "Send one plan request to a running daemon and wait for its result (exit codes as plan)");
+  request->add_option("SCENE", scene_path, "Scene file (YAML, format regrasp.scene/1)")->required();
+  request->add_option("--lcm-url", lcm_url, "LCM URL (default: LCM_DEFAULT_URL, else LCM's default)");
+  request->add_option("--channel-suffix", channel_suffix, "Append _SUFFIX to every channel name");
+  request->add_option("--timeout", timeout_s, "Seconds to wait for the final status")->capture_default_str();
+  request->add_option("--request-id", request_id, "Request id (default: scene name and process id)");
+  request->add_flag("--json", json, "Print a summary JSON object");
+
   if (argc > 1 && argv[1][0] != '-') {
     try {
       (void)app.get_subcommand(argv[1]);
@@ -161,6 +269,8 @@ int main(int argc, char** argv) {
     if (*inspect) return RunInspect(scene_path, json);
     if (*step) return RunStep(scene_path, from, joints_deg, increment_deg, json);
     if (*plan) return RunPlan(scene_path, out_dir, lcm_url, channel_suffix, json);
+    if (*serve) return RunServe(lcm_url, channel_suffix, workers, ready_file);
+    if (*request) return RunRequest(scene_path, lcm_url, channel_suffix, timeout_s, request_id, json);
   } catch (const regrasp::InputError& e) {
     std::cerr << "regrasp: error: " << e.what() << "\n";
     return kExitInputError;

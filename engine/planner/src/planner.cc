@@ -70,7 +70,9 @@ class Search {
   std::optional<CfNode> EdgeSearch(const CfNode& node, int finger, double sign);
   std::vector<CfNode> Expand(const CfNode& node);
   std::optional<std::vector<HandObjectState>> Connect(const CfNode& a, const CfNode& b);
+  bool Cancelled() const { return options_.cancel != nullptr && options_.cancel->load(); }
   bool OutOfTime() const {
+    if (Cancelled()) return true;
     return options_.use_time_limit &&
            std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count() >
                scene_.planner.time_limit_s;
@@ -425,7 +427,8 @@ Plan Search::Run() {
         }
         if (OutOfTime()) {
           plan.status = PlanStatus::kBudget;
-          plan.message = "budget: time_limit_s " + std::to_string(scene_.planner.time_limit_s) + " ran out";
+          plan.message = Cancelled() ? "cancelled"
+                                     : "budget: time_limit_s " + std::to_string(scene_.planner.time_limit_s) + " ran out";
           return Finish(plan, trees[0], trees[1]);
         }
       }

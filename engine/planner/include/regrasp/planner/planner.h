@@ -24,6 +24,7 @@
 // a failure there is a bug and throws InternalError.
 #pragma once
 
+#include <atomic>
 #include <functional>
 
 #include "regrasp/mechanics/lp.h"
@@ -44,6 +45,9 @@ struct PlanOptions {
   /// Called for every node as it enters a tree (the two roots first), with the tree (0 start,
   /// 1 goal). Used to broadcast the search (io/plan_messages.h); must not throw.
   std::function<void(int tree, const CfNode& node)> on_node;
+  /// When set and true, the search stops at its next check and ends as `budget` with the
+  /// message "cancelled" (the daemon's cancel requests and shutdown).
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 /// Plans the scene. Throws InputError when a grasp cannot be built (as inspect does).

@@ -1,0 +1,158 @@
+#!/usr/bin/env python3
+"""End-to-end checks of `regrasp serve` and `regrasp request` over real LCM UDP multicast.
+
+Multicast must never leave this test's own network namespace: the script re-runs itself inside
+`unshare -n` with `lo` up and a 224.0.0.0/4 route on `lo`, on a non-default port. Inside:
+
+* a daemon started with --ready-file is waited for (its file appears), never slept for;
+* `regrasp request scenes/heptagon.yaml` gets a found plan (exit 0), and the daemon published
+  one REGRASP_PLAN_NODE per node of both trees (counted by the client);
+* fault tests: random bytes on the request channel, an invalid scene, a request cancelled while
+  running, a burst of 100 requests — each answered as specified (a final status per request,
+  error ones saying why) — and the next good request is still served;
+* SIGTERM during a job: the job's final status is published (cancelled) and the daemon exits 0.
+
+Usage: daemon_test.py REGRASP_BINARY PROJECT_ROOT BUILD_DIR
+"""
+import os
+import pathlib
+import random
+import select
+import subprocess
+import sys
+import tempfile
+import time
+
+URL = "udpm://239.255.76.67:7702?ttl=0"
+
+
+def outside(argv):
+    cmd = ("ip link set lo up && ip route add 224.0.0.0/4 dev lo && "
+           f"exec {sys.executable} {' '.join(map(str, argv))} --inside")
+    r = subprocess.run(["unshare", "-n", "sh", "-c", cmd])
+    return r.returncode
+
+
+def wait_for(predicate, timeout, what):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if predicate():
+            return True
+        time.sleep(0.01)
+    raise RuntimeError(f"timed out waiting for {what}")
+
+
+def inside(binary, root, build):
+    sys.path.insert(0, str(pathlib.Path(build) / "lcmtypes"))
+    import lcm
+    import regrasp
+
+    failures = []
+    statuses = {}
+    lc = lcm.LCM(URL)
+
+    def on_status(channel, data):
+        st = regrasp.plan_status_t.decode(data)
+        statuses.setdefault(st.request_id, []).append(st)
+
+    lc.subscribe("REGRASP_PLAN_STATUS", on_status).set_queue_capacity(100000)
+
+    def pump(seconds):
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            rlist, _, _ = select.select([lc.fileno()], [], [], 0.05)
+            if rlist:
+                lc.handle()
+
+    def final(rid, timeout=60):
+        end = time.monotonic() + timeout
+        while time.monotonic() < end:
+            for st in statuses.get(rid, []):
+                if st.state >= regrasp.plan_status_t.STATE_FOUND:
+                    return st
+            pump(0.05)
+        return None
+
+    def request(rid, scene_text, max_nodes=0):
+        r = regrasp.plan_request_t()
+        r.utime = int(time.time() * 1e6)
+        r.request_id = rid
+        r.scene_yaml = scene_text
+        r.max_nodes = max_nodes
+        r.time_limit_s = 0.0
+        lc.publish("REGRASP_PLAN_REQUEST", r.encode())
+
+    with tempfile.TemporaryDirectory() as tmp:
+        ready = pathlib.Path(tmp) / "ready"
+        daemon = subprocess.Popen([binary, "serve", "--lcm-url", URL, "--workers", "2", "--ready-file", str(ready)],
+                                  stderr=subprocess.PIPE, text=True)
+        try:
+            wait_for(ready.exists, 30, "the daemon's ready file")
+            hept = root / "scenes" / "heptagon.yaml"
+            r = subprocess.run([binary, "request", str(hept), "--lcm-url", URL, "--json", "--timeout", "120",
+                                "--request-id", "hept-1"], capture_output=True, text=True, timeout=180)
+            if r.returncode != 0 or '"status": "found"' not in r.stdout:
+                failures.append(f"request heptagon: exit {r.returncode}: {r.stdout} {r.stderr}")
+            else:
+                import json
+                summary = json.loads(r.stdout)
+                if summary["node_messages"] != summary["nodes_start_tree"] + summary["nodes_goal_tree"]:
+                    failures.append(f"request heptagon: {summary['node_messages']} node messages for "
+                                    f"{summary['nodes_start_tree'] + summary['nodes_goal_tree']} nodes")
+            # Faults.
+            rng = random.Random(7)
+            lc.publish("REGRASP_PLAN_REQUEST", bytes(rng.randrange(256) for _ in range(64)))
+            request("bad-scene", "format: regrasp.scene/1\nname: broken\n")
+            st = final("bad-scene")
+            if st is None or st.state != regrasp.plan_status_t.STATE_ERROR or "hand" not in st.message:
+                failures.append(f"invalid scene: {st and (st.state, st.message)}")
+            request("to-cancel", hept.read_text())
+            wait_for(lambda: any(s.state == regrasp.plan_status_t.STATE_RUNNING
+                                 for s in statuses.get("to-cancel", [])) or pump(0.05), 30, "the job to run")
+            c = regrasp.cancel_t()
+            c.utime = int(time.time() * 1e6)
+            c.request_id = "to-cancel"
+            lc.publish("REGRASP_PLAN_CANCEL", c.encode())
+            st = final("to-cancel")
+            if st is None or st.state not in (regrasp.plan_status_t.STATE_CANCELLED, regrasp.plan_status_t.STATE_FOUND):
+                failures.append(f"cancel: {st and (st.state, st.message)}")
+            tri = (root / "scenes" / "triangle.yaml").read_text()
+            for i in range(100):
+                request(f"burst-{i}", tri)
+            answered = sum(final(f"burst-{i}") is not None for i in range(100))
+            if answered != 100:
+                failures.append(f"burst: {answered} of 100 requests got a final status")
+            r = subprocess.run([binary, "request", str(root / "scenes" / "square.yaml"), "--lcm-url", URL,
+                                "--timeout", "60"], capture_output=True, text=True, timeout=120)
+            if r.returncode != 3 or "exhausted" not in r.stdout:
+                failures.append(f"good request after faults: exit {r.returncode}: {r.stdout} {r.stderr}")
+            # SIGTERM during a job.
+            request("at-sigterm", hept.read_text())
+            wait_for(lambda: any(s.state == regrasp.plan_status_t.STATE_RUNNING
+                                 for s in statuses.get("at-sigterm", [])) or pump(0.05), 30, "the last job to run")
+            daemon.terminate()
+            rc = daemon.wait(timeout=60)
+            st = final("at-sigterm", timeout=10)
+            if rc != 0:
+                failures.append(f"daemon exit {rc} on SIGTERM")
+            if st is None or st.state not in (regrasp.plan_status_t.STATE_CANCELLED, regrasp.plan_status_t.STATE_FOUND):
+                failures.append(f"SIGTERM during a job: final status {st and st.state}")
+        finally:
+            if daemon.poll() is None:
+                daemon.kill()
+                daemon.wait()
+    for f in failures:
+        print("FAIL:", f)
+    print(f"daemon checks: {len(failures)} failures")
+    return 1 if failures else 0
+
+
+def main():
+    if "--inside" in sys.argv:
+        args = [a for a in sys.argv[1:] if a != "--inside"]
+        return inside(args[0], pathlib.Path(args[1]), args[2])
+    return outside([pathlib.Path(__file__).resolve(), *sys.argv[1:]])
+
+
+if __name__ == "__main__":
+    sys.exit(main())

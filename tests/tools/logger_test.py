@@ -1,0 +1,271 @@
+#!/usr/bin/env python3
+"""End-to-end check of regrasp-logger over real UDP multicast LCM.
+
+Usage: logger_test.py BIN_DIR PROJECT_ROOT
+  BIN_DIR holds regrasp and regrasp-logger (the build's bin/).
+
+Multicast traffic must not leave this test or meet other LCM users, so the scenario runs inside
+a private network namespace (`unshare -n`, which needs root or user namespaces) with only the
+loopback device up and a multicast route on it, on a non-default LCM port with ttl=0. The script
+re-executes itself there with --inside.
+
+Inside:
+  1. start regrasp-logger --ready-file and wait for the file (bounded poll);
+  2. run `regrasp plan scenes/heptagon.yaml --out TMP/plan --lcm-url URL`;
+  3. wait until the logger has filed the plan (its plan.json appears: the final status is the
+     last message), then SIGTERM it and wait for it;
+  4. check engine.lcmlog (one REGRASP_PLAN_NODE per node of plan.json's stats, one trajectory,
+     one final status; the same payloads, in order, as the engine's own plan.lcmlog; receive
+     stamps inside the run), the filed plan.json (the engine's, apart from wall_time_s) and
+     trajectory.csv, and the one-line summary;
+  5. replay engine.lcmlog with the wheel's real lcm-logplayer binary (site-packages/bin, not the
+     .venv/bin Python wrappers, which mishandle signals) and count what a Python LCM subscriber
+     receives until it matches or a timeout;
+  6. a second logger with --max-messages 3 gets, from a Python publisher, a final status whose
+     request id is not a plain file name, garbage on the node channel and a good final status:
+     it must exit by itself, reject the first, count the second and file the third only.
+Prints "logger checks: K failures" and exits non-zero when K > 0.
+"""
+import json
+import os
+import pathlib
+import re
+import shutil
+import signal
+import struct
+import subprocess
+import sys
+import sysconfig
+import tempfile
+import time
+
+URL = "udpm://239.255.76.67:7701?ttl=0"
+SCENE = "scenes/heptagon.yaml"
+REQUEST_ID = "heptagon-1-to-2"  # `regrasp plan` publishes under the scene's name
+CHANNELS = ["REGRASP_PLAN_REQUEST", "REGRASP_PLAN_NODE", "REGRASP_PLAN_TRAJECTORY", "REGRASP_PLAN_STATUS",
+            "REGRASP_PLAN_CANCEL", "REGRASP_HEARTBEAT"]
+
+failures = []
+
+
+def check(ok, what):
+    print(("ok   " if ok else "FAIL ") + what)
+    if not ok:
+        failures.append(what)
+    return ok
+
+
+def wait_for(condition, timeout_s, poll_s=0.02):
+    """Polls `condition` until it is true or `timeout_s` has passed; returns its last value."""
+    deadline = time.monotonic() + timeout_s
+    while True:
+        value = condition()
+        if value or time.monotonic() > deadline:
+            return value
+        time.sleep(poll_s)
+
+
+def read_log(path):
+    import lcm
+    log = lcm.EventLog(str(path), "r")
+    events = [(e.channel, bytes(e.data), e.timestamp) for e in log]
+    log.close()
+    return events
+
+
+def without_wall_time(text):
+    return re.sub(r'"wall_time_s": [^,\n}]+', '"wall_time_s": X', text)
+
+
+def replay_check(log_path, events):
+    import lcm
+    player = pathlib.Path(sysconfig.get_paths()["purelib"]) / "bin" / "lcm-logplayer"
+    if not check(player.is_file() and os.access(player, os.X_OK), f"lcm-logplayer binary at {player}"):
+        return
+    received = []
+    lc = lcm.LCM(URL)
+    sub = lc.subscribe(".*", lambda channel, data: received.append((channel, bytes(data))))
+    sub.set_queue_capacity(100000)  # LCM's default (30) would drop a burst of nodes
+    proc = subprocess.Popen([str(player), "--lcm-url=" + URL, str(log_path)], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE)
+    deadline = time.monotonic() + 60
+    while len(received) < len(events) and time.monotonic() < deadline:
+        lc.handle_timeout(100)
+    try:
+        proc.wait(timeout=30)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait()
+        check(False, "lcm-logplayer exits at the end of the log")
+    lc.unsubscribe(sub)
+    check(proc.returncode == 0, f"lcm-logplayer exit status 0 (got {proc.returncode}; "
+                                f"stderr {proc.stderr.read().decode(errors='replace').strip()!r})")
+    check(len(received) == len(events), f"replayed {len(received)} of {len(events)} messages")
+    check([(c, d) for c, d, _ in events] == received, "replayed channels and payloads equal the log's, in order")
+
+
+def inside(bin_dir, root):
+    tmp = pathlib.Path(tempfile.mkdtemp(prefix="regrasp_logger_test_"))
+    try:
+        run_scenario(bin_dir, root, tmp)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def run_scenario(bin_dir, root, tmp):
+    log_dir, plan_dir, ready = tmp / "log", tmp / "plan", tmp / "ready"
+    started_us = int(time.time() * 1e6)
+    logger_out, logger_err = open(tmp / "logger.out", "w+"), open(tmp / "logger.err", "w+")
+    logger = subprocess.Popen([str(bin_dir / "regrasp-logger"), "--out", str(log_dir), "--lcm-url", URL,
+                               "--ready-file", str(ready)], stdout=logger_out, stderr=logger_err)
+    try:
+        if not check(wait_for(lambda: ready.exists() or logger.poll() is not None, 20) and ready.exists(),
+                     "logger creates its ready file"):
+            return
+        plan = subprocess.run([str(bin_dir / "regrasp"), "plan", SCENE, "--out", str(plan_dir), "--lcm-url", URL],
+                              cwd=root, capture_output=True, text=True, timeout=600)
+        if not check(plan.returncode == 0, f"regrasp plan exit status 0 (got {plan.returncode}: {plan.stderr.strip()})"):
+            return
+        filed = log_dir / REQUEST_ID / "plan.json"
+        check(wait_for(lambda: filed.exists() or logger.poll() is not None, 30) and filed.exists(),
+              f"logger files {REQUEST_ID}/plan.json")
+    finally:
+        if logger.poll() is None:
+            logger.send_signal(signal.SIGTERM)
+        try:
+            logger.wait(timeout=20)
+        except subprocess.TimeoutExpired:
+            logger.kill()
+            logger.wait()
+            check(False, "logger exits within 20 s of SIGTERM")
+    ended_us = int(time.time() * 1e6)
+    logger_out.seek(0)
+    logger_err.seek(0)
+    out, err = logger_out.read(), logger_err.read()
+    check(logger.returncode == 0, f"logger exit status 0 after SIGTERM (got {logger.returncode}; stderr {err!r})")
+    summary = out.strip().splitlines()
+    check(len(summary) == 1 and summary[0].startswith("regrasp-logger: "), f"one summary line (got {out!r})")
+
+    engine = json.loads((plan_dir / "plan.json").read_text())
+    check(engine["scene"] == REQUEST_ID, f"the plan's scene is {REQUEST_ID}")
+    nodes = engine["stats"]["nodes_start_tree"] + engine["stats"]["nodes_goal_tree"]
+    events = read_log(log_dir / "engine.lcmlog")
+    counts = {c: sum(1 for e in events if e[0] == c) for c in CHANNELS}
+    check(counts["REGRASP_PLAN_NODE"] == nodes, f"{counts['REGRASP_PLAN_NODE']} node messages logged, plan has {nodes}")
+    check(counts["REGRASP_PLAN_TRAJECTORY"] == 1, f"one trajectory logged (got {counts['REGRASP_PLAN_TRAJECTORY']})")
+    check(counts["REGRASP_PLAN_STATUS"] == 1, f"one status logged (got {counts['REGRASP_PLAN_STATUS']})")
+    check(bool(events) and events[-1][0] == "REGRASP_PLAN_STATUS", "the status is the last message")
+    check(len(events) == sum(counts.values()), "only engine channels logged")
+    engine_events = read_log(plan_dir / "plan.lcmlog")
+    check([(c, d) for c, d, _ in events] == [(c, d) for c, d, _ in engine_events],
+          "logged payloads equal the engine's plan.lcmlog, in order")
+    stamps = [t for _, _, t in events]
+    check(stamps == sorted(stamps) and all(started_us <= t <= ended_us for t in stamps),
+          "log stamps are receive times within the run, in order")
+    expected_summary = (f"regrasp-logger: {len(events)} messages (REGRASP_PLAN_REQUEST 0, REGRASP_PLAN_NODE {nodes}, "
+                        "REGRASP_PLAN_TRAJECTORY 1, REGRASP_PLAN_STATUS 1, REGRASP_PLAN_CANCEL 0, "
+                        "REGRASP_HEARTBEAT 0), 1 requests written")
+    check(bool(summary) and summary[0].startswith(expected_summary) and " 0 dropped" in summary[0],
+          f"summary counts the messages, the written request and no drops (got {summary[:1]})")
+
+    check(sorted(p.name for p in log_dir.iterdir()) == ["engine.lcmlog", REQUEST_ID],
+          f"the logger's directory holds engine.lcmlog and {REQUEST_ID}/ only")
+    filed = log_dir / REQUEST_ID
+    if check((filed / "plan.json").is_file(), "filed plan.json exists"):
+        a, b = (plan_dir / "plan.json").read_text(), (filed / "plan.json").read_text()
+        check(without_wall_time(a) == without_wall_time(b), "filed plan.json equals the engine's apart from wall_time_s")
+        ja, jb = json.loads(a), json.loads(b)
+        ja["stats"].pop("wall_time_s")
+        jb["stats"].pop("wall_time_s")
+        check(ja == jb, "filed plan.json parses to the engine's apart from wall_time_s")
+    check((filed / "trajectory.csv").is_file() and
+          (filed / "trajectory.csv").read_bytes() == (plan_dir / "trajectory.csv").read_bytes(),
+          "filed trajectory.csv equals the engine's")
+
+    replay_check(log_dir / "engine.lcmlog", events)
+    status_hash = next(d[:8] for c, d, _ in events if c == "REGRASP_PLAN_STATUS")
+    bad_input_check(bin_dir, tmp, status_hash)
+
+
+def lcm_string(text):
+    data = text.encode() + b"\0"
+    return struct.pack(">i", len(data)) + data
+
+
+def status_bytes(type_hash, request_id, state, message):
+    """plan_status_t (lcmtypes/regrasp/plan_status_t.lcm), encoded by hand."""
+    return (type_hash + struct.pack(">q", int(time.time() * 1e6)) + lcm_string(request_id) + struct.pack(">b", state) +
+            lcm_string(message) + struct.pack(">iiiqd", 4, 5, 0, 99, 0.5))
+
+
+def bad_input_check(bin_dir, tmp, status_hash):
+    import lcm
+    log_dir, ready = tmp / "log2", tmp / "ready2"
+    logger = subprocess.Popen([str(bin_dir / "regrasp-logger"), "--out", str(log_dir), "--lcm-url", URL,
+                               "--ready-file", str(ready), "--max-messages", "3"], stdout=subprocess.PIPE,
+                              stderr=subprocess.PIPE, text=True)
+    try:
+        if not check(wait_for(lambda: ready.exists() or logger.poll() is not None, 20) and ready.exists(),
+                     "second logger creates its ready file"):
+            return
+        lc = lcm.LCM(URL)
+        exhausted = 3  # plan_status_t.STATE_EXHAUSTED
+        lc.publish("REGRASP_PLAN_STATUS", status_bytes(status_hash, "../escape", exhausted, "exhausted: test"))
+        lc.publish("REGRASP_PLAN_NODE", b"not an lcm message")
+        lc.publish("REGRASP_PLAN_STATUS", status_bytes(status_hash, "ok-1", exhausted, "exhausted: test"))
+        out, err = logger.communicate(timeout=20)
+    except subprocess.TimeoutExpired:
+        logger.kill()
+        out, err = logger.communicate()
+        check(False, "--max-messages 3 makes the logger exit by itself")
+    check(logger.returncode == 0, f"second logger exit status 0 (got {logger.returncode})")
+    check("1 requests written" in out and "1 ids rejected" in out and "1 undecodable" in out and
+          " 18 dropped" in out,  # each fake status claims 4 + 5 nodes that never came
+          f"summary counts 1 written, 1 rejected, 1 undecodable, 18 dropped (got {out.strip()!r})")
+    check("'../escape' is not a plain file name" in err, f"the rejected id is reported on stderr (got {err.strip()!r})")
+    check(sorted(p.name for p in log_dir.iterdir()) == ["engine.lcmlog", "ok-1"] and
+          not (tmp / "escape").exists(), "only ok-1/ is filed, nothing outside the directory")
+    filed = log_dir / "ok-1" / "plan.json"
+    if check(filed.is_file(), "ok-1/plan.json exists"):
+        doc = json.loads(filed.read_text())
+        check(doc["scene"] == "ok-1" and doc["status"] == "exhausted" and doc["message"] == "exhausted: test" and
+              doc["stats"] == {"nodes_start_tree": 4, "nodes_goal_tree": 5, "cf_transitions": 0, "steps": 99,
+                               "wall_time_s": 0.5} and doc["path"] == [] and doc["trajectory"] == [],
+              "ok-1/plan.json is the exhausted status, scene named by the request id")
+
+
+def outside(bin_dir, root):
+    for tool in ("unshare", "ip"):
+        if shutil.which(tool) is None:
+            print(f"logger_test: '{tool}' not found: cannot make a private network namespace")
+            print("logger checks: 1 failures")
+            return 1
+    probe = subprocess.run(["unshare", "-n", "true"], capture_output=True, text=True)
+    if probe.returncode != 0:
+        print(f"logger_test: 'unshare -n' does not work here (needs root or user namespaces): {probe.stderr.strip()}")
+        print("logger checks: 1 failures")
+        return 1
+    script = ('ip link set lo up && ip route add 224.0.0.0/4 dev lo && exec "$0" "$@"')
+    proc = subprocess.run(["unshare", "-n", "sh", "-c", script, sys.executable, os.path.abspath(__file__), "--inside",
+                           str(bin_dir), str(root)], timeout=900)
+    return proc.returncode
+
+
+def main():
+    args = sys.argv[1:]
+    if args and args[0] == "--inside":
+        bin_dir, root = pathlib.Path(args[1]).resolve(), pathlib.Path(args[2]).resolve()
+        try:
+            inside(bin_dir, root)
+        except Exception as e:  # a crash in the checks is a failure too, with its reason
+            check(False, f"scenario raised {type(e).__name__}: {e}")
+        print(f"logger checks: {len(failures)} failures")
+        return 1 if failures else 0
+    if len(args) != 2:
+        print(__doc__)
+        return 1
+    return outside(pathlib.Path(args[0]).resolve(), pathlib.Path(args[1]).resolve())
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,292 @@
+// regrasp-logger: records what the engine broadcasts (lcmtypes/regrasp/*.lcm) and files every
+// finished plan.
+//
+//   regrasp-logger --out DIR [--lcm-url URL] [--channel-suffix S] [--queue N]
+//                  [--max-messages N] [--ready-file PATH]
+//
+// It subscribes to the six engine channels (io::Channels, with the suffix) and
+//  - appends every message it receives to DIR/engine.lcmlog (a standard LCM event log, stamped
+//    with the receive time; lcm-logplayer replays it), replacing an earlier log there;
+//  - feeds the plan messages to an io::PlanAssembler and, when a request reaches its final
+//    status with a plan (found, exhausted, budget), writes DIR/<request id>/plan.json and
+//    trajectory.csv (io::WritePlanFiles). Error and cancelled requests are reported on stderr.
+//    A request id that is not a plain file name ([A-Za-z0-9._-]+, not "." or "..", at most 255
+//    characters, not the log's own name) is counted, reported and skipped.
+// LCM drops messages silently when a subscription queue is full (and the kernel when a socket
+// buffer is), so drops are counted from the protocol instead: the nodes a final status counts
+// that never arrived, and a found plan's missing trajectory (RequestProgress::missing).
+//
+// SIGTERM or SIGINT (or --max-messages) ends it: it stops handling, closes the log, prints one
+// summary line on stdout and exits 0. Bad flags and unusable targets: one line on stderr, exit 1.
+// The only LCM use is through io::OpenLcmBus and io::OpenLogFileBus.
+#include <CLI/CLI.hpp>
+#include <pthread.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdint>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "regrasp/geometry/check.h"
+#include "regrasp/io/bus.h"
+#include "regrasp/io/plan_file.h"
+#include "regrasp/io/plan_messages.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kExitInputError = 1;
+constexpr int kExitInternalError = 2;
+constexpr const char* kLogName = "engine.lcmlog";
+
+// Set by the signal handler, read by the loop between Handle() calls; nothing else happens in
+// the handler (only async-signal-safe work is allowed there).
+volatile std::sig_atomic_t g_stop = 0;
+extern "C" void OnStopSignal(int) { g_stop = 1; }
+
+struct Options {
+  std::string out_dir;
+  std::string lcm_url;
+  std::string channel_suffix;
+  int queue = 100000;
+  long long max_messages = 0;  // 0: no limit
+  std::string ready_file;
+};
+
+// A request id, printable on one line: control and non-ASCII bytes as \xNN, cut after 80.
+std::string Printable(const std::string& id) {
+  std::string out;
+  for (std::size_t i = 0; i < id.size() && i < 80; ++i) {
+    const auto c = static_cast<unsigned char>(id[i]);
+    if (c >= 0x20 && c < 0x7f && c != '\\') {
+      out += static_cast<char>(c);
+    } else {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      out += buf;
+    }
+  }
+  if (id.size() > 80) out += "...";
+  return out;
+}
+
+// Why `id` cannot name a directory under DIR, or "" when it can.
+std::string FileNameProblem(const std::string& id) {
+  if (id.empty()) return "is empty";
+  if (id.size() > 255) return "is longer than 255 characters";
+  if (id == "." || id == "..") return "is not a plain file name";
+  for (const char c : id) {
+    const bool ok = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '.' ||
+                    c == '_' || c == '-';
+    if (!ok) return "is not a plain file name ([A-Za-z0-9._-]+)";
+  }
+  if (id == kLogName) return "is the log's own name";
+  return "";
+}
+
+class Logger {
+ public:
+  Logger(const Options& options, std::unique_ptr<regrasp::io::MessageBus> log)
+      : out_dir_(options.out_dir), channels_{options.channel_suffix}, assembler_(channels_), log_(std::move(log)) {
+    for (const std::string& c : ChannelNames()) counts_.push_back({c, 0});
+  }
+
+  std::vector<std::string> ChannelNames() const {
+    return {channels_.PlanRequest(), channels_.PlanNode(),   channels_.PlanTrajectory(),
+            channels_.PlanStatus(),  channels_.PlanCancel(), channels_.Heartbeat()};
+  }
+
+  // Runs inside MessageBus::Handle, i.e. under LCM's C dispatch: nothing may propagate out.
+  void OnMessage(const regrasp::io::BusMessage& message) noexcept {
+    if (!fatal_.empty()) return;
+    try {
+      ++total_;
+      for (auto& [channel, n] : counts_)
+        if (channel == message.channel) ++n;
+      log_->Publish(message.channel, message.bytes, message.utime);
+      assembler_.Add(message);
+      for (const std::string& id : assembler_.TakeNewlyFinished()) FileRequest(id);
+    } catch (const std::exception& e) {
+      fatal_ = e.what();
+    }
+  }
+
+  long long total() const { return total_; }
+  const std::string& fatal() const { return fatal_; }
+  void CloseLog() { log_.reset(); }
+
+  std::string Summary() const {
+    std::string s = "regrasp-logger: " + std::to_string(total_) + " messages (";
+    for (std::size_t i = 0; i < counts_.size(); ++i)
+      s += (i ? ", " : "") + counts_[i].first + " " + std::to_string(counts_[i].second);
+    s += "), " + std::to_string(written_) + " requests written, " + std::to_string(no_plan_) + " without a plan, " +
+         std::to_string(rejected_) + " ids rejected, " + std::to_string(write_failures_) + " write failures, " +
+         std::to_string(assembler_.RequestIds().size()) + " unfinished, " +
+         std::to_string(assembler_.undecodable()) + " undecodable, " + std::to_string(missed_) +
+         " dropped (missed messages)";
+    return s;
+  }
+
+ private:
+  void FileRequest(const std::string& id) {
+    const regrasp::io::RequestProgress progress = *assembler_.Progress(id);
+    missed_ += progress.missing();
+    if (progress.missing() > 0)
+      std::cerr << "regrasp-logger: request " << Printable(id) << ": " << progress.missing()
+                << " messages never arrived (dropped)\n";
+    const std::string problem = FileNameProblem(id);
+    if (!problem.empty()) {
+      ++rejected_;
+      std::cerr << "regrasp-logger: request id '" << Printable(id) << "' " << problem << ": not written\n";
+    } else if (const auto plan = assembler_.AssembledPlan(id)) {
+      try {
+        regrasp::io::WritePlanFiles(*plan, out_dir_ / id);
+        ++written_;
+      } catch (const regrasp::InputError& e) {
+        ++write_failures_;
+        std::cerr << "regrasp-logger: request " << id << ": " << e.what() << "\n";
+      }
+    } else {
+      ++no_plan_;
+      const std::string state(regrasp::io::ToString(*progress.state));
+      std::cerr << "regrasp-logger: request " << id << " ended " << state
+                << (progress.state == regrasp::io::RequestState::kFound ? " but its trajectory never arrived"
+                                                                        : ": " + Printable(progress.message))
+                << "\n";
+    }
+    assembler_.Forget(id);  // its trajectory can be large; the files hold it now
+  }
+
+  fs::path out_dir_;
+  regrasp::io::Channels channels_;
+  regrasp::io::PlanAssembler assembler_;
+  std::unique_ptr<regrasp::io::MessageBus> log_;
+  std::vector<std::pair<std::string, long long>> counts_;
+  long long total_ = 0;
+  long long written_ = 0, no_plan_ = 0, rejected_ = 0, write_failures_ = 0, missed_ = 0;
+  std::string fatal_;
+};
+
+// Creates `path` once the subscriptions exist (written then renamed, so a reader polling for
+// it never sees it half-written).
+void WriteReadyFile(const fs::path& path) {
+  const fs::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream f(tmp);
+    f << ::getpid() << "\n";
+    if (!f) throw regrasp::InputError("--ready-file " + path.string() + ": cannot write");
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw regrasp::InputError("--ready-file " + path.string() + ": cannot write");
+  }
+}
+
+// Blocks SIGTERM and SIGINT in this thread while alive, around opening and subscribing the bus,
+// so that any thread LCM starts meanwhile inherits the block and the stop signals reach this
+// thread, cutting its wait in Handle() short. (LCM 1.5.3's udpm receive thread blocks every
+// signal itself; this keeps it so whatever the provider. Were a signal to land elsewhere, the
+// loop would still see the flag within 100 ms.)
+class BlockStopSignals {
+ public:
+  BlockStopSignals() {
+    sigset_t stop;
+    sigemptyset(&stop);
+    sigaddset(&stop, SIGTERM);
+    sigaddset(&stop, SIGINT);
+    pthread_sigmask(SIG_BLOCK, &stop, &previous_);
+  }
+  ~BlockStopSignals() { pthread_sigmask(SIG_SETMASK, &previous_, nullptr); }
+  BlockStopSignals(const BlockStopSignals&) = delete;
+  BlockStopSignals& operator=(const BlockStopSignals&) = delete;
+
+ private:
+  sigset_t previous_;
+};
+
+int Run(const Options& options) {
+  std::unique_ptr<regrasp::io::MessageBus> bus;
+  std::unique_ptr<Logger> logger;
+  {
+    const BlockStopSignals blocked;
+    bus = regrasp::io::OpenLcmBus(options.lcm_url);  // a bad URL fails before anything is created
+    std::error_code ec;
+    const fs::path out_dir(options.out_dir);
+    if (fs::exists(out_dir, ec) && !fs::is_directory(out_dir, ec))
+      throw regrasp::InputError("--out " + options.out_dir + ": exists and is not a directory");
+    fs::create_directories(out_dir, ec);
+    if (ec) throw regrasp::InputError("--out " + options.out_dir + ": cannot create directory: " + ec.message());
+    logger = std::make_unique<Logger>(options, regrasp::io::OpenLogFileBus(out_dir / kLogName));
+    for (const std::string& channel : logger->ChannelNames())
+      bus->Subscribe(channel, [&l = *logger](const regrasp::io::BusMessage& m) { l.OnMessage(m); }, options.queue);
+  }
+  if (!options.ready_file.empty()) WriteReadyFile(options.ready_file);
+
+  while (g_stop == 0 && logger->fatal().empty() &&
+         (options.max_messages == 0 || logger->total() < options.max_messages))
+    bus->Handle(100);
+
+  bus.reset();         // stop receiving
+  logger->CloseLog();  // flushes and closes engine.lcmlog
+  std::cout << logger->Summary() << std::endl;
+  if (!logger->fatal().empty()) {
+    std::cerr << "regrasp-logger: error: " << logger->fatal() << "\n";
+    return kExitInputError;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"regrasp-logger: records the regrasp engine's LCM messages to DIR/engine.lcmlog and writes "
+               "DIR/<request id>/plan.json and trajectory.csv for every finished plan"};
+  Options options;
+  app.add_option("--out", options.out_dir, "Output directory (created if missing; engine.lcmlog there is replaced)")
+      ->required();
+  app.add_option("--lcm-url", options.lcm_url, "LCM URL to listen on (default: LCM_DEFAULT_URL, else LCM's default)");
+  app.add_option("--channel-suffix", options.channel_suffix, "Listen to the channels named with _SUFFIX");
+  app.add_option("--queue", options.queue, "Messages each subscription may hold before LCM drops the newest")
+      ->check(CLI::Range(1, 1 << 30))
+      ->capture_default_str();
+  app.add_option("--max-messages", options.max_messages, "Exit after this many messages (0: no limit)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--ready-file", options.ready_file, "Create this file once subscribed");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "regrasp-logger: error: " << e.what() << " (see regrasp-logger --help)\n";
+    return kExitInputError;
+  }
+
+  struct sigaction action {};
+  action.sa_handler = OnStopSignal;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = 0;  // no SA_RESTART: the signal interrupts LCM's wait
+  sigaction(SIGTERM, &action, nullptr);
+  sigaction(SIGINT, &action, nullptr);
+
+  try {
+    return Run(options);
+  } catch (const regrasp::InputError& e) {
+    std::cerr << "regrasp-logger: error: " << e.what() << "\n";
+    return kExitInputError;
+  } catch (const std::exception& e) {
+    std::cerr << "regrasp-logger: internal error (a bug in regrasp): " << e.what() << "\n";
+    return kExitInternalError;
+  }
+}
