@@ -68,6 +68,7 @@ add_test(NAME plan_check_self_test COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOU
 add_test(NAME cli_plan COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/plan_test.py
          $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR})
 add_test(NAME logger COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/logger_test.py $<TARGET_FILE_DIR:regrasp-logger> ${PROJECT_SOURCE_DIR})
+add_test(NAME regrasp_plot COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/regrasp_plot_test.py $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 
 # Real LCM multicast, inside a private network namespace (unshare -n).
 add_test(NAME daemon_lcm COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/daemon_test.py

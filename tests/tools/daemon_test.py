@@ -23,7 +23,9 @@ import sys
 import tempfile
 import time
 
-URL = "udpm://239.255.76.67:7702?ttl=0"
+# A non-default port, and receive buffers large enough for a burst (a udpm socket receives every
+# channel, the daemon's own node messages included; the kernel drops what does not fit).
+URL = "udpm://239.255.76.67:7702?ttl=0&recv_buf_size=4194304"
 
 
 def outside(argv):
@@ -119,7 +121,9 @@ def inside(binary, root, build):
             tri = (root / "scenes" / "triangle.yaml").read_text()
             for i in range(100):
                 request(f"burst-{i}", tri)
-            answered = sum(final(f"burst-{i}") is not None for i in range(100))
+            burst_end = time.monotonic() + 120
+            answered = sum(final(f"burst-{i}", timeout=max(0.1, burst_end - time.monotonic())) is not None
+                           for i in range(100))
             if answered != 100:
                 failures.append(f"burst: {answered} of 100 requests got a final status")
             r = subprocess.run([binary, "request", str(root / "scenes" / "square.yaml"), "--lcm-url", URL,

@@ -176,6 +176,8 @@ def test_series_synthetic():
     check(s["edge_force"][0].tolist() == [0, 0, 0, 0.5, 0], f"synthetic edge forces {s['edge_force'][0]}")
     check(s["edge_contact"][0].tolist() == [False, False, False, True, False], "synthetic edge contact flags")
     check(abs(s["total_force"][0] - 2.75) < 1e-15, "synthetic total force")
+    check(abs(s["vertex_force"].sum() + s["edge_force"].sum() - s["total_force"][0]) < 1e-15,
+          "synthetic per-feature forces do not sum to the total")
     check(set(s["torque_by_polygon"]) == {0, 1, 2} and s["torque_by_polygon"][1][0] == -1.5,
           "synthetic torque by hand polygon")
     try:
