@@ -15,6 +15,8 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 # Results must not change with FMA contraction (determinism across machines).
 add_compile_options(-ffp-contract=off -Wall -Wextra)
+# GCC 12 reports a false -Wrestrict inside std::string concatenation (GCC bug 105329).
+add_compile_options($<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 
 # The project virtualenv (made by `make setup`) provides Python and, later, LCM.
 set(REGRASP_VENV ${PROJECT_SOURCE_DIR}/.venv CACHE PATH "Project virtualenv")

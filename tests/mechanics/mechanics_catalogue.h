@@ -18,8 +18,8 @@ struct MotionCase {
   std::vector<double> normal_velocity;  // J_n qdot, one per contact
   MotionStatus status;
   std::optional<std::vector<double>> c;  // expected forces when stable and unique
-  std::optional<std::vector<double>> nu;  // expected laziest object motion (dx, dy, dtheta)
-  std::optional<std::vector<int>> maintained;
+  std::optional<std::vector<double>> nu = std::nullopt;  // expected laziest object motion (dx, dy, dtheta)
+  std::optional<std::vector<int>> maintained = std::nullopt;
 };
 
 struct MechanicsCase {

@@ -148,12 +148,16 @@ int RunRequest(const std::string& scene_path, const std::string& lcm_url, const 
   std::optional<::regrasp::plan_status_t> final_status;
   int nodes = 0;
   bus->Subscribe(channels.PlanStatus(), [&](const regrasp::io::BusMessage& m) {
-    ::regrasp::plan_status_t st;
-    if (st.decode(m.bytes.data(), 0, static_cast<int>(m.bytes.size())) != static_cast<int>(m.bytes.size())) return;
+    ::regrasp::plan_status_t st{};
+    try {  // hostile bytes can make lcm-gen's decoder throw; nothing may escape a handler
+      if (st.decode(m.bytes.data(), 0, static_cast<int>(m.bytes.size())) != static_cast<int>(m.bytes.size())) return;
+    } catch (...) {
+      return;
+    }
     if (st.request_id == request_id && st.state >= ::regrasp::plan_status_t::STATE_FOUND) final_status = st;
   });
   bus->Subscribe(channels.PlanNode(), [&](const regrasp::io::BusMessage&) { ++nodes; }, 100000);
-  ::regrasp::plan_request_t req;
+  ::regrasp::plan_request_t req{};
   req.utime = regrasp::io::NowUtime();
   req.request_id = request_id;
   req.scene_yaml = text.str();

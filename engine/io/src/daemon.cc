@@ -15,9 +15,15 @@
 namespace regrasp::io {
 namespace {
 
+// lcm-gen's decoders can throw (std::length_error, std::bad_alloc) on hostile bytes, and a
+// handler runs inside LCM's C dispatch: nothing may escape.
 template <class T>
 bool Decode(const BusMessage& m, T* out) {
-  return out->decode(m.bytes.data(), 0, static_cast<int>(m.bytes.size())) == static_cast<int>(m.bytes.size());
+  try {
+    return out->decode(m.bytes.data(), 0, static_cast<int>(m.bytes.size())) == static_cast<int>(m.bytes.size());
+  } catch (...) {
+    return false;
+  }
 }
 
 template <class T>
@@ -39,7 +45,7 @@ PlanDaemon::PlanDaemon(MessageBus& bus, DaemonOptions options) : bus_(bus), opti
 PlanDaemon::~PlanDaemon() { Shutdown(); }
 
 void PlanDaemon::PublishStatus(const std::string& request_id, std::int8_t state, const std::string& message) {
-  ::regrasp::plan_status_t st;
+  ::regrasp::plan_status_t st{};
   st.utime = NowUtime();
   st.request_id = request_id;
   st.state = state;
@@ -51,7 +57,7 @@ void PlanDaemon::PublishStatus(const std::string& request_id, std::int8_t state,
 }
 
 void PlanDaemon::OnRequest(const BusMessage& m) {
-  ::regrasp::plan_request_t req;
+  ::regrasp::plan_request_t req{};
   if (!Decode(m, &req)) {
     const std::lock_guard<std::mutex> lock(mutex_);
     ++counters_.undecodable;
@@ -96,7 +102,7 @@ void PlanDaemon::OnRequest(const BusMessage& m) {
 }
 
 void PlanDaemon::OnCancel(const BusMessage& m) {
-  ::regrasp::cancel_t c;
+  ::regrasp::cancel_t c{};
   if (!Decode(m, &c)) {
     const std::lock_guard<std::mutex> lock(mutex_);
     ++counters_.undecodable;
@@ -160,7 +166,7 @@ void PlanDaemon::RunJob(const Job& job) {
 }
 
 void PlanDaemon::Heartbeat() {
-  ::regrasp::heartbeat_t hb;
+  ::regrasp::heartbeat_t hb{};
   hb.utime = NowUtime();
   hb.engine_id = options_.engine_id;
   {

@@ -55,7 +55,7 @@ PlanPublisher::PlanPublisher(MessageBus& bus, Channels channels, std::string req
     : bus_(bus), channels_(std::move(channels)), request_id_(std::move(request_id)) {}
 
 void PlanPublisher::Node(int tree, const planner::CfNode& node) {
-  ::regrasp::plan_node_t m;
+  ::regrasp::plan_node_t m{};
   m.utime = NowUtime();
   m.request_id = request_id_;
   m.tree = tree == 0 ? ::regrasp::plan_node_t::TREE_START : ::regrasp::plan_node_t::TREE_GOAL;
@@ -75,12 +75,12 @@ void PlanPublisher::Node(int tree, const planner::CfNode& node) {
 void PlanPublisher::Finish(const planner::Plan& plan) {
   const std::int64_t now = NowUtime();
   if (plan.status == planner::PlanStatus::kFound) {
-    ::regrasp::trajectory_t t;
+    ::regrasp::trajectory_t t{};
     t.utime = now;
     t.request_id = request_id_;
     t.scene = plan.scene;
     for (const planner::PathNode& p : plan.path) {
-      ::regrasp::path_node_t n;
+      ::regrasp::path_node_t n{};
       n.tree = p.tree == "start" ? ::regrasp::plan_node_t::TREE_START : ::regrasp::plan_node_t::TREE_GOAL;
       n.node_id = p.node;
       n.cf = p.cf;
@@ -89,7 +89,7 @@ void PlanPublisher::Finish(const planner::Plan& plan) {
     }
     t.num_path = static_cast<std::int32_t>(t.path.size());
     for (const planner::TrajectorySample& s : plan.trajectory) {
-      ::regrasp::trajectory_sample_t out;
+      ::regrasp::trajectory_sample_t out{};
       out.t_s = s.t_s;
       out.grasp = Grasp(s.grasp);
       out.joints_rad = s.state.joints_rad;
@@ -97,7 +97,7 @@ void PlanPublisher::Finish(const planner::Plan& plan) {
       out.X_WO = Pose(s.state.X_WO);
       for (std::size_t i = 0; i < s.contacts.size(); ++i) {
         const contact::Contact& c = s.contacts[i];
-        ::regrasp::contact_t k;
+        ::regrasp::contact_t k{};
         k.hand_polygon = c.hand_polygon;
         k.kind = c.kind == contact::ContactKind::kVertexEdge ? ::regrasp::contact_t::KIND_VERTEX_EDGE
                                                             : ::regrasp::contact_t::KIND_EDGE_VERTEX;
@@ -116,7 +116,7 @@ void PlanPublisher::Finish(const planner::Plan& plan) {
     t.num_samples = static_cast<std::int32_t>(t.samples.size());
     bus_.Publish(channels_.PlanTrajectory(), Encode(t), now);
   }
-  ::regrasp::plan_status_t st;
+  ::regrasp::plan_status_t st{};
   st.utime = now;
   st.request_id = request_id_;
   switch (plan.status) {
