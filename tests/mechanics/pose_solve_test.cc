@@ -712,7 +712,7 @@ TEST(PoseSolveGraspTest, RandomIncrementsBackendsAgree) {
     if (!maintained && !ReferenceMotionLp(WrenchMatrix(g.contacts, g.state.X_WO.translation()), gravity, Jq)) {
       // Infeasible or unbounded; the start grasps always balance g_ext, so unbounded.
       ++inadmissible;
-      if (ipopt.status == PoseStatus::kFailed) EXPECT_EQ(ipopt.message.rfind("infeasible: ", 0), 0u);
+      if (ipopt.status == PoseStatus::kFailed) { EXPECT_EQ(ipopt.message.rfind("infeasible: ", 0), 0u); }
       else EXPECT_EQ(ipopt.status, PoseStatus::kLostContact);
       escaped += ipopt.status == PoseStatus::kLostContact;
       continue;

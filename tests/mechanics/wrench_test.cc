@@ -50,12 +50,12 @@ TEST(WrenchTest, NormalJacobianMatchesFiniteDifferences) {
       qm[k] -= kH;
       const geometry::Vec2 vel = (hand.PolygonPoses(qp)[h] * p_H - hand.PolygonPoses(qm)[h] * p_H) / (2 * kH);
       EXPECT_NEAR(J(i, k), geometry::Dot(contacts[i].n_C_W, vel), 1e-6) << "contact " << i << " joint " << k;
-      if (h == 0 || hand.FingerOfPolygon(h) != k) EXPECT_EQ(J(i, k), 0.0);
+      if (h == 0 || hand.FingerOfPolygon(h) != k) { EXPECT_EQ(J(i, k), 0.0); }
     }
   }
   // Closing the right finger (joint 0, CCW) pushes into the object: positive normal velocity.
   for (std::size_t i = 0; i < contacts.size(); ++i)
-    if (contacts[i].hand_polygon == 1) EXPECT_GT(J(i, 0), 0.0);
+    if (contacts[i].hand_polygon == 1) { EXPECT_GT(J(i, 0), 0.0); }
 }
 
 // Two-link finger: the distal contact moves with both joints of its finger.
