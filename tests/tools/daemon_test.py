@@ -10,7 +10,11 @@ Multicast must never leave this test's own network namespace: the script re-runs
 * fault tests: random bytes on the request channel, an invalid scene, a request cancelled while
   running, a burst of 100 requests — each answered as specified (a final status per request,
   error ones saying why) — and the next good request is still served;
-* SIGTERM during a job: the job's final status is published (cancelled) and the daemon exits 0.
+* SIGTERM during a job: the job's final status is published (cancelled) and the daemon exits 0;
+* a regrasp-logger running alongside records every message: for every request that ran, its
+  log holds exactly as many REGRASP_PLAN_NODE messages as the final status counts nodes (so
+  none is lost, in the burst either), and the heptagon's re-assembled plan.json is the found
+  plan.
 
 Usage: daemon_test.py REGRASP_BINARY PROJECT_ROOT BUILD_DIR
 """
@@ -85,6 +89,12 @@ def inside(binary, root, build):
         lc.publish("REGRASP_PLAN_REQUEST", r.encode())
 
     with tempfile.TemporaryDirectory() as tmp:
+        logger_ready = pathlib.Path(tmp) / "logger-ready"
+        logger_out = pathlib.Path(tmp) / "logger"
+        logger = subprocess.Popen([str(pathlib.Path(binary).parent / "regrasp-logger"), "--out", str(logger_out),
+                                   "--lcm-url", URL, "--ready-file", str(logger_ready)],
+                                  stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        wait_for(logger_ready.exists, 30, "the logger's ready file")
         ready = pathlib.Path(tmp) / "ready"
         daemon = subprocess.Popen([binary, "serve", "--lcm-url", URL, "--workers", "2", "--ready-file", str(ready)],
                                   stderr=subprocess.PIPE, text=True)
@@ -141,10 +151,37 @@ def inside(binary, root, build):
                 failures.append(f"daemon exit {rc} on SIGTERM")
             if st is None or st.state not in (regrasp.plan_status_t.STATE_CANCELLED, regrasp.plan_status_t.STATE_FOUND):
                 failures.append(f"SIGTERM during a job: final status {st and st.state}")
+            # The logger saw everything the daemon published.
+            wait_for(lambda: (logger_out / "hept-1" / "plan.json").exists(), 30, "the logger's heptagon plan")
+            pump(0.5)
+            logger.terminate()
+            logger.wait(timeout=60)
+            nodes_logged = {}
+            for event in lcm.EventLog(str(logger_out / "engine.lcmlog"), "r"):
+                if event.channel == "REGRASP_PLAN_NODE":
+                    rid = regrasp.plan_node_t.decode(event.data).request_id
+                    nodes_logged[rid] = nodes_logged.get(rid, 0) + 1
+            checked = 0
+            for rid, sts in statuses.items():
+                done = [st for st in sts if st.state in (regrasp.plan_status_t.STATE_FOUND,
+                                                         regrasp.plan_status_t.STATE_EXHAUSTED)]
+                if not done:
+                    continue
+                checked += 1
+                want = done[-1].nodes_start_tree + done[-1].nodes_goal_tree
+                if nodes_logged.get(rid, 0) != want:
+                    failures.append(f"logger: {rid}: {nodes_logged.get(rid, 0)} node messages logged, {want} published")
+            if checked < 20:
+                failures.append(f"logger: only {checked} finished requests to compare")
+            import json
+            logged_plan = json.loads((logger_out / "hept-1" / "plan.json").read_text())
+            if logged_plan["status"] != "found" or not logged_plan["trajectory"]:
+                failures.append(f"logger: heptagon plan.json status {logged_plan['status']}")
         finally:
-            if daemon.poll() is None:
-                daemon.kill()
-                daemon.wait()
+            for proc in (daemon, logger):
+                if proc.poll() is None:
+                    proc.kill()
+                    proc.wait()
     for f in failures:
         print("FAIL:", f)
     print(f"daemon checks: {len(failures)} failures")
