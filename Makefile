@@ -24,6 +24,8 @@ test: build
 demo: build
 	$(BUILD_DIR)/bin/regrasp inspect $(SCENE)
 	$(BUILD_DIR)/bin/regrasp plan $(SCENE) --out out/$(basename $(notdir $(SCENE)))
+	$(BUILD_DIR)/bin/regrasp-plot out/$(basename $(notdir $(SCENE)))/plan.lcmlog --scene $(SCENE) \
+	  --out out/$(basename $(notdir $(SCENE)))/plots
 
 bench: build
 	$(BUILD_DIR)/bin/regrasp-bench --benchmark_min_time=0.5

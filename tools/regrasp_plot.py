@@ -36,9 +36,11 @@ check independently (tests/tools/regrasp_plot_test.py).
 import argparse
 import collections
 import math
+import os
 import pathlib
 import struct
 import sys
+import tempfile
 import time
 
 import matplotlib
@@ -84,7 +86,6 @@ def _one_line(text):
 def _types():
     """The generated LCM types (package regrasp under <build>/lcmtypes)."""
     try:
-        import regrasp  # noqa: F401
         from regrasp import plan_node_t, plan_status_t, trajectory_t
     except ImportError as e:
         raise PlotError(f"cannot import the generated LCM types ({_one_line(e)}): run build/bin/regrasp-plot "
@@ -179,6 +180,7 @@ class Collector:
         self.events = 0
         self.ignored_channels = collections.Counter()
         self.undecodable = collections.Counter()
+        self.truncated = False  # read_log: the file ends in a partial event or stray bytes
 
     def add(self, channel, data):
         """Files one message; returns (kind, RequestData) with kind 'node', 'trajectory' or
@@ -568,9 +570,14 @@ def plot_trees(req, out_dir, formats, scene_name=""):
             if n.parent_id >= 0 and p is not None:
                 segs.append([p, pos[(tree, n.node_id)]])
         ax.add_collection(LineCollection(segs, colors="0.7", linewidths=0.5, zorder=1))
+        size = float(np.clip(4000.0 / max(1, len(members)), 14, 60))  # small trees get bigger dots
         for g in (0, 1, 2):
             xy = np.array([pos[(tree, n.node_id)] for n in members if n.grasp == g]).reshape(-1, 2)
-            ax.scatter(xy[:, 0], xy[:, 1], s=14, color=GRASP_COLORS[g], zorder=2, lw=0)
+            ax.scatter(xy[:, 0], xy[:, 1], s=size, color=GRASP_COLORS[g], zorder=2, lw=0)
+        if len(members) <= 60:  # few enough to name: the node id beside each dot
+            for n in members:
+                ax.annotate(str(n.node_id), pos[(tree, n.node_id)], xytext=(5, -9), textcoords="offset points",
+                            fontsize=7, color="0.35")
         on_path = [(p.tree, p.node_id) for p in path if p.tree == tree and (p.tree, p.node_id) in pos]
         if on_path:
             xy = np.array([pos[k] for k in on_path])
@@ -595,7 +602,7 @@ def plot_trees(req, out_dir, formats, scene_name=""):
         ax.grid(alpha=0.25, axis="y")
     legend = [Line2D([], [], marker="o", ls="", color=GRASP_COLORS[g], label=GRASP_NAMES[g]) for g in (0, 1, 2)]
     legend += [Line2D([], [], marker="*", ls="", color="black", ms=11, label="root"),
-               Line2D([], [], color="0.7", lw=0.8, label="parent -> child")]
+               Line2D([], [], color="0.7", lw=0.8, label="parent -> child (small trees: node ids)")]
     if path:
         legend.append(Line2D([], [], color=PATH_COLOR, lw=2.4, marker="o", mfc="none", mec="black",
                              label=f"found path ({len(path)} CF nodes)"))
@@ -629,13 +636,13 @@ def check_consistency(req, scene):
             break
 
 
-def render(req, scene, out_dir, formats, frames=8, trees_only=False):
+def render(req, scene, out_dir, formats, frames=8):
     """Writes the figures for one request into out_dir; returns (paths, series or None)."""
     check_consistency(req, scene)
     paths = []
     series = None
     traj = req.trajectory
-    if traj is not None and len(traj.samples) > 0 and not trees_only:
+    if traj is not None and len(traj.samples) > 0:
         series = trajectory_series(traj, len(scene.outline), scene.gravity)
         paths += plot_frames(scene, traj, req, out_dir, formats, frames)
         paths += plot_forces(series, traj, req, out_dir, formats)
@@ -664,9 +671,14 @@ def summary(collector, req, scene, series, paths, out_dir):
     else:
         lines.append("  status: none in the log")
     by_tree = collections.Counter(n.tree for n in req.nodes.values())
-    lines.append(f"  plan nodes in the log: {len(req.nodes)} ({by_tree.get(0, 0)} start tree, "
+    lines.append(f"  plan nodes received: {len(req.nodes)} ({by_tree.get(0, 0)} start tree, "
                  f"{by_tree.get(1, 0)} goal tree)" +
                  (f", {req.repeated_nodes} repeated (the later kept)" if req.repeated_nodes else ""))
+    if st is not None and st.state in FINAL_STATES and (by_tree.get(0, 0), by_tree.get(1, 0)) != (
+            st.nodes_start_tree, st.nodes_goal_tree):
+        missing = st.nodes_start_tree + st.nodes_goal_tree - len(req.nodes)
+        lines.append(f"  warning: the status counts {st.nodes_start_tree} + {st.nodes_goal_tree} nodes: "
+                     f"{missing} never arrived (dropped in transport?); the trees show what arrived")
     if req.trajectory is not None:
         traj = req.trajectory
         span = f", t = {traj.samples[0].t_s:.2f} .. {traj.samples[-1].t_s:.2f} s" if traj.num_samples else ""
@@ -685,7 +697,7 @@ def summary(collector, req, scene, series, paths, out_dir):
     others = [r for r in collector.requests if r != req.request_id]
     lines.append(f"  input: {collector.events} messages; ignored channels: {collector.describe_ignored()}; "
                  f"other request ids: {', '.join(others) if others else 'none'}")
-    if getattr(collector, "truncated", False):
+    if collector.truncated:
         lines.append("  warning: the log ends in a partly written event or stray bytes (read up to the last "
                      "whole event)")
     names = sorted({p.stem for p in paths}, key=FIGURES.index)
@@ -710,58 +722,103 @@ def make_out_dir(out):
 
 
 def run_live(args, scene, formats):
-    """Subscribes with lcm.LCM(URL); redraws the trees every --every new nodes of the followed
-    request and all figures on its final status, then exits. Returns the exit status."""
+    """Subscribes with lcm.LCM(URL) and follows one request (--request-id, else the first one
+    seen): redraws the trees every --every new nodes and all figures on its final status, then
+    exits. A receiver thread only queues the raw messages, so drawing does not hold up the
+    socket (UDP multicast still drops messages under load; the summary counts what arrived
+    against what the status reports). Returns the exit status."""
+    import queue
+    import threading
+
     import lcm
 
-    try:
-        lc = lcm.LCM(args.live)
-    except (OSError, RuntimeError, ValueError) as e:
-        raise PlotError(f"--live {args.live}: cannot open LCM: {_one_line(e)}") from None
+    # liblcm prints its own complaint about a bad URL on fd 2; fold it into the one error line.
+    sys.stderr.flush()
+    saved = os.dup(2)
+    with tempfile.TemporaryFile() as captured:
+        os.dup2(captured.fileno(), 2)
+        try:
+            lc = lcm.LCM(args.live)
+            failure = None
+        except (OSError, RuntimeError, ValueError) as e:
+            failure = _one_line(e)
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+        captured.seek(0)
+        said = _one_line(captured.read().decode(errors="replace"))
+    if failure is not None:
+        raise PlotError(f"--live {args.live}: cannot open LCM: {failure}" + (f" ({said})" if said else ""))
+    if said:
+        print(f"liblcm: {said}", file=sys.stderr)
     collector = Collector(Channels(args.channel_suffix), args.request_id)
-    inbox = collections.deque()
+    inbox = queue.Queue()
+    provider_stopped = object()  # queued once the provider ends (a file:// log at its end)
     channels = collector.channels
     for ch in (channels.node, channels.trajectory, channels.status):
-        lc.subscribe(ch, lambda channel, data: inbox.append((channel, data)))
+        lc.subscribe(ch, lambda channel, data: inbox.put((channel, data)))
+    stop = threading.Event()
+
+    def receive():
+        while not stop.is_set():
+            try:
+                lc.handle_timeout(100)
+            except OSError:
+                inbox.put(provider_stopped)
+                return
+
+    receiver = threading.Thread(target=receive, name="lcm-receive", daemon=True)
+    receiver.start()
     followed = args.request_id
     drawn_nodes = 0
     deadline = None if args.timeout is None else time.monotonic() + args.timeout
     print(f"listening on {args.live} ({channels.node}, {channels.trajectory}, {channels.status})"
           + (f" for request {followed}" if followed else ""), flush=True)
     ended = None
-    while ended is None:
-        wait_ms = 200 if deadline is None else max(0, min(200, int((deadline - time.monotonic()) * 1000)))
-        try:
-            lc.handle_timeout(wait_ms)
-        except OSError:
-            ended = "the LCM provider stopped (end of a file:// log?)"
-        while inbox:
-            kind, req = collector.add(*inbox.popleft())
-            if req is None:
-                continue
-            if followed is None:
-                followed = req.request_id
-                collector.wanted = followed
-                print(f"following request {followed}", flush=True)
-            if req.request_id != followed:
-                continue
-            if kind == "status" and req.status.state in FINAL_STATES:
-                ended = "final status"
-                break
-            if kind == "node" and len(req.nodes) - drawn_nodes >= args.every:
-                check_consistency(req, scene)
-                plot_trees(req, args.out, formats, scene.name)
-                drawn_nodes = len(req.nodes)
-                print(f"  {drawn_nodes} nodes: redrew trees", flush=True)
-        if ended is None and deadline is not None and time.monotonic() >= deadline:
-            ended = "timeout"
+    try:
+        while ended is None:
+            try:
+                batch = [inbox.get(timeout=0.2)]
+            except queue.Empty:
+                batch = []
+            while True:
+                try:
+                    batch.append(inbox.get_nowait())
+                except queue.Empty:
+                    break
+            for item in batch:
+                if item is provider_stopped:
+                    ended = "the LCM provider stopped (end of a file:// log?)"
+                    break
+                kind, req = collector.add(*item)
+                if req is None:
+                    continue
+                if followed is None:
+                    followed = req.request_id
+                    collector.wanted = followed
+                    print(f"following request {followed}", flush=True)
+                if req.request_id != followed:
+                    continue
+                if kind == "status" and req.status.state in FINAL_STATES:
+                    ended = "final status"
+                    break
+                if kind == "node" and len(req.nodes) - drawn_nodes >= args.every:
+                    check_consistency(req, scene)
+                    plot_trees(req, args.out, formats, scene.name)
+                    drawn_nodes = len(req.nodes)
+                    print(f"  {drawn_nodes} nodes: redrew trees", flush=True)
+            if ended is None and deadline is not None and time.monotonic() >= deadline:
+                ended = f"no final status within --timeout {args.timeout:g} s"
+    finally:
+        stop.set()
+        receiver.join(timeout=1.0)
     if followed is None or followed not in collector.requests:
         raise PlotError(f"--live {args.live}: no regrasp messages ({ended})")
     req = collector.requests[followed]
     paths, series = render(req, scene, args.out, formats, args.frames)
     print(summary(collector, req, scene, series, paths, args.out))
     if ended != "final status":
-        print(f"regrasp-plot: error: --live: stopped before the final status of request {followed} "
+        print(f"{PROG}: error: --live: stopped before the final status of request {followed} "
               f"({ended}); drew what arrived", file=sys.stderr)
         return 1
     return 0

@@ -96,7 +96,8 @@ def test_figures(tmp, hept_log):
     r = plot(hept_log, "--scene", HEPTAGON, "--out", out)
     check(r.returncode == 0, f"heptagon: exit {r.returncode}: {r.stderr.strip()}")
     check(r.stderr == "", f"heptagon: stderr {r.stderr!r}")
-    for pattern in (r"request heptagon-1-to-2", r"status: found", r"627 \(267 start tree, 360 goal tree\)",
+    for pattern in (r"request heptagon-1-to-2", r"status: found",
+                    r"nodes received: 627 \(267 start tree, 360 goal tree\)",
                     r"143 samples", r"wrote 12 files"):
         check(re.search(pattern, r.stdout), f"heptagon summary lacks {pattern!r}:\n{r.stdout}")
     for name in FIGURES:
@@ -165,7 +166,8 @@ def test_series_synthetic():
              (2, 0, 1, (1.0, 2.0), (0.0, -1.0), 0.25)]  # vertex 1 again, at the CoG: tau = 0
     for poly, kind, feature, p, nrm, force in specs:
         c = regrasp.contact_t()
-        c.hand_polygon, c.kind, c.object_feature, c.p_WC, c.n_C_W, c.force = poly, kind, feature, list(p), list(nrm), force
+        c.hand_polygon, c.kind, c.object_feature = poly, kind, feature
+        c.p_WC, c.n_C_W, c.force = list(p), list(nrm), force
         smp.contacts.append(c)
     smp.num_contacts = len(smp.contacts)
     traj.samples, traj.num_samples = [smp], 1
@@ -247,6 +249,21 @@ def test_request_selection(tmp, hept_log, square_log):
     check_one_error_line(r, r"request id 'nope'.*heptagon-1-to-2", "unknown request id")
 
 
+def test_dropped_nodes(tmp, hept_log):
+    """Nodes missing from a log (as UDP multicast drops them) are reported against the status's
+    counts; their children are still laid out, without an edge."""
+    events = raw_events(hept_log)
+    node_events = [i for i, e in enumerate(events) if e[1] == "REGRASP_PLAN_NODE"]
+    dropped = set(node_events[5:15])
+    lossy = tmp / "lossy.lcmlog"
+    write_log(lossy, [e for i, e in enumerate(events) if i not in dropped])
+    r = plot(lossy, "--scene", HEPTAGON, "--out", tmp / "lossy", "--format", "png")
+    check(r.returncode == 0, f"lossy log: exit {r.returncode}: {r.stderr.strip()}")
+    check("nodes received: 617" in r.stdout and "10 never arrived" in r.stdout, f"lossy summary:\n{r.stdout}")
+    req = regrasp_plot.read_log(lossy).selected()
+    check(len(regrasp_plot.tree_layout(list(req.nodes.values()))) == 617, "lossy layout size")
+
+
 def test_live(tmp, hept_log):
     """--live follows a request on an LCM URL (here the file:// provider replays the log),
     redraws the trees every --every nodes and writes every figure on the final status; a replay
@@ -292,6 +309,7 @@ def test_errors(tmp, hept_log):
         ([hept_log, "--scene", HEPTAGON, "--out", out, "--format", "gif"], r"--format 'gif'", "bad format"),
         ([hept_log, "--out", out], r"--scene", "no scene"),
         (["--scene", HEPTAGON, "--out", out], r"LOG.lcmlog or --live", "no log"),
+        (["--live", "nosuchprovider://x", "--scene", HEPTAGON, "--out", out], r"cannot open LCM", "bad LCM URL"),
         ([hept_log, "--scene", HEPTAGON, "--out", rand / "sub"], r"cannot create output directory", "bad out dir"),
     ]
     for args, pattern, what in cases:
@@ -326,6 +344,7 @@ def main():
             test_tree_layout(hept_log)
             test_trees_only(tmp, square_log)
             test_request_selection(tmp, hept_log, square_log)
+            test_dropped_nodes(tmp, hept_log)
             test_live(tmp, hept_log)
             test_errors(tmp, hept_log)
             test_plot_plan(tmp, hept_dir)
