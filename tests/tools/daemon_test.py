@@ -11,6 +11,7 @@ Multicast must never leave this test's own network namespace: the script re-runs
   running, a burst of 100 requests — each answered as specified (a final status per request,
   error ones saying why) — and the next good request is still served;
 * SIGTERM during a job: the job's final status is published (cancelled) and the daemon exits 0;
+* regrasp-plot draws all its figures from the logger's log;
 * a regrasp-logger running alongside records every message: for every request that ran, its
   log holds exactly as many REGRASP_PLAN_NODE messages as the final status counts nodes (so
   none is lost, in the burst either), and the heptagon's re-assembled plan.json is the found
@@ -177,6 +178,15 @@ def inside(binary, root, build):
             logged_plan = json.loads((logger_out / "hept-1" / "plan.json").read_text())
             if logged_plan["status"] != "found" or not logged_plan["trajectory"]:
                 failures.append(f"logger: heptagon plan.json status {logged_plan['status']}")
+            # regrasp-plot draws every figure from the logger's log.
+            plots = pathlib.Path(tmp) / "plots"
+            r = subprocess.run([str(pathlib.Path(binary).parent / "regrasp-plot"), str(logger_out / "engine.lcmlog"),
+                                "--scene", str(hept), "--request-id", "hept-1", "--out", str(plots)],
+                               capture_output=True, text=True, timeout=300)
+            figures = ["frames", "forces", "torque", "joints", "object", "trees"]
+            missing = [f"{f}.{ext}" for f in figures for ext in ("png", "svg") if not (plots / f"{f}.{ext}").exists()]
+            if r.returncode != 0 or missing:
+                failures.append(f"regrasp-plot on the logger's log: exit {r.returncode}, missing {missing}: {r.stderr}")
         finally:
             for proc in (daemon, logger):
                 if proc.poll() is None:
