@@ -60,6 +60,17 @@ class Search {
   };
 
   Description Describe(const HandObjectState& s, const std::vector<contact::Contact>& contacts) const;
+  static CfNode Child(const CfNode& parent, const Description& d, const HandObjectState& s, std::string move,
+                      std::vector<HandObjectState> segment) {
+    CfNode child;
+    child.parent = parent.id;
+    child.cf = d.cf;
+    child.grasp = d.grasp;
+    child.state = s;
+    child.move = std::move(move);
+    child.segment = std::move(segment);
+    return child;
+  }
   HandObjectState Root(const mechanics::GraspDef& grasp, const char* which) const;
   double ClosingSign(const HandObjectState& s, int finger) const;
   /// One accepted quasi-static increment from `s` along `dir` (joint change per unit step),
@@ -174,14 +185,7 @@ std::optional<CfNode> Search::Spoke(const CfNode& node, int k) {
     const Description d = Describe(s, r.contacts);
     if (d.cf == node.cf && d.grasp == node.grasp) continue;
     if (!d.legal) return std::nullopt;
-    CfNode child;
-    child.parent = node.id;
-    child.cf = d.cf;
-    child.grasp = d.grasp;
-    child.state = s;
-    child.move = "spoke " + std::to_string(k);
-    child.segment = std::move(segment);
-    return child;
+    return Child(node, d, s, "spoke " + std::to_string(k), std::move(segment));
   }
   return std::nullopt;
 }
@@ -239,14 +243,7 @@ std::optional<CfNode> Search::EdgeSearch(const CfNode& node, int f, double sign)
     const Description d = Describe(s, contacts);
     if (d.cf == node.cf && d.grasp == node.grasp) continue;
     if (!d.legal) return std::nullopt;
-    CfNode child;
-    child.parent = node.id;
-    child.cf = d.cf;
-    child.grasp = d.grasp;
-    child.state = s;
-    child.move = "edge " + std::to_string(f) + (sign > 0 ? "+" : "-");
-    child.segment = std::move(segment);
-    return child;
+    return Child(node, d, s, "edge " + std::to_string(f) + (sign > 0 ? "+" : "-"), std::move(segment));
   }
   return std::nullopt;
 }
