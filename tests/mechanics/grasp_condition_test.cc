@@ -25,7 +25,9 @@ TEST_P(GraspConditionTest, CatalogueConditions) {
 TEST_P(GraspConditionTest, MarginsAreClear) {
   for (const auto& c : testing::Catalogue()) {
     const GraspClassification g = ClassifyGrasp(WrenchMatrix(c.contacts, c.p_WOo), c.g_ext, c.length_scale, GetParam());
-    if (c.condition == GraspCondition::kFormClosure) EXPECT_GT(g.form_closure_margin, 1e-3) << c.name;
+    if (c.condition == GraspCondition::kFormClosure) {
+      EXPECT_GT(g.form_closure_margin, 1e-3) << c.name;
+    }
     if (c.condition == GraspCondition::kForceClosure) {
       EXPECT_LT(g.balance_residual, 1e-12) << c.name;
       EXPECT_GT(g.rank_ratio, 1e-3) << c.name;

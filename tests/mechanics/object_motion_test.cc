@@ -33,14 +33,17 @@ TEST_P(ObjectMotionTest, CatalogueMotions) {
       if (m.nu) {
         for (int k = 0; k < 3; ++k) EXPECT_NEAR(r.nu(k), (*m.nu)[k], 1e-9) << c.name << " nu " << k;
       }
-      if (m.maintained) EXPECT_EQ(r.maintained, *m.maintained) << c.name;
+      if (m.maintained) {
+        EXPECT_EQ(r.maintained, *m.maintained) << c.name;
+      }
       // The motion never penetrates: W^T nu >= J_n qdot, tight exactly on the maintained.
       const Eigen::VectorXd slack = W.transpose() * r.nu - v;
       EXPECT_GE(slack.minCoeff(), -1e-9) << c.name;
       EXPECT_EQ(r.maintained.size() + r.broken.size(), static_cast<std::size_t>(W.cols()));
       for (int i = 0; i < W.cols(); ++i) {
-        if (r.c(i) > 1e-9)
+        if (r.c(i) > 1e-9) {
           EXPECT_TRUE(std::find(r.maintained.begin(), r.maintained.end(), i) != r.maintained.end()) << c.name;
+        }
       }
     }
   }

@@ -77,13 +77,9 @@ Contact Pair(int hand_polygon, ContactKind kind, int object_feature, int hand_fe
   return c;
 }
 
-auto Features(const Contact& c) {
-  return std::make_tuple(c.hand_polygon, static_cast<int>(c.kind), c.object_feature, c.hand_feature);
-}
-
-std::vector<std::tuple<int, int, int, int>> FeatureList(const std::vector<Contact>& cs) {
-  std::vector<std::tuple<int, int, int, int>> out;
-  for (const Contact& c : cs) out.push_back(Features(c));
+std::vector<contact::FeatureKey> FeatureList(const std::vector<Contact>& cs) {
+  std::vector<contact::FeatureKey> out;
+  for (const Contact& c : cs) out.push_back(contact::Features(c));
   std::sort(out.begin(), out.end());
   return out;
 }

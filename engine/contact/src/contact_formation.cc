@@ -51,8 +51,7 @@ ContactFormation ContactFormation::FromContacts(std::span<const Contact> contact
   REGRASP_DEMAND(object_size >= 3);
   std::vector<Contact> sorted(contacts.begin(), contacts.end());
   std::sort(sorted.begin(), sorted.end(), [](const Contact& a, const Contact& b) {
-    return std::tie(a.hand_polygon, a.kind, a.object_feature, a.hand_feature) <
-           std::tie(b.hand_polygon, b.kind, b.object_feature, b.hand_feature);
+    return Features(a) < Features(b);
   });
   ContactFormation cf;
   std::size_t begin = 0;

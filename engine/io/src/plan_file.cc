@@ -34,11 +34,7 @@ void DemandFinite(double v, const char* what, std::size_t sample) {
 }
 
 // A contact's identity in the CSV: (hand polygon, kind, object feature, hand feature).
-using ContactKey = std::tuple<int, int, int, int>;
-
-ContactKey KeyOf(const contact::Contact& c) {
-  return {c.hand_polygon, static_cast<int>(c.kind), c.object_feature, c.hand_feature};
-}
+using ContactKey = contact::FeatureKey;
 
 // The writers refuse a plan that breaks its own invariants rather than write a file a reader
 // would misread (a null in JSON, a short CSV row, a force column counted twice).
@@ -59,7 +55,7 @@ void ValidatePlan(const planner::Plan& plan) {
     std::set<ContactKey> seen;
     for (std::size_t k = 0; k < s.contacts.size(); ++k) {
       const contact::Contact& c = s.contacts[k];
-      REGRASP_DEMAND_MSG(seen.insert(KeyOf(c)).second,
+      REGRASP_DEMAND_MSG(seen.insert(contact::Features(c)).second,
                          "plan trajectory sample " + std::to_string(i) + ": contact " + std::to_string(k) +
                              " listed twice");
       DemandFinite(c.p_WC.x, "a contact point", i);
@@ -199,7 +195,7 @@ std::string TrajectoryCsv(const planner::Plan& plan) {
   // Column of every distinct contact, in key order (std::map iterates sorted).
   std::map<ContactKey, std::size_t> columns;
   for (const planner::TrajectorySample& s : plan.trajectory)
-    for (const contact::Contact& c : s.contacts) columns.emplace(KeyOf(c), 0);
+    for (const contact::Contact& c : s.contacts) columns.emplace(contact::Features(c), 0);
   std::size_t next = 0;
   for (auto& [key, column] : columns) column = next++;
 
@@ -230,7 +226,7 @@ std::string TrajectoryCsv(const planner::Plan& plan) {
       AppendNumber(out, v);
     }
     std::fill(forces.begin(), forces.end(), 0.0);
-    for (std::size_t i = 0; i < s.contacts.size(); ++i) forces[columns.at(KeyOf(s.contacts[i]))] = s.forces[i];
+    for (std::size_t i = 0; i < s.contacts.size(); ++i) forces[columns.at(contact::Features(s.contacts[i]))] = s.forces[i];
     for (double f : forces) {
       out += ",";
       AppendNumber(out, f);

@@ -72,10 +72,6 @@ constexpr double kOnBox = 1e-6;
 // Largest penetration (times the object's scale) an accepted optimum may show.
 constexpr double kMaxPenetration = 1e-10;
 
-auto Key(const Contact& c) {
-  return std::make_tuple(c.hand_polygon, static_cast<int>(c.kind), c.object_feature, c.hand_feature);
-}
-
 // A feature pair; point, normal and gap are filled in where it is evaluated.
 Contact Pair(int hand_polygon, ContactKind kind, int object_feature, int hand_feature) {
   Contact c;
@@ -129,9 +125,9 @@ std::vector<Contact> CandidatePairs(const PoseProblem& p, const std::vector<Pose
     REGRASP_DEMAND(0 <= m.hand_feature && m.hand_feature < hand_size);
     pairs.push_back(Pair(m.hand_polygon, m.kind, m.object_feature, m.hand_feature));
   }
-  std::sort(pairs.begin(), pairs.end(), [](const Contact& a, const Contact& b) { return Key(a) < Key(b); });
+  std::sort(pairs.begin(), pairs.end(), [](const Contact& a, const Contact& b) { return contact::Features(a) < contact::Features(b); });
   pairs.erase(std::unique(pairs.begin(), pairs.end(),
-                          [](const Contact& a, const Contact& b) { return Key(a) == Key(b); }),
+                          [](const Contact& a, const Contact& b) { return contact::Features(a) == contact::Features(b); }),
               pairs.end());
   return pairs;
 }

@@ -23,11 +23,6 @@ std::string_view ToString(MotionOutcome outcome) {
 
 namespace {
 
-bool SameFeatures(const contact::Contact& a, const contact::Contact& b) {
-  return a.hand_polygon == b.hand_polygon && a.kind == b.kind && a.object_feature == b.object_feature &&
-         a.hand_feature == b.hand_feature;
-}
-
 }  // namespace
 
 StepResult QuasiStaticStep(const geometry::Hand& hand, const contact::ContactFinder& finder,
@@ -103,7 +98,7 @@ StepResult QuasiStaticStep(const geometry::Hand& hand, const contact::ContactFin
   std::vector<contact::Contact> after = finder.Find(pose.X_WO, X_WH_next);
   bool kept = true;
   for (const auto& m : problem.maintained)
-    kept = kept && std::any_of(after.begin(), after.end(), [&](const auto& c) { return SameFeatures(c, m); });
+    kept = kept && std::any_of(after.begin(), after.end(), [&](const auto& c) { return contact::Features(c) == contact::Features(m); });
   if (penetration > eps || !kept) {
     result.outcome = MotionOutcome::kPoseFailed;
     std::ostringstream out;

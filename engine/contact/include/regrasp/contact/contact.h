@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string_view>
+#include <tuple>
 
 #include "regrasp/geometry/vec2.h"
 
@@ -39,5 +40,12 @@ struct Contact {
 
   bool operator==(const Contact&) const = default;
 };
+
+/// Which features touch: (hand_polygon, kind, object_feature, hand_feature). The identity used
+/// to compare, sort and index contacts (point, normal and gap left out).
+using FeatureKey = std::tuple<int, int, int, int>;
+inline FeatureKey Features(const Contact& c) {
+  return {c.hand_polygon, static_cast<int>(c.kind), c.object_feature, c.hand_feature};
+}
 
 }  // namespace regrasp::contact
