@@ -27,8 +27,7 @@ namespace {
 
 StepResult QuasiStaticStep(const geometry::Hand& hand, const contact::ContactFinder& finder,
                            const geometry::Vec2& g_ext_W, const HandObjectState& from,
-                           std::span<const double> q_next_span, LpBackend backend,
-                           bool fallback_on_penetration, bool allow_ipopt) {
+                           std::span<const double> q_next_span, const StepOptions& options) {
   const int n = hand.num_joints();
   REGRASP_DEMAND(static_cast<int>(q_next_span.size()) == n);
   const std::vector<double> q_next(q_next_span.begin(), q_next_span.end());
@@ -41,7 +40,9 @@ StepResult QuasiStaticStep(const geometry::Hand& hand, const contact::ContactFin
   }
   const double eps = finder.options().epsilon;
   const std::vector<geometry::Pose2> X_WH = hand.PolygonPoses(from.joints_rad);
-  const std::vector<contact::Contact> contacts = finder.Find(from.X_WO, X_WH);
+  std::vector<contact::Contact> found;
+  if (!options.contacts_at_from) found = finder.Find(from.X_WO, X_WH);
+  const std::vector<contact::Contact>& contacts = options.contacts_at_from ? *options.contacts_at_from : found;
   const Eigen::Matrix3Xd W = WrenchMatrix(contacts, from.X_WO.translation());
   Eigen::VectorXd dq(n);
   double largest = 0.0;
@@ -51,7 +52,7 @@ StepResult QuasiStaticStep(const geometry::Hand& hand, const contact::ContactFin
   }
   const Eigen::VectorXd normal_velocity = NormalJacobian(hand, from.joints_rad, contacts) * dq;
   const ObjectMotion motion =
-      SolveObjectMotion(W, g_ext_W, normal_velocity, backend, finder.object().BoundingRadius());
+      SolveObjectMotion(W, g_ext_W, normal_velocity, options.lp_backend, finder.object().BoundingRadius());
   if (motion.status == MotionStatus::kLosesStability) {
     result.outcome = MotionOutcome::kLostStability;
     result.message = "no non-negative contact forces balance g_ext (the object would fall)";
@@ -75,8 +76,8 @@ StepResult QuasiStaticStep(const geometry::Hand& hand, const contact::ContactFin
   problem.X_WO_guess = geometry::Pose2(from.X_WO.translation() + geometry::Vec2{motion.nu(0), motion.nu(1)},
                                        from.X_WO.angle_rad() + motion.nu(2));
   problem.g_ext_W = g_ext_W;
-  problem.fallback_on_penetration = fallback_on_penetration;
-  problem.allow_ipopt = allow_ipopt;
+  problem.fallback_on_penetration = options.fallback_on_penetration;
+  problem.allow_ipopt = options.allow_ipopt;
   problem.search_radius = std::max(10.0 * eps, 4.0 * largest * finder.object().BoundingRadius());
   for (int i : motion.maintained) problem.maintained.push_back(contacts[i]);
   const PoseResult pose = SolvePose(problem);
@@ -131,12 +132,16 @@ MotionResult MoveFingers(const geometry::Hand& hand, const contact::ContactFinde
   for (int k = 0; k < n; ++k) span = std::max(span, std::abs(target[k] - start.joints_rad[k]));
   const int increments = std::max(1, static_cast<int>(std::ceil(span / options.max_increment_rad)));
   REGRASP_DEMAND(increments <= options.max_steps);
+  std::vector<contact::Contact> contacts;  // at result.state, from the step that reached it
   for (int step = 1; step <= increments; ++step) {
     // Joint angles on the straight line, computed from the start (no drift).
     std::vector<double> q_next(n);
     const double t = static_cast<double>(step) / increments;
     for (int k = 0; k < n; ++k) q_next[k] = start.joints_rad[k] + t * (target[k] - start.joints_rad[k]);
-    const StepResult r = QuasiStaticStep(hand, finder, g_ext_W, result.state, q_next, options.lp_backend);
+    StepOptions step_options;
+    step_options.lp_backend = options.lp_backend;
+    step_options.contacts_at_from = step > 1 ? &contacts : nullptr;
+    StepResult r = QuasiStaticStep(hand, finder, g_ext_W, result.state, q_next, step_options);
     if (r.outcome != MotionOutcome::kReached) {
       result.outcome = r.outcome;
       result.message = "at step " + std::to_string(step) + " of " + std::to_string(increments) + ": " + r.message;
@@ -145,6 +150,7 @@ MotionResult MoveFingers(const geometry::Hand& hand, const contact::ContactFinde
     (r.solver == PoseSolver::kNewton ? result.newton_solves : result.ipopt_solves)++;
     result.max_residual = std::max(result.max_residual, r.residual);
     result.state = r.state;
+    contacts = std::move(r.contacts);
     result.steps = step;
   }
   return result;

@@ -76,7 +76,18 @@ class Search {
   /// One accepted quasi-static increment from `s` along `dir` (joint change per unit step),
   /// trying `*step` and halving an illegal one down to min_step_rad (`*step` keeps the size
   /// that worked). nullopt when the motion cannot go on.
-  std::optional<mechanics::StepResult> Advance(const HandObjectState& s, const std::vector<double>& dir, double* step);
+  std::optional<mechanics::StepResult> Advance(const HandObjectState& s, const std::vector<contact::Contact>* contacts,
+                                               const std::vector<double>& dir, double* step);
+  /// The planner's step: its LP backend, no Ipopt, and a penetrating Newton pose reported (the
+  /// caller halves); `contacts` at the step's start when already known.
+  mechanics::StepOptions StepOptions(const std::vector<contact::Contact>* contacts) const {
+    mechanics::StepOptions o;
+    o.lp_backend = options_.lp_backend;
+    o.fallback_on_penetration = false;
+    o.allow_ipopt = false;
+    o.contacts_at_from = contacts;
+    return o;
+  }
   std::optional<CfNode> Spoke(const CfNode& node, int k);
   std::optional<CfNode> EdgeSearch(const CfNode& node, int finger, double sign);
   std::vector<CfNode> Expand(const CfNode& node);
@@ -146,8 +157,9 @@ double Search::ClosingSign(const HandObjectState& s, int f) const {
   return to_lower >= to_upper ? 1.0 : -1.0;
 }
 
-std::optional<mechanics::StepResult> Search::Advance(const HandObjectState& s, const std::vector<double>& dir,
-                                                     double* step) {
+std::optional<mechanics::StepResult> Search::Advance(const HandObjectState& s,
+                                                     const std::vector<contact::Contact>* contacts,
+                                                     const std::vector<double>& dir, double* step) {
   for (;;) {
     std::vector<double> q = s.joints_rad;
     for (std::size_t j = 0; j < q.size(); ++j) q[j] += *step * dir[j];
@@ -157,8 +169,9 @@ std::optional<mechanics::StepResult> Search::Advance(const HandObjectState& s, c
     } else {
       ++steps_;
       // Newton alone while a smaller step can still help; Ipopt (optionally) as the last resort.
-      const bool last_resort = options_.ipopt_last_resort && 0.5 * *step < scene_.planner.min_step_rad;
-      r = mechanics::QuasiStaticStep(hand_, finder_, scene_.g_ext_W, s, q, options_.lp_backend, false, last_resort);
+      mechanics::StepOptions step_options = StepOptions(contacts);
+      step_options.allow_ipopt = options_.ipopt_last_resort && 0.5 * *step < scene_.planner.min_step_rad;
+      r = mechanics::QuasiStaticStep(hand_, finder_, scene_.g_ext_W, s, q, step_options);
     }
     if (r.outcome == MotionOutcome::kReached) return r;
     // The LP's verdicts are first-order: no smaller step changes them.
@@ -174,15 +187,16 @@ std::optional<CfNode> Search::Spoke(const CfNode& node, int k) {
   dir[static_cast<std::size_t>(hand_.FirstJoint(0))] = std::cos(a);
   if (hand_.num_fingers() > 1) dir[static_cast<std::size_t>(hand_.FirstJoint(1))] = std::sin(a);
   HandObjectState s = node.state;
+  std::vector<contact::Contact> contacts;  // at s, once a step has found them
   std::vector<HandObjectState> segment;
   double step = scene_.planner.step_rad;
   for (int accepted = 0; accepted < kMaxIncrementsPerMove && !OutOfTime(); ++accepted) {
-    const std::optional<mechanics::StepResult> advanced = Advance(s, dir, &step);
+    const std::optional<mechanics::StepResult> advanced = Advance(s, accepted > 0 ? &contacts : nullptr, dir, &step);
     if (!advanced) return std::nullopt;
-    const mechanics::StepResult& r = *advanced;
-    s = r.state;
+    s = advanced->state;
+    contacts = advanced->contacts;
     segment.push_back(s);
-    const Description d = Describe(s, r.contacts);
+    const Description d = Describe(s, contacts);
     if (d.cf == node.cf && d.grasp == node.grasp) continue;
     if (!d.legal) return std::nullopt;
     return Child(node, d, s, "spoke " + std::to_string(k), std::move(segment));
@@ -210,7 +224,7 @@ std::optional<CfNode> Search::EdgeSearch(const CfNode& node, int f, double sign)
       q[jg] -= close_g * step;
       if (!hand_.WithinLimits(q)) return std::nullopt;
       ++steps_;
-      r = mechanics::QuasiStaticStep(hand_, finder_, scene_.g_ext_W, s, q, options_.lp_backend, false, false);
+      r = mechanics::QuasiStaticStep(hand_, finder_, scene_.g_ext_W, s, q, StepOptions(nullptr));
       if (r.outcome != MotionOutcome::kReached || !Describe(r.state, r.contacts).legal) return std::nullopt;
       part.push_back(r.state);
     }
@@ -218,7 +232,8 @@ std::optional<CfNode> Search::EdgeSearch(const CfNode& node, int f, double sign)
     std::vector<double> dir(static_cast<std::size_t>(hand_.num_joints()), 0.0);
     dir[jf] = sign * close_f;
     double sub = step;
-    const std::optional<mechanics::StepResult> advanced = Advance(r.state, dir, &sub);
+    const std::optional<mechanics::StepResult> advanced =
+        Advance(r.state, sign > 0 ? &r.contacts : nullptr, dir, &sub);
     if (!advanced) return std::nullopt;
     r = *advanced;
     // Every state the search passes through must itself be a legal grasp (a trajectory sample).
@@ -268,17 +283,20 @@ std::optional<std::vector<HandObjectState>> Search::Connect(const CfNode& a, con
   const int pieces = std::max(1, static_cast<int>(std::ceil(span / scene_.planner.step_rad)));
   std::vector<HandObjectState> states;
   HandObjectState s = a.state;
+  std::vector<contact::Contact> contacts;  // at s after the first piece
   for (int i = 1; i <= pieces; ++i) {
     std::vector<double> q(static_cast<std::size_t>(n));
     for (int k = 0; k < n; ++k)
       q[k] = i == pieces ? b.state.joints_rad[k]
                          : a.state.joints_rad[k] + (b.state.joints_rad[k] - a.state.joints_rad[k]) * i / pieces;
     ++steps_;
-    const mechanics::StepResult r = mechanics::QuasiStaticStep(hand_, finder_, scene_.g_ext_W, s, q, options_.lp_backend, false, false);
+    const mechanics::StepResult r =
+        mechanics::QuasiStaticStep(hand_, finder_, scene_.g_ext_W, s, q, StepOptions(i > 1 ? &contacts : nullptr));
     if (r.outcome != MotionOutcome::kReached) return std::nullopt;
     const Description d = Describe(r.state, r.contacts);
     if (!(d.cf == a.cf) || !d.legal) return std::nullopt;
     s = r.state;
+    contacts = r.contacts;
     states.push_back(s);
   }
   // The line must end where the other tree entered the CF.

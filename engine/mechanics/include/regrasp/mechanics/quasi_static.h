@@ -74,13 +74,22 @@ struct StepResult {
   double residual = 0.0;
   std::string message;
 };
+struct StepOptions {
+  LpBackend lp_backend = LpBackend::kClp;
+  /// See PoseProblem.
+  bool fallback_on_penetration = true;
+  bool allow_ipopt = true;
+  /// The contacts at `from` when the caller already has them (the previous step's
+  /// StepResult::contacts); found here when null.
+  const std::vector<contact::Contact>* contacts_at_from = nullptr;
+};
+
 /// kLostStability and kInadmissible come from the LP (first order, whatever the step size);
 /// kPoseFailed — including a pose solve that finds the object no longer held — may succeed with
-/// a smaller step. `fallback_on_penetration`, `allow_ipopt`: see PoseProblem.
+/// a smaller step.
 [[nodiscard]] StepResult QuasiStaticStep(const geometry::Hand& hand, const contact::ContactFinder& finder,
                                          const geometry::Vec2& g_ext_W, const HandObjectState& from,
-                                         std::span<const double> q_next, LpBackend backend = LpBackend::kClp,
-                                         bool fallback_on_penetration = true, bool allow_ipopt = true);
+                                         std::span<const double> q_next, const StepOptions& options = {});
 
 /// Moves from `start` toward `target_joints_rad` along the straight joint-space line.
 [[nodiscard]] MotionResult MoveFingers(const geometry::Hand& hand, const contact::ContactFinder& finder,
