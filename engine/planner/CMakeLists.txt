@@ -4,4 +4,5 @@ regrasp_layer(planner
     src/random_scene.cc
     src/cf_tree.cc
     src/planner.cc
+    src/replay.cc
   PUBLIC_DEPS regrasp::mechanics)

@@ -16,8 +16,14 @@ using geometry::Vec2;
 
 // At most this many advancement steps per sweep (the step floor is range / kMaxSamples).
 constexpr double kMaxSamples = 100000;
-// A finger closer than kTouchTol * (1 + reach) to the object touches it.
-constexpr double kTouchTol = 1e-13;
+// A finger within kTouchTol * (1 + object radius + finger reach) of the object touches it,
+// on either side: the pose solves leave a maintained contact's gap at up to 1e-11 absolute
+// (PoseProblem::residual_tol), so a finger resting on the object after a solve has a
+// separation of that order, of either sign. A decision (touching or not) never rests on the
+// sign of such a value.
+constexpr double kTouchTol = 1e-9;
+// The sweep stops advancing (and bisection takes over) within kSweepTol * (1 + reach).
+constexpr double kSweepTol = 1e-13;
 
 std::string Deg(double rad) {
   std::ostringstream out;
@@ -78,24 +84,31 @@ CloseResult CloseFinger(const geometry::Hand& hand, const ConvexPolygon& object,
     return FingerSeparation(hand, f, joints, object_W);
   };
   CloseResult result;
-  if (separation_at(open) <= 0.0) {
+  joints[j0] = open;
+  const double reach = std::max(FingerReach(hand, f, joints), 1e-300);
+  const double touch_tol = kTouchTol * (1.0 + object.BoundingRadius() + reach);
+  const double at_open = separation_at(open);
+  if (at_open < -touch_tol) {
     result.status = CloseStatus::kOverlapsAtOpen;
     return result;
   }
+  if (at_open <= touch_tol) {  // already touching (within the tolerance, either side)
+    result.status = CloseStatus::kTouched;
+    result.angle_rad = open;
+    return result;
+  }
   joints[j0] = open;
-  const double reach = std::max(FingerReach(hand, f, joints), 1e-300);
   // Conservative advancement: no point of the finger moves more than reach * |step|, so a step
   // of distance / reach cannot pass through the object. A floor on the step bounds the work
   // for fingers that pass close by without touching.
   const double floor_step = std::max(std::abs(closed - open) / kMaxSamples, 1e-300);
-  const double touch_tol = kTouchTol * (1.0 + reach);
   double lo = open;
   double hi = open;
   bool touched = false;
   while (dir * (closed - lo) > 0.0) {
     joints[j0] = lo;
     const double d = FingerDistance(hand, f, joints, object_W);
-    if (d <= touch_tol) {
+    if (d <= kSweepTol * (1.0 + reach)) {
       hi = lo;
       touched = true;
       break;

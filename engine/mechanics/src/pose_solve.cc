@@ -162,10 +162,48 @@ PoseResult SolvePoseNewton(const PoseProblem& p) {
   return r;
 }
 
+namespace {
+
+// Newton on the maintained set less one contact, for each contact in turn: the poses where the
+// dropped contact separates (gap >= -tolerance) and nothing penetrates. Of those, the one of
+// least potential energy -g_ext . p_WOo, the pose the object settles in. kNoConvergence when
+// none qualifies.
+PoseResult SolveOnSubset(const PoseProblem& p) {
+  const std::vector<Pose2> X_WH = p.hand->PolygonPoses(p.joints_rad);
+  const double tol = kPenetrationTol * std::max(1.0, p.object->BoundingRadius());
+  PoseResult best;
+  best.status = PoseStatus::kNoConvergence;
+  double best_energy = 0.0;
+  for (std::size_t drop = 0; drop < p.maintained.size(); ++drop) {
+    PoseProblem sub = p;
+    sub.maintained.erase(sub.maintained.begin() + static_cast<std::ptrdiff_t>(drop));
+    PoseResult r = SolvePoseNewton(sub);
+    if (r.status != PoseStatus::kSolved) continue;
+    const contact::Contact& d = p.maintained[drop];
+    if (EvaluateGap(d, *p.object, r.X_WO, p.hand->polygon(d.hand_polygon), X_WH[d.hand_polygon]).gap < -tol) continue;
+    if (contact::MaxPenetration(*p.object, r.X_WO, p.hand->polygons(), X_WH) > tol) continue;
+    const double energy = -(p.g_ext_W.x * r.X_WO.translation().x + p.g_ext_W.y * r.X_WO.translation().y);
+    if (best.status != PoseStatus::kSolved || energy < best_energy) {
+      best = r;
+      best_energy = energy;
+    }
+  }
+  if (best.status != PoseStatus::kSolved) best.message = "no subset of the maintained contacts less one can be kept";
+  return best;
+}
+
+}  // namespace
+
 PoseResult SolvePose(const PoseProblem& p) {
   std::string newton_reason;
   {
     PoseResult r = SolvePoseNewton(p);
+    if (r.status != PoseStatus::kSolved && p.maintained.size() >= 4) {
+      // Four or more contacts that cannot all be kept (a finger flat on an object edge moved off
+      // the one-dimensional family that keeps it flat): one of them separates.
+      PoseResult sub = SolveOnSubset(p);
+      if (sub.status == PoseStatus::kSolved) return sub;
+    }
     if (r.status == PoseStatus::kSolved) {
       // Newton keeps only the maintained contacts; anything else it pushes into hands it over.
       const std::vector<Pose2> X_WH = p.hand->PolygonPoses(p.joints_rad);

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include <Eigen/Dense>
+
 #include "regrasp/geometry/check.h"
 #include "regrasp/mechanics/object_motion.h"
 #include "regrasp/mechanics/wrench.h"
@@ -16,12 +18,18 @@ std::string_view ToString(MotionOutcome outcome) {
     case MotionOutcome::kLostStability: return "lost_stability";
     case MotionOutcome::kInadmissible: return "inadmissible";
     case MotionOutcome::kPoseFailed: return "pose_failed";
+    case MotionOutcome::kDiscontinuous: return "discontinuous";
     case MotionOutcome::kJointLimit: return "joint_limit";
   }
   return "?";
 }
 
 namespace {
+
+// Continuity (see the header): the solved pose may differ from the first-order prediction by
+// kContinuityRel of the predicted motion plus kContinuityAbs of the object's size.
+constexpr double kContinuityRel = 0.25;
+constexpr double kContinuityAbs = 1e-6;
 
 }  // namespace
 
@@ -50,7 +58,11 @@ StepResult QuasiStaticStep(const geometry::Hand& hand, const contact::ContactFin
     dq(k) = q_next[k] - from.joints_rad[k];
     largest = std::max(largest, std::abs(dq(k)));
   }
-  const Eigen::VectorXd normal_velocity = NormalJacobian(hand, from.joints_rad, contacts) * dq;
+  // Gap-aware: a contact in the epsilon band but apart (gap > 0) resists only once the motion
+  // has closed its gap, W_i^T nu >= (J_n dq)_i - gap_i (and one that overlaps within epsilon
+  // is pushed out by its depth).
+  Eigen::VectorXd normal_velocity = NormalJacobian(hand, from.joints_rad, contacts) * dq;
+  for (std::size_t i = 0; i < contacts.size(); ++i) normal_velocity(static_cast<Eigen::Index>(i)) -= contacts[i].gap;
   const ObjectMotion motion =
       SolveObjectMotion(W, g_ext_W, normal_velocity, options.lp_backend, finder.object().BoundingRadius());
   if (motion.status == MotionStatus::kLosesStability) {
@@ -73,13 +85,17 @@ StepResult QuasiStaticStep(const geometry::Hand& hand, const contact::ContactFin
   problem.object = &finder.object();
   problem.joints_rad = q_next;
   // Predictor: the LP's first-order object motion; Newton corrects it.
+  const double length = std::max(1.0, finder.object().BoundingRadius());
+  std::vector<contact::Contact> maintained;
+  for (int i : motion.maintained) maintained.push_back(contacts[i]);
+  const Eigen::Vector3d& predicted = motion.nu;
   problem.X_WO_guess = geometry::Pose2(from.X_WO.translation() + geometry::Vec2{motion.nu(0), motion.nu(1)},
                                        from.X_WO.angle_rad() + motion.nu(2));
   problem.g_ext_W = g_ext_W;
   problem.fallback_on_penetration = options.fallback_on_penetration;
   problem.allow_ipopt = options.allow_ipopt;
   problem.search_radius = std::max(10.0 * eps, 4.0 * largest * finder.object().BoundingRadius());
-  for (int i : motion.maintained) problem.maintained.push_back(contacts[i]);
+  problem.maintained = maintained;
   const PoseResult pose = SolvePose(problem);
   result.solver = pose.solver;
   result.residual = pose.residual;
@@ -92,6 +108,22 @@ StepResult QuasiStaticStep(const geometry::Hand& hand, const contact::ContactFin
     result.outcome = MotionOutcome::kPoseFailed;
     result.message = "pose solve failed: " + pose.message;
     return result;
+  }
+  // Continuity: the pose must be the one the object reaches along its motion, not another
+  // root of the contact equations (e.g. across a balance point the LP did not see).
+  {
+    const geometry::Vec2 dp = pose.X_WO.translation() - from.X_WO.translation();
+    const double dtheta = geometry::WrapAngle(pose.X_WO.angle_rad() - from.X_WO.angle_rad());
+    const double off = std::hypot(dp.x - predicted(0), dp.y - predicted(1)) + length * std::abs(dtheta - predicted(2));
+    const double size = std::hypot(predicted(0), predicted(1)) + length * std::abs(predicted(2));
+    if (off > kContinuityRel * size + kContinuityAbs * length) {
+      result.outcome = MotionOutcome::kDiscontinuous;
+      std::ostringstream out;
+      out << "the solved pose is " << off << " from the first-order motion of size " << size
+          << " (a jump to another branch)";
+      result.message = out.str();
+      return result;
+    }
   }
   // Check the new configuration before accepting it.
   const std::vector<geometry::Pose2> X_WH_next = hand.PolygonPoses(q_next);
@@ -114,6 +146,37 @@ StepResult QuasiStaticStep(const geometry::Hand& hand, const contact::ContactFin
   result.contacts = std::move(after);
   return result;
 }
+
+namespace {
+
+// One increment of MoveFingers: QuasiStaticStep, and when its pose fails or leaves the
+// first-order motion, the same increment in two halves (recursively, down to 1/2^depth).
+StepResult SubdividedStep(const geometry::Hand& hand, const contact::ContactFinder& finder,
+                          const geometry::Vec2& g_ext_W, const HandObjectState& from,
+                          const std::vector<double>& q_next, const StepOptions& options, int depth,
+                          MotionResult* totals) {
+  StepResult r = QuasiStaticStep(hand, finder, g_ext_W, from, q_next, options);
+  const bool retry = r.outcome == MotionOutcome::kPoseFailed || r.outcome == MotionOutcome::kDiscontinuous;
+  if (r.outcome == MotionOutcome::kReached || !retry || depth == 0) {
+    if (r.outcome == MotionOutcome::kReached) {
+      (r.solver == PoseSolver::kNewton ? totals->newton_solves : totals->ipopt_solves)++;
+      totals->max_residual = std::max(totals->max_residual, r.residual);
+    }
+    return r;
+  }
+  std::vector<double> q_mid(q_next.size());
+  for (std::size_t k = 0; k < q_next.size(); ++k) q_mid[k] = 0.5 * (from.joints_rad[k] + q_next[k]);
+  StepResult half = SubdividedStep(hand, finder, g_ext_W, from, q_mid, options, depth - 1, totals);
+  if (half.outcome != MotionOutcome::kReached) return half;
+  StepOptions second = options;
+  second.contacts_at_from = &half.contacts;
+  return SubdividedStep(hand, finder, g_ext_W, half.state, q_next, second, depth - 1, totals);
+}
+
+// MoveFingers halves a failing increment at most this many times (1/64 of it).
+constexpr int kMaxSubdivisions = 6;
+
+}  // namespace
 
 MotionResult MoveFingers(const geometry::Hand& hand, const contact::ContactFinder& finder,
                          const geometry::Vec2& g_ext_W, const HandObjectState& start,
@@ -141,14 +204,12 @@ MotionResult MoveFingers(const geometry::Hand& hand, const contact::ContactFinde
     StepOptions step_options;
     step_options.lp_backend = options.lp_backend;
     step_options.contacts_at_from = step > 1 ? &contacts : nullptr;
-    StepResult r = QuasiStaticStep(hand, finder, g_ext_W, result.state, q_next, step_options);
+    StepResult r = SubdividedStep(hand, finder, g_ext_W, result.state, q_next, step_options, kMaxSubdivisions, &result);
     if (r.outcome != MotionOutcome::kReached) {
       result.outcome = r.outcome;
       result.message = "at step " + std::to_string(step) + " of " + std::to_string(increments) + ": " + r.message;
       return result;
     }
-    (r.solver == PoseSolver::kNewton ? result.newton_solves : result.ipopt_solves)++;
-    result.max_residual = std::max(result.max_residual, r.residual);
     result.state = r.state;
     contacts = std::move(r.contacts);
     result.steps = step;

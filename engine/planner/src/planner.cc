@@ -16,6 +16,7 @@
 #include "regrasp/mechanics/wrench.h"
 #include "regrasp/planner/cf_tree.h"
 #include "regrasp/planner/inspect.h"
+#include "regrasp/planner/replay.h"
 
 namespace regrasp::planner {
 
@@ -118,6 +119,8 @@ class Search {
   long long steps_ = 0;
   std::set<std::pair<int, int>> tried_;  // (start node, goal node) pairs already tried
   int failed_connections_ = 0;
+  int failed_replays_ = 0;
+  std::string last_replay_failure_;
 };
 
 Search::Description Search::Describe(const HandObjectState& s, const std::vector<contact::Contact>& contacts) const {
@@ -398,6 +401,15 @@ Plan Search::Run() {
         continue;
       }
       const std::vector<HandObjectState> states = Stitch(trees[0], a.id, *line, trees[1], b.id);
+      // Forward validity: the goal tree's segments were grown backward in time; the stitched
+      // motion must be what the mechanics do when the fingers are driven forward along it.
+      const ReplayResult replay = ReplayStates(hand_, finder_, scene_.g_ext_W, states);
+      steps_ += replay.steps;
+      if (replay.status != ReplayStatus::kReplays) {
+        ++failed_replays_;
+        last_replay_failure_ = replay.message;
+        continue;
+      }
       const std::vector<int> up = trees[0].PathFromRoot(a.id);
       for (int id : up) plan.path.push_back({"start", id, trees[0].node(id).cf.ToString(),
                                              std::string(mechanics::ToString(trees[0].node(id).grasp))});
@@ -407,9 +419,10 @@ Plan Search::Run() {
       Verify(plan.trajectory, trees[0].node(0).state, trees[1].node(0).state);
       plan.status = PlanStatus::kFound;
       plan.message = "found: the trees meet in " + a.cf.ToString();
-      if (failed_connections_ > 0)
-        plan.message += " (" + std::to_string(failed_connections_) +
-                        " straight-line connections through shared CFs failed before)";
+      if (failed_connections_ > 0 || failed_replays_ > 0)
+        plan.message += " (before: " + std::to_string(failed_connections_) +
+                        " straight-line connections through shared CFs failed, " + std::to_string(failed_replays_) +
+                        " stitched plans did not replay forward)";
       return Finish(plan, trees[0], trees[1]);
      }
     }
@@ -419,6 +432,9 @@ Plan Search::Run() {
       if (failed_connections_ > 0)
         plan.message += "; " + std::to_string(failed_connections_) +
                         " straight-line connections through shared CFs failed";
+      if (failed_replays_ > 0)
+        plan.message += "; " + std::to_string(failed_replays_) + " stitched plans did not replay forward (last: " +
+                        last_replay_failure_ + ")";
       return Finish(plan, trees[0], trees[1]);
     }
     // Grow one row of each tree.

@@ -79,6 +79,9 @@ struct CloseResult {
 /// `closed_rad` (the other joints as in `joints_rad`) and stops where the finger first touches
 /// the object, by the conservative advancement and bisection PlaceGrasp uses. Used by grasp
 /// placement and by the planner's compliant edge search (placing a finger back on the object).
+/// A finger whose separation from the object at `open_rad` is within 1e-9 x (1 + object radius
+/// + finger reach) of zero, on either side, already touches: kTouched at `open_rad`. Deeper
+/// overlap there is kOverlapsAtOpen.
 [[nodiscard]] CloseResult CloseFinger(const geometry::Hand& hand, const geometry::ConvexPolygon& object,
                                       const geometry::Pose2& X_WO, std::vector<double> joints_rad,
                                       int finger, double open_rad, double closed_rad);

@@ -2,10 +2,19 @@
 // target joint angles in small increments. Each increment:
 //   1. find the contacts (contact::ContactFinder) at the current configuration;
 //   2. solve the object motion LP (object_motion.h) for the increment's joint velocity: stop if
-//      the motion loses stability or is kinematically inadmissible;
+//      the motion loses stability or is kinematically inadmissible. The LP is gap-aware: each
+//      contact's normal velocity is (J_n dq)_i - gap_i, so a contact in the epsilon band that is
+//      still apart resists only once the increment has closed its gap;
 //   3. solve the object pose at the new joint angles keeping the LP's maintained contacts
 //      (pose_solve.h: Newton for three, Ipopt otherwise or when Newton fails);
-//   4. check the new configuration: no penetration deeper than contact epsilon, every
+//   4. check continuity: the solved pose change must agree with the first-order prediction
+//      (the LP's twist nu, which closes the maintained contacts' gaps) to within 25 % of the
+//      predicted motion plus 1e-6 of the object's size, where
+//      motion is measured as |(dx, dy)| + R |dtheta| (R the object's bounding radius). The
+//      error of a true step is second order in the increment, so a smaller increment passes;
+//      a pose from another root of the contact equations (a jump across a balance point)
+//      does not, at any increment;
+//   5. check the new configuration: no penetration deeper than contact epsilon, every
 //      maintained contact still within epsilon, joint limits held.
 // The result is the last configuration that passed, with why the motion stopped.
 #pragma once
@@ -44,6 +53,9 @@ enum class MotionOutcome {
   kPoseFailed,
   /// The target lies outside the joint limits.
   kJointLimit,
+  /// The solved pose is not where the first-order motion leads (step 4): a smaller increment
+  /// may pass; if none does, the object would jump (it passes an unstable pose).
+  kDiscontinuous,
 };
 
 std::string_view ToString(MotionOutcome outcome);
@@ -91,7 +103,9 @@ struct StepOptions {
                                          const geometry::Vec2& g_ext_W, const HandObjectState& from,
                                          std::span<const double> q_next, const StepOptions& options = {});
 
-/// Moves from `start` toward `target_joints_rad` along the straight joint-space line.
+/// Moves from `start` toward `target_joints_rad` along the straight joint-space line. An
+/// increment whose pose solve fails or leaves the first-order motion (kPoseFailed,
+/// kDiscontinuous) is retried as two halves, recursively down to 1/64 of max_increment_rad.
 [[nodiscard]] MotionResult MoveFingers(const geometry::Hand& hand, const contact::ContactFinder& finder,
                                        const geometry::Vec2& g_ext_W, const HandObjectState& start,
                                        std::span<const double> target_joints_rad,
