@@ -48,6 +48,7 @@ regrasp_test_binary(planner_tests
     planner/cf_tree_test.cc
     planner/plan_test.cc
     planner/planner_test.cc
+    planner/replay_test.cc
   DEPS regrasp::planner regrasp::io)
 
 regrasp_test_binary(io_tests
@@ -82,6 +83,10 @@ regrasp_test_binary(reach_tests
 add_test(NAME layering COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.py
          ${PROJECT_SOURCE_DIR})
 add_test(NAME cli_inspect COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli_test.py
+         $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR})
+add_test(NAME cli_replay COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/replay_test.py
+         $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR})
+add_test(NAME invariance COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/invariance_test.py
          $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR})
 add_test(NAME plan_check_self_test COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/plan_check.py --self-test)
 

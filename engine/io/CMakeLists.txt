@@ -4,6 +4,7 @@ regrasp_layer(io
     src/scene_writer.cc
     src/report.cc
     src/plan_file.cc
+    src/plan_reader.cc
     src/bus.cc
     src/plan_messages.cc
     src/daemon.cc

@@ -3,12 +3,16 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <set>
 #include <string>
 #include <utility>
@@ -16,6 +20,8 @@
 
 #include "regrasp/geometry/check.h"
 #include "regrasp/geometry/pose2.h"
+#include "regrasp/io/scene_file.h"
+#include "regrasp/planner/inspect.h"
 
 namespace regrasp::io {
 namespace {
@@ -357,6 +363,291 @@ TEST_F(PlanFileDirTest, RefusesUnwritableDirectory) {
   }
   fs::permissions(locked, fs::perms::owner_all);
   EXPECT_TRUE(fs::is_empty(locked));
+}
+
+
+// --- Reading plan.json back (ParsePlanJson, ReadPlanFile) -----------------------------------
+
+// The scene HandMadePlan is for: its name, the thesis hand (2 joints, 3 polygons).
+planner::Scene HandMadeScene() {
+  planner::Scene scene;
+  scene.name = "hand-made";
+  return scene;
+}
+
+planner::Scene ShippedScene(const std::string& file) {
+  return LoadSceneFile(fs::path(REGRASP_SOURCE_DIR) / "scenes" / file);
+}
+
+std::uint64_t Bits(double v) { return std::bit_cast<std::uint64_t>(v); }
+
+// `back` is `plan` read back: every field the file holds, every double bit for bit (the object
+// angle as written: wrapped to (-pi, pi]); the contact gap, which the file leaves out, is 0.
+void ExpectSamePlan(const planner::Plan& plan, const planner::Plan& back) {
+  EXPECT_EQ(back.scene, plan.scene);
+  EXPECT_EQ(back.status, plan.status);
+  EXPECT_EQ(back.message, plan.message);
+  EXPECT_EQ(back.stats.nodes_start_tree, plan.stats.nodes_start_tree);
+  EXPECT_EQ(back.stats.nodes_goal_tree, plan.stats.nodes_goal_tree);
+  EXPECT_EQ(back.stats.cf_transitions, plan.stats.cf_transitions);
+  EXPECT_EQ(back.stats.steps, plan.stats.steps);
+  EXPECT_EQ(Bits(back.stats.wall_time_s), Bits(plan.stats.wall_time_s));
+  ASSERT_EQ(back.path.size(), plan.path.size());
+  for (std::size_t i = 0; i < plan.path.size(); ++i) {
+    EXPECT_EQ(back.path[i].tree, plan.path[i].tree);
+    EXPECT_EQ(back.path[i].node, plan.path[i].node);
+    EXPECT_EQ(back.path[i].cf, plan.path[i].cf);
+    EXPECT_EQ(back.path[i].grasp, plan.path[i].grasp);
+  }
+  ASSERT_EQ(back.trajectory.size(), plan.trajectory.size());
+  for (std::size_t i = 0; i < plan.trajectory.size(); ++i) {
+    SCOPED_TRACE("sample " + std::to_string(i));
+    const planner::TrajectorySample& a = plan.trajectory[i];
+    const planner::TrajectorySample& b = back.trajectory[i];
+    EXPECT_EQ(Bits(b.t_s), Bits(a.t_s));
+    ASSERT_EQ(b.state.joints_rad.size(), a.state.joints_rad.size());
+    for (std::size_t k = 0; k < a.state.joints_rad.size(); ++k)
+      EXPECT_EQ(Bits(b.state.joints_rad[k]), Bits(a.state.joints_rad[k])) << "joint " << k;
+    EXPECT_EQ(Bits(b.state.X_WO.translation().x), Bits(a.state.X_WO.translation().x));
+    EXPECT_EQ(Bits(b.state.X_WO.translation().y), Bits(a.state.X_WO.translation().y));
+    EXPECT_EQ(Bits(b.state.X_WO.angle_rad()), Bits(geometry::WrapAngle(a.state.X_WO.angle_rad())));
+    EXPECT_EQ(b.grasp, a.grasp);
+    ASSERT_EQ(b.contacts.size(), a.contacts.size());
+    ASSERT_EQ(b.forces.size(), a.forces.size());
+    for (std::size_t k = 0; k < a.contacts.size(); ++k) {
+      contact::Contact want = a.contacts[k];
+      want.gap = 0.0;
+      const contact::Contact& got = b.contacts[k];
+      EXPECT_EQ(contact::Features(got), contact::Features(want)) << "contact " << k;
+      for (const auto& [g, w] : {std::pair{got.p_WC.x, want.p_WC.x}, std::pair{got.p_WC.y, want.p_WC.y},
+                                 std::pair{got.n_C_W.x, want.n_C_W.x}, std::pair{got.n_C_W.y, want.n_C_W.y}})
+        EXPECT_EQ(Bits(g), Bits(w)) << "contact " << k;
+      EXPECT_EQ(got.gap, 0.0);
+      EXPECT_EQ(Bits(b.forces[k]), Bits(a.forces[k])) << "force " << k;
+    }
+  }
+}
+
+// PlanJson -> ParsePlanJson gives the same plan bit for bit, and PlanJson of it the same text.
+TEST(PlanFileReadTest, RoundTripIsExact) {
+  const planner::Plan plan = HandMadePlan();
+  const std::string text = PlanJson(plan);
+  const planner::Plan back = ParsePlanJson(text, "p.json", HandMadeScene());
+  ExpectSamePlan(plan, back);
+  EXPECT_EQ(PlanJson(back), text);
+}
+
+// Doubles that print unusually survive too: -0, a subnormal, huge and tiny magnitudes, whole
+// numbers (written "2.0"), values needing all 17 digits.
+TEST(PlanFileReadTest, RoundTripOfHardDoubles) {
+  planner::Plan plan = HandMadePlan();
+  planner::TrajectorySample& s = plan.trajectory[1];
+  s.t_s = 0.1 + 0.2;
+  s.state.joints_rad = {-0.0, 5e-324};
+  s.state.X_WO = geometry::Pose2(geometry::Vec2{1e300, -2.2250738585072014e-308}, -geometry::kPi + 1e-16);
+  s.forces = {2.0, 1.0 / 3.0, 123456789.123456789};
+  plan.trajectory[2].state.joints_rad = {std::nextafter(1.0, 2.0), -1.7976931348623157e308};
+  plan.stats.wall_time_s = 0.0;
+  const std::string text = PlanJson(plan);
+  const planner::Plan back = ParsePlanJson(text, "p.json", HandMadeScene());
+  ExpectSamePlan(plan, back);
+  EXPECT_TRUE(std::signbit(back.trajectory[1].state.joints_rad[0])) << "-0 stays -0";
+  EXPECT_EQ(PlanJson(back), text);
+}
+
+// A plan of real mechanics numbers (the heptagon's start and goal grasps as inspect builds them)
+// written by WritePlanFiles and read by ReadPlanFile.
+TEST_F(PlanFileDirTest, RoundTripThroughTheFile) {
+  const planner::Scene scene = ShippedScene("heptagon.yaml");
+  const planner::InspectReport report = planner::InspectScene(scene);
+  planner::Plan plan;
+  plan.scene = scene.name;
+  plan.status = planner::PlanStatus::kFound;
+  plan.message = "hand-made from the two grasps";
+  for (const planner::GraspReport* g : {&report.start, &report.goal}) {
+    planner::TrajectorySample s;
+    s.t_s = plan.trajectory.empty() ? 0.0 : 1.0 / 7.0;
+    s.state = g->state;
+    s.grasp = g->grasp;
+    s.contacts = g->contacts;
+    s.forces = g->forces;
+    plan.trajectory.push_back(s);
+    plan.path.push_back({plan.path.empty() ? "start" : "goal", 0, g->cf.ToString(), g->grasp});
+  }
+  WritePlanFiles(plan, root_);
+  const planner::Plan back = ReadPlanFile(root_ / "plan.json", scene);
+  ExpectSamePlan(plan, back);
+  EXPECT_EQ(PlanJson(back), ReadFile(root_ / "plan.json"));
+}
+
+// Plans that are not found read back with their status, message, stats and nothing else.
+TEST(PlanFileReadTest, NotFoundPlans) {
+  for (const planner::PlanStatus status : {planner::PlanStatus::kExhausted, planner::PlanStatus::kBudget}) {
+    planner::Plan plan;
+    plan.scene = "hand-made";
+    plan.status = status;
+    plan.message = "budget: max_nodes 20000 reached in the start tree";
+    plan.stats = {20000, 150, 0, 99, 1.5};
+    const planner::Plan back = ParsePlanJson(PlanJson(plan), "p.json", HandMadeScene());
+    ExpectSamePlan(plan, back);
+  }
+}
+
+// Keys PlanJson does not write are ignored (a contact's gap among them), integers are accepted
+// where doubles are written.
+TEST(PlanFileReadTest, IgnoresUnknownKeysAndAcceptsIntegers) {
+  auto j = nlohmann::ordered_json::parse(PlanJson(HandMadePlan()));
+  j["comment"] = "added by hand";
+  j["trajectory"][0]["contacts"][0]["gap"] = 0.01;
+  j["trajectory"][0]["joints_rad"] = {2, 1};
+  const planner::Plan back = ParsePlanJson(j.dump(), "p.json", HandMadeScene());
+  EXPECT_EQ(back.trajectory[0].contacts[0].gap, 0.0);
+  EXPECT_EQ(back.trajectory[0].state.joints_rad, (std::vector<double>{2.0, 1.0}));
+}
+
+// The InputError message of parsing `text` as "p.json" (empty when it parses).
+std::string ReadErrorOf(const std::string& text, const planner::Scene& scene = HandMadeScene()) {
+  try {
+    (void)ParsePlanJson(text, "p.json", scene);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// HandMadePlan's plan.json after `edit`.
+std::string Edited(const std::function<void(nlohmann::ordered_json&)>& edit) {
+  auto j = nlohmann::ordered_json::parse(PlanJson(HandMadePlan()));
+  edit(j);
+  return j.dump(2);
+}
+
+// Every bad document gives one line "p.json: <key path>: <what>, got <value>".
+TEST(PlanFileReadTest, BadInputNamesTheKeyAndValue) {
+  using J = nlohmann::ordered_json;
+  struct Case {
+    std::string text;
+    std::string pattern;  // matched against the message after "p.json: "
+  };
+  const std::string good = PlanJson(HandMadePlan());
+  std::string overflow = good;
+  overflow.replace(overflow.find("\"t\": 0.0"), 8, "\"t\": 1e999");
+  const std::vector<Case> cases = {
+      {"not json", R"(^not a regrasp plan \(not JSON: parse error at line 1, column 2: .*\)$)"},
+      {"", R"(^not a regrasp plan \(not JSON: parse error at line 1, column 1: .*\)$)"},
+      {good.substr(0, good.size() / 2), R"(^not a regrasp plan \(not JSON: parse error at line \d+)"},
+      {"[1, 2]", R"(^not a regrasp plan \(expected a JSON object with "format": "regrasp.plan/1", got \[1,2\]\)$)"},
+      {overflow, R"(^not a regrasp plan \(number overflow parsing '1e999'\)$)"},
+      {Edited([](J& j) { j["format"] = "regrasp.inspect/1"; }),
+       R"(^format: expected "regrasp\.plan/1", got "regrasp\.inspect/1"$)"},
+      {Edited([](J& j) { j["format"] = 1; }), R"(^format: expected "regrasp\.plan/1", got 1$)"},
+      {Edited([](J& j) { j.erase("format"); }), R"(^format: missing$)"},
+      {Edited([](J& j) { j.erase("scene"); }), R"(^scene: missing$)"},
+      {Edited([](J& j) { j["scene"] = "two\nlines"; }),
+       R"(^scene: expected "hand-made" \(the scene replayed in\), got "two\\nlines"$)"},
+      {Edited([](J& j) { j["status"] = "lost"; }), R"(^status: expected found, exhausted or budget, got "lost"$)"},
+      {Edited([](J& j) { j["message"] = 5; }), R"(^message: expected a string, got 5$)"},
+      {Edited([](J& j) { j["stats"] = J::array(); }), R"(^stats: expected an object, got \[\]$)"},
+      {Edited([](J& j) { j["stats"]["steps"] = -1; }),
+       R"(^stats\.steps: expected a whole number in \[0, 9223372036854775807\], got -1$)"},
+      {Edited([](J& j) { j["stats"]["nodes_start_tree"] = 1.5; }),
+       R"(^stats\.nodes_start_tree: expected a whole number in \[0, 2147483647\], got 1\.5$)"},
+      {Edited([](J& j) { j["stats"]["cf_transitions"] = 4294967296ull; }),
+       R"(^stats\.cf_transitions: expected a whole number in \[0, 2147483647\], got 4294967296$)"},
+      {Edited([](J& j) { j["stats"]["wall_time_s"] = -1.0; }),
+       R"(^stats\.wall_time_s: expected a number of seconds >= 0, got -1\.0$)"},
+      {Edited([](J& j) { j["path"][1]["node"] = "3"; }), R"(^path\[1\]\.node: expected a whole number .*, got "3"$)"},
+      {Edited([](J& j) { j["path"][2].erase("tree"); }), R"(^path\[2\]\.tree: missing$)"},
+      {Edited([](J& j) { j["trajectory"] = J::object(); }), R"(^trajectory: expected a list, got \{\}$)"},
+      {Edited([](J& j) { j["trajectory"][2] = 7; }), R"(^trajectory\[2\]: expected an object, got 7$)"},
+      {Edited([](J& j) { j["trajectory"][1].erase("t"); }), R"(^trajectory\[1\]\.t: missing$)"},
+      {Edited([](J& j) { j["trajectory"][1]["joints_rad"] = {1, 2, 3}; }),
+       R"(^trajectory\[1\]\.joints_rad: expected 2 angles \(one per joint of the hand\), got 3: \[1,2,3\]$)"},
+      {Edited([](J& j) { j["trajectory"][1]["joints_rad"] = 2.5; }),
+       R"(^trajectory\[1\]\.joints_rad: expected a list of joint angles \(radians\), got 2\.5$)"},
+      {Edited([](J& j) { j["trajectory"][1]["joints_rad"][1] = "1.5"; }),
+       R"(^trajectory\[1\]\.joints_rad\[1\]: expected a finite number, got "1\.5"$)"},
+      {Edited([](J& j) { j["trajectory"][1]["joints_rad"][0] = nullptr; }),
+       R"(^trajectory\[1\]\.joints_rad\[0\]: expected a finite number, got null$)"},
+      {Edited([](J& j) { j["trajectory"][0]["object"].erase("x"); }), R"(^trajectory\[0\]\.object\.x: missing$)"},
+      {Edited([](J& j) { j["trajectory"][0]["object"]["theta_rad"] = true; }),
+       R"(^trajectory\[0\]\.object\.theta_rad: expected a finite number, got true$)"},
+      {Edited([](J& j) { j["trajectory"][2]["object"] = {0, 19.75, 0}; }),
+       R"(^trajectory\[2\]\.object: expected an object, got \[0,19\.75,0\]$)"},
+      {Edited([](J& j) { j["trajectory"][1].erase("grasp"); }), R"(^trajectory\[1\]\.grasp: missing$)"},
+      {Edited([](J& j) { j["trajectory"][1]["contacts"] = "none"; }),
+       R"(^trajectory\[1\]\.contacts: expected a list, got "none"$)"},
+      {Edited([](J& j) { j["trajectory"][1]["contacts"][0]["kind"] = "edge_edge"; }),
+       R"(^trajectory\[1\]\.contacts\[0\]\.kind: expected vertex_edge or edge_vertex, got "edge_edge"$)"},
+      {Edited([](J& j) { j["trajectory"][1]["contacts"][0]["hand_polygon"] = 3; }),
+       R"(^trajectory\[1\]\.contacts\[0\]\.hand_polygon: expected a whole number in \[0, 2\], got 3$)"},
+      {Edited([](J& j) { j["trajectory"][1]["contacts"][2]["object_feature"] = -1; }),
+       R"(^trajectory\[1\]\.contacts\[2\]\.object_feature: expected a whole number in \[0, 2147483647\], got -1$)"},
+      {Edited([](J& j) { j["trajectory"][1]["contacts"][0]["point"] = {1}; }),
+       R"(^trajectory\[1\]\.contacts\[0\]\.point: expected \[x, y\], got \[1\]$)"},
+      {Edited([](J& j) { j["trajectory"][1]["contacts"][0]["normal"] = {1, "a"}; }),
+       R"(^trajectory\[1\]\.contacts\[0\]\.normal\[1\]: expected a finite number, got "a"$)"},
+      {Edited([](J& j) { j["trajectory"][0]["contacts"][1].erase("force"); }),
+       R"(^trajectory\[0\]\.contacts\[1\]\.force: missing$)"},
+      {Edited([](J& j) { j["trajectory"][1]["contacts"][2] = j["trajectory"][1]["contacts"][0]; }),
+       R"(^trajectory\[1\]\.contacts\[2\]: the same contact is listed twice in this sample$)"},
+      {Edited([](J& j) { j["status"] = "exhausted"; }), R"(^path: a plan that is exhausted has no path, got 3 nodes$)"},
+      {Edited([](J& j) {
+         j["status"] = "budget";
+         j["path"] = J::array();
+       }),
+       R"(^trajectory: a plan that is budget has no trajectory, got 3 samples$)"},
+      {Edited([](J& j) { j["trajectory"] = J::array(); }),
+       R"(^trajectory: a found plan has at least one sample, got \[\]$)"},
+      // A long value is cut short: the message stays one line of bounded length.
+      {Edited([](J& j) { j["trajectory"][1]["joints_rad"] = std::vector<double>(1000, 1.0 / 3.0); }),
+       R"(^trajectory\[1\]\.joints_rad: expected 2 angles \(one per joint of the hand\), got 1000: )"
+       R"(\[0\.3333.{20,40}\.\.\.$)"},
+  };
+  for (const Case& c : cases) {
+    const std::string message = ReadErrorOf(c.text);
+    SCOPED_TRACE(c.pattern);
+    ASSERT_EQ(message.substr(0, 8), "p.json: ") << message;
+    EXPECT_TRUE(std::regex_search(message.substr(8), std::regex(c.pattern))) << message;
+    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+  }
+}
+
+// The plan must be for the scene: its name, then its hand's joint count (two-link.yaml: two
+// fingers of two links, 4 joints) and polygons.
+TEST(PlanFileReadTest, PlanMustFitTheScene) {
+  const std::string text = PlanJson(HandMadePlan());
+  planner::Scene heptagon = ShippedScene("heptagon.yaml");
+  EXPECT_EQ(ReadErrorOf(text, heptagon),
+            "p.json: scene: expected \"heptagon-1-to-2\" (the scene replayed in), got \"hand-made\"");
+  planner::Scene two_link = ShippedScene("two-link.yaml");
+  two_link.name = "hand-made";
+  EXPECT_EQ(ReadErrorOf(text, two_link),
+            "p.json: trajectory[0].joints_rad: expected 4 angles (one per joint of the hand), got 2: [2.5,0.75]");
+  auto j = nlohmann::ordered_json::parse(text);
+  for (auto& s : j["trajectory"]) s["joints_rad"] = {1, 2, 3, 4};
+  j["trajectory"][1]["contacts"][0]["hand_polygon"] = 4;  // the palm and 4 links: polygons 0..4
+  EXPECT_EQ(ReadErrorOf(j.dump(), two_link), "");
+  j["trajectory"][1]["contacts"][0]["hand_polygon"] = 5;
+  EXPECT_EQ(ReadErrorOf(j.dump(), two_link),
+            "p.json: trajectory[1].contacts[0].hand_polygon: expected a whole number in [0, 4], got 5");
+}
+
+// ReadPlanFile names the file when it cannot be read.
+TEST_F(PlanFileDirTest, ReadPlanFileNamesAMissingFile) {
+  try {
+    (void)ReadPlanFile(root_ / "missing.json", HandMadeScene());
+    FAIL() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), (root_ / "missing.json").string() + ": cannot read plan file: no such file");
+  }
+  WriteFile(root_ / "plan.json", "{\"format\": \"regrasp.plan/1\"}");
+  try {
+    (void)ReadPlanFile(root_ / "plan.json", HandMadeScene());
+    FAIL() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), (root_ / "plan.json").string() + ": scene: missing");
+  }
 }
 
 }  // namespace

@@ -148,5 +148,27 @@ TEST(PlaceGraspTest, MultiLinkFingerHoldsRestAngle) {
   }
 }
 
+
+// Re-closing a finger that already touches (the planner's compliant edge search does this):
+// from the placed angle, and from angles 1e-13 rad to either side of it (separations of order
+// 1e-12 of either sign), CloseFinger answers kTouched at the angle it started from; 1e-3 rad
+// into the object (an overlap of about 0.06, far beyond the 1e-9-relative touching tolerance)
+// is kOverlapsAtOpen.
+TEST(CloseFingerTest, AlreadyTouchingIsTouchedOnEitherSide) {
+  const double a = 10.0;
+  const Hand hand(geometry::ThesisHand());
+  const ConvexPolygon square = Square(a);
+  const PlacementResult placed = PlaceGrasp(hand, square, GraspDef{0, 0.0}, kEps);
+  ASSERT_TRUE(placed.ok()) << placed.message;
+  const double q = placed.state.joints_rad[0];
+  const double closing = hand.def().fingers[0].upper_rad;  // the right finger closes toward its upper limit
+  for (double d : {0.0, -1e-13, 1e-13}) {
+    const CloseResult r = CloseFinger(hand, square, placed.state.X_WO, placed.state.joints_rad, 0, q + d, closing);
+    ASSERT_EQ(r.status, CloseStatus::kTouched) << "offset " << d;
+    EXPECT_EQ(r.angle_rad, q + d);
+  }
+  const CloseResult deep = CloseFinger(hand, square, placed.state.X_WO, placed.state.joints_rad, 0, q + 1e-3, closing);
+  EXPECT_EQ(deep.status, CloseStatus::kOverlapsAtOpen);
+}
 }  // namespace
 }  // namespace regrasp::mechanics

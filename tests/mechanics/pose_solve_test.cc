@@ -819,5 +819,31 @@ TEST(PoseSolveTest, ToStringNames) {
   EXPECT_EQ(ToString(PoseStatus::kFailed), "failed");
 }
 
+
+// Four maintained contacts that cannot all be kept: the square flat on the palm (two palm
+// contacts) with both fingers touching, and the left finger then opened by 1 deg. Newton on all
+// four cannot close the left gap without breaking the right contact; SolvePose drops one
+// contact: the pose nearest the guess (the object where it was) with the dropped contact apart
+// is the object left in place (1e-9), as nothing pushes it.
+TEST(SolvePoseTest, UnkeepableFourContactsDropTheSeparatingOne) {
+  const PlacedGrasp g = Place(Square(10.0), 0);
+  ASSERT_EQ(g.contacts.size(), 4u);
+  PoseProblem p;
+  p.hand = &g.hand;
+  p.object = &g.object;
+  p.joints_rad = g.state.joints_rad;
+  p.joints_rad[1] += DegToRad(1.0);  // the left finger closes by decreasing its angle: this opens it
+  p.X_WO_guess = g.state.X_WO;
+  p.maintained = g.contacts;
+  p.allow_ipopt = false;
+  p.fallback_on_penetration = false;
+  const PoseResult newton = SolvePoseNewton(p);
+  EXPECT_NE(newton.status, PoseStatus::kSolved);
+  const PoseResult r = SolvePose(p);
+  ASSERT_EQ(r.status, PoseStatus::kSolved) << r.message;
+  EXPECT_NEAR(r.X_WO.translation().x, g.state.X_WO.translation().x, 1e-9);
+  EXPECT_NEAR(r.X_WO.translation().y, g.state.X_WO.translation().y, 1e-9);
+  EXPECT_NEAR(r.X_WO.angle_rad(), g.state.X_WO.angle_rad(), 1e-9);
+}
 }  // namespace
 }  // namespace regrasp::mechanics

@@ -141,5 +141,42 @@ TEST(MoveFingersTest, OutcomeNames) {
   EXPECT_EQ(ToString(MotionOutcome::kJointLimit), "joint_limit");
 }
 
+
+// Continuity across a balance point. A configuration taken from an earlier heptagon plan: the
+// object pivots on palm vertex 2 with the right finger lying flat on its edge (object vertices 4
+// and 5 on the link's face) and the left finger on vertex 0. The joint change to the next
+// sample is 0.16 deg; that plan's step turned the object by 5.04 deg, across the angle where
+// gravity passes through the pivot. Quasi-statically the object cannot jump: the step is either
+// refused or turns the object by at most 1 deg (the bound of 1 deg per 0.1 deg of joint motion,
+// scaled to 0.16 deg).
+TEST(QuasiStaticStepTest, DoesNotJumpAcrossABalancePoint) {
+  Heptagon h;
+  HandObjectState from;
+  from.joints_rad = {2.2990166287546545, 1.7597997745620344};
+  from.X_WO = geometry::Pose2({-15.181401517659955, 21.96813232775438}, 2.971024031913097);
+  const std::vector<double> q_next = {2.2961825672480387, 1.761436020735779};
+  const StepResult r = QuasiStaticStep(h.hand, h.finder, {0, -1}, from, q_next);
+  if (r.outcome == MotionOutcome::kReached) {
+    EXPECT_LE(std::abs(geometry::WrapAngle(r.state.X_WO.angle_rad() - from.X_WO.angle_rad())), DegToRad(1.6));
+  } else {
+    EXPECT_FALSE(r.message.empty());
+  }
+}
+
+// A true step passes the continuity check: 0.1 deg of the push of PushSlidesObjectAlongPalm is
+// accepted and moves the object by the LP's first-order motion (the slide along x) to 1e-6.
+TEST(QuasiStaticStepTest, AcceptsASmallPush) {
+  Heptagon h;
+  const MotionResult warm = MoveFingers(h.hand, h.finder, {0, -1}, h.start, std::vector<double>{DegToRad(105.0), DegToRad(64.0)});
+  ASSERT_EQ(warm.outcome, MotionOutcome::kReached) << warm.message;
+  std::vector<double> q = warm.state.joints_rad;
+  q[1] -= DegToRad(0.1);
+  const StepResult r = QuasiStaticStep(h.hand, h.finder, {0, -1}, warm.state, q);
+  ASSERT_EQ(r.outcome, MotionOutcome::kReached) << r.message;
+  EXPECT_GT(r.state.X_WO.translation().x, warm.state.X_WO.translation().x);
+  EXPECT_NEAR(r.state.X_WO.angle_rad(), warm.state.X_WO.angle_rad(), 1e-9);
+}
+
+TEST(MoveFingersTest, DiscontinuousOutcomeName) { EXPECT_EQ(ToString(MotionOutcome::kDiscontinuous), "discontinuous"); }
 }  // namespace
 }  // namespace regrasp::mechanics

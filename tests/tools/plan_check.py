@@ -19,7 +19,15 @@ engine's numbers are only the data under test:
   (its two features closer than contact_epsilon) whose point is the contacting vertex (1e-9) and
   whose normal is the unit inward normal (1e-9), no contact listed twice, forces >= 0 that
   balance g_ext in force (1e-9 |g|) and in moment about the centre of gravity (1e-9 |g| times the
-  object's radius), grasp form_closure or force_closure.
+  object's radius), grasp form_closure or force_closure;
+* a found plan replays (plan_replay.py): an independent frictionless quasi-static forward
+  simulation that drives the joints linearly between consecutive samples in 10 sub-increments,
+  each time solving the object pose as the local minimum of its potential energy under
+  non-penetration (warm-started from the previous replayed pose, starting from the first
+  sample's), checks every solved pose (no penetration, a stable equilibrium whose contact forces
+  are non-negative) and compares it at every sample with the plan's object pose: position within
+  1e-4 times the object's radius, angle within 1e-4 rad (failures start with "replay: "; an
+  object with no stable resting pose ends the replay).
 
 Usage:
   plan_check.py SCENE.yaml PLAN.json INSPECT.json   exit 1 listing failures, 0 "plan ok: N samples",
@@ -40,6 +48,7 @@ import numpy as np
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "tools"))
 from geometry_model import hand_polygons_world, object_vertices, outward, separation, seg_dist, transform  # noqa: E402
+from plan_replay import replay_plan  # noqa: E402
 
 POSE_TOL = 1e-9  # joints (rad) and object pose against inspect
 STEP_TOL = 1e-9  # rad over step_deg
@@ -170,9 +179,10 @@ def check_sample(scene, tag, s, failures):
         failures.append(f"{tag}: forces do not balance g_ext: residual force ({fx}, {fy}), moment {m}")
 
 
-def check_plan(scene, plan, inspect):
+def check_plan(scene, plan, inspect, replay=True):
     """Failures of `plan` (parsed plan.json) against formats.md §3 for `scene` (parsed YAML) whose
-    start and goal grasps are `inspect` (parsed `regrasp inspect --json`). Empty: ok."""
+    start and goal grasps are `inspect` (parsed `regrasp inspect --json`), and, for a found plan
+    when `replay` is true, of its independent replay (plan_replay.replay_plan). Empty: ok."""
     failures = []
     add = failures.append
     if plan.get("format") != "regrasp.plan/1":
@@ -248,6 +258,8 @@ def check_plan(scene, plan, inspect):
                 add(f"{tag}: t advances by {dt} s, expected max |dq| / joint_speed = {dq / speed} s")
         except (KeyError, TypeError, IndexError, ValueError) as e:
             add(f"{tag}: malformed: {type(e).__name__} {e}")
+    if replay and status == "found":
+        failures += replay_plan(scene, plan)
     return failures
 
 
@@ -287,7 +299,9 @@ def _heptagon():
 def _square():
     """A square resting on the palm, one finger lying horizontally with its tip edge flat against
     the square's right side (two edge_vertex contacts). The plan rotates the finger by delta and
-    back: the tip stays within epsilon of the side, the palm carries the weight."""
+    back: the tip stays within epsilon of the side, the palm carries the weight. (Turning, the
+    tip's upper corner goes 3 delta into the square and pushes it 3 delta to the left, where it
+    stays: 2e-5 times its radius, well inside the replay's tolerance.)"""
     scene = {
         "format": "regrasp.scene/1", "name": "square-tip", "gravity": [0.0, -1.0],
         "hand": {"palm": {"polygon": [[-50, -10], [50, -10], [50, 0], [-50, 0]]},
@@ -308,11 +322,92 @@ def _square():
         return {"joints_rad": [q], "object": {"x": 0.0, "y": 10.0, "theta_rad": 0.0}, "contacts": cs,
                 "grasp": "force_closure"}
 
-    delta = 4e-4
+    delta = 1e-4
     g0, g1 = grasp(math.pi), grasp(math.pi + delta)
     inspect = {"format": "regrasp.inspect/1", "scene": scene["name"], "grasps": {"start": g0, "goal": g0}}
     plan = _plan(scene, [_sample(g0, 0.0), _sample(g1, delta / speed), _sample(g0, 2 * delta / speed)])
     return scene, plan, inspect
+
+
+def _replay_scene(gravity=(0.0, -1.0)):
+    """A 20 x 20 square resting on the palm (pose (0, 10, 0)), the right finger hanging straight
+    down (joint -90 deg) with its left face flat against the square's right side, the left finger
+    standing upright (90 deg) well clear of the square. Joints: [right, left]."""
+    return {
+        "format": "regrasp.scene/1", "name": "square-replay", "gravity": list(gravity),
+        "hand": {"palm": {"polygon": [[-50, -10], [50, -10], [50, 0], [-50, 0]]},
+                 "fingers": [{"name": "right", "base": [13, 40], "limits_deg": [-180, 0],
+                              "links": [{"length": 35, "polygon": [[0, -3], [35, -3], [35, 3], [0, 3]]}]},
+                             {"name": "left", "base": [-35, 0], "limits_deg": [10, 170],
+                              "links": [{"length": 60, "polygon": [[0, -3], [60, -3], [60, 3], [0, 3]]}]}]},
+        "object": {"polygon": [[-10, -10], [10, -10], [10, 10], [-10, 10]]},
+        "start": {"palm_edge": 0, "x": 0}, "goal": {"palm_edge": 0, "x": 0},
+        "planner": {"contact_epsilon": 0.05, "step_deg": 1.5, "joint_speed_deg_s": 10},
+    }
+
+
+def _replay_plan_of(scene, joints_deg, poses):
+    """A found plan with these joint angles (deg) and object poses (x, y, theta_rad); the contacts
+    are left empty (replay_plan reads only joints and poses)."""
+    _, _, speed = options(scene)
+    samples, t = [], 0.0
+    for i, (q, (x, y, th)) in enumerate(zip(joints_deg, poses)):
+        if i:
+            t += max(abs(math.radians(a - b)) for a, b in zip(q, joints_deg[i - 1])) / speed
+        samples.append({"t": t, "joints_rad": [math.radians(a) for a in q], "object": {"x": x, "y": y, "theta_rad": th},
+                        "grasp": "force_closure", "contacts": []})
+    return _plan(scene, samples)
+
+
+def _follow_x(delta):
+    """Where the square's x is when its top-right vertex (x + 10, 20) lies on the right finger's
+    left face with the finger turned by delta (rad) from hanging straight down: the face's line
+    is n . (p - base) = 3 with n = (sin phi, -cos phi), phi = delta - 90 deg."""
+    return 3.0 - (3.0 - 20.0 * math.sin(delta)) / math.cos(delta)
+
+
+def _replay_cases():
+    """(name, scene, plan, None for a plan that must replay or a substring one of its replay
+    failures must contain)."""
+    rest = (0.0, 10.0, 0.0)
+    steps = [1.5 * k for k in range(5)]
+    # The left finger, which does not touch, tilts away: the object stays.
+    scene = _replay_scene()
+    left_away = _replay_plan_of(scene, [(-90, 90 + a) for a in steps], [rest] * 5)
+    shifted = copy.deepcopy(left_away)
+    shifted["trajectory"][2]["object"]["x"] -= 0.5
+    # The right finger turns away from the square (its face swings to the right).
+    retreat = [(-90 + a, 90) for a in steps]
+    followed = [(_follow_x(math.radians(a)), 10.0, 0.0) for a in steps]
+    # Gravity leaning to the right presses the square against the right finger, so it follows.
+    tilted = _replay_scene((0.2, -1.0))
+    # The right finger swings far up: the square slides after it until the finger leaves it, then
+    # slides off along the frictionless palm.
+    # (The finger's lower corner rises above the vertex at about 61 deg.)
+    swing = [10.0 * k for k in range(9)]
+    fall = _replay_plan_of(tilted, [(-90 + a, 90) for a in swing],
+                           [(_follow_x(math.radians(min(a, 60))), 10.0, 0.0) for a in swing])
+    # The square balanced on a corner (the right finger raised out of the way): an unstable
+    # equilibrium; the replay tips it over at once.
+    corner = _replay_plan_of(scene, [(-10, 90)] * 2, [(0.0, 10.0 * math.sqrt(2.0), math.pi / 4)] * 2)
+    # The heptagon's start grasp is form closure: closing the right finger squeezes it.
+    h_scene, h_plan, _, _ = _heptagon()
+    squeeze = copy.deepcopy(h_plan)
+    squeeze["trajectory"] = squeeze["trajectory"][:2]
+    squeeze["trajectory"][1]["joints_rad"][0] += math.radians(1.5)
+    return [
+        ("replay: a finger that does not touch moves away, the object stays", scene, left_away, None),
+        ("replay: gravity presses the square against a retreating finger, it follows",
+         tilted, _replay_plan_of(tilted, retreat, followed), None),
+        ("replay: the object shifted by 0.5 with nothing pushing it", scene, shifted, "replay: sample 2: object at"),
+        ("replay: the object follows a retreating finger", scene, _replay_plan_of(scene, retreat, followed),
+         "replay: sample 1: object at"),
+        ("replay: the object stays while gravity pulls it after a retreating finger", tilted,
+         _replay_plan_of(tilted, retreat, [rest] * 5), "replay: sample 1: object at"),
+        ("replay: the finger lets go and the object slides away", tilted, fall, "no stable resting pose"),
+        ("replay: the square balanced on a corner", scene, corner, "replay: sample 0: object at"),
+        ("replay: closing a finger on the form-closure grasp", h_scene, squeeze, "squeezes"),
+    ]
 
 
 def self_test():
@@ -406,7 +501,29 @@ def self_test():
         if not hit:
             failures.append(f"{name}: no failure containing {needle!r}; got {got}")
 
-    n = 2 + len(cases) + 1 + 3
+    # The replay (plan_replay.py): hand-built plans that replay and ones that must not.
+    replay_cases = _replay_cases()
+    for name, scene, plan, needle in replay_cases:
+        got = replay_plan(scene, plan)
+        if needle is None:
+            print(f"{'ok  ' if not got else 'FAIL'} {name}")
+            failures += [f"{name}: {f}" for f in got]
+            continue
+        hit = next((f for f in got if needle in f), None)
+        print(f"{'ok  ' if hit else 'FAIL'} {name}: {hit or got or 'accepted'}")
+        if not hit:
+            failures.append(f"{name}: no failure containing {needle!r}; got {got}")
+    # ... and check_plan replays: the heptagon plan with the held object moved 0.5 along x in the
+    # middle sample (0.023 R; the contact-point checks fail there too, the replay must as well).
+    plan = copy.deepcopy(h_plan)
+    plan["trajectory"][1]["object"]["x"] += 0.5
+    got = check_plan(h_scene, plan, h_inspect)
+    hit = next((f for f in got if f.startswith("replay: sample 1: object at")), None)
+    print(f"{'ok  ' if hit else 'FAIL'} check_plan replays: {hit or got or 'accepted'}")
+    if not hit:
+        failures.append(f"check_plan replays: no replay failure at sample 1; got {got}")
+
+    n = 2 + len(cases) + 1 + 3 + len(replay_cases) + 1
     for f in failures:
         print("FAIL:", f)
     print(f"self-test: {n} cases, {len(failures)} failures")

@@ -25,7 +25,7 @@ struct Command {
 };
 using Commands = std::vector<Command>;
 
-/// inspect, step, plan, serve, request (plan_commands.cc).
+/// inspect, step, plan, replay, serve, request (plan_commands.cc).
 void AddPlanCommands(CLI::App& app, Commands& out);
 /// batch, batch-merge, atlas (batch_commands.cc).
 void AddBatchCommands(CLI::App& app, Commands& out);

@@ -1,4 +1,5 @@
-// regrasp inspect | step | plan | serve | request: the single-scene commands (formats.md §2-4).
+// regrasp inspect | step | plan | replay | serve | request: the single-scene commands
+// (formats.md §2-4).
 #include "commands.h"
 
 #include <cstdio>
@@ -30,6 +31,7 @@
 #include "regrasp/plan_request_t.hpp"
 #include "regrasp/plan_status_t.hpp"
 #include "regrasp/planner/planner.h"
+#include "regrasp/planner/replay.h"
 
 
 namespace {
@@ -105,6 +107,21 @@ int RunPlan(const std::string& scene_path, const std::string& out_dir, const std
               << "/plan.lcmlog (" << publisher.nodes_published() << " nodes)\n";
   }
   return plan.status == regrasp::planner::PlanStatus::kFound ? 0 : kExitStopped;
+}
+
+// Replays PLAN.json's trajectory in SCENE (planner::ReplayPlan): exit 0 when every sample
+// reproduces (or there is nothing to replay), 3 when it diverges or stalls.
+int RunReplay(const std::string& scene_path, const std::string& plan_path, int subdivisions, bool json) {
+  if (subdivisions < 1 || subdivisions > 1000)
+    throw regrasp::InputError("--subdivisions: must be 1..1000, got " + std::to_string(subdivisions));
+  const regrasp::planner::Scene scene = regrasp::io::LoadSceneFile(scene_path);
+  // Refuses a plan for another scene (by name) or another hand (joint count).
+  const regrasp::planner::Plan plan = regrasp::io::ReadPlanFile(plan_path, scene);
+  regrasp::planner::ReplayOptions options;
+  options.subdivisions = subdivisions;
+  const regrasp::planner::ReplayResult result = regrasp::planner::ReplayPlan(scene, plan, options);
+  std::cout << (json ? regrasp::io::ReplayJson(plan, result) : regrasp::io::ReplayText(plan, result));
+  return result.status == regrasp::planner::ReplayStatus::kReplays ? 0 : kExitStopped;
 }
 
 std::atomic<bool> g_stop{false};  // set by SIGTERM/SIGINT only (lock-free atomic: signal-safe)
@@ -206,6 +223,8 @@ void AddPlanCommands(CLI::App& app, Commands& out) {
     std::string ready_file;
     double timeout_s = 600;
     std::string request_id;
+    std::string plan_path;
+    int subdivisions = 10;
   };
   auto o = std::make_shared<Options>();
   auto& scene_path = o->scene_path;
@@ -240,6 +259,17 @@ void AddPlanCommands(CLI::App& app, Commands& out) {
   plan->add_option("--lcm-url", lcm_url, "Also publish nodes, trajectory and status on this LCM URL");
   plan->add_option("--channel-suffix", channel_suffix, "Append _SUFFIX to every channel name");
 
+  auto& plan_path = o->plan_path;
+  auto& subdivisions = o->subdivisions;
+  CLI::App* replay = app.add_subcommand(
+      "replay", "Replay a plan's trajectory quasi-statically and check that every sample reproduces "
+                "(pose, contacts, grasp condition); exit 0 replays, 3 diverges or stalls");
+  replay->add_option("SCENE", scene_path, "Scene file the plan is for (YAML, format regrasp.scene/1)")->required();
+  replay->add_option("PLAN", plan_path, "Plan file (plan.json, format regrasp.plan/1)")->required();
+  replay->add_option("--subdivisions", subdivisions, "Quasi-static increments per trajectory interval (1..1000)")
+      ->capture_default_str();
+  replay->add_flag("--json", json, "Print one regrasp.replay/1 JSON object");
+
   auto& workers = o->workers;
   auto& ready_file = o->ready_file;
   CLI::App* serve = app.add_subcommand(
@@ -264,6 +294,7 @@ void AddPlanCommands(CLI::App& app, Commands& out) {
   out.push_back({inspect, [o] { return RunInspect(o->scene_path, o->json); }});
   out.push_back({step, [o] { return RunStep(o->scene_path, o->from, o->joints_deg, o->increment_deg, o->json); }});
   out.push_back({plan, [o] { return RunPlan(o->scene_path, o->out_dir, o->lcm_url, o->channel_suffix, o->json); }});
+  out.push_back({replay, [o] { return RunReplay(o->scene_path, o->plan_path, o->subdivisions, o->json); }});
   out.push_back({serve, [o] { return RunServe(o->lcm_url, o->channel_suffix, o->workers, o->ready_file); }});
   out.push_back({request, [o] {
                    return RunRequest(o->scene_path, o->lcm_url, o->channel_suffix, o->timeout_s, o->request_id,

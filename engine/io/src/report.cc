@@ -31,6 +31,26 @@ std::string Fixed(double v, int digits) {
   return buf;
 }
 
+// The replay's message without its "sample K: " prefix (the sample is reported on its own).
+std::string ReplayMessage(const planner::ReplayResult& result) {
+  const std::string prefix = "sample " + std::to_string(result.sample) + ": ";
+  if (result.message.rfind(prefix, 0) == 0) return result.message.substr(prefix.size());
+  return result.message;
+}
+
+bool NothingToReplay(const planner::Plan& plan) { return plan.trajectory.empty(); }
+
+std::string NothingToReplayMessage(const planner::Plan& plan) {
+  return "nothing to replay: the plan is " + std::string(planner::ToString(plan.status)) +
+         " (no trajectory)";
+}
+
+std::string Significant(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
 void TextGrasp(std::ostringstream& out, const char* which, const planner::GraspReport& g) {
   out << which << " grasp\n";
   out << "  joints_deg:  ";
@@ -102,6 +122,36 @@ std::string InspectText(const planner::InspectReport& report) {
   out << "\n";
   TextGrasp(out, "goal", report.goal);
   return out.str();
+}
+
+std::string ReplayJson(const planner::Plan& plan, const planner::ReplayResult& result) {
+  const bool replays = result.status == planner::ReplayStatus::kReplays;
+  ordered_json j;
+  j["format"] = "regrasp.replay/1";
+  j["scene"] = plan.scene;
+  j["plan_status"] = std::string(planner::ToString(plan.status));
+  j["status"] = std::string(planner::ToString(result.status));
+  j["sample"] = replays ? ordered_json(nullptr) : ordered_json(result.sample);
+  j["message"] = NothingToReplay(plan) ? NothingToReplayMessage(plan) : ReplayMessage(result);
+  j["samples"] = plan.trajectory.size();
+  j["steps"] = result.steps;
+  j["max_position_error"] = result.max_position_error;
+  j["max_angle_error_deg"] = geometry::RadToDeg(result.max_angle_error_rad);
+  return j.dump(2) + "\n";
+}
+
+std::string ReplayText(const planner::Plan& plan, const planner::ReplayResult& result) {
+  if (NothingToReplay(plan)) return NothingToReplayMessage(plan) + "\n";
+  if (result.status == planner::ReplayStatus::kReplays) {
+    const std::size_t n = plan.trajectory.size();
+    return "replays: " + std::to_string(n) + (n == 1 ? " sample, " : " samples, ") +
+           std::to_string(result.steps) + (result.steps == 1 ? " increment" : " increments") +
+           ", largest position error " +
+           Significant(result.max_position_error) + ", angle error " +
+           Significant(geometry::RadToDeg(result.max_angle_error_rad)) + " deg\n";
+  }
+  return std::string(planner::ToString(result.status)) + " at sample " +
+         std::to_string(result.sample) + ": " + ReplayMessage(result) + "\n";
 }
 
 }  // namespace regrasp::io

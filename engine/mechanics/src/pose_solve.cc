@@ -165,15 +165,15 @@ PoseResult SolvePoseNewton(const PoseProblem& p) {
 namespace {
 
 // Newton on the maintained set less one contact, for each contact in turn: the poses where the
-// dropped contact separates (gap >= -tolerance) and nothing penetrates. Of those, the one of
-// least potential energy -g_ext . p_WOo, the pose the object settles in. kNoConvergence when
-// none qualifies.
+// dropped contact separates (gap >= -tolerance) and nothing penetrates. Of those, the one
+// nearest the guess (the first-order motion the caller predicted; |dx, dy| + R |dtheta|): the
+// motion continues on its branch. kNoConvergence when none qualifies.
 PoseResult SolveOnSubset(const PoseProblem& p) {
   const std::vector<Pose2> X_WH = p.hand->PolygonPoses(p.joints_rad);
   const double tol = kPenetrationTol * std::max(1.0, p.object->BoundingRadius());
   PoseResult best;
   best.status = PoseStatus::kNoConvergence;
-  double best_energy = 0.0;
+  double best_off = 0.0;
   for (std::size_t drop = 0; drop < p.maintained.size(); ++drop) {
     PoseProblem sub = p;
     sub.maintained.erase(sub.maintained.begin() + static_cast<std::ptrdiff_t>(drop));
@@ -182,10 +182,12 @@ PoseResult SolveOnSubset(const PoseProblem& p) {
     const contact::Contact& d = p.maintained[drop];
     if (EvaluateGap(d, *p.object, r.X_WO, p.hand->polygon(d.hand_polygon), X_WH[d.hand_polygon]).gap < -tol) continue;
     if (contact::MaxPenetration(*p.object, r.X_WO, p.hand->polygons(), X_WH) > tol) continue;
-    const double energy = -(p.g_ext_W.x * r.X_WO.translation().x + p.g_ext_W.y * r.X_WO.translation().y);
-    if (best.status != PoseStatus::kSolved || energy < best_energy) {
+    const double off = geometry::Distance(r.X_WO.translation(), p.X_WO_guess.translation()) +
+                       std::max(1.0, p.object->BoundingRadius()) *
+                           std::abs(geometry::WrapAngle(r.X_WO.angle_rad() - p.X_WO_guess.angle_rad()));
+    if (best.status != PoseStatus::kSolved || off < best_off) {
       best = r;
-      best_energy = energy;
+      best_off = off;
     }
   }
   if (best.status != PoseStatus::kSolved) best.message = "no subset of the maintained contacts less one can be kept";

@@ -1,5 +1,6 @@
 // Output of `regrasp plan` (formats.md §3): the `regrasp.plan/1` document (plan.json), the
-// per-sample trajectory table (trajectory.csv) and the `--json` summary printed on stdout.
+// per-sample trajectory table (trajectory.csv) and the `--json` summary printed on stdout; and
+// the reader of plan.json (`regrasp replay`).
 //
 // Every writer is deterministic: the same Plan gives the same bytes (keys in a fixed order,
 // numbers printed so that they parse back to the same double). JSON angles are radians (keys end
@@ -12,8 +13,10 @@
 
 #include <filesystem>
 #include <string>
+#include <string_view>
 
 #include "regrasp/planner/plan.h"
+#include "regrasp/planner/scene.h"
 
 namespace regrasp::io {
 
@@ -53,5 +56,32 @@ std::string TrajectoryCsv(const planner::Plan& plan);
 ///   "--out out/x: exists and is not a directory"
 ///   "--out out/x: cannot write plan.json: No space left on device".
 void WritePlanFiles(const planner::Plan& plan, const std::filesystem::path& out_dir);
+
+/// Reads a `regrasp.plan/1` document (PlanJson's layout) back into a Plan for `scene`, every
+/// key PlanJson writes; keys it does not write are ignored. Numbers parse to the very doubles
+/// PlanJson printed (it prints text that round-trips), so PlanJson of the result is the same text
+/// again. Joints are radians (`joints_rad`), the object angle is the written `theta_rad` (wrapped
+/// to (-pi, pi]); a contact's `gap` is not in the file and reads as 0.
+/// The plan must be for `scene`: its `scene` is scene.name, every sample has one angle per joint
+/// of scene.hand and every contact's hand_polygon is one of the hand's polygons. `source` names
+/// the document in messages.
+/// Throws InputError, one line "<source>: <key path>: <what>, got <value as JSON>":
+///   out/plan.json: not a regrasp plan (not JSON: parse error at line 1, column 1: ...)
+///   out/plan.json: format: expected "regrasp.plan/1", got "regrasp.inspect/1"
+///   out/plan.json: scene: expected "square-0-to-1" (the scene replayed in), got "heptagon-1-to-2"
+///   out/plan.json: trajectory[12].object.x: missing
+///   out/plan.json: trajectory[12].joints_rad: expected 2 angles (one per joint of the hand),
+///     got 3: [...]
+///   out/plan.json: trajectory[3].joints_rad[1]: expected a finite number, got "1.5"
+/// for: not JSON, not an object, another format, another scene, a missing key, a value of the
+/// wrong type or out of its domain (status, contact kind, negative counts or features, a hand
+/// polygon the hand does not have), a wrong joint count, a contact listed twice in one sample, a
+/// path or trajectory in a plan that is not `found`, or a `found` plan without samples.
+planner::Plan ParsePlanJson(std::string_view text, std::string_view source,
+                            const planner::Scene& scene);
+
+/// ParsePlanJson of a file (at most 256 MiB); InputError "<path>: cannot read plan file: <reason>"
+/// when it cannot be read.
+planner::Plan ReadPlanFile(const std::filesystem::path& path, const planner::Scene& scene);
 
 }  // namespace regrasp::io

@@ -1,11 +1,14 @@
 // Output of `regrasp inspect` (formats.md §2): the `regrasp.inspect/1` JSON object and the
-// human-readable text. JSON angles are radians (keys end in _rad); numbers print with enough
-// digits to round-trip a double, so the same report gives the same bytes.
+// human-readable text; likewise for `regrasp step` and `regrasp replay`. JSON angles are radians
+// (keys end in _rad) unless a key says _deg; numbers print with enough digits to round-trip a
+// double, so the same report gives the same bytes.
 #pragma once
 
 #include <string>
 
 #include "regrasp/planner/inspect.h"
+#include "regrasp/planner/plan.h"
+#include "regrasp/planner/replay.h"
 
 namespace regrasp::io {
 
@@ -20,5 +23,23 @@ std::string InspectText(const planner::InspectReport& report);
 /// where GRASP is an inspect grasp object (formats.md §2).
 std::string StepJson(const planner::StepReport& report);
 std::string StepText(const planner::StepReport& report);
+
+/// `regrasp replay --json`, the replay `result` of `plan` (planner::ReplayPlan), pretty-printed,
+/// ending in a newline:
+///   {"format": "regrasp.replay/1", "scene", "plan_status": the plan's status,
+///    "status": "replays" | "diverges" | "stalls", "sample": the first failing sample or null,
+///    "message", "samples": trajectory samples, "steps": quasi-static increments solved,
+///    "max_position_error" (scene length unit), "max_angle_error_deg"}.
+/// "message" is what differed, without the replay's "sample K: " prefix ("" when it replays); a
+/// plan that is not found has nothing to replay: "status": "replays", "samples": 0 and the
+/// message "nothing to replay: the plan is <status> (no trajectory)".
+std::string ReplayJson(const planner::Plan& plan, const planner::ReplayResult& result);
+/// One line:
+///   "replays: 41 samples, 400 increments, largest position error 1.2e-07, angle error 3e-06 deg"
+///   "diverges at sample 5: the object reaches (...) where the plan has (...)"
+///   "stalls at sample 5: the motion from sample 4 stops (lost_stability): ..."
+///   "nothing to replay: the plan is exhausted (no trajectory)"
+/// Errors are printed with 3 significant digits.
+std::string ReplayText(const planner::Plan& plan, const planner::ReplayResult& result);
 
 }  // namespace regrasp::io

@@ -84,7 +84,7 @@ struct PoseResult {
 /// Newton, and Ipopt when Newton fails or its pose penetrates a feature pair it does not keep
 /// (deeper than 1e-9 times the object's size). With four or more maintained contacts that
 /// Newton cannot all keep, first Newton on each subset less one contact: of the poses where the
-/// dropped contact separates and nothing penetrates, the one of least potential energy.
+/// dropped contact separates and nothing penetrates, the one nearest X_WO_guess.
 [[nodiscard]] PoseResult SolvePose(const PoseProblem& problem);
 
 /// Signed gap of a contact's features at the given poses (positive: apart), and its gradient
