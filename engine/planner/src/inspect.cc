@@ -36,12 +36,20 @@ GraspReport DescribeState(const geometry::Hand& hand, const contact::ContactFind
   const std::vector<geometry::Pose2> X_WH = hand.PolygonPoses(report.state.joints_rad);
   report.contacts = finder.Find(report.state.X_WO, X_WH);
   report.forces.assign(report.contacts.size(), 0.0);
-  const Eigen::Matrix3Xd W = mechanics::WrenchMatrix(report.contacts, report.state.X_WO.translation());
+  // Only touching contacts carry force (contact/contact.h); the others are reported with 0.
+  std::vector<contact::Contact> touching;
+  std::vector<std::size_t> index;
+  for (std::size_t i = 0; i < report.contacts.size(); ++i)
+    if (contact::Touching(report.contacts[i], finder.object().BoundingRadius())) {
+      touching.push_back(report.contacts[i]);
+      index.push_back(i);
+    }
+  const Eigen::Matrix3Xd W = mechanics::WrenchMatrix(touching, report.state.X_WO.translation());
   report.grasp = std::string(mechanics::ToString(
       mechanics::ClassifyGrasp(W, g_ext_W, finder.object().BoundingRadius()).condition));
-  if (report.contacts.size() <= static_cast<std::size_t>(mechanics::kMaxForceContacts)) {
+  if (touching.size() <= static_cast<std::size_t>(mechanics::kMaxForceContacts)) {
     if (const auto f = mechanics::MinNormBalancingForces(W, g_ext_W))
-      for (std::size_t i = 0; i < report.contacts.size(); ++i) report.forces[i] = f->c(static_cast<Eigen::Index>(i));
+      for (std::size_t i = 0; i < touching.size(); ++i) report.forces[index[i]] = f->c(static_cast<Eigen::Index>(i));
   }
   std::vector<int> sizes;
   for (const auto& p : hand.polygons()) sizes.push_back(p.size());

@@ -126,7 +126,11 @@ class Search {
 Search::Description Search::Describe(const HandObjectState& s, const std::vector<contact::Contact>& contacts) const {
   Description d;
   d.cf = contact::ContactFormation::FromContacts(contacts, finder_.object().size(), sizes_);
-  const Eigen::Matrix3Xd W = mechanics::WrenchMatrix(contacts, s.X_WO.translation());
+  // Only touching contacts carry force (contact.h); the CF lists every contact within epsilon.
+  std::vector<contact::Contact> touching;
+  for (const auto& c : contacts)
+    if (contact::Touching(c, finder_.object().BoundingRadius())) touching.push_back(c);
+  const Eigen::Matrix3Xd W = mechanics::WrenchMatrix(touching, s.X_WO.translation());
   d.grasp = mechanics::ClassifyGrasp(W, scene_.g_ext_W, finder_.object().BoundingRadius(), options_.lp_backend).condition;
   // The thesis program's rejections.
   bool palm = false;
@@ -348,7 +352,12 @@ void Search::Verify(const std::vector<TrajectorySample>& trajectory, const HandO
     const double pen = contact::MaxPenetration(finder_.object(), s.state.X_WO, hand_.polygons(), X_WH);
     REGRASP_DEMAND_MSG(pen <= eps, at + " penetrates by " + std::to_string(pen));
     REGRASP_DEMAND_MSG(s.contacts.size() >= 3, at + " has fewer than three contacts");
-    for (const auto& c : s.contacts) REGRASP_DEMAND_MSG(std::abs(c.gap) < eps, at + " has a contact beyond epsilon");
+    for (std::size_t k = 0; k < s.contacts.size(); ++k) {
+      const contact::Contact& c = s.contacts[k];
+      REGRASP_DEMAND_MSG(std::abs(c.gap) < eps, at + " has a contact beyond epsilon");
+      REGRASP_DEMAND_MSG(s.forces[k] == 0.0 || contact::Touching(c, finder_.object().BoundingRadius()),
+                         at + " has force on a contact that does not touch");
+    }
     REGRASP_DEMAND_MSG(s.grasp == "form_closure" || s.grasp == "force_closure", at + " is " + s.grasp);
     const Eigen::Matrix3Xd W = mechanics::WrenchMatrix(s.contacts, s.state.X_WO.translation());
     const Eigen::VectorXd c = Eigen::Map<const Eigen::VectorXd>(s.forces.data(), static_cast<Eigen::Index>(s.forces.size()));

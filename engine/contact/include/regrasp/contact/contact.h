@@ -2,6 +2,7 @@
 // vector). Frictionless, so a contact is a point and a unit normal.
 #pragma once
 
+#include <cmath>
 #include <string_view>
 #include <tuple>
 
@@ -40,6 +41,16 @@ struct Contact {
 
   bool operator==(const Contact&) const = default;
 };
+
+/// A contact found within the contact epsilon is *touching* when |gap| <= kTouchingTolerance x
+/// max(1, R), R the object's bounding radius (scene length unit): the pose solves close a kept
+/// contact's gap to 1e-11 and a finger closed onto the object stops within a few ulps, so every
+/// contact the mechanics made is touching, while one merely inside the epsilon band (apart by up
+/// to epsilon) is not. Only touching contacts carry force (grasp condition, reported forces).
+inline constexpr double kTouchingTolerance = 1e-9;
+inline bool Touching(const Contact& c, double object_radius) {
+  return std::abs(c.gap) <= kTouchingTolerance * (object_radius > 1.0 ? object_radius : 1.0);
+}
 
 /// Which features touch: (hand_polygon, kind, object_feature, hand_feature). The identity used
 /// to compare, sort and index contacts (point, normal and gap left out).

@@ -18,10 +18,12 @@ struct GraspReport {
   mechanics::HandObjectState state;
   std::vector<contact::Contact> contacts;
   /// Force magnitude per contact (same order), units of |g_ext|: the minimum-norm non-negative
-  /// balance of g_ext (mechanics/contact_forces.h); all zero when no balance exists.
+  /// balance of g_ext by the touching contacts (contact::Touching; a contact inside epsilon but
+  /// apart carries 0) (mechanics/contact_forces.h); all zero when no balance exists.
   std::vector<double> forces;
   contact::ContactFormation cf;
-  /// "form_closure", "force_closure" or "unstable" (mechanics/grasp_condition.h).
+  /// "form_closure", "force_closure" or "unstable" (mechanics/grasp_condition.h), of the
+  /// touching contacts.
   std::string grasp = "unstable";
   /// Deepest hand/object overlap, >= 0 (scene length unit).
   double max_penetration = 0.0;
