@@ -29,5 +29,5 @@ planner:
   step_deg: 1.5
   min_step_deg: 0.005
   max_nodes: 20000
-  time_limit_s: 30
+  time_limit_s: 300
   joint_speed_deg_s: 10

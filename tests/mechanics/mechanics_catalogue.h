@@ -125,6 +125,14 @@ inline std::vector<MechanicsCase> Catalogue() {
                    {At(-1000, 0, 0, 1), At(1000, 0, 0, 1), At(-1000, 2000, 1, -1), At(1000, 2000, -1, -1)},
                    {0, 1000}, {0, -1}, 1000.0, GraspCondition::kFormClosure,
                    std::vector<double>{0.5, 0.5, 0.0, 0.0}, {}});
+  // The same apex balance with two fingers touching but carrying nothing: left at (-0.5, 1.5)
+  // normal (1, 0) (moment r x n = -0.5), right at (0.5, 0.5) normal (-1, 0) (moment -0.5).
+  // W = [(0,1,0), (1,0,-0.5), (-1,0,-0.5)] has rank 3 and c = (1, 0, 0) balances gravity through
+  // the apex exactly, but a torque +d needs c_L = c_R = -d < 0: the object tips that way with
+  // nothing to stop it. Balanced only on the boundary, not robustly: unstable.
+  cases.push_back({"apex_balance_with_idle_fingers", {At(0, 0, 0, 1), At(-0.5, 1.5, 1, 0), At(0.5, 0.5, -1, 0)},
+                   {0, 1}, {0, -1}, 1.0, GraspCondition::kUnstable, std::vector<double>{1.0, 0.0, 0.0},
+                   {{{0, 0, 0}, MotionStatus::kStable, std::vector<double>{1.0, 0.0, 0.0}}}});
   return cases;
 }
 

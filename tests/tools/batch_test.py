@@ -1,10 +1,13 @@
 #!/usr/bin/env python3
 """End-to-end checks of `regrasp batch`, `regrasp batch-merge` and `regrasp atlas`:
 
-* a batch over copies of quick shipped scenes with an invalid scene and a scene whose worker
-  crashes (REGRASP_BATCH_WORKER names a script that kills itself on it) in the middle: every
-  row is present, in discovery order, with the right status; the planned rows agree with the
-  plan.json in each scene's folder; hashes are the files' SHA-256 (hashlib);
+* a batch over copies of shipped scenes with an invalid scene and a scene whose worker crashes
+  (REGRASP_BATCH_WORKER names a script that kills itself on it) in the middle: every row is
+  present, in discovery order, with the right status (the heptagon's 1 -> 2 roll `exhausted`,
+  as plan_test.py asserts; heptagon-slide, the corpus's one `found` scene); the planned rows
+  agree with the plan.json in each scene's folder; the found row's status, cf_transitions,
+  node counts and steps are what `regrasp plan --json` on the same file reports; hashes are the
+  files' SHA-256 (hashlib);
 * --jobs 1 and --jobs 2 give the same rows apart from wall_time_s;
 * a rerun skips every planned scene (their plan.json are not rewritten) and retries the
   crashed one; an edited scene is planned again and its row carries the new hash;
@@ -106,6 +109,7 @@ def main():
         (corpus / "c-broken.yaml").write_text(scene_with(root, "square.yaml", name="broken", gravity=[0, "down"]))
         (corpus / "d-crash.yaml").write_text(scene_with(root, "triangle.yaml", name="crash-me"))
         (corpus / "e-heptagon.yaml").write_text((root / "scenes" / "heptagon.yaml").read_text())
+        (corpus / "f-heptagon-slide.yaml").write_text((root / "scenes" / "heptagon-slide.yaml").read_text())
         (corpus / "sub" / "two-link.yaml").write_text((root / "scenes" / "two-link.yaml").read_text())
         (corpus / "notes.yaml").write_text("format: regrasp.experiment/1\nname: notes\n")
         expected = [  # (file, scene, status)
@@ -113,7 +117,8 @@ def main():
             ("corpus/b-square.yaml", "square-0-to-1", "exhausted"),
             ("corpus/c-broken.yaml", "c-broken", "invalid"),  # named by its file stem
             ("corpus/d-crash.yaml", "crash-me", "crashed"),
-            ("corpus/e-heptagon.yaml", "heptagon-1-to-2", "found"),
+            ("corpus/e-heptagon.yaml", "heptagon-1-to-2", "exhausted"),
+            ("corpus/f-heptagon-slide.yaml", "heptagon-slide", "found"),
             ("corpus/sub/two-link.yaml", "two-link-square-0-to-1", "exhausted"),
         ]
 
@@ -156,12 +161,23 @@ def main():
             failures.append(f"crashed row message: {by_scene.get('crash-me')}")
         if "gravity" not in by_scene.get("c-broken", {}).get("message", ""):
             failures.append(f"invalid row message: {by_scene.get('c-broken')}")
-        if by_scene.get("heptagon-1-to-2", {}).get("cf_transitions") != "17":
-            failures.append(f"heptagon row: {by_scene.get('heptagon-1-to-2')}")
+        # The found row against planning the same file directly (outside the batch).
+        direct = run(binary, "plan", corpus / "f-heptagon-slide.yaml", "--out", tmp / "direct-slide", "--json",
+                     env=plain_env)
+        summary = json.loads(direct.stdout) if direct.returncode in (0, 3) else {}
+        if direct.returncode != 0 or summary.get("status") != "found":
+            failures.append(f"regrasp plan heptagon-slide: exit {direct.returncode}, {summary.get('status')}: "
+                            f"{direct.stderr.strip()}")
+        else:
+            want = {"status": "found", "cf_transitions": str(summary["stats"]["cf_transitions"]),
+                    **{key: str(summary["stats"][key]) for key in ("nodes_start_tree", "nodes_goal_tree", "steps")}}
+            have = {key: by_scene.get("heptagon-slide", {}).get(key) for key in want}
+            if have != want:
+                failures.append(f"heptagon-slide row: {have}, planning its file directly gives {want}")
         leftovers = sorted(p.name for p in (tmp / "out2").iterdir() if p.name.endswith(".partial") or p.name.startswith("."))
         if leftovers:
             failures.append(f"out2 holds {leftovers}")
-        for line in ("found            1", "exhausted        3", "invalid          1", "crashed          1", "total            6"):
+        for line in ("found            1", "exhausted        4", "invalid          1", "crashed          1", "total            7"):
             if line not in r.stdout:
                 failures.append(f"final table lacks '{line}': {r.stdout}")
         if "left out 1 file(s) of another regrasp format" not in r.stderr:
@@ -177,8 +193,8 @@ def main():
         mtimes = {p: p.stat().st_mtime_ns for p in (tmp / "out2").glob("*/plan.json")}
         r = run(binary, "batch", "corpus", "--out", "out2", "--jobs", "2", env=env, cwd=tmp)
         _, rerun = read_summary(tmp / "out2" / "summary.csv")
-        if r.returncode != 0 or "0 planned now" in r.stdout or "1 planned now, 4 skipped" not in r.stdout:
-            failures.append(f"rerun: expected 1 planned (the crashed scene), 4 skipped: {r.stdout}")
+        if r.returncode != 0 or "0 planned now" in r.stdout or "1 planned now, 5 skipped" not in r.stdout:
+            failures.append(f"rerun: expected 1 planned (the crashed scene), 5 skipped: {r.stdout}")
         if {p: p.stat().st_mtime_ns for p in mtimes} != mtimes:
             failures.append("rerun rewrote a plan.json")
         skipped = [row for row in rerun if row["status"] not in ("crashed",)]
@@ -193,8 +209,8 @@ def main():
         _, edited = read_summary(tmp / "out2" / "summary.csv")
         if "triangle-0-to-1: scene file changed since it was planned: planning it again" not in r.stderr:
             failures.append(f"edited scene: no re-plan line: {r.stderr}")
-        if "2 planned now, 3 skipped" not in r.stdout:
-            failures.append(f"edited scene: expected 2 planned (edited + crashed), 3 skipped: {r.stdout}")
+        if "2 planned now, 4 skipped" not in r.stdout:
+            failures.append(f"edited scene: expected 2 planned (edited + crashed), 4 skipped: {r.stdout}")
         if (tmp / "out2" / "triangle-0-to-1" / "plan.json").stat().st_mtime_ns == before:
             failures.append("edited scene: its plan.json was not rewritten")
         if edited[0]["scene_sha256"] != hashlib.sha256(tri.read_bytes()).hexdigest():
@@ -212,7 +228,7 @@ def main():
         if names != ["summary-0-of-2.csv", "summary-1-of-2.csv"]:
             failures.append(f"shard summaries: {names}")
         _, shard0 = read_summary(tmp / "shared" / "summary-0-of-2.csv")
-        if [row["index"] for row in shard0] != ["0", "2", "4"]:
+        if [row["index"] for row in shard0] != ["0", "2", "4", "6"]:
             failures.append(f"shard 0/2 indices {[row['index'] for row in shard0]}")
         r = run(binary, "batch-merge", "shared", "--out", "merged", cwd=tmp)
         _, merged = read_summary(tmp / "merged" / "summary.csv")

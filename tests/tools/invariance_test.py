@@ -16,11 +16,13 @@ leave the physics unchanged or change it only by round-off:
 * perturbed: every object vertex moved by 1e-9 of the object's circumradius in a seeded random
   direction (seed 11).
 
-Every variant must end with the same status and the same number of CF transitions as its base.
+Every variant is planned without a wall-clock budget (`time_limit_s` 10^6, so the answer cannot
+depend on the machine's load) and must end with the same status and the same number of CF transitions as its base.
 The planning runs through `regrasp batch --jobs 2` (summary.csv), so the test also exercises
 the batch runner on generated scenes. Exit 0 and "N passed, 0 failed" when every group agrees.
 
-Usage: invariance_test.py REGRASP_BINARY PROJECT_ROOT
+Usage: invariance_test.py REGRASP_BINARY PROJECT_ROOT [BASE_NAME...]
+(with base names, only those groups, e.g. `hexagon-roll-1-to-2 regular7-0-to-1`)
 """
 import copy
 import csv
@@ -155,17 +157,22 @@ def groups(root):
 
 
 def main(argv):
-    if len(argv) != 3:
+    if len(argv) < 3:
         print(__doc__, file=sys.stderr)
         return 2
-    binary, root = argv[1], pathlib.Path(argv[2])
+    binary, root, only = argv[1], pathlib.Path(argv[2]), set(argv[3:])
     with tempfile.TemporaryDirectory() as tmp:
         tmp = pathlib.Path(tmp)
         scenes = tmp / "scenes"
         scenes.mkdir()
-        table = groups(root)
+        table = [g for g in groups(root) if not only or g[0] in only]
+        if only and len(table) != len(only):
+            print(f"unknown base names among {sorted(only)}", file=sys.stderr)
+            return 2
         for _, variants in table:
             for v in variants:
+                # The answer must not depend on the machine's speed: no wall-clock budget.
+                v.setdefault("planner", {})["time_limit_s"] = 1e6
                 (scenes / f"{v['name']}.yaml").write_text(yaml.safe_dump(v, sort_keys=False))
         run = subprocess.run([binary, "batch", str(scenes), "--out", str(tmp / "out"), "--jobs", "2"],
                              capture_output=True, text=True, timeout=3000)

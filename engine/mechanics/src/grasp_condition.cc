@@ -69,6 +69,16 @@ GraspClassification ClassifyGrasp(const Eigen::Matrix3Xd& W, const geometry::Vec
       out.balance_residual = (Ws * r.x + ExternalWrench(g_ext_W)).cwiseAbs().sum() / g_norm;
       out.condition = out.balance_residual < kBalanceTolerance ? GraspCondition::kForceClosure
                                                                 : GraspCondition::kUnstable;
+      // Robustness in the moment: a balance that only exists on the boundary (gravity exactly
+      // through a pivot, the fingers idle) tips over under the smallest torque. Both signs of a
+      // torque of kTorqueMargin |g| R must be balanced too.
+      for (double sign : {1.0, -1.0}) {
+        if (out.condition != GraspCondition::kForceClosure) break;
+        Eigen::Vector3d b = -ExternalWrench(g_ext_W);
+        b(2) += sign * kTorqueMargin * g_norm;
+        const LpResult tipped = SolveLp(LinearProgram{Eigen::VectorXd::Zero(n), Ws, b}, backend);
+        if (tipped.status != LpStatus::kOptimal) out.condition = GraspCondition::kUnstable;
+      }
       return out;
     }
   }

@@ -11,7 +11,11 @@
 // do not depend on the scene's unit):
 //   form closure margin  t* = max t s.t. W c = 0, sum c = 1, c_i >= t   (> kFormClosureMargin);
 //   rank                 sigma_min / sigma_max of the scaled W          (> kRankTolerance);
-//   balance residual     min |W c + g|_1 over c >= 0, relative to |g|   (< kBalanceTolerance).
+//   balance residual     min |W c + g|_1 over c >= 0, relative to |g|   (< kBalanceTolerance);
+//   torque margin        W c + g = +-kTorqueMargin |g|_1 R e_theta also solvable with c >= 0:
+//                        a balance that exists only on the boundary (gravity exactly through
+//                        a pivot, every other contact idle) tips under the smallest torque and
+//                        is unstable. A frictionless slide (no force along it) is not affected.
 #pragma once
 
 #include <Eigen/Core>
@@ -30,6 +34,7 @@ std::string_view ToString(GraspCondition condition);
 inline constexpr double kFormClosureMargin = 1e-7;
 inline constexpr double kRankTolerance = 1e-7;
 inline constexpr double kBalanceTolerance = 1e-9;
+inline constexpr double kTorqueMargin = 1e-6;
 
 struct GraspClassification {
   GraspCondition condition = GraspCondition::kUnstable;
