@@ -5,23 +5,28 @@ Multicast must never leave this test's own network namespace: the script re-runs
 `unshare -n` with `lo` up and a 224.0.0.0/4 route on `lo`, on a non-default port. Inside:
 
 * a daemon started with --ready-file is waited for (its file appears), never slept for;
-* `regrasp request scenes/heptagon.yaml` gets a found plan (exit 0), and the daemon published
-  one REGRASP_PLAN_NODE per node of both trees (counted by the client);
+* `regrasp request scenes/heptagon-slide.yaml --request-id heptagon-slide` gets a found plan
+  (exit 0), and the daemon published one REGRASP_PLAN_NODE per node of both trees (counted by the
+  client), as many per tree as `regrasp plan scenes/heptagon-slide.yaml --json` finds;
 * fault tests: random bytes on the request channel, an invalid scene, a request cancelled while
-  running, a burst of 100 requests — each answered as specified (a final status per request,
-  error ones saying why) — and the next good request is still served;
-* SIGTERM during a job: the job's final status is published (cancelled) and the daemon exits 0;
+  running (scenes/heptagon.yaml: a long search that ends exhausted), a burst of 100 requests —
+  each answered as specified (a final status per request, error ones saying why) — and the next
+  good request is still served;
+* SIGTERM during a job (scenes/heptagon.yaml again): the job's final status is published
+  (cancelled) and the daemon exits 0;
 * regrasp-plot draws all its figures from the logger's log;
 * a regrasp-logger running alongside records every message: for every request that ran, its
   log holds exactly as many REGRASP_PLAN_NODE messages as the final status counts nodes (so
-  none is lost, in the burst either), and the heptagon's re-assembled plan.json is the found
-  plan.
+  none is lost, in the burst either), and the re-assembled heptagon-slide/plan.json is the plan
+  `regrasp plan` finds for the scene (apart from wall_time_s).
 
 Usage: daemon_test.py REGRASP_BINARY PROJECT_ROOT BUILD_DIR
 """
+import json
 import os
 import pathlib
 import random
+import re
 import select
 import subprocess
 import sys
@@ -101,17 +106,32 @@ def inside(binary, root, build):
                                   stderr=subprocess.PIPE, text=True)
         try:
             wait_for(ready.exists, 30, "the daemon's ready file")
-            hept = root / "scenes" / "heptagon.yaml"
-            r = subprocess.run([binary, "request", str(hept), "--lcm-url", URL, "--json", "--timeout", "120",
-                                "--request-id", "hept-1"], capture_output=True, text=True, timeout=180)
+            hept = root / "scenes" / "heptagon.yaml"  # a long search that ends exhausted: to cancel and SIGTERM
+            slide = root / "scenes" / "heptagon-slide.yaml"  # a found plan
+            found_id = "heptagon-slide"
+            # The same scene planned locally (no LCM): what the daemon must find.
+            planned_dir = pathlib.Path(tmp) / "planned"
+            r = subprocess.run([binary, "plan", str(slide), "--out", str(planned_dir), "--json"],
+                               capture_output=True, text=True, timeout=180)
+            planned = json.loads(r.stdout) if r.returncode == 0 else None
+            if planned is None or planned["status"] != "found":
+                failures.append(f"plan heptagon-slide: exit {r.returncode}: {r.stdout} {r.stderr}")
+            r = subprocess.run([binary, "request", str(slide), "--lcm-url", URL, "--json", "--timeout", "120",
+                                "--request-id", found_id], capture_output=True, text=True, timeout=180)
             if r.returncode != 0 or '"status": "found"' not in r.stdout:
-                failures.append(f"request heptagon: exit {r.returncode}: {r.stdout} {r.stderr}")
+                failures.append(f"request heptagon-slide: exit {r.returncode}: {r.stdout} {r.stderr}")
             else:
-                import json
                 summary = json.loads(r.stdout)
+                if summary["request_id"] != found_id:
+                    failures.append(f"request heptagon-slide: request id {summary['request_id']!r}")
                 if summary["node_messages"] != summary["nodes_start_tree"] + summary["nodes_goal_tree"]:
-                    failures.append(f"request heptagon: {summary['node_messages']} node messages for "
+                    failures.append(f"request heptagon-slide: {summary['node_messages']} node messages for "
                                     f"{summary['nodes_start_tree'] + summary['nodes_goal_tree']} nodes")
+                if planned is not None and [summary[k] for k in ("nodes_start_tree", "nodes_goal_tree",
+                                                                 "cf_transitions")] != [
+                        planned["stats"][k] for k in ("nodes_start_tree", "nodes_goal_tree", "cf_transitions")]:
+                    failures.append(f"request heptagon-slide: counts {summary}, regrasp plan --json: "
+                                    f"{planned['stats']}")
             # Faults.
             rng = random.Random(7)
             lc.publish("REGRASP_PLAN_REQUEST", bytes(rng.randrange(256) for _ in range(64)))
@@ -127,7 +147,9 @@ def inside(binary, root, build):
             c.request_id = "to-cancel"
             lc.publish("REGRASP_PLAN_CANCEL", c.encode())
             st = final("to-cancel")
-            if st is None or st.state not in (regrasp.plan_status_t.STATE_CANCELLED, regrasp.plan_status_t.STATE_FOUND):
+            # exhausted: the search ended before the cancel arrived (it takes seconds, so rarely)
+            if st is None or st.state not in (regrasp.plan_status_t.STATE_CANCELLED,
+                                              regrasp.plan_status_t.STATE_EXHAUSTED):
                 failures.append(f"cancel: {st and (st.state, st.message)}")
             tri = (root / "scenes" / "triangle.yaml").read_text()
             for i in range(100):
@@ -150,10 +172,11 @@ def inside(binary, root, build):
             st = final("at-sigterm", timeout=10)
             if rc != 0:
                 failures.append(f"daemon exit {rc} on SIGTERM")
-            if st is None or st.state not in (regrasp.plan_status_t.STATE_CANCELLED, regrasp.plan_status_t.STATE_FOUND):
+            if st is None or st.state not in (regrasp.plan_status_t.STATE_CANCELLED,
+                                              regrasp.plan_status_t.STATE_EXHAUSTED):
                 failures.append(f"SIGTERM during a job: final status {st and st.state}")
             # The logger saw everything the daemon published.
-            wait_for(lambda: (logger_out / "hept-1" / "plan.json").exists(), 30, "the logger's heptagon plan")
+            wait_for(lambda: (logger_out / found_id / "plan.json").exists(), 30, "the logger's heptagon-slide plan")
             pump(0.5)
             logger.terminate()
             logger.wait(timeout=60)
@@ -174,14 +197,23 @@ def inside(binary, root, build):
                     failures.append(f"logger: {rid}: {nodes_logged.get(rid, 0)} node messages logged, {want} published")
             if checked < 20:
                 failures.append(f"logger: only {checked} finished requests to compare")
-            import json
-            logged_plan = json.loads((logger_out / "hept-1" / "plan.json").read_text())
+            logged_text = (logger_out / found_id / "plan.json").read_text()
+            logged_plan = json.loads(logged_text)
             if logged_plan["status"] != "found" or not logged_plan["trajectory"]:
-                failures.append(f"logger: heptagon plan.json status {logged_plan['status']}")
+                failures.append(f"logger: heptagon-slide plan.json status {logged_plan['status']}")
+            elif planned is not None:
+                if len(logged_plan["trajectory"]) != planned["samples"]:
+                    failures.append(f"logger: heptagon-slide plan.json has {len(logged_plan['trajectory'])} "
+                                    f"samples, regrasp plan --json {planned['samples']}")
+                def no_wall_time(text):
+                    return re.sub(r'"wall_time_s": [^,\n}]+', '"wall_time_s": X', text)
+                if no_wall_time(logged_text) != no_wall_time((planned_dir / "plan.json").read_text()):
+                    failures.append("logger: heptagon-slide plan.json differs from regrasp plan's "
+                                    "apart from wall_time_s")
             # regrasp-plot draws every figure from the logger's log.
             plots = pathlib.Path(tmp) / "plots"
             r = subprocess.run([str(pathlib.Path(binary).parent / "regrasp-plot"), str(logger_out / "engine.lcmlog"),
-                                "--scene", str(hept), "--request-id", "hept-1", "--out", str(plots)],
+                                "--scene", str(slide), "--request-id", found_id, "--out", str(plots)],
                                capture_output=True, text=True, timeout=300)
             figures = ["frames", "forces", "torque", "joints", "object", "trees"]
             missing = [f"{f}.{ext}" for f in figures for ext in ("png", "svg") if not (plots / f"{f}.{ext}").exists()]

@@ -11,7 +11,8 @@ re-executes itself there with --inside.
 
 Inside:
   1. start regrasp-logger --ready-file and wait for the file (bounded poll);
-  2. run `regrasp plan scenes/heptagon.yaml --out TMP/plan --lcm-url URL`;
+  2. run `regrasp plan scenes/heptagon-slide.yaml --out TMP/plan --lcm-url URL` (the heptagon slid
+     along the palm: a found plan, so a trajectory is broadcast too);
   3. wait until the logger has filed the plan (its plan.json appears: the final status is the
      last message), then SIGTERM it and wait for it;
   4. check engine.lcmlog (one REGRASP_PLAN_NODE per node of plan.json's stats, one trajectory,
@@ -42,8 +43,8 @@ import time
 from tool_test_support import wait_for
 
 URL = "udpm://239.255.76.67:7701?ttl=0"
-SCENE = "scenes/heptagon.yaml"
-REQUEST_ID = "heptagon-1-to-2"  # `regrasp plan` publishes under the scene's name
+SCENE = "scenes/heptagon-slide.yaml"  # a found plan (scenes/heptagon.yaml now ends exhausted)
+REQUEST_ID = "heptagon-slide"  # `regrasp plan` publishes under the scene's name
 CHANNELS = ["REGRASP_PLAN_REQUEST", "REGRASP_PLAN_NODE", "REGRASP_PLAN_TRAJECTORY", "REGRASP_PLAN_STATUS",
             "REGRASP_PLAN_CANCEL", "REGRASP_HEARTBEAT"]
 

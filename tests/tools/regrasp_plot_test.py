@@ -1,10 +1,12 @@
 #!/usr/bin/env python3
 """End-to-end and numeric checks of `regrasp-plot` (tools/regrasp_plot.py).
 
-Plans scenes/heptagon.yaml (found) and scenes/square.yaml (exhausted) with `regrasp plan`, runs
-build/bin/regrasp-plot on the logs, and checks the figure files, the numbers behind the figures
-(recomputed here from plan.json and the raw log, independently of the tool), the choice of request,
-the trees-only case, live mode (an LCM file:// provider replays a log) and the error cases.
+Plans scenes/heptagon-slide.yaml (found) and scenes/square.yaml (exhausted) with
+`regrasp plan --json`, runs build/bin/regrasp-plot on the logs, and checks the figure files, the
+numbers behind the figures (recomputed here from plan.json and the raw log, independently of the
+tool), the choice of request, the trees-only case, live mode (an LCM file:// provider replays a
+log) and the error cases. The counts the summaries must show (request ids, nodes per tree,
+samples) come from the `regrasp plan --json` summaries of the same runs, not from constants.
 
 Usage: regrasp_plot_test.py REGRASP_BINARY PROJECT_ROOT BUILD_DIR
 Prints one line per failure and finally "regrasp-plot checks: K failures"; exits 1 on any failure.
@@ -29,7 +31,7 @@ import regrasp_plot  # noqa: E402
 
 PLOT = BUILD / "bin" / "regrasp-plot"
 FIGURES = ("frames", "forces", "torque", "joints", "object", "trees")
-HEPTAGON = ROOT / "scenes" / "heptagon.yaml"
+SLIDE = ROOT / "scenes" / "heptagon-slide.yaml"  # a found plan (scenes/heptagon.yaml now ends exhausted)
 SQUARE = ROOT / "scenes" / "square.yaml"
 ERROR_LINE = re.compile(r"^regrasp-plot: error: \S.*$")
 
@@ -82,35 +84,43 @@ def write_log(path, events):
     log.close()
 
 
-def test_figures(tmp, hept_log):
+def nodes_received(planned):
+    """The summary's node line for the `regrasp plan --json` summary `planned`."""
+    st = planned["stats"]
+    return (f"nodes received: {st['nodes_start_tree'] + st['nodes_goal_tree']} "
+            f"({st['nodes_start_tree']} start tree, {st['nodes_goal_tree']} goal tree)")
+
+
+def test_figures(tmp, slide_log, planned):
     """Every figure exists in both formats, valid and non-trivial; the summary names the request,
-    the status and the node count; stderr stays empty."""
+    the status, the node counts and the samples of `regrasp plan --json` (planned); stderr stays
+    empty."""
     out = tmp / "plots"
-    r = plot(hept_log, "--scene", HEPTAGON, "--out", out)
-    check(r.returncode == 0, f"heptagon: exit {r.returncode}: {r.stderr.strip()}")
-    check(r.stderr == "", f"heptagon: stderr {r.stderr!r}")
-    for pattern in (r"request heptagon-1-to-2", r"status: found",
-                    r"nodes received: 627 \(267 start tree, 360 goal tree\)",
-                    r"143 samples", r"wrote 12 files"):
-        check(re.search(pattern, r.stdout), f"heptagon summary lacks {pattern!r}:\n{r.stdout}")
+    r = plot(slide_log, "--scene", SLIDE, "--out", out)
+    check(r.returncode == 0, f"heptagon-slide: exit {r.returncode}: {r.stderr.strip()}")
+    check(r.stderr == "", f"heptagon-slide: stderr {r.stderr!r}")
+    for pattern in (rf"request {re.escape(planned['scene'])} ", r"status: found",
+                    re.escape(nodes_received(planned)), rf" {planned['samples']} samples",
+                    rf"wrote {2 * len(FIGURES)} files"):
+        check(re.search(pattern, r.stdout), f"heptagon-slide summary lacks {pattern!r}:\n{r.stdout}")
     for name in FIGURES:
         for fmt in ("png", "svg"):
-            check_image(out / f"{name}.{fmt}", "heptagon")
+            check_image(out / f"{name}.{fmt}", "heptagon-slide")
     # The same log gives the same files.
     again = tmp / "plots-again"
-    plot(hept_log, "--scene", HEPTAGON, "--out", again, "--format", "svg")
+    plot(slide_log, "--scene", SLIDE, "--out", again, "--format", "svg")
     for name in FIGURES:
         check((out / f"{name}.svg").read_bytes() == (again / f"{name}.svg").read_bytes(),
               f"{name}.svg differs between two runs on the same log")
     check(not (again / "trees.png").exists(), "--format svg wrote a png")
 
 
-def test_series(hept_dir, scene):
+def test_series(slide_dir, scene):
     """The torque and force series equal an independent recomputation from plan.json: the net
     torque about the centre of gravity is ~0 (|tau| < 1e-6 x object radius x |g|), and the
     per-vertex (+ per-edge) forces sum to the sum of all contact forces of each sample (1e-12)."""
-    plan = json.loads((hept_dir / "plan.json").read_text())
-    req = regrasp_plot.read_log(hept_dir / "plan.lcmlog").selected()
+    plan = json.loads((slide_dir / "plan.json").read_text())
+    req = regrasp_plot.read_log(slide_dir / "plan.lcmlog").selected()
     s = regrasp_plot.trajectory_series(req.trajectory, len(scene.outline), scene.gravity)
     samples = plan["trajectory"]
     if not check(len(s["t_s"]) == len(samples), f"{len(s['t_s'])} series samples, plan.json has {len(samples)}"):
@@ -182,13 +192,13 @@ def test_series_synthetic():
         check("out of range" in str(e), f"out-of-range message: {e}")
 
 
-def test_tree_layout(hept_log):
+def test_tree_layout(slide_log):
     """The layout has one position per plan_node_t message in the log (counted here from the raw
     log), y = the node's row, distinct x within a row, every parent one row up, every path node
     placed."""
-    nodes = [regrasp.plan_node_t.decode(d) for _, ch, d in raw_events(hept_log) if ch == "REGRASP_PLAN_NODE"]
-    status = [regrasp.plan_status_t.decode(d) for _, ch, d in raw_events(hept_log) if ch == "REGRASP_PLAN_STATUS"][-1]
-    req = regrasp_plot.read_log(hept_log).selected()
+    nodes = [regrasp.plan_node_t.decode(d) for _, ch, d in raw_events(slide_log) if ch == "REGRASP_PLAN_NODE"]
+    status = [regrasp.plan_status_t.decode(d) for _, ch, d in raw_events(slide_log) if ch == "REGRASP_PLAN_STATUS"][-1]
+    req = regrasp_plot.read_log(slide_log).selected()
     pos = regrasp_plot.tree_layout(list(req.nodes.values()))
     check(len(pos) == len(nodes) == status.nodes_start_tree + status.nodes_goal_tree,
           f"layout has {len(pos)} nodes, the log {len(nodes)} plan_node_t messages")
@@ -222,61 +232,83 @@ def test_trees_only(tmp, square_log):
           f"square wrote {sorted(p.name for p in out.iterdir())}")
 
 
-def test_request_selection(tmp, hept_log, square_log):
+def test_request_selection(tmp, slide_log, square_log, planned, square_planned):
     """In a log with LCM_SELF_TEST and two requests, the default is the last request id, the other
     is chosen with --request-id, an unknown id is an error, and the summary counts what it
     ignored."""
+    slide_id, square_id = planned["scene"], square_planned["scene"]
     mixed = tmp / "mixed.lcmlog"
-    write_log(mixed, [(1, "LCM_SELF_TEST", b"self test")] + raw_events(hept_log) +
+    write_log(mixed, [(1, "LCM_SELF_TEST", b"self test")] + raw_events(slide_log) +
               [(2, "REGRASP_HEARTBEAT", b"\x00" * 8)] + raw_events(square_log))
     r = plot(mixed, "--scene", SQUARE, "--out", tmp / "mixed-default", "--format", "png")
-    check(r.returncode == 0 and "request square-0-to-1" in r.stdout, f"mixed default: {r.returncode} {r.stdout}")
+    check(r.returncode == 0 and f"request {square_id} " in r.stdout, f"mixed default: {r.returncode} {r.stdout}")
+    check(nodes_received(square_planned) in r.stdout, f"mixed default counts the square's nodes:\n{r.stdout}")
     check("LCM_SELF_TEST x1" in r.stdout and "REGRASP_HEARTBEAT x1" in r.stdout
-          and "other request ids: heptagon-1-to-2" in r.stdout, f"mixed summary:\n{r.stdout}")
-    r = plot(mixed, "--scene", HEPTAGON, "--out", tmp / "mixed-hept", "--request-id", "heptagon-1-to-2",
+          and f"other request ids: {slide_id}\n" in r.stdout, f"mixed summary:\n{r.stdout}")
+    r = plot(mixed, "--scene", SLIDE, "--out", tmp / "mixed-slide", "--request-id", slide_id,
              "--format", "png")
-    check(r.returncode == 0 and "627 (267 start tree" in r.stdout, f"mixed --request-id: {r.returncode} {r.stdout}")
+    check(r.returncode == 0 and nodes_received(planned) in r.stdout, f"mixed --request-id: {r.returncode} {r.stdout}")
     for name in FIGURES:
-        check_image(tmp / "mixed-hept" / f"{name}.png", "mixed --request-id")
-    r = plot(mixed, "--scene", HEPTAGON, "--out", tmp / "mixed-none", "--request-id", "nope")
-    check_one_error_line(r, r"request id 'nope'.*heptagon-1-to-2", "unknown request id")
+        check_image(tmp / "mixed-slide" / f"{name}.png", "mixed --request-id")
+    r = plot(mixed, "--scene", SLIDE, "--out", tmp / "mixed-none", "--request-id", "nope")
+    check_one_error_line(r, rf"request id 'nope'.*{re.escape(slide_id)}", "unknown request id")
 
 
-def test_dropped_nodes(tmp, hept_log):
+def test_dropped_nodes(tmp, slide_log):
     """Nodes missing from a log (as UDP multicast drops them) are reported against the status's
     counts; their children are still laid out, without an edge."""
-    events = raw_events(hept_log)
+    events = raw_events(slide_log)
     node_events = [i for i, e in enumerate(events) if e[1] == "REGRASP_PLAN_NODE"]
-    dropped = set(node_events[5:15])
+    nodes = [regrasp.plan_node_t.decode(events[i][2]) for i in node_events]
+    parents = {(n.tree, n.parent_id) for n in nodes}
+    first_parent = next((i for i, n in zip(node_events, nodes) if (n.tree, n.node_id) in parents), None)
+    if not check(first_parent is not None, "no node in the log has a child"):
+        return
+    third = len(node_events) // 3
+    dropped = {first_parent, *node_events[third:2 * third]}  # a node with children and a middle third
+    if not check(0 < len(dropped) < len(node_events), f"{len(node_events)} nodes: too few to drop some"):
+        return
+    kept = len(node_events) - len(dropped)
     lossy = tmp / "lossy.lcmlog"
     write_log(lossy, [e for i, e in enumerate(events) if i not in dropped])
-    r = plot(lossy, "--scene", HEPTAGON, "--out", tmp / "lossy", "--format", "png")
+    r = plot(lossy, "--scene", SLIDE, "--out", tmp / "lossy", "--format", "png")
     check(r.returncode == 0, f"lossy log: exit {r.returncode}: {r.stderr.strip()}")
-    check("nodes received: 617" in r.stdout and "10 never arrived" in r.stdout, f"lossy summary:\n{r.stdout}")
+    check(f"nodes received: {kept} " in r.stdout and f" {len(dropped)} never arrived" in r.stdout,
+          f"lossy summary (want {kept} received, {len(dropped)} never arrived):\n{r.stdout}")
     req = regrasp_plot.read_log(lossy).selected()
-    check(len(regrasp_plot.tree_layout(list(req.nodes.values()))) == 617, "lossy layout size")
+    pos = regrasp_plot.tree_layout(list(req.nodes.values()))
+    check(len(pos) == kept, f"lossy layout size {len(pos)}, want {kept}")
+    gone = {(n.tree, n.node_id) for i, n in zip(node_events, nodes) if i in dropped}
+    orphans = [k for k, n in req.nodes.items() if (n.tree, n.parent_id) in gone]
+    check(bool(orphans) and all(k in pos for k in orphans),
+          f"lossy: children of dropped nodes laid out ({len(orphans)} such children; the check needs one)")
 
 
-def test_live(tmp, hept_log):
+def test_live(tmp, slide_log):
     """--live follows a request on an LCM URL (here the file:// provider replays the log),
     redraws the trees every --every nodes and writes every figure on the final status; a replay
     without a final status ends in exit 1 with one error line."""
     out = tmp / "live"
-    r = run([PLOT, "--live", f"file://{hept_log}?speed=0", "--scene", HEPTAGON, "--out", out, "--every", "300",
+    node_events = [e for e in raw_events(slide_log) if e[1] == "REGRASP_PLAN_NODE"]
+    every = max(1, len(node_events) // 3)  # three redraws, or more when the count is not a multiple of 3
+    redraws = [f"  {k * every} nodes: redrew trees" for k in range(1, len(node_events) // every + 1)]
+    check(len(redraws) >= 2, f"live: {len(node_events)} nodes give {len(redraws)} redraws, the check needs 2")
+    r = run([PLOT, "--live", f"file://{slide_log}?speed=0", "--scene", SLIDE, "--out", out, "--every", every,
              "--format", "png", "--timeout", "120"])
     check(r.returncode == 0, f"live: exit {r.returncode}: {r.stderr.strip()}")
-    check(r.stdout.count("redrew trees") == 2 and "wrote 6 files" in r.stdout, f"live output:\n{r.stdout}")
+    check([line for line in r.stdout.splitlines() if "redrew trees" in line] == redraws and
+          f"wrote {len(FIGURES)} files" in r.stdout, f"live output (want {redraws}):\n{r.stdout}")
     for name in FIGURES:
         check_image(out / f"{name}.png", "live")
     cut = tmp / "no-status.lcmlog"
-    write_log(cut, [e for e in raw_events(hept_log) if e[1] == "REGRASP_PLAN_NODE"][:50])
-    r = run([PLOT, "--live", f"file://{cut}?speed=0", "--scene", HEPTAGON, "--out", tmp / "live-cut",
+    write_log(cut, node_events[:max(1, len(node_events) // 2)])
+    r = run([PLOT, "--live", f"file://{cut}?speed=0", "--scene", SLIDE, "--out", tmp / "live-cut",
              "--format", "png", "--timeout", "120"])
     check_one_error_line(r, r"before the final status", "live without a final status")
     check((tmp / "live-cut" / "trees.png").is_file(), "live without a final status drew no trees")
 
 
-def test_errors(tmp, hept_log):
+def test_errors(tmp, slide_log):
     """Bad input: exit 1 and one 'regrasp-plot: error:' line naming the problem."""
     rand = tmp / "random.lcmlog"
     rand.write_bytes(np.random.default_rng(7).bytes(4096))
@@ -287,23 +319,23 @@ def test_errors(tmp, hept_log):
     not_scene = tmp / "other.yaml"
     not_scene.write_text("just: a mapping\n")
     no_object = tmp / "no-object.yaml"
-    no_object.write_text("\n".join(line for line in HEPTAGON.read_text().splitlines()
+    no_object.write_text("\n".join(line for line in SLIDE.read_text().splitlines()
                                    if not line.startswith(("object:", "  regular:"))))
     out = tmp / "err"
     cases = [
-        ([tmp / "missing.lcmlog", "--scene", HEPTAGON, "--out", out], r"missing\.lcmlog: no such file", "missing log"),
-        ([rand, "--scene", HEPTAGON, "--out", out], r"not an LCM log", "random bytes"),
-        ([self_test, "--scene", HEPTAGON, "--out", out], r"no regrasp messages.*LCM_SELF_TEST", "no regrasp messages"),
-        ([hept_log, "--scene", not_yaml, "--out", out], r"bad\.yaml: not YAML", "scene not YAML"),
-        ([hept_log, "--scene", not_scene, "--out", out], r"not a regrasp scene", "YAML not a scene"),
-        ([hept_log, "--scene", no_object, "--out", out], r"missing key 'object'", "scene without an object"),
-        ([hept_log, "--scene", tmp / "none.yaml", "--out", out], r"cannot read scene", "missing scene"),
-        ([hept_log, "--scene", ROOT / "scenes" / "two-link.yaml", "--out", out], r"wrong --scene", "wrong scene"),
-        ([hept_log, "--scene", HEPTAGON, "--out", out, "--format", "gif"], r"--format 'gif'", "bad format"),
-        ([hept_log, "--out", out], r"--scene", "no scene"),
-        (["--scene", HEPTAGON, "--out", out], r"LOG.lcmlog or --live", "no log"),
-        (["--live", "nosuchprovider://x", "--scene", HEPTAGON, "--out", out], r"cannot open LCM", "bad LCM URL"),
-        ([hept_log, "--scene", HEPTAGON, "--out", rand / "sub"], r"cannot create output directory", "bad out dir"),
+        ([tmp / "missing.lcmlog", "--scene", SLIDE, "--out", out], r"missing\.lcmlog: no such file", "missing log"),
+        ([rand, "--scene", SLIDE, "--out", out], r"not an LCM log", "random bytes"),
+        ([self_test, "--scene", SLIDE, "--out", out], r"no regrasp messages.*LCM_SELF_TEST", "no regrasp messages"),
+        ([slide_log, "--scene", not_yaml, "--out", out], r"bad\.yaml: not YAML", "scene not YAML"),
+        ([slide_log, "--scene", not_scene, "--out", out], r"not a regrasp scene", "YAML not a scene"),
+        ([slide_log, "--scene", no_object, "--out", out], r"missing key 'object'", "scene without an object"),
+        ([slide_log, "--scene", tmp / "none.yaml", "--out", out], r"cannot read scene", "missing scene"),
+        ([slide_log, "--scene", ROOT / "scenes" / "two-link.yaml", "--out", out], r"wrong --scene", "wrong scene"),
+        ([slide_log, "--scene", SLIDE, "--out", out, "--format", "gif"], r"--format 'gif'", "bad format"),
+        ([slide_log, "--out", out], r"--scene", "no scene"),
+        (["--scene", SLIDE, "--out", out], r"LOG.lcmlog or --live", "no log"),
+        (["--live", "nosuchprovider://x", "--scene", SLIDE, "--out", out], r"cannot open LCM", "bad LCM URL"),
+        ([slide_log, "--scene", SLIDE, "--out", rand / "sub"], r"cannot create output directory", "bad out dir"),
     ]
     for args, pattern, what in cases:
         check_one_error_line(plot(*args), pattern, what)
@@ -312,10 +344,10 @@ def test_errors(tmp, hept_log):
           f"--help: exit {r.returncode}")
 
 
-def test_plot_plan(tmp, hept_dir):
+def test_plot_plan(tmp, slide_dir):
     """tools/plot_plan.py, which shares tools/plot_common.py, still draws plan.json."""
     out = tmp / "plot_plan.png"
-    r = run([sys.executable, ROOT / "tools" / "plot_plan.py", HEPTAGON, hept_dir / "plan.json", out])
+    r = run([sys.executable, ROOT / "tools" / "plot_plan.py", SLIDE, slide_dir / "plan.json", out])
     check(r.returncode == 0, f"plot_plan.py: exit {r.returncode}: {r.stderr.strip()}")
     check_image(out, "plot_plan.py")
 
@@ -336,24 +368,31 @@ def test_closed_stdout(tmp, square_log):
 def main():
     with tempfile.TemporaryDirectory(prefix="regrasp-plot-test-") as d:
         tmp = pathlib.Path(d)
-        hept_dir, square_dir = tmp / "hept", tmp / "square"
-        r = run([REGRASP, "plan", HEPTAGON, "--out", hept_dir])
-        check(r.returncode == 0, f"regrasp plan heptagon: exit {r.returncode}: {r.stderr.strip()}")
-        r = run([REGRASP, "plan", SQUARE, "--out", square_dir])
+        slide_dir, square_dir = tmp / "hept", tmp / "square"
+        r = run([REGRASP, "plan", SLIDE, "--out", slide_dir, "--json"])
+        check(r.returncode == 0, f"regrasp plan heptagon-slide: exit {r.returncode}: {r.stderr.strip()}")
+        planned = json.loads(r.stdout) if r.returncode == 0 else None
+        r = run([REGRASP, "plan", SQUARE, "--out", square_dir, "--json"])
         check(r.returncode == 3, f"regrasp plan square: exit {r.returncode} (want 3, exhausted): {r.stderr.strip()}")
-        hept_log, square_log = hept_dir / "plan.lcmlog", square_dir / "plan.lcmlog"
-        if check(hept_log.is_file() and square_log.is_file(), "regrasp plan wrote no plan.lcmlog"):
-            scene = regrasp_plot.Scene(HEPTAGON)
-            test_figures(tmp, hept_log)
-            test_series(hept_dir, scene)
+        square_planned = json.loads(r.stdout) if r.returncode == 3 else None
+        slide_log, square_log = slide_dir / "plan.lcmlog", square_dir / "plan.lcmlog"
+        if (check(slide_log.is_file() and square_log.is_file(), "regrasp plan wrote no plan.lcmlog") and
+                check(planned is not None and planned["status"] == "found" and planned["samples"] > 0,
+                      f"heptagon-slide: not a found plan with samples: {planned}") and
+                check(square_planned is not None and square_planned["status"] == "exhausted" and
+                      square_planned["stats"]["nodes_start_tree"] + square_planned["stats"]["nodes_goal_tree"] > 0,
+                      f"square: not an exhausted search with a tree: {square_planned}")):
+            scene = regrasp_plot.Scene(SLIDE)
+            test_figures(tmp, slide_log, planned)
+            test_series(slide_dir, scene)
             test_series_synthetic()
-            test_tree_layout(hept_log)
+            test_tree_layout(slide_log)
             test_trees_only(tmp, square_log)
-            test_request_selection(tmp, hept_log, square_log)
-            test_dropped_nodes(tmp, hept_log)
-            test_live(tmp, hept_log)
-            test_errors(tmp, hept_log)
-            test_plot_plan(tmp, hept_dir)
+            test_request_selection(tmp, slide_log, square_log, planned, square_planned)
+            test_dropped_nodes(tmp, slide_log)
+            test_live(tmp, slide_log)
+            test_errors(tmp, slide_log)
+            test_plot_plan(tmp, slide_dir)
             test_closed_stdout(tmp, square_log)
     return finish("regrasp-plot")
 

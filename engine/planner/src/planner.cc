@@ -257,6 +257,9 @@ std::optional<CfNode> Search::EdgeSearch(const CfNode& node, int f, double sign)
     for (int i = 1; i <= pieces; ++i) {
       HandObjectState t = r.state;
       t.joints_rad[jg] = i == pieces ? closed.angle_rad : from + (closed.angle_rad - from) * i / pieces;
+      // The object does not move while the finger closes in free space; each piece is a
+      // trajectory sample and must hold the object by itself.
+      if (i < pieces && !Describe(t, finder_.Find(t.X_WO, hand_.PolygonPoses(t.joints_rad))).legal) return std::nullopt;
       part.push_back(t);
     }
     s = part.back();
