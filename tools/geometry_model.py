@@ -1,4 +1,4 @@
-"""Pure scene geometry from formats.md §1, re-implemented independently of the engine
+"""Pure scene geometry from docs/formats.md §1, re-implemented independently of the engine
 (numpy only): object outlines, planar transforms, the hand's forward kinematics, point-segment
 distance, outward edge normals and the separating-axis separation of two convex polygons.
 
@@ -27,7 +27,8 @@ def transform(x, y, theta, pts):
 
 
 def hand_polygons_world(hand, joints):
-    """World vertices of every hand polygon (palm first), planar DH as formats.md states it."""
+    """World vertices of every hand polygon (palm first), planar DH as docs/formats.md §1 states
+    it."""
     pose = hand["palm"].get("pose", {})
     px, py, pt = pose.get("x", 0.0), pose.get("y", 0.0), math.radians(pose.get("theta_deg", 0.0))
     out = [transform(px, py, pt, np.array(hand["palm"]["polygon"], dtype=float))]

@@ -7,7 +7,7 @@ the same way.
 
 Geometry comes only from the scene file and a sample's joints and object pose, through
 tools/geometry_model.py, so a picture shows exactly what the plan says. Conventions as in
-formats.md: W frame, scene length unit, radians, forces in units of |g_ext|.
+docs/formats.md: W frame, scene length unit, radians, forces in units of |g_ext|.
 """
 import argparse
 import pathlib

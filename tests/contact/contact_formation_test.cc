@@ -29,7 +29,7 @@ std::string Cf(std::vector<Contact> contacts, int object_size = 7) {
   return ContactFormation::FromContacts(contacts, object_size, kThesisSizes).ToString();
 }
 
-// The formats.md example string: an edge on the palm, a case-two and a case-one contact.
+// The docs/formats.md §2 example string: an edge on the palm, a case-two and a case-one contact.
 TEST(ContactFormationTest, FormatsExampleString) {
   EXPECT_EQ(Cf({VE(0, 1, 2), VE(0, 2, 2), EV(1, 3, 1), VE(2, 5, 2)}),
             "P0:ee(e1) | P1:ev(e3,v1) | P2:ve(v5,e2)");

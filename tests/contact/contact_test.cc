@@ -5,7 +5,7 @@
 namespace regrasp::contact {
 namespace {
 
-// The kind names are the formats.md §2 strings.
+// The kind names are the docs/formats.md §2 strings.
 TEST(ContactTest, KindNamesMatchFormats) {
   EXPECT_EQ(ToString(ContactKind::kVertexEdge), "vertex_edge");
   EXPECT_EQ(ToString(ContactKind::kEdgeVertex), "edge_vertex");

@@ -129,7 +129,7 @@ class PlanFileDirTest : public ::testing::Test {
   fs::path root_;
 };
 
-// plan.json has formats.md §3's keys in order, its values, wrapped angles and exact doubles.
+// plan.json has docs/formats.md §3's keys in order, its values, wrapped angles and exact doubles.
 TEST(PlanFileTest, JsonLayoutAndValues) {
   const std::string text = PlanJson(HandMadePlan());
   EXPECT_EQ(text.back(), '\n');

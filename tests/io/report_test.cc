@@ -30,7 +30,7 @@ planner::InspectReport HandMadeReport() {
   return r;
 }
 
-// The JSON has formats.md §2's layout and values, angles wrapped to (-pi, pi] and doubles that
+// The JSON has docs/formats.md §2's layout and values, angles wrapped to (-pi, pi] and doubles that
 // parse back to the same bits.
 TEST(ReportTest, InspectJsonLayoutAndValues) {
   const auto j = nlohmann::json::parse(InspectJson(HandMadeReport()));

@@ -1,4 +1,4 @@
-// Tests for regrasp/io/scene_file.h: the scene file contract of formats.md §1.
+// Tests for regrasp/io/scene_file.h: the scene file contract of docs/formats.md §1.
 //
 // Error tests parse a mutated copy of kThesisScene (line numbers below are that text's) and
 // check the exact "<file>:<line>:<column>: <key.path>: " prefix, then the rest by pattern.

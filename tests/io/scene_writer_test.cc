@@ -172,7 +172,7 @@ TEST(SceneWriterTest, ShippedScenesRoundTrip) {
   }
 }
 
-// The thesis scene written out is exactly this text (hand-written from formats.md §1): the
+// The thesis scene written out is exactly this text (hand-written from docs/formats.md §1): the
 // layout, the key order and the short degree texts (20, not 20.000000000000004).
 TEST(SceneWriterTest, ThesisSceneText) {
   planner::Scene scene;

@@ -61,7 +61,7 @@ INSTANTIATE_TEST_SUITE_P(Backends, GraspConditionTest,
                          ::testing::Values(LpBackend::kClp, LpBackend::kEnumeration),
                          [](const auto& info) { return std::string(ToString(info.param)); });
 
-// The condition names are the formats.md strings.
+// The condition names are the docs/formats.md §2 strings.
 TEST(GraspConditionNames, MatchFormats) {
   EXPECT_EQ(ToString(GraspCondition::kFormClosure), "form_closure");
   EXPECT_EQ(ToString(GraspCondition::kForceClosure), "force_closure");

@@ -5,7 +5,7 @@
 namespace regrasp::planner {
 namespace {
 
-// Status names are the formats.md §3 strings; a default plan has nothing to show.
+// Status names are the docs/formats.md §3 strings; a default plan has nothing to show.
 TEST(PlanTest, StatusNamesAndDefaults) {
   EXPECT_EQ(ToString(PlanStatus::kFound), "found");
   EXPECT_EQ(ToString(PlanStatus::kExhausted), "exhausted");

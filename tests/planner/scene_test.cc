@@ -6,7 +6,7 @@ namespace regrasp::planner {
 namespace {
 
 // PlannerOptions defaults are the thesis program's constants (SPOKES 12, 1.5 deg increment,
-// LDIFF 0.005 deg, EPSILON 0.05) and formats.md's budget defaults.
+// LDIFF 0.005 deg, EPSILON 0.05) and docs/formats.md §1's budget defaults.
 TEST(SceneTest, PlannerDefaultsAreThesisConstants) {
   const PlannerOptions o;
   EXPECT_EQ(o.spokes, 12);

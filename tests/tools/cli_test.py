@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
 """End-to-end checks of `regrasp inspect` on every shipped scene, against an independent
-Python re-implementation of the scene geometry (kinematics from formats.md §1, not the engine's):
+Python re-implementation of the scene geometry (kinematics from docs/formats.md §1, not the
+engine's):
 
 * every contact's two features are within contact_epsilon, its point is the contacting vertex,
-  its normal is the unit inward normal (formats.md §2);
+  its normal is the unit inward normal (docs/formats.md §2);
 * nothing penetrates (separating-axis test) deeper than 1e-9, fingers touch, joint limits hold;
 * the palm carries the chosen resting edge;
 * the output is byte-for-byte the same on a second run;
@@ -77,7 +78,7 @@ def check_grasp(scene, which, g, failures, fingers_touch=True):
         if min(separation(obj, hand[i]) for i in links) > TOUCH_TOL:
             failures.append(f"{tag}: finger {finger['name']} does not touch the object")
         first += len(finger["links"])
-    # Forces balance g_ext (formats.md §2): sum f n + g = 0 and zero moment about the centre.
+    # Forces balance g_ext (docs/formats.md §2): sum f n + g = 0 and zero moment about the centre.
     if g["grasp"] not in ("form_closure", "force_closure", "unstable"):
         failures.append(f"{tag}: grasp {g['grasp']!r}")
     gx, gy = scene.get("gravity", [0.0, -1.0])
@@ -153,7 +154,8 @@ def main():
         failures.append(f"step (squeeze): exit {squeezed.returncode}, {rep.get('outcome')}")
 
     # regrasp plan: a plan whose start and goal are the same grasp is found at once and passes the
-    # independent check of formats.md §3; a tiny node budget ends with exit 3 and status budget.
+    # independent check of docs/formats.md §3; a tiny node budget ends with exit 3 and status
+    # budget.
     from plan_check import check_plan
     with tempfile.TemporaryDirectory() as tmp:
         same = pathlib.Path(tmp) / "same.yaml"

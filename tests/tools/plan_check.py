@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""An independent check of a `regrasp.plan/1` document against formats.md §3's trajectory rules.
+"""An independent check of a `regrasp.plan/1` document against docs/formats.md §3's trajectory
+rules.
 
 Everything is recomputed from the scene file with tests/tools/geometry_model.py and numpy; the
 engine's numbers are only the data under test:
@@ -71,7 +72,7 @@ def wrap(angle):
 
 
 def options(scene):
-    """(contact_epsilon, step_rad, joint_speed_rad_s) with formats.md §1's defaults."""
+    """(contact_epsilon, step_rad, joint_speed_rad_s) with docs/formats.md §1's defaults."""
     p = scene.get("planner") or {}
     return (float(p.get("contact_epsilon", 0.05)), math.radians(p.get("step_deg", 1.5)),
             math.radians(p.get("joint_speed_deg_s", 10.0)))
@@ -100,7 +101,7 @@ def same_grasp(sample, grasp):
 
 
 def check_sample(scene, tag, s, failures):
-    """formats.md §3's rules for one sample (everything but its neighbours)."""
+    """docs/formats.md §3's rules for one sample (everything but its neighbours)."""
     eps, _, _ = options(scene)
     limits = joint_limits(scene)
     joints = s["joints_rad"]
@@ -180,9 +181,9 @@ def check_sample(scene, tag, s, failures):
 
 
 def check_plan(scene, plan, inspect, replay=True):
-    """Failures of `plan` (parsed plan.json) against formats.md §3 for `scene` (parsed YAML) whose
-    start and goal grasps are `inspect` (parsed `regrasp inspect --json`), and, for a found plan
-    when `replay` is true, of its independent replay (plan_replay.replay_plan). Empty: ok."""
+    """Failures of `plan` (parsed plan.json) against docs/formats.md §3 for `scene` (parsed YAML)
+    whose start and goal grasps are `inspect` (parsed `regrasp inspect --json`), and, for a found
+    plan when `replay` is true, of its independent replay (plan_replay.replay_plan). Empty: ok."""
     failures = []
     add = failures.append
     if plan.get("format") != "regrasp.plan/1":

@@ -4,9 +4,9 @@
 * every shipped scene ends cleanly (exit 0 found, 3 exhausted/budget, agreeing with plan.json's
   status) and its plan.json, apart from wall_time_s, matches the golden hash in
   tests/testdata/golden/plans.sha256 (the searches end on their own, before any time limit, so the
-  bytes are the same on every machine); every plan passes the independent re-check of formats.md
-  §3 (plan_check.py), which for a found plan includes its independent forward replay
-  (plan_replay.py);
+  bytes are the same on every machine); every plan passes the independent re-check of
+  docs/formats.md §3 (plan_check.py), which for a found plan includes its independent forward
+  replay (plan_replay.py);
 * scenes/heptagon.yaml (the thesis' seven-sided object from edge 1 to edge 2) ends `exhausted`,
   the honest answer: its 1 -> 2 roll must carry the object across the balance angle (its centre
   of gravity over the vertex it turns about), and no move the planner has crosses that angle with
@@ -91,8 +91,8 @@ def check_lcm_log(path, plan, build_dir):
 
 def reversed_plan(scene, plan):
     """(scene, plan) from the goal grasp to the start grasp: the samples in reverse order with t
-    rebuilt from the joint motion (formats.md §3: max |dq| / joint_speed), the path reversed with
-    its trees' roles swapped."""
+    rebuilt from the joint motion (docs/formats.md §3: max |dq| / joint_speed), the path reversed
+    with its trees' roles swapped."""
     rev_scene = dict(scene, start=scene["goal"], goal=scene["start"])
     samples = list(reversed(plan["trajectory"]))
     speed = math.radians(scene.get("planner", {}).get("joint_speed_deg_s", 10.0))

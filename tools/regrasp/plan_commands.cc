@@ -1,5 +1,5 @@
 // regrasp inspect | step | plan | replay | serve | request: the single-scene commands
-// (formats.md §2-4).
+// (docs/formats.md §2-6).
 #include "commands.h"
 
 #include <cstdio>

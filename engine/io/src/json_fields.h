@@ -1,4 +1,4 @@
-// JSON pieces shared by the io writers (report.cc, plan_file.cc): the formats.md §2 CONTACT
+// JSON pieces shared by the io writers (report.cc, plan_file.cc): the docs/formats.md §2 CONTACT
 // object and the object pose. Private to the io layer.
 #pragma once
 
@@ -10,7 +10,7 @@
 
 namespace regrasp::io::internal {
 
-/// formats.md §2 CONTACT, with its force (units of |g_ext|).
+/// docs/formats.md §2 CONTACT, with its force (units of |g_ext|).
 inline nlohmann::ordered_json ContactJson(const contact::Contact& c, double force) {
   nlohmann::ordered_json j;
   j["hand_polygon"] = c.hand_polygon;

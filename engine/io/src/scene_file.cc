@@ -1,4 +1,4 @@
-// Scene file reader (formats.md §1). The YAML rules (numbers, keys, marks, one document, the
+// Scene file reader (docs/formats.md §1). The YAML rules (numbers, keys, marks, one document, the
 // format line, the "<file>:<line>:<column>: <key.path>: <what is wrong>" messages) are
 // yaml_reader's; this file knows the scene schema and checks polygons, joints and grasps.
 #include "regrasp/io/scene_file.h"

@@ -1,5 +1,5 @@
 // A strict reader for the project's hand-written YAML files (scene, experiment and study files),
-// private to the io layer. It holds the rules of formats.md §1: yaml-cpp builds the node tree,
+// private to the io layer. It holds the rules of docs/formats.md §1: yaml-cpp builds the node tree,
 // and everything else is done here by hand, because yaml-cpp 0.7 accepts duplicate keys,
 // converts numbers loosely and reports problems without a key path. Each file's reader
 // (scene_file.cc, experiment_file.cc) knows only its schema and its domains.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <optional>
 #include <set>
 #include <utility>
@@ -101,6 +102,11 @@ class Search {
                scene_.planner.time_limit_s;
   }
   Plan Finish(Plan plan, const CfTree& start, const CfTree& goal) const;
+  /// Whether driving the fingers from `child` back through its segment to `parent` reproduces
+  /// the segment (replayed at the increments it was grown with).
+  bool ReversalReplays(const CfNode& parent, const CfNode& child);
+  /// `budget` (or "cancelled"): the time limit ran out or the search was cancelled.
+  Plan OutOfTimeBudget(Plan plan, const CfTree& start, const CfTree& goal) const;
   CfTree::Tolerance Tolerance() const {
     // Two entries of one CF are the same node when every joint is within two steps and the
     // object within that rotation and a tenth of its size.
@@ -120,6 +126,13 @@ class Search {
   std::set<std::pair<int, int>> tried_;  // (start node, goal node) pairs already tried
   int failed_connections_ = 0;
   int failed_replays_ = 0;
+  int irreversible_moves_ = 0;
+  // The replay of the start tree's path to a node (by node id) and how many states it covers.
+  struct PrefixReplay {
+    ReplayResult result;
+    std::size_t samples = 0;
+  };
+  std::map<int, PrefixReplay> prefix_replays_;
   std::string last_replay_failure_;
 };
 
@@ -340,7 +353,7 @@ std::vector<TrajectorySample> Search::Sample(const std::vector<HandObjectState>&
   return out;
 }
 
-// The self-check (formats.md §3): a failure is a bug in the planner, never a written plan.
+// The self-check (docs/formats.md §3): a failure is a bug in the planner, never a written plan.
 void Search::Verify(const std::vector<TrajectorySample>& trajectory, const HandObjectState& first,
                     const HandObjectState& last) const {
   const double eps = finder_.options().epsilon;
@@ -405,6 +418,7 @@ Plan Search::Run() {
     for (const CfNode& a : trees[0].nodes()) {
      for (int b_id : trees[1].Find(a.cf, a.grasp)) {
       if (tried_.count({a.id, b_id})) continue;
+      if (OutOfTime()) return OutOfTimeBudget(plan, trees[0], trees[1]);
       tried_.insert({a.id, b_id});
       const CfNode& b = trees[1].node(b_id);
       const auto line = Connect(a, b);
@@ -415,8 +429,24 @@ Plan Search::Run() {
       const std::vector<HandObjectState> states = Stitch(trees[0], a.id, *line, trees[1], b.id);
       // Forward validity: the goal tree's segments were grown backward in time; the stitched
       // motion must be what the mechanics do when the fingers are driven forward along it.
-      const ReplayResult replay = ReplayStates(hand_, finder_, scene_.g_ext_W, states);
-      steps_ += replay.steps;
+      // The start tree's part, root to a, is replayed once per node a; the rest continues from
+      // where that replay got to (the same replay as the whole, done once).
+      auto prefix = prefix_replays_.find(a.id);
+      if (prefix == prefix_replays_.end()) {
+        std::vector<HandObjectState> down = {trees[0].node(0).state};
+        for (int id : trees[0].PathFromRoot(a.id))
+          if (id != 0) down.insert(down.end(), trees[0].node(id).segment.begin(), trees[0].node(id).segment.end());
+        ReplayResult r = ReplayStates(hand_, finder_, scene_.g_ext_W, down);
+        steps_ += r.steps;
+        prefix = prefix_replays_.emplace(a.id, PrefixReplay{std::move(r), down.size()}).first;
+      }
+      ReplayResult replay = prefix->second.result;
+      if (replay.status == ReplayStatus::kReplays) {
+        std::vector<HandObjectState> rest = {replay.final_state};
+        rest.insert(rest.end(), states.begin() + static_cast<std::ptrdiff_t>(prefix->second.samples), states.end());
+        replay = ReplayStates(hand_, finder_, scene_.g_ext_W, rest);
+        steps_ += replay.steps;
+      }
       if (replay.status != ReplayStatus::kReplays) {
         ++failed_replays_;
         last_replay_failure_ = replay.message;
@@ -447,6 +477,8 @@ Plan Search::Run() {
       if (failed_replays_ > 0)
         plan.message += "; " + std::to_string(failed_replays_) + " stitched plans did not replay forward (last: " +
                         last_replay_failure_ + ")";
+      if (irreversible_moves_ > 0)
+        plan.message += "; " + std::to_string(irreversible_moves_) + " goal-tree moves do not replay reversed";
       return Finish(plan, trees[0], trees[1]);
     }
     // Grow one row of each tree.
@@ -456,6 +488,13 @@ Plan Search::Run() {
       for (int id : trees[t].Row(row)) {
         const CfNode parent = trees[t].node(id);
         for (CfNode& child : Expand(parent)) {
+          // The goal tree grows backward in time: a plan plays its moves reversed. A move whose
+          // reversal the mechanics do not follow (a push reversed is a retreat nothing follows on
+          // a frictionless palm) cannot be on any plan; it is not added.
+          if (t == 1 && !ReversalReplays(parent, child)) {
+            ++irreversible_moves_;
+            continue;
+          }
           const int added_id = trees[t].Add(std::move(child));
           if (added_id >= 0) {
             added = true;
@@ -468,16 +507,30 @@ Plan Search::Run() {
             return Finish(plan, trees[0], trees[1]);
           }
         }
-        if (OutOfTime()) {
-          plan.status = PlanStatus::kBudget;
-          plan.message = Cancelled() ? "cancelled"
-                                     : "budget: time_limit_s " + std::to_string(scene_.planner.time_limit_s) + " ran out";
-          return Finish(plan, trees[0], trees[1]);
-        }
+        if (OutOfTime()) return OutOfTimeBudget(plan, trees[0], trees[1]);
       }
       growing[t] = added;
     }
   }
+}
+
+bool Search::ReversalReplays(const CfNode& parent, const CfNode& child) {
+  REGRASP_DEMAND(!child.segment.empty());
+  std::vector<HandObjectState> back = {child.state};
+  for (int i = static_cast<int>(child.segment.size()) - 2; i >= 0; --i) back.push_back(child.segment[static_cast<std::size_t>(i)]);
+  back.push_back(parent.state);
+  ReplayOptions options;
+  options.subdivisions = 1;
+  const ReplayResult r = ReplayStates(hand_, finder_, scene_.g_ext_W, back, options);
+  steps_ += r.steps;
+  return r.status == ReplayStatus::kReplays;
+}
+
+Plan Search::OutOfTimeBudget(Plan plan, const CfTree& start, const CfTree& goal) const {
+  plan.status = PlanStatus::kBudget;
+  plan.message = Cancelled() ? "cancelled"
+                             : "budget: time_limit_s " + std::to_string(scene_.planner.time_limit_s) + " ran out";
+  return Finish(plan, start, goal);
 }
 
 Plan Search::Finish(Plan plan, const CfTree& start, const CfTree& goal) const {

@@ -56,6 +56,7 @@ ReplayResult ReplayStates(const geometry::Hand& hand, const contact::ContactFind
   const double radius = std::max(1.0, finder.object().BoundingRadius());
   const double angle_tol = position_tol / radius;
   mechanics::HandObjectState at = states.front();
+  result.final_state = at;
   for (std::size_t i = 1; i < states.size(); ++i) {
     const mechanics::HandObjectState& want = states[i];
     double span = 0.0;
@@ -121,6 +122,7 @@ ReplayResult ReplayStates(const geometry::Hand& hand, const contact::ContactFind
       return result;
     }
     at = got;
+    result.final_state = at;
   }
   return result;
 }

@@ -17,7 +17,7 @@ enum class ContactKind {
   kEdgeVertex,
 };
 
-/// "vertex_edge" or "edge_vertex" (formats.md §2).
+/// "vertex_edge" or "edge_vertex" (docs/formats.md §2).
 std::string_view ToString(ContactKind kind);
 
 struct Contact {

@@ -5,7 +5,7 @@
 //              involve object edge I and one hand edge K (ve of both ends of edge I on K, ev of
 //              both ends of K on edge I, or one of each).
 // Two configurations with the same set of elemental contacts are in the same CF. The readable
-// string (formats.md §2) lists hand polygons in order, e.g.
+// string (docs/formats.md §2) lists hand polygons in order, e.g.
 //   "P0:ee(e1) | P1:ev(e3,v1) | P2:ve(v5,e2)"
 // with a polygon's elements sorted (ee, ev, ve; then indices) and joined by ",". Equal CFs give
 // equal strings and equal strings mean equal CFs. A CF without contacts prints "none".

@@ -1,5 +1,5 @@
 // The hand: a palm and any number of fingers, each a chain of links (thesis §2.2-2.3, planar
-// Denavit-Hartenberg). Definition structs below double as the scene schema (formats.md §1);
+// Denavit-Hartenberg). Definition structs below double as the scene schema (docs/formats.md §1);
 // their angles are radians, the scene file's degrees are converted where the file is read.
 //
 // Hand polygon numbering (thesis): palm = 0, finger 0's links = 1..n0, finger 1's links =

@@ -1,4 +1,4 @@
-// Output of `regrasp plan` (formats.md §3): the `regrasp.plan/1` document (plan.json), the
+// Output of `regrasp plan` (docs/formats.md §3): the `regrasp.plan/1` document (plan.json), the
 // per-sample trajectory table (trajectory.csv) and the `--json` summary printed on stdout; and
 // the reader of plan.json (`regrasp replay`).
 //
@@ -26,7 +26,7 @@ namespace regrasp::io {
 ///    "path": [{"tree", "node", "cf", "grasp"}, ...],
 ///    "trajectory": [{"t", "joints_rad", "object": {"x", "y", "theta_rad"}, "grasp",
 ///                    "contacts": [CONTACT, ...]}, ...]}
-/// with CONTACT as in `regrasp inspect` (formats.md §2, including "force"). `t` is seconds.
+/// with CONTACT as in `regrasp inspect` (docs/formats.md §2, including "force"). `t` is seconds.
 std::string PlanJson(const planner::Plan& plan);
 
 /// The `regrasp plan --json` summary, pretty-printed with 2 spaces, ending in a newline:

@@ -1,4 +1,4 @@
-// Output of `regrasp inspect` (formats.md §2): the `regrasp.inspect/1` JSON object and the
+// Output of `regrasp inspect` (docs/formats.md §2): the `regrasp.inspect/1` JSON object and the
 // human-readable text; likewise for `regrasp step` and `regrasp replay`. JSON angles are radians
 // (keys end in _rad) unless a key says _deg; numbers print with enough digits to round-trip a
 // double, so the same report gives the same bytes.
@@ -20,7 +20,7 @@ std::string InspectText(const planner::InspectReport& report);
 
 /// `regrasp step --json`: {"format": "regrasp.step/1", "scene", "from", "target_joints_rad",
 /// "outcome", "message", "steps", "solves": {"newton", "ipopt"}, "max_residual", "final": GRASP}
-/// where GRASP is an inspect grasp object (formats.md §2).
+/// where GRASP is an inspect grasp object (docs/formats.md §2).
 std::string StepJson(const planner::StepReport& report);
 std::string StepText(const planner::StepReport& report);
 

@@ -1,4 +1,4 @@
-// Reading scene files (formats.md §1, `format: regrasp.scene/1`) into planner::Scene.
+// Reading scene files (docs/formats.md §1, `format: regrasp.scene/1`) into planner::Scene.
 //
 // Every problem is reported as InputError with one line:
 //   "<file>:<line>:<column>: <key.path>: <what is wrong>"

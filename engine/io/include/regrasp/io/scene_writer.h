@@ -1,9 +1,9 @@
-// Writing planner::Scene back as a scene file (formats.md §1, `format: regrasp.scene/1`): the
+// Writing planner::Scene back as a scene file (docs/formats.md §1, `format: regrasp.scene/1`): the
 // inverse of io/scene_file.h, used by `regrasp gen-scenes` and `regrasp atlas`.
 //
 // The document is complete: every hand, object, grasp and planner value is written explicitly,
 // nothing is left to the reader's defaults, so a scene file stays the same problem when the
-// defaults change. Layout (keys in the order of formats.md §1, two-space indentation, polygons
+// defaults change. Layout (keys in the order of docs/formats.md §1, two-space indentation, polygons
 // as flow lists on one line):
 //
 //   format: regrasp.scene/1

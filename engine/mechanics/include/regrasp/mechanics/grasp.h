@@ -11,7 +11,7 @@
 
 namespace regrasp::mechanics {
 
-/// A grasp as the scene names it (formats.md §1 `start`/`goal`).
+/// A grasp as the scene names it (docs/formats.md §1 `start`/`goal`).
 struct GraspDef {
   /// Object edge that lies on the palm's top face (0-based).
   int palm_edge = 0;

@@ -1,4 +1,4 @@
-// Grasp condition of a configuration (formats.md §2, thesis §3.6).
+// Grasp condition of a configuration (docs/formats.md §2, thesis §3.6).
 //   form_closure   the contact wrenches positively span the planar wrench space R^3: the
 //                  normals alone immobilise the object to first order, whatever g_ext;
 //   force_closure  not form closure, but the contacts constrain all three degrees of freedom

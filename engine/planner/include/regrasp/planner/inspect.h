@@ -1,5 +1,5 @@
 // `regrasp inspect`: the start and goal grasps of a scene with their contacts, contact formation
-// and grasp condition (formats.md §2).
+// and grasp condition (docs/formats.md §2).
 #pragma once
 
 #include <string>

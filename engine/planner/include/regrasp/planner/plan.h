@@ -1,4 +1,4 @@
-// A plan (formats.md §3): the path of CF nodes from the start grasp to the goal grasp and the
+// A plan (docs/formats.md §3): the path of CF nodes from the start grasp to the goal grasp and the
 // trajectory a finger controller is fed — every sample a quasi-static equilibrium the mechanics
 // actually solved, with its contacts and balancing forces.
 #pragma once

@@ -16,12 +16,16 @@
 // Connecting (§4.5): after each row, for each CF in both trees, the straight joint-space line
 // between the two entry configurations is followed quasi-statically; it connects if it stays in
 // that CF and ends at the other tree's configuration. The plan is start root -> shared CF
-// (start tree) -> shared CF (goal tree) -> goal root, the goal side reversed (quasi-static
-// frictionless motion is reversible).
+// (start tree) -> shared CF (goal tree) -> goal root, the goal side played in reverse.
+// Forward validity (docs/physics.md): frictionless quasi-static motion is NOT reversible in
+// general — a push reversed is a retreat that nothing follows on a horizontal palm. So a goal-tree
+// move enters the tree only when its reversal replays (planner/replay.h, at the increments it was
+// grown with), and a connection is accepted only when the whole stitched plan replays forward
+// in ten times finer increments; otherwise the next connection is tried.
 // Ends: `found`; `exhausted` when neither tree can add a node; `budget` when max_nodes (per
 // tree) or time_limit_s runs out. Before a found plan is returned every trajectory sample is
-// re-verified (penetration, contacts, at least three, equilibrium, joint limits, continuity);
-// a failure there is a bug and throws InternalError.
+// re-verified (penetration, contacts, at least three, force only on touching contacts,
+// equilibrium, joint limits, continuity); a failure there is a bug and throws InternalError.
 #pragma once
 
 #include <atomic>

@@ -62,6 +62,9 @@ struct ReplayResult {
   double max_angle_error_rad = 0.0;
   /// Quasi-static increments solved.
   long long steps = 0;
+  /// The replayed configuration at the last sample reproduced (the first state when none was).
+  /// Replaying states[k..] from it continues this replay exactly.
+  mechanics::HandObjectState final_state;
 };
 
 /// Replays `states` (the first is the starting configuration). `g_ext_W` as in the scene.

@@ -1,4 +1,4 @@
-// The problem a scene file describes (formats.md §1). Definition structs with the thesis'
+// The problem a scene file describes (docs/formats.md §1). Definition structs with the thesis'
 // defaults; io/scene_file.h reads them from YAML (degrees there, radians here).
 #pragma once
 
