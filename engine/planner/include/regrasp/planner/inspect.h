@@ -51,7 +51,7 @@ struct StepReport {
   std::string from;
   std::vector<double> target_joints_rad;
   /// mechanics::MotionOutcome as a string: "reached", "lost_stability", "inadmissible",
-  /// "pose_failed".
+  /// "pose_failed", "joint_limit", "discontinuous".
   std::string outcome;
   std::string message;
   int steps = 0;

@@ -50,7 +50,8 @@ struct PathNode {
 struct PlanStats {
   int nodes_start_tree = 0;
   int nodes_goal_tree = 0;
-  /// CF changes along the path (path length - 1 when found).
+  /// CF changes along the path when found: path length - 2 (the shared CF is listed once per
+  /// tree).
   int cf_transitions = 0;
   /// Quasi-static increments solved while searching.
   long long steps = 0;
