@@ -203,6 +203,7 @@ MotionResult MoveFingers(const geometry::Hand& hand, const contact::ContactFinde
     for (int k = 0; k < n; ++k) q_next[k] = start.joints_rad[k] + t * (target[k] - start.joints_rad[k]);
     StepOptions step_options;
     step_options.lp_backend = options.lp_backend;
+    step_options.allow_ipopt = options.allow_ipopt;
     step_options.contacts_at_from = step > 1 ? &contacts : nullptr;
     StepResult r = SubdividedStep(hand, finder, g_ext_W, result.state, q_next, step_options, kMaxSubdivisions, &result);
     if (r.outcome != MotionOutcome::kReached) {

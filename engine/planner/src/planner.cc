@@ -90,6 +90,13 @@ class Search {
     o.contacts_at_from = contacts;
     return o;
   }
+  /// The planner replays as it plans: its LP backend, Newton only.
+  ReplayOptions ReplayOptions_() const {
+    ReplayOptions o;
+    o.lp_backend = options_.lp_backend;
+    o.allow_ipopt = options_.ipopt_last_resort;
+    return o;
+  }
   std::optional<CfNode> Spoke(const CfNode& node, int k);
   std::optional<CfNode> EdgeSearch(const CfNode& node, int finger, double sign);
   std::vector<CfNode> Expand(const CfNode& node);
@@ -436,7 +443,7 @@ Plan Search::Run() {
         std::vector<HandObjectState> down = {trees[0].node(0).state};
         for (int id : trees[0].PathFromRoot(a.id))
           if (id != 0) down.insert(down.end(), trees[0].node(id).segment.begin(), trees[0].node(id).segment.end());
-        ReplayResult r = ReplayStates(hand_, finder_, scene_.g_ext_W, down);
+        ReplayResult r = ReplayStates(hand_, finder_, scene_.g_ext_W, down, ReplayOptions_());
         steps_ += r.steps;
         prefix = prefix_replays_.emplace(a.id, PrefixReplay{std::move(r), down.size()}).first;
       }
@@ -444,7 +451,7 @@ Plan Search::Run() {
       if (replay.status == ReplayStatus::kReplays) {
         std::vector<HandObjectState> rest = {replay.final_state};
         rest.insert(rest.end(), states.begin() + static_cast<std::ptrdiff_t>(prefix->second.samples), states.end());
-        replay = ReplayStates(hand_, finder_, scene_.g_ext_W, rest);
+        replay = ReplayStates(hand_, finder_, scene_.g_ext_W, rest, ReplayOptions_());
         steps_ += replay.steps;
       }
       if (replay.status != ReplayStatus::kReplays) {
@@ -519,7 +526,7 @@ bool Search::ReversalReplays(const CfNode& parent, const CfNode& child) {
   std::vector<HandObjectState> back = {child.state};
   for (int i = static_cast<int>(child.segment.size()) - 2; i >= 0; --i) back.push_back(child.segment[static_cast<std::size_t>(i)]);
   back.push_back(parent.state);
-  ReplayOptions options;
+  ReplayOptions options = ReplayOptions_();
   options.subdivisions = 1;
   const ReplayResult r = ReplayStates(hand_, finder_, scene_.g_ext_W, back, options);
   steps_ += r.steps;

@@ -63,6 +63,8 @@ ReplayResult ReplayStates(const geometry::Hand& hand, const contact::ContactFind
     for (std::size_t k = 0; k < want.joints_rad.size(); ++k)
       span = std::max(span, std::abs(want.joints_rad[k] - at.joints_rad[k]));
     mechanics::MotionOptions motion_options;
+    motion_options.lp_backend = options.lp_backend;
+    motion_options.allow_ipopt = options.allow_ipopt;
     // Slightly above span / subdivisions so that rounding cannot add an increment.
     motion_options.max_increment_rad = span > 0.0 ? span / options.subdivisions * (1.0 + 1e-12) : 1.0;
     const mechanics::MotionResult moved =

@@ -36,6 +36,8 @@ struct MotionOptions {
   /// Largest joint increment per step (any joint), radians.
   double max_increment_rad = geometry::DegToRad(0.1);
   LpBackend lp_backend = LpBackend::kClp;
+  /// Whether the pose solve may fall back to Ipopt when Newton fails (pose_solve.h).
+  bool allow_ipopt = true;
   /// Upper bound on the number of increments (a bug guard; the motion needs
   /// max |target - start| / max_increment_rad of them).
   int max_steps = 1000000;

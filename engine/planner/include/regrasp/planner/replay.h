@@ -26,6 +26,7 @@
 #include "regrasp/contact/contact_finder.h"
 #include "regrasp/geometry/hand.h"
 #include "regrasp/mechanics/grasp.h"
+#include "regrasp/mechanics/lp.h"
 #include "regrasp/planner/plan.h"
 #include "regrasp/planner/scene.h"
 
@@ -36,6 +37,10 @@ struct ReplayOptions {
   int subdivisions = 10;
   /// Allowed object position error (scene length unit); <= 0: the scene's contact epsilon.
   double position_tol = 0.0;
+  /// The increments' LP backend and whether a pose Newton cannot solve goes to Ipopt (the
+  /// planner replays as it plans: kAuto, Newton only; `regrasp replay` allows Ipopt).
+  mechanics::LpBackend lp_backend = mechanics::LpBackend::kAuto;
+  bool allow_ipopt = true;
 };
 
 enum class ReplayStatus {
