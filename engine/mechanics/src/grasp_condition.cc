@@ -1,5 +1,6 @@
 #include "regrasp/mechanics/grasp_condition.h"
 
+#include <Eigen/LU>
 #include <Eigen/SVD>
 #include <cmath>
 
@@ -72,6 +73,16 @@ GraspClassification ClassifyGrasp(const Eigen::Matrix3Xd& W, const geometry::Vec
       // Robustness in the moment: a balance that only exists on the boundary (gravity exactly
       // through a pivot, the fingers idle) tips over under the smallest torque. Both signs of a
       // torque of kTorqueMargin |g| R must be balanced too.
+      if (out.condition == GraspCondition::kForceClosure && n == 3) {
+        // Three contacts of full rank: the balance is unique, c = Ws^-1 (-g), and the tipped
+        // ones are c +- m Ws^-1 e_theta: both non-negative iff c_i >= m |(Ws^-1 e_theta)_i|.
+        const Eigen::Matrix3d W3 = Ws;
+        const Eigen::Vector3d c = W3.fullPivLu().solve(-ExternalWrench(g_ext_W));
+        const Eigen::Vector3d t = W3.fullPivLu().solve(Eigen::Vector3d(0.0, 0.0, kTorqueMargin * g_norm));
+        for (int i = 0; i < 3; ++i)
+          if (c(i) < std::abs(t(i))) out.condition = GraspCondition::kUnstable;
+        return out;
+      }
       for (double sign : {1.0, -1.0}) {
         if (out.condition != GraspCondition::kForceClosure) break;
         Eigen::Vector3d b = -ExternalWrench(g_ext_W);
