@@ -53,6 +53,24 @@ TEST(ReplayTest, ShiftedPoseDiverges) {
   EXPECT_NE(r.message.find("sample 2"), std::string::npos) << r.message;
 }
 
+// The pose tolerance is kReplayTolerance x R (R = 22 here: 2.2e-3). A plan pose off by twice it
+// diverges on the pose; off by half of it the pose passes — and the plan is then refused for what
+// the shift does to it: the shifted object no longer touches its fingers, so the plan's own grasp
+// is not the replayed one.
+TEST(ReplayTest, PositionToleranceIsRelativeToTheObject) {
+  Fixture f;
+  const double tol = kReplayTolerance * f.finder.object().BoundingRadius();
+  for (const double shift : {0.5 * tol, 2.0 * tol}) {
+    mechanics::HandObjectState moved = f.start;
+    moved.X_WO = geometry::Pose2(moved.X_WO.translation() + geometry::Vec2{shift, 0.0}, moved.X_WO.angle_rad());
+    const ReplayResult r = ReplayStates(f.hand, f.finder, f.scene.g_ext_W, {f.start, moved});
+    EXPECT_EQ(r.status, ReplayStatus::kDiverges) << r.message;
+    EXPECT_NEAR(r.max_position_error, shift, 1e-9);
+    const bool on_pose = r.message.find("the object reaches") != std::string::npos;
+    EXPECT_EQ(on_pose, shift > tol) << "shift " << shift << ": " << r.message;
+  }
+}
+
 // A push is not reversible on a frictionless horizontal palm: the left finger pushes the object
 // to the right (the right finger opening ahead of it); reversed — the left finger retreating —
 // nothing pulls the object back, so the reversed two-sample plan, which says the object

@@ -52,8 +52,8 @@ ReplayResult ReplayStates(const geometry::Hand& hand, const contact::ContactFind
   ReplayResult result;
   if (states.empty()) return result;
   const double eps = finder.options().epsilon;
-  const double position_tol = options.position_tol > 0.0 ? options.position_tol : eps;
   const double radius = std::max(1.0, finder.object().BoundingRadius());
+  const double position_tol = options.position_tol > 0.0 ? options.position_tol : kReplayTolerance * radius;
   const double angle_tol = position_tol / radius;
   mechanics::HandObjectState at = states.front();
   result.final_state = at;

@@ -7,9 +7,11 @@
 // quasi-static increment (mechanics::MoveFingers: the object motion LP, the pose solve, the
 // continuity check, halving a failing increment). At every sample it compares the replayed
 // configuration with the plan's:
-//  - object pose: position within `position_tol` (default: the contact epsilon, the resolution
-//    of the contact model: a contact entering the epsilon band closes its gap one increment
-//    earlier or later) and angle within position_tol / R (R the object's bounding radius);
+//  - object pose: position within `position_tol` (default kReplayTolerance x R, R the object's
+//    bounding radius, at least 1) and angle within position_tol / R. The pose of a quasi-static
+//    state is a function of the joints on its branch, so a true plan replays to the pose solve's
+//    accuracy (about 1e-10 on the shipped plans); a wrong one is off by far more (the defects
+//    found in earlier plans were 0.01 to 1 length units);
 //  - contacts: the same feature pairs, among those touching within epsilon / 2 in either
 //    configuration (a pair between epsilon / 2 and epsilon in both is not compared: it is
 //    entering or leaving the band, and which increment sees it is a matter of resolution);
@@ -32,10 +34,13 @@
 
 namespace regrasp::planner {
 
+/// Default replay tolerance, relative to the object's size (position) or in radians (angle).
+inline constexpr double kReplayTolerance = 1e-4;
+
 struct ReplayOptions {
   /// Increments per trajectory interval (the plan's steps are this many times coarser).
   int subdivisions = 10;
-  /// Allowed object position error (scene length unit); <= 0: the scene's contact epsilon.
+  /// Allowed object position error (scene length unit); <= 0: kReplayTolerance x R.
   double position_tol = 0.0;
   /// The increments' LP backend and whether a pose Newton cannot solve goes to Ipopt (the
   /// planner replays as it plans: kAuto, Newton only; `regrasp replay` allows Ipopt).
