@@ -76,7 +76,7 @@ GraspClassification ClassifyGrasp(const Eigen::Matrix3Xd& W, const geometry::Vec
       if (out.condition == GraspCondition::kForceClosure && n == 3) {
         // Three contacts of full rank: the balance is unique, c = Ws^-1 (-g), and the tipped
         // ones are c +- m Ws^-1 e_theta: both non-negative iff c_i >= m |(Ws^-1 e_theta)_i|.
-        const Eigen::FullPivLU<Eigen::Matrix3d> lu(Eigen::Matrix3d(Ws));
+        const Eigen::FullPivLU<Eigen::Matrix3d> lu{Eigen::Matrix3d(Ws)};
         const Eigen::Vector3d c = lu.solve(-ExternalWrench(g_ext_W));
         const Eigen::Vector3d t = lu.solve(Eigen::Vector3d(0.0, 0.0, kTorqueMargin * g_norm));
         for (int i = 0; i < 3; ++i)
