@@ -103,6 +103,33 @@ TEST(CfTreeTest, StitchFollowsStartDownAndGoalUpReversed) {
   EXPECT_EQ(roots[0].joints_rad[0], 0.0);
 }
 
+// The two halves Stitch is made of, on hand-made trees: the root 0 and node 1 (segment 1, 2) give
+// 0 1 2 from the root to node 1 (0 alone for the root); a move with segment 8, 7, 6 from a
+// parent at 9 played backward runs 7 8 9 (its last state, 6, is where it starts); a one-state
+// move backward is just the parent.
+TEST(CfTreeTest, StatesFromRootAndReversedMove) {
+  CfNode root = Node(-1, 0, 0.0);
+  root.state = S(0);
+  CfTree tree(root, kTol);
+  CfNode n1 = Node(0, 1, 0.0);
+  n1.state = S(2);
+  n1.segment = {S(1), S(2)};
+  ASSERT_EQ(tree.Add(n1), 1);
+  auto labels = [](const std::vector<mechanics::HandObjectState>& states) {
+    std::vector<double> out;
+    for (const auto& s : states) out.push_back(s.joints_rad[0]);
+    return out;
+  };
+  EXPECT_EQ(labels(StatesFromRoot(tree, 1)), (std::vector<double>{0, 1, 2}));
+  EXPECT_EQ(labels(StatesFromRoot(tree, 0)), (std::vector<double>{0}));
+  CfNode move = Node(0, 1, 0.0);
+  move.state = S(6);
+  move.segment = {S(8), S(7), S(6)};
+  EXPECT_EQ(labels(ReversedMove(move, S(9))), (std::vector<double>{7, 8, 9}));
+  move.segment = {S(6)};
+  EXPECT_EQ(labels(ReversedMove(move, S(9))), (std::vector<double>{9}));
+}
+
 // Adding under a parent that does not exist is a bug.
 TEST(CfTreeTest, BadParentIsABug) {
   CfTree tree(Node(-1, 0, 0.0), kTol);

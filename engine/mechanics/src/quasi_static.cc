@@ -85,17 +85,13 @@ StepResult QuasiStaticStep(const geometry::Hand& hand, const contact::ContactFin
   problem.object = &finder.object();
   problem.joints_rad = q_next;
   // Predictor: the LP's first-order object motion; Newton corrects it.
-  const double length = std::max(1.0, finder.object().BoundingRadius());
-  std::vector<contact::Contact> maintained;
-  for (int i : motion.maintained) maintained.push_back(contacts[i]);
-  const Eigen::Vector3d& predicted = motion.nu;
   problem.X_WO_guess = geometry::Pose2(from.X_WO.translation() + geometry::Vec2{motion.nu(0), motion.nu(1)},
                                        from.X_WO.angle_rad() + motion.nu(2));
   problem.g_ext_W = g_ext_W;
   problem.fallback_on_penetration = options.fallback_on_penetration;
   problem.allow_ipopt = options.allow_ipopt;
   problem.search_radius = std::max(10.0 * eps, 4.0 * largest * finder.object().BoundingRadius());
-  problem.maintained = maintained;
+  for (int i : motion.maintained) problem.maintained.push_back(contacts[i]);
   const PoseResult pose = SolvePose(problem);
   result.solver = pose.solver;
   result.residual = pose.residual;
@@ -112,6 +108,8 @@ StepResult QuasiStaticStep(const geometry::Hand& hand, const contact::ContactFin
   // Continuity: the pose must be the one the object reaches along its motion, not another
   // root of the contact equations (e.g. across a balance point the LP did not see).
   {
+    const double length = std::max(1.0, finder.object().BoundingRadius());
+    const Eigen::Vector3d& predicted = motion.nu;
     const geometry::Vec2 dp = pose.X_WO.translation() - from.X_WO.translation();
     const double dtheta = geometry::WrapAngle(pose.X_WO.angle_rad() - from.X_WO.angle_rad());
     const double off = std::hypot(dp.x - predicted(0), dp.y - predicted(1)) + length * std::abs(dtheta - predicted(2));

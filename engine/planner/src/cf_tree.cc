@@ -62,21 +62,32 @@ std::vector<int> CfTree::PathFromRoot(int id) const {
   return path;
 }
 
+std::vector<mechanics::HandObjectState> StatesFromRoot(const CfTree& tree, int id) {
+  std::vector<mechanics::HandObjectState> states = {tree.node(0).state};
+  for (int x : tree.PathFromRoot(id)) {
+    if (x == 0) continue;
+    const auto& seg = tree.node(x).segment;
+    states.insert(states.end(), seg.begin(), seg.end());
+  }
+  return states;
+}
+
+std::vector<mechanics::HandObjectState> ReversedMove(const CfNode& child,
+                                                     const mechanics::HandObjectState& parent_state) {
+  REGRASP_DEMAND(!child.segment.empty());
+  std::vector<mechanics::HandObjectState> states(child.segment.rbegin() + 1, child.segment.rend());
+  states.push_back(parent_state);
+  return states;
+}
+
 std::vector<mechanics::HandObjectState> Stitch(const CfTree& start, int a,
                                                const std::vector<mechanics::HandObjectState>& line,
                                                const CfTree& goal, int b) {
-  std::vector<mechanics::HandObjectState> states = {start.node(0).state};
-  const std::vector<int> down = start.PathFromRoot(a);
-  for (std::size_t i = 1; i < down.size(); ++i) {
-    const auto& seg = start.node(down[i]).segment;
-    states.insert(states.end(), seg.begin(), seg.end());
-  }
+  std::vector<mechanics::HandObjectState> states = StatesFromRoot(start, a);
   states.insert(states.end(), line.begin(), line.end());
   for (int x = b; x != 0; x = goal.node(x).parent) {
-    const auto& seg = goal.node(x).segment;
-    REGRASP_DEMAND(!seg.empty());
-    for (int i = static_cast<int>(seg.size()) - 2; i >= 0; --i) states.push_back(seg[static_cast<std::size_t>(i)]);
-    states.push_back(goal.node(goal.node(x).parent).state);
+    const auto back = ReversedMove(goal.node(x), goal.node(goal.node(x).parent).state);
+    states.insert(states.end(), back.begin(), back.end());
   }
   return states;
 }

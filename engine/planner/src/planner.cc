@@ -90,8 +90,9 @@ class Search {
     o.contacts_at_from = contacts;
     return o;
   }
-  /// The planner replays as it plans: its LP backend, Newton only.
-  ReplayOptions ReplayOptions_() const {
+  /// The planner replays as it plans: its LP backend and pose solvers (Newton; Ipopt only with
+  /// ipopt_last_resort).
+  ReplayOptions PlannerReplayOptions() const {
     ReplayOptions o;
     o.lp_backend = options_.lp_backend;
     o.allow_ipopt = options_.ipopt_last_resort;
@@ -440,10 +441,8 @@ Plan Search::Run() {
       // where that replay got to (the same replay as the whole, done once).
       auto prefix = prefix_replays_.find(a.id);
       if (prefix == prefix_replays_.end()) {
-        std::vector<HandObjectState> down = {trees[0].node(0).state};
-        for (int id : trees[0].PathFromRoot(a.id))
-          if (id != 0) down.insert(down.end(), trees[0].node(id).segment.begin(), trees[0].node(id).segment.end());
-        ReplayResult r = ReplayStates(hand_, finder_, scene_.g_ext_W, down, ReplayOptions_());
+        const std::vector<HandObjectState> down = StatesFromRoot(trees[0], a.id);
+        ReplayResult r = ReplayStates(hand_, finder_, scene_.g_ext_W, down, PlannerReplayOptions());
         steps_ += r.steps;
         prefix = prefix_replays_.emplace(a.id, PrefixReplay{std::move(r), down.size()}).first;
       }
@@ -451,7 +450,7 @@ Plan Search::Run() {
       if (replay.status == ReplayStatus::kReplays) {
         std::vector<HandObjectState> rest = {replay.final_state};
         rest.insert(rest.end(), states.begin() + static_cast<std::ptrdiff_t>(prefix->second.samples), states.end());
-        replay = ReplayStates(hand_, finder_, scene_.g_ext_W, rest, ReplayOptions_());
+        replay = ReplayStates(hand_, finder_, scene_.g_ext_W, rest, PlannerReplayOptions());
         steps_ += replay.steps;
       }
       if (replay.status != ReplayStatus::kReplays) {
@@ -522,11 +521,10 @@ Plan Search::Run() {
 }
 
 bool Search::ReversalReplays(const CfNode& parent, const CfNode& child) {
-  REGRASP_DEMAND(!child.segment.empty());
   std::vector<HandObjectState> back = {child.state};
-  for (int i = static_cast<int>(child.segment.size()) - 2; i >= 0; --i) back.push_back(child.segment[static_cast<std::size_t>(i)]);
-  back.push_back(parent.state);
-  ReplayOptions options = ReplayOptions_();
+  const std::vector<HandObjectState> reversed = ReversedMove(child, parent.state);
+  back.insert(back.end(), reversed.begin(), reversed.end());
+  ReplayOptions options = PlannerReplayOptions();
   options.subdivisions = 1;
   const ReplayResult r = ReplayStates(hand_, finder_, scene_.g_ext_W, back, options);
   steps_ += r.steps;

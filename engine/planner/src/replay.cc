@@ -2,9 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <set>
 #include <sstream>
-#include <tuple>
+#include <string>
 
 #include "regrasp/geometry/check.h"
 #include "regrasp/mechanics/quasi_static.h"
@@ -23,23 +24,21 @@ std::string_view ToString(ReplayStatus status) {
 
 namespace {
 
-using Key = std::tuple<int, contact::ContactKind, int, int>;
-
-Key KeyOf(const contact::Contact& c) { return {c.hand_polygon, c.kind, c.object_feature, c.hand_feature}; }
-
-// The feature pairs of `contacts`, split into firm (|gap| <= limit) and all.
-void Split(const std::vector<contact::Contact>& contacts, double limit, std::set<Key>* firm, std::set<Key>* all) {
-  for (const auto& c : contacts) {
-    all->insert(KeyOf(c));
-    if (std::abs(c.gap) <= limit) firm->insert(KeyOf(c));
-  }
+// The first contact of `a` touching within `limit` whose features are not among `b`'s contacts.
+std::optional<contact::Contact> FirmContactMissing(const std::vector<contact::Contact>& a,
+                                                   const std::vector<contact::Contact>& b, double limit) {
+  std::set<contact::FeatureKey> in_b;
+  for (const auto& c : b) in_b.insert(contact::Features(c));
+  for (const auto& c : a)
+    if (std::abs(c.gap) <= limit && !in_b.count(contact::Features(c))) return c;
+  return std::nullopt;
 }
 
-std::string Describe(const Key& k) {
-  const auto& [h, kind, of, hf] = k;
+std::string Describe(const contact::Contact& c) {
+  const bool ve = c.kind == contact::ContactKind::kVertexEdge;
   std::ostringstream out;
-  out << (kind == contact::ContactKind::kVertexEdge ? "object vertex " : "object edge ") << of << " / hand polygon "
-      << h << (kind == contact::ContactKind::kVertexEdge ? " edge " : " vertex ") << hf;
+  out << (ve ? "object vertex " : "object edge ") << c.object_feature << " / hand polygon " << c.hand_polygon
+      << (ve ? " edge " : " vertex ") << c.hand_feature;
   return out.str();
 }
 
@@ -70,59 +69,38 @@ ReplayResult ReplayStates(const geometry::Hand& hand, const contact::ContactFind
     const mechanics::MotionResult moved =
         mechanics::MoveFingers(hand, finder, g_ext_W, at, want.joints_rad, motion_options);
     result.steps += moved.steps;
-    std::ostringstream out;
-    out << "sample " << i << ": ";
-    if (moved.outcome != mechanics::MotionOutcome::kReached) {
-      result.status = ReplayStatus::kStalls;
+    // Ends the replay at sample i with `status` and the reason.
+    auto stop = [&](ReplayStatus status, const std::string& why) {
+      result.status = status;
       result.sample = static_cast<int>(i);
-      out << "the motion from sample " << i - 1 << " stops (" << mechanics::ToString(moved.outcome)
-          << "): " << moved.message;
-      result.message = out.str();
+      result.message = "sample " + std::to_string(i) + ": " + why;
       return result;
-    }
+    };
+    if (moved.outcome != mechanics::MotionOutcome::kReached)
+      return stop(ReplayStatus::kStalls, "the motion from sample " + std::to_string(i - 1) + " stops (" +
+                                             std::string(mechanics::ToString(moved.outcome)) + "): " + moved.message);
     const mechanics::HandObjectState got = moved.state;
     const double dp = geometry::Distance(got.X_WO.translation(), want.X_WO.translation());
     const double da = std::abs(geometry::WrapAngle(got.X_WO.angle_rad() - want.X_WO.angle_rad()));
     result.max_position_error = std::max(result.max_position_error, dp);
     result.max_angle_error_rad = std::max(result.max_angle_error_rad, da);
     if (dp > position_tol || da > angle_tol) {
-      result.status = ReplayStatus::kDiverges;
-      result.sample = static_cast<int>(i);
+      std::ostringstream out;
       out.precision(6);
       out << "the object reaches (" << got.X_WO.translation().x << ", " << got.X_WO.translation().y << ", "
           << geometry::RadToDeg(got.X_WO.angle_rad()) << " deg) where the plan has (" << want.X_WO.translation().x
           << ", " << want.X_WO.translation().y << ", " << geometry::RadToDeg(want.X_WO.angle_rad()) << " deg)";
-      result.message = out.str();
-      return result;
+      return stop(ReplayStatus::kDiverges, out.str());
     }
     const GraspReport got_report = DescribeState(hand, finder, g_ext_W, got);
     const GraspReport want_report = DescribeState(hand, finder, g_ext_W, want);
-    std::set<Key> got_firm, got_all, want_firm, want_all;
-    Split(got_report.contacts, 0.5 * eps, &got_firm, &got_all);
-    Split(want_report.contacts, 0.5 * eps, &want_firm, &want_all);
-    for (const Key& k : got_firm)
-      if (!want_all.count(k)) {
-        result.status = ReplayStatus::kDiverges;
-        result.sample = static_cast<int>(i);
-        out << "the replay touches at " << Describe(k) << ", the plan does not";
-        result.message = out.str();
-        return result;
-      }
-    for (const Key& k : want_firm)
-      if (!got_all.count(k)) {
-        result.status = ReplayStatus::kDiverges;
-        result.sample = static_cast<int>(i);
-        out << "the plan touches at " << Describe(k) << ", the replay does not";
-        result.message = out.str();
-        return result;
-      }
-    if (got_report.grasp != want_report.grasp) {
-      result.status = ReplayStatus::kDiverges;
-      result.sample = static_cast<int>(i);
-      out << "the replayed grasp is " << got_report.grasp << ", the plan's " << want_report.grasp;
-      result.message = out.str();
-      return result;
-    }
+    if (const auto c = FirmContactMissing(got_report.contacts, want_report.contacts, 0.5 * eps))
+      return stop(ReplayStatus::kDiverges, "the replay touches at " + Describe(*c) + ", the plan does not");
+    if (const auto c = FirmContactMissing(want_report.contacts, got_report.contacts, 0.5 * eps))
+      return stop(ReplayStatus::kDiverges, "the plan touches at " + Describe(*c) + ", the replay does not");
+    if (got_report.grasp != want_report.grasp)
+      return stop(ReplayStatus::kDiverges,
+                  "the replayed grasp is " + got_report.grasp + ", the plan's " + want_report.grasp);
     at = got;
     result.final_state = at;
   }

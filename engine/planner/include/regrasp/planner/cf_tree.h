@@ -68,10 +68,19 @@ class CfTree {
   std::unordered_map<std::string, std::vector<int>> index_;
 };
 
-/// The states of a plan through a shared CF (thesis §4.5): the start tree's root, the segments
-/// down to node `a`, the connecting line (its states after a's, ending at b's), then the goal
-/// tree's segments from node `b` up to its root, each reversed (quasi-static frictionless motion
-/// is reversible). The first state is start's root state and the last goal's root state.
+/// The states from the root of `tree` down to node `id`: the root's state, then each node's
+/// segment in order (the last is node id's state).
+std::vector<mechanics::HandObjectState> StatesFromRoot(const CfTree& tree, int id);
+
+/// A move played backward: `child`'s segment reversed without its last state (child.state, where
+/// the reversed move starts), then `parent_state`. `child.segment` must not be empty.
+std::vector<mechanics::HandObjectState> ReversedMove(const CfNode& child,
+                                                     const mechanics::HandObjectState& parent_state);
+
+/// The states of a plan through a shared CF (thesis §4.5): StatesFromRoot(start, a), the
+/// connecting line (its states after a's, ending at b's), then the goal tree's moves from node
+/// `b` up to its root, each a ReversedMove (the planner checks that they replay forward). The
+/// first state is start's root state and the last goal's root state.
 std::vector<mechanics::HandObjectState> Stitch(const CfTree& start, int a,
                                                const std::vector<mechanics::HandObjectState>& line,
                                                const CfTree& goal, int b);
