@@ -436,7 +436,11 @@ bool PlanAssembler::Add(const BusMessage& message) {
       r.progress.reported_nodes_start_tree = m->nodes_start_tree;
       r.progress.reported_nodes_goal_tree = m->nodes_goal_tree;
       r.plan.message = m->message;
-      r.plan.stats = {m->nodes_start_tree, m->nodes_goal_tree, m->cf_transitions, m->steps, m->elapsed_s};
+      r.plan.stats.nodes_start_tree = m->nodes_start_tree;
+      r.plan.stats.nodes_goal_tree = m->nodes_goal_tree;
+      r.plan.stats.cf_transitions = m->cf_transitions;
+      r.plan.stats.steps = m->steps;
+      r.plan.stats.wall_time_s = m->elapsed_s;
       if (*state == RequestState::kFound) r.plan.status = planner::PlanStatus::kFound;
       if (*state == RequestState::kExhausted) r.plan.status = planner::PlanStatus::kExhausted;
       if (*state == RequestState::kBudget) r.plan.status = planner::PlanStatus::kBudget;

@@ -30,6 +30,14 @@ std::string_view ToString(PlanStatus status) {
   return "?";
 }
 
+std::string_view ToString(PlannerMethod method) {
+  switch (method) {
+    case PlannerMethod::kThesis: return "thesis";
+    case PlannerMethod::kDefault: return "default";
+  }
+  return "?";
+}
+
 namespace {
 
 using mechanics::GraspCondition;
@@ -543,6 +551,15 @@ Plan Search::Finish(Plan plan, const CfTree& start, const CfTree& goal) const {
   plan.stats.nodes_goal_tree = goal.size();
   plan.stats.cf_transitions = plan.path.empty() ? 0 : static_cast<int>(plan.path.size()) - 2;
   plan.stats.steps = steps_;
+  plan.stats.method = std::string(ToString(scene_.planner.method));
+  for (std::size_t i = 1; i < plan.trajectory.size(); ++i) {
+    double sq = 0.0;
+    for (std::size_t k = 0; k < plan.trajectory[i].state.joints_rad.size(); ++k) {
+      const double d = plan.trajectory[i].state.joints_rad[k] - plan.trajectory[i - 1].state.joints_rad[k];
+      sq += d * d;
+    }
+    plan.stats.joint_path_rad += std::sqrt(sq);
+  }
   plan.stats.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
   return plan;
 }

@@ -56,6 +56,11 @@ struct PlanStats {
   /// Quasi-static increments solved while searching.
   long long steps = 0;
   double wall_time_s = 0.0;
+  /// Joint-space length of the trajectory when found: sum over samples of the Euclidean norm of
+  /// the joint change, radians. 0 otherwise.
+  double joint_path_rad = 0.0;
+  /// The planner method that ran: "thesis" or "default" (scene.h PlannerMethod).
+  std::string method = "default";
 };
 
 struct Plan {
