@@ -38,6 +38,7 @@ regrasp_test_binary(mechanics_tests
     mechanics/contact_forces_test.cc
     mechanics/pose_solve_test.cc
     mechanics/quasi_static_test.cc
+    mechanics/contact_family_test.cc
   DEPS regrasp::mechanics)
 
 regrasp_test_binary(planner_tests
@@ -63,6 +64,7 @@ regrasp_test_binary(io_tests
     io/version_test.cc
     io/batch_test.cc
     io/atlas_test.cc
+    io/compare_test.cc
     io/experiment_file_test.cc
     io/evolve_files_test.cc
     io/evolve_messages_test.cc
@@ -92,6 +94,8 @@ add_test(NAME plan_check_self_test COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOU
 
 add_test(NAME cli_batch COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/batch_test.py
          $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR})
+add_test(NAME cli_compare COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/compare_test.py
+         $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR})
 add_test(NAME cli_plan COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/plan_test.py
          $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR})
 add_test(NAME gen_scenes COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/gen_scenes_test.py
@@ -104,6 +108,8 @@ add_test(NAME cli_evolve COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/t
          $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 add_test(NAME plot_reach COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/plot_reach_test.py
          ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+add_test(NAME feasibility COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/feasibility_test.py
+         $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR})
 
 # Real LCM multicast, inside a private network namespace (unshare -n).
 add_test(NAME daemon_lcm COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/daemon_test.py

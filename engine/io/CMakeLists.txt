@@ -18,6 +18,7 @@ regrasp_layer(io
     src/batch_sha256.cc
     src/batch_runner.cc
     src/atlas.cc
+    src/compare.cc
   PUBLIC_DEPS regrasp::planner regrasp::reach
   PRIVATE_DEPS yaml-cpp nlohmann_json::nlohmann_json regrasp::lcmtypes lcm)
 add_dependencies(regrasp_io regrasp_lcmtypes_gen)

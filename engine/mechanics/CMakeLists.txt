@@ -13,5 +13,6 @@ regrasp_layer(mechanics
     src/pose_solve.cc
     src/pose_solve_ipopt.cc
     src/quasi_static.cc
+    src/contact_family.cc
   PUBLIC_DEPS regrasp::contact Eigen3::Eigen
   PRIVATE_DEPS PkgConfig::CLP PkgConfig::IPOPT)

@@ -1,5 +1,7 @@
-// Whole plans (regrasp plan without writing files) for every shipped scene. The search ends on
-// its own (found or exhausted) well inside the time limit, so each iteration does the same work.
+// Whole plans (regrasp plan without writing files) for every shipped scene, by both planner
+// methods side by side. The thesis method's search ends on its own (found or exhausted) well
+// inside the time limit, so each iteration does the same work; the contact method's often runs
+// into its time limit, capped here at 10 s (label `budget`), so its time is a bound, not a cost.
 #include <benchmark/benchmark.h>
 
 #include <string>
@@ -10,10 +12,12 @@
 namespace regrasp::planner {
 namespace {
 
-void BM_PlanScene(benchmark::State& st, const std::string& file) {
-  const Scene scene = io::LoadSceneFile(std::string(REGRASP_SOURCE_DIR) + "/scenes/" + file);
+void BM_PlanScene(benchmark::State& st, const std::string& file, PlannerMethod method) {
+  Scene scene = io::LoadSceneFile(std::string(REGRASP_SOURCE_DIR) + "/scenes/" + file);
+  scene.planner.method = method;
   PlanOptions options;
-  options.use_time_limit = false;
+  options.use_time_limit = method != PlannerMethod::kThesis;
+  scene.planner.time_limit_s = 10.0;
   Plan plan;
   for (auto _ : st) {
     plan = PlanScene(scene, options);
@@ -25,16 +29,23 @@ void BM_PlanScene(benchmark::State& st, const std::string& file) {
   st.SetLabel(std::string(ToString(plan.status)));
 }
 
-#define REGRASP_PLAN_BENCH(name) \
-  BENCHMARK_CAPTURE(BM_PlanScene, name, std::string(#name ".yaml"))->Unit(benchmark::kMillisecond)->Iterations(3)
+#define REGRASP_PLAN_BENCH(name, file)                                                                      \
+  BENCHMARK_CAPTURE(BM_PlanScene, name##_thesis, std::string(file), PlannerMethod::kThesis)                  \
+      ->Unit(benchmark::kMillisecond)                                                                         \
+      ->Iterations(3);                                                                                        \
+  BENCHMARK_CAPTURE(BM_PlanScene, name##_contact, std::string(file), PlannerMethod::kContact)                \
+      ->Unit(benchmark::kMillisecond)                                                                         \
+      ->Iterations(1)
 
-REGRASP_PLAN_BENCH(heptagon);
-REGRASP_PLAN_BENCH(triangle);
-REGRASP_PLAN_BENCH(square);
-REGRASP_PLAN_BENCH(pentagon);
-REGRASP_PLAN_BENCH(irregular);
-REGRASP_PLAN_BENCH(dodecagon);
-BENCHMARK_CAPTURE(BM_PlanScene, two_link, std::string("two-link.yaml"))->Unit(benchmark::kMillisecond)->Iterations(3);
+REGRASP_PLAN_BENCH(heptagon, "heptagon.yaml");
+REGRASP_PLAN_BENCH(heptagon_slide, "heptagon-slide.yaml");
+REGRASP_PLAN_BENCH(hexagon_roll, "hexagon-roll.yaml");
+REGRASP_PLAN_BENCH(triangle, "triangle.yaml");
+REGRASP_PLAN_BENCH(square, "square.yaml");
+REGRASP_PLAN_BENCH(pentagon, "pentagon.yaml");
+REGRASP_PLAN_BENCH(irregular, "irregular.yaml");
+REGRASP_PLAN_BENCH(dodecagon, "dodecagon.yaml");
+REGRASP_PLAN_BENCH(two_link, "two-link.yaml");
 
 }  // namespace
 }  // namespace regrasp::planner

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <set>
 #include <sstream>
@@ -80,6 +81,7 @@ BatchRow PlannedRow(int index, const std::string& scene) {
   r.nodes_goal_tree = 9;
   r.steps = 1647;
   r.wall_time_s = 0.25 * index;
+  r.method = "contact";
   r.engine_version = "0.2.0+abc";
   return r;
 }
@@ -174,6 +176,19 @@ TEST(LoadBatchScenesTest, NamesHashesAndProblems) {
   EXPECT_EQ(s[2].problem, "scene name tri is also used by " + (d / "one.yaml").string());
   EXPECT_CONTAINS(s[3].problem, "reserved");
   EXPECT_CONTAINS(s[4].problem, "reserved");
+  // The file's planner.method, when it loads (TriangleNamed gives none: the default).
+  EXPECT_EQ(s[0].method, planner::PlannerMethod::kThesis);
+  EXPECT_EQ(s[1].method, std::nullopt);
+}
+
+// A scene file's planner.method is read into its BatchScene.
+TEST(LoadBatchScenesTest, ReadsEachFilesMethod) {
+  TempDir tmp;
+  std::string thesis = TriangleNamed("tri");
+  ASSERT_NE(thesis.find("planner:\n"), std::string::npos);
+  thesis.replace(thesis.find("planner:\n"), 9, "planner:\n  method: thesis\n");
+  Write(tmp.path() / "t.yaml", thesis);
+  EXPECT_EQ(LoadBatchScenes({tmp.path() / "t.yaml"})[0].method, planner::PlannerMethod::kThesis);
 }
 
 // --- Shards -------------------------------------------------------------------------------
@@ -251,10 +266,12 @@ TEST(SummaryCsvTest, QuotesAsRfc4180) {
   invalid.status = BatchStatus::kInvalid;
   invalid.message = "bad.yaml:1:1: format: missing";
   invalid.engine_version = "v";
+  found.method = "thesis";
   EXPECT_EQ(SummaryCsv({found, invalid}),
             std::string(kSummaryHeader) + "\n" +
-                "0,hept,\"my,scenes/hept.yaml\",ab,found,\"found: say \"\"hi\"\", then go\",17,8,9,1647,0.5,0.2.0+abc\n"
-                "1,bad,bad.yaml,,invalid,bad.yaml:1:1: format: missing,,,,,,v\n");
+                "0,hept,\"my,scenes/hept.yaml\",ab,found,\"found: say \"\"hi\"\", then go\",17,8,9,1647,0.5,thesis,"
+                "0.2.0+abc\n"
+                "1,bad,bad.yaml,,invalid,bad.yaml:1:1: format: missing,,,,,,,v\n");
 }
 
 // Writing then parsing gives the rows back exactly, CR/LF inside quotes and all, wall times
@@ -273,6 +290,8 @@ TEST(SummaryCsvTest, RoundTrips) {
   rows[5].status = BatchStatus::kInvalid;
   rows[5].wall_time_s.reset();
   rows[5].scene_sha256.clear();
+  rows[5].method.clear();  // not known: a file that does not load
+  rows[1].method = "thesis";
   const std::string csv = SummaryCsv(rows);
   EXPECT_EQ(ParseSummaryCsv(csv, "s.csv"), rows);
   std::string crlf;
@@ -298,13 +317,19 @@ TEST(SummaryCsvTest, RefusesMalformedFiles) {
   const std::vector<Case> cases = {
       {"", "s.csv: empty file"},
       {"index,scene\n", "s.csv:1: not a regrasp batch summary"},
-      {header + "0,a,b\n", "s.csv:2: expected 12 fields, got 3"},
+      {header + "0,a,b\n", "s.csv:2: expected 13 fields, got 3"},
       {header + good + "x" + good, "s.csv:3: index: expected a whole number >= 0, got 'x0'"},
-      {header + "0,a,f,h,lost,m,,,,,,v\n", "s.csv:2: status: expected found, exhausted"},
-      {header + "0,a,f,h,found,m,two,,,,,v\n", "s.csv:2: cf_transitions: expected a whole number"},
-      {header + "0,a,f,h,found,m,,,,,-1,v\n", "s.csv:2: wall_time_s: expected a number of seconds"},
-      {header + "0,a,f,h,found,\"m,,,,,,v\n", "s.csv:2: unterminated quoted field"},
-      {header + "0,a,f,h,found,\"m\"x,,,,,,v\n", "s.csv:2: text after a closing quote"},
+      {header + "0,a,f,h,lost,m,,,,,,,v\n", "s.csv:2: status: expected found, exhausted"},
+      {header + "0,a,f,h,found,m,two,,,,,,v\n", "s.csv:2: cf_transitions: expected a whole number"},
+      {header + "0,a,f,h,found,m,,,,,-1,,v\n", "s.csv:2: wall_time_s: expected a number of seconds"},
+      {header + "0,a,f,h,found,m,,,,,,rrt,v\n",
+       "s.csv:2: method: expected thesis, contact or empty (not known), got 'rrt'"},
+      {header + "0,a,f,h,found,\"m,,,,,,,v\n", "s.csv:2: unterminated quoted field"},
+      {header + "0,a,f,h,found,\"m\"x,,,,,,,v\n", "s.csv:2: text after a closing quote"},
+      // A summary from before the method column: its header is not this one.
+      {"index,scene,file,scene_sha256,status,message,cf_transitions,nodes_start_tree,nodes_goal_tree,steps,"
+       "wall_time_s,engine_version\n" + good,
+       "s.csv:1: not a regrasp batch summary: the header must be"},
   };
   for (const Case& c : cases) {
     try {
@@ -326,40 +351,84 @@ TEST(BatchRowJsonTest, RoundTrips) {
   r.wall_time_s.reset();
   EXPECT_EQ(ParseBatchRowJson(BatchRowJson(r), "r.json"), r);
   EXPECT_CONTAINS(BatchRowJson(r), "\"nodes_start_tree\": null");
+  EXPECT_CONTAINS(BatchRowJson(r), "\"method\": \"contact\",\n  \"engine_version\"");
   EXPECT_THROW(ParseBatchRowJson("{\"format\": \"other\"}", "r.json"), InputError);
   EXPECT_THROW(ParseBatchRowJson("not json", "r.json"), InputError);
 }
 
+// A row recorded before the method was reads with method ""; a method that is not one is refused.
+TEST(BatchRowJsonTest, MethodKey) {
+  const BatchRow r = PlannedRow(4, "sq");
+  auto j = nlohmann::json::parse(BatchRowJson(r));
+  j.erase("method");
+  EXPECT_EQ(ParseBatchRowJson(j.dump(), "r.json").method, "");
+  j["method"] = "rrt";
+  try {
+    (void)ParseBatchRowJson(j.dump(), "r.json");
+    ADD_FAILURE() << "accepted method rrt";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "r.json: method: expected thesis, contact or empty");
+  }
+}
+
 // --- Resume -------------------------------------------------------------------------------
+
+constexpr planner::PlannerMethod kContact = planner::PlannerMethod::kContact;
+constexpr planner::PlannerMethod kThesis = planner::PlannerMethod::kThesis;
 
 // Nothing there: plan. A folder without a recorded row: not the batch's. The same hash: skip,
 // with the recorded row. Another hash, --force, a crashed row or an unreadable row: plan again.
 TEST(DecideResumeTest, DecidesFromTheRecordedRow) {
   TempDir tmp;
   const fs::path dir = tmp.path() / "sq";
-  EXPECT_EQ(DecideResume(dir, "sq", "h1", false).action, ResumeAction::kPlan);
+  EXPECT_EQ(DecideResume(dir, "sq", "h1", kContact, false).action, ResumeAction::kPlan);
   fs::create_directories(dir);
-  EXPECT_EQ(DecideResume(dir, "sq", "h1", false).action, ResumeAction::kForeign);
+  EXPECT_EQ(DecideResume(dir, "sq", "h1", kContact, false).action, ResumeAction::kForeign);
 
   BatchRow r = PlannedRow(0, "sq");
   r.scene_sha256 = "h1";
   Write(dir / "batch-row.json", BatchRowJson(r));
-  const ResumeDecision skip = DecideResume(dir, "sq", "h1", false);
+  const ResumeDecision skip = DecideResume(dir, "sq", "h1", kContact, false);
   EXPECT_EQ(skip.action, ResumeAction::kSkip);
   ASSERT_TRUE(skip.recorded.has_value());
   EXPECT_EQ(*skip.recorded, r);
 
-  const ResumeDecision changed = DecideResume(dir, "sq", "h2", false);
+  const ResumeDecision changed = DecideResume(dir, "sq", "h2", kContact, false);
   EXPECT_EQ(changed.action, ResumeAction::kReplan);
   EXPECT_EQ(changed.reason, "scene file changed since it was planned");
-  EXPECT_EQ(DecideResume(dir, "sq", "h1", true).reason, "--force");
-  EXPECT_EQ(DecideResume(dir, "other", "h1", false).action, ResumeAction::kReplan);
+  EXPECT_EQ(DecideResume(dir, "sq", "h1", kContact, true).reason, "--force");
+  EXPECT_EQ(DecideResume(dir, "other", "h1", kContact, false).action, ResumeAction::kReplan);
 
   r.status = BatchStatus::kCrashed;
   Write(dir / "batch-row.json", BatchRowJson(r));
-  EXPECT_EQ(DecideResume(dir, "sq", "h1", false).action, ResumeAction::kReplan);
+  EXPECT_EQ(DecideResume(dir, "sq", "h1", kContact, false).action, ResumeAction::kReplan);
   Write(dir / "batch-row.json", "{");
-  EXPECT_EQ(DecideResume(dir, "sq", "h1", false).action, ResumeAction::kReplan);
+  EXPECT_EQ(DecideResume(dir, "sq", "h1", kContact, false).action, ResumeAction::kReplan);
+}
+
+// The same bytes planned with another method are refused (kOtherMethod, saying both), never
+// skipped or silently replaced; --force replans; another hash is a changed file whatever the
+// method; a row that does not say its method (an older batch) is planned again.
+TEST(DecideResumeTest, AnotherMethodIsRefused) {
+  TempDir tmp;
+  const fs::path dir = tmp.path() / "sq";
+  fs::create_directories(dir);
+  BatchRow r = PlannedRow(0, "sq");
+  r.scene_sha256 = "h1";
+  r.method = "thesis";
+  Write(dir / "batch-row.json", BatchRowJson(r));
+  EXPECT_EQ(DecideResume(dir, "sq", "h1", kThesis, false).action, ResumeAction::kSkip);
+  const ResumeDecision other = DecideResume(dir, "sq", "h1", kContact, false);
+  EXPECT_EQ(other.action, ResumeAction::kOtherMethod);
+  EXPECT_EQ(other.reason, "planned with method thesis, this run plans with contact");
+  EXPECT_FALSE(other.recorded.has_value());
+  EXPECT_EQ(DecideResume(dir, "sq", "h1", kContact, true).action, ResumeAction::kReplan);
+  EXPECT_EQ(DecideResume(dir, "sq", "h2", kContact, false).reason, "scene file changed since it was planned");
+  r.method.clear();
+  Write(dir / "batch-row.json", BatchRowJson(r));
+  const ResumeDecision older = DecideResume(dir, "sq", "h1", kThesis, false);
+  EXPECT_EQ(older.action, ResumeAction::kReplan);
+  EXPECT_CONTAINS(older.reason, "does not say which planner method");
 }
 
 // --- Merge --------------------------------------------------------------------------------
@@ -443,6 +512,21 @@ TEST(MergeSummariesTest, RefusesInconsistentInputs) {
   mixed[1].rows[0].engine_version = "0.3.0+def";
   refused(mixed, "different engine versions");
   EXPECT_EQ(MergeSummaries(mixed, true).rows.size(), rows.size());
+}
+
+// Rows of two methods merge (each row says its method) with a warning counting both; rows whose
+// method is not known do not count.
+TEST(MergeSummariesTest, WarnsAboutMixedMethods) {
+  std::vector<BatchRow> rows = TenRows();
+  rows[3].method.clear();
+  EXPECT_TRUE(MergeSummaries(Shards(rows, 2), false).warnings.empty());
+  rows[1].method = "thesis";
+  rows[5].method = "thesis";
+  const MergeResult m = MergeSummaries(Shards(rows, 2), false);
+  EXPECT_EQ(m.rows, rows);
+  ASSERT_EQ(m.warnings.size(), 1u);
+  EXPECT_CONTAINS(m.warnings[0], "the rows were planned with different methods: contact (7 rows, first in "
+                                 "summary-0-of-2.csv), thesis (2 rows, first in summary-1-of-2.csv)");
 }
 
 // Directories: their shard summaries (sorted by I) or their summary.csv; both at once, or none,

@@ -50,7 +50,7 @@ planner::Plan HandMadePlan() {
   plan.scene = "hand-made";
   plan.status = planner::PlanStatus::kFound;
   plan.message = "found: trees met at start node 3, goal node 2";
-  plan.stats = {41, 37, 2, 5321, 0.012};
+  plan.stats = {41, 37, 2, 5321, 0.012, 2.0 / 3.0, "thesis"};
   plan.path = {{"start", 0, "P0:ee(e1) | P1:ev(e3,v1)", "form_closure"},
                {"start", 3, "P0:ee(e1) | P2:ve(v5,e0)", "force_closure"},
                {"goal", 0, "P0:ee(e2) | P1:ev(e3,v1)", "form_closure"}};
@@ -141,12 +141,14 @@ TEST(PlanFileTest, JsonLayoutAndValues) {
   EXPECT_EQ(j["status"], "found");
   EXPECT_EQ(j["message"], "found: trees met at start node 3, goal node 2");
   EXPECT_EQ(Keys(j["stats"]), (std::vector<std::string>{"nodes_start_tree", "nodes_goal_tree", "cf_transitions",
-                                                         "steps", "wall_time_s"}));
+                                                         "steps", "wall_time_s", "joint_path_rad", "method"}));
   EXPECT_EQ(j["stats"]["nodes_start_tree"], 41);
   EXPECT_EQ(j["stats"]["nodes_goal_tree"], 37);
   EXPECT_EQ(j["stats"]["cf_transitions"], 2);
   EXPECT_EQ(j["stats"]["steps"], 5321);
   EXPECT_EQ(j["stats"]["wall_time_s"].get<double>(), 0.012);
+  EXPECT_EQ(j["stats"]["joint_path_rad"].get<double>(), 2.0 / 3.0);
+  EXPECT_EQ(j["stats"]["method"], "thesis");
 
   ASSERT_EQ(j["path"].size(), 3u);
   EXPECT_EQ(Keys(j["path"][0]), (std::vector<std::string>{"tree", "node", "cf", "grasp"}));
@@ -201,6 +203,8 @@ TEST(PlanFileTest, SummaryJson) {
   EXPECT_EQ(j["scene"], "hand-made");
   EXPECT_EQ(j["status"], "found");
   EXPECT_EQ(j["stats"]["steps"], 5321);
+  EXPECT_EQ(j["stats"]["method"], "thesis");
+  EXPECT_EQ(j["stats"]["joint_path_rad"].get<double>(), 2.0 / 3.0);
   EXPECT_EQ(j["path_cfs"], (std::vector<std::string>{"P0:ee(e1) | P1:ev(e3,v1)", "P0:ee(e1) | P2:ve(v5,e0)",
                                                       "P0:ee(e2) | P1:ev(e3,v1)"}));
   EXPECT_EQ(j["samples"], 3);
@@ -285,6 +289,14 @@ TEST(PlanFileTest, InconsistentPlanIsInternalError) {
   planner::Plan nan = HandMadePlan();
   nan.trajectory[0].forces[0] = std::nan("");
   EXPECT_THROW(PlanJson(nan), InternalError);
+  planner::Plan length = HandMadePlan();
+  length.stats.joint_path_rad = std::nan("");
+  EXPECT_THROW(PlanJson(length), InternalError);
+  length.stats.joint_path_rad = -1.0;
+  EXPECT_THROW(PlanSummaryJson(length), InternalError);
+  planner::Plan method = HandMadePlan();
+  method.stats.method = "rrt";
+  EXPECT_THROW(PlanJson(method), InternalError);
 }
 
 // WritePlanFiles creates missing parents and writes exactly the two files, nothing else.
@@ -392,6 +404,8 @@ void ExpectSamePlan(const planner::Plan& plan, const planner::Plan& back) {
   EXPECT_EQ(back.stats.cf_transitions, plan.stats.cf_transitions);
   EXPECT_EQ(back.stats.steps, plan.stats.steps);
   EXPECT_EQ(Bits(back.stats.wall_time_s), Bits(plan.stats.wall_time_s));
+  EXPECT_EQ(Bits(back.stats.joint_path_rad), Bits(plan.stats.joint_path_rad));
+  EXPECT_EQ(back.stats.method, plan.stats.method);
   ASSERT_EQ(back.path.size(), plan.path.size());
   for (std::size_t i = 0; i < plan.path.size(); ++i) {
     EXPECT_EQ(back.path[i].tree, plan.path[i].tree);
@@ -493,6 +507,43 @@ TEST(PlanFileReadTest, NotFoundPlans) {
   }
 }
 
+// A regrasp.plan/1 file written before stats.joint_path_rad and stats.method existed still
+// reads: the length is computed from its trajectory (two joint moves of 1/3 rad), the method is
+// "" (not recorded); writing it back adds the two keys and changes nothing else.
+TEST(PlanFileReadTest, OlderFileWithoutLengthAndMethod) {
+  auto j = nlohmann::ordered_json::parse(PlanJson(HandMadePlan()));
+  j["stats"].erase("joint_path_rad");
+  j["stats"].erase("method");
+  const planner::Plan back = ParsePlanJson(j.dump(2), "p.json", HandMadeScene());
+  EXPECT_NEAR(back.stats.joint_path_rad, 2.0 / 3.0, 1e-15);
+  EXPECT_EQ(back.stats.method, "");
+  auto again = nlohmann::ordered_json::parse(PlanJson(back));
+  EXPECT_EQ(again["stats"]["method"], "");
+  again["stats"].erase("joint_path_rad");
+  again["stats"].erase("method");
+  EXPECT_EQ(again, j);
+  // Not found: no trajectory, length 0.
+  planner::Plan exhausted;
+  exhausted.scene = "hand-made";
+  exhausted.stats = {3, 4, 0, 99, 1.5};
+  auto k = nlohmann::ordered_json::parse(PlanJson(exhausted));
+  k["stats"].erase("joint_path_rad");
+  k["stats"].erase("method");
+  EXPECT_EQ(ParsePlanJson(k.dump(), "p.json", HandMadeScene()).stats.joint_path_rad, 0.0);
+}
+
+// Both methods and "" (a plan assembled from LCM, which does not carry the method) round-trip.
+TEST(PlanFileReadTest, MethodRoundTrips) {
+  for (const std::string method : {"thesis", "contact", ""}) {
+    planner::Plan plan = HandMadePlan();
+    plan.stats.method = method;
+    const std::string text = PlanJson(plan);
+    const planner::Plan back = ParsePlanJson(text, "p.json", HandMadeScene());
+    EXPECT_EQ(back.stats.method, method);
+    EXPECT_EQ(PlanJson(back), text);
+  }
+}
+
 // Keys PlanJson does not write are ignored (a contact's gap among them), integers are accepted
 // where doubles are written.
 TEST(PlanFileReadTest, IgnoresUnknownKeysAndAcceptsIntegers) {
@@ -556,6 +607,13 @@ TEST(PlanFileReadTest, BadInputNamesTheKeyAndValue) {
        R"(^stats\.cf_transitions: expected a whole number in \[0, 2147483647\], got 4294967296$)"},
       {Edited([](J& j) { j["stats"]["wall_time_s"] = -1.0; }),
        R"(^stats\.wall_time_s: expected a number of seconds >= 0, got -1\.0$)"},
+      {Edited([](J& j) { j["stats"]["joint_path_rad"] = -0.5; }),
+       R"(^stats\.joint_path_rad: expected a joint-space length in radians >= 0, got -0\.5$)"},
+      {Edited([](J& j) { j["stats"]["joint_path_rad"] = "1"; }),
+       R"(^stats\.joint_path_rad: expected a finite number, got "1"$)"},
+      {Edited([](J& j) { j["stats"]["method"] = "rrt"; }),
+       R"(^stats\.method: expected "thesis", "contact" or "" \(not recorded\), got "rrt"$)"},
+      {Edited([](J& j) { j["stats"]["method"] = 1; }), R"(^stats\.method: expected a string, got 1$)"},
       {Edited([](J& j) { j["path"][1]["node"] = "3"; }), R"(^path\[1\]\.node: expected a whole number .*, got "3"$)"},
       {Edited([](J& j) { j["path"][2].erase("tree"); }), R"(^path\[2\]\.tree: missing$)"},
       {Edited([](J& j) { j["trajectory"] = J::object(); }), R"(^trajectory: expected a list, got \{\}$)"},

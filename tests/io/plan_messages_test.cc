@@ -169,6 +169,22 @@ planner::Plan FoundPlan(const std::string& scene) {
     }
     plan.trajectory.push_back(s);
   }
+  // The planner's stats.joint_path_rad: the Euclidean norms of the joint changes, summed in order.
+  for (std::size_t i = 1; i < plan.trajectory.size(); ++i) {
+    double sq = 0.0;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const double d = plan.trajectory[i].state.joints_rad[k] - plan.trajectory[i - 1].state.joints_rad[k];
+      sq += d * d;
+    }
+    plan.stats.joint_path_rad += std::sqrt(sq);
+  }
+  plan.stats.method = "thesis";
+  return plan;
+}
+
+// `plan` as the broadcast carries it: plan_status_t has no method, so it comes back "".
+planner::Plan OverLcm(planner::Plan plan) {
+  plan.stats.method.clear();
   return plan;
 }
 
@@ -199,7 +215,9 @@ PlanAssembler FeedAll(const InMemoryBus& bus, const Channels& channels = {}) {
 }
 
 // A found plan sent by PlanPublisher comes back whole: PlanJson and TrajectoryCsv of the
-// assembled plan equal those of the original, byte for byte (wall_time_s included, as elapsed_s).
+// assembled plan equal those of the original, byte for byte (wall_time_s included, as elapsed_s;
+// joint_path_rad recomputed from the samples, the same double), apart from stats.method, which
+// the messages do not carry: it comes back "".
 TEST(PlanAssemblerTest, FoundPlanRoundTrip) {
   InMemoryBus bus;
   const Channels channels{"lab"};
@@ -210,9 +228,12 @@ TEST(PlanAssemblerTest, FoundPlanRoundTrip) {
   EXPECT_TRUE(assembler.Finished("heptagon-1-to-2"));
   const auto plan = assembler.AssembledPlan("heptagon-1-to-2");
   ASSERT_TRUE(plan.has_value());
-  EXPECT_EQ(PlanJson(*plan), PlanJson(original));
+  EXPECT_EQ(PlanJson(*plan), PlanJson(OverLcm(original)));
   EXPECT_EQ(TrajectoryCsv(*plan), TrajectoryCsv(original));
   EXPECT_NE(PlanJson(original).find("\"wall_time_s\": 0.012345678901234567"), std::string::npos);
+  EXPECT_GT(original.stats.joint_path_rad, 0.0);
+  EXPECT_EQ(plan->stats.joint_path_rad, original.stats.joint_path_rad);
+  EXPECT_EQ(plan->stats.method, "");
   const auto progress = assembler.Progress("heptagon-1-to-2");
   ASSERT_TRUE(progress.has_value());
   EXPECT_EQ(progress->nodes_start_tree, 4);
@@ -237,7 +258,7 @@ TEST(PlanAssemblerTest, UnfoundPlansRoundTrip) {
     const PlanAssembler assembler = FeedAll(bus);
     const auto plan = assembler.AssembledPlan("square");
     ASSERT_TRUE(plan.has_value());
-    EXPECT_EQ(PlanJson(*plan), PlanJson(original));
+    EXPECT_EQ(PlanJson(*plan), PlanJson(OverLcm(original)));
     EXPECT_EQ(assembler.Progress("square")->missing(), 0);
 
     InMemoryBus daemon_bus;
@@ -248,7 +269,7 @@ TEST(PlanAssemblerTest, UnfoundPlansRoundTrip) {
     PublishPlan(daemon_bus, {}, "job-7", original, 20, 5);
     const auto from_daemon = FeedAll(daemon_bus).AssembledPlan("job-7");
     ASSERT_TRUE(from_daemon.has_value());
-    EXPECT_EQ(PlanJson(*from_daemon), PlanJson(original));
+    EXPECT_EQ(PlanJson(*from_daemon), PlanJson(OverLcm(original)));
   }
 }
 
@@ -347,7 +368,7 @@ TEST(PlanAssemblerTest, UndecodableBytesAreCounted) {
   // The good messages still assemble afterwards.
   for (const BusMessage& m : bus.messages()) EXPECT_TRUE(assembler.Add(m));
   ASSERT_TRUE(assembler.AssembledPlan("r").has_value());
-  EXPECT_EQ(PlanJson(*assembler.AssembledPlan("r")), PlanJson(FoundPlan("r")));
+  EXPECT_EQ(PlanJson(*assembler.AssembledPlan("r")), PlanJson(OverLcm(FoundPlan("r"))));
 }
 
 // Messages on other channels (cancel, heartbeat, another suffix, anything else) are ignored:
@@ -391,8 +412,8 @@ TEST(PlanAssemblerTest, InterleavedRequestsKeptApart) {
   PlanAssembler assembler = FeedAll(bus);
   EXPECT_EQ(assembler.RequestIds(), (std::vector<std::string>{"two", "one"}));
   EXPECT_EQ(assembler.TakeNewlyFinished(), (std::vector<std::string>{"two", "one"}));
-  EXPECT_EQ(PlanJson(*assembler.AssembledPlan("one")), PlanJson(plan1));
-  EXPECT_EQ(PlanJson(*assembler.AssembledPlan("two")), PlanJson(plan2));
+  EXPECT_EQ(PlanJson(*assembler.AssembledPlan("one")), PlanJson(OverLcm(plan1)));
+  EXPECT_EQ(PlanJson(*assembler.AssembledPlan("two")), PlanJson(OverLcm(plan2)));
   EXPECT_EQ(assembler.Progress("one")->nodes_start_tree, 3);
   EXPECT_EQ(assembler.Progress("one")->nodes_goal_tree, 1);
   EXPECT_EQ(assembler.Progress("two")->nodes_start_tree, 2);
@@ -420,7 +441,7 @@ TEST(PlanAssemblerTest, LateMessagesAreIgnored) {
   EXPECT_EQ(assembler.late(), 2);
   EXPECT_EQ(assembler.Progress("r")->state, RequestState::kFound);
   EXPECT_EQ(assembler.Progress("r")->nodes_start_tree, 1);
-  EXPECT_EQ(PlanJson(*assembler.AssembledPlan("r")), PlanJson(original));
+  EXPECT_EQ(PlanJson(*assembler.AssembledPlan("r")), PlanJson(OverLcm(original)));
   EXPECT_EQ(assembler.TakeNewlyFinished(), std::vector<std::string>{"r"});
 }
 

@@ -201,6 +201,8 @@ goal: {palm_edge: 2}
 )";
   const planner::Scene scene = ParseScene(yaml, "scene.yaml");
   const planner::PlannerOptions defaults;
+  EXPECT_EQ(scene.planner.method, defaults.method);
+  EXPECT_EQ(scene.planner.method, planner::PlannerMethod::kThesis);
   EXPECT_EQ(scene.planner.spokes, defaults.spokes);
   EXPECT_EQ(scene.planner.contact_epsilon, defaults.contact_epsilon);
   EXPECT_EQ(scene.planner.step_rad, defaults.step_rad);
@@ -664,6 +666,38 @@ TEST(SceneFileTest, PlannerRanges) {
   EXPECT_EQ(
       ParseScene(Mutated("  max_nodes: 20000", "  max_nodes: 10000000"), "s").planner.max_nodes,
       10000000);
+}
+
+// planner.method: both words, read as written; without the key the thesis scene keeps the default.
+TEST(SceneFileTest, PlannerMethod) {
+  EXPECT_EQ(ParseScene(kThesisScene, "s").planner.method, planner::PlannerMethod::kThesis);
+  EXPECT_EQ(ParseScene(Mutated("planner:\n", "planner:\n  method: thesis\n"), "s").planner.method,
+            planner::PlannerMethod::kThesis);
+  EXPECT_EQ(ParseScene(Mutated("planner:\n", "planner:\n  method: contact\n"), "s").planner.method,
+            planner::PlannerMethod::kContact);
+  // The words are planner::ToString's, and ParsePlannerMethod is its inverse.
+  for (const planner::PlannerMethod method :
+       {planner::PlannerMethod::kThesis, planner::PlannerMethod::kContact}) {
+    EXPECT_EQ(ParsePlannerMethod(planner::ToString(method)), method);
+  }
+  EXPECT_EQ(ParsePlannerMethod("Thesis"), std::nullopt);
+  EXPECT_EQ(ParsePlannerMethod(""), std::nullopt);
+  EXPECT_EQ(ParsePlannerMethod("default "), std::nullopt);
+}
+
+// An unknown planner.method names the file, line:column, the key and the value (with a
+// suggestion when one is close, else the list); a non-word is a wrong type.
+TEST(SceneFileTest, PlannerMethodErrors) {
+  EXPECT_TRUE(Matches(ErrorOf(Mutated("planner:\n", "planner:\n  method: thesys\n")),
+                      "scene.yaml:27:11: planner.method: ",
+                      R"(^unknown value 'thesys' \(did you mean 'thesis'\?\)$)"));
+  EXPECT_TRUE(Matches(ErrorOf(Mutated("planner:\n", "planner:\n  method: rrt-connect\n")),
+                      "scene.yaml:27:11: planner.method: ",
+                      R"(^unknown value 'rrt-connect' \(expected one of: thesis, contact\)$)"));
+  EXPECT_TRUE(Matches(ErrorOf(Mutated("planner:\n", "planner:\n  method: [thesis]\n")),
+                      "scene.yaml:27:11: planner.method: ", "^expected a word, got a list"));
+  EXPECT_TRUE(Matches(ErrorOf(Mutated("planner:\n", "planner:\n  method:\n")),
+                      "scene.yaml:", "planner.method: expected a word, got an empty value$"));
 }
 
 // min_step_deg above step_deg is a reversed range, also against step_deg's default.

@@ -88,6 +88,7 @@ void ExpectSameScene(const planner::Scene& a, const planner::Scene& b) {
   EXPECT_SAME_DOUBLE(a.start.x, b.start.x);
   EXPECT_EQ(a.goal.palm_edge, b.goal.palm_edge);
   EXPECT_SAME_DOUBLE(a.goal.x, b.goal.x);
+  EXPECT_EQ(a.planner.method, b.planner.method);
   EXPECT_EQ(a.planner.spokes, b.planner.spokes);
   EXPECT_SAME_DOUBLE(a.planner.contact_epsilon, b.planner.contact_epsilon);
   EXPECT_SAME_DOUBLE(a.planner.step_rad, b.planner.step_rad);
@@ -207,6 +208,7 @@ object:
 start: {palm_edge: 0, x: 0}
 goal: {palm_edge: 1, x: 2.5}
 planner:
+  method: thesis
   spokes: 12
   contact_epsilon: 0.05
   step_deg: 1.5
@@ -241,6 +243,7 @@ TEST(SceneWriterTest, AwkwardValuesRoundTrip) {
   scene.object = {{-18.000000000000004, -12}, {6, -16}, {20, -4}, {16, 12}, {-2, 18}, {-20, 4}};
   scene.start = {3, -1.25e-3};
   scene.goal = {5, 0.1 + 0.2};
+  scene.planner.method = planner::PlannerMethod::kThesis;
   scene.planner.spokes = 7;
   scene.planner.contact_epsilon = 1e-5;
   scene.planner.step_rad = DegToRad(0.7);
@@ -252,6 +255,21 @@ TEST(SceneWriterTest, AwkwardValuesRoundTrip) {
   // The degree text is the short one the angle was made from.
   EXPECT_NE(SceneYaml(scene).find("rest_deg: 0.3333333333333333\n"), std::string::npos);
   EXPECT_NE(SceneYaml(scene).find("min_step_deg: 1e-4\n"), std::string::npos);
+  EXPECT_NE(SceneYaml(scene).find("planner:\n  method: thesis\n"), std::string::npos);
+}
+
+// Both planner methods are written by their word and read back as themselves.
+TEST(SceneWriterTest, PlannerMethodRoundTrips) {
+  for (const planner::PlannerMethod method :
+       {planner::PlannerMethod::kThesis, planner::PlannerMethod::kContact}) {
+    planner::Scene scene;
+    scene.object = {{-10, -10}, {10, -10}, {10, 10}, {-10, 10}};
+    scene.planner.method = method;
+    const std::string text = SceneYaml(scene);
+    EXPECT_NE(text.find("  method: " + std::string(planner::ToString(method)) + "\n"),
+              std::string::npos);
+    EXPECT_EQ(ParseScene(text, "w.yaml").planner.method, method);
+  }
 }
 
 // Angles made by DegToRad from random doubles all come back identical; for arbitrary radian
@@ -323,8 +341,8 @@ TEST(SceneWriterTest, NullWordNamesAreQuoted) {
 // ---------------------------------------------------------------------------------------
 // What no scene file can hold
 
-// A name that is not a plain file name, a finger name likewise, invalid UTF-8 and non-finite
-// numbers each give one InputError naming the field.
+// A name that is not a plain file name, a finger name likewise, invalid UTF-8, non-finite
+// numbers and a planner method outside the enum each give one InputError naming the field.
 TEST(SceneWriterTest, UnwritableScenesNameTheField) {
   planner::Scene base;
   base.object = {{-10, -10}, {10, -10}, {10, 10}, {-10, 10}};
@@ -357,6 +375,9 @@ TEST(SceneWriterTest, UnwritableScenesNameTheField) {
   s = base;
   s.planner.step_rad = std::numeric_limits<double>::infinity();
   EXPECT_EQ(ErrorOf(s), "cannot write scene: planner.step_deg: not a finite number");
+  s = base;
+  s.planner.method = static_cast<planner::PlannerMethod>(7);
+  EXPECT_EQ(ErrorOf(s), "cannot write scene: planner.method: not a planner method");
 }
 
 // ---------------------------------------------------------------------------------------

@@ -2,7 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <map>
+
+#include "regrasp/contact/contact_finder.h"
 #include "regrasp/io/scene_file.h"
+#include "regrasp/planner/replay.h"
 
 namespace regrasp::planner {
 namespace {
@@ -60,6 +65,89 @@ TEST(PlannerTest, UpwardGravityEndsCleanly) {
   const Plan plan = PlanScene(scene, options);
   EXPECT_TRUE(plan.status == PlanStatus::kExhausted || plan.status == PlanStatus::kBudget) << plan.message;
   EXPECT_FALSE(plan.message.empty());
+}
+
+// The nodes a search adds, by (tree, id), in the order they entered.
+struct Collected {
+  std::map<std::pair<int, int>, CfNode> nodes;
+  std::vector<std::pair<int, int>> order;
+};
+Collected Collect(const Scene& scene, int max_nodes) {
+  Scene s = scene;
+  s.planner.max_nodes = max_nodes;
+  Collected out;
+  PlanOptions options;
+  options.use_time_limit = false;
+  options.on_node = [&out](int tree, const CfNode& node) {
+    out.nodes[{tree, node.id}] = node;
+    out.order.push_back({tree, node.id});
+  };
+  (void)PlanScene(s, options);
+  return out;
+}
+
+bool IsContactMove(const std::string& move) {
+  return move.rfind("keep", 0) == 0 || move.rfind("release", 0) == 0 || move.rfind("close", 0) == 0;
+}
+
+// Under the default method the trees gain contact-constrained moves (rolls, slides, released
+// contacts, re-closed fingers), and each such move is what the mechanics do: the node's segment,
+// played forward from its parent by the replay (an independent integration at ten times finer
+// increments), reproduces every state. At least one of them holds four touching contacts (a
+// finger lying flat on an object edge).
+TEST(PlannerTest, ContactMovesReplayForward) {
+  Scene scene = Heptagon();
+  scene.planner.method = PlannerMethod::kContact;
+  const Collected c = Collect(scene, 60);
+  const geometry::Hand hand(scene.hand);
+  const contact::ContactFinder finder(geometry::ConvexPolygon(scene.object), hand.polygons(),
+                                      contact::ContactOptions{scene.planner.contact_epsilon});
+  int contact_moves = 0, four_touching = 0;
+  for (const auto& key : c.order) {
+    const CfNode& node = c.nodes.at(key);
+    if (node.parent < 0 || !IsContactMove(node.move)) continue;
+    ++contact_moves;
+    std::vector<mechanics::HandObjectState> states = {c.nodes.at({key.first, node.parent}).state};
+    states.insert(states.end(), node.segment.begin(), node.segment.end());
+    const ReplayResult r = ReplayStates(hand, finder, scene.g_ext_W, states);
+    EXPECT_EQ(r.status, ReplayStatus::kReplays) << node.move << ": " << r.message;
+    if (node.touching.size() >= 4) ++four_touching;
+  }
+  EXPECT_GE(contact_moves, 5);
+  EXPECT_GE(four_touching, 1);
+}
+
+// The thesis method keeps the thesis' move set: spokes in the first two joints, the compliant
+// edge search; no contact-constrained move and no touching-set bookkeeping.
+TEST(PlannerTest, ThesisMethodKeepsTheThesisMoves) {
+  Scene scene = Heptagon();
+  scene.planner.method = PlannerMethod::kThesis;
+  const Collected c = Collect(scene, 60);
+  ASSERT_GT(c.nodes.size(), 10u);
+  for (const auto& [key, node] : c.nodes) {
+    EXPECT_TRUE(node.move == "root" || node.move.rfind("spoke ", 0) == 0 || node.move.rfind("edge ", 0) == 0)
+        << node.move;
+    if (node.move.rfind("spoke ", 0) == 0) EXPECT_LT(std::stoi(node.move.substr(6)), scene.planner.spokes) << node.move;
+    EXPECT_TRUE(node.touching.empty());
+  }
+}
+
+// Every joint moves under the default method: on the two-link hand some node has a distal
+// joint (1 or 3) away from where the grasp placed it, by more than a step's thousandth; under
+// the thesis method the distal joints never move.
+TEST(PlannerTest, DefaultMethodMovesEveryJoint) {
+  Scene scene = io::LoadSceneFile(std::string(REGRASP_SOURCE_DIR) + "/scenes/two-link.yaml");
+  auto distal_moved = [&](PlannerMethod method) {
+    scene.planner.method = method;
+    const Collected c = Collect(scene, 10);
+    const auto& root = c.nodes.at({0, 0}).state.joints_rad;
+    for (const auto& [key, node] : c.nodes)
+      for (int j : {1, 3})
+        if (key.first == 0 && std::abs(node.state.joints_rad[j] - root[j]) > 1e-3 * scene.planner.step_rad) return true;
+    return false;
+  };
+  EXPECT_TRUE(distal_moved(PlannerMethod::kContact));
+  EXPECT_FALSE(distal_moved(PlannerMethod::kThesis));
 }
 
 }  // namespace

@@ -12,6 +12,9 @@
 * a rerun skips every planned scene (their plan.json are not rewritten) and retries the
   crashed one; an edited scene is planned again and its row carries the new hash;
 * two shards writing into one directory plus batch-merge give the unsharded summary;
+* every row records its planner method (the scene's, or --method's, which reaches the worker:
+  its plan.json says it); a rerun with the same --method skips, one with another method is
+  refused (exit 1, naming the folder) and leaves everything as it was; --force replans with it;
 * --timeout kills a hanging worker (row `timeout`); SIGTERM stops a batch, keeps its finished
   rows and leaves no worker and no partial folder behind; a terminal gets a progress line;
 * bad usage and bad input exit 1 with one line on stderr;
@@ -37,7 +40,7 @@ import time
 import yaml
 
 COLUMNS = ("index,scene,file,scene_sha256,status,message,cf_transitions,nodes_start_tree,"
-           "nodes_goal_tree,steps,wall_time_s,engine_version").split(",")
+           "nodes_goal_tree,steps,wall_time_s,method,engine_version").split(",")
 
 WORKER = """#!/bin/sh
 # A batch worker for tests: crashes on scenes whose file name holds "crash", hangs on those
@@ -140,6 +143,10 @@ def main():
                 failures.append(f"{row['scene']}: scene_sha256 {row['scene_sha256']}, hashlib says {digest}")
             if row["engine_version"] != version:
                 failures.append(f"{row['scene']}: engine_version {row['engine_version']}, --version says {version}")
+            # The scenes name no method: the default; a file that does not load has none.
+            want_method = "" if row["status"] == "invalid" else "thesis"
+            if row["method"] != want_method:
+                failures.append(f"{row['scene']}: method {row['method']!r}, expected {want_method!r}")
             folder = tmp / "out2" / row["scene"]
             if row["status"] in ("found", "exhausted", "budget"):
                 plan = json.loads((folder / "plan.json").read_text())
@@ -218,6 +225,40 @@ def main():
         recorded = json.loads((tmp / "out2" / "triangle-0-to-1" / "batch-row.json").read_text())
         if recorded["scene_sha256"] != edited[0]["scene_sha256"]:
             failures.append("edited scene: batch-row.json has the old hash")
+
+        # --- --method: recorded per row; another method in the same DIR is refused ---------------
+        pair = ("corpus/a-triangle.yaml", "corpus/f-heptagon-slide.yaml")
+        r = run(binary, "batch", *pair, "--out", "out-m", "--method", "contact", env=env, cwd=tmp)
+        _, mrows = read_summary(tmp / "out-m" / "summary.csv")
+        if r.returncode != 0 or [row["method"] for row in mrows] != ["contact", "contact"]:
+            failures.append(f"--method contact: exit {r.returncode}, methods {[row['method'] for row in mrows]}")
+        if "every scene planned with method contact (--method)" not in r.stderr:
+            failures.append(f"--method contact: not announced: {r.stderr}")
+        for row in mrows:
+            plan = json.loads((tmp / "out-m" / row["scene"] / "plan.json").read_text())
+            recorded = json.loads((tmp / "out-m" / row["scene"] / "batch-row.json").read_text())
+            if plan["stats"]["method"] != "contact" or recorded["method"] != "contact":
+                failures.append(f"--method contact: {row['scene']}'s plan.json says {plan['stats']['method']}, "
+                                f"batch-row.json {recorded['method']}")
+        r = run(binary, "batch", *pair, "--out", "out-m", "--method", "contact", env=env, cwd=tmp)
+        if r.returncode != 0 or "0 planned now, 2 skipped" not in r.stdout:
+            failures.append(f"--method contact again: expected everything skipped: {r.stdout}")
+        before = (tmp / "out-m" / "summary.csv").read_text()
+        for args in (("--method", "thesis"), ()):
+            what = f"batch {' '.join(args) or 'without --method'} into a contact DIR"
+            check_one_error_line(run(binary, "batch", *pair, "--out", "out-m", *args, env=env, cwd=tmp),
+                                 "planned with method contact, this run plans with thesis (and 1 more); "
+                                 "plan another method into another --out", what, failures)
+            if (tmp / "out-m" / "summary.csv").read_text() != before:
+                failures.append(f"{what}: the refused batch rewrote summary.csv")
+        r = run(binary, "batch", *pair, "--out", "out-m", "--method", "thesis", "--force", env=env, cwd=tmp)
+        _, frows = read_summary(tmp / "out-m" / "summary.csv")
+        if r.returncode != 0 or [row["method"] for row in frows] != ["thesis", "thesis"]:
+            failures.append(f"--method thesis --force: exit {r.returncode}, methods {[row['method'] for row in frows]}")
+        for row in frows:
+            plan = json.loads((tmp / "out-m" / row["scene"] / "plan.json").read_text())
+            if plan["stats"]["method"] != "thesis":
+                failures.append(f"--force: {row['scene']}'s plan.json says {plan['stats']['method']}")
 
         # --- two shards into one directory + batch-merge == the unsharded run --------------------
         for i in (0, 1):
@@ -307,6 +348,7 @@ def main():
             (("batch", "corpus", "--out", "x", "--shard", "1"), "--shard 1: expected I/N"),
             (("batch", "corpus", "--out", "x", "--jobs", "0"), "--jobs: must be 1..1024"),
             (("batch", "corpus", "--out", "x", "--timeout", "-1"), "--timeout: must be a number of seconds > 0"),
+            (("batch", "corpus", "--out", "x", "--method", "rrt"), "--method rrt: unknown method (expected thesis or contact)"),
             (("batch", "corpus", "--out", "a-file"), "--out a-file: exists and is not a directory"),
             (("batch", "nowhere", "--out", "x"), "nowhere: no such file or directory"),
             (("batch", "empty", "--out", "x"), "no scene files found"),

@@ -18,7 +18,8 @@ Multicast must never leave this test's own network namespace: the script re-runs
 * a regrasp-logger running alongside records every message: for every request that ran, its
   log holds exactly as many REGRASP_PLAN_NODE messages as the final status counts nodes (so
   none is lost, in the burst either), and the re-assembled heptagon-slide/plan.json is the plan
-  `regrasp plan` finds for the scene (apart from wall_time_s).
+  `regrasp plan` finds for the scene (apart from wall_time_s, and stats.method, which the
+  messages do not carry: "" there).
 
 Usage: daemon_test.py REGRASP_BINARY PROJECT_ROOT BUILD_DIR
 """
@@ -207,9 +208,15 @@ def inside(binary, root, build):
                                     f"samples, regrasp plan --json {planned['samples']}")
                 def no_wall_time(text):
                     return re.sub(r'"wall_time_s": [^,\n}]+', '"wall_time_s": X', text)
-                if no_wall_time(logged_text) != no_wall_time((planned_dir / "plan.json").read_text()):
+
+                def no_method(text):  # the LCM messages do not carry stats.method: "" when filed
+                    return re.sub(r'"method": "[a-z]*"', '"method": ""', text)
+                if logged_plan["stats"]["method"] != "":
+                    failures.append(f"logger: stats.method {logged_plan['stats']['method']!r}, expected \"\" "
+                                    "(not carried over LCM)")
+                if no_wall_time(logged_text) != no_method(no_wall_time((planned_dir / "plan.json").read_text())):
                     failures.append("logger: heptagon-slide plan.json differs from regrasp plan's "
-                                    "apart from wall_time_s")
+                                    "apart from wall_time_s and stats.method")
             # regrasp-plot draws every figure from the logger's log.
             plots = pathlib.Path(tmp) / "plots"
             r = subprocess.run([str(pathlib.Path(binary).parent / "regrasp-plot"), str(logger_out / "engine.lcmlog"),

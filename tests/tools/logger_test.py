@@ -17,8 +17,9 @@ Inside:
      last message), then SIGTERM it and wait for it;
   4. check engine.lcmlog (one REGRASP_PLAN_NODE per node of plan.json's stats, one trajectory,
      one final status; the same payloads, in order, as the engine's own plan.lcmlog; receive
-     stamps inside the run), the filed plan.json (the engine's, apart from wall_time_s) and
-     trajectory.csv, and the one-line summary;
+     stamps inside the run), the filed plan.json (the engine's, apart from wall_time_s and
+     stats.method, which the LCM messages do not carry: "" there; its joint_path_rad, recomputed
+     from the samples, is the engine's to the bit) and trajectory.csv, and the one-line summary;
   5. replay engine.lcmlog with the wheel's real lcm-logplayer binary (site-packages/bin, not the
      .venv/bin Python wrappers, which mishandle signals) and count what a Python LCM subscriber
      receives until it matches or a timeout;
@@ -68,6 +69,11 @@ def read_log(path):
 
 def without_wall_time(text):
     return re.sub(r'"wall_time_s": [^,\n}]+', '"wall_time_s": X', text)
+
+
+def without_method(text):
+    """stats.method blanked: a plan filed from LCM messages says "" (they do not carry it)."""
+    return re.sub(r'"method": "[a-z]*"', '"method": ""', text)
 
 
 def replay_check(log_path, events):
@@ -166,11 +172,15 @@ def run_scenario(bin_dir, root, tmp):
     filed = log_dir / REQUEST_ID
     if check((filed / "plan.json").is_file(), "filed plan.json exists"):
         a, b = (plan_dir / "plan.json").read_text(), (filed / "plan.json").read_text()
-        check(without_wall_time(a) == without_wall_time(b), "filed plan.json equals the engine's apart from wall_time_s")
+        check(without_method(without_wall_time(a)) == without_wall_time(b),
+              "filed plan.json equals the engine's apart from wall_time_s and stats.method")
         ja, jb = json.loads(a), json.loads(b)
-        ja["stats"].pop("wall_time_s")
-        jb["stats"].pop("wall_time_s")
-        check(ja == jb, "filed plan.json parses to the engine's apart from wall_time_s")
+        check(ja["stats"]["method"] in ("thesis", "contact") and jb["stats"]["method"] == "",
+              f"stats.method: the engine's {ja['stats']['method']!r}, the filed one {jb['stats']['method']!r} (not carried)")
+        for j in (ja, jb):
+            j["stats"].pop("wall_time_s")
+            j["stats"].pop("method")
+        check(ja == jb, "filed plan.json parses to the engine's apart from wall_time_s and stats.method")
     check((filed / "trajectory.csv").is_file() and
           (filed / "trajectory.csv").read_bytes() == (plan_dir / "trajectory.csv").read_bytes(),
           "filed trajectory.csv equals the engine's")
@@ -223,7 +233,8 @@ def bad_input_check(bin_dir, tmp, status_hash):
         doc = json.loads(filed.read_text())
         check(doc["scene"] == "ok-1" and doc["status"] == "exhausted" and doc["message"] == "exhausted: test" and
               doc["stats"] == {"nodes_start_tree": 4, "nodes_goal_tree": 5, "cf_transitions": 0, "steps": 99,
-                               "wall_time_s": 0.5} and doc["path"] == [] and doc["trajectory"] == [],
+                               "wall_time_s": 0.5, "joint_path_rad": 0.0, "method": ""} and
+              doc["path"] == [] and doc["trajectory"] == [],
               "ok-1/plan.json is the exhausted status, scene named by the request id")
 
 

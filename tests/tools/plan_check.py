@@ -5,7 +5,9 @@ rules.
 Everything is recomputed from the scene file with tests/tools/geometry_model.py and numpy; the
 engine's numbers are only the data under test:
 
-* header: format, scene name, status (found / exhausted / budget), the stats keys;
+* header: format, scene name, status (found / exhausted / budget), the stats keys; stats.method
+  thesis or contact; stats.joint_path_rad the trajectory's joint-space length (the sum of the
+  Euclidean norms of the joint changes, to a relative 1e-9), 0 unless found;
 * `found` has a non-empty path from a "start" node to a "goal" node with cf_transitions =
   len(path) - 2 (the shared CF is listed once per tree, as the start tree's node and as the
   goal tree's) and a non-empty trajectory, and exactly one start->goal switch in the path whose
@@ -60,7 +62,9 @@ BALANCE_TOL = 1e-9  # relative to |g| (force) and |g| * object radius (moment)
 LIMIT_TOL = 1e-12  # rad
 
 STATUSES = ("found", "exhausted", "budget")
-STATS_KEYS = ("nodes_start_tree", "nodes_goal_tree", "cf_transitions", "steps", "wall_time_s")
+STATS_KEYS = ("nodes_start_tree", "nodes_goal_tree", "cf_transitions", "steps", "wall_time_s", "joint_path_rad")
+METHODS = ("thesis", "contact")
+LENGTH_TOL = 1e-9  # relative, joint_path_rad against the trajectory's own length
 PATH_KEYS = ("tree", "node", "cf", "grasp")
 CONTACT_KEYS = ("hand_polygon", "kind", "object_feature", "hand_feature", "point", "normal", "force")
 
@@ -199,10 +203,19 @@ def check_plan(scene, plan, inspect, replay=True):
     for key in STATS_KEYS:
         if not isinstance(stats.get(key), (int, float)):
             add(f"stats.{key} missing or not a number")
+    if stats.get("method") not in METHODS:
+        add(f"stats.method {stats.get('method')!r} is not one of {', '.join(METHODS)}")
     path, traj = plan.get("path"), plan.get("trajectory")
     if not isinstance(path, list) or not isinstance(traj, list):
         add("path and trajectory must be arrays")
         return failures
+    if isinstance(stats.get("joint_path_rad"), (int, float)):
+        try:
+            length = sum(math.dist(a["joints_rad"], b["joints_rad"]) for a, b in zip(traj, traj[1:]))
+        except (KeyError, TypeError, ValueError):
+            length = None  # the samples' own checks below say what is wrong
+        if length is not None and abs(stats["joint_path_rad"] - length) > LENGTH_TOL * max(1.0, length):
+            add(f"stats.joint_path_rad {stats['joint_path_rad']} is not the trajectory's joint-space length {length}")
     for i, node in enumerate(path):
         missing = [k for k in PATH_KEYS if k not in node]
         if missing:
@@ -272,9 +285,10 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 def _plan(scene, samples, path_cfs=("shared-cf", "shared-cf")):
     path = [{"tree": "start" if i == 0 else "goal", "node": 0, "cf": cf, "grasp": "form_closure"}
             for i, cf in enumerate(path_cfs)]
+    length = sum(math.dist(a["joints_rad"], b["joints_rad"]) for a, b in zip(samples, samples[1:]))
     return {"format": "regrasp.plan/1", "scene": scene["name"], "status": "found", "message": "found",
             "stats": {"nodes_start_tree": 1, "nodes_goal_tree": 1, "cf_transitions": len(path) - 2,
-                      "steps": 0, "wall_time_s": 0.0},
+                      "steps": 0, "wall_time_s": 0.0, "joint_path_rad": length, "method": "thesis"},
             "path": path, "trajectory": samples}
 
 
@@ -467,6 +481,9 @@ def self_test():
         ("wrong format", lambda p: p.__setitem__("format", "regrasp.plan/0"), "format 'regrasp.plan/0'"),
         ("unknown status", lambda p: p.__setitem__("status", "done"), "status 'done'"),
         ("stats key missing", lambda p: p["stats"].pop("steps"), "stats.steps"),
+        ("joint path length", lambda p: p["stats"].__setitem__("joint_path_rad", 0.25), "stats.joint_path_rad 0.25"),
+        ("unknown method", lambda p: p["stats"].__setitem__("method", "rrt"), "stats.method 'rrt'"),
+        ("method missing", lambda p: p["stats"].pop("method"), "stats.method None"),
         ("wrong scene name", lambda p: p.__setitem__("scene", "other"), "scene 'other'"),
         ("contact key missing", lambda p: s1(p)["contacts"][0].pop("force"), "missing force"),
         ("malformed sample", lambda p: s1(p).pop("joints_rad"), "malformed"),

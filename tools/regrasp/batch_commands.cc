@@ -1,6 +1,6 @@
-// regrasp batch | batch-merge | atlas: many scenes at once (docs/batch.md). The work is in
-// io/batch.h and io/atlas.h; this file parses options, installs the stop signals, draws the
-// progress and prints the final tables.
+// regrasp batch | batch-merge | atlas | compare: many scenes at once (docs/batch.md). The work is
+// in io/batch.h, io/atlas.h and io/compare.h; this file parses options, installs the stop
+// signals, draws the progress and prints the final tables.
 #include <signal.h>
 #include <unistd.h>
 
@@ -21,6 +21,7 @@
 #include "regrasp/geometry/check.h"
 #include "regrasp/io/atlas.h"
 #include "regrasp/io/batch.h"
+#include "regrasp/io/compare.h"
 #include "regrasp/io/scene_file.h"
 #include "regrasp/io/version.h"
 
@@ -188,12 +189,13 @@ void PrintPlannedSkipped(const regrasp::io::BatchResult& result) {
 
 int RunBatchCommand(const std::vector<std::string>& inputs, const std::string& out_dir,
                     std::optional<int> jobs, const std::string& shard_text, std::optional<double> timeout_s,
-                    bool force) {
+                    bool force, const std::string& method) {
   regrasp::io::BatchOptions options;
   options.out_dir = out_dir;
   options.jobs = CheckJobs(jobs);
   options.timeout_s = CheckTimeout(timeout_s);
   options.force = force;
+  options.method = regrasp::cli::MethodOption(method);
   if (!shard_text.empty()) options.shard = regrasp::io::ParseShard(shard_text);
   options.worker = WorkerProgram();
   options.engine_version = std::string(regrasp::io::EngineVersion());
@@ -214,6 +216,10 @@ int RunBatchCommand(const std::vector<std::string>& inputs, const std::string& o
   if (!not_scenes.empty()) {
     preamble += "regrasp batch: left out " + std::to_string(not_scenes.size()) +
                 " file(s) of another regrasp format (not scenes), e.g. " + not_scenes.front().string() + "\n";
+  }
+  if (options.method) {
+    preamble += "regrasp batch: every scene planned with method " +
+                std::string(regrasp::planner::ToString(*options.method)) + " (--method)\n";
   }
   if (options.shard.count > 1) {
     int mine = 0;
@@ -301,6 +307,43 @@ int RunAtlasCommand(const std::string& scene_path, const std::string& out_dir, s
   return kExitOk;
 }
 
+// `compare`: plans every scene with every method in this process, one progress line per plan on
+// stderr, then writes DIR/compare.csv and DIR/compare.md and prints the Markdown table.
+int RunCompareCommand(const std::vector<std::string>& inputs, const std::string& out_dir,
+                      const std::string& methods_text) {
+  const std::vector<regrasp::planner::PlannerMethod> methods = regrasp::io::ParseMethodList(methods_text);
+  std::error_code ec;
+  if (fs::exists(out_dir, ec) && !fs::is_directory(out_dir, ec)) {
+    throw InputError("--out " + out_dir + ": exists and is not a directory");
+  }
+  std::vector<fs::path> not_scenes;
+  const std::vector<fs::path> files = regrasp::io::FindSceneFiles(inputs, &not_scenes);
+  if (files.empty()) {
+    throw InputError("no scene files found (directories are searched for *.yaml files)");
+  }
+  if (!not_scenes.empty()) {
+    std::cerr << "regrasp compare: left out " << not_scenes.size()
+              << " file(s) of another regrasp format (not scenes), e.g. " << not_scenes.front().string() << "\n";
+  }
+  const std::size_t total = files.size() * methods.size();
+  std::size_t done = 0;
+  const regrasp::io::Comparison comparison = regrasp::io::CompareScenes(
+      files, methods, [&](const regrasp::io::CompareRow& row, std::size_t k) {
+        const regrasp::io::CompareCell& c = row.cells[k];
+        std::ostringstream line;
+        line << "[" << ++done << "/" << total << "] " << row.scene << " "
+             << regrasp::planner::ToString(methods[k]) << ": " << regrasp::planner::ToString(c.status);
+        if (c.status == regrasp::planner::PlanStatus::kFound) line << ", " << c.cf_transitions << " CF transitions";
+        line << ", " << c.steps << " steps, " << regrasp::cli::Seconds(c.wall_time_s);
+        std::cerr << line.str() << "\n";
+      });
+  regrasp::io::WriteCompareFiles(comparison, out_dir);
+  std::cout << regrasp::io::CompareMarkdown(comparison);
+  std::printf("wrote %s and %s\n", (fs::path(out_dir) / "compare.csv").string().c_str(),
+              (fs::path(out_dir) / "compare.md").string().c_str());
+  return kExitOk;
+}
+
 }  // namespace
 
 namespace regrasp::cli {
@@ -315,6 +358,8 @@ void AddBatchCommands(CLI::App& app, Commands& out) {
     bool force = false;
     bool allow_mixed = false;
     std::string scene_path;
+    std::string method;
+    std::string methods = "thesis,contact";
   };
   auto o = std::make_shared<Options>();
 
@@ -329,6 +374,9 @@ void AddBatchCommands(CLI::App& app, Commands& out) {
                     "DIR/summary-I-of-N.csv");
   batch->add_option("--timeout", o->timeout_s, "Seconds a scene may take before it is killed (row: timeout)");
   batch->add_flag("--force", o->force, "Plan every scene again, even those already planned");
+  batch->add_option("--method", o->method,
+                    "Planner method for every scene, thesis or contact (overrides each scene's "
+                    "planner.method; recorded per row; a DIR planned with another method is refused)");
 
   CLI::App* merge = app.add_subcommand(
       "batch-merge", "Merge the summaries of batch shards into DIR/summary.csv (rows in the order "
@@ -349,13 +397,23 @@ void AddBatchCommands(CLI::App& app, Commands& out) {
   atlas->add_option("--timeout", o->timeout_s, "Seconds a plan may take before it is killed (cell: timeout)");
   atlas->add_flag("--force", o->force, "Plan every cell again");
 
+  CLI::App* compare = app.add_subcommand(
+      "compare", "Plan every scene with each planner method (in this process, one after another); "
+                 "writes DIR/compare.csv and DIR/compare.md; exit 0 when it ran");
+  compare->add_option("SCENE_OR_DIR", o->inputs, "Scene files, or directories searched for *.yaml")->required();
+  compare->add_option("--out", o->out_dir, "Output directory DIR (created if missing)")->required();
+  compare->add_option("--methods", o->methods, "Comma-separated planner methods, in column order")
+      ->capture_default_str();
+
   out.push_back({batch, [o] {
-                   return RunBatchCommand(o->inputs, o->out_dir, o->jobs, o->shard, o->timeout_s, o->force);
+                   return RunBatchCommand(o->inputs, o->out_dir, o->jobs, o->shard, o->timeout_s, o->force,
+                                          o->method);
                  }});
   out.push_back({merge, [o] { return RunMergeCommand(o->inputs, o->out_dir, o->allow_mixed); }});
   out.push_back({atlas, [o] {
                    return RunAtlasCommand(o->scene_path, o->out_dir, o->jobs, o->timeout_s, o->force);
                  }});
+  out.push_back({compare, [o] { return RunCompareCommand(o->inputs, o->out_dir, o->methods); }});
 }
 
 }  // namespace regrasp::cli

@@ -6,6 +6,9 @@
 
 #include <cstdio>
 
+#include "regrasp/geometry/check.h"
+#include "regrasp/io/scene_file.h"
+
 namespace regrasp::cli {
 
 int AvailableCpus() {
@@ -20,6 +23,12 @@ std::string Seconds(double s) {
   char buf[32];
   std::snprintf(buf, sizeof buf, s < 10 ? "%.2f s" : "%.1f s", s);
   return buf;
+}
+
+std::optional<planner::PlannerMethod> MethodOption(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  if (const auto method = io::ParsePlannerMethod(text)) return method;
+  throw InputError("--method " + text + ": unknown method (expected thesis or contact)");
 }
 
 }  // namespace regrasp::cli

@@ -9,8 +9,11 @@
 #include <CLI/CLI.hpp>
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "regrasp/planner/scene.h"
 
 namespace regrasp::cli {
 
@@ -27,7 +30,7 @@ using Commands = std::vector<Command>;
 
 /// inspect, step, plan, replay, serve, request (plan_commands.cc).
 void AddPlanCommands(CLI::App& app, Commands& out);
-/// batch, batch-merge, atlas (batch_commands.cc).
+/// batch, batch-merge, atlas, compare (batch_commands.cc).
 void AddBatchCommands(CLI::App& app, Commands& out);
 /// gen-scenes (generate_commands.cc).
 void AddGenerateCommands(CLI::App& app, Commands& out);
@@ -41,5 +44,8 @@ void AddReachCommands(CLI::App& app, Commands& out);
 int AvailableCpus();
 /// A duration for a progress line: "0.25 s" below 10 s, "12.3 s" from there.
 std::string Seconds(double s);
+/// The value of a `--method` option: nullopt when not given (empty), else the method it names.
+/// Throws InputError "--method X: unknown method (expected thesis or contact)".
+std::optional<planner::PlannerMethod> MethodOption(const std::string& text);
 
 }  // namespace regrasp::cli

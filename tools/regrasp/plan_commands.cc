@@ -77,8 +77,11 @@ class TeeBus : public regrasp::io::MessageBus {
 };
 
 int RunPlan(const std::string& scene_path, const std::string& out_dir, const std::string& lcm_url,
-            const std::string& channel_suffix, bool json) {
-  const regrasp::planner::Scene scene = regrasp::io::LoadSceneFile(scene_path);
+            const std::string& channel_suffix, const std::string& method, bool json) {
+  // --method is checked before the scene, like every other option.
+  const std::optional<regrasp::planner::PlannerMethod> method_override = regrasp::cli::MethodOption(method);
+  regrasp::planner::Scene scene = regrasp::io::LoadSceneFile(scene_path);
+  if (method_override) scene.planner.method = *method_override;
   // Refuse an unusable --out before spending the planning time.
   std::error_code ec;
   if (std::filesystem::exists(out_dir, ec) && !std::filesystem::is_directory(out_dir, ec))
@@ -100,9 +103,11 @@ int RunPlan(const std::string& scene_path, const std::string& out_dir, const std
   } else {
     std::cout << "scene " << plan.scene << ": " << plan.message << "\n"
               << "nodes " << plan.stats.nodes_start_tree << " (start tree) + " << plan.stats.nodes_goal_tree
-              << " (goal tree), " << plan.stats.steps << " steps, " << plan.stats.wall_time_s << " s\n";
+              << " (goal tree), " << plan.stats.steps << " steps, " << plan.stats.wall_time_s << " s (method "
+              << plan.stats.method << ")\n";
     if (plan.status == regrasp::planner::PlanStatus::kFound)
-      std::cout << plan.stats.cf_transitions << " CF transitions, " << plan.trajectory.size() << " samples\n";
+      std::cout << plan.stats.cf_transitions << " CF transitions, " << plan.trajectory.size()
+                << " samples, joint path " << regrasp::geometry::RadToDeg(plan.stats.joint_path_rad) << " deg\n";
     std::cout << "wrote " << out_dir << "/plan.json, " << out_dir << "/trajectory.csv and " << out_dir
               << "/plan.lcmlog (" << publisher.nodes_published() << " nodes)\n";
   }
@@ -225,6 +230,7 @@ void AddPlanCommands(CLI::App& app, Commands& out) {
     std::string request_id;
     std::string plan_path;
     int subdivisions = 10;
+    std::string method;
   };
   auto o = std::make_shared<Options>();
   auto& scene_path = o->scene_path;
@@ -254,6 +260,8 @@ void AddPlanCommands(CLI::App& app, Commands& out) {
   plan->add_option("SCENE", scene_path, "Scene file (YAML, format regrasp.scene/1)")->required();
   plan->add_option("--out", out_dir, "Output directory (created if missing)")->required();
   plan->add_flag("--json", json, "Also print a summary JSON object on stdout");
+  plan->add_option("--method", o->method,
+                   "Planner method, thesis or contact (overrides the scene's planner.method)");
   auto& lcm_url = o->lcm_url;
   auto& channel_suffix = o->channel_suffix;
   plan->add_option("--lcm-url", lcm_url, "Also publish nodes, trajectory and status on this LCM URL");
@@ -293,7 +301,9 @@ void AddPlanCommands(CLI::App& app, Commands& out) {
 
   out.push_back({inspect, [o] { return RunInspect(o->scene_path, o->json); }});
   out.push_back({step, [o] { return RunStep(o->scene_path, o->from, o->joints_deg, o->increment_deg, o->json); }});
-  out.push_back({plan, [o] { return RunPlan(o->scene_path, o->out_dir, o->lcm_url, o->channel_suffix, o->json); }});
+  out.push_back({plan, [o] {
+                   return RunPlan(o->scene_path, o->out_dir, o->lcm_url, o->channel_suffix, o->method, o->json);
+                 }});
   out.push_back({replay, [o] { return RunReplay(o->scene_path, o->plan_path, o->subdivisions, o->json); }});
   out.push_back({serve, [o] { return RunServe(o->lcm_url, o->channel_suffix, o->workers, o->ready_file); }});
   out.push_back({request, [o] {

@@ -284,7 +284,9 @@ std::vector<BatchScene> LoadBatchScenes(const std::vector<fs::path>& files) {
     s.name = files[i].stem().string();
     try {
       s.sha256 = FileSha256Hex(files[i]);
-      s.name = LoadSceneFile(files[i]).name;
+      const planner::Scene scene = LoadSceneFile(files[i]);
+      s.name = scene.name;
+      s.method = scene.planner.method;
     } catch (const InputError& e) {
       s.problem = internal::OneLine(e.what());
     }
@@ -376,7 +378,7 @@ std::string SummaryCsv(const std::vector<BatchRow>& rows) {
          {r.scene, r.file, r.scene_sha256, std::string(ToString(r.status)), r.message,
           OptionalText(r.cf_transitions), OptionalText(r.nodes_start_tree),
           OptionalText(r.nodes_goal_tree), OptionalText(r.steps), OptionalText(r.wall_time_s),
-          r.engine_version}) {
+          r.method, r.engine_version}) {
       out += ",";
       internal::AppendCsvField(out, field);
     }
@@ -444,7 +446,11 @@ std::vector<BatchRow> ParseSummaryCsv(std::string_view text, std::string_view so
       if (!t || *t < 0) throw bad(10, "expected a number of seconds >= 0");
       r.wall_time_s = t;
     }
-    r.engine_version = f[11];
+    r.method = f[11];
+    if (!r.method.empty() && !ParsePlannerMethod(r.method)) {
+      throw bad(11, "expected thesis, contact or empty (not known)");
+    }
+    r.engine_version = f[12];
     if (r.scene.empty()) throw bad(1, "expected a scene name");
     rows.push_back(std::move(r));
   }
@@ -460,6 +466,7 @@ std::string BatchRowJson(const BatchRow& r) {
   j["scene_sha256"] = r.scene_sha256;
   j["status"] = std::string(ToString(r.status));
   internal::AddOutcomeJson(j, r);
+  j["method"] = r.method;
   j["engine_version"] = r.engine_version;
   return j.dump(2) + "\n";
 }
@@ -515,12 +522,19 @@ BatchRow ParseBatchRowJson(std::string_view text, std::string_view source_name) 
     }
     r.wall_time_s = t.get<double>();
   }
+  // Rows recorded before the method was have no "method": not known.
+  if (j.contains("method")) {
+    r.method = text_field("method");
+    if (!r.method.empty() && !ParsePlannerMethod(r.method)) {
+      throw InputError(source + ": method: expected thesis, contact or empty");
+    }
+  }
   r.engine_version = text_field("engine_version");
   return r;
 }
 
 ResumeDecision DecideResume(const fs::path& scene_dir, std::string_view scene_name,
-                            std::string_view sha256, bool force) {
+                            std::string_view sha256, planner::PlannerMethod method, bool force) {
   std::error_code ec;
   if (!fs::exists(fs::symlink_status(scene_dir, ec))) return {ResumeAction::kPlan, "", std::nullopt};
   const fs::path row_file = scene_dir / internal::kRowFileName;
@@ -546,6 +560,17 @@ ResumeDecision DecideResume(const fs::path& scene_dir, std::string_view scene_na
   }
   if (recorded.scene_sha256 != sha256) {
     return {ResumeAction::kReplan, "scene file changed since it was planned", std::nullopt};
+  }
+  if (recorded.method.empty()) {
+    return {ResumeAction::kReplan,
+            "its recorded row does not say which planner method planned it (an older batch)",
+            std::nullopt};
+  }
+  const std::string_view wanted = planner::ToString(method);
+  if (recorded.method != wanted) {
+    return {ResumeAction::kOtherMethod,
+            "planned with method " + recorded.method + ", this run plans with " + std::string(wanted),
+            std::nullopt};
   }
   return {ResumeAction::kSkip, "", std::move(recorded)};
 }
@@ -601,6 +626,7 @@ MergeResult MergeSummaries(const std::vector<SummaryInput>& inputs, bool allow_m
   std::map<int, std::pair<const BatchRow*, const SummaryInput*>> by_index;
   std::map<std::string, std::pair<const BatchRow*, const SummaryInput*>> planned_by_name;
   std::map<std::string, std::pair<int, std::string>> versions;  // version -> rows, first source
+  std::map<std::string, std::pair<int, std::string>> methods;   // method -> rows, first source
   std::optional<std::pair<int, std::string>> shard_count;       // N, the first file that said it
   std::set<int> shards_given;
   for (const SummaryInput& input : inputs) {
@@ -637,6 +663,10 @@ MergeResult MergeSummaries(const std::vector<SummaryInput>& inputs, bool allow_m
         auto& [count, first] = versions[r.engine_version];
         if (count++ == 0) first = input.source;
       }
+      if (!r.method.empty()) {
+        auto& [count, first] = methods[r.method];
+        if (count++ == 0) first = input.source;
+      }
     }
   }
   if (versions.size() > 1 && !allow_mixed_versions) {
@@ -649,6 +679,15 @@ MergeResult MergeSummaries(const std::vector<SummaryInput>& inputs, bool allow_m
                      "; re-plan with one engine or pass --allow-mixed-versions");
   }
   for (const auto& [index, entry] : by_index) result.rows.push_back(*entry.first);
+  if (methods.size() > 1) {
+    std::string list;
+    for (const auto& [method, seen] : methods) {
+      if (!list.empty()) list += ", ";
+      list += method + " (" + std::to_string(seen.first) + " rows, first in " + seen.second + ")";
+    }
+    result.warnings.push_back("the rows were planned with different methods: " + list +
+                              " (see the method column)");
+  }
 
   if (!by_index.empty()) {
     std::vector<int> missing;

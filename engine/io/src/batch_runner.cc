@@ -50,6 +50,13 @@ bool IsPlanned(BatchStatus s) {
   return s == BatchStatus::kFound || s == BatchStatus::kExhausted || s == BatchStatus::kBudget;
 }
 
+// The method a scene is planned with: --method, else the scene file's own; "" when neither is
+// known (a file that does not load, without --method).
+std::string MethodOf(const BatchScene& s, const BatchOptions& options) {
+  const std::optional<planner::PlannerMethod> m = options.method ? options.method : s.method;
+  return m ? std::string(planner::ToString(*m)) : std::string();
+}
+
 // The worker as a path posix_spawnp will run, checked before anything starts so that a wrong
 // REGRASP_BATCH_WORKER is one error, not a batch of `crashed` rows.
 void CheckWorker(const std::string& worker) {
@@ -146,8 +153,8 @@ void ReadAvailable(int& fd, std::string& into) {
   }
 }
 
-// Starts `WORKER plan SCENE --out PARTIAL --json`. Returns the error text on failure.
-std::string Spawn(Worker& w, const std::string& worker) {
+// Starts `WORKER plan SCENE --out PARTIAL --json [--method M]`. Returns the error text on failure.
+std::string Spawn(Worker& w, const std::string& worker, std::optional<planner::PlannerMethod> method) {
   int out_pipe[2], err_pipe[2];
   if (::pipe2(out_pipe, O_CLOEXEC) != 0) return std::string("cannot create a pipe: ") + std::strerror(errno);
   if (::pipe2(err_pipe, O_CLOEXEC) != 0) {
@@ -175,6 +182,10 @@ std::string Spawn(Worker& w, const std::string& worker) {
   const std::string file = w.scene->file.string();
   const std::string partial = w.partial.string();
   std::vector<std::string> args = {worker, "plan", file, "--out", partial, "--json"};
+  if (method) {
+    args.push_back("--method");
+    args.emplace_back(planner::ToString(*method));
+  }
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -208,6 +219,7 @@ BatchRow WorkerRow(const Worker& w, const BatchOptions& options) {
   row.scene = s.name;
   row.file = s.file.string();
   row.scene_sha256 = s.sha256;
+  row.method = MethodOf(s, options);
   row.engine_version = options.engine_version;
   row.wall_time_s = std::chrono::duration<double>(Clock::now() - w.started).count();
   const std::string stderr_line = WithoutErrorPrefix(FirstLine(w.err));
@@ -259,6 +271,13 @@ BatchRow WorkerRow(const Worker& w, const BatchOptions& options) {
   if (!nodes_start || !nodes_goal || !transitions || !steps || !stats.contains("wall_time_s") ||
       !stats["wall_time_s"].is_number()) {
     return crashed(exit_text + " but its summary lacks stats");
+  }
+  // The method that ran must be the one asked for: a row never claims another method's plan.
+  const std::string method = stats.contains("method") && stats["method"].is_string()
+                                 ? stats["method"].get<std::string>()
+                                 : std::string();
+  if (method != row.method) {
+    return crashed(exit_text + " but its summary says method '" + method + "', expected '" + row.method + "'");
   }
   std::error_code ec;
   if (!fs::is_regular_file(w.partial / "plan.json", ec)) {
@@ -313,6 +332,7 @@ class Runner {
     result_.summary_path = dir / SummaryFileName(options_.shard);
 
     std::vector<std::string> foreign;
+    std::vector<std::string> other_method;
     for (const BatchScene& s : scenes) {
       if (!InShard(s.index, options_.shard)) continue;
       ++total_;
@@ -324,15 +344,22 @@ class Runner {
         row.scene_sha256 = s.sha256;
         row.status = BatchStatus::kInvalid;
         row.message = s.problem;
+        row.method = MethodOf(s, options_);
         row.engine_version = options_.engine_version;
         Record(std::move(row));
         ++result_.invalid;
         continue;
       }
-      ResumeDecision d = DecideResume(dir / s.name, s.name, s.sha256, options_.force);
+      // A scene without a problem loaded, so its own method is known.
+      REGRASP_DEMAND(options_.method || s.method);
+      ResumeDecision d = DecideResume(dir / s.name, s.name, s.sha256,
+                                      options_.method ? *options_.method : *s.method, options_.force);
       switch (d.action) {
         case ResumeAction::kForeign:
           foreign.push_back((dir / s.name).string());
+          break;
+        case ResumeAction::kOtherMethod:
+          other_method.push_back((dir / s.name).string() + ": " + d.reason);
           break;
         case ResumeAction::kSkip: {
           BatchRow row = std::move(*d.recorded);
@@ -354,6 +381,15 @@ class Runner {
                        std::string(internal::kRowFileName) + ")" +
                        (foreign.size() > 1 ? " (and " + std::to_string(foreign.size() - 1) + " more)" : "") +
                        "; move it away or choose another --out");
+    }
+    // One batch directory holds one method's plans per scene: replacing them silently would
+    // lose the other method's results, keeping them would mix the methods in one summary.
+    if (!other_method.empty()) {
+      throw InputError(other_method.front() +
+                       (other_method.size() > 1 ? " (and " + std::to_string(other_method.size() - 1) + " more)"
+                                                : "") +
+                       "; plan another method into another --out, or pass --force to plan every scene "
+                       "again with this one");
     }
   }
 
@@ -426,7 +462,7 @@ class Runner {
       w->partial = options_.out_dir / (p.scene->name + ".partial");
       RemoveTree(w->partial);  // left by a killed batch: this scene's own
       ++result_.planned;
-      const std::string error = Spawn(*w, options_.worker);
+      const std::string error = Spawn(*w, options_.worker, options_.method);
       if (!error.empty()) {
         BatchRow row;
         row.index = p.scene->index;
@@ -435,6 +471,7 @@ class Runner {
         row.scene_sha256 = p.scene->sha256;
         row.status = BatchStatus::kCrashed;
         row.message = error;
+        row.method = MethodOf(*p.scene, options_);
         row.engine_version = options_.engine_version;
         Finish(*w, std::move(row));
         continue;

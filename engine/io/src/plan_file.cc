@@ -19,6 +19,7 @@
 
 #include "regrasp/geometry/check.h"
 #include "regrasp/geometry/pose2.h"
+#include "regrasp/io/scene_file.h"
 
 namespace regrasp::io {
 namespace {
@@ -37,6 +38,10 @@ using ContactKey = contact::FeatureKey;
 // would misread (a null in JSON, a short CSV row, a force column counted twice).
 void ValidatePlan(const planner::Plan& plan) {
   REGRASP_DEMAND(std::isfinite(plan.stats.wall_time_s));
+  REGRASP_DEMAND(std::isfinite(plan.stats.joint_path_rad) && plan.stats.joint_path_rad >= 0.0);
+  // "" is a plan whose method is not known (assembled from LCM messages, which do not carry it).
+  REGRASP_DEMAND_MSG(plan.stats.method.empty() || ParsePlannerMethod(plan.stats.method),
+                     "plan stats: unknown planner method '" + plan.stats.method + "'");
   for (std::size_t i = 0; i < plan.trajectory.size(); ++i) {
     const planner::TrajectorySample& s = plan.trajectory[i];
     REGRASP_DEMAND_MSG(s.contacts.size() == s.forces.size(),
@@ -71,6 +76,8 @@ ordered_json StatsJson(const planner::PlanStats& s) {
   j["cf_transitions"] = s.cf_transitions;
   j["steps"] = s.steps;
   j["wall_time_s"] = s.wall_time_s;
+  j["joint_path_rad"] = s.joint_path_rad;
+  j["method"] = s.method;
   return j;
 }
 

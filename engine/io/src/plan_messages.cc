@@ -17,6 +17,7 @@
 #include "regrasp/plan_request_t.hpp"
 #include "regrasp/plan_status_t.hpp"
 #include "regrasp/trajectory_t.hpp"
+#include "plan_stats.h"
 
 namespace regrasp::io {
 namespace {
@@ -480,7 +481,12 @@ std::optional<planner::Plan> PlanAssembler::AssembledPlan(const std::string& req
   switch (*r.progress.state) {
     case RequestState::kFound: {
       if (!r.progress.trajectory) return std::nullopt;
-      return r.plan;
+      planner::Plan plan = r.plan;
+      // Not in plan_status_t: the length follows from the trajectory (bit for bit the planner's);
+      // the method is not carried, so it is "" (not recorded).
+      plan.stats.joint_path_rad = internal::JointPathRad(plan.trajectory);
+      plan.stats.method.clear();
+      return plan;
     }
     case RequestState::kExhausted:
     case RequestState::kBudget: {
@@ -489,6 +495,8 @@ std::optional<planner::Plan> PlanAssembler::AssembledPlan(const std::string& req
       plan.status = r.plan.status;
       plan.message = r.plan.message;
       plan.stats = r.plan.stats;
+      plan.stats.joint_path_rad = 0.0;
+      plan.stats.method.clear();
       return plan;
     }
     default: return std::nullopt;  // error, cancelled

@@ -12,6 +12,8 @@
 #include "regrasp/geometry/hand.h"
 #include "regrasp/geometry/pose2.h"
 #include "regrasp/io/plan_file.h"
+#include "regrasp/io/scene_file.h"
+#include "plan_stats.h"
 #include "yaml_reader.h"
 
 namespace regrasp::io {
@@ -132,6 +134,22 @@ planner::PlanStats ReadStats(const PlanReader& r, const At& top) {
   const At wall = r.Key(stats, "wall_time_s");
   s.wall_time_s = r.Number(wall);
   if (s.wall_time_s < 0.0) r.Expected(wall, "a number of seconds >= 0");
+  // joint_path_rad and method came later within regrasp.plan/1 (an addition: older readers
+  // ignore them), so a file written before them still reads: the length is then computed from
+  // the trajectory (ParsePlanJson) and the method is "" (not recorded).
+  s.method.clear();
+  if (stats.j->contains("joint_path_rad")) {
+    const At length = r.Key(stats, "joint_path_rad");
+    s.joint_path_rad = r.Number(length);
+    if (s.joint_path_rad < 0.0) r.Expected(length, "a joint-space length in radians >= 0");
+  }
+  if (stats.j->contains("method")) {
+    const At method = r.Key(stats, "method");
+    s.method = r.String(method);
+    if (!s.method.empty() && !ParsePlannerMethod(s.method)) {
+      r.Expected(method, "\"thesis\", \"contact\" or \"\" (not recorded)");
+    }
+  }
   return s;
 }
 
@@ -241,6 +259,9 @@ planner::Plan ParsePlanJson(std::string_view text, std::string_view source,
   }
   for (const At& s : r.List(top, "trajectory")) {
     plan.trajectory.push_back(ReadSample(r, s, num_joints));
+  }
+  if (!top.j->at("stats").contains("joint_path_rad")) {
+    plan.stats.joint_path_rad = internal::JointPathRad(plan.trajectory);
   }
 
   // Plan's own invariant: path and trajectory are empty unless found, and a found plan starts at

@@ -137,9 +137,11 @@ constexpr std::array<std::string_view, 4> kLinkKeys = {"length", "polygon", "lim
 constexpr std::array<std::string_view, 2> kObjectKeys = {"polygon", "regular"};
 constexpr std::array<std::string_view, 3> kRegularKeys = {"sides", "circumradius", "rotation_deg"};
 constexpr std::array<std::string_view, 2> kGraspKeys = {"palm_edge", "x"};
-constexpr std::array<std::string_view, 7> kPlannerKeys = {
-    "spokes",    "contact_epsilon", "step_deg",         "min_step_deg",
-    "max_nodes", "time_limit_s",    "joint_speed_deg_s"};
+constexpr std::array<std::string_view, 8> kPlannerKeys = {
+    "method",       "spokes",    "contact_epsilon", "step_deg",
+    "min_step_deg", "max_nodes", "time_limit_s",    "joint_speed_deg_s"};
+// The words of planner.method, in the order of planner::PlannerMethod.
+constexpr std::array<std::string_view, 2> kMethodWords = {"thesis", "contact"};
 
 geometry::HandDef SceneParser::Hand(const YamlValue& v) const {
   const YamlMap hand(r_, v, kHandKeys);
@@ -277,6 +279,7 @@ mechanics::GraspDef SceneParser::Grasp(const YamlValue& v, std::size_t object_ve
 planner::PlannerOptions SceneParser::Planner(const YamlValue& v) const {
   const YamlMap planner(r_, v, kPlannerKeys);
   planner::PlannerOptions options;
+  if (auto m = planner.Get("method")) options.method = *ParsePlannerMethod(r_.Choice(*m, kMethodWords));
   if (auto s = planner.Get("spokes")) options.spokes = static_cast<int>(r_.Integer(*s, 1, 360));
   if (auto e = planner.Get("contact_epsilon")) options.contact_epsilon = Positive(*e, 10.0);
   std::optional<YamlValue> step = planner.Get("step_deg");
@@ -359,6 +362,14 @@ planner::Scene SceneParser::Parse(const YAML::Node& document) const {
 
 
 }  // namespace
+
+std::optional<planner::PlannerMethod> ParsePlannerMethod(std::string_view word) {
+  for (const planner::PlannerMethod method :
+       {planner::PlannerMethod::kThesis, planner::PlannerMethod::kContact}) {
+    if (word == planner::ToString(method)) return method;
+  }
+  return std::nullopt;
+}
 
 planner::Scene ParseScene(std::string_view yaml_text, std::string_view source_name) {
   const YamlReader reader{std::string(source_name)};

@@ -22,6 +22,7 @@
 #include "regrasp/geometry/hand.h"
 #include "regrasp/geometry/pose2.h"
 #include "regrasp/geometry/vec2.h"
+#include "regrasp/io/scene_file.h"
 #include "number_text.h"
 #include "temp_file.h"
 #include "utf8.h"
@@ -230,6 +231,9 @@ std::string SceneYaml(const planner::Scene& scene) {
 
   const planner::PlannerOptions& p = scene.planner;
   out += "planner:\n";
+  const std::string_view method = planner::ToString(p.method);
+  if (!ParsePlannerMethod(method)) FailField("planner.method", "not a planner method");
+  line("  ", "method", std::string(method));
   line("  ", "spokes", std::to_string(p.spokes));
   line("  ", "contact_epsilon", Number(p.contact_epsilon, "planner.contact_epsilon"));
   line("  ", "step_deg", Degrees(p.step_rad, "planner.step_deg"));

@@ -92,7 +92,24 @@ StepResult QuasiStaticStep(const geometry::Hand& hand, const contact::ContactFin
   problem.allow_ipopt = options.allow_ipopt;
   problem.search_radius = std::max(10.0 * eps, 4.0 * largest * finder.object().BoundingRadius());
   for (int i : motion.maintained) problem.maintained.push_back(contacts[i]);
-  const PoseResult pose = SolvePose(problem);
+  PoseResult pose = SolvePose(problem);
+  if (pose.status == PoseStatus::kFailed || pose.status == PoseStatus::kNoConvergence) {
+    // The LP judges tightness to first order; a contact touching at `from` that it called slack
+    // may still be held to second order (a finger lying flat: two contacts with one normal).
+    // Retry keeping every touching contact as well.
+    PoseProblem also = problem;
+    for (std::size_t i = 0; i < contacts.size(); ++i)
+      if (contact::Touching(contacts[i], finder.object().BoundingRadius()) &&
+          std::find(motion.maintained.begin(), motion.maintained.end(), static_cast<int>(i)) == motion.maintained.end())
+        also.maintained.push_back(contacts[i]);
+    if (also.maintained.size() > problem.maintained.size()) {
+      const PoseResult retry = SolvePose(also);
+      if (retry.status == PoseStatus::kSolved) {
+        pose = retry;
+        problem = also;
+      }
+    }
+  }
   result.solver = pose.solver;
   result.residual = pose.residual;
   if (pose.status == PoseStatus::kLostContact) {

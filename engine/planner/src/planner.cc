@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <cmath>
 #include <map>
 #include <optional>
@@ -11,6 +12,7 @@
 
 #include "regrasp/contact/contact_finder.h"
 #include "regrasp/geometry/check.h"
+#include "regrasp/mechanics/contact_family.h"
 #include "regrasp/mechanics/contact_forces.h"
 #include "regrasp/mechanics/grasp_condition.h"
 #include "regrasp/mechanics/quasi_static.h"
@@ -33,7 +35,7 @@ std::string_view ToString(PlanStatus status) {
 std::string_view ToString(PlannerMethod method) {
   switch (method) {
     case PlannerMethod::kThesis: return "thesis";
-    case PlannerMethod::kDefault: return "default";
+    case PlannerMethod::kContact: return "contact";
   }
   return "?";
 }
@@ -47,6 +49,11 @@ using mechanics::MotionOutcome;
 // Spokes and edge searches give up after this many accepted increments (a spoke that never
 // changes CF is walking in circles; joint limits normally end it long before).
 constexpr int kMaxIncrementsPerMove = 4000;
+// A contact-constrained move's increment, as a fraction of step_rad in any joint or object
+// coordinate: the quasi-static step's first-order motion must agree with the curve (its
+// continuity check, quasi_static.h), which at a finger lying flat — two contacts with one
+// normal — needs increments well below the spokes'.
+constexpr double kFamilyIncrement = 0.125;
 
 class Search {
  public:
@@ -106,7 +113,18 @@ class Search {
     o.allow_ipopt = options_.ipopt_last_resort;
     return o;
   }
-  std::optional<CfNode> Spoke(const CfNode& node, int k);
+  /// The spokes' joint-velocity directions: the thesis' circle in the plane of the first two
+  /// fingers' joint 0; with the default method also every other joint and pair (planner.h).
+  std::vector<std::vector<double>> SpokeDirections() const;
+  std::optional<CfNode> Spoke(const CfNode& node, int k, const std::vector<double>& dir);
+  struct FamilyMove {
+    mechanics::FamilyDef def;
+    std::string name;
+  };
+  std::vector<FamilyMove> FamilyMoves(const CfNode& node, const std::vector<contact::Contact>& contacts) const;
+  std::optional<CfNode> FollowFamily(const CfNode& node, const std::vector<contact::Contact>& contacts,
+                                     const FamilyMove& move, double sign);
+  std::optional<CfNode> Reclose(const CfNode& node, const std::vector<contact::Contact>& contacts, int finger);
   std::optional<CfNode> EdgeSearch(const CfNode& node, int finger, double sign);
   std::vector<CfNode> Expand(const CfNode& node);
   std::optional<std::vector<HandObjectState>> Connect(const CfNode& a, const CfNode& b);
@@ -127,6 +145,13 @@ class Search {
     // Two entries of one CF are the same node when every joint is within two steps and the
     // object within that rotation and a tenth of its size.
     return {2.0 * scene_.planner.step_rad, 0.1 * finder_.object().BoundingRadius()};
+  }
+  std::vector<contact::FeatureKey> TouchingFeatures(const HandObjectState& s) const {
+    std::vector<contact::FeatureKey> keys;
+    for (const auto& c : finder_.Find(s.X_WO, hand_.PolygonPoses(s.joints_rad)))
+      if (contact::Touching(c, finder_.object().BoundingRadius())) keys.push_back(contact::Features(c));
+    std::sort(keys.begin(), keys.end());
+    return keys;
   }
   std::vector<TrajectorySample> Sample(const std::vector<HandObjectState>& states) const;
   void Verify(const std::vector<TrajectorySample>& trajectory, const HandObjectState& first,
@@ -217,11 +242,47 @@ std::optional<mechanics::StepResult> Search::Advance(const HandObjectState& s,
   }
 }
 
-std::optional<CfNode> Search::Spoke(const CfNode& node, int k) {
-  const double a = 2.0 * geometry::kPi * k / scene_.planner.spokes;
-  std::vector<double> dir(static_cast<std::size_t>(hand_.num_joints()), 0.0);
-  dir[static_cast<std::size_t>(hand_.FirstJoint(0))] = std::cos(a);
-  if (hand_.num_fingers() > 1) dir[static_cast<std::size_t>(hand_.FirstJoint(1))] = std::sin(a);
+std::vector<std::vector<double>> Search::SpokeDirections() const {
+  const std::size_t n = static_cast<std::size_t>(hand_.num_joints());
+  std::vector<std::vector<double>> dirs;
+  // The thesis' circle in the plane of the first two fingers' joint 0.
+  for (int k = 0; k < scene_.planner.spokes; ++k) {
+    const double a = 2.0 * geometry::kPi * k / scene_.planner.spokes;
+    std::vector<double> dir(n, 0.0);
+    dir[static_cast<std::size_t>(hand_.FirstJoint(0))] = std::cos(a);
+    if (hand_.num_fingers() > 1) dir[static_cast<std::size_t>(hand_.FirstJoint(1))] = std::sin(a);
+    dirs.push_back(std::move(dir));
+  }
+  if (scene_.planner.method == PlannerMethod::kThesis) return dirs;
+  // Every other joint: +-e_j, and +-e_a +- e_b (normalised) for every pair with at least one
+  // joint outside the circle's plane — a deterministic set that grows with the dimension.
+  std::vector<bool> in_circle(n, false);
+  in_circle[static_cast<std::size_t>(hand_.FirstJoint(0))] = true;
+  if (hand_.num_fingers() > 1) in_circle[static_cast<std::size_t>(hand_.FirstJoint(1))] = true;
+  for (std::size_t j = 0; j < n; ++j) {
+    if (in_circle[j]) continue;
+    for (double sign : {1.0, -1.0}) {
+      std::vector<double> dir(n, 0.0);
+      dir[j] = sign;
+      dirs.push_back(std::move(dir));
+    }
+  }
+  const double h = std::sqrt(0.5);
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = a + 1; b < n; ++b) {
+      if (in_circle[a] && in_circle[b]) continue;
+      for (double sa : {1.0, -1.0})
+        for (double sb : {1.0, -1.0}) {
+          std::vector<double> dir(n, 0.0);
+          dir[a] = sa * h;
+          dir[b] = sb * h;
+          dirs.push_back(std::move(dir));
+        }
+    }
+  return dirs;
+}
+
+std::optional<CfNode> Search::Spoke(const CfNode& node, int k, const std::vector<double>& dir) {
   HandObjectState s = node.state;
   std::vector<contact::Contact> contacts;  // at s, once a step has found them
   std::vector<HandObjectState> segment;
@@ -305,14 +366,235 @@ std::optional<CfNode> Search::EdgeSearch(const CfNode& node, int f, double sign)
 std::vector<CfNode> Search::Expand(const CfNode& node) {
   std::vector<CfNode> children;
   if (node.grasp == GraspCondition::kForceClosure) {
-    for (int k = 0; k < scene_.planner.spokes; ++k)
-      if (auto c = Spoke(node, k)) children.push_back(std::move(*c));
+    const std::vector<std::vector<double>> dirs = SpokeDirections();
+    for (std::size_t k = 0; k < dirs.size(); ++k)
+      if (auto c = Spoke(node, static_cast<int>(k), dirs[k])) children.push_back(std::move(*c));
   } else if (node.grasp == GraspCondition::kFormClosure && hand_.num_fingers() >= 2) {
     for (int f = 0; f < 2; ++f)
       for (double sign : {1.0, -1.0})
         if (auto c = EdgeSearch(node, f, sign)) children.push_back(std::move(*c));
   }
+  if (scene_.planner.method == PlannerMethod::kThesis) return children;
+  // Contact-constrained moves, in force and form closure alike.
+  const std::vector<contact::Contact> contacts = finder_.Find(node.state.X_WO, hand_.PolygonPoses(node.state.joints_rad));
+  for (const FamilyMove& move : FamilyMoves(node, contacts))
+    for (double sign : {1.0, -1.0}) {
+      if (OutOfTime()) return children;
+      if (auto c = FollowFamily(node, contacts, move, sign)) children.push_back(std::move(*c));
+    }
+  for (int f = 0; f < hand_.num_fingers(); ++f)
+    if (auto c = Reclose(node, contacts, f)) children.push_back(std::move(*c));
   return children;
+}
+
+// The contacts a node's families keep: every touching contact, and (with four or more) every
+// set less one (the released contact lifts off or the move stops). Joints that move no kept
+// contact are pinned; a family with more than one free direction is cut to a curve by one
+// object pin (roll about a palm vertex, or slide at fixed angle) and, for hands with more
+// joints, joint pins — every combination, kept when it leaves exactly one free direction.
+std::vector<Search::FamilyMove> Search::FamilyMoves(const CfNode& node,
+                                                    const std::vector<contact::Contact>& contacts) const {
+  const double R = finder_.object().BoundingRadius();
+  std::vector<contact::Contact> touching;
+  for (const auto& c : contacts)
+    if (contact::Touching(c, R)) touching.push_back(c);
+  std::vector<std::vector<contact::Contact>> sets = {touching};
+  if (touching.size() >= 4)
+    for (std::size_t i = 0; i < touching.size(); ++i) {
+      std::vector<contact::Contact> less = touching;
+      less.erase(less.begin() + static_cast<std::ptrdiff_t>(i));
+      sets.push_back(std::move(less));
+    }
+  const int n = hand_.num_joints();
+  const geometry::Pose2 X_PW = hand_.def().palm.X_WP.Inverse();
+  std::vector<FamilyMove> moves;
+  for (std::size_t set = 0; set < sets.size(); ++set) {
+    const std::vector<contact::Contact>& kept = sets[set];
+    if (kept.size() < 3) continue;
+    mechanics::FamilyDef base;
+    base.kept = kept;
+    std::vector<int> moving;  // joints that move some kept contact
+    for (int j = 0; j < n; ++j) {
+      bool moves_contact = false;
+      for (const auto& c : kept)
+        moves_contact = moves_contact || (c.hand_polygon >= j + 1 && hand_.FingerOfPolygon(c.hand_polygon) ==
+                                                                          hand_.FingerOfPolygon(j + 1));
+      if (moves_contact) moving.push_back(j);
+      else base.pins.push_back({mechanics::PinKind::kJoint, j, node.state.joints_rad[j]});
+    }
+    const std::string name = set == 0 ? "keep" : "release " + std::to_string(set - 1);
+    const mechanics::ContactFamily family(hand_, finder_.object(), base);
+    const Eigen::VectorXd z = family.ToZ(node.state);
+    const int d = family.Dimension(z);
+    if (d < 1) continue;
+    if (d == 1) {
+      moves.push_back({base, name});
+      continue;
+    }
+    // One object pin ...
+    std::vector<std::pair<mechanics::Pin, std::string>> object_pins;
+    for (const auto& c : kept)
+      if (c.hand_polygon == 0 && c.kind == contact::ContactKind::kVertexEdge)
+        object_pins.push_back({{mechanics::PinKind::kVertexPalmX, c.object_feature,
+                                (X_PW * (node.state.X_WO * finder_.object().vertex(c.object_feature))).x},
+                               " roll " + std::to_string(c.object_feature)});
+    object_pins.push_back({{mechanics::PinKind::kObjectAngle, 0, node.state.X_WO.angle_rad()}, " slide"});
+    // ... and d - 2 of the moving joints.
+    const int joint_pins = d - 2;
+    if (joint_pins > static_cast<int>(moving.size())) continue;
+    std::vector<std::vector<int>> combos;
+    std::vector<int> pick;
+    std::function<void(std::size_t)> choose = [&](std::size_t from) {
+      if (static_cast<int>(pick.size()) == joint_pins) {
+        combos.push_back(pick);
+        return;
+      }
+      for (std::size_t i = from; i < moving.size(); ++i) {
+        pick.push_back(moving[i]);
+        choose(i + 1);
+        pick.pop_back();
+      }
+    };
+    choose(0);
+    for (const auto& [pin, pin_name] : object_pins)
+      for (const auto& combo : combos) {
+        mechanics::FamilyDef def = base;
+        def.pins.push_back(pin);
+        std::string label = name + pin_name;
+        for (int j : combo) {
+          def.pins.push_back({mechanics::PinKind::kJoint, j, node.state.joints_rad[j]});
+          label += " q" + std::to_string(j);
+        }
+        const mechanics::ContactFamily pinned(hand_, finder_.object(), def);
+        if (pinned.Dimension(z) == 1) moves.push_back({std::move(def), std::move(label)});
+      }
+  }
+  return moves;
+}
+
+// Follows one family from the node (contact-constrained move): each increment predicts the next
+// point of the curve (at most kFamilyIncrement of a step in any joint or object coordinate),
+// corrects onto it, and hands its joint angles to the quasi-static step; the move goes on only
+// while the mechanics follow the curve — the solved pose within 1e-6 (scaled length) of the
+// family's and every kept contact touching. An increment whose pose solve fails or jumps
+// (kPoseFailed, kDiscontinuous: e.g. a finger vertex swinging into the object) is halved down
+// to min_step_rad. The move ends with a child where the CF or grasp condition changes, where a
+// contact in the epsilon band comes to touch (the curve is solved to that point exactly), and
+// where the mechanics leave the curve — a kept contact's force would turn negative and the
+// object releases it: the child is the state the mechanics reached, with one contact fewer
+// touching.
+std::optional<CfNode> Search::FollowFamily(const CfNode& node, const std::vector<contact::Contact>& contacts_at_node,
+                                           const FamilyMove& move, double sign) {
+  const mechanics::ContactFamily family(hand_, finder_.object(), move.def);
+  const double R = finder_.object().BoundingRadius();
+  const double largest = kFamilyIncrement * scene_.planner.step_rad;
+  Eigen::VectorXd z = family.ToZ(node.state);
+  std::optional<Eigen::VectorXd> t = family.Tangent(z, nullptr, sign);
+  if (!t) return std::nullopt;
+  const std::string name = move.name + (sign > 0 ? "+" : "-");
+  HandObjectState s = node.state;
+  std::vector<contact::Contact> contacts = contacts_at_node;
+  std::vector<HandObjectState> segment;
+  auto is_kept = [&](const contact::Contact& c) {
+    for (const auto& k : move.def.kept)
+      if (contact::Features(k) == contact::Features(c)) return true;
+    return false;
+  };
+  double increment = largest;
+  for (int accepted = 0; accepted < kMaxIncrementsPerMove && !OutOfTime();) {
+    if (increment < scene_.planner.min_step_rad) {
+      // No smaller increment follows the curve further: the next moves start at the last state
+      // the mechanics reached on it.
+      if (segment.empty()) return std::nullopt;
+      return Child(node, Describe(s, contacts), s, name, std::move(segment));
+    }
+    // Predict and correct: at most `increment` in any coordinate.
+    std::optional<Eigen::VectorXd> next = family.Step(z, *t, increment / t->cwiseAbs().maxCoeff());
+    if (!next || (*next - z).cwiseAbs().maxCoeff() > 2.0 * increment || (*next - z).dot(*t) <= 0.0) {
+      increment *= 0.5;
+      continue;
+    }
+    // A contact in the band that the curve would push into: stop the curve where it touches.
+    bool landed = false;
+    const contact::Contact* deepest = nullptr;
+    // Landing well inside the touching tolerance, so that the pose solve (which lets a feature
+    // it does not keep penetrate by 1e-9 R at most) never meets a contact the curve crossed.
+    double deepest_gap = -1e-3 * contact::kTouchingTolerance * std::max(1.0, R);
+    for (const auto& c : contacts) {
+      if (is_kept(c)) continue;
+      const double g = family.Gap(*next, c);
+      if (g < deepest_gap) {
+        deepest = &c;
+        deepest_gap = g;
+      }
+    }
+    if (deepest != nullptr) {
+      const std::optional<Eigen::VectorXd> land = family.Land(*next, *deepest);
+      if (!land || (*land - z).cwiseAbs().maxCoeff() > 2.0 * increment || (*land - z).dot(*t) <= 0.0) return std::nullopt;
+      next = land;
+      landed = true;
+    }
+    const HandObjectState target = family.FromZ(*next);
+    if (!hand_.WithinLimits(target.joints_rad)) return std::nullopt;
+    ++steps_;
+    const mechanics::StepResult r =
+        mechanics::QuasiStaticStep(hand_, finder_, scene_.g_ext_W, s, target.joints_rad, StepOptions(&contacts));
+    if (r.outcome == MotionOutcome::kPoseFailed || r.outcome == MotionOutcome::kDiscontinuous) {
+      increment *= 0.5;
+      continue;
+    }
+    if (r.outcome != MotionOutcome::kReached) return std::nullopt;
+    const Description d = Describe(r.state, r.contacts);
+    if (!d.legal) return std::nullopt;
+    const Eigen::VectorXd z_done = family.ToZ(r.state);
+    bool follows = (z_done.head<3>() - next->head<3>()).cwiseAbs().maxCoeff() <= 1e-6;
+    const std::vector<geometry::Pose2> X_WH = hand_.PolygonPoses(r.state.joints_rad);
+    for (const auto& k : move.def.kept) {
+      contact::Contact c = k;
+      c.gap = mechanics::EvaluateGap(k, finder_.object(), r.state.X_WO, hand_.polygon(k.hand_polygon), X_WH[k.hand_polygon]).gap;
+      follows = follows && contact::Touching(c, R);
+    }
+    s = r.state;
+    contacts = r.contacts;
+    segment.push_back(s);
+    ++accepted;
+    // Off the curve: the object released a kept contact; the next moves start here.
+    if (!follows || !(d.cf == node.cf) || d.grasp != node.grasp || landed) return Child(node, d, s, name, std::move(segment));
+    z = z_done;
+    t = family.Tangent(z, &*t);
+    if (!t) return Child(node, d, s, name, std::move(segment));
+    increment = std::min(largest, 2.0 * increment);
+  }
+  return std::nullopt;
+}
+
+// Re-close a finger that touches nothing (thesis §4.4's compliant placement as a move of its
+// own): joint 0 sweeps toward the object until the finger touches; the object does not move, so
+// every piece must hold it without that finger.
+std::optional<CfNode> Search::Reclose(const CfNode& node, const std::vector<contact::Contact>& contacts, int f) {
+  const double R = finder_.object().BoundingRadius();
+  for (const auto& c : contacts)
+    if (hand_.FingerOfPolygon(c.hand_polygon) == f && contact::Touching(c, R)) return std::nullopt;
+  const std::size_t j = static_cast<std::size_t>(hand_.FirstJoint(f));
+  const double close = ClosingSign(node.state, f);
+  const geometry::JointRange range = hand_.limits(static_cast<int>(j));
+  const mechanics::CloseResult closed = mechanics::CloseFinger(hand_, finder_.object(), node.state.X_WO, node.state.joints_rad,
+                                                               f, node.state.joints_rad[j], close > 0 ? range.upper_rad : range.lower_rad);
+  if (closed.status != mechanics::CloseStatus::kTouched) return std::nullopt;
+  const double from = node.state.joints_rad[j];
+  if (closed.angle_rad == from) return std::nullopt;
+  const int pieces = std::max(1, static_cast<int>(std::ceil(std::abs(closed.angle_rad - from) / scene_.planner.step_rad)));
+  std::vector<HandObjectState> segment;
+  for (int i = 1; i <= pieces; ++i) {
+    HandObjectState t = node.state;
+    t.joints_rad[j] = i == pieces ? closed.angle_rad : from + (closed.angle_rad - from) * i / pieces;
+    if (!Describe(t, finder_.Find(t.X_WO, hand_.PolygonPoses(t.joints_rad))).legal) return std::nullopt;
+    segment.push_back(t);
+  }
+  const HandObjectState& s = segment.back();
+  const Description d = Describe(s, finder_.Find(s.X_WO, hand_.PolygonPoses(s.joints_rad)));
+  if (!d.legal) return std::nullopt;
+  return Child(node, d, s, "close " + std::to_string(f), std::move(segment));
 }
 
 std::optional<std::vector<HandObjectState>> Search::Connect(const CfNode& a, const CfNode& b) {
@@ -423,6 +705,10 @@ Plan Search::Run() {
       return Finish(plan, CfTree(start_root, Tolerance()), CfTree(goal_root, Tolerance()));
     }
   }
+  if (scene_.planner.method != PlannerMethod::kThesis) {
+    start_root.touching = TouchingFeatures(start_root.state);
+    goal_root.touching = TouchingFeatures(goal_root.state);
+  }
   CfTree trees[2] = {CfTree(start_root, Tolerance()), CfTree(goal_root, Tolerance())};
   if (options_.on_node) {
     options_.on_node(0, trees[0].node(0));
@@ -509,6 +795,7 @@ Plan Search::Run() {
             ++irreversible_moves_;
             continue;
           }
+          if (scene_.planner.method != PlannerMethod::kThesis) child.touching = TouchingFeatures(child.state);
           const int added_id = trees[t].Add(std::move(child));
           if (added_id >= 0) {
             added = true;
@@ -534,6 +821,7 @@ bool Search::ReversalReplays(const CfNode& parent, const CfNode& child) {
   back.insert(back.end(), reversed.begin(), reversed.end());
   ReplayOptions options = PlannerReplayOptions();
   options.subdivisions = 1;
+  options.grasp_at_every_sample = false;
   const ReplayResult r = ReplayStates(hand_, finder_, scene_.g_ext_W, back, options);
   steps_ += r.steps;
   return r.status == ReplayStatus::kReplays;

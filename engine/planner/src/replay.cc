@@ -92,13 +92,23 @@ ReplayResult ReplayStates(const geometry::Hand& hand, const contact::ContactFind
           << ", " << want.X_WO.translation().y << ", " << geometry::RadToDeg(want.X_WO.angle_rad()) << " deg)";
       return stop(ReplayStatus::kDiverges, out.str());
     }
-    const GraspReport got_report = DescribeState(hand, finder, g_ext_W, got);
-    const GraspReport want_report = DescribeState(hand, finder, g_ext_W, want);
-    if (const auto c = FirmContactMissing(got_report.contacts, want_report.contacts, 0.5 * eps))
+    const bool classify = options.grasp_at_every_sample || i + 1 == states.size();
+    const std::vector<contact::Contact> got_contacts =
+        classify ? std::vector<contact::Contact>{} : finder.Find(got.X_WO, hand.PolygonPoses(got.joints_rad));
+    const std::vector<contact::Contact> want_contacts =
+        classify ? std::vector<contact::Contact>{} : finder.Find(want.X_WO, hand.PolygonPoses(want.joints_rad));
+    GraspReport got_report, want_report;
+    if (classify) {
+      got_report = DescribeState(hand, finder, g_ext_W, got);
+      want_report = DescribeState(hand, finder, g_ext_W, want);
+    }
+    const std::vector<contact::Contact>& got_c = classify ? got_report.contacts : got_contacts;
+    const std::vector<contact::Contact>& want_c = classify ? want_report.contacts : want_contacts;
+    if (const auto c = FirmContactMissing(got_c, want_c, 0.5 * eps))
       return stop(ReplayStatus::kDiverges, "the replay touches at " + Describe(*c) + ", the plan does not");
-    if (const auto c = FirmContactMissing(want_report.contacts, got_report.contacts, 0.5 * eps))
+    if (const auto c = FirmContactMissing(want_c, got_c, 0.5 * eps))
       return stop(ReplayStatus::kDiverges, "the plan touches at " + Describe(*c) + ", the replay does not");
-    if (got_report.grasp != want_report.grasp)
+    if (classify && got_report.grasp != want_report.grasp)
       return stop(ReplayStatus::kDiverges,
                   "the replayed grasp is " + got_report.grasp + ", the plan's " + want_report.grasp);
     at = got;

@@ -9,12 +9,14 @@
 //   LoadBatchScenes  files -> BatchScene (name, SHA-256, or why the scene is an `invalid` row)
 //   InShard          the round-robin slice `--shard I/N` takes of that list
 //   DecideResume     skip a scene whose folder already records a row for the same file bytes
+//                    and planner method (refuse one recorded with another method)
 //   RunBatch         plans the rest, each scene in a child process (crash isolation)
 //   SummaryCsv       the rows, written atomically after finished scenes
 //   MergeSummaries   `batch-merge`: the shards' rows in the order an unsharded run gives
 //
 // Nothing here depends on how many scenes run at once: rows are always in discovery order and a
-// scene's row depends only on its file and the engine (wall_time_s aside).
+// scene's row depends only on its file, the planner method (`--method`, else the file's
+// planner.method) and the engine (wall_time_s aside).
 //
 // Bad input (a missing argument, a malformed summary, --shard 3/2, a folder in DIR that the batch
 // did not write) throws InputError with one line naming the file or option and the value. A scene
@@ -28,6 +30,8 @@
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "regrasp/planner/scene.h"
 
 namespace regrasp::io {
 
@@ -70,6 +74,8 @@ struct BatchScene {
   /// loader's one-line error, "scene name X is also used by FILE", or a name that clashes with
   /// the batch's own files in DIR (starting with '.', ending in ".partial", or summary*.csv).
   std::string problem;
+  /// The file's planner.method; nullopt when the file does not load.
+  std::optional<planner::PlannerMethod> method;
 };
 
 /// Reads every file with LoadSceneFile (validating it fully) and hashes its bytes, giving one
@@ -141,6 +147,10 @@ struct BatchRow {
   std::optional<long long> steps;
   /// Seconds.
   std::optional<double> wall_time_s;
+  /// The planner method the row was planned with (or, for invalid, crashed and timeout rows, was
+  /// to be planned with): "thesis" or "contact"; "" when not known (a scene file that does not
+  /// load in a batch without --method, a row recorded before methods were).
+  std::string method;
   std::string engine_version;
 
   friend bool operator==(const BatchRow&, const BatchRow&) = default;
@@ -149,7 +159,7 @@ struct BatchRow {
 /// The header line of summary.csv, without its newline (other tools read the columns by name).
 inline constexpr std::string_view kSummaryHeader =
     "index,scene,file,scene_sha256,status,message,cf_transitions,nodes_start_tree,"
-    "nodes_goal_tree,steps,wall_time_s,engine_version";
+    "nodes_goal_tree,steps,wall_time_s,method,engine_version";
 
 /// summary.csv: the header, then one line per row in the order given, lines ending in "\n".
 /// Fields are quoted as RFC 4180 says (a field holding a comma, a double quote, CR or LF is
@@ -162,15 +172,17 @@ std::string SummaryCsv(const std::vector<BatchRow>& rows);
 void WriteSummaryFile(const std::filesystem::path& file, const std::vector<BatchRow>& rows);
 
 /// Parses a summary.csv (as SummaryCsv writes it; CRLF line ends accepted too). Throws
-/// InputError "<source>:<line>: <column>: <what is wrong>" for a wrong header, a wrong number of
-/// fields, an unterminated quote, an unknown status or a malformed number.
+/// InputError "<source>:<line>: <column>: <what is wrong>" for a wrong header (a summary written
+/// before the method column is one: re-run its batch), a wrong number of fields, an unterminated
+/// quote, an unknown status or method, or a malformed number.
 std::vector<BatchRow> ParseSummaryCsv(std::string_view text, std::string_view source_name);
 
 /// DIR/<name>/batch-row.json: {"format": "regrasp.batch-row/1", then the row's columns by
 /// name, numbers or null}, pretty-printed, ending in a newline.
 std::string BatchRowJson(const BatchRow& row);
 
-/// The inverse of BatchRowJson. Throws InputError "<source>: <what is wrong>".
+/// The inverse of BatchRowJson. A row recorded before the method was (no "method" key) reads
+/// with method "". Throws InputError "<source>: <what is wrong>".
 BatchRow ParseBatchRowJson(std::string_view text, std::string_view source_name);
 
 // ------------------------------------------------------------------------------------------
@@ -181,23 +193,29 @@ enum class ResumeAction {
   kSkip,     // DIR/<name>/ records a row for the same file bytes: keep it
   kReplan,   // DIR/<name>/ is the batch's, but stale (`reason` says why): plan, replace it
   kForeign,  // DIR/<name>/ exists and was not written by a batch (no batch-row.json)
+  kOtherMethod,  // DIR/<name>/ records a row for the same file bytes planned with another
+                 // method (`reason` says which): the batch refuses to start
 };
 
 struct ResumeDecision {
   ResumeAction action = ResumeAction::kPlan;
   /// For kReplan: "scene file changed since it was planned", "--force", or what is wrong with
-  /// the recorded row; empty otherwise.
+  /// the recorded row; for kOtherMethod: "planned with method thesis, this run plans with
+  /// default"; empty otherwise.
   std::string reason;
   /// For kSkip: the recorded row.
   std::optional<BatchRow> recorded;
 };
 
 /// What a batch does with a scene whose folder would be `scene_dir`, for a scene file with hash
-/// `sha256`. A recorded row counts only when it parses, names the same scene, has a planned
-/// status (found, exhausted, budget: crashed, timed-out and invalid scenes are never recorded,
-/// so a rerun tries them again) and the same hash; `force` replans every recorded scene.
+/// `sha256` that this run plans with `method`. A recorded row counts only when it parses, names
+/// the same scene, has a planned status (found, exhausted, budget: crashed, timed-out and invalid
+/// scenes are never recorded, so a rerun tries them again), the same hash and a method; with
+/// all that but another method than `method` the answer is kOtherMethod, so that one batch
+/// directory never mixes the plans of two methods (the scene file's own planner.method is in
+/// its hash: only `--method` can make the methods differ). `force` replans every recorded scene.
 ResumeDecision DecideResume(const std::filesystem::path& scene_dir, std::string_view scene_name,
-                            std::string_view sha256, bool force);
+                            std::string_view sha256, planner::PlannerMethod method, bool force);
 
 // ------------------------------------------------------------------------------------------
 // Running a batch.
@@ -212,11 +230,14 @@ struct BatchOptions {
   /// time_limit_s still ends its search).
   std::optional<double> timeout_s;
   double kill_grace_s = 2.0;
-  /// Re-plan scenes even when their folder records a row for the same bytes.
+  /// Re-plan scenes even when their folder records a row for the same bytes (or another method).
   bool force = false;
+  /// `--method`: plan every scene with this method (the worker is run with `--method M`);
+  /// nullopt: each scene with its own planner.method.
+  std::optional<planner::PlannerMethod> method;
   Shard shard;
-  /// The program run for each scene as `WORKER plan SCENE --out DIR/<name>.partial --json`
-  /// (a path, or a name looked up in PATH).
+  /// The program run for each scene as `WORKER plan SCENE --out DIR/<name>.partial --json`,
+  /// followed by `--method M` when `method` is given (a path, or a name looked up in PATH).
   std::string worker;
   /// The engine_version column of rows planned by this batch.
   std::string engine_version;
@@ -260,7 +281,8 @@ struct BatchResult {
 /// Plans the scenes of `scenes` that are in options.shard, up to options.jobs at a time, each
 /// by a child process in its own process group whose JSON summary on stdout gives the row
 /// (exit 0 or 3: planned; 1: invalid, the first stderr line is the message; 2, any other status,
-/// a signal or unreadable output: crashed). A worker writes DIR/<name>.partial/, which becomes
+/// a signal, unreadable output or a summary whose stats.method is not the method asked for:
+/// crashed). A worker writes DIR/<name>.partial/, which becomes
 /// DIR/<name>/ (with batch-row.json) only when its row is final, so a killed batch never leaves
 /// a folder that looks done. Skipped rows keep everything they recorded except index and file,
 /// which are this run's. DIR/<summary> (SummaryFileName) is rewritten atomically (temporary file
@@ -273,7 +295,9 @@ struct BatchResult {
 ///
 /// Nothing in DIR is removed except the scene folders and partial folders of this shard's
 /// scenes. Throws InputError before anything runs when DIR cannot be used, when a scene's folder
-/// was not written by a batch (kForeign), or when the worker cannot be found.
+/// was not written by a batch (kForeign) or records the scene planned with another method
+/// (kOtherMethod; "DIR/<name>: planned with method thesis, this run plans with default: ..."),
+/// or when the worker cannot be found.
 BatchResult RunBatch(const std::vector<BatchScene>& scenes, const BatchOptions& options,
                      const std::atomic<bool>& stop,
                      const std::function<void(const BatchEvent&)>& on_event);
@@ -299,7 +323,9 @@ std::vector<SummaryInput> ReadSummaryInputs(const std::vector<std::string>& args
 struct MergeResult {
   /// Every row, sorted by index.
   std::vector<BatchRow> rows;
-  /// One line each: indices missing below the largest one, shards not given.
+  /// One line each: indices missing below the largest one, shards not given, rows planned with
+  /// more than one method (shards run with different --method, or scene files that name
+  /// different methods: each row says its own in the method column).
   std::vector<std::string> warnings;
 };
 

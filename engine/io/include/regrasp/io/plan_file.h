@@ -22,11 +22,14 @@ namespace regrasp::io {
 
 /// The `regrasp.plan/1` document, pretty-printed with 2 spaces, ending in a newline:
 ///   {"format": "regrasp.plan/1", "scene", "status": "found" | "exhausted" | "budget", "message",
-///    "stats": {"nodes_start_tree", "nodes_goal_tree", "cf_transitions", "steps", "wall_time_s"},
+///    "stats": {"nodes_start_tree", "nodes_goal_tree", "cf_transitions", "steps", "wall_time_s",
+///              "joint_path_rad", "method": "thesis" | "contact" | ""},
 ///    "path": [{"tree", "node", "cf", "grasp"}, ...],
 ///    "trajectory": [{"t", "joints_rad", "object": {"x", "y", "theta_rad"}, "grasp",
 ///                    "contacts": [CONTACT, ...]}, ...]}
-/// with CONTACT as in `regrasp inspect` (docs/formats.md §2, including "force"). `t` is seconds.
+/// with CONTACT as in `regrasp inspect` (docs/formats.md §2, including "force"). `t` is seconds;
+/// joint_path_rad radians (PlanStats); method "" only for a plan whose method is not known (one
+/// assembled from LCM messages, io/plan_messages.h).
 std::string PlanJson(const planner::Plan& plan);
 
 /// The `regrasp plan --json` summary, pretty-printed with 2 spaces, ending in a newline:
@@ -58,7 +61,11 @@ std::string TrajectoryCsv(const planner::Plan& plan);
 void WritePlanFiles(const planner::Plan& plan, const std::filesystem::path& out_dir);
 
 /// Reads a `regrasp.plan/1` document (PlanJson's layout) back into a Plan for `scene`, every
-/// key PlanJson writes; keys it does not write are ignored. Numbers parse to the very doubles
+/// key PlanJson writes; keys it does not write are ignored. Two keys came later within
+/// regrasp.plan/1 and may be missing, so that files written before them still read:
+/// stats.joint_path_rad (then computed from the trajectory, as the planner does) and
+/// stats.method (then "", not recorded); when present they are checked (a number >= 0; "thesis",
+/// "contact" or ""). Numbers parse to the very doubles
 /// PlanJson printed (it prints text that round-trips), so PlanJson of the result is the same text
 /// again. Joints are radians (`joints_rad`), the object angle is the written `theta_rad` (wrapped
 /// to (-pi, pi]); a contact's `gap` is not in the file and reads as 0.
@@ -74,9 +81,10 @@ void WritePlanFiles(const planner::Plan& plan, const std::filesystem::path& out_
 ///     got 3: [...]
 ///   out/plan.json: trajectory[3].joints_rad[1]: expected a finite number, got "1.5"
 /// for: not JSON, not an object, another format, another scene, a missing key, a value of the
-/// wrong type or out of its domain (status, contact kind, negative counts or features, a hand
-/// polygon the hand does not have), a wrong joint count, a contact listed twice in one sample, a
-/// path or trajectory in a plan that is not `found`, or a `found` plan without samples.
+/// wrong type or out of its domain (status, method, contact kind, negative counts, lengths or
+/// features, a hand polygon the hand does not have), a wrong joint count, a contact listed twice
+/// in one sample, a path or trajectory in a plan that is not `found`, or a `found` plan without
+/// samples.
 planner::Plan ParsePlanJson(std::string_view text, std::string_view source,
                             const planner::Scene& scene);
 

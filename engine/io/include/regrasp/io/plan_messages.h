@@ -99,9 +99,13 @@ class PlanAssembler {
   std::optional<RequestProgress> Progress(const std::string& request_id) const;
 
   /// The plan as the engine returned it, such that io::PlanJson gives the engine's plan.json
-  /// byte for byte (wall_time_s is the status's elapsed_s, which PlanPublisher fills with
-  /// stats.wall_time_s):
-  ///  - status, message and stats from the final plan_status_t;
+  /// byte for byte apart from stats.method (wall_time_s is the status's elapsed_s, which
+  /// PlanPublisher fills with stats.wall_time_s):
+  ///  - status, message and stats from the final plan_status_t, except two stats it does not
+  ///    carry: joint_path_rad is computed from the trajectory (the planner's sum, the same
+  ///    double; 0 unless found) and method is "" (not recorded: the LCM types have no field for
+  ///    it, and a new field would change their fingerprints and cut off every existing
+  ///    subscriber and log);
   ///  - for found: scene, path and trajectory (joints, object pose, contacts with their forces)
   ///    from the trajectory_t. Contact::gap does not travel and is 0 (plan.json omits it);
   ///  - for exhausted and budget: no path or trajectory, and the scene name taken from the

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -24,5 +25,11 @@ planner::Scene LoadSceneFile(const std::filesystem::path& path);
 
 /// Parses and validates scene YAML text; `source_name` stands for the file in messages.
 planner::Scene ParseScene(std::string_view yaml_text, std::string_view source_name);
+
+/// The planner method a word names, as the scene key `planner.method` and the `--method` options
+/// spell it: "thesis" or "contact" (planner::ToString(PlannerMethod)); nullopt for any other
+/// text (case matters). An unknown `planner.method` in a scene file is an InputError like every
+/// other bad value: "<file>:<line>:<column>: planner.method: unknown value 'x' (...)".
+std::optional<planner::PlannerMethod> ParsePlannerMethod(std::string_view word);
 
 }  // namespace regrasp::io

@@ -14,8 +14,8 @@
 //   object: {polygon: [[x, y], ...]}           (always the vertex list, never `regular`)
 //   start: {palm_edge: i, x: x}
 //   goal: {palm_edge: j, x: x}
-//   planner: {spokes, contact_epsilon, step_deg, min_step_deg, max_nodes, time_limit_s,
-//             joint_speed_deg_s}
+//   planner: {method, spokes, contact_epsilon, step_deg, min_step_deg, max_nodes, time_limit_s,
+//             joint_speed_deg_s}                (method: `thesis` or `default`)
 //
 // Numbers: lengths, coordinates and seconds are the shortest decimal text that reads back to the
 // identical double (std::to_chars; exponents as `1e6`, `5e-5`). Angles are written in degrees,
@@ -45,8 +45,8 @@ namespace regrasp::io {
 /// The scene is written as it is; whether it is valid (convex polygons, reachable grasps, ranges)
 /// is for io::ParseScene to say when the text is read. Throws InputError only for what no scene
 /// file can hold: a `name` or finger name that is not a plain name ([A-Za-z0-9._-]+, 1 to 100
-/// characters, not "." or ".."), a description that is not valid UTF-8, or a non-finite number
-/// (the message names the field, e.g. `hand.fingers[0].base`).
+/// characters, not "." or ".."), a description that is not valid UTF-8, a non-finite number or a
+/// planner.method outside the enum (the message names the field, e.g. `hand.fingers[0].base`).
 std::string SceneYaml(const planner::Scene& scene);
 
 /// Writes SceneYaml(scene) to `path`. The text goes to a new temporary file in the same

@@ -6,7 +6,10 @@
 //      contact's normal velocity is (J_n dq)_i - gap_i, so a contact in the epsilon band that is
 //      still apart resists only once the increment has closed its gap;
 //   3. solve the object pose at the new joint angles keeping the LP's maintained contacts
-//      (pose_solve.h: Newton for three, Ipopt otherwise or when Newton fails);
+//      (pose_solve.h: Newton for three, Ipopt otherwise or when Newton fails); when that solve
+//      fails, once more keeping every contact touching at the start as well (the LP judges
+//      tightness to first order; a finger lying flat on an edge — two contacts with one
+//      normal — can hold a contact the LP called slack);
 //   4. check continuity: the solved pose change must agree with the first-order prediction
 //      (the LP's twist nu, which closes the maintained contacts' gaps) to within 25 % of the
 //      predicted motion plus 1e-6 of the object's size, where

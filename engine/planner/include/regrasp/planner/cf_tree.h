@@ -4,7 +4,7 @@
 //
 // Duplicate detection (the thesis program's checks against parent, ancestors and siblings,
 // made tree-wide): a node is a duplicate when the tree already holds the same (CF, grasp
-// condition) at about the same configuration — every joint within `joint_tol_rad` and the
+// condition, touching contacts) at about the same configuration — every joint within `joint_tol_rad` and the
 // object within `position_tol` and `joint_tol_rad` of rotation. The same CF entered far from
 // its earlier entries is kept (a CF region can be entered at several places). Breadth-first
 // growth keeps the shallowest entry.
@@ -35,6 +35,9 @@ struct CfNode {
   std::string move = "root";
   /// The quasi-static states from the parent's state (excluded) to this node's (included).
   std::vector<mechanics::HandObjectState> segment;
+  /// The features of the contacts touching at `state` (contact::Touching), sorted; empty when
+  /// the planner does not distinguish them (the thesis method). Part of the duplicate test.
+  std::vector<contact::FeatureKey> touching;
 };
 
 class CfTree {

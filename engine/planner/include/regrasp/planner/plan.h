@@ -59,8 +59,8 @@ struct PlanStats {
   /// Joint-space length of the trajectory when found: sum over samples of the Euclidean norm of
   /// the joint change, radians. 0 otherwise.
   double joint_path_rad = 0.0;
-  /// The planner method that ran: "thesis" or "default" (scene.h PlannerMethod).
-  std::string method = "default";
+  /// The planner method that ran: "thesis" or "contact" (scene.h PlannerMethod).
+  std::string method = "thesis";
 };
 
 struct Plan {

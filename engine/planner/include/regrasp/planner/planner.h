@@ -13,6 +13,19 @@
 //    closed back onto the object (mechanics::CloseFinger), until the CF or grasp changes.
 //  A child must be a legal grasp (the program's rejections): at least three contacts, a palm
 //  contact, no finger contact within epsilon of a palm contact, form or force closure.
+// The contact method (scene.h PlannerMethod::kContact) adds, at every node, in force and form
+// closure alike:
+//  - contact-constrained moves: the node's touching contacts (and, with four or more, each set
+//    less one: a released contact) are kept touching while the object rolls about a palm vertex
+//    (its palm x pinned) or slides at a fixed angle; joints that move no kept contact hold, and
+//    on hands with more joints further joints are pinned until one free direction is left. The
+//    curve is followed by continuation on the contact equations (mechanics/contact_family.h) in
+//    increments of kFamilyIncrement of a step, each confirmed by the quasi-static step: the move
+//    ends where the CF or grasp condition changes, where a contact in the epsilon band comes to
+//    touch (landed on exactly), or where the mechanics leave the curve (a kept contact releases);
+//  - a finger that touches nothing is re-closed onto the object (object still);
+//  - spokes also along every other joint and joint pair (multi-link fingers).
+//  Its nodes are also told apart by their touching contacts (cf_tree.h).
 // Connecting (§4.5): after each row, for each CF in both trees, the straight joint-space line
 // between the two entry configurations is followed quasi-statically; it connects if it stays in
 // that CF and ends at the other tree's configuration. The plan is start root -> shared CF

@@ -46,6 +46,10 @@ struct ReplayOptions {
   /// planner replays as it plans: kAuto, Newton only; `regrasp replay` allows Ipopt).
   mechanics::LpBackend lp_backend = mechanics::LpBackend::kAuto;
   bool allow_ipopt = true;
+  /// Compare the grasp condition at every sample (true) or at the last one only (false: pose
+  /// and touching contacts are still compared at every sample). The planner's check of a
+  /// goal-tree move, whose every state it has just classified, uses false.
+  bool grasp_at_every_sample = true;
 };
 
 enum class ReplayStatus {

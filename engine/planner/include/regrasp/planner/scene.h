@@ -16,20 +16,23 @@ namespace regrasp::planner {
 /// Which moves the planner grows its trees with (scene key `planner.method`).
 enum class PlannerMethod {
   /// The thesis' move set (§4.4: spokes in the first two joints, the compliant edge search;
-  /// straight-line connections), with the forward-validity checks: the reproduction and baseline.
+  /// straight-line connections), with the forward-validity checks: the reproduction, the
+  /// baseline, and the default.
   kThesis,
-  /// The thesis' moves plus contact-constrained moves (rolls and slides that keep chosen contacts,
-  /// mapped to joint motion by solving the contact constraints), spokes in the full joint space,
-  /// a curved connector inside a shared CF and a shortened plan (planner.h).
-  kDefault,
+  /// The thesis' moves plus contact-constrained moves (rolls and slides that keep chosen
+  /// contacts, followed by continuation on the contact constraints, mechanics/contact_family.h),
+  /// released contacts, re-closed fingers and spokes in the full joint space (planner.h). Not
+  /// yet the default: on the shipped scenes and the labelled corpus it finds no plan the thesis
+  /// method misses, at 5-20 times the cost (README "Planner methods").
+  kContact,
 };
 
-/// "thesis" or "default" (docs/formats.md §1).
+/// "thesis" or "contact" (docs/formats.md §1).
 std::string_view ToString(PlannerMethod method);
 
 /// Planner parameters (scene key `planner`). Defaults are the thesis program's constants.
 struct PlannerOptions {
-  PlannerMethod method = PlannerMethod::kDefault;
+  PlannerMethod method = PlannerMethod::kThesis;
   /// Joint-velocity directions tried around the unit circle (thesis SPOKES).
   int spokes = 12;
   /// Distance under which two features are in contact (thesis EPSILON), scene length unit.
