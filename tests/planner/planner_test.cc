@@ -90,7 +90,7 @@ bool IsContactMove(const std::string& move) {
   return move.rfind("keep", 0) == 0 || move.rfind("release", 0) == 0 || move.rfind("close", 0) == 0;
 }
 
-// Under the default method the trees gain contact-constrained moves (rolls, slides, released
+// Under the contact method the trees gain contact-constrained moves (rolls, slides, released
 // contacts, re-closed fingers), and each such move is what the mechanics do: the node's segment,
 // played forward from its parent by the replay (an independent integration at ten times finer
 // increments), reproduces every state. At least one of them holds four touching contacts (a
@@ -132,10 +132,10 @@ TEST(PlannerTest, ThesisMethodKeepsTheThesisMoves) {
   }
 }
 
-// Every joint moves under the default method: on the two-link hand some node has a distal
+// Every joint moves under the contact method: on the two-link hand some node has a distal
 // joint (1 or 3) away from where the grasp placed it, by more than a step's thousandth; under
 // the thesis method the distal joints never move.
-TEST(PlannerTest, DefaultMethodMovesEveryJoint) {
+TEST(PlannerTest, ContactMethodMovesEveryJoint) {
   Scene scene = io::LoadSceneFile(std::string(REGRASP_SOURCE_DIR) + "/scenes/two-link.yaml");
   auto distal_moved = [&](PlannerMethod method) {
     scene.planner.method = method;
@@ -148,6 +148,24 @@ TEST(PlannerTest, DefaultMethodMovesEveryJoint) {
   };
   EXPECT_TRUE(distal_moved(PlannerMethod::kContact));
   EXPECT_FALSE(distal_moved(PlannerMethod::kThesis));
+}
+
+// The contact method is deterministic: the same scene twice gives the same trees, node for
+// node (move, CF, touching contacts, joint angles bit for bit).
+TEST(PlannerTest, ContactMethodIsDeterministic) {
+  Scene scene = Heptagon();
+  scene.planner.method = PlannerMethod::kContact;
+  const Collected a = Collect(scene, 30);
+  const Collected b = Collect(scene, 30);
+  ASSERT_EQ(a.order, b.order);
+  for (const auto& key : a.order) {
+    const CfNode& x = a.nodes.at(key);
+    const CfNode& y = b.nodes.at(key);
+    EXPECT_EQ(x.move, y.move);
+    EXPECT_EQ(x.cf.ToString(), y.cf.ToString());
+    EXPECT_EQ(x.touching, y.touching);
+    EXPECT_EQ(x.state.joints_rad, y.state.joints_rad);
+  }
 }
 
 }  // namespace

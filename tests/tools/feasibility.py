@@ -199,6 +199,7 @@ class Finger:
         rho = np.linalg.norm(self.poly, axis=1)
         keep = rho > 1e-12
         self.u = self.poly[keep]
+        self.u_index = np.nonzero(keep)[0]     # link vertex numbers (mode signatures)
         self.rho = rho[keep]
         self.beta_u = np.arctan2(self.u[:, 1], self.u[:, 0])
         # Inner faces: edge with outward normal (0, +1) leads a CCW sweep, (0, -1) a CW one.
@@ -273,12 +274,13 @@ def link_world(finger, q):
     return rotate(q, np.broadcast_to(finger.poly, q.shape + finger.poly.shape)) + finger.base
 
 
-def close_finger(model, finger, theta, Wv, C):
+def close_finger(model, finger, theta, Wv, C, features=False):
     """Closes `finger` onto the object at poses with angle theta (P,), world vertices Wv (P, N, 2)
     and centre C (P, 2). Returns (ok, q, direction, point, normal): ok (P,) where the finger
     touches within its range without overlapping (or touching) at its open limit; q the touching
     joint angle; direction +1 (sweep from the lower limit) or -1; the contact point and its normal
-    (the force on the object is along it)."""
+    (the force on the object is along it). With features, also the touching pair (P, 3):
+    (0, object vertex, link edge) or (1, link vertex, object edge)."""
     P = len(theta)
     cvec = C - finger.base
     phi_c = np.arctan2(cvec[:, 1], cvec[:, 0])
@@ -289,10 +291,14 @@ def close_finger(model, finger, theta, Wv, C):
     q = np.zeros(P)
     point = np.zeros((P, 2))
     normal = np.zeros((P, 2))
+    feat = np.full((P, 3), -1, dtype=np.int64)
     for d in (1.0, -1.0):
         idx = np.nonzero(direction == d)[0]
         if len(idx):
-            ok[idx], q[idx], point[idx], normal[idx] = _close(model, finger, d, theta[idx], Wv[idx], C[idx])
+            ok[idx], q[idx], point[idx], normal[idx], feat[idx] = _close(model, finger, d, theta[idx], Wv[idx],
+                                                                         C[idx])
+    if features:
+        return ok, q, direction, point, normal, feat
     return ok, q, direction, point, normal
 
 
@@ -399,6 +405,7 @@ def _close(model, finger, d, theta, Wv, C):
     q = q_open + d * smin
     point = np.zeros((P, 2))
     normal = np.zeros((P, 2))
+    feat = np.full((P, 3), -1, dtype=np.int64)
     block, j = np.divmod(np.maximum(best_code, 0), N)
     rows = np.arange(P)
     for b, (kind, idx) in enumerate(blocks):
@@ -406,13 +413,15 @@ def _close(model, finger, d, theta, Wv, C):
         if not sel.any():
             continue
         if kind == "A":
+            feat[sel] = np.stack([np.zeros_like(j[sel]), j[sel], np.full_like(j[sel], idx)], 1)
             point[sel] = Wv[rows[sel], j[sel]]
             normal[sel] = rotate(q[sel], np.broadcast_to(finger.n[idx], (int(sel.sum()), 1, 2)))[:, 0, :]
         else:
             point[sel] = finger.base + rotate(q[sel], np.broadcast_to(finger.u[idx], (int(sel.sum()), 1, 2)))[:, 0, :]
             k = j[sel]
+            feat[sel] = np.stack([np.ones_like(k), np.full_like(k, finger.u_index[idx]), k], 1)
             normal[sel] = -np.stack([mx[k, rows[sel]], my[k, rows[sel]]], -1)
-    return ok, q, point, normal
+    return ok, q, point, normal, feat
 
 
 # ----------------------------------------------------------------------------------------------
@@ -496,24 +505,48 @@ def contact_forces(points, normals, centre, g, R):
 # ----------------------------------------------------------------------------------------------
 # Configurations.
 
+CODE_M = 4096      # feature codes: a palm vertex j is j; finger f's pair (t, a, b) is
+                   # (1 + 2 f + t) CODE_M^2 + a CODE_M + b
+
+
+def feature_code(f, feat):
+    """Integer codes (P,) of finger f's touching pairs feat (P, 3) (see close_finger)."""
+    feat = np.asarray(feat, dtype=np.int64)
+    return (1 + 2 * f + feat[:, 0]) * CODE_M * CODE_M + feat[:, 1] * CODE_M + feat[:, 2]
+
+
+def describe_code(model, code):
+    """A readable name of a feature code: 'palm v3', 'right v4/link e2', 'right link v2/e5'."""
+    code = int(code)
+    if code < CODE_M * CODE_M:
+        return f"palm v{code}"
+    hi, rest = divmod(code, CODE_M * CODE_M)
+    f, t = divmod(hi - 1, 2)
+    a, b = divmod(rest, CODE_M)
+    name = model.fingers[f].name
+    return f"{name} v{a}/link e{b}" if t == 0 else f"{name} link v{a}/e{b}"
+
 def evaluate(model, theta, X, Y, palm_idx, flat=None):
     """Closes every finger onto the object at poses (theta, X, Y) (P,), resting on the palm at the
     object vertices palm_idx (P, 1 or 2), and tests stability. flat, if given, is
-    (finger index, expected q (P,), face contact points (P, 2, 2), sweep direction) for samples
-    with that finger lying flat: it must close in that direction and touch first at q (to
-    FLAT_TOL), and its two face contacts replace the single one. Returns (stable (P,),
-    q (P, F))."""
+    (finger index, expected q (P,), face contact points (P, 2, 2), sweep direction, their touching
+    pairs (P, 2, 3)) for samples with that finger lying flat: it must close in that direction and
+    touch first at q (to FLAT_TOL), and its two face contacts replace the single one. Returns
+    (stable (P,), q (P, F), codes (P, K), drop (P, K)): the contact feature of each wrench column
+    (feature_code), and whether the other columns alone balance g_ext with every force >= the
+    margin (the column's contact can let go there; computed on stable samples only)."""
     P = len(theta)
     F = len(model.fingers)
     Wv = rotate(theta, np.broadcast_to(model.V, (P,) + model.V.shape)) + np.stack([X, Y], -1)[:, None, :]
     C = np.stack([X, Y], -1)
     ok = np.ones(P, dtype=bool)
     qs = np.zeros((P, F))
-    pts, nrms = [], []
+    pts, nrms, codes = [], [], []
     rows = np.arange(P)
     for j in range(palm_idx.shape[1]):
         pts.append(Wv[rows, palm_idx[:, j]])
         nrms.append(np.broadcast_to(np.array([0.0, 1.0]), (P, 2)))
+        codes.append(palm_idx[:, j].astype(np.int64))
     for f, finger in enumerate(model.fingers):
         # Only where every earlier finger closed.
         ii = np.nonzero(ok)[0]
@@ -522,8 +555,10 @@ def evaluate(model, theta, X, Y, palm_idx, flat=None):
         p = np.zeros((P, 2))
         n = np.zeros((P, 2))
         okf = np.zeros(P, dtype=bool)
+        feat = np.full((P, 3), -1, dtype=np.int64)
         if len(ii):
-            okf[ii], q[ii], direction[ii], p[ii], n[ii] = close_finger(model, finger, theta[ii], Wv[ii], C[ii])
+            okf[ii], q[ii], direction[ii], p[ii], n[ii], feat[ii] = close_finger(model, finger, theta[ii], Wv[ii],
+                                                                                 C[ii], features=True)
         ok &= okf
         qs[:, f] = q
         if flat is not None and flat[0] == f:
@@ -533,10 +568,12 @@ def evaluate(model, theta, X, Y, palm_idx, flat=None):
             for j in range(2):
                 pts.append(fpts[:, j])
                 nrms.append(fn)
+                codes.append(feature_code(f, flat[4][:, j]))
             qs[:, f] = fq
         else:
             pts.append(p)
             nrms.append(n)
+            codes.append(feature_code(f, feat))
     # Resting vertices on the top face.
     for j in range(palm_idx.shape[1]):
         px = Wv[rows, palm_idx[:, j], 0]
@@ -553,7 +590,15 @@ def evaluate(model, theta, X, Y, palm_idx, flat=None):
             sep = separation(Wv[idx], link_world(finger, qs[idx, f]))
             bad = sep < -pen_tol
             stable[idx[bad]] = False
-    return stable, qs
+    codes = np.stack(codes, 1)
+    K = codes.shape[1]
+    drop = np.zeros((P, K), dtype=bool)
+    if stable.any():
+        idx = np.nonzero(stable)[0]
+        W = wrenches(np.stack(pts, 1)[idx], np.stack(nrms, 1)[idx], C[idx], model.R)
+        for c in range(K):
+            drop[idx, c] = stable_with_margin(W[:, :, np.arange(K) != c], model.g, model.margin)
+    return stable, qs, codes, drop
 
 
 def rest_pose(model, theta, edge=None):
@@ -579,19 +624,25 @@ def grasp_pose(model, edge, x):
     return theta, x - mid_w[0], model.y_top - mid_w[1]
 
 
-def grasp_sample(model, edge, x):
-    """(stable, q (F,), (theta, X, Y)) of the scene grasp {palm_edge: edge, x}."""
+def grasp_sample(model, edge, x, full=False):
+    """(stable, q (F,), (theta, X, Y)) of the scene grasp {palm_edge: edge, x}; with full, also
+    its codes (K,) and drop (K,) (see evaluate)."""
     theta, X, Y = grasp_pose(model, edge, x)
-    st, q = evaluate(model, np.array([theta]), np.array([X]), np.array([Y]),
-                     np.array([[edge, (edge + 1) % model.N]]))
+    st, q, codes, drop = evaluate(model, np.array([theta]), np.array([X]), np.array([Y]),
+                                  np.array([[edge, (edge + 1) % model.N]]))
+    if full:
+        return bool(st[0]), q[0], (theta, X, Y), codes[0], drop[0]
     return bool(st[0]), q[0], (theta, X, Y)
 
 
-def flat_poses(model, theta, Y, f, k, direction):
+def flat_poses(model, theta, Y, f, k, direction, features=False):
     """Finger f lying flat on object edge k with its inner face for `direction`, at angles theta
     (L,) with the object's y = Y (L,): (valid (L,), q (L,), X (L,), face contact points (L, 2, 2)).
     q makes the face antiparallel to the edge's outward normal; X puts the edge on the face's
-    line; the contacts are the ends of the overlap of face and edge (valid needs an overlap)."""
+    line; the contacts are the ends of the overlap of face and edge (valid needs an overlap).
+    With features, also the touching pair of each end (L, 2, 3), as close_finger names them: an
+    end of the edge on the face is (0, object vertex, face), an end of the face on the edge
+    (1, link vertex, k) (where both ends coincide, the object vertex)."""
     finger = model.fingers[f]
     e = finger.face[direction]
     L = len(theta)
@@ -624,7 +675,16 @@ def flat_poses(model, theta, Y, f, k, direction):
     valid &= hi - lo > 1e-9 * (1.0 + model.R)
     off = (Fa * nW).sum(1)
     pts = np.stack([u * lo[:, None] + nW * off[:, None], u * hi[:, None] + nW * off[:, None]], 1)
-    return valid, q, X, pts
+    if not features:
+        return valid, q, X, pts
+    kv = np.array([k, (k + 1) % model.N])
+    fv = np.array([e, (e + 1) % len(finger.poly)])
+    ends = []
+    for pick, obj_end in ((np.argmin, te.min(1) >= tf.min(1)), (np.argmax, te.max(1) <= tf.max(1))):
+        ov, lv = kv[pick(te, axis=1)], fv[pick(tf, axis=1)]
+        ends.append(np.where(obj_end[:, None], np.stack([np.zeros(L, np.int64), ov, np.full(L, e)], 1),
+                             np.stack([np.ones(L, np.int64), lv, np.full(L, k)], 1)))
+    return valid, q, X, pts, np.stack(ends, 1)
 
 
 # ----------------------------------------------------------------------------------------------
@@ -676,15 +736,20 @@ def levels(model, start_edge, goal_edge):
 
 def sample_pair(model, start, goal):
     """Every sample of the pair (start, goal) = ((edge, x), (edge, x)). Returns a dict of arrays:
-    s, theta, X, q (n, F), kind, stable; plus sigma, arc, direction."""
+    s, theta, X, q (n, F), kind, stable, codes (n, 2 + 2 F) and drop (the same; see evaluate;
+    padded with -1 and False); plus sigma, arc, direction."""
     s_lv, edge_lv, sigma, A, direction = levels(model, start[0], goal[0])
     ts = model.rest_angle(start[0])
     theta_lv = ts + sigma * s_lv
     xs = np.arange(math.ceil((model.top_lo - model.R) / model.x_step),
                    math.floor((model.top_hi + model.R) / model.x_step) + 1) * model.x_step
-    out = {"s": [], "theta": [], "X": [], "q": [], "kind": [], "stable": []}
+    out = {"s": [], "theta": [], "X": [], "q": [], "kind": [], "stable": [], "codes": [], "drop": []}
+    kmax = 2 + 2 * len(model.fingers)
 
-    def add(s, theta, X, q, kind, stable):
+    def add(s, theta, X, q, kind, stable, codes, drop):
+        pad = kmax - codes.shape[1]
+        out["codes"].append(np.pad(codes, ((0, 0), (0, pad)), constant_values=-1))
+        out["drop"].append(np.pad(drop, ((0, 0), (0, pad)), constant_values=False))
         out["s"].append(s)
         out["theta"].append(theta)
         out["X"].append(X)
@@ -710,8 +775,8 @@ def sample_pair(model, start, goal):
         Lg, Xg = Lg[keep], Xg[keep]
         for c0 in range(0, len(Lg), CHUNK):
             li, xv = Lg[c0:c0 + CHUNK], Xg[c0:c0 + CHUNK]
-            st, q = evaluate(model, th[li], xv, Y[li], pidx[li])
-            add(sl[li], th[li], xv, q, VERTEX if edge is None else EDGE, st)
+            st, q, codes, drop = evaluate(model, th[li], xv, Y[li], pidx[li])
+            add(sl[li], th[li], xv, q, VERTEX if edge is None else EDGE, st, codes, drop)
 
     # Flat-finger families: one X per level, finger, object edge and sweep direction.
     for mask, edge in groups:
@@ -723,18 +788,19 @@ def sample_pair(model, start, goal):
         for f in range(len(model.fingers)):
             for k in range(model.N):
                 for d in (1, -1):
-                    valid, q, X, pts = flat_poses(model, th, Y, f, k, d)
+                    valid, q, X, pts, ends = flat_poses(model, th, Y, f, k, d, features=True)
                     if not valid.any():
                         continue
                     i = np.nonzero(valid)[0]
-                    st, qq = evaluate(model, th[i], X[i], Y[i], pidx[i],
-                                      flat=(f, q[i], pts[i], float(d)))
-                    add(sl[i], th[i], X[i], qq, FLAT, st)
+                    st, qq, codes, drop = evaluate(model, th[i], X[i], Y[i], pidx[i],
+                                                   flat=(f, q[i], pts[i], float(d), ends[i]))
+                    add(sl[i], th[i], X[i], qq, FLAT, st, codes, drop)
 
     # Start and goal.
     for kind, (edge, x), s in ((START, start, 0.0), (GOAL, goal, A)):
-        st, q, (theta, X, _) = grasp_sample(model, edge, x)
-        add(np.array([s]), np.array([theta]), np.array([X]), q[None, :], kind, np.array([st]))
+        st, q, (theta, X, _), codes, drop = grasp_sample(model, edge, x, full=True)
+        add(np.array([s]), np.array([theta]), np.array([X]), q[None, :], kind, np.array([st]), codes[None],
+            drop[None])
 
     res = {k: np.concatenate(v) for k, v in out.items()}
     res.update(sigma=sigma, arc=A, direction=direction)
@@ -764,14 +830,78 @@ def _union(parent, a, b):
     return _roots(parent)
 
 
-def connect(coords, bounds):
+def modes(codes, drop):
+    """Contact-mode signatures of samples with feature codes (n, K) (-1: no column) and drop flags
+    (see evaluate). Returns (mode (n,): ids numbered in order of first appearance, so that a
+    relabelling of the object's vertices that keeps the sample order keeps the ids; links
+    (sample (m,), mode (m,)): sample i's signature minus one feature whose column may let go
+    there (drop) is the signature of the given mode (some sample has it); signatures (list of
+    sorted code tuples, by id))."""
+    ids, sigs, mode = {}, [], np.zeros(len(codes), dtype=np.int64)
+    rows = [tuple(sorted(int(c) for c in r if c >= 0)) for r in codes]
+    for i, sig in enumerate(rows):
+        if sig not in ids:
+            ids[sig] = len(sigs)
+            sigs.append(sig)
+        mode[i] = ids[sig]
+    li, lm = [], []
+    for i, r in enumerate(codes):
+        for c in np.nonzero(drop[i] & (r >= 0))[0]:
+            sub = list(rows[i])
+            sub.remove(int(r[c]))
+            m = ids.get(tuple(sub))
+            if m is not None:
+                li.append(i)
+                lm.append(m)
+    return mode, (np.array(li, dtype=np.int64), np.array(lm, dtype=np.int64)), sigs
+
+
+def close_pairs(coords, bounds, group, who, target):
+    """Sample pairs (i, j) with i = who[e], group[j] = target[e] and |coords_i - coords_j| <=
+    bounds + BOUND_TOL in every coordinate (cells of the full bounds, neighbouring cells
+    compared sample by sample)."""
+    n, D = coords.shape
+    if not len(who) or n == 0:
+        return np.zeros(0, np.int64), np.zeros(0, np.int64)
+    tb = bounds + BOUND_TOL
+    cell = np.floor(coords / tb).astype(np.int64)
+    cell -= cell.min(axis=0) - 1
+    size = cell.max(axis=0) + 2
+    radix = np.cumprod(np.concatenate([[1], size[:-1]])).astype(np.int64)
+    total = int(np.prod(size))
+    base = (cell * radix).sum(1)
+    key = base + group * total
+    order = np.argsort(key, kind="stable")
+    sk = key[order]
+    ekey = base[who] + target * total
+    out_i, out_j = [], []
+    for o in itertools.product((-1, 0, 1), repeat=D):
+        nk = ekey + int((np.array(o) * radix).sum())
+        lo, hi = np.searchsorted(sk, nk, "left"), np.searchsorted(sk, nk, "right")
+        cnt = hi - lo
+        if not cnt.any():
+            continue
+        e = np.repeat(np.arange(len(who)), cnt)
+        j = order[np.repeat(lo - np.cumsum(cnt) + cnt, cnt) + np.arange(cnt.sum())]
+        i = who[e]
+        close = np.all(np.abs(coords[i] - coords[j]) <= tb, axis=1)
+        out_i.append(i[close])
+        out_j.append(j[close])
+    return np.concatenate(out_i), np.concatenate(out_j)
+
+
+def connect(coords, bounds, group=None, pairs=None):
     """Components of the samples coords (n, D) under |coord_d - coord'_d| <= bounds_d + BOUND_TOL
-    for every d. Returns (component label per sample (the smallest cell id of the component, as
-    an index into cells), cell id per sample, cell edges (a, b, kind, i, j)): kind 0 for cells at
-    most one apart (any samples are neighbours), 1 for a sample pair (i, j) compared."""
+    for every d, among samples of one group (default: one group), plus the sample pairs `pairs`
+    ((i, j) arrays; mode transitions). Returns (component label per sample (the smallest cell
+    id of the component, as an index into cells), cell id per sample, cell edges (a, b, kind, i,
+    j)): kind 0 for cells at most one apart (any samples are neighbours), 1 for a sample pair
+    (i, j) compared or given."""
     n, D = coords.shape
     if n == 0:
         return np.zeros(0, int), np.zeros(0, int), []
+    if group is None:
+        group = np.zeros(n, dtype=np.int64)
     tb = bounds + BOUND_TOL
     h = tb / 2.0
     # Cells are centred on 0 (not bounded there): the start and goal sit at X = 0 up to rounding,
@@ -780,7 +910,8 @@ def connect(coords, bounds):
     cell -= cell.min(axis=0) - 2
     size = cell.max(axis=0) + 3
     radix = np.cumprod(np.concatenate([[1], size[:-1]])).astype(np.int64)
-    key = (cell * radix).sum(1)
+    # A cell per (group, cell): offsets of at most 2 cells never leave a group's block.
+    key = (cell * radix).sum(1) + group * int(np.prod(size))
     ukey, inv = np.unique(key, return_inverse=True)
     C = len(ukey)
     parent = np.arange(C)
@@ -833,6 +964,15 @@ def connect(coords, bounds):
             pa, ia, ib = pa[first], ia[first], ib[first]
             parent = _union(parent, a[pa], b[pa])
             edges.append((a[pa], b[pa], np.ones(len(pa), int), ia, ib))
+    if pairs is not None and len(pairs[0]):
+        ia, ib = pairs
+        a, b = inv[ia], inv[ib]
+        # One linking pair per cell pair: the first given.
+        first = np.unique(a * C + b, return_index=True)[1]
+        first.sort()
+        ia, ib, a, b = ia[first], ib[first], a[first], b[first]
+        parent = _union(parent, a, b)
+        edges.append((a, b, np.ones(len(a), int), ia, ib))
     parent = _roots(parent)
     return parent[inv], inv, edges
 
@@ -929,7 +1069,7 @@ def label_scene_dict(scene):
     se, ge = int(start["palm_edge"]), int(goal["palm_edge"])
     out = {"scene": name, "family": family_of(name), "start_edge": se, "goal_edge": ge,
            "direction": None, "arc_deg": None, "reachable": False, "samples": 0, "flat_samples": 0,
-           "components": 0, "start_stable": False, "goal_stable": False, "path_samples": None,
+           "modes": 0, "transitions": 0, "components": 0, "start_stable": False, "goal_stable": False, "path_samples": None,
            "start_component_size": 0, "goal_component_size": 0, "start_reach_deg": None,
            "goal_reach_deg": None, "gap_deg": None, "error": None}
     try:
@@ -943,8 +1083,10 @@ def label_scene_dict(scene):
     out["arc_deg"] = round(math.degrees(A), 6)
     st = res["stable"]
     idx = np.nonzero(st)[0]
-    # A canonical order (progress, kind, X), so that tie-breaks do not depend on edge numbering.
-    idx = idx[np.lexsort((res["X"][idx], res["kind"][idx], res["s"][idx]))]
+    # A canonical order (progress, kind, X, joints), so that tie-breaks (and mode ids) do not
+    # depend on edge numbering.
+    qcols = tuple(res["q"][idx, f] for f in range(res["q"].shape[1]))
+    idx = idx[np.lexsort(qcols[::-1] + (res["X"][idx], res["kind"][idx], res["s"][idx]))]
     kinds = res["kind"][idx]
     out["samples"] = int(len(idx))
     out["flat_samples"] = int((kinds == FLAT).sum())
@@ -956,7 +1098,11 @@ def label_scene_dict(scene):
         return out
     coords = np.column_stack([res["s"][idx], res["X"][idx], res["q"][idx]])
     bounds = np.array([model.bound_angle, model.bound_x] + [model.bound_angle] * len(model.fingers))
-    comp, inv, edges = connect(coords, bounds)
+    mode, (who, target), sigs = modes(res["codes"][idx], res["drop"][idx])
+    out["modes"] = len(sigs)
+    pi, pj = close_pairs(coords, bounds, mode, who, target)
+    out["transitions"] = int(len(pi))
+    comp, inv, edges = connect(coords, bounds, mode, (pi, pj))
     out["components"] = int(len(np.unique(comp)))
     s_deg = np.degrees(res["s"][idx])
     if len(si):
@@ -1009,7 +1155,7 @@ def dump_json(obj, path):
 
 
 CSV_COLUMNS = ("scene", "family", "start_edge", "goal_edge", "direction", "arc_deg", "reachable", "samples",
-               "flat_samples", "components", "start_stable", "goal_stable", "path_samples",
+               "flat_samples", "modes", "transitions", "components", "start_stable", "goal_stable", "path_samples",
                "start_reach_deg", "goal_reach_deg", "gap_deg", "error")
 
 

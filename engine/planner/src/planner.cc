@@ -114,7 +114,7 @@ class Search {
     return o;
   }
   /// The spokes' joint-velocity directions: the thesis' circle in the plane of the first two
-  /// fingers' joint 0; with the default method also every other joint and pair (planner.h).
+  /// fingers' joint 0; with the contact method also every other joint and pair (planner.h).
   std::vector<std::vector<double>> SpokeDirections() const;
   std::optional<CfNode> Spoke(const CfNode& node, int k, const std::vector<double>& dir);
   struct FamilyMove {
