@@ -21,14 +21,19 @@ build: configure
 test: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)
 
-# The heptagon's 1 -> 2 roll (the thesis' demonstration) ends `exhausted` under physics that
-# replays forward (exit 3 is an answer, not a failure); its CF trees are drawn. The irregular
-# hexagon's roll from edge 1 to edge 2 is found: planned, replayed and drawn.
+# The heptagon's 1 -> 2 roll (the thesis' demonstration) ends `exhausted` with the thesis' moves
+# under physics that replays forward (exit 3 is an answer, not a failure); its CF trees are drawn.
+# The same roll with the contact method (contact-constrained moves) is found: planned, replayed and
+# drawn; so is the irregular hexagon's roll from edge 1 to edge 2.
 demo: build
 	$(BUILD_DIR)/bin/regrasp inspect $(SCENE)
 	$(BUILD_DIR)/bin/regrasp plan $(SCENE) --out out/$(basename $(notdir $(SCENE))) || test $$? -eq 3
 	$(BUILD_DIR)/bin/regrasp-plot out/$(basename $(notdir $(SCENE)))/plan.lcmlog --scene $(SCENE) \
 	  --out out/$(basename $(notdir $(SCENE)))/plots
+	$(BUILD_DIR)/bin/regrasp plan scenes/heptagon-contact.yaml --out out/heptagon-contact
+	$(BUILD_DIR)/bin/regrasp replay scenes/heptagon-contact.yaml out/heptagon-contact/plan.json
+	$(BUILD_DIR)/bin/regrasp-plot out/heptagon-contact/plan.lcmlog --scene scenes/heptagon-contact.yaml \
+	  --out out/heptagon-contact/plots
 	$(BUILD_DIR)/bin/regrasp plan scenes/hexagon-roll.yaml --out out/hexagon-roll
 	$(BUILD_DIR)/bin/regrasp replay scenes/hexagon-roll.yaml out/hexagon-roll/plan.json
 	$(BUILD_DIR)/bin/regrasp-plot out/hexagon-roll/plan.lcmlog --scene scenes/hexagon-roll.yaml \

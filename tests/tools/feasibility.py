@@ -5,12 +5,14 @@ stable grasps, joined by small moves, connect a scene's start grasp to its goal 
 This is a *sufficient-condition heuristic* for a plan to exist, written from the physics
 (docs/physics.md, docs/formats.md §1) with numpy only, not from the planner's code. It samples
 the configurations a palm-resting object and closed fingers can take, keeps those in strictly
-stable equilibrium, and joins samples that differ by a few planner steps. "Reachable" means the
-start and the goal grasp are in one connected component: a sequence of stable states, each a
-small move from the last, leads from one to the other. It does not prove that a joint controller
-can drive the hand along that sequence (a small move can still hide a jump between two resting
-poses), and "unreachable" only means no such sequence exists among the states sampled here (a
-plan through states outside the model below, or at finer resolution, may exist).
+stable equilibrium, and joins samples that differ by a few planner steps and are in the same
+contact mode, or make or break one contact between them. "Reachable" means the start and the
+goal grasp are in one connected component: a sequence of stable states, each a small move from
+the last that keeps its contacts or makes or breaks one of them, leads from one to the other. It
+does not prove that a joint controller can drive the hand along that sequence, and
+"unreachable" only means no such sequence exists among the states sampled here (a plan through
+states outside the model below, such as a corner of a finger sliding over a corner of the
+object, or at finer resolution, may exist).
 
 The model (thesis hand and the like: single-link fingers; multi-link fingers are refused)
 ------------------------------------------------------------------------------------------
@@ -40,10 +42,11 @@ The model (thesis hand and the like: single-link fingers; multi-link fingers are
   needs the finger forces to change sign there; a flat finger's two contacts carry an internal
   force that lets the object cross. (In (theta, X) the three-contact stable regions on the two
   sides of the balance angle meet at the point where a flat family crosses it, the finger's
-  contact passing from one end of the edge to the other. At this resolution the neighbour bounds
-  below also step across that point directly, from one region to the other: on the feasibility
-  corpus, leaving the flat samples out changes 2 labels of 244. The flat samples are what makes
-  such a step a physical motion.)
+  contact passing from one end of the edge to the other. The neighbour rule below does not step
+  across that point: the two regions are different modes, joined only through the flat samples.)
+  Flat samples are taken at every vertex-rest level, and more densely where the family's X moves
+  by more than FLAT_DX = 0.5 position bounds between two levels (X goes as 1 / sin of the
+  finger angle), so that consecutive flat samples of one family are neighbours.
 * Contacts are frictionless: force along the normal, non-negative. Wrench columns
   (n_x, n_y, (p - p_O) x n / R). A configuration is kept (a *sample*) when the contact wrenches
   span the plane's three dimensions and balance g_ext with every contact force at least
@@ -68,16 +71,44 @@ Resolution and neighbours
   closer than a tenth of a step to one are dropped (so no grid level is a float tie between two
   lowest vertices). Anchoring at the start makes the rotated copies of one problem (the edge pairs
   of a regular polygon) sample identical states.
+  Start and goal on the same edge (a slide along the palm): the arc is empty and the window is
+  the 5 deg margin either side; the path runs along that edge's edge-rest family in X, through
+  the vertex rests and flat samples beside it where a finger's contact has to change.
 * X (the object centre's palm x): multiples of min(0.5, position bound / 1.5) over the top face
   widened by R on both sides (then filtered by the resting vertex being on the face).
-* Two samples are neighbours when theta differs by at most NEIGHBOUR_STEPS = 2 planner steps
+* Every sample has a contact-mode signature: the set of its contact features, exactly as it was
+  built. Palm: the object vertex it rests on (vertex rest) or both vertices of the resting edge
+  (edge rest). Each finger: its touching pair, object vertex on link edge or link vertex on
+  object edge (closed at a point), or "link face on object edge k" (flat; one feature whatever
+  bounds the overlap: the contact is a segment whose ends move continuously along the family).
+* Two samples are close when theta differs by at most NEIGHBOUR_STEPS = 2 planner steps
   (2 x planner.step_deg, 3 deg by default), every joint angle by the same bound, and X by the
   position bound R x (that bound in radians) (0.052 R; 1.15 for R = 22); each bound to 1e-9.
   The object's y is a function of theta alone (it rests on the palm) with |dy| <= R |dtheta|, so
-  it is within the position bound whenever theta is. Components come from a union-find over
-  cells of half the bounds: samples in cells at most one apart in every coordinate are
-  neighbours for sure, cells two apart are compared sample by sample, cells farther apart never
-  hold neighbours.
+  it is within the position bound whenever theta is. Close samples are neighbours when
+  (a) their signatures are equal: both are stable with every force >= the margin, and the short
+  motion between them, with the same contacts, is taken as stable. That assumes the contact
+  forces, smooth functions of the pose within a mode, do not dip from >= MARGIN_REL |g| at both
+  ends to below zero in between, i.e. that the neighbour bounds are small against the force
+  gradient: no check is made between samples; the bounds are kept at 2 planner steps (the
+  engine's own step scale) and the margin at 1e-3 |g|;
+  or (b) one sample passes to the other's signature by letting go of one contact (the other
+  makes it): a palm vertex of an edge rest (the object tips onto the other vertex), or one end
+  of a flat finger (the other end stays as a point contact: the finger turns off the edge onto
+  the adjacent vertex, or its corner onto the edge). The sample with more contacts must balance
+  g_ext with every force on the remaining contacts >= the margin and the letting-go contact's
+  force zero: the smaller mode's equilibrium holds at that pose, which is where the contact
+  breaks (or is made). (Non-negative forces on it would add nothing: every sample already has
+  all its forces >= the margin.) Anything else, a finger touching with different features, a
+  different resting vertex, two contacts changing at once, is not a neighbour. Two samples with
+  the fingers at object vertices v3 and v4 of a short edge are thus joined only through the
+  samples flat on edge v3-v4 between them; an edge rest is joined to the vertex rests tipping
+  onto either of its vertices within the theta bound (edge rests are 1-D in X, sampled on the X
+  grid; the vertex levels nearest a resting angle are within a theta step of it).
+* Components come from a union-find over cells of half the bounds, one set of cells per mode:
+  samples in cells at most one apart in every coordinate are neighbours for sure, cells two
+  apart are compared sample by sample, cells farther apart never hold neighbours; the mode
+  transitions (b) are found sample by sample over cells of the full bounds.
 * The path length reported is the number of samples along a path found by breadth-first search
   over those cells (shortest in cell hops; an upper bound on the shortest path in samples).
 
@@ -85,7 +116,8 @@ Outputs (format `regrasp.feasibility/1`)
 ----------------------------------------
 Per scene: scene, family, start_edge, goal_edge, direction (`forward`: rolling through edge
 start+1, theta decreasing; `backward`), arc_deg, reachable, samples (stable samples), flat_samples
-(of them, with a finger flat on an edge), components, start_stable, goal_stable, path_samples
+(of them, with a finger flat on an edge), modes (distinct signatures among them), transitions
+(sample pairs joined by (b)), components, start_stable, goal_stable, path_samples
 (reachable only, else null), start_component_size, goal_component_size, start_reach_deg (the
 farthest the start's component gets toward the goal, degrees of theta progress from the start),
 goal_reach_deg (the same from the goal toward the start), gap_deg (unreachable only: arc_deg
@@ -135,6 +167,7 @@ X_STEP = 0.5
 NEIGHBOUR_STEPS = 2
 BOUND_TOL = 1e-9
 FLAT_TOL = 1e-6            # rad: a flat touch must be the first touch to this
+FLAT_DX = 0.5              # flat families: consecutive samples at most this x the position bound apart
 TOUCH_TOL_REL = 1e-9       # touching at the open limit: within this x (1 + R + reach)
 PEN_TOL_REL = 1e-9         # penetration tolerance x (1 + R)
 ARC_TIE = 1e-9
@@ -505,48 +538,53 @@ def contact_forces(points, normals, centre, g, R):
 # ----------------------------------------------------------------------------------------------
 # Configurations.
 
-CODE_M = 4096      # feature codes: a palm vertex j is j; finger f's pair (t, a, b) is
-                   # (1 + 2 f + t) CODE_M^2 + a CODE_M + b
+CODE_M = 4096      # feature codes: a palm vertex j is j; finger f's feature (t, a, b) is
+                   # (1 + 3 f + t) CODE_M^2 + a CODE_M + b: t = 0 object vertex a on link edge b,
+                   # 1 link vertex a on object edge b, 2 link face a flat on object edge b
 
 
 def feature_code(f, feat):
-    """Integer codes (P,) of finger f's touching pairs feat (P, 3) (see close_finger)."""
+    """Integer codes (P,) of finger f's features feat (P, 3) (see close_finger)."""
     feat = np.asarray(feat, dtype=np.int64)
-    return (1 + 2 * f + feat[:, 0]) * CODE_M * CODE_M + feat[:, 1] * CODE_M + feat[:, 2]
+    return (1 + 3 * f + feat[:, 0]) * CODE_M * CODE_M + feat[:, 1] * CODE_M + feat[:, 2]
 
 
 def describe_code(model, code):
-    """A readable name of a feature code: 'palm v3', 'right v4/link e2', 'right link v2/e5'."""
+    """A readable name of a feature code: 'palm v3', 'right v4/link e2', 'right link v2/e5',
+    'right flat e2/e3'."""
     code = int(code)
     if code < CODE_M * CODE_M:
         return f"palm v{code}"
     hi, rest = divmod(code, CODE_M * CODE_M)
-    f, t = divmod(hi - 1, 2)
+    f, t = divmod(hi - 1, 3)
     a, b = divmod(rest, CODE_M)
     name = model.fingers[f].name
-    return f"{name} v{a}/link e{b}" if t == 0 else f"{name} link v{a}/e{b}"
+    return [f"{name} v{a}/link e{b}", f"{name} link v{a}/e{b}", f"{name} flat e{a}/e{b}"][t]
 
 def evaluate(model, theta, X, Y, palm_idx, flat=None):
     """Closes every finger onto the object at poses (theta, X, Y) (P,), resting on the palm at the
     object vertices palm_idx (P, 1 or 2), and tests stability. flat, if given, is
     (finger index, expected q (P,), face contact points (P, 2, 2), sweep direction, their touching
-    pairs (P, 2, 3)) for samples with that finger lying flat: it must close in that direction and
-    touch first at q (to FLAT_TOL), and its two face contacts replace the single one. Returns
-    (stable (P,), q (P, F), codes (P, K), drop (P, K)): the contact feature of each wrench column
-    (feature_code), and whether the other columns alone balance g_ext with every force >= the
-    margin (the column's contact can let go there; computed on stable samples only)."""
+    pairs (P, 2, 3), (link face, object edge)) for samples with that finger lying flat: it must
+    close in that direction and touch first at q (to FLAT_TOL), and its two face contacts replace
+    the single one. Returns (stable (P,), q (P, F), codes (P, K), mcodes (P, K), drop (P, K)): per
+    wrench column the touching pair (feature_code), the mode feature it belongs to (the pair;
+    the flat feature for both columns of a flat finger), and whether the other columns alone
+    balance g_ext with every force >= the margin (the column's contact can let go there;
+    computed on stable samples only)."""
     P = len(theta)
     F = len(model.fingers)
     Wv = rotate(theta, np.broadcast_to(model.V, (P,) + model.V.shape)) + np.stack([X, Y], -1)[:, None, :]
     C = np.stack([X, Y], -1)
     ok = np.ones(P, dtype=bool)
     qs = np.zeros((P, F))
-    pts, nrms, codes = [], [], []
+    pts, nrms, codes, mcodes = [], [], [], []
     rows = np.arange(P)
     for j in range(palm_idx.shape[1]):
         pts.append(Wv[rows, palm_idx[:, j]])
         nrms.append(np.broadcast_to(np.array([0.0, 1.0]), (P, 2)))
         codes.append(palm_idx[:, j].astype(np.int64))
+        mcodes.append(codes[-1])
     for f, finger in enumerate(model.fingers):
         # Only where every earlier finger closed.
         ii = np.nonzero(ok)[0]
@@ -569,11 +607,13 @@ def evaluate(model, theta, X, Y, palm_idx, flat=None):
                 pts.append(fpts[:, j])
                 nrms.append(fn)
                 codes.append(feature_code(f, flat[4][:, j]))
+                mcodes.append(feature_code(f, np.tile(np.array([[2, flat[5][0], flat[5][1]]]), (P, 1))))
             qs[:, f] = fq
         else:
             pts.append(p)
             nrms.append(n)
             codes.append(feature_code(f, feat))
+            mcodes.append(codes[-1])
     # Resting vertices on the top face.
     for j in range(palm_idx.shape[1]):
         px = Wv[rows, palm_idx[:, j], 0]
@@ -590,7 +630,7 @@ def evaluate(model, theta, X, Y, palm_idx, flat=None):
             sep = separation(Wv[idx], link_world(finger, qs[idx, f]))
             bad = sep < -pen_tol
             stable[idx[bad]] = False
-    codes = np.stack(codes, 1)
+    codes, mcodes = np.stack(codes, 1), np.stack(mcodes, 1)
     K = codes.shape[1]
     drop = np.zeros((P, K), dtype=bool)
     if stable.any():
@@ -598,7 +638,7 @@ def evaluate(model, theta, X, Y, palm_idx, flat=None):
         W = wrenches(np.stack(pts, 1)[idx], np.stack(nrms, 1)[idx], C[idx], model.R)
         for c in range(K):
             drop[idx, c] = stable_with_margin(W[:, :, np.arange(K) != c], model.g, model.margin)
-    return stable, qs, codes, drop
+    return stable, qs, codes, mcodes, drop
 
 
 def rest_pose(model, theta, edge=None):
@@ -626,12 +666,12 @@ def grasp_pose(model, edge, x):
 
 def grasp_sample(model, edge, x, full=False):
     """(stable, q (F,), (theta, X, Y)) of the scene grasp {palm_edge: edge, x}; with full, also
-    its codes (K,) and drop (K,) (see evaluate)."""
+    its codes (K,), mcodes (K,) and drop (K,) (see evaluate)."""
     theta, X, Y = grasp_pose(model, edge, x)
-    st, q, codes, drop = evaluate(model, np.array([theta]), np.array([X]), np.array([Y]),
+    st, q, codes, mcodes, drop = evaluate(model, np.array([theta]), np.array([X]), np.array([Y]),
                                   np.array([[edge, (edge + 1) % model.N]]))
     if full:
-        return bool(st[0]), q[0], (theta, X, Y), codes[0], drop[0]
+        return bool(st[0]), q[0], (theta, X, Y), codes[0], mcodes[0], drop[0]
     return bool(st[0]), q[0], (theta, X, Y)
 
 
@@ -736,19 +776,21 @@ def levels(model, start_edge, goal_edge):
 
 def sample_pair(model, start, goal):
     """Every sample of the pair (start, goal) = ((edge, x), (edge, x)). Returns a dict of arrays:
-    s, theta, X, q (n, F), kind, stable, codes (n, 2 + 2 F) and drop (the same; see evaluate;
+    s, theta, X, q (n, F), kind, stable, codes, mcodes and drop (n, 2 + 2 F; see evaluate;
     padded with -1 and False); plus sigma, arc, direction."""
     s_lv, edge_lv, sigma, A, direction = levels(model, start[0], goal[0])
     ts = model.rest_angle(start[0])
     theta_lv = ts + sigma * s_lv
     xs = np.arange(math.ceil((model.top_lo - model.R) / model.x_step),
                    math.floor((model.top_hi + model.R) / model.x_step) + 1) * model.x_step
-    out = {"s": [], "theta": [], "X": [], "q": [], "kind": [], "stable": [], "codes": [], "drop": []}
+    out = {"s": [], "theta": [], "X": [], "q": [], "kind": [], "stable": [], "codes": [], "mcodes": [],
+           "drop": []}
     kmax = 2 + 2 * len(model.fingers)
 
-    def add(s, theta, X, q, kind, stable, codes, drop):
+    def add(s, theta, X, q, kind, stable, codes, mcodes, drop):
         pad = kmax - codes.shape[1]
         out["codes"].append(np.pad(codes, ((0, 0), (0, pad)), constant_values=-1))
+        out["mcodes"].append(np.pad(mcodes, ((0, 0), (0, pad)), constant_values=-1))
         out["drop"].append(np.pad(drop, ((0, 0), (0, pad)), constant_values=False))
         out["s"].append(s)
         out["theta"].append(theta)
@@ -775,32 +817,51 @@ def sample_pair(model, start, goal):
         Lg, Xg = Lg[keep], Xg[keep]
         for c0 in range(0, len(Lg), CHUNK):
             li, xv = Lg[c0:c0 + CHUNK], Xg[c0:c0 + CHUNK]
-            st, q, codes, drop = evaluate(model, th[li], xv, Y[li], pidx[li])
-            add(sl[li], th[li], xv, q, VERTEX if edge is None else EDGE, st, codes, drop)
+            st, q, codes, mcodes, drop = evaluate(model, th[li], xv, Y[li], pidx[li])
+            add(sl[li], th[li], xv, q, VERTEX if edge is None else EDGE, st, codes, mcodes, drop)
 
-    # Flat-finger families: one X per level, finger, object edge and sweep direction.
+    # Flat-finger families: one X per level, finger, object edge and sweep direction; on the
+    # vertex-rest levels refined in theta wherever X moves by more than FLAT_DX x the position
+    # bound between two levels with the same resting vertex (X varies as 1 / sin of the finger
+    # angle), so that consecutive flat samples are neighbours.
     for mask, edge in groups:
         if not mask.any():
             continue
-        th = theta_lv[mask]
-        Y, pidx = rest_pose(model, th, edge)
-        sl = s_lv[mask]
+        th0 = theta_lv[mask]
+        Y0, pidx0 = rest_pose(model, th0, edge)
+        sl0 = s_lv[mask]
         for f in range(len(model.fingers)):
             for k in range(model.N):
                 for d in (1, -1):
+                    valid0, _, X0, _ = flat_poses(model, th0, Y0, f, k, d)
+                    if not valid0.any():
+                        continue
+                    sl = sl0
+                    if edge is None and len(sl0) > 1:
+                        dx = np.abs(np.diff(X0))
+                        pair = valid0[:-1] & valid0[1:] & (pidx0[:-1, 0] == pidx0[1:, 0])
+                        n_sub = np.where(pair, np.ceil(dx / (FLAT_DX * model.bound_x) - 1e-9), 1).astype(int)
+                        n_sub = np.clip(n_sub, 1, 64)
+                        if (n_sub > 1).any():
+                            extra = [sl0[j] + (sl0[j + 1] - sl0[j]) * np.arange(1, n_sub[j]) / n_sub[j]
+                                     for j in np.nonzero(n_sub > 1)[0]]
+                            sl = np.sort(np.concatenate([sl0] + extra))
+                    th = ts + sigma * sl
+                    Y, pidx = rest_pose(model, th, edge)
                     valid, q, X, pts, ends = flat_poses(model, th, Y, f, k, d, features=True)
                     if not valid.any():
                         continue
                     i = np.nonzero(valid)[0]
-                    st, qq, codes, drop = evaluate(model, th[i], X[i], Y[i], pidx[i],
-                                                   flat=(f, q[i], pts[i], float(d), ends[i]))
-                    add(sl[i], th[i], X[i], qq, FLAT, st, codes, drop)
+                    st, qq, codes, mcodes, drop = evaluate(
+                        model, th[i], X[i], Y[i], pidx[i],
+                        flat=(f, q[i], pts[i], float(d), ends[i], (model.fingers[f].face[d], k)))
+                    add(sl[i], th[i], X[i], qq, FLAT, st, codes, mcodes, drop)
 
     # Start and goal.
     for kind, (edge, x), s in ((START, start, 0.0), (GOAL, goal, A)):
-        st, q, (theta, X, _), codes, drop = grasp_sample(model, edge, x, full=True)
+        st, q, (theta, X, _), codes, mcodes, drop = grasp_sample(model, edge, x, full=True)
         add(np.array([s]), np.array([theta]), np.array([X]), q[None, :], kind, np.array([st]), codes[None],
-            drop[None])
+            mcodes[None], drop[None])
 
     res = {k: np.concatenate(v) for k, v in out.items()}
     res.update(sigma=sigma, arc=A, direction=direction)
@@ -830,30 +891,64 @@ def _union(parent, a, b):
     return _roots(parent)
 
 
-def modes(codes, drop):
-    """Contact-mode signatures of samples with feature codes (n, K) (-1: no column) and drop flags
-    (see evaluate). Returns (mode (n,): ids numbered in order of first appearance, so that a
-    relabelling of the object's vertices that keeps the sample order keeps the ids; links
-    (sample (m,), mode (m,)): sample i's signature minus one feature whose column may let go
-    there (drop) is the signature of the given mode (some sample has it); signatures (list of
+def modes(codes, mcodes, drop):
+    """Contact-mode signatures of samples with touching pairs codes, mode features mcodes (n, K)
+    (-1: no column) and drop flags (see evaluate). A signature is the set of mode features.
+    Returns (mode (n,): ids numbered in order of first appearance, so that a relabelling of the
+    object's vertices that keeps the sample order keeps the ids; links (sample (m,), mode (m,)):
+    letting go of one contact of sample i whose column may let go there (drop) leaves the
+    signature of the given mode (some sample has it): a palm vertex or a point contact is
+    removed, one end of a flat finger leaves the other end's point contact; signatures (list of
     sorted code tuples, by id))."""
     ids, sigs, mode = {}, [], np.zeros(len(codes), dtype=np.int64)
-    rows = [tuple(sorted(int(c) for c in r if c >= 0)) for r in codes]
+    rows = [signature(r) for r in mcodes]
     for i, sig in enumerate(rows):
         if sig not in ids:
             ids[sig] = len(sigs)
             sigs.append(sig)
         mode[i] = ids[sig]
     li, lm = [], []
-    for i, r in enumerate(codes):
-        for c in np.nonzero(drop[i] & (r >= 0))[0]:
-            sub = list(rows[i])
-            sub.remove(int(r[c]))
-            m = ids.get(tuple(sub))
+    for i in range(len(codes)):
+        for sub in let_go(codes[i], mcodes[i], drop[i]):
+            m = ids.get(sub)
             if m is not None:
                 li.append(i)
                 lm.append(m)
     return mode, (np.array(li, dtype=np.int64), np.array(lm, dtype=np.int64)), sigs
+
+
+def signature(mcodes):
+    """The contact-mode signature (sorted tuple of mode features) of one sample's mcodes."""
+    return tuple(sorted({int(c) for c in mcodes if c >= 0}))
+
+
+def let_go(codes, mcodes, drop):
+    """The signatures one sample passes to by letting go of one contact whose column may let go
+    (drop): a palm vertex or a point contact is removed; one end of a flat finger leaves the
+    other end's touching pair as a point contact."""
+    out = []
+    for c in np.nonzero(np.asarray(drop) & (np.asarray(codes) >= 0))[0]:
+        keep = [int(v) for k, v in enumerate(mcodes) if k != c and v >= 0]
+        if mcodes[c] != codes[c]:
+            other = [k for k in range(len(mcodes)) if k != c and mcodes[k] == mcodes[c]]
+            keep.remove(int(mcodes[c]))
+            keep.append(int(codes[other[0]]))
+        out.append(tuple(sorted(set(keep))))
+    return out
+
+
+def neighbour_rule(model, a, b):
+    """The neighbour rule for two samples a, b (dicts with theta, X, q (F,), codes, mcodes, drop;
+    see evaluate), written out pair by pair (the graph applies it by cells): close (every bound,
+    to BOUND_TOL) and either the same signature, or one passes to the other's by letting go of
+    one contact (let_go)."""
+    d = np.concatenate([[a["theta"] - b["theta"], a["X"] - b["X"]], np.asarray(a["q"]) - np.asarray(b["q"])])
+    bounds = np.array([model.bound_angle, model.bound_x] + [model.bound_angle] * len(model.fingers))
+    if not np.all(np.abs(d) <= bounds + BOUND_TOL):
+        return False
+    sa, sb = signature(a["mcodes"]), signature(b["mcodes"])
+    return sa == sb or sa in let_go(b["codes"], b["mcodes"], b["drop"]) or \
+        sb in let_go(a["codes"], a["mcodes"], a["drop"])
 
 
 def close_pairs(coords, bounds, group, who, target):
@@ -1062,8 +1157,15 @@ def family_of(name):
     return "other"
 
 
-def label_scene_dict(scene):
-    """The label of one parsed scene (see the module docstring for its keys)."""
+def label_scene_dict(scene, detail=False):
+    """The label of one parsed scene (see the module docstring for its keys). With detail, also
+    a dict of the stable samples (canonical order; None when the scene is refused or has none):
+    model, theta, X, q, kind, codes, drop, mode, sigs, comp, path (sample indices, or None)."""
+    out, info = _label(scene)
+    return (out, info) if detail else out
+
+
+def _label(scene):
     name = scene["name"]
     start, goal = scene["start"], scene["goal"]
     se, ge = int(start["palm_edge"]), int(goal["palm_edge"])
@@ -1076,7 +1178,7 @@ def label_scene_dict(scene):
         model = Model(scene)
     except SceneError as err:
         out["error"] = str(err)
-        return out
+        return out, None
     res = sample_pair(model, (se, float(start.get("x", 0.0))), (ge, float(goal.get("x", 0.0))))
     A = res["arc"]
     out["direction"] = res["direction"]
@@ -1095,15 +1197,18 @@ def label_scene_dict(scene):
     out["start_stable"] = bool(len(si))
     out["goal_stable"] = bool(len(gi))
     if not len(idx):
-        return out
+        return out, None
     coords = np.column_stack([res["s"][idx], res["X"][idx], res["q"][idx]])
     bounds = np.array([model.bound_angle, model.bound_x] + [model.bound_angle] * len(model.fingers))
-    mode, (who, target), sigs = modes(res["codes"][idx], res["drop"][idx])
+    mode, (who, target), sigs = modes(res["codes"][idx], res["mcodes"][idx], res["drop"][idx])
     out["modes"] = len(sigs)
     pi, pj = close_pairs(coords, bounds, mode, who, target)
     out["transitions"] = int(len(pi))
     comp, inv, edges = connect(coords, bounds, mode, (pi, pj))
     out["components"] = int(len(np.unique(comp)))
+    info = {"model": model, "theta": res["theta"][idx], "X": res["X"][idx], "q": res["q"][idx],
+            "kind": kinds, "codes": res["codes"][idx], "mcodes": res["mcodes"][idx], "drop": res["drop"][idx], "mode": mode, "sigs": sigs,
+            "comp": comp, "path": None}
     s_deg = np.degrees(res["s"][idx])
     if len(si):
         cs = comp[si[0]]
@@ -1120,11 +1225,12 @@ def label_scene_dict(scene):
         path = cell_path(int(inv.max()) + 1, edges, int(inv[si[0]]), int(inv[gi[0]]), inv,
                          int(si[0]), int(gi[0]))
         out["path_samples"] = None if path is None else len(path)
+        info["path"] = path
     else:
         reach_s = out["start_reach_deg"] if out["start_reach_deg"] is not None else 0.0
         reach_g = out["goal_reach_deg"] if out["goal_reach_deg"] is not None else 0.0
         out["gap_deg"] = round(math.degrees(A) - reach_s - reach_g, 6)
-    return out
+    return out, info
 
 
 def label_scene_file(path):

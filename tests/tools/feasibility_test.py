@@ -210,12 +210,74 @@ def check_sweep():
 
 def check_symmetry():
     texts = dict(fz.regular_scenes())
-    la = fz.label_scene_dict(yaml.safe_load(texts["regular-05-e0-e1"]))
-    lb = fz.label_scene_dict(yaml.safe_load(texts["regular-05-e2-e3"]))
     strip = lambda d: {k: v for k, v in d.items() if k not in ("scene", "start_edge", "goal_edge")}  # noqa: E731
-    check(strip(la) == strip(lb), f"regular pentagon 0->1 and 2->3 differ: {la} / {lb}")
-    check(la["start_stable"] and la["goal_stable"] and la["samples"] > 1000,
+    la = fz.label_scene_dict(yaml.safe_load(texts["regular-05-e0-e1"]))
+    for i in range(1, 5):
+        lb = fz.label_scene_dict(yaml.safe_load(texts[f"regular-05-e{i}-e{(i + 1) % 5}"]))
+        check(strip(la) == strip(lb), f"regular pentagon 0->1 and {i}->{(i + 1) % 5} differ: {la} / {lb}")
+    check(la["start_stable"] and la["goal_stable"] and la["samples"] > 1000 and la["modes"] > 1,
           f"regular pentagon 0->1: {la}")
+
+
+def sample(info, i):
+    return {k: info[k][i] for k in ("theta", "X", "q", "codes", "mcodes", "drop")}
+
+
+def close_pair(info, mi, mj, ok_i=None):
+    """The closest pair (i, j) in the bounds' norm of a sample of mode mi (passing ok_i) and one of
+    mode mj, and its distance in bounds (<= 1: within every bound); None if a mode is empty."""
+    model = info["model"]
+    bounds = np.array([model.bound_angle, model.bound_x] + [model.bound_angle] * len(model.fingers))
+    coords = np.column_stack([info["theta"], info["X"], info["q"]]) / bounds
+    ii = np.nonzero(info["mode"] == mi)[0]
+    if ok_i is not None:
+        ii = ii[[ok_i(i) for i in ii]]
+    jj = np.nonzero(info["mode"] == mj)[0]
+    if not len(ii) or not len(jj):
+        return None
+    d = np.abs(coords[ii][:, None, :] - coords[jj][None, :, :]).max(axis=2)
+    a, b = np.unravel_index(np.argmin(d), d.shape)
+    return int(ii[a]), int(jj[b]), float(d[a, b])
+
+
+def check_modes():
+    """The neighbour rule respects contact modes (hexagon-roll: the irregular hexagon pivoting on
+    its vertex 2, the left finger on vertex 0, the right finger on vertex 3 or vertex 4)."""
+    lab, info = fz.label_scene_dict(load("hexagon-roll.yaml"), detail=True)
+    model = info["model"]
+    code = lambda f, t, a, b: int(fz.feature_code(f, np.array([[t, a, b]]))[0])  # noqa: E731
+    right_face = model.fingers[0].face[1]
+    left = code(1, 0, 0, model.fingers[1].face[-1])
+    at3 = tuple(sorted((2, code(0, 0, 3, right_face), left)))
+    at4 = tuple(sorted((2, code(0, 0, 4, right_face), left)))
+    flat = tuple(sorted((2, code(0, 2, right_face, 3), left)))       # flat on edge 3 = v3-v4
+    ids = {sig: k for k, sig in enumerate(info["sigs"])}
+    if not check(all(s in ids for s in (at3, at4, flat)), f"hexagon-roll: modes {at3} {at4} {flat} not all sampled"):
+        return
+    # Finger at v3 and at v4, within every bound of each other: not neighbours.
+    i, j, d = close_pair(info, ids[at3], ids[at4])
+    check(d <= 1.0 and not fz.neighbour_rule(model, sample(info, i), sample(info, j)),
+          f"hexagon-roll: right finger at v3 (sample {i}) and at v4 ({j}), {d} bounds apart: "
+          f"neighbours {fz.neighbour_rule(model, sample(info, i), sample(info, j))}")
+    # Point contact at v3 and flat on edge 3 where the v4 end can let go: neighbours; where it
+    # cannot (v4's column not droppable), not.
+    v4col = lambda i: info["drop"][i][list(info["codes"][i]).index(code(0, 0, 4, right_face))]  # noqa: E731
+    got = close_pair(info, ids[flat], ids[at3], ok_i=lambda i: bool(v4col(i)))
+    check(got is not None and got[2] <= 1.0 and fz.neighbour_rule(model, sample(info, got[0]), sample(info, got[1])),
+          f"hexagon-roll: flat on edge 3 next to the point contact at v3: {got}")
+    got = close_pair(info, ids[flat], ids[at3], ok_i=lambda i: not v4col(i))
+    if got is not None and got[2] <= 1.0:
+        check(not fz.neighbour_rule(model, sample(info, got[0]), sample(info, got[1])),
+              f"hexagon-roll: flat sample {got[0]} whose v4 end cannot let go joins the v3 sample {got[1]}")
+    # Both shipped plannable scenes are reachable, and every step of the path obeys the rule.
+    slide = fz.label_scene_dict(load("heptagon-slide.yaml"))
+    check(lab["reachable"] and slide["reachable"], f"hexagon-roll {lab['reachable']}, heptagon-slide "
+          f"{slide['reachable']}: the engine plans both")
+    path = info["path"] or []
+    bad = [(a, b) for a, b in zip(path, path[1:]) if not fz.neighbour_rule(model, sample(info, a), sample(info, b))]
+    sigs = {info["sigs"][info["mode"][i]] for i in path}
+    check(len(path) > 2 and not bad and at3 in sigs and at4 in sigs and flat in sigs,
+          f"hexagon-roll path {path}: steps breaking the rule {bad}; modes {len(sigs)}")
 
 
 def check_cli():
@@ -275,6 +337,7 @@ def main():
     check_against_inspect()
     check_one_finger()
     check_symmetry()
+    check_modes()
     check_cli()
     return finish("feasibility")
 
