@@ -1171,7 +1171,8 @@ def _label(scene):
     se, ge = int(start["palm_edge"]), int(goal["palm_edge"])
     out = {"scene": name, "family": family_of(name), "start_edge": se, "goal_edge": ge,
            "direction": None, "arc_deg": None, "reachable": False, "samples": 0, "flat_samples": 0,
-           "modes": 0, "transitions": 0, "components": 0, "start_stable": False, "goal_stable": False, "path_samples": None,
+           "modes": 0, "transitions": 0, "components": 0, "start_stable": False, "goal_stable": False,
+           "path_samples": None,
            "start_component_size": 0, "goal_component_size": 0, "start_reach_deg": None,
            "goal_reach_deg": None, "gap_deg": None, "error": None}
     try:
@@ -1207,7 +1208,8 @@ def _label(scene):
     comp, inv, edges = connect(coords, bounds, mode, (pi, pj))
     out["components"] = int(len(np.unique(comp)))
     info = {"model": model, "theta": res["theta"][idx], "X": res["X"][idx], "q": res["q"][idx],
-            "kind": kinds, "codes": res["codes"][idx], "mcodes": res["mcodes"][idx], "drop": res["drop"][idx], "mode": mode, "sigs": sigs,
+            "kind": kinds, "codes": res["codes"][idx], "mcodes": res["mcodes"][idx], "drop": res["drop"][idx],
+            "mode": mode, "sigs": sigs,
             "comp": comp, "path": None}
     s_deg = np.degrees(res["s"][idx])
     if len(si):

@@ -252,7 +252,8 @@ def check_modes():
     at4 = tuple(sorted((2, code(0, 0, 4, right_face), left)))
     flat = tuple(sorted((2, code(0, 2, right_face, 3), left)))       # flat on edge 3 = v3-v4
     ids = {sig: k for k, sig in enumerate(info["sigs"])}
-    if not check(all(s in ids for s in (at3, at4, flat)), f"hexagon-roll: modes {at3} {at4} {flat} not all sampled"):
+    if not check(all(s in ids for s in (at3, at4, flat)),
+                 f"hexagon-roll: modes {at3} {at4} {flat} not all sampled"):
         return
     # Finger at v3 and at v4, within every bound of each other: not neighbours.
     i, j, d = close_pair(info, ids[at3], ids[at4])
@@ -263,7 +264,8 @@ def check_modes():
     # cannot (v4's column not droppable), not.
     v4col = lambda i: info["drop"][i][list(info["codes"][i]).index(code(0, 0, 4, right_face))]  # noqa: E731
     got = close_pair(info, ids[flat], ids[at3], ok_i=lambda i: bool(v4col(i)))
-    check(got is not None and got[2] <= 1.0 and fz.neighbour_rule(model, sample(info, got[0]), sample(info, got[1])),
+    check(got is not None and got[2] <= 1.0 and
+          fz.neighbour_rule(model, sample(info, got[0]), sample(info, got[1])),
           f"hexagon-roll: flat on edge 3 next to the point contact at v3: {got}")
     got = close_pair(info, ids[flat], ids[at3], ok_i=lambda i: not v4col(i))
     if got is not None and got[2] <= 1.0:
@@ -274,7 +276,8 @@ def check_modes():
     check(lab["reachable"] and slide["reachable"], f"hexagon-roll {lab['reachable']}, heptagon-slide "
           f"{slide['reachable']}: the engine plans both")
     path = info["path"] or []
-    bad = [(a, b) for a, b in zip(path, path[1:]) if not fz.neighbour_rule(model, sample(info, a), sample(info, b))]
+    bad = [(a, b) for a, b in zip(path, path[1:])
+           if not fz.neighbour_rule(model, sample(info, a), sample(info, b))]
     sigs = {info["sigs"][info["mode"][i]] for i in path}
     check(len(path) > 2 and not bad and at3 in sigs and at4 in sigs and flat in sigs,
           f"hexagon-roll path {path}: steps breaking the rule {bad}; modes {len(sigs)}")

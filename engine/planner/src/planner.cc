@@ -510,7 +510,10 @@ std::optional<CfNode> Search::FollowFamily(const CfNode& node, const std::vector
     }
     // Predict and correct: at most `increment` in any coordinate.
     std::optional<Eigen::VectorXd> next = family.Step(z, *t, increment / t->cwiseAbs().maxCoeff());
-    if (!next || (*next - z).cwiseAbs().maxCoeff() > 2.0 * increment || (*next - z).dot(*t) <= 0.0) {
+    // The corrected point must lie ahead along the tangent by a clear margin (no decision on the
+    // sign of a vanishing dot product).
+    const double ahead = 1e-3 * increment;
+    if (!next || (*next - z).cwiseAbs().maxCoeff() > 2.0 * increment || (*next - z).dot(*t) <= ahead) {
       increment *= 0.5;
       continue;
     }
@@ -530,7 +533,7 @@ std::optional<CfNode> Search::FollowFamily(const CfNode& node, const std::vector
     }
     if (deepest != nullptr) {
       const std::optional<Eigen::VectorXd> land = family.Land(*next, *deepest);
-      if (!land || (*land - z).cwiseAbs().maxCoeff() > 2.0 * increment || (*land - z).dot(*t) <= 0.0) return std::nullopt;
+      if (!land || (*land - z).cwiseAbs().maxCoeff() > 2.0 * increment || (*land - z).dot(*t) <= ahead) return std::nullopt;
       next = land;
       landed = true;
     }
