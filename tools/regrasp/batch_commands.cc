@@ -187,6 +187,22 @@ void PrintPlannedSkipped(const regrasp::io::BatchResult& result) {
   }
 }
 
+// The scene files of `inputs` (directories searched for *.yaml) for a command writing into
+// `out_dir`, which must be a directory if it exists; files of another regrasp format go to
+// `not_scenes`. InputError when `out_dir` is a file or no scene file is found.
+std::vector<fs::path> SceneFilesInto(const std::vector<std::string>& inputs, const std::string& out_dir,
+                                     std::vector<fs::path>* not_scenes) {
+  std::error_code ec;
+  if (fs::exists(out_dir, ec) && !fs::is_directory(out_dir, ec)) {
+    throw InputError("--out " + out_dir + ": exists and is not a directory");
+  }
+  std::vector<fs::path> files = regrasp::io::FindSceneFiles(inputs, not_scenes);
+  if (files.empty()) {
+    throw InputError("no scene files found (directories are searched for *.yaml files)");
+  }
+  return files;
+}
+
 int RunBatchCommand(const std::vector<std::string>& inputs, const std::string& out_dir,
                     std::optional<int> jobs, const std::string& shard_text, std::optional<double> timeout_s,
                     bool force, const std::string& method) {
@@ -199,16 +215,8 @@ int RunBatchCommand(const std::vector<std::string>& inputs, const std::string& o
   if (!shard_text.empty()) options.shard = regrasp::io::ParseShard(shard_text);
   options.worker = WorkerProgram();
   options.engine_version = std::string(regrasp::io::EngineVersion());
-  std::error_code ec;
-  if (fs::exists(out_dir, ec) && !fs::is_directory(out_dir, ec)) {
-    throw InputError("--out " + out_dir + ": exists and is not a directory");
-  }
-
   std::vector<fs::path> not_scenes;
-  const std::vector<fs::path> files = regrasp::io::FindSceneFiles(inputs, &not_scenes);
-  if (files.empty()) {
-    throw InputError("no scene files found (directories are searched for *.yaml files)");
-  }
+  const std::vector<fs::path> files = SceneFilesInto(inputs, out_dir, &not_scenes);
   // Every shard reads the whole list: indices and name clashes must not depend on the slice.
   const std::vector<regrasp::io::BatchScene> scenes = regrasp::io::LoadBatchScenes(files);
   // Said once the batch has started (after every check that can refuse it).
@@ -312,15 +320,8 @@ int RunAtlasCommand(const std::string& scene_path, const std::string& out_dir, s
 int RunCompareCommand(const std::vector<std::string>& inputs, const std::string& out_dir,
                       const std::string& methods_text) {
   const std::vector<regrasp::planner::PlannerMethod> methods = regrasp::io::ParseMethodList(methods_text);
-  std::error_code ec;
-  if (fs::exists(out_dir, ec) && !fs::is_directory(out_dir, ec)) {
-    throw InputError("--out " + out_dir + ": exists and is not a directory");
-  }
   std::vector<fs::path> not_scenes;
-  const std::vector<fs::path> files = regrasp::io::FindSceneFiles(inputs, &not_scenes);
-  if (files.empty()) {
-    throw InputError("no scene files found (directories are searched for *.yaml files)");
-  }
+  const std::vector<fs::path> files = SceneFilesInto(inputs, out_dir, &not_scenes);
   if (!not_scenes.empty()) {
     std::cerr << "regrasp compare: left out " << not_scenes.size()
               << " file(s) of another regrasp format (not scenes), e.g. " << not_scenes.front().string() << "\n";
