@@ -130,6 +130,20 @@ TEST(CfTreeTest, StatesFromRootAndReversedMove) {
   EXPECT_EQ(labels(ReversedMove(move, S(9))), (std::vector<double>{9}));
 }
 
+// The touching contacts are part of the duplicate test: the same CF at the same configuration is
+// a new node when a different set of its contacts touches, and a duplicate when the same set does.
+TEST(CfTreeTest, TouchingContactsTellNodesApart) {
+  CfTree tree(Node(-1, 0, 0.0), kTol);
+  CfNode four = Node(0, 1, 0.0);
+  four.touching = {{0, 0, 1, 2}, {1, 0, 3, 2}, {1, 1, 4, 1}, {2, 0, 6, 0}};
+  ASSERT_EQ(tree.Add(four), 1);
+  CfNode three = four;
+  three.touching.pop_back();
+  EXPECT_EQ(tree.Add(three), 2);
+  EXPECT_EQ(tree.Add(four), -1);
+  EXPECT_EQ(tree.Add(three), -1);
+}
+
 // Adding under a parent that does not exist is a bug.
 TEST(CfTreeTest, BadParentIsABug) {
   CfTree tree(Node(-1, 0, 0.0), kTol);
