@@ -13,8 +13,10 @@ with the number of CF transitions written in every found cell ("?" where the atl
 
 scaling: reads a Google Benchmark JSON file (regrasp-bench --benchmark_out=..., as `make scaling`
 writes out/scaling.json) and draws OUT/scaling.{png,svg} from its BM_PlanRandomObject/<sides>
-runs: planning time per scene (wall clock and CPU) and CF-tree nodes per scene (mean and largest)
-against the object's vertex count, both on log axes, and the fraction of the corpus found / exhausted / out of budget.
+and BM_PlanRandomObject/<sides>/<method> runs (method 0 or absent: thesis, 1: contact): planning
+time per scene (wall clock and CPU) and CF-tree nodes per scene (mean and largest) against the
+object's vertex count, both on log axes, one line style per method, and the fraction of the
+corpus found / exhausted / out of budget, one bar per method.
 Repeated runs of one vertex count (--benchmark_repetitions) are averaged; aggregate rows (mean,
 median, stddev) are skipped.
 
@@ -44,6 +46,7 @@ CATEGORY_COLORS = ("#27ae60", "#d5dbdb", "#f5b041", "#cb4335", "#ffffff")
 CATEGORY_LABELS = {"found": "found", "exhausted": "exhausted", "budget": "budget spent",
                    "other": "invalid / crashed / timeout", "same": "same edge"}
 SCALING_BENCHMARK = "BM_PlanRandomObject"
+SCALING_METHODS = ("thesis", "contact")  # the benchmark's second argument
 TIME_UNITS_S = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}
 
 
@@ -184,8 +187,21 @@ def _number(entry, key, where):
     return float(v)
 
 
-def scaling_series(doc, source="scaling.json"):
-    """The BM_PlanRandomObject/<sides> runs of a Google Benchmark JSON document, sorted by vertex
+def scaling_methods(doc):
+    """The planner methods (SCALING_METHODS names) with BM_PlanRandomObject runs in a Google
+    Benchmark JSON document, in SCALING_METHODS order."""
+    pattern = re.compile(re.escape(SCALING_BENCHMARK) + r"/(\d+)(?:/(\d+))?(/.*)?$")
+    seen = set()
+    for entry in doc.get("benchmarks", []) if isinstance(doc, dict) else []:
+        m = pattern.match(str(entry.get("run_name", entry.get("name", "")))) if isinstance(entry, dict) else None
+        if m and int(m.group(2) or 0) < len(SCALING_METHODS):
+            seen.add(SCALING_METHODS[int(m.group(2) or 0)])
+    return [name for name in SCALING_METHODS if name in seen]
+
+
+def scaling_series(doc, source="scaling.json", method="thesis"):
+    """The BM_PlanRandomObject/<sides>[/<method>] runs of one planner method (a SCALING_METHODS
+    name; runs without the method argument are the thesis method's) of a Google Benchmark JSON document, sorted by vertex
     count, repeated runs averaged: {"sides": [...], "plan_s": [...] (wall seconds per scene),
     "cpu_s": [...] (CPU seconds per scene: cpu_time over scenes),
     "nodes": [...], "nodes_max": [...], "steps": [...], "found": [...], "exhausted": [...],
@@ -195,7 +211,7 @@ def scaling_series(doc, source="scaling.json"):
     if not isinstance(doc, dict) or not isinstance(doc.get("benchmarks"), list):
         raise PlotError(f"{source}: not a Google Benchmark JSON file (no 'benchmarks' list)")
     by_sides = {}
-    pattern = re.compile(re.escape(SCALING_BENCHMARK) + r"/(\d+)(/.*)?$")
+    pattern = re.compile(re.escape(SCALING_BENCHMARK) + r"/(\d+)(?:/(\d+))?(/.*)?$")
     for index, entry in enumerate(doc["benchmarks"]):
         where = f"{source}: benchmarks[{index}]"
         if not isinstance(entry, dict):
@@ -203,6 +219,9 @@ def scaling_series(doc, source="scaling.json"):
         name = str(entry.get("run_name", entry.get("name", "")))
         m = pattern.match(name)
         if not m or entry.get("run_type", "iteration") != "iteration":
+            continue
+        index_of_method = int(m.group(2) or 0)
+        if index_of_method >= len(SCALING_METHODS) or SCALING_METHODS[index_of_method] != method:
             continue
         if entry.get("error_occurred"):
             raise PlotError(f"{where} ({name}): the run failed: {_one_line(entry.get('error_message', ''))}")
@@ -226,7 +245,7 @@ def scaling_series(doc, source="scaling.json"):
                 raise PlotError(f"{where}: {key}: a fraction must be <= 1, got {row[key]}")
         by_sides.setdefault(sides, []).append(row)
     if not by_sides:
-        raise PlotError(f"{source}: no {SCALING_BENCHMARK}/<sides> runs (run regrasp-bench "
+        raise PlotError(f"{source}: no {SCALING_BENCHMARK}/<sides> runs of the {method} method (run regrasp-bench "
                         f"--benchmark_filter={SCALING_BENCHMARK}, or `make scaling`)")
     keys = ("plan_s", "cpu_s", "nodes", "steps", "found", "exhausted", "budget", "scenes")
     series = {"sides": sorted(by_sides)}
@@ -237,39 +256,55 @@ def scaling_series(doc, source="scaling.json"):
     return series
 
 
-def plot_scaling(series, out_dir, formats, title=""):
-    x = np.array(series["sides"], dtype=float)
+def plot_scaling(by_method, out_dir, formats, title=""):
+    """by_method: {method name: scaling_series(...)}, drawn in SCALING_METHODS order."""
+    methods = [m for m in SCALING_METHODS if m in by_method]
+    styles = {"thesis": ("o-", "s--"), "contact": ("^-", "v--")}
+    colors = {"thesis": ("#2471a3", "#5dade2", "#27ae60", "#1e8449"),
+              "contact": ("#922b21", "#e6b0aa", "#7d3c98", "#c39bd3")}
     fig, axes = plt.subplots(1, 3, figsize=(14, 4.2))
+    all_sides = sorted({s for m in methods for s in by_method[m]["sides"]})
+    for m in methods:
+        series = by_method[m]
+        x = np.array(series["sides"], dtype=float)
+        solid, dashed = styles[m]
+        c = colors[m]
+        axes[0].plot(x, series["plan_s"], solid, color=c[0], label=f"{m}: wall clock")
+        axes[0].plot(x, series["cpu_s"], dashed, color=c[1], ms=4, label=f"{m}: CPU")
+        axes[1].plot(x, series["nodes"], solid, color=c[2], label=f"{m}: mean")
+        axes[1].plot(x, series["nodes_max"], dashed, color=c[3], ms=4, label=f"{m}: largest")
     ax = axes[0]
-    ax.plot(x, series["plan_s"], "o-", color="#2471a3", label="wall clock")
-    ax.plot(x, series["cpu_s"], "s--", color="#5dade2", ms=4, label="CPU")
     ax.set_yscale("log")
     ax.set_ylabel("planning time per scene [s]")
     ax.legend(fontsize=8)
     ax.set_title("time (mean over the corpus)", fontsize=10)
     ax = axes[1]
-    ax.plot(x, series["nodes"], "o-", color="#27ae60", label="mean")
-    ax.plot(x, series["nodes_max"], "s--", color="#1e8449", ms=4, label="largest")
     ax.set_yscale("log")
     ax.set_ylabel("CF-tree nodes per scene (both trees)")
     ax.set_title("nodes", fontsize=10)
     ax.legend(fontsize=8)
     ax = axes[2]
-    bottom = np.zeros(len(x))
-    for key, color in (("found", CATEGORY_COLORS[0]), ("exhausted", CATEGORY_COLORS[1]), ("budget", CATEGORY_COLORS[2])):
-        values = np.array(series[key])
-        ax.bar(x, values, bottom=bottom, color=color, edgecolor="0.4", lw=0.5, label=key)
-        bottom += values
+    width = 0.8 / max(1, len(methods))
+    for k, m in enumerate(methods):
+        series = by_method[m]
+        x = np.array(series["sides"], dtype=float) + (k - (len(methods) - 1) / 2) * width
+        bottom = np.zeros(len(x))
+        for key, color in (("found", CATEGORY_COLORS[0]), ("exhausted", CATEGORY_COLORS[1]), ("budget", CATEGORY_COLORS[2])):
+            values = np.array(series[key])
+            ax.bar(x, values, width=width, bottom=bottom, color=color, edgecolor="0.4", lw=0.5,
+                   hatch=None if k == 0 else "//", label=key if k == 0 else None)
+            bottom += values
     ax.set_ylim(0, 1.15)  # room for the legend above the bars
     ax.set_yticks([0, 0.2, 0.4, 0.6, 0.8, 1.0])
     ax.set_ylabel("fraction of the corpus")
-    ax.set_title("outcome", fontsize=10)
+    ax.set_title("outcome" + (" (left: " + ", right (hatched): ".join(methods) + ")" if len(methods) > 1 else ""),
+                 fontsize=10)
     ax.legend(fontsize=8, loc="upper center", ncol=3, frameon=False)
     for ax in axes:
         ax.set_xlabel("object vertices")
-        ax.set_xticks(series["sides"])
+        ax.set_xticks(all_sides)
         ax.grid(alpha=0.3, which="both")
-    scenes = sorted(set(int(s) for s in series["scenes"]))
+    scenes = sorted({int(s) for m in methods for s in by_method[m]["scenes"]})
     fig.suptitle(f"Planning random objects against vertex count ({'/'.join(map(str, scenes))} scenes per count)"
                  + (f" — {title}" if title else ""), fontsize=11)
     fig.tight_layout()
@@ -278,17 +313,21 @@ def plot_scaling(series, out_dir, formats, title=""):
 
 def run_scaling(args):
     doc = load_json(args.input, "a Google Benchmark JSON file")
-    series = scaling_series(doc, str(args.input))
+    methods = scaling_methods(doc) or ["thesis"]
+    by_method = {m: scaling_series(doc, str(args.input), m) for m in methods}
     formats = parse_formats(args.format)
     make_out_dir(args.out)
     context = doc.get("context", {}) if isinstance(doc.get("context"), dict) else {}
     title = context.get("host_name", "")
-    paths = plot_scaling(series, args.out, formats, title)
-    lines = [f"{PROG} scaling: {len(series['sides'])} vertex counts"]
-    for k, s in enumerate(series["sides"]):
-        lines.append(f"  {s:3d} vertices: {series['plan_s'][k]:.3f} s ({series['cpu_s'][k]:.3f} s CPU), "
-                     f"{series['nodes'][k]:.0f} nodes "
-                     f"(largest {series['nodes_max'][k]:.0f}), found {series['found'][k]:.2f}")
+    paths = plot_scaling(by_method, args.out, formats, title)
+    lines = []
+    for m in methods:
+        series = by_method[m]
+        lines.append(f"{PROG} scaling: {len(series['sides'])} vertex counts ({m} method)")
+        for k, s in enumerate(series["sides"]):
+            lines.append(f"  {s:3d} vertices: {series['plan_s'][k]:.3f} s ({series['cpu_s'][k]:.3f} s CPU), "
+                         f"{series['nodes'][k]:.0f} nodes "
+                         f"(largest {series['nodes_max'][k]:.0f}), found {series['found'][k]:.2f}")
     lines.append(f"  wrote {', '.join(str(p) for p in paths)}")
     print("\n".join(lines))
     return 0

@@ -1,10 +1,10 @@
-// How planning cost grows with the object's vertex count: BM_PlanRandomObject/<sides> plans a
-// seeded corpus of kScenesPerCount random objects with that many vertices (planner/random_scene.h,
+// How planning cost grows with the object's vertex count: BM_PlanRandomObject/<sides>/<method>
+// (method 0: thesis, 1: contact) plans a seeded corpus of kScenesPerCount random objects with that many vertices (planner/random_scene.h,
 // default generator options: thesis hand, circumradius 14..28, max_nodes kRandomSceneMaxNodes per
 // tree) in-process with planner::PlanScene, without the wall-clock limit, so every run does the
 // same work. One iteration plans the whole corpus of that vertex count once.
 //
-// Counters (per scene, averaged over the corpus): nodes (both trees), nodes_max, steps
+// Counters (per scene, averaged over the corpus): method (0 thesis, 1 contact), nodes (both trees), nodes_max, steps
 // (quasi-static increments), found / exhausted / budget (fractions of the corpus), plan_s (wall
 // time per scene, seconds). `make scaling` runs these into out/scaling.json and draws them
 // (`regrasp-plot scaling`); docs/corpus.md has the numbers.
@@ -27,12 +27,14 @@ constexpr int kScenesPerCount = 10;
 
 void BM_PlanRandomObject(benchmark::State& st) {
   const int sides = static_cast<int>(st.range(0));
+  const PlannerMethod method = st.range(1) == 0 ? PlannerMethod::kThesis : PlannerMethod::kContact;
   RandomSceneOptions options;
   options.min_sides = sides;
   options.max_sides = sides;
   std::vector<Scene> corpus;
   for (int k = 0; k < kScenesPerCount; ++k) {
     corpus.push_back(RandomScene(options, kScalingSeed, static_cast<std::uint64_t>(k)));
+    corpus.back().planner.method = method;
   }
   PlanOptions plan_options;
   plan_options.use_time_limit = false;
@@ -55,6 +57,7 @@ void BM_PlanRandomObject(benchmark::State& st) {
     }
   }
   st.counters["sides"] = sides;
+  st.counters["method"] = static_cast<double>(st.range(1));
   st.counters["scenes"] = kScenesPerCount;
   st.counters["nodes"] = nodes / plans;
   st.counters["nodes_max"] = nodes_max;
@@ -65,7 +68,10 @@ void BM_PlanRandomObject(benchmark::State& st) {
   st.counters["plan_s"] = seconds / plans;
 }
 
-BENCHMARK(BM_PlanRandomObject)->DenseRange(3, 16)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_PlanRandomObject)
+    ->ArgsProduct({benchmark::CreateDenseRange(3, 16, 1), {0, 1}})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1);
 
 }  // namespace
 }  // namespace regrasp::planner

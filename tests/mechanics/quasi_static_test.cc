@@ -4,6 +4,10 @@
 
 #include <cmath>
 
+#include <Eigen/LU>
+
+#include "regrasp/mechanics/wrench.h"
+
 namespace regrasp::mechanics {
 namespace {
 
@@ -175,6 +179,59 @@ TEST(QuasiStaticStepTest, AcceptsASmallPush) {
   ASSERT_EQ(r.outcome, MotionOutcome::kReached) << r.message;
   EXPECT_GT(r.state.X_WO.translation().x, warm.state.X_WO.translation().x);
   EXPECT_NEAR(r.state.X_WO.angle_rad(), warm.state.X_WO.angle_rad(), 1e-9);
+}
+
+// The octagon of the thesis hand (R 22) resting on vertex 1 with the right finger on vertex 4
+// and the left on vertex 6, a quarter degree either side of the balance angle (-135 deg, the
+// centre above vertex 1): A at (-135.25 deg, x 0.5), B at (-134.75 deg, x -0.5), each finger
+// closed onto the object. Both are stable, and their joint angles are 1.3 deg apart; but the
+// wrench matrices' determinants have opposite signs, so between them the three normals pass
+// through one point (a fold: W singular, the object free to first order). Driving the fingers
+// from A to B's joints does not carry the object to B: the motion stops (the object is not held
+// beyond the fold) or ends elsewhere, and the last state it reached is on A's side of the fold
+// (determinant of A's sign, past the balance angle), more than 0.3 deg of rotation from B.
+TEST(MoveFingersTest, ThreeContactsDoNotCrossAFoldAtTheBalanceAngle) {
+  geometry::Hand hand{geometry::ThesisHand()};
+  std::vector<Vec2> v;
+  for (int k = 0; k < 8; ++k) v.push_back({22 * std::cos(2 * geometry::kPi * k / 8), 22 * std::sin(2 * geometry::kPi * k / 8)});
+  const geometry::ConvexPolygon object(v);
+  const contact::ContactFinder finder(object, hand.polygons(), contact::ContactOptions{0.05});
+  auto place = [&](double theta_deg, double x) {
+    HandObjectState s;
+    const double th = DegToRad(theta_deg);
+    const double y = -(std::sin(th) * v[1].x + std::cos(th) * v[1].y);  // vertex 1 on the palm's top face
+    s.X_WO = geometry::Pose2({x, y}, th);
+    s.joints_rad = {DegToRad(20.0), DegToRad(160.0)};  // each finger's open limit
+    for (int f = 0; f < 2; ++f) {
+      const geometry::FingerDef& def = hand.def().fingers[f];
+      const CloseResult c = CloseFinger(hand, object, s.X_WO, s.joints_rad, f, s.joints_rad[f],
+                                        f == 0 ? def.upper_rad : def.lower_rad);
+      EXPECT_EQ(c.status, CloseStatus::kTouched);
+      s.joints_rad[f] = c.angle_rad;
+    }
+    return s;
+  };
+  auto det = [&](const HandObjectState& s) {
+    std::vector<contact::Contact> touching;
+    for (const auto& c : finder.Find(s.X_WO, hand.PolygonPoses(s.joints_rad)))
+      if (contact::Touching(c, object.BoundingRadius())) touching.push_back(c);
+    EXPECT_EQ(touching.size(), 3u);
+    const Eigen::Matrix3Xd W = WrenchMatrix(touching, s.X_WO.translation());
+    return W.cols() == 3 ? Eigen::Matrix3d(W).determinant() : 0.0;
+  };
+  const HandObjectState a = place(-135.25, 0.5);
+  const HandObjectState b = place(-134.75, -0.5);
+  ASSERT_LT(det(a) * det(b), 0.0);
+  for (int f = 0; f < 2; ++f) EXPECT_NEAR(b.joints_rad[f] - a.joints_rad[f], DegToRad(1.34), DegToRad(0.05));
+  MotionOptions options;
+  options.max_increment_rad = DegToRad(0.25);
+  const MotionResult r = MoveFingers(hand, finder, {0, -1}, a, b.joints_rad, options);
+  // Stopped (the object is not held beyond the fold) or reached elsewhere: either way the last
+  // state the motion got to is on A's side.
+  if (r.outcome != MotionOutcome::kReached) EXPECT_FALSE(r.message.empty());
+  EXPECT_GT(det(r.state) * det(a), 0.0);
+  EXPECT_LT(r.state.X_WO.angle_rad(), DegToRad(-135.0));
+  EXPECT_GT(std::abs(r.state.X_WO.angle_rad() - b.X_WO.angle_rad()), DegToRad(0.3));
 }
 
 TEST(MoveFingersTest, DiscontinuousOutcomeName) { EXPECT_EQ(ToString(MotionOutcome::kDiscontinuous), "discontinuous"); }

@@ -144,6 +144,23 @@ TEST(CfTreeTest, TouchingContactsTellNodesApart) {
   EXPECT_EQ(tree.Add(three), -1);
 }
 
+// The contacts a grasp could let go of are part of a node's identity too: a flat finger's family
+// reaches, at the same touching set and about the same configuration, a state where one end can
+// be released; that state is a node of its own, added once.
+TEST(CfTreeTest, ReleasableContactsTellNodesApart) {
+  CfTree tree(Node(-1, 0, 0.0), kTol);
+  CfNode flat = Node(0, 1, 0.0);
+  flat.touching = {{0, 0, 1, 2}, {1, 0, 3, 2}, {1, 0, 4, 2}, {2, 0, 6, 0}};
+  ASSERT_EQ(tree.Add(flat), 1);
+  CfNode can_release = flat;
+  can_release.releasable = {{1, 0, 3, 2}};
+  EXPECT_EQ(tree.Add(can_release), 2);
+  EXPECT_EQ(tree.Add(can_release), -1);
+  CfNode other_end = flat;
+  other_end.releasable = {{1, 0, 4, 2}};
+  EXPECT_EQ(tree.Add(other_end), 3);
+}
+
 // Adding under a parent that does not exist is a bug.
 TEST(CfTreeTest, BadParentIsABug) {
   CfTree tree(Node(-1, 0, 0.0), kTol);

@@ -2,10 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
+#include <Eigen/LU>
+
 #include "regrasp/contact/contact_finder.h"
+#include "regrasp/mechanics/wrench.h"
 #include "regrasp/io/scene_file.h"
 #include "regrasp/planner/replay.h"
 
@@ -115,6 +119,46 @@ TEST(PlannerTest, ContactMovesReplayForward) {
   }
   EXPECT_GE(contact_moves, 5);
   EXPECT_GE(four_touching, 1);
+}
+
+// A node's releasable contacts are those the others can take over: with four touching, letting
+// go of contact k leaves three whose forces are unique — the 3x3 solve W_rest f = -w_g — and k
+// is releasable exactly when that solve gives non-negative forces (the planner decides by the
+// grasp LP; forces within 1e-6 |g| of zero are left undecided here). The octagon's search
+// reaches such nodes where a flat finger's end can be released.
+TEST(PlannerTest, ReleasableContactsAreThoseTheOthersCanTakeOver) {
+  Scene scene = Heptagon();
+  scene.object.clear();
+  for (int k = 0; k < 8; ++k)
+    scene.object.push_back({22 * std::cos(2 * geometry::kPi * k / 8), 22 * std::sin(2 * geometry::kPi * k / 8)});
+  scene.start = {0, 0.0};
+  scene.goal = {1, 0.0};
+  scene.planner.method = PlannerMethod::kContact;
+  const Collected c = Collect(scene, 300);
+  const geometry::Hand hand(scene.hand);
+  const geometry::ConvexPolygon object(scene.object);
+  const contact::ContactFinder finder(object, hand.polygons(), contact::ContactOptions{scene.planner.contact_epsilon});
+  int checked = 0, releasable = 0;
+  for (const auto& [key, node] : c.nodes) {
+    std::vector<contact::Contact> touching;
+    for (const auto& k : finder.Find(node.state.X_WO, hand.PolygonPoses(node.state.joints_rad)))
+      if (contact::Touching(k, object.BoundingRadius())) touching.push_back(k);
+    if (touching.size() < 4) EXPECT_TRUE(node.releasable.empty()) << node.move;
+    if (touching.size() != 4) continue;  // five or more: the rest's forces are not unique
+    for (std::size_t k = 0; k < 4; ++k) {
+      std::vector<contact::Contact> rest = touching;
+      rest.erase(rest.begin() + static_cast<std::ptrdiff_t>(k));
+      const Eigen::Matrix3d W = mechanics::WrenchMatrix(rest, node.state.X_WO.translation());
+      const Eigen::Vector3d f = W.fullPivLu().solve(-mechanics::ExternalWrench(scene.g_ext_W));
+      if (std::abs(W.determinant()) < 1e-9 || std::abs(f.minCoeff()) < 1e-6) continue;
+      const bool listed = std::count(node.releasable.begin(), node.releasable.end(), contact::Features(touching[k])) == 1;
+      EXPECT_EQ(listed, f.minCoeff() > 0.0) << node.move << " contact " << k << ": forces " << f.transpose();
+      ++checked;
+      releasable += listed ? 1 : 0;
+    }
+  }
+  EXPECT_GE(checked, 8);
+  EXPECT_GE(releasable, 1);
 }
 
 // The thesis method keeps the thesis' move set: spokes in the first two joints, the compliant

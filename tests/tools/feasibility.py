@@ -37,13 +37,12 @@ The model (thesis hand and the like: single-link fingers; multi-link fingers are
   parallelism for a given theta, and then the object's X by the face's offset, so these are
   one-dimensional families in theta that a (theta, X) grid never hits; they are sampled
   explicitly, one X per theta, finger and object edge, and kept only if the flat touch is the
-  first touch of the closing sweep (to 1e-6 rad). They matter: crossing the balance angle, where
-  gravity passes through the resting vertex, with three contacts (vertex on palm, one per finger)
-  needs the finger forces to change sign there; a flat finger's two contacts carry an internal
-  force that lets the object cross. (In (theta, X) the three-contact stable regions on the two
-  sides of the balance angle meet at the point where a flat family crosses it, the finger's
-  contact passing from one end of the edge to the other. The neighbour rule below does not step
-  across that point: the two regions are different modes, joined only through the flat samples.)
+  first touch of the closing sweep (to 1e-6 rad). They matter: with three contacts (vertex on
+  palm, one per finger) the balance angle, where gravity passes through the resting vertex, is a
+  fold that no joint-driven motion crosses (the sheets, below); a flat finger's two contacts
+  carry an internal force that lets the object cross. (The neighbour rule below does not step
+  from one side to the other within a three-contact mode: the two sides are different modes,
+  joined only through the flat samples.)
   Flat samples are taken at every vertex-rest level, and more densely where the family's X moves
   by more than FLAT_DX = 0.5 position bounds between two levels (X goes as 1 / sin of the
   finger angle), so that consecutive flat samples of one family are neighbours.
@@ -77,7 +76,19 @@ Resolution and neighbours
 * X (the object centre's palm x): multiples of min(0.5, position bound / 1.5) over the top face
   widened by R on both sides (then filtered by the resting vertex being on the face).
 * Every sample has a contact-mode signature: the set of its contact features, exactly as it was
-  built. Palm: the object vertex it rests on (vertex rest) or both vertices of the resting edge
+  built, and for a vertex rest with every finger at one point (a two-dimensional mode: theta and
+  X free, the joints functions of them) with two fingers, its *sheet*: the sign of
+  det d(q_0, q_1) / d(theta, X / R), by central differences of SHEET_H = 1e-6 with the fingers
+  re-closed. Where that determinant vanishes the three contact normals meet in one point, W is
+  singular and the object is free to first order: a fold of the map from pose to joints, on
+  whose two sides one hand configuration holds the object in two poses. A motion driven by the
+  joints does not cross it predictably (the object is not held past it, or stays on its side:
+  engine test MoveFingersTest.ThreeContactsDoNotCrossAFoldAtTheBalanceAngle), so the two sheets
+  are two modes. A stable equilibrium at a balance angle needs exactly such concurrent normals
+  (the finger forces' resultant vertical through the pivot), so the fold lies on the balance
+  angle: the stable three-contact samples before it and after it are on different sheets, and
+  only the flat-finger families cross it. Samples with |det| < FOLD_TOL = 1e-3 (at the fold) or
+  whose touching pairs change within SHEET_H are left out. Palm: the object vertex it rests on (vertex rest) or both vertices of the resting edge
   (edge rest). Each finger: its touching pair, object vertex on link edge or link vertex on
   object edge (closed at a point), or "link face on object edge k" (flat; one feature whatever
   bounds the overlap: the contact is a segment whose ends move continuously along the family).
@@ -86,7 +97,7 @@ Resolution and neighbours
   position bound R x (that bound in radians) (0.052 R; 1.15 for R = 22); each bound to 1e-9.
   The object's y is a function of theta alone (it rests on the palm) with |dy| <= R |dtheta|, so
   it is within the position bound whenever theta is. Close samples are neighbours when
-  (a) their signatures are equal: both are stable with every force >= the margin, and the short
+  (a) their signatures (with the sheet) are equal: both are stable with every force >= the margin, and the short
   motion between them, with the same contacts, is taken as stable. That assumes the contact
   forces, smooth functions of the pose within a mode, do not dip from >= MARGIN_REL |g| at both
   ends to below zero in between, i.e. that the neighbour bounds are small against the force
@@ -172,6 +183,8 @@ TOUCH_TOL_REL = 1e-9       # touching at the open limit: within this x (1 + R + 
 PEN_TOL_REL = 1e-9         # penetration tolerance x (1 + R)
 ARC_TIE = 1e-9
 CHUNK = 4096
+SHEET_H = 1e-6             # rad, and x R: the central differences of the sheet test
+FOLD_TOL = 1e-3            # |det dq/d(theta, X/R)| below this: the sample is at a fold
 TWO_PI = 2.0 * math.pi
 
 # Sample kinds.
@@ -549,10 +562,62 @@ def feature_code(f, feat):
     return (1 + 3 * f + feat[:, 0]) * CODE_M * CODE_M + feat[:, 1] * CODE_M + feat[:, 2]
 
 
+# The mode feature that tells the two sheets of a vertex rest with point fingers apart (see
+# sheets()): SHEET_CODE for det > 0, SHEET_CODE + 1 for det < 0. Above every contact code.
+SHEET_CODE = 8 * CODE_M ** 3
+
+
+def sheets(model, theta, X, pidx, codes):
+    """The sheet of vertex-rest samples (theta, X) (P,) resting on palm vertex pidx (P,) with
+    every finger closed at a point (touching pairs codes (P, 1 + F)): with two fingers, the
+    sign of det d(q_0, q_1) / d(theta, X / R) (central differences of SHEET_H, the fingers
+    re-closed onto the moved object resting on the same vertex); 0 where |det| < FOLD_TOL or a
+    finger's touching pair changes within SHEET_H. Samples on opposite sheets with equal joint
+    angles are two poses of one hand configuration: between them lies a fold of the map from
+    object pose to joints, where the contacts' normals are concurrent and the object's motion
+    under the fingers is not determined (docs/physics.md). With another number of fingers, 1
+    everywhere (no fold to tell apart)."""
+    P = len(theta)
+    if len(model.fingers) != 2:
+        return np.ones(P, dtype=np.int64)
+    rows = np.arange(P)
+
+    def close_all(th, x):
+        U = rotate(th, np.broadcast_to(model.V, th.shape + model.V.shape))
+        Y = model.y_top - U[rows, pidx, 1]
+        Wv = U + np.stack([x, Y], -1)[:, None, :]
+        C = np.stack([x, Y], -1)
+        ok = np.ones(P, dtype=bool)
+        q = np.zeros((P, 2))
+        same = np.ones(P, dtype=bool)
+        for f, finger in enumerate(model.fingers):
+            okf, qf, _, _, _, feat = close_finger(model, finger, th, Wv, C, features=True)
+            ok &= okf
+            q[:, f] = qf
+            same &= feature_code(f, feat) == codes[:, 1 + f]
+        return ok & same, q
+
+    h, hx = SHEET_H, SHEET_H * model.R
+    ok = np.ones(P, dtype=bool)
+    qs = []
+    for dth, dx in ((h, 0.0), (-h, 0.0), (0.0, hx), (0.0, -hx)):
+        okp, q = close_all(theta + dth, X + dx)
+        ok &= okp
+        qs.append(q)
+    j_th = (qs[0] - qs[1]) / (2.0 * h)
+    j_x = (qs[2] - qs[3]) / (2.0 * SHEET_H)      # per X / R
+    det = j_th[:, 0] * j_x[:, 1] - j_th[:, 1] * j_x[:, 0]
+    sheet = np.where(det > 0.0, 1, -1).astype(np.int64)
+    sheet[~ok | (np.abs(det) < FOLD_TOL)] = 0
+    return sheet
+
+
 def describe_code(model, code):
     """A readable name of a feature code: 'palm v3', 'right v4/link e2', 'right link v2/e5',
     'right flat e2/e3'."""
     code = int(code)
+    if code >= SHEET_CODE:
+        return f"sheet {'+' if code == SHEET_CODE else '-'}"
     if code < CODE_M * CODE_M:
         return f"palm v{code}"
     hi, rest = divmod(code, CODE_M * CODE_M)
@@ -818,6 +883,17 @@ def sample_pair(model, start, goal):
         for c0 in range(0, len(Lg), CHUNK):
             li, xv = Lg[c0:c0 + CHUNK], Xg[c0:c0 + CHUNK]
             st, q, codes, mcodes, drop = evaluate(model, th[li], xv, Y[li], pidx[li])
+            if edge is None:
+                # A vertex rest with point fingers is a two-dimensional mode: its sheet is part
+                # of the signature, and a sample at a fold is left out.
+                sheet = np.zeros(len(li), dtype=np.int64)
+                ii = np.nonzero(st)[0]
+                if len(ii):
+                    sheet[ii] = sheets(model, th[li][ii], xv[ii], pidx[li][ii, 0], codes[ii])
+                st &= sheet != 0
+                codes = np.column_stack([codes, np.full(len(li), -1, dtype=np.int64)])
+                mcodes = np.column_stack([mcodes, np.where(sheet < 0, SHEET_CODE + 1, SHEET_CODE)])
+                drop = np.column_stack([drop, np.zeros(len(li), dtype=bool)])
             add(sl[li], th[li], xv, q, VERTEX if edge is None else EDGE, st, codes, mcodes, drop)
 
     # Flat-finger families: one X per level, finger, object edge and sweep direction; on the
@@ -910,10 +986,12 @@ def modes(codes, mcodes, drop):
     li, lm = [], []
     for i in range(len(codes)):
         for sub in let_go(codes[i], mcodes[i], drop[i]):
-            m = ids.get(sub)
-            if m is not None:
-                li.append(i)
-                lm.append(m)
+            # Into a two-dimensional mode on either sheet (the close samples are on one).
+            for sig in (sub, tuple(sorted(sub + (SHEET_CODE,))), tuple(sorted(sub + (SHEET_CODE + 1,)))):
+                m = ids.get(sig)
+                if m is not None:
+                    li.append(i)
+                    lm.append(m)
     return mode, (np.array(li, dtype=np.int64), np.array(lm, dtype=np.int64)), sigs
 
 
@@ -928,7 +1006,7 @@ def let_go(codes, mcodes, drop):
     other end's touching pair as a point contact."""
     out = []
     for c in np.nonzero(np.asarray(drop) & (np.asarray(codes) >= 0))[0]:
-        keep = [int(v) for k, v in enumerate(mcodes) if k != c and v >= 0]
+        keep = [int(v) for k, v in enumerate(mcodes) if k != c and 0 <= v < SHEET_CODE]
         if mcodes[c] != codes[c]:
             other = [k for k in range(len(mcodes)) if k != c and mcodes[k] == mcodes[c]]
             keep.remove(int(mcodes[c]))
@@ -947,8 +1025,13 @@ def neighbour_rule(model, a, b):
     if not np.all(np.abs(d) <= bounds + BOUND_TOL):
         return False
     sa, sb = signature(a["mcodes"]), signature(b["mcodes"])
-    return sa == sb or sa in let_go(b["codes"], b["mcodes"], b["drop"]) or \
-        sb in let_go(a["codes"], a["mcodes"], a["drop"])
+    return sa == sb or strip_sheet(sa) in let_go(b["codes"], b["mcodes"], b["drop"]) or \
+        strip_sheet(sb) in let_go(a["codes"], a["mcodes"], a["drop"])
+
+
+def strip_sheet(sig):
+    """A signature without its sheet feature."""
+    return tuple(c for c in sig if c < SHEET_CODE)
 
 
 def close_pairs(coords, bounds, group, who, target):

@@ -26,6 +26,10 @@ out by hand, not taken from the reference itself:
   margin) or is vertical (the wrenches then have rank 2): no stable sample, not reachable;
 * the rotated copies of one problem (edge pairs 0 -> 1 and 2 -> 3 of a regular pentagon) get the
   same label, sample for sample;
+* the sheets of a two-dimensional mode: the octagon's stable samples on one palm vertex with
+  point fingers lie on one sheet before its balance angle and on the other after it (a stable
+  equilibrium at the balance needs concurrent normals, a singular W); samples across it are not
+  neighbours;
 * `label` twice gives the same JSON bytes; `compare` counts found plans from a directory of plan
   files, from a batch summary.csv and from each method of a `regrasp compare` compare.csv, labels
   them by their directories, and lists the reference-reachable pairs a method missed.
@@ -224,15 +228,15 @@ def sample(info, i):
 
 
 def close_pair(info, mi, mj, ok_i=None):
-    """The closest pair (i, j) in the bounds' norm of a sample of mode mi (passing ok_i) and one of
-    mode mj, and its distance in bounds (<= 1: within every bound); None if a mode is empty."""
+    """The closest pair (i, j) in the bounds' norm of a sample of modes mi (passing ok_i) and one of
+    modes mj (lists of mode ids), and its distance in bounds (<= 1: within every bound); None if a mode is empty."""
     model = info["model"]
     bounds = np.array([model.bound_angle, model.bound_x] + [model.bound_angle] * len(model.fingers))
     coords = np.column_stack([info["theta"], info["X"], info["q"]]) / bounds
-    ii = np.nonzero(info["mode"] == mi)[0]
+    ii = np.nonzero(np.isin(info["mode"], mi))[0]
     if ok_i is not None:
         ii = ii[[ok_i(i) for i in ii]]
-    jj = np.nonzero(info["mode"] == mj)[0]
+    jj = np.nonzero(np.isin(info["mode"], mj))[0]
     if not len(ii) or not len(jj):
         return None
     d = np.abs(coords[ii][:, None, :] - coords[jj][None, :, :]).max(axis=2)
@@ -251,7 +255,9 @@ def check_modes():
     at3 = tuple(sorted((2, code(0, 0, 3, right_face), left)))
     at4 = tuple(sorted((2, code(0, 0, 4, right_face), left)))
     flat = tuple(sorted((2, code(0, 2, right_face, 3), left)))       # flat on edge 3 = v3-v4
-    ids = {sig: k for k, sig in enumerate(info["sigs"])}
+    ids = {}  # a signature without its sheet -> its mode ids (a two-dimensional mode has two sheets)
+    for k, sig in enumerate(info["sigs"]):
+        ids.setdefault(fz.strip_sheet(sig), []).append(k)
     if not check(all(s in ids for s in (at3, at4, flat)),
                  f"hexagon-roll: modes {at3} {at4} {flat} not all sampled"):
         return
@@ -278,9 +284,44 @@ def check_modes():
     path = info["path"] or []
     bad = [(a, b) for a, b in zip(path, path[1:])
            if not fz.neighbour_rule(model, sample(info, a), sample(info, b))]
-    sigs = {info["sigs"][info["mode"][i]] for i in path}
+    sigs = {fz.strip_sheet(info["sigs"][info["mode"][i]]) for i in path}
     check(len(path) > 2 and not bad and at3 in sigs and at4 in sigs and flat in sigs,
           f"hexagon-roll path {path}: steps breaking the rule {bad}; modes {len(sigs)}")
+
+
+def check_sheets():
+    """The octagon of the thesis hand (R 22) rolling from edge 0 to edge 1 pivots on vertex 1;
+    its balance angle, with the centre straight above vertex 1, is -135 deg. With the object on
+    one palm vertex and each finger at one point, a stable equilibrium at the balance angle needs
+    the two finger forces' resultant to pass through the pivot and be vertical: the three normals
+    meet in one point, so W is singular there (a fold of the pose-to-joints map). Hence every
+    such sample before the balance angle (theta > -135 deg) lies on one sheet and every one after
+    it on the other, whatever the fingers touch; two of them across the balance are never
+    neighbours, however close their joint angles (the engine's quasi-static step does not carry
+    the object across either: quasi_static_test.cc)."""
+    texts = dict(fz.regular_scenes())
+    lab, info = fz.label_scene_dict(yaml.safe_load(texts["regular-08-e0-e1"]), detail=True)
+    on_v1 = np.array([info["kind"][i] == fz.VERTEX and int(info["codes"][i][0]) == 1 for i in range(len(info["kind"]))])
+    sheet = np.array([fz.SHEET_CODE in info["mcodes"][i] for i in range(len(info["kind"]))])
+    th = np.degrees(info["theta"])
+    before, after = on_v1 & (th > -135.0), on_v1 & (th < -135.0)
+    check(before.sum() > 100 and after.sum() > 100, f"octagon: {before.sum()} / {after.sum()} samples on vertex 1")
+    check(len(set(sheet[before])) == 1 and len(set(sheet[after])) == 1 and sheet[before][0] != sheet[after][0],
+          f"octagon: sheets before the balance {set(sheet[before])}, after {set(sheet[after])}")
+    # A pair in one contact mode but on opposite sides: within every bound, not neighbours.
+    model = info["model"]
+    bounds = np.array([model.bound_angle, model.bound_x] + [model.bound_angle] * len(model.fingers))
+    coords = np.column_stack([info["theta"], info["X"], info["q"]]) / bounds
+    ia, ib = np.nonzero(before)[0], np.nonzero(after)[0]
+    d = np.abs(coords[ia][:, None, :] - coords[ib][None, :, :]).max(axis=2)
+    strip = lambda i: fz.strip_sheet(fz.signature(info["mcodes"][i]))  # noqa: E731
+    same = np.array([[strip(a) == strip(b) for b in ib] for a in ia])
+    d[~same] = np.inf
+    a, b = np.unravel_index(np.argmin(d), d.shape)
+    i, j = int(ia[a]), int(ib[b])
+    check(d[a, b] <= 1.0 and not fz.neighbour_rule(model, sample(info, i), sample(info, j)),
+          f"octagon: samples {i} and {j} across the balance ({th[i]:.2f} / {th[j]:.2f} deg, {d[a, b]:.3f} bounds "
+          f"apart) are neighbours")
 
 
 def check_cli():
@@ -341,6 +382,7 @@ def main():
     check_one_finger()
     check_symmetry()
     check_modes()
+    check_sheets()
     check_cli()
     return finish("feasibility")
 

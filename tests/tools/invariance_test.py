@@ -18,10 +18,8 @@ leave the physics unchanged or change it only by round-off:
 
 Every variant is planned without a wall-clock budget (`time_limit_s` 10^6, so the answer cannot
 depend on the machine's load) and must end with the same status and the same number of CF
-transitions as its base. A scene planned with `planner.method: contact` must end with the same
-status; its CF transitions are printed but not compared: that method's found plan still depends
-on round-off (the heptagon's 1 -> 2 roll is found by every description, with 15 or 18 CF
-transitions), a known defect.
+transitions as its base, whichever planner method the scene names (the contact method's
+heptagon, scenes/heptagon-contact.yaml, included).
 The planning runs through `regrasp batch --jobs 2` (summary.csv), so the test also exercises
 the batch runner on generated scenes. Exit 0 and "N passed, 0 failed" when every group agrees.
 
@@ -192,16 +190,11 @@ def main(argv):
                 r = rows.get(v["name"])
                 answers.append((v["name"], r["status"] if r else "missing", r["cf_transitions"] if r else "-"))
             base = answers[0][1:]
-            if variants[0].get("planner", {}).get("method") == "contact":
-                ok = all(a[1] == base[0] for a in answers) and base[0] in ("found", "exhausted")
-            else:
-                ok = all(a[1:] == base for a in answers) and base[0] in ("found", "exhausted")
+            ok = all(a[1:] == base for a in answers) and base[0] in ("found", "exhausted")
             line = ", ".join(f"{n}: {s} {c}" for n, s, c in answers)
             if ok:
                 passed += 1
                 print(f"ok   {name}: {base[0]} {base[1]} ({len(answers)} descriptions)")
-                if len({a[2] for a in answers}) > 1:
-                    print(f"     {name} (contact method): CF transitions differ: {line}")
             else:
                 failed += 1
                 print(f"FAIL {name}: {line}")

@@ -80,6 +80,14 @@ def bench_doc():
     ]}
 
 
+def two_method_doc():
+    doc = bench_doc()
+    extra = dict(doc["benchmarks"][1], name="BM_PlanRandomObject/3/1/iterations:1",
+                 run_name="BM_PlanRandomObject/3/1/iterations:1", plan_s=7.0)
+    doc["benchmarks"].append(extra)
+    return doc
+
+
 def in_process(*args):
     """plot_batch.main as the dispatcher calls it (argv starting with the family), in this
     process (importing matplotlib once keeps the test quick): (exit status, stdout, stderr)."""
@@ -136,6 +144,21 @@ def main():
     check(s["nodes_max"] == [100.0, 600.0, 600.0], f"scaling nodes_max (largest of the repetitions) {s['nodes_max']}")
     check(s["found"] == [0.0, 0.25, 0.25] and s["exhausted"] == [1.0, 0.75, 0.75], f"scaling fractions {s}")
     check(s["runs"] == [1, 2, 1], f"scaling runs {s['runs']}")
+    # Two methods: runs /<sides>/0 (and those without the argument) are the thesis method's,
+    # /<sides>/1 the contact method's; each series holds only its own.
+    doc = bench_doc()
+    for e in list(doc["benchmarks"]):
+        if e["name"].startswith("BM_PlanRandomObject/3/"):
+            c = dict(e, name="BM_PlanRandomObject/3/1/iterations:1", run_name="BM_PlanRandomObject/3/1/iterations:1",
+                     plan_s=7.0, found=1.0, exhausted=0.0)
+            doc["benchmarks"].append(c)
+            e["name"] = e["run_name"] = "BM_PlanRandomObject/3/0/iterations:1"
+    check(plot_batch.scaling_methods(doc) == ["thesis", "contact"], f"scaling methods {plot_batch.scaling_methods(doc)}")
+    t, c = plot_batch.scaling_series(doc), plot_batch.scaling_series(doc, method="contact")
+    check(t["sides"] == [3, 4, 5] and t["plan_s"][0] == 0.1 and c["sides"] == [3] and c["plan_s"] == [7.0] and
+          c["found"] == [1.0], f"scaling by method: thesis {t['sides']} {t['plan_s']}, contact {c['sides']} {c['plan_s']}")
+    check(plot_batch.scaling_methods(bench_doc()) == ["thesis"], "scaling: runs without a method are the thesis method's")
+
     # Without plan_s: real_time in ms over 4 scenes.
     doc = bench_doc()
     for e in doc["benchmarks"]:
@@ -162,6 +185,11 @@ def main():
         status, stdout, stderr = in_process("scaling", tmp / "bench.json", "--out", tmp / "figs")
         check(status == 0 and "3 vertex counts" in stdout, f"scaling: exit {status}, {stderr!r}")
         check_images(tmp / "figs", "scaling", "scaling")
+        (tmp / "bench2.json").write_text(json.dumps(two_method_doc()))
+        status, stdout, stderr = in_process("scaling", tmp / "bench2.json", "--out", tmp / "figs3")
+        check(status == 0 and "3 vertex counts (thesis method)" in stdout and "1 vertex counts (contact method)" in stdout,
+              f"scaling, two methods: exit {status}, {stdout!r} {stderr!r}")
+        check_images(tmp / "figs3", "scaling", "scaling (two methods)")
         # The dispatcher passes errors through unchanged: one line, exit 1.
         r = plot("scaling", tmp / "missing.json", "--out", tmp / "never")
         check(r.returncode == 1 and re.fullmatch(r"regrasp-plot: error: \S+missing\.json: no such file\n", r.stderr),

@@ -128,6 +128,13 @@ class Search {
   std::optional<CfNode> EdgeSearch(const CfNode& node, int finger, double sign);
   std::vector<CfNode> Expand(const CfNode& node);
   std::optional<std::vector<HandObjectState>> Connect(const CfNode& a, const CfNode& b);
+  /// The straight joint line from `from` to `to` in quasi-static steps of at most step_rad,
+  /// every state legal and in `cf`, ending at `to`'s pose (1e-7 R, 1e-7 rad); its states after
+  /// `from`, the last one `to` itself.
+  std::optional<std::vector<HandObjectState>> Line(const HandObjectState& from, const HandObjectState& to,
+                                                   const contact::ContactFormation& cf);
+  /// Plan quality (the contact method): shortcuts inside each CF (see the definition).
+  std::vector<HandObjectState> Shorten(const std::vector<HandObjectState>& states);
   bool Cancelled() const { return options_.cancel != nullptr && options_.cancel->load(); }
   bool OutOfTime() const {
     if (Cancelled()) return true;
@@ -150,6 +157,25 @@ class Search {
     std::vector<contact::FeatureKey> keys;
     for (const auto& c : finder_.Find(s.X_WO, hand_.PolygonPoses(s.joints_rad)))
       if (contact::Touching(c, finder_.object().BoundingRadius())) keys.push_back(contact::Features(c));
+    std::sort(keys.begin(), keys.end());
+    return keys;
+  }
+  /// CfNode::releasable at `s`: with four or more contacts touching, the features of those
+  /// whose removal leaves a grasp that is not unstable.
+  std::vector<contact::FeatureKey> Releasable(const HandObjectState& s, const std::vector<contact::Contact>& contacts) const {
+    const double R = finder_.object().BoundingRadius();
+    std::vector<contact::Contact> touching;
+    for (const auto& c : contacts)
+      if (contact::Touching(c, R)) touching.push_back(c);
+    std::vector<contact::FeatureKey> keys;
+    if (touching.size() < 4) return keys;
+    for (std::size_t i = 0; i < touching.size(); ++i) {
+      std::vector<contact::Contact> rest = touching;
+      rest.erase(rest.begin() + static_cast<std::ptrdiff_t>(i));
+      const Eigen::Matrix3Xd W = mechanics::WrenchMatrix(rest, s.X_WO.translation());
+      if (mechanics::ClassifyGrasp(W, scene_.g_ext_W, R, options_.lp_backend).condition != GraspCondition::kUnstable)
+        keys.push_back(contact::Features(touching[i]));
+    }
     std::sort(keys.begin(), keys.end());
     return keys;
   }
@@ -431,36 +457,37 @@ std::vector<Search::FamilyMove> Search::FamilyMoves(const CfNode& node,
       moves.push_back({base, name});
       continue;
     }
-    // One object pin ...
-    std::vector<std::pair<mechanics::Pin, std::string>> object_pins;
+    // Cut to a curve by d - 1 pins: at most one object pin (roll about a palm vertex, or
+    // slide at a fixed angle) and the rest moving joints held still (one finger moves while
+    // the others hold) — every combination that leaves exactly one free direction.
+    std::vector<std::pair<mechanics::Pin, std::string>> object_pins = {{{}, ""}};
     for (const auto& c : kept)
       if (c.hand_polygon == 0 && c.kind == contact::ContactKind::kVertexEdge)
         object_pins.push_back({{mechanics::PinKind::kVertexPalmX, c.object_feature,
                                 (X_PW * (node.state.X_WO * finder_.object().vertex(c.object_feature))).x},
                                " roll " + std::to_string(c.object_feature)});
     object_pins.push_back({{mechanics::PinKind::kObjectAngle, 0, node.state.X_WO.angle_rad()}, " slide"});
-    // ... and d - 2 of the moving joints.
-    const int joint_pins = d - 2;
-    if (joint_pins > static_cast<int>(moving.size())) continue;
-    std::vector<std::vector<int>> combos;
-    std::vector<int> pick;
-    std::function<void(std::size_t)> choose = [&](std::size_t from) {
-      if (static_cast<int>(pick.size()) == joint_pins) {
-        combos.push_back(pick);
-        return;
-      }
-      for (std::size_t i = from; i < moving.size(); ++i) {
-        pick.push_back(moving[i]);
-        choose(i + 1);
-        pick.pop_back();
-      }
-    };
-    choose(0);
-    for (const auto& [pin, pin_name] : object_pins)
+    for (std::size_t o = 0; o < object_pins.size(); ++o) {
+      const int joint_pins = d - 1 - (o == 0 ? 0 : 1);
+      if (joint_pins < 0 || joint_pins > static_cast<int>(moving.size())) continue;
+      std::vector<std::vector<int>> combos;
+      std::vector<int> pick;
+      std::function<void(std::size_t)> choose = [&](std::size_t from) {
+        if (static_cast<int>(pick.size()) == joint_pins) {
+          combos.push_back(pick);
+          return;
+        }
+        for (std::size_t i = from; i < moving.size(); ++i) {
+          pick.push_back(moving[i]);
+          choose(i + 1);
+          pick.pop_back();
+        }
+      };
+      choose(0);
       for (const auto& combo : combos) {
         mechanics::FamilyDef def = base;
-        def.pins.push_back(pin);
-        std::string label = name + pin_name;
+        std::string label = name + object_pins[o].second;
+        if (o > 0) def.pins.push_back(object_pins[o].first);
         for (int j : combo) {
           def.pins.push_back({mechanics::PinKind::kJoint, j, node.state.joints_rad[j]});
           label += " q" + std::to_string(j);
@@ -468,6 +495,7 @@ std::vector<Search::FamilyMove> Search::FamilyMoves(const CfNode& node,
         const mechanics::ContactFamily pinned(hand_, finder_.object(), def);
         if (pinned.Dimension(z) == 1) moves.push_back({std::move(def), std::move(label)});
       }
+    }
   }
   return moves;
 }
@@ -501,6 +529,10 @@ std::optional<CfNode> Search::FollowFamily(const CfNode& node, const std::vector
     return false;
   };
   double increment = largest;
+  // Where letting go of a kept contact becomes possible (a flat finger's end whose force the
+  // others can take over), the move ends: that node's release moves start there.
+  const bool watch_release = move.def.kept.size() >= 4;
+  std::vector<contact::FeatureKey> releasable = watch_release ? Releasable(s, contacts) : std::vector<contact::FeatureKey>{};
   for (int accepted = 0; accepted < kMaxIncrementsPerMove && !OutOfTime();) {
     if (increment < scene_.planner.min_step_rad) {
       // No smaller increment follows the curve further: the next moves start at the last state
@@ -563,6 +595,12 @@ std::optional<CfNode> Search::FollowFamily(const CfNode& node, const std::vector
     ++accepted;
     // Off the curve: the object released a kept contact; the next moves start here.
     if (!follows || !(d.cf == node.cf) || d.grasp != node.grasp || landed) return Child(node, d, s, name, std::move(segment));
+    if (watch_release) {
+      std::vector<contact::FeatureKey> now = Releasable(s, contacts);
+      const bool gained = !std::includes(releasable.begin(), releasable.end(), now.begin(), now.end());
+      if (gained) return Child(node, d, s, name, std::move(segment));
+      releasable = std::move(now);
+    }
     z = z_done;
     t = family.Tangent(z, &*t);
     if (!t) return Child(node, d, s, name, std::move(segment));
@@ -601,35 +639,95 @@ std::optional<CfNode> Search::Reclose(const CfNode& node, const std::vector<cont
 }
 
 std::optional<std::vector<HandObjectState>> Search::Connect(const CfNode& a, const CfNode& b) {
+  return Line(a.state, b.state, a.cf);
+}
+
+std::optional<std::vector<HandObjectState>> Search::Line(const HandObjectState& from, const HandObjectState& to,
+                                                         const contact::ContactFormation& cf) {
   const int n = hand_.num_joints();
   double span = 0.0;
-  for (int k = 0; k < n; ++k) span = std::max(span, std::abs(b.state.joints_rad[k] - a.state.joints_rad[k]));
+  for (int k = 0; k < n; ++k) span = std::max(span, std::abs(to.joints_rad[k] - from.joints_rad[k]));
   const int pieces = std::max(1, static_cast<int>(std::ceil(span / scene_.planner.step_rad)));
   std::vector<HandObjectState> states;
-  HandObjectState s = a.state;
+  HandObjectState s = from;
   std::vector<contact::Contact> contacts;  // at s after the first piece
-  for (int i = 1; i <= pieces; ++i) {
-    std::vector<double> q(static_cast<std::size_t>(n));
-    for (int k = 0; k < n; ++k)
-      q[k] = i == pieces ? b.state.joints_rad[k]
-                         : a.state.joints_rad[k] + (b.state.joints_rad[k] - a.state.joints_rad[k]) * i / pieces;
+  // One quasi-static step to q that keeps a's CF legal; with the contact method a step whose
+  // pose solve fails or jumps (the piece crosses too much of a curved contact manifold at
+  // once) is taken in two halves, recursively down to min_step_rad.
+  std::function<bool(const std::vector<double>&, double)> step_to = [&](const std::vector<double>& q, double size) {
     ++steps_;
     const mechanics::StepResult r =
-        mechanics::QuasiStaticStep(hand_, finder_, scene_.g_ext_W, s, q, StepOptions(i > 1 ? &contacts : nullptr));
-    if (r.outcome != MotionOutcome::kReached) return std::nullopt;
+        mechanics::QuasiStaticStep(hand_, finder_, scene_.g_ext_W, s, q, StepOptions(states.empty() ? nullptr : &contacts));
+    if ((r.outcome == MotionOutcome::kPoseFailed || r.outcome == MotionOutcome::kDiscontinuous) &&
+        scene_.planner.method != PlannerMethod::kThesis && 0.5 * size >= scene_.planner.min_step_rad) {
+      std::vector<double> mid(q.size());
+      for (std::size_t k = 0; k < q.size(); ++k) mid[k] = 0.5 * (s.joints_rad[k] + q[k]);
+      return step_to(mid, 0.5 * size) && step_to(q, 0.5 * size);
+    }
+    if (r.outcome != MotionOutcome::kReached) return false;
     const Description d = Describe(r.state, r.contacts);
-    if (!(d.cf == a.cf) || !d.legal) return std::nullopt;
+    if (!(d.cf == cf) || !d.legal) return false;
     s = r.state;
     contacts = r.contacts;
     states.push_back(s);
+    return true;
+  };
+  for (int i = 1; i <= pieces; ++i) {
+    std::vector<double> q(static_cast<std::size_t>(n));
+    for (int k = 0; k < n; ++k)
+      q[k] = i == pieces ? to.joints_rad[k] : from.joints_rad[k] + (to.joints_rad[k] - from.joints_rad[k]) * i / pieces;
+    if (OutOfTime() || !step_to(q, span / pieces)) return std::nullopt;
   }
-  // The line must end where the other tree entered the CF.
+  // The line must end at `to`'s pose (the other tree's entry into the CF).
   const double scale = std::max(1.0, finder_.object().BoundingRadius());
-  const geometry::Vec2 dp = s.X_WO.translation() - b.state.X_WO.translation();
-  if (geometry::Norm(dp) > 1e-7 * scale || std::abs(geometry::WrapAngle(s.X_WO.angle_rad() - b.state.X_WO.angle_rad())) > 1e-7)
+  const geometry::Vec2 dp = s.X_WO.translation() - to.X_WO.translation();
+  if (geometry::Norm(dp) > 1e-7 * scale || std::abs(geometry::WrapAngle(s.X_WO.angle_rad() - to.X_WO.angle_rad())) > 1e-7)
     return std::nullopt;
-  if (!states.empty()) states.back() = b.state;  // the goal tree's own state, bit for bit
+  if (!states.empty()) states.back() = to;  // the other end's own state, bit for bit
   return states;
+}
+
+// Shortcuts inside each CF: from state i, the straight joint line (Line: every state re-solved
+// by the quasi-static step, legal, in i's CF, ending at the other state's pose) to the farthest
+// of i + 2, i + 4, i + 8, ... in the same run of one CF that it reaches, replacing the states
+// between; where none is reached, the next state is kept. Stretches that are already straight
+// in joint space are left alone. The caller replays the result before using it.
+std::vector<HandObjectState> Search::Shorten(const std::vector<HandObjectState>& states) {
+  std::vector<contact::ContactFormation> cfs;
+  for (const HandObjectState& s : states)
+    cfs.push_back(Describe(s, finder_.Find(s.X_WO, hand_.PolygonPoses(s.joints_rad))).cf);
+  auto distance = [](const HandObjectState& a, const HandObjectState& b) {
+    double sq = 0.0;
+    for (std::size_t k = 0; k < a.joints_rad.size(); ++k) sq += (a.joints_rad[k] - b.joints_rad[k]) * (a.joints_rad[k] - b.joints_rad[k]);
+    return std::sqrt(sq);
+  };
+  std::vector<double> along = {0.0};  // joint path length from states[0]
+  for (std::size_t i = 1; i < states.size(); ++i) along.push_back(along.back() + distance(states[i - 1], states[i]));
+  std::vector<HandObjectState> out = {states.front()};
+  std::size_t i = 0;
+  while (i + 1 < states.size()) {
+    std::size_t end = i;
+    while (end + 1 < states.size() && cfs[end + 1] == cfs[i]) ++end;
+    std::optional<std::vector<HandObjectState>> best;
+    std::size_t best_j = i;
+    for (std::size_t hop = 2; i + hop <= end && !OutOfTime(); hop *= 2) {
+      const std::size_t j = i + hop;
+      // Nothing to gain on a stretch that is straight already (to 1e-6 of its length).
+      if (along[j] - along[i] <= (1.0 + 1e-6) * distance(states[i], states[j])) continue;
+      std::optional<std::vector<HandObjectState>> line = Line(states[i], states[j], cfs[i]);
+      if (!line) break;
+      best = std::move(line);
+      best_j = j;
+    }
+    if (best) {
+      out.insert(out.end(), best->begin(), best->end());
+      i = best_j;
+    } else {
+      out.push_back(states[i + 1]);
+      ++i;
+    }
+  }
+  return out;
 }
 
 std::vector<TrajectorySample> Search::Sample(const std::vector<HandObjectState>& states) const {
@@ -709,8 +807,10 @@ Plan Search::Run() {
     }
   }
   if (scene_.planner.method != PlannerMethod::kThesis) {
-    start_root.touching = TouchingFeatures(start_root.state);
-    goal_root.touching = TouchingFeatures(goal_root.state);
+    for (CfNode* root : {&start_root, &goal_root}) {
+      root->touching = TouchingFeatures(root->state);
+      root->releasable = Releasable(root->state, finder_.Find(root->state.X_WO, hand_.PolygonPoses(root->state.joints_rad)));
+    }
   }
   CfTree trees[2] = {CfTree(start_root, Tolerance()), CfTree(goal_root, Tolerance())};
   if (options_.on_node) {
@@ -755,12 +855,22 @@ Plan Search::Run() {
         last_replay_failure_ = replay.message;
         continue;
       }
+      std::vector<HandObjectState> plan_states = states;
+      if (scene_.planner.method != PlannerMethod::kThesis) {
+        // Plan quality: the shortcut plan, if it replays forward as a whole and is shorter.
+        std::vector<HandObjectState> shorter = Shorten(states);
+        if (shorter.size() < states.size()) {
+          const ReplayResult r = ReplayStates(hand_, finder_, scene_.g_ext_W, shorter, PlannerReplayOptions());
+          steps_ += r.steps;
+          if (r.status == ReplayStatus::kReplays) plan_states = std::move(shorter);
+        }
+      }
       const std::vector<int> up = trees[0].PathFromRoot(a.id);
       for (int id : up) plan.path.push_back({"start", id, trees[0].node(id).cf.ToString(),
                                              std::string(mechanics::ToString(trees[0].node(id).grasp))});
       for (int x = b.id; x >= 0; x = trees[1].node(x).parent)
         plan.path.push_back({"goal", x, trees[1].node(x).cf.ToString(), std::string(mechanics::ToString(trees[1].node(x).grasp))});
-      plan.trajectory = Sample(states);
+      plan.trajectory = Sample(plan_states);
       Verify(plan.trajectory, trees[0].node(0).state, trees[1].node(0).state);
       plan.status = PlanStatus::kFound;
       plan.message = "found: the trees meet in " + a.cf.ToString();
@@ -798,7 +908,11 @@ Plan Search::Run() {
             ++irreversible_moves_;
             continue;
           }
-          if (scene_.planner.method != PlannerMethod::kThesis) child.touching = TouchingFeatures(child.state);
+          if (scene_.planner.method != PlannerMethod::kThesis) {
+            child.touching = TouchingFeatures(child.state);
+            child.releasable =
+                Releasable(child.state, finder_.Find(child.state.X_WO, hand_.PolygonPoses(child.state.joints_rad)));
+          }
           const int added_id = trees[t].Add(std::move(child));
           if (added_id >= 0) {
             added = true;

@@ -4,7 +4,7 @@
 //
 // Duplicate detection (the thesis program's checks against parent, ancestors and siblings,
 // made tree-wide): a node is a duplicate when the tree already holds the same (CF, grasp
-// condition, touching contacts) at about the same configuration — every joint within `joint_tol_rad` and the
+// condition, touching and releasable contacts) at about the same configuration — every joint within `joint_tol_rad` and the
 // object within `position_tol` and `joint_tol_rad` of rotation. The same CF entered far from
 // its earlier entries is kept (a CF region can be entered at several places). Breadth-first
 // growth keeps the shallowest entry.
@@ -38,6 +38,11 @@ struct CfNode {
   /// The features of the contacts touching at `state` (contact::Touching), sorted; empty when
   /// the planner does not distinguish them (the thesis method). Part of the duplicate test.
   std::vector<contact::FeatureKey> touching;
+  /// Of `touching`, the contacts the grasp could let go of and stay stable (with four or more
+  /// touching: the grasp of the others is not unstable), sorted; empty for the thesis method.
+  /// Part of the duplicate test: a family that keeps a finger flat reaches a new node where
+  /// letting go of one end becomes possible.
+  std::vector<contact::FeatureKey> releasable;
 };
 
 class CfTree {
