@@ -16,16 +16,24 @@
 // The contact method (scene.h PlannerMethod::kContact) adds, at every node, in force and form
 // closure alike:
 //  - contact-constrained moves: the node's touching contacts (and, with four or more, each set
-//    less one: a released contact) are kept touching while the object rolls about a palm vertex
-//    (its palm x pinned) or slides at a fixed angle; joints that move no kept contact hold, and
-//    on hands with more joints further joints are pinned until one free direction is left. The
-//    curve is followed by continuation on the contact equations (mechanics/contact_family.h) in
-//    increments of kFamilyIncrement of a step, each confirmed by the quasi-static step: the move
-//    ends where the CF or grasp condition changes, where a contact in the epsilon band comes to
-//    touch (landed on exactly), or where the mechanics leave the curve (a kept contact releases);
+//    less one: a released contact) are kept touching while the family they leave is cut to a
+//    curve: by rolling about a palm vertex (its palm x pinned), by sliding at a fixed angle, or
+//    by holding moving joints still (one finger moves while the others hold), every combination
+//    that leaves one free direction; joints that move no kept contact hold. The curve is followed
+//    by continuation on the contact equations (mechanics/contact_family.h) in increments of
+//    kFamilyIncrement of a step, each confirmed by the quasi-static step: the move ends where the
+//    CF or grasp condition changes, where a contact in the epsilon band comes to touch (landed on
+//    exactly), where the mechanics leave the curve (a kept contact releases), and — with four or
+//    more kept — where letting go of a further kept contact becomes possible (CfNode::releasable
+//    grows: a flat finger's end whose force the others can take over; its release moves start
+//    there, e.g. just past a balance angle, docs/physics.md);
 //  - a finger that touches nothing is re-closed onto the object (object still);
 //  - spokes also along every other joint and joint pair (multi-link fingers).
-//  Its nodes are also told apart by their touching contacts (cf_tree.h).
+//  Its nodes are also told apart by their touching and releasable contacts (cf_tree.h); its
+//  connections halve a piece whose pose solve fails or jumps (down to min_step_rad), and a found
+//  plan is shortened: inside each CF a stretch is replaced by the straight joint line between
+//  its ends where that line stays in the CF (every state re-solved), kept when the whole
+//  shortened plan replays forward.
 // Connecting (§4.5): after each row, for each CF in both trees, the straight joint-space line
 // between the two entry configurations is followed quasi-statically; it connects if it stays in
 // that CF and ends at the other tree's configuration. The plan is start root -> shared CF

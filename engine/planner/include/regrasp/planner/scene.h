@@ -21,9 +21,10 @@ enum class PlannerMethod {
   kThesis,
   /// The thesis' moves plus contact-constrained moves (rolls and slides that keep chosen
   /// contacts, followed by continuation on the contact constraints, mechanics/contact_family.h),
-  /// released contacts, re-closed fingers and spokes in the full joint space (planner.h). Not
-  /// yet the default: on the shipped scenes and the labelled corpus it finds no plan the thesis
-  /// method misses, at 5-20 times the cost (README "Planner methods").
+  /// released contacts, re-closed fingers and spokes in the full joint space (planner.h). It
+  /// finds what the thesis method misses (the heptagon's roll, most of the feasibility corpus'
+  /// reachable pairs) but at 5-30 times the cost, so it is not yet the default (README "Planner
+  /// methods").
   kContact,
 };
 
