@@ -143,7 +143,9 @@ TEST(PlannerTest, ReleasableContactsAreThoseTheOthersCanTakeOver) {
     std::vector<contact::Contact> touching;
     for (const auto& k : finder.Find(node.state.X_WO, hand.PolygonPoses(node.state.joints_rad)))
       if (contact::Touching(k, object.BoundingRadius())) touching.push_back(k);
-    if (touching.size() < 4) EXPECT_TRUE(node.releasable.empty()) << node.move;
+    if (touching.size() < 4) {
+      EXPECT_TRUE(node.releasable.empty()) << node.move;
+    }
     if (touching.size() != 4) continue;  // five or more: the rest's forces are not unique
     for (std::size_t k = 0; k < 4; ++k) {
       std::vector<contact::Contact> rest = touching;
@@ -171,7 +173,9 @@ TEST(PlannerTest, ThesisMethodKeepsTheThesisMoves) {
   for (const auto& [key, node] : c.nodes) {
     EXPECT_TRUE(node.move == "root" || node.move.rfind("spoke ", 0) == 0 || node.move.rfind("edge ", 0) == 0)
         << node.move;
-    if (node.move.rfind("spoke ", 0) == 0) EXPECT_LT(std::stoi(node.move.substr(6)), scene.planner.spokes) << node.move;
+    if (node.move.rfind("spoke ", 0) == 0) {
+      EXPECT_LT(std::stoi(node.move.substr(6)), scene.planner.spokes) << node.move;
+    }
     EXPECT_TRUE(node.touching.empty());
   }
 }

@@ -651,7 +651,7 @@ std::optional<std::vector<HandObjectState>> Search::Line(const HandObjectState& 
   std::vector<HandObjectState> states;
   HandObjectState s = from;
   std::vector<contact::Contact> contacts;  // at s after the first piece
-  // One quasi-static step to q that keeps a's CF legal; with the contact method a step whose
+  // One quasi-static step to q that stays legal and in `cf`; with the contact method a step whose
   // pose solve fails or jumps (the piece crosses too much of a curved contact manifold at
   // once) is taken in two halves, recursively down to min_step_rad.
   std::function<bool(const std::vector<double>&, double)> step_to = [&](const std::vector<double>& q, double size) {
@@ -819,12 +819,22 @@ Plan Search::Run() {
   }
   bool growing[2] = {true, true};
   for (int row = 0;; ++row) {
-    // Connect through every CF both trees hold, in the start tree's node order.
-    for (const CfNode& a : trees[0].nodes()) {
-     for (int b_id : trees[1].Find(a.cf, a.grasp)) {
-      if (tried_.count({a.id, b_id})) continue;
+    // Connect through every CF both trees hold, in the start tree's node order; the contact
+    // method tries the pairs with the fewest CF transitions (row of a + row of b) first, so
+    // that the plan found keeps the fewest among those available.
+    std::vector<std::pair<int, int>> pairs;
+    for (const CfNode& a : trees[0].nodes())
+      for (int b_id : trees[1].Find(a.cf, a.grasp))
+        if (!tried_.count({a.id, b_id})) pairs.push_back({a.id, b_id});
+    if (scene_.planner.method != PlannerMethod::kThesis)
+      std::stable_sort(pairs.begin(), pairs.end(), [&](const auto& x, const auto& y) {
+        return trees[0].node(x.first).row + trees[1].node(x.second).row <
+               trees[0].node(y.first).row + trees[1].node(y.second).row;
+      });
+    for (const auto& [a_id, b_id] : pairs) {
       if (OutOfTime()) return OutOfTimeBudget(plan, trees[0], trees[1]);
-      tried_.insert({a.id, b_id});
+      tried_.insert({a_id, b_id});
+      const CfNode& a = trees[0].node(a_id);
       const CfNode& b = trees[1].node(b_id);
       const auto line = Connect(a, b);
       if (!line) {
@@ -857,7 +867,9 @@ Plan Search::Run() {
       }
       std::vector<HandObjectState> plan_states = states;
       if (scene_.planner.method != PlannerMethod::kThesis) {
-        // Plan quality: the shortcut plan, if it replays forward as a whole and is shorter.
+        // Plan quality: the shortcut plan, if it has fewer samples and replays forward as a
+        // whole (its joint path is never longer: each replaced stretch becomes the straight
+        // line between its ends).
         std::vector<HandObjectState> shorter = Shorten(states);
         if (shorter.size() < states.size()) {
           const ReplayResult r = ReplayStates(hand_, finder_, scene_.g_ext_W, shorter, PlannerReplayOptions());
@@ -879,7 +891,6 @@ Plan Search::Run() {
                         " straight-line connections through shared CFs failed, " + std::to_string(failed_replays_) +
                         " stitched plans did not replay forward)";
       return Finish(plan, trees[0], trees[1]);
-     }
     }
     if (!growing[0] && !growing[1]) {
       plan.status = PlanStatus::kExhausted;
