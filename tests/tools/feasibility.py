@@ -76,8 +76,12 @@ Resolution and neighbours
 * X (the object centre's palm x): multiples of min(0.5, position bound / 1.5) over the top face
   widened by R on both sides (then filtered by the resting vertex being on the face).
 * Every sample has a contact-mode signature: the set of its contact features, exactly as it was
-  built, and for a vertex rest with every finger at one point (a two-dimensional mode: theta and
-  X free, the joints functions of them) with two fingers, its *sheet*: the sign of
+  built. Palm: the object vertex it rests on (vertex rest) or both vertices of the resting edge
+  (edge rest). Each finger: its touching pair, object vertex on link edge or link vertex on
+  object edge (closed at a point), or "link face on object edge k" (flat; one feature whatever
+  bounds the overlap: the contact is a segment whose ends move continuously along the family).
+  A vertex rest with every finger at one point is a two-dimensional mode (theta and X free, the
+  joints functions of them); with two fingers its signature also holds its *sheet*: the sign of
   det d(q_0, q_1) / d(theta, X / R), by central differences of SHEET_H = 1e-6 with the fingers
   re-closed. Where that determinant vanishes the three contact normals meet in one point, W is
   singular and the object is free to first order: a fold of the map from pose to joints, on
@@ -88,19 +92,16 @@ Resolution and neighbours
   (the finger forces' resultant vertical through the pivot), so the fold lies on the balance
   angle: the stable three-contact samples before it and after it are on different sheets, and
   only the flat-finger families cross it. Samples with |det| < FOLD_TOL = 1e-3 (at the fold) or
-  whose touching pairs change within SHEET_H are left out. Palm: the object vertex it rests on (vertex rest) or both vertices of the resting edge
-  (edge rest). Each finger: its touching pair, object vertex on link edge or link vertex on
-  object edge (closed at a point), or "link face on object edge k" (flat; one feature whatever
-  bounds the overlap: the contact is a segment whose ends move continuously along the family).
+  whose touching pairs change within SHEET_H are left out.
 * Two samples are close when theta differs by at most NEIGHBOUR_STEPS = 2 planner steps
   (2 x planner.step_deg, 3 deg by default), every joint angle by the same bound, and X by the
   position bound R x (that bound in radians) (0.052 R; 1.15 for R = 22); each bound to 1e-9.
   The object's y is a function of theta alone (it rests on the palm) with |dy| <= R |dtheta|, so
   it is within the position bound whenever theta is. Close samples are neighbours when
-  (a) their signatures (with the sheet) are equal: both are stable with every force >= the margin, and the short
-  motion between them, with the same contacts, is taken as stable. That assumes the contact
-  forces, smooth functions of the pose within a mode, do not dip from >= MARGIN_REL |g| at both
-  ends to below zero in between, i.e. that the neighbour bounds are small against the force
+  (a) their signatures (with the sheet) are equal: both are stable with every force >= the
+  margin, and the short motion between them, with the same contacts, is taken as stable. That
+  assumes the contact forces, smooth functions of the pose within a mode, do not dip from
+  >= MARGIN_REL |g| at both ends to below zero in between, i.e. that the neighbour bounds are small against the force
   gradient: no check is made between samples; the bounds are kept at 2 planner steps (the
   engine's own step scale) and the margin at 1e-3 |g|;
   or (b) one sample passes to the other's signature by letting go of one contact (the other
