@@ -101,9 +101,9 @@ Resolution and neighbours
   (a) their signatures (with the sheet) are equal: both are stable with every force >= the
   margin, and the short motion between them, with the same contacts, is taken as stable. That
   assumes the contact forces, smooth functions of the pose within a mode, do not dip from
-  >= MARGIN_REL |g| at both ends to below zero in between, i.e. that the neighbour bounds are small against the force
-  gradient: no check is made between samples; the bounds are kept at 2 planner steps (the
-  engine's own step scale) and the margin at 1e-3 |g|;
+  >= MARGIN_REL |g| at both ends to below zero in between, i.e. that the neighbour bounds are
+  small against the force gradient: no check is made between samples; the bounds are kept at 2
+  planner steps (the engine's own step scale) and the margin at 1e-3 |g|;
   or (b) one sample passes to the other's signature by letting go of one contact (the other
   makes it): a palm vertex of an edge rest (the object tips onto the other vertex), or one end
   of a flat finger (the other end stays as a point contact: the finger turns off the edge onto
