@@ -1,13 +1,15 @@
 // How planning cost grows with the object's vertex count: BM_PlanRandomObject/<sides>/<method>
-// (method 0: thesis, 1: contact) plans a seeded corpus of kScenesPerCount random objects with that many vertices (planner/random_scene.h,
-// default generator options: thesis hand, circumradius 14..28, max_nodes kRandomSceneMaxNodes per
-// tree) in-process with planner::PlanScene, without the wall-clock limit, so every run does the
-// same work. One iteration plans the whole corpus of that vertex count once.
+// (method 0: thesis, 1: contact) plans a seeded corpus of random objects with that many
+// vertices (kScenesPerCount of them, kContactScenesPerCount for the contact method;
+// planner/random_scene.h, default generator options: thesis hand, circumradius 14..28,
+// max_nodes kRandomSceneMaxNodes per tree) in-process with planner::PlanScene, without the
+// wall-clock limit, so every run does the same work. One iteration plans the whole corpus of
+// that vertex count once.
 //
-// Counters (per scene, averaged over the corpus): method (0 thesis, 1 contact), nodes (both trees), nodes_max, steps
-// (quasi-static increments), found / exhausted / budget (fractions of the corpus), plan_s (wall
-// time per scene, seconds). `make scaling` runs these into out/scaling.json and draws them
-// (`regrasp-plot scaling`); docs/corpus.md has the numbers.
+// Counters (per scene, averaged over the corpus): method (0 thesis, 1 contact), scenes, nodes
+// (both trees), nodes_max, steps (quasi-static increments), found / exhausted / budget
+// (fractions of the corpus), plan_s (wall time per scene, seconds). `make scaling` runs these
+// into out/scaling.json and draws them (`regrasp-plot scaling`); docs/corpus.md has the numbers.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -21,9 +23,11 @@
 namespace regrasp::planner {
 namespace {
 
-// Corpus: scenes 0..kScenesPerCount-1 of seed kScalingSeed for each vertex count (docs/corpus.md).
+// Corpus: scenes 0..kScenesPerCount-1 of seed kScalingSeed for each vertex count (docs/corpus.md);
+// the contact method, 5-30 times as costly, plans the first kContactScenesPerCount of them.
 constexpr std::uint64_t kScalingSeed = 2024;
 constexpr int kScenesPerCount = 10;
+constexpr int kContactScenesPerCount = 3;
 
 void BM_PlanRandomObject(benchmark::State& st) {
   const int sides = static_cast<int>(st.range(0));
@@ -32,7 +36,8 @@ void BM_PlanRandomObject(benchmark::State& st) {
   options.min_sides = sides;
   options.max_sides = sides;
   std::vector<Scene> corpus;
-  for (int k = 0; k < kScenesPerCount; ++k) {
+  const int count = method == PlannerMethod::kThesis ? kScenesPerCount : kContactScenesPerCount;
+  for (int k = 0; k < count; ++k) {
     corpus.push_back(RandomScene(options, kScalingSeed, static_cast<std::uint64_t>(k)));
     corpus.back().planner.method = method;
   }
@@ -58,7 +63,7 @@ void BM_PlanRandomObject(benchmark::State& st) {
   }
   st.counters["sides"] = sides;
   st.counters["method"] = static_cast<double>(st.range(1));
-  st.counters["scenes"] = kScenesPerCount;
+  st.counters["scenes"] = count;
   st.counters["nodes"] = nodes / plans;
   st.counters["nodes_max"] = nodes_max;
   st.counters["steps"] = steps / plans;
