@@ -201,9 +201,9 @@ def scaling_methods(doc):
 
 def scaling_series(doc, source="scaling.json", method="thesis"):
     """The BM_PlanRandomObject/<sides>[/<method>] runs of one planner method (a SCALING_METHODS
-    name; runs without the method argument are the thesis method's) of a Google Benchmark JSON document, sorted by vertex
-    count, repeated runs averaged: {"sides": [...], "plan_s": [...] (wall seconds per scene),
-    "cpu_s": [...] (CPU seconds per scene: cpu_time over scenes),
+    name; runs without the method argument are the thesis method's) of a Google Benchmark JSON
+    document, sorted by vertex count, repeated runs averaged: {"sides": [...], "plan_s": [...]
+    (wall seconds per scene), "cpu_s": [...] (CPU seconds per scene: cpu_time over scenes),
     "nodes": [...], "nodes_max": [...], "steps": [...], "found": [...], "exhausted": [...],
     "budget": [...] (fractions), "scenes": [...], "runs": [...]}, one value per vertex count.
     plan_s is the benchmark's plan_s counter, or its real_time (converted from time_unit) divided
@@ -289,7 +289,8 @@ def plot_scaling(by_method, out_dir, formats, title=""):
         series = by_method[m]
         x = np.array(series["sides"], dtype=float) + (k - (len(methods) - 1) / 2) * width
         bottom = np.zeros(len(x))
-        for key, color in (("found", CATEGORY_COLORS[0]), ("exhausted", CATEGORY_COLORS[1]), ("budget", CATEGORY_COLORS[2])):
+        for key, color in (("found", CATEGORY_COLORS[0]), ("exhausted", CATEGORY_COLORS[1]),
+                           ("budget", CATEGORY_COLORS[2])):
             values = np.array(series[key])
             ax.bar(x, values, width=width, bottom=bottom, color=color, edgecolor="0.4", lw=0.5,
                    hatch=None if k == 0 else "//", label=key if k == 0 else None)

@@ -193,7 +193,10 @@ TEST(QuasiStaticStepTest, AcceptsASmallPush) {
 TEST(MoveFingersTest, ThreeContactsDoNotCrossAFoldAtTheBalanceAngle) {
   geometry::Hand hand{geometry::ThesisHand()};
   std::vector<Vec2> v;
-  for (int k = 0; k < 8; ++k) v.push_back({22 * std::cos(2 * geometry::kPi * k / 8), 22 * std::sin(2 * geometry::kPi * k / 8)});
+  for (int k = 0; k < 8; ++k) {
+    const double a = 2 * geometry::kPi * k / 8;
+    v.push_back({22 * std::cos(a), 22 * std::sin(a)});
+  }
   const geometry::ConvexPolygon object(v);
   const contact::ContactFinder finder(object, hand.polygons(), contact::ContactOptions{0.05});
   auto place = [&](double theta_deg, double x) {
@@ -228,7 +231,9 @@ TEST(MoveFingersTest, ThreeContactsDoNotCrossAFoldAtTheBalanceAngle) {
   const MotionResult r = MoveFingers(hand, finder, {0, -1}, a, b.joints_rad, options);
   // Stopped (the object is not held beyond the fold) or reached elsewhere: either way the last
   // state the motion got to is on A's side.
-  if (r.outcome != MotionOutcome::kReached) EXPECT_FALSE(r.message.empty());
+  if (r.outcome != MotionOutcome::kReached) {
+    EXPECT_FALSE(r.message.empty());
+  }
   EXPECT_GT(det(r.state) * det(a), 0.0);
   EXPECT_LT(r.state.X_WO.angle_rad(), DegToRad(-135.0));
   EXPECT_GT(std::abs(r.state.X_WO.angle_rad() - b.X_WO.angle_rad()), DegToRad(0.3));

@@ -153,7 +153,8 @@ TEST(PlannerTest, ReleasableContactsAreThoseTheOthersCanTakeOver) {
       const Eigen::Matrix3d W = mechanics::WrenchMatrix(rest, node.state.X_WO.translation());
       const Eigen::Vector3d f = W.fullPivLu().solve(-mechanics::ExternalWrench(scene.g_ext_W));
       if (std::abs(W.determinant()) < 1e-9 || std::abs(f.minCoeff()) < 1e-6) continue;
-      const bool listed = std::count(node.releasable.begin(), node.releasable.end(), contact::Features(touching[k])) == 1;
+      const contact::FeatureKey key_k = contact::Features(touching[k]);
+      const bool listed = std::count(node.releasable.begin(), node.releasable.end(), key_k) == 1;
       EXPECT_EQ(listed, f.minCoeff() > 0.0) << node.move << " contact " << k << ": forces " << f.transpose();
       ++checked;
       releasable += listed ? 1 : 0;

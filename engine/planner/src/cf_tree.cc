@@ -30,7 +30,7 @@ bool CfTree::IsDuplicate(const CfNode& node) const {
   for (int id : Find(node.cf, node.grasp)) {
     const CfNode& other = nodes_[static_cast<std::size_t>(id)];
     if (other.touching != node.touching || other.releasable != node.releasable) continue;
-    const mechanics::HandObjectState& s = nodes_[static_cast<std::size_t>(id)].state;
+    const mechanics::HandObjectState& s = other.state;
     bool near = geometry::Distance(s.X_WO.translation(), node.state.X_WO.translation()) <= tolerance_.position_tol &&
                 std::abs(geometry::WrapAngle(s.X_WO.angle_rad() - node.state.X_WO.angle_rad())) <= tolerance_.joint_tol_rad;
     for (std::size_t k = 0; near && k < s.joints_rad.size(); ++k)

@@ -162,7 +162,8 @@ class Search {
   }
   /// CfNode::releasable at `s`: with four or more contacts touching, the features of those
   /// whose removal leaves a grasp that is not unstable.
-  std::vector<contact::FeatureKey> Releasable(const HandObjectState& s, const std::vector<contact::Contact>& contacts) const {
+  std::vector<contact::FeatureKey> Releasable(const HandObjectState& s,
+                                              const std::vector<contact::Contact>& contacts) const {
     const double R = finder_.object().BoundingRadius();
     std::vector<contact::Contact> touching;
     for (const auto& c : contacts)
@@ -532,7 +533,8 @@ std::optional<CfNode> Search::FollowFamily(const CfNode& node, const std::vector
   // Where letting go of a kept contact becomes possible (a flat finger's end whose force the
   // others can take over), the move ends: that node's release moves start there.
   const bool watch_release = move.def.kept.size() >= 4;
-  std::vector<contact::FeatureKey> releasable = watch_release ? Releasable(s, contacts) : std::vector<contact::FeatureKey>{};
+  std::vector<contact::FeatureKey> releasable;
+  if (watch_release) releasable = Releasable(s, contacts);
   for (int accepted = 0; accepted < kMaxIncrementsPerMove && !OutOfTime();) {
     if (increment < scene_.planner.min_step_rad) {
       // No smaller increment follows the curve further: the next moves start at the last state
@@ -656,8 +658,8 @@ std::optional<std::vector<HandObjectState>> Search::Line(const HandObjectState& 
   // once) is taken in two halves, recursively down to min_step_rad.
   std::function<bool(const std::vector<double>&, double)> step_to = [&](const std::vector<double>& q, double size) {
     ++steps_;
-    const mechanics::StepResult r =
-        mechanics::QuasiStaticStep(hand_, finder_, scene_.g_ext_W, s, q, StepOptions(states.empty() ? nullptr : &contacts));
+    const mechanics::StepResult r = mechanics::QuasiStaticStep(hand_, finder_, scene_.g_ext_W, s, q,
+                                                               StepOptions(states.empty() ? nullptr : &contacts));
     if ((r.outcome == MotionOutcome::kPoseFailed || r.outcome == MotionOutcome::kDiscontinuous) &&
         scene_.planner.method != PlannerMethod::kThesis && 0.5 * size >= scene_.planner.min_step_rad) {
       std::vector<double> mid(q.size());
@@ -681,7 +683,8 @@ std::optional<std::vector<HandObjectState>> Search::Line(const HandObjectState& 
   // The line must end at `to`'s pose (the other tree's entry into the CF).
   const double scale = std::max(1.0, finder_.object().BoundingRadius());
   const geometry::Vec2 dp = s.X_WO.translation() - to.X_WO.translation();
-  if (geometry::Norm(dp) > 1e-7 * scale || std::abs(geometry::WrapAngle(s.X_WO.angle_rad() - to.X_WO.angle_rad())) > 1e-7)
+  if (geometry::Norm(dp) > 1e-7 * scale ||
+      std::abs(geometry::WrapAngle(s.X_WO.angle_rad() - to.X_WO.angle_rad())) > 1e-7)
     return std::nullopt;
   if (!states.empty()) states.back() = to;  // the other end's own state, bit for bit
   return states;
@@ -698,7 +701,10 @@ std::vector<HandObjectState> Search::Shorten(const std::vector<HandObjectState>&
     cfs.push_back(Describe(s, finder_.Find(s.X_WO, hand_.PolygonPoses(s.joints_rad))).cf);
   auto distance = [](const HandObjectState& a, const HandObjectState& b) {
     double sq = 0.0;
-    for (std::size_t k = 0; k < a.joints_rad.size(); ++k) sq += (a.joints_rad[k] - b.joints_rad[k]) * (a.joints_rad[k] - b.joints_rad[k]);
+    for (std::size_t k = 0; k < a.joints_rad.size(); ++k) {
+      const double d = a.joints_rad[k] - b.joints_rad[k];
+      sq += d * d;
+    }
     return std::sqrt(sq);
   };
   std::vector<double> along = {0.0};  // joint path length from states[0]
@@ -809,7 +815,8 @@ Plan Search::Run() {
   if (scene_.planner.method != PlannerMethod::kThesis) {
     for (CfNode* root : {&start_root, &goal_root}) {
       root->touching = TouchingFeatures(root->state);
-      root->releasable = Releasable(root->state, finder_.Find(root->state.X_WO, hand_.PolygonPoses(root->state.joints_rad)));
+      root->releasable =
+          Releasable(root->state, finder_.Find(root->state.X_WO, hand_.PolygonPoses(root->state.joints_rad)));
     }
   }
   CfTree trees[2] = {CfTree(start_root, Tolerance()), CfTree(goal_root, Tolerance())};

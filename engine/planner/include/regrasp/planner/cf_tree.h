@@ -4,10 +4,10 @@
 //
 // Duplicate detection (the thesis program's checks against parent, ancestors and siblings,
 // made tree-wide): a node is a duplicate when the tree already holds the same (CF, grasp
-// condition, touching and releasable contacts) at about the same configuration — every joint within `joint_tol_rad` and the
-// object within `position_tol` and `joint_tol_rad` of rotation. The same CF entered far from
-// its earlier entries is kept (a CF region can be entered at several places). Breadth-first
-// growth keeps the shallowest entry.
+// condition, touching and releasable contacts) at about the same configuration — every joint
+// within `joint_tol_rad` and the object within `position_tol` and `joint_tol_rad` of rotation.
+// The same CF entered far from its earlier entries is kept (a CF region can be entered at
+// several places). Breadth-first growth keeps the shallowest entry.
 #pragma once
 
 #include <string>
