@@ -164,6 +164,35 @@ TEST(PlannerTest, ReleasableContactsAreThoseTheOthersCanTakeOver) {
   EXPECT_GE(releasable, 1);
 }
 
+// Plan shortening (the contact method): the shortened hexagon roll has fewer samples and no
+// longer a joint path than the plan as the trees found it (each replaced stretch becomes the
+// straight line between its ends), keeps its first and last state bit for bit, and replays
+// forward by itself (the replay verifier at ten times finer increments).
+TEST(PlannerTest, ShorteningKeepsTheEndsAndReplays) {
+  Scene scene = io::LoadSceneFile(std::string(REGRASP_SOURCE_DIR) + "/scenes/hexagon-roll.yaml");
+  scene.planner.method = PlannerMethod::kContact;
+  PlanOptions options;
+  options.use_time_limit = false;
+  options.shorten = false;
+  const Plan raw = PlanScene(scene, options);
+  options.shorten = true;
+  const Plan shorter = PlanScene(scene, options);
+  ASSERT_EQ(raw.status, PlanStatus::kFound) << raw.message;
+  ASSERT_EQ(shorter.status, PlanStatus::kFound) << shorter.message;
+  EXPECT_LT(shorter.trajectory.size(), raw.trajectory.size());
+  EXPECT_LE(shorter.stats.joint_path_rad, raw.stats.joint_path_rad * (1.0 + 1e-12));
+  EXPECT_EQ(shorter.stats.cf_transitions, raw.stats.cf_transitions);
+  EXPECT_EQ(shorter.trajectory.front().state.joints_rad, raw.trajectory.front().state.joints_rad);
+  EXPECT_EQ(shorter.trajectory.back().state.joints_rad, raw.trajectory.back().state.joints_rad);
+  const geometry::Hand hand(scene.hand);
+  const contact::ContactFinder finder(geometry::ConvexPolygon(scene.object), hand.polygons(),
+                                      contact::ContactOptions{scene.planner.contact_epsilon});
+  std::vector<mechanics::HandObjectState> states;
+  for (const auto& sample : shorter.trajectory) states.push_back(sample.state);
+  const ReplayResult r = ReplayStates(hand, finder, scene.g_ext_W, states);
+  EXPECT_EQ(r.status, ReplayStatus::kReplays) << r.message;
+}
+
 // The thesis method keeps the thesis' move set: spokes in the first two joints, the compliant
 // edge search; no contact-constrained move and no touching-set bookkeeping.
 TEST(PlannerTest, ThesisMethodKeepsTheThesisMoves) {

@@ -873,7 +873,7 @@ Plan Search::Run() {
         continue;
       }
       std::vector<HandObjectState> plan_states = states;
-      if (scene_.planner.method != PlannerMethod::kThesis) {
+      if (scene_.planner.method != PlannerMethod::kThesis && options_.shorten) {
         // Plan quality: the shortcut plan, if it has fewer samples and replays forward as a
         // whole (its joint path is never longer: each replaced stretch becomes the straight
         // line between its ends).

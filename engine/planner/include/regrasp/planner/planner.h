@@ -67,6 +67,10 @@ struct PlanOptions {
   /// the heptagon it quadruples the planning time (15.4 s against 3.9 s) and yields the same
   /// plan, because a step Newton cannot take at 0.005 deg is a real dead end there.
   bool ipopt_last_resort = false;
+  /// The contact method's plan shortening (shortcuts inside each CF, kept when the whole plan
+  /// replays); false writes the stitched plan as the trees found it. No effect on the thesis
+  /// method, which never shortens.
+  bool shorten = true;
   /// Called for every node as it enters a tree (the two roots first), with the tree (0 start,
   /// 1 goal). Used to broadcast the search (io/plan_messages.h); must not throw.
   std::function<void(int tree, const CfNode& node)> on_node;
