@@ -47,6 +47,8 @@ CATEGORY_LABELS = {"found": "found", "exhausted": "exhausted", "budget": "budget
                    "other": "invalid / crashed / timeout", "same": "same edge"}
 SCALING_BENCHMARK = "BM_PlanRandomObject"
 SCALING_METHODS = ("thesis", "contact")  # the benchmark's second argument
+# BM_PlanRandomObject/<sides>[/<method>][/iterations:N ...]
+SCALING_PATTERN = re.compile(re.escape(SCALING_BENCHMARK) + r"/(\d+)(?:/(\d+))?(/.*)?$")
 TIME_UNITS_S = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}
 
 
@@ -190,10 +192,9 @@ def _number(entry, key, where):
 def scaling_methods(doc):
     """The planner methods (SCALING_METHODS names) with BM_PlanRandomObject runs in a Google
     Benchmark JSON document, in SCALING_METHODS order."""
-    pattern = re.compile(re.escape(SCALING_BENCHMARK) + r"/(\d+)(?:/(\d+))?(/.*)?$")
     seen = set()
     for entry in doc.get("benchmarks", []) if isinstance(doc, dict) else []:
-        m = pattern.match(str(entry.get("run_name", entry.get("name", "")))) if isinstance(entry, dict) else None
+        m = SCALING_PATTERN.match(str(entry.get("run_name", entry.get("name", "")))) if isinstance(entry, dict) else None
         if m and int(m.group(2) or 0) < len(SCALING_METHODS):
             seen.add(SCALING_METHODS[int(m.group(2) or 0)])
     return [name for name in SCALING_METHODS if name in seen]
@@ -211,13 +212,12 @@ def scaling_series(doc, source="scaling.json", method="thesis"):
     if not isinstance(doc, dict) or not isinstance(doc.get("benchmarks"), list):
         raise PlotError(f"{source}: not a Google Benchmark JSON file (no 'benchmarks' list)")
     by_sides = {}
-    pattern = re.compile(re.escape(SCALING_BENCHMARK) + r"/(\d+)(?:/(\d+))?(/.*)?$")
     for index, entry in enumerate(doc["benchmarks"]):
         where = f"{source}: benchmarks[{index}]"
         if not isinstance(entry, dict):
             raise PlotError(f"{where}: expected an object")
         name = str(entry.get("run_name", entry.get("name", "")))
-        m = pattern.match(name)
+        m = SCALING_PATTERN.match(name)
         if not m or entry.get("run_type", "iteration") != "iteration":
             continue
         index_of_method = int(m.group(2) or 0)
@@ -245,8 +245,8 @@ def scaling_series(doc, source="scaling.json", method="thesis"):
                 raise PlotError(f"{where}: {key}: a fraction must be <= 1, got {row[key]}")
         by_sides.setdefault(sides, []).append(row)
     if not by_sides:
-        raise PlotError(f"{source}: no {SCALING_BENCHMARK}/<sides> runs of the {method} method (run regrasp-bench "
-                        f"--benchmark_filter={SCALING_BENCHMARK}, or `make scaling`)")
+        raise PlotError(f"{source}: no {SCALING_BENCHMARK}/<sides> runs of the {method} method "
+                        f"(run regrasp-bench --benchmark_filter={SCALING_BENCHMARK}, or `make scaling`)")
     keys = ("plan_s", "cpu_s", "nodes", "steps", "found", "exhausted", "budget", "scenes")
     series = {"sides": sorted(by_sides)}
     for key in keys:
