@@ -228,8 +228,9 @@ def sample(info, i):
 
 
 def close_pair(info, mi, mj, ok_i=None):
-    """The closest pair (i, j) in the bounds' norm of a sample of modes mi (passing ok_i) and one of
-    modes mj (lists of mode ids), and its distance in bounds (<= 1: within every bound); None if a mode is empty."""
+    """The closest pair (i, j) in the bounds' norm of a sample of modes mi (passing ok_i) and one
+    of modes mj (lists of mode ids), and its distance in bounds (<= 1: within every bound); None
+    if a mode is empty."""
     model = info["model"]
     bounds = np.array([model.bound_angle, model.bound_x] + [model.bound_angle] * len(model.fingers))
     coords = np.column_stack([info["theta"], info["X"], info["q"]]) / bounds
