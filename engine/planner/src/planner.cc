@@ -153,21 +153,29 @@ class Search {
     // object within that rotation and a tenth of its size.
     return {2.0 * scene_.planner.step_rad, 0.1 * finder_.object().BoundingRadius()};
   }
-  std::vector<contact::FeatureKey> TouchingFeatures(const HandObjectState& s) const {
-    std::vector<contact::FeatureKey> keys;
-    for (const auto& c : finder_.Find(s.X_WO, hand_.PolygonPoses(s.joints_rad)))
-      if (contact::Touching(c, finder_.object().BoundingRadius())) keys.push_back(contact::Features(c));
-    std::sort(keys.begin(), keys.end());
-    return keys;
+  /// The contacts of `contacts` that touch (contact::Touching): the ones that carry force.
+  std::vector<contact::Contact> TouchingOnly(const std::vector<contact::Contact>& contacts) const {
+    std::vector<contact::Contact> touching;
+    for (const auto& c : contacts)
+      if (contact::Touching(c, finder_.object().BoundingRadius())) touching.push_back(c);
+    return touching;
   }
-  /// CfNode::releasable at `s`: with four or more contacts touching, the features of those
-  /// whose removal leaves a grasp that is not unstable.
+  /// The contact method's node identity beyond the CF (cf_tree.h): CfNode::touching and
+  /// CfNode::releasable at the node's state, from one contact search.
+  void SetTouching(CfNode* node) const {
+    const std::vector<contact::Contact> touching =
+        TouchingOnly(finder_.Find(node->state.X_WO, hand_.PolygonPoses(node->state.joints_rad)));
+    node->touching.clear();
+    for (const auto& c : touching) node->touching.push_back(contact::Features(c));
+    std::sort(node->touching.begin(), node->touching.end());
+    node->releasable = Releasable(node->state, touching);
+  }
+  /// CfNode::releasable at `s` with contacts `contacts`: with four or more touching, the
+  /// features of those whose removal leaves a grasp that is not unstable.
   std::vector<contact::FeatureKey> Releasable(const HandObjectState& s,
                                               const std::vector<contact::Contact>& contacts) const {
     const double R = finder_.object().BoundingRadius();
-    std::vector<contact::Contact> touching;
-    for (const auto& c : contacts)
-      if (contact::Touching(c, R)) touching.push_back(c);
+    const std::vector<contact::Contact> touching = TouchingOnly(contacts);
     std::vector<contact::FeatureKey> keys;
     if (touching.size() < 4) return keys;
     for (std::size_t i = 0; i < touching.size(); ++i) {
@@ -208,10 +216,7 @@ Search::Description Search::Describe(const HandObjectState& s, const std::vector
   Description d;
   d.cf = contact::ContactFormation::FromContacts(contacts, finder_.object().size(), sizes_);
   // Only touching contacts carry force (contact.h); the CF lists every contact within epsilon.
-  std::vector<contact::Contact> touching;
-  for (const auto& c : contacts)
-    if (contact::Touching(c, finder_.object().BoundingRadius())) touching.push_back(c);
-  const Eigen::Matrix3Xd W = mechanics::WrenchMatrix(touching, s.X_WO.translation());
+  const Eigen::Matrix3Xd W = mechanics::WrenchMatrix(TouchingOnly(contacts), s.X_WO.translation());
   d.grasp = mechanics::ClassifyGrasp(W, scene_.g_ext_W, finder_.object().BoundingRadius(), options_.lp_backend).condition;
   // The thesis program's rejections.
   bool palm = false;
@@ -416,15 +421,13 @@ std::vector<CfNode> Search::Expand(const CfNode& node) {
 
 // The contacts a node's families keep: every touching contact, and (with four or more) every
 // set less one (the released contact lifts off or the move stops). Joints that move no kept
-// contact are pinned; a family with more than one free direction is cut to a curve by one
-// object pin (roll about a palm vertex, or slide at fixed angle) and, for hands with more
-// joints, joint pins — every combination, kept when it leaves exactly one free direction.
+// contact are pinned; a family with more than one free direction is cut to a curve by at most
+// one object pin (roll about a palm vertex, or slide at fixed angle) and joint pins (one finger
+// moves while the others hold) — every combination, kept when it leaves exactly one free
+// direction.
 std::vector<Search::FamilyMove> Search::FamilyMoves(const CfNode& node,
                                                     const std::vector<contact::Contact>& contacts) const {
-  const double R = finder_.object().BoundingRadius();
-  std::vector<contact::Contact> touching;
-  for (const auto& c : contacts)
-    if (contact::Touching(c, R)) touching.push_back(c);
+  const std::vector<contact::Contact> touching = TouchingOnly(contacts);
   std::vector<std::vector<contact::Contact>> sets = {touching};
   if (touching.size() >= 4)
     for (std::size_t i = 0; i < touching.size(); ++i) {
@@ -696,9 +699,10 @@ std::optional<std::vector<HandObjectState>> Search::Line(const HandObjectState& 
 // between; where none is reached, the next state is kept. Stretches that are already straight
 // in joint space are left alone. The caller replays the result before using it.
 std::vector<HandObjectState> Search::Shorten(const std::vector<HandObjectState>& states) {
-  std::vector<contact::ContactFormation> cfs;
+  std::vector<contact::ContactFormation> cfs;  // of every state (no grasp classification needed)
   for (const HandObjectState& s : states)
-    cfs.push_back(Describe(s, finder_.Find(s.X_WO, hand_.PolygonPoses(s.joints_rad))).cf);
+    cfs.push_back(contact::ContactFormation::FromContacts(finder_.Find(s.X_WO, hand_.PolygonPoses(s.joints_rad)),
+                                                          finder_.object().size(), sizes_));
   auto distance = [](const HandObjectState& a, const HandObjectState& b) {
     double sq = 0.0;
     for (std::size_t k = 0; k < a.joints_rad.size(); ++k) {
@@ -813,11 +817,7 @@ Plan Search::Run() {
     }
   }
   if (scene_.planner.method != PlannerMethod::kThesis) {
-    for (CfNode* root : {&start_root, &goal_root}) {
-      root->touching = TouchingFeatures(root->state);
-      root->releasable =
-          Releasable(root->state, finder_.Find(root->state.X_WO, hand_.PolygonPoses(root->state.joints_rad)));
-    }
+    for (CfNode* root : {&start_root, &goal_root}) SetTouching(root);
   }
   CfTree trees[2] = {CfTree(start_root, Tolerance()), CfTree(goal_root, Tolerance())};
   if (options_.on_node) {
@@ -926,11 +926,7 @@ Plan Search::Run() {
             ++irreversible_moves_;
             continue;
           }
-          if (scene_.planner.method != PlannerMethod::kThesis) {
-            child.touching = TouchingFeatures(child.state);
-            child.releasable =
-                Releasable(child.state, finder_.Find(child.state.X_WO, hand_.PolygonPoses(child.state.joints_rad)));
-          }
+          if (scene_.planner.method != PlannerMethod::kThesis) SetTouching(&child);
           const int added_id = trees[t].Add(std::move(child));
           if (added_id >= 0) {
             added = true;
