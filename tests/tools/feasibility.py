@@ -1244,7 +1244,8 @@ def family_of(name):
 def label_scene_dict(scene, detail=False):
     """The label of one parsed scene (see the module docstring for its keys). With detail, also
     a dict of the stable samples (canonical order; None when the scene is refused or has none):
-    model, theta, X, q, kind, codes, drop, mode, sigs, comp, path (sample indices, or None)."""
+    model, theta, X, q, kind, codes, mcodes (with the sheet feature), drop, mode, sigs, comp,
+    path (sample indices, or None)."""
     out, info = _label(scene)
     return (out, info) if detail else out
 
