@@ -2,6 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
+#include <Eigen/SVD>
+#include <cmath>
+#include <random>
+#include <vector>
+
 #include "mechanics/mechanics_catalogue.h"
 #include "regrasp/mechanics/wrench.h"
 
@@ -60,6 +66,54 @@ TEST_P(GraspConditionTest, NoContacts) {
 INSTANTIATE_TEST_SUITE_P(Backends, GraspConditionTest,
                          ::testing::Values(LpBackend::kClp, LpBackend::kEnumeration),
                          [](const auto& info) { return std::string(ToString(info.param)); });
+
+// Three contacts are classified in closed form (c = Ws^-1 (-g) and the tipped balances). The
+// reference is the definition itself, by Clp: force closure iff W c = -g and W c = -g +-
+// kTorqueMargin |g|_1 e_theta (moment row over the length scale) all have solutions c >= 0.
+// 3,000 seeded random three-contact grasps (contacts on a unit circle, inward-ish normals);
+// cases within 1e-6 of a threshold are skipped (no decision on a float tie).
+TEST(GraspConditionThreeContacts, ClosedFormMatchesTheLps) {
+  std::mt19937_64 rng(20261221);
+  auto unit = [&]() { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
+  const geometry::Vec2 g{0.0, -1.0};
+  const double L = 2.0;
+  int stable = 0, unstable = 0, compared = 0;
+  for (int k = 0; k < 3000; ++k) {
+    std::vector<contact::Contact> contacts(3);
+    for (auto& c : contacts) {
+      const double a = 2.0 * geometry::kPi * unit();
+      const double tilt = 1.2 * (unit() - 0.5);
+      c.p_WC = {L * std::cos(a), L * std::sin(a)};
+      c.n_C_W = {-std::cos(a + tilt), -std::sin(a + tilt)};
+    }
+    const Eigen::Matrix3Xd W = WrenchMatrix(contacts, {0.0, 0.0});
+    Eigen::Matrix3d Ws = W;
+    Ws.row(2) /= L;
+    const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(Eigen::MatrixXd(Ws)).singularValues();
+    const double ratio = sv(2) / sv(0);
+    if (std::abs(ratio - kRankTolerance) < 1e-6) continue;
+    bool reference = ratio > kRankTolerance;
+    if (reference) {
+      const Eigen::Vector3d c = Ws.fullPivLu().solve(-ExternalWrench(g));
+      const Eigen::Vector3d t = Ws.fullPivLu().solve(Eigen::Vector3d(0.0, 0.0, kTorqueMargin));
+      if (((c - t.cwiseAbs()).array().abs() < 1e-6 * (1.0 + c.cwiseAbs().maxCoeff())).any()) continue;
+      for (double torque : {0.0, kTorqueMargin, -kTorqueMargin}) {
+        Eigen::Vector3d b = -ExternalWrench(g);
+        b(2) += torque;
+        const LpResult r = SolveLp(LinearProgram{Eigen::VectorXd::Zero(3), Ws, b}, LpBackend::kClp);
+        reference = reference && r.status == LpStatus::kOptimal;
+      }
+    }
+    const GraspClassification got = ClassifyGrasp(W, g, L, LpBackend::kEnumeration);
+    EXPECT_EQ(got.condition == GraspCondition::kForceClosure, reference) << "grasp " << k;
+    EXPECT_NE(got.condition, GraspCondition::kFormClosure) << "grasp " << k;  // three cannot span R^3
+    ++compared;
+    (reference ? stable : unstable) += 1;
+  }
+  EXPECT_GE(compared, 2900);
+  EXPECT_GE(stable, 100);
+  EXPECT_GE(unstable, 100);
+}
 
 // The condition names are the docs/formats.md §2 strings.
 TEST(GraspConditionNames, MatchFormats) {

@@ -250,6 +250,77 @@ TEST(LpBackendAgreementTest, TwoThousandSeededRandomLps) {
   RecordProperty("unbounded", unbounded);
 }
 
+// The enumeration skips its search for an improving ray where the data rule one out: a
+// non-negative cost (feasibility and residual LPs) or a row of one sign (sum x = 1). On 600
+// seeded random LPs of those shapes — some with negative costs that only the bounding row keeps
+// finite — it agrees with Clp, never says unbounded, and each answer is a valid optimum; the
+// same LPs with the bounding row removed are unbounded where Clp says so.
+TEST(LpBackendAgreementTest, BoundedShapesNeverUnbounded) {
+  constexpr std::uint64_t kSeed = 20261221;
+  std::mt19937_64 rng(kSeed);
+  auto u = [&](std::mt19937_64& r) { return Uniform(r, -1.0, 1.0); };
+  int optimal = 0, unbounded_without_row = 0;
+  for (int k = 0; k < 600; ++k) {
+    const int m = 2 + k % 3;       // rows besides the bounding one
+    const int n = 4 + k % 5;       // columns
+    const bool bounding_row = k % 2 == 0;
+    LinearProgram lp;
+    lp.A_eq = MatrixXd(m + (bounding_row ? 1 : 0), n);
+    lp.b_eq = VectorXd(lp.A_eq.rows());
+    for (int i = 0; i < m; ++i) {
+      for (int j = 0; j < n; ++j) lp.A_eq(i, j) = u(rng);
+      lp.b_eq(i) = 0.1 * u(rng);
+    }
+    lp.cost = VectorXd(n);
+    for (int j = 0; j < n; ++j) lp.cost(j) = bounding_row ? u(rng) : std::abs(u(rng));
+    if (bounding_row) {
+      for (int j = 0; j < n; ++j) lp.A_eq(m, j) = 0.5 + 0.5 * std::abs(u(rng));
+      lp.b_eq(m) = 1.0;
+    }
+    SCOPED_TRACE("bounded-shape LP " + std::to_string(k) + " (seed " + std::to_string(kSeed) + ")");
+    const LpResult clp = SolveLp(lp, LpBackend::kClp);
+    const LpResult enumeration = SolveLp(lp, LpBackend::kEnumeration);
+    ExpectBackendsAgree(clp, enumeration);
+    EXPECT_NE(enumeration.status, LpStatus::kUnbounded);
+    if (enumeration.status == LpStatus::kOptimal) {
+      ExpectValidOptimum(lp, enumeration);
+      ++optimal;
+    }
+    if (bounding_row) {
+      // Without the bounding row the ray search runs: it must find Clp's rays.
+      LinearProgram open = lp;
+      open.A_eq = lp.A_eq.topRows(m);
+      open.b_eq = lp.b_eq.head(m);
+      const LpResult open_clp = SolveLp(open, LpBackend::kClp);
+      ExpectBackendsAgree(open_clp, SolveLp(open, LpBackend::kEnumeration));
+      unbounded_without_row += open_clp.status == LpStatus::kUnbounded;
+    }
+    if (::testing::Test::HasFailure()) break;
+  }
+  EXPECT_GE(optimal, 150);
+  EXPECT_GE(unbounded_without_row, 50);
+}
+
+// kAuto answers three-row LPs of up to kAutoEnumerationColumnsThreeRows columns (the grasp
+// classifier's residual LP with five to ten contacts) by enumeration, with Clp's answer.
+TEST(LpBackendAgreementTest, AutoEnumeratesWideThreeRowLps) {
+  std::mt19937_64 rng(7);
+  auto u = [&](std::mt19937_64& r) { return Uniform(r, -1.0, 1.0); };
+  for (int n : {11, 16, 17}) {
+    LinearProgram lp;
+    lp.A_eq = MatrixXd(3, n);
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < n; ++j) lp.A_eq(i, j) = u(rng);
+    lp.b_eq = VectorXd(3);
+    for (int i = 0; i < 3; ++i) lp.b_eq(i) = u(rng);
+    lp.cost = VectorXd(n);
+    for (int j = 0; j < n; ++j) lp.cost(j) = std::abs(u(rng));
+    const LpResult automatic = SolveLp(lp, LpBackend::kAuto);
+    EXPECT_EQ(automatic.backend, n <= kAutoEnumerationColumnsThreeRows ? LpBackend::kEnumeration : LpBackend::kClp) << n;
+    ExpectBackendsAgree(SolveLp(lp, LpBackend::kClp), automatic);
+  }
+}
+
 // ----- Properties -----------------------------------------------------------------------------
 
 class LpBackendTest : public ::testing::TestWithParam<LpBackend> {};

@@ -8,6 +8,25 @@
 #include "regrasp/mechanics/wrench.h"
 
 namespace regrasp::mechanics {
+namespace {
+
+// The residual LP: W c + u - v = -g, all >= 0, minimise sum(u + v); its optimum relative to
+// |g|_1 (1 when the LP gives no answer).
+double BalanceResidual(const Eigen::Matrix3Xd& Ws, const geometry::Vec2& g_ext_W, double g_norm, LpBackend backend) {
+  const Eigen::Index n = Ws.cols();
+  LinearProgram lp;
+  lp.A_eq = Eigen::MatrixXd::Zero(3, n + 6);
+  lp.A_eq.block(0, 0, 3, n) = Ws;
+  lp.A_eq.block(0, n, 3, 3) = Eigen::Matrix3d::Identity();
+  lp.A_eq.block(0, n + 3, 3, 3) = -Eigen::Matrix3d::Identity();
+  lp.b_eq = -ExternalWrench(g_ext_W);
+  lp.cost = Eigen::VectorXd::Zero(n + 6);
+  lp.cost.tail(6).setOnes();
+  const LpResult r = SolveLp(lp, backend);
+  return r.status == LpStatus::kOptimal ? r.objective / g_norm : 1.0;
+}
+
+}  // namespace
 
 std::string_view ToString(GraspCondition condition) {
   switch (condition) {
@@ -32,13 +51,35 @@ GraspClassification ClassifyGrasp(const Eigen::Matrix3Xd& W, const geometry::Vec
   Eigen::Matrix3Xd Ws = W;
   Ws.row(2) /= length_scale;
   if (n >= 3) {
-    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Ws);
-    const auto& s = svd.singularValues();
+    // A fixed-size SVD for three contacts (no heap allocation), the dynamic one otherwise.
+    Eigen::Vector3d s;
+    if (n == 3) s = Eigen::JacobiSVD<Eigen::Matrix3d>(Eigen::Matrix3d(Ws)).singularValues();
+    else s = Eigen::JacobiSVD<Eigen::MatrixXd>(Ws).singularValues().head<3>();
     out.rank_ratio = s(0) > 0.0 ? s(2) / s(0) : 0.0;
   }
   const bool full_rank = out.rank_ratio > kRankTolerance;
   if (!full_rank) {  // a direction no contact resists: unstable whatever the LPs would say
     out.balance_residual = 1.0;
+    return out;
+  }
+  if (n == 3) {
+    // Three contacts of full rank: the balance is unique, c = Ws^-1 (-g), and the tipped ones
+    // are c +- m Ws^-1 e_theta (m = kTorqueMargin |g|_1): all three non-negative iff
+    // c_i >= m |(Ws^-1 e_theta)_i| for every i — which also makes c itself feasible, so no LP
+    // is needed. Otherwise the residual LP below says how far from balanced the grasp is.
+    const Eigen::FullPivLU<Eigen::Matrix3d> lu{Eigen::Matrix3d(Ws)};
+    const Eigen::Vector3d c = lu.solve(-ExternalWrench(g_ext_W));
+    const Eigen::Vector3d t = lu.solve(Eigen::Vector3d(0.0, 0.0, kTorqueMargin * g_norm));
+    bool robust = true;
+    for (int i = 0; i < 3; ++i) robust = robust && c(i) >= std::abs(t(i));
+    if (robust) {
+      out.balance_residual = (Ws * c + ExternalWrench(g_ext_W)).cwiseAbs().sum() / g_norm;
+      out.condition = out.balance_residual < kBalanceTolerance ? GraspCondition::kForceClosure
+                                                                : GraspCondition::kUnstable;
+      return out;
+    }
+    if (c.minCoeff() >= 0.0) return out;  // balanced, but only on the boundary: residual 0
+    out.balance_residual = BalanceResidual(Ws, g_ext_W, g_norm, backend);
     return out;
   }
 
@@ -73,16 +114,6 @@ GraspClassification ClassifyGrasp(const Eigen::Matrix3Xd& W, const geometry::Vec
       // Robustness in the moment: a balance that only exists on the boundary (gravity exactly
       // through a pivot, the fingers idle) tips over under the smallest torque. Both signs of a
       // torque of kTorqueMargin |g| R must be balanced too.
-      if (out.condition == GraspCondition::kForceClosure && n == 3) {
-        // Three contacts of full rank: the balance is unique, c = Ws^-1 (-g), and the tipped
-        // ones are c +- m Ws^-1 e_theta: both non-negative iff c_i >= m |(Ws^-1 e_theta)_i|.
-        const Eigen::FullPivLU<Eigen::Matrix3d> lu{Eigen::Matrix3d(Ws)};
-        const Eigen::Vector3d c = lu.solve(-ExternalWrench(g_ext_W));
-        const Eigen::Vector3d t = lu.solve(Eigen::Vector3d(0.0, 0.0, kTorqueMargin * g_norm));
-        for (int i = 0; i < 3; ++i)
-          if (c(i) < std::abs(t(i))) out.condition = GraspCondition::kUnstable;
-        return out;
-      }
       for (double sign : {1.0, -1.0}) {
         if (out.condition != GraspCondition::kForceClosure) break;
         Eigen::Vector3d b = -ExternalWrench(g_ext_W);
@@ -93,18 +124,7 @@ GraspClassification ClassifyGrasp(const Eigen::Matrix3Xd& W, const geometry::Vec
       return out;
     }
   }
-  {
-    LinearProgram lp;
-    lp.A_eq = Eigen::MatrixXd::Zero(3, n + 6);
-    lp.A_eq.block(0, 0, 3, n) = Ws;
-    lp.A_eq.block(0, n, 3, 3) = Eigen::Matrix3d::Identity();
-    lp.A_eq.block(0, n + 3, 3, 3) = -Eigen::Matrix3d::Identity();
-    lp.b_eq = -ExternalWrench(g_ext_W);
-    lp.cost = Eigen::VectorXd::Zero(n + 6);
-    lp.cost.tail(6).setOnes();
-    const LpResult r = SolveLp(lp, backend);
-    out.balance_residual = r.status == LpStatus::kOptimal ? r.objective / g_norm : 1.0;
-  }
+  out.balance_residual = BalanceResidual(Ws, g_ext_W, g_norm, backend);
   out.condition = out.balance_residual < kBalanceTolerance ? GraspCondition::kForceClosure
                                                             : GraspCondition::kUnstable;
   return out;

@@ -253,6 +253,24 @@ Vertex CheapestVertex(const MatrixXd& A, const VectorXd& b, const VectorXd& cost
   return best;
 }
 
+// True when no ray can be improving, decided from the data alone (the enumeration of the ray
+// polytope below would find nothing): a non-negative cost (feasibility problems, residual
+// LPs), or a row whose
+// entries all have one sign and are at least kBoundingRow of its largest in magnitude — then
+// |a^T d| >= kBoundingRow 1^T d for d >= 0, far above any tolerance on the normalised rays,
+// and the only ray is d = 0 (a row such as sum c = 1 bounds the feasible set).
+constexpr double kBoundingRow = 1e-6;
+bool NoImprovingRay(const ScaledLp& s) {
+  // A non-negative cost (zero included) has no ray with cost^T d < 0 for d >= 0.
+  if (s.cost.size() == 0 || s.cost.minCoeff() >= 0.0) return true;
+  for (Eigen::Index i = 0; i < s.A.rows(); ++i) {
+    const double a_max = s.A.row(i).cwiseAbs().maxCoeff();
+    if (a_max == 0.0) continue;
+    if (s.A.row(i).minCoeff() >= kBoundingRow * a_max || s.A.row(i).maxCoeff() <= -kBoundingRow * a_max) return true;
+  }
+  return false;
+}
+
 LpResult SolveByEnumeration(const LinearProgram& lp, const ScaledLp& s, const LpOptions& options) {
   constexpr LpBackend kBackend = LpBackend::kEnumeration;
   const int n = static_cast<int>(s.A.cols());
@@ -264,6 +282,7 @@ LpResult SolveByEnumeration(const LinearProgram& lp, const ScaledLp& s, const Lp
 
   // Unbounded iff some ray d >= 0, A d = 0 has cost^T d < 0; normalised by 1^T d = 1 the rays
   // form a polytope whose cheapest vertex decides it.
+  if (NoImprovingRay(s)) return Optimal(kBackend, lp, vertex.x, vertex.basis);
   const int m = static_cast<int>(s.A.rows());
   MatrixXd A_ray(m + 1, n);
   for (int i = 0; i < m; ++i) A_ray.row(i) = s.A.row(i) / s.A.row(i).cwiseAbs().maxCoeff();
@@ -550,7 +569,10 @@ LpResult SolveLp(const LinearProgram& lp, LpBackend backend, const LpOptions& op
   Validate(lp, options);
   const int n = static_cast<int>(lp.cost.size());
   if (backend == LpBackend::kAuto)
-    backend = n <= kAutoEnumerationColumns && lp.b_eq.size() <= 4 ? LpBackend::kEnumeration : LpBackend::kClp;
+    backend = (n <= kAutoEnumerationColumns && lp.b_eq.size() <= 4) ||
+                      (n <= kAutoEnumerationColumnsThreeRows && lp.b_eq.size() <= 3)
+                  ? LpBackend::kEnumeration
+                  : LpBackend::kClp;
   if (backend == LpBackend::kEnumeration && n > options.max_enumeration_columns)
     return Failed(backend, "enumeration is limited to " +
                                std::to_string(options.max_enumeration_columns) +

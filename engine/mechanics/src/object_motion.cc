@@ -49,17 +49,21 @@ std::optional<Eigen::Vector3d> LaziestMotion(const Eigen::Matrix3Xd& W, const Ei
   std::optional<Eigen::Vector3d> found;
   // Active sets by size, in index order: the first KKT point found is the (unique) optimum.
   auto try_set = [&]() {
+    // At most three columns: fixed-capacity matrices, no heap allocation per active set.
+    using Cols = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, 3>;
+    using Square = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3>;
+    using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3, 1>;
     const int k = static_cast<int>(S.size());
-    Eigen::MatrixXd As(3, k);
-    Eigen::VectorXd bs(k);
+    Cols As(3, k);
+    Vec bs(k);
     for (int j = 0; j < k; ++j) {
       As.col(j) = A.col(S[j]);
       bs(j) = b(S[j]);
     }
-    const Eigen::MatrixXd G = As.transpose() * As;
-    const Eigen::FullPivLU<Eigen::MatrixXd> lu(G);
+    const Square G = As.transpose() * As;
+    const Eigen::FullPivLU<Square> lu(G);
     if (lu.rank() < k) return;
-    const Eigen::VectorXd lambda = lu.solve(bs);
+    const Vec lambda = lu.solve(bs);
     if ((lambda.array() < -1e-12 * (1.0 + lambda.cwiseAbs().maxCoeff())).any()) return;
     const Eigen::Vector3d u = As * lambda;
     if (feasible(u)) found = u;

@@ -10,8 +10,9 @@
 //                 columns); it is the independent second answer the tests hold Clp to, and
 //                 several times faster than Clp there;
 //   kAuto         kEnumeration for problems of at most 4 rows and kAutoEnumerationColumns
-//                 columns, kClp otherwise — what the planner uses. LpResult::backend says which
-//                 one answered.
+//                 columns or 3 rows and kAutoEnumerationColumnsThreeRows columns (3 x 3 bases
+//                 have a closed form), kClp otherwise — what the planner uses.
+//                 LpResult::backend says which one answered.
 // The Clp backend checks every verdict (it recomputes x from Clp's basis, checks reduced costs,
 // and confirms infeasible/unbounded answers with a phase-1 or dual-simplex solve).
 // Expected outcomes (infeasible, unbounded) are statuses, never exceptions.
@@ -47,6 +48,8 @@ enum class LpBackend { kClp, kEnumeration, kAuto };
 
 /// kAuto enumerates problems up to this many columns.
 inline constexpr int kAutoEnumerationColumns = 10;
+/// ... and problems of at most three rows up to this many (C(16, 3) = 560 bases).
+inline constexpr int kAutoEnumerationColumnsThreeRows = 16;
 
 std::string_view ToString(LpStatus status);
 std::string_view ToString(LpBackend backend);
