@@ -24,6 +24,7 @@ object:
 start: {palm_edge: 1, x: 0}
 goal:  {palm_edge: 2, x: 0}
 planner:
+  method: thesis                  # the thesis' own move set: this roll ends exhausted
   spokes: 12
   contact_epsilon: 0.05
   step_deg: 1.5

@@ -30,3 +30,8 @@ object:
   regular: {sides: 4, circumradius: 21, rotation_deg: 45}
 start: {palm_edge: 0, x: 0}
 goal:  {palm_edge: 1, x: 0}
+planner:
+  # A frictionless square cannot be tipped (it slides instead): the search ends at its node
+  # budget, deterministically, with every joint of both fingers moving.
+  max_nodes: 200
+  time_limit_s: 300

@@ -177,7 +177,7 @@ TEST(LoadBatchScenesTest, NamesHashesAndProblems) {
   EXPECT_CONTAINS(s[3].problem, "reserved");
   EXPECT_CONTAINS(s[4].problem, "reserved");
   // The file's planner.method, when it loads (TriangleNamed gives none: the default).
-  EXPECT_EQ(s[0].method, planner::PlannerMethod::kThesis);
+  EXPECT_EQ(s[0].method, planner::PlannerMethod::kContact);
   EXPECT_EQ(s[1].method, std::nullopt);
 }
 

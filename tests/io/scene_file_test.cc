@@ -202,7 +202,7 @@ goal: {palm_edge: 2}
   const planner::Scene scene = ParseScene(yaml, "scene.yaml");
   const planner::PlannerOptions defaults;
   EXPECT_EQ(scene.planner.method, defaults.method);
-  EXPECT_EQ(scene.planner.method, planner::PlannerMethod::kThesis);
+  EXPECT_EQ(scene.planner.method, planner::PlannerMethod::kContact);
   EXPECT_EQ(scene.planner.spokes, defaults.spokes);
   EXPECT_EQ(scene.planner.contact_epsilon, defaults.contact_epsilon);
   EXPECT_EQ(scene.planner.step_rad, defaults.step_rad);
@@ -668,9 +668,10 @@ TEST(SceneFileTest, PlannerRanges) {
       10000000);
 }
 
-// planner.method: both words, read as written; without the key the thesis scene keeps the default.
+// planner.method: both words, read as written; without the key the scene has the default, the
+// contact method.
 TEST(SceneFileTest, PlannerMethod) {
-  EXPECT_EQ(ParseScene(kThesisScene, "s").planner.method, planner::PlannerMethod::kThesis);
+  EXPECT_EQ(ParseScene(kThesisScene, "s").planner.method, planner::PlannerMethod::kContact);
   EXPECT_EQ(ParseScene(Mutated("planner:\n", "planner:\n  method: thesis\n"), "s").planner.method,
             planner::PlannerMethod::kThesis);
   EXPECT_EQ(ParseScene(Mutated("planner:\n", "planner:\n  method: contact\n"), "s").planner.method,

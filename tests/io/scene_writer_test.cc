@@ -208,7 +208,7 @@ object:
 start: {palm_edge: 0, x: 0}
 goal: {palm_edge: 1, x: 2.5}
 planner:
-  method: thesis
+  method: contact
   spokes: 12
   contact_epsilon: 0.05
   step_deg: 1.5

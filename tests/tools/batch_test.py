@@ -122,7 +122,7 @@ def main():
             ("corpus/d-crash.yaml", "crash-me", "crashed"),
             ("corpus/e-heptagon.yaml", "heptagon-1-to-2", "exhausted"),
             ("corpus/f-heptagon-slide.yaml", "heptagon-slide", "found"),
-            ("corpus/sub/two-link.yaml", "two-link-square-0-to-1", "exhausted"),
+            ("corpus/sub/two-link.yaml", "two-link-square-0-to-1", "budget"),  # its max_nodes
         ]
 
         # --- one batch, two jobs -------------------------------------------------------------
@@ -143,8 +143,10 @@ def main():
                 failures.append(f"{row['scene']}: scene_sha256 {row['scene_sha256']}, hashlib says {digest}")
             if row["engine_version"] != version:
                 failures.append(f"{row['scene']}: engine_version {row['engine_version']}, --version says {version}")
-            # The scenes name no method: the default; a file that does not load has none.
-            want_method = "" if row["status"] == "invalid" else "thesis"
+            # The scenes name no method (the default, contact) but the heptagon (thesis); a file
+            # that does not load has none.
+            want_method = ("" if row["status"] == "invalid" else
+                           "thesis" if row["scene"] == "heptagon-1-to-2" else "contact")
             if row["method"] != want_method:
                 failures.append(f"{row['scene']}: method {row['method']!r}, expected {want_method!r}")
             folder = tmp / "out2" / row["scene"]
@@ -184,7 +186,7 @@ def main():
         leftovers = sorted(p.name for p in (tmp / "out2").iterdir() if p.name.endswith(".partial") or p.name.startswith("."))
         if leftovers:
             failures.append(f"out2 holds {leftovers}")
-        for line in ("found            1", "exhausted        4", "invalid          1", "crashed          1", "total            7"):
+        for line in ("found            1", "exhausted        3", "budget           1", "invalid          1", "crashed          1", "total            7"):
             if line not in r.stdout:
                 failures.append(f"final table lacks '{line}': {r.stdout}")
         if "left out 1 file(s) of another regrasp format" not in r.stderr:
@@ -228,36 +230,36 @@ def main():
 
         # --- --method: recorded per row; another method in the same DIR is refused ---------------
         pair = ("corpus/a-triangle.yaml", "corpus/f-heptagon-slide.yaml")
-        r = run(binary, "batch", *pair, "--out", "out-m", "--method", "contact", env=env, cwd=tmp)
+        r = run(binary, "batch", *pair, "--out", "out-m", "--method", "thesis", env=env, cwd=tmp)
         _, mrows = read_summary(tmp / "out-m" / "summary.csv")
-        if r.returncode != 0 or [row["method"] for row in mrows] != ["contact", "contact"]:
-            failures.append(f"--method contact: exit {r.returncode}, methods {[row['method'] for row in mrows]}")
-        if "every scene planned with method contact (--method)" not in r.stderr:
-            failures.append(f"--method contact: not announced: {r.stderr}")
+        if r.returncode != 0 or [row["method"] for row in mrows] != ["thesis", "thesis"]:
+            failures.append(f"--method thesis: exit {r.returncode}, methods {[row['method'] for row in mrows]}")
+        if "every scene planned with method thesis (--method)" not in r.stderr:
+            failures.append(f"--method thesis: not announced: {r.stderr}")
         for row in mrows:
             plan = json.loads((tmp / "out-m" / row["scene"] / "plan.json").read_text())
             recorded = json.loads((tmp / "out-m" / row["scene"] / "batch-row.json").read_text())
-            if plan["stats"]["method"] != "contact" or recorded["method"] != "contact":
-                failures.append(f"--method contact: {row['scene']}'s plan.json says {plan['stats']['method']}, "
+            if plan["stats"]["method"] != "thesis" or recorded["method"] != "thesis":
+                failures.append(f"--method thesis: {row['scene']}'s plan.json says {plan['stats']['method']}, "
                                 f"batch-row.json {recorded['method']}")
-        r = run(binary, "batch", *pair, "--out", "out-m", "--method", "contact", env=env, cwd=tmp)
+        r = run(binary, "batch", *pair, "--out", "out-m", "--method", "thesis", env=env, cwd=tmp)
         if r.returncode != 0 or "0 planned now, 2 skipped" not in r.stdout:
-            failures.append(f"--method contact again: expected everything skipped: {r.stdout}")
+            failures.append(f"--method thesis again: expected everything skipped: {r.stdout}")
         before = (tmp / "out-m" / "summary.csv").read_text()
-        for args in (("--method", "thesis"), ()):
-            what = f"batch {' '.join(args) or 'without --method'} into a contact DIR"
+        for args in (("--method", "contact"), ()):
+            what = f"batch {' '.join(args) or 'without --method'} into a thesis DIR"
             check_one_error_line(run(binary, "batch", *pair, "--out", "out-m", *args, env=env, cwd=tmp),
-                                 "planned with method contact, this run plans with thesis (and 1 more); "
+                                 "planned with method thesis, this run plans with contact (and 1 more); "
                                  "plan another method into another --out", what, failures)
             if (tmp / "out-m" / "summary.csv").read_text() != before:
                 failures.append(f"{what}: the refused batch rewrote summary.csv")
-        r = run(binary, "batch", *pair, "--out", "out-m", "--method", "thesis", "--force", env=env, cwd=tmp)
+        r = run(binary, "batch", *pair, "--out", "out-m", "--method", "contact", "--force", env=env, cwd=tmp)
         _, frows = read_summary(tmp / "out-m" / "summary.csv")
-        if r.returncode != 0 or [row["method"] for row in frows] != ["thesis", "thesis"]:
-            failures.append(f"--method thesis --force: exit {r.returncode}, methods {[row['method'] for row in frows]}")
+        if r.returncode != 0 or [row["method"] for row in frows] != ["contact", "contact"]:
+            failures.append(f"--method contact --force: exit {r.returncode}, methods {[row['method'] for row in frows]}")
         for row in frows:
             plan = json.loads((tmp / "out-m" / row["scene"] / "plan.json").read_text())
-            if plan["stats"]["method"] != "thesis":
+            if plan["stats"]["method"] != "contact":
                 failures.append(f"--force: {row['scene']}'s plan.json says {plan['stats']['method']}")
 
         # --- two shards into one directory + batch-merge == the unsharded run --------------------
@@ -273,7 +275,11 @@ def main():
             failures.append(f"shard 0/2 indices {[row['index'] for row in shard0]}")
         r = run(binary, "batch-merge", "shared", "--out", "merged", cwd=tmp)
         _, merged = read_summary(tmp / "merged" / "summary.csv")
-        if r.returncode != 0 or r.stderr.strip() or without_times(merged) != without_times(edited):
+        # The corpus mixes methods (the heptagon names thesis): the merge says so, once.
+        mixed = ("regrasp batch-merge: warning: the rows were planned with different methods: contact (5 rows, "
+                 "first in shared/summary-0-of-2.csv), thesis (1 rows, first in shared/summary-0-of-2.csv) "
+                 "(see the method column)")
+        if r.returncode != 0 or r.stderr.strip() != mixed or without_times(merged) != without_times(edited):
             failures.append(f"merge of two shards differs from the unsharded run: {r.stderr}")
         r = run(binary, "batch-merge", "shared/summary-0-of-2.csv", "--out", "half", cwd=tmp)
         if r.returncode != 0 or "warning: no summary for shard(s) 1 of 2" not in r.stderr:

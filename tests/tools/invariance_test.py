@@ -18,8 +18,9 @@ leave the physics unchanged or change it only by round-off:
 
 Every variant is planned without a wall-clock budget (`time_limit_s` 10^6, so the answer cannot
 depend on the machine's load) and must end with the same status and the same number of CF
-transitions as its base, whichever planner method the scene names (the contact method's
-heptagon, scenes/heptagon-contact.yaml, included).
+transitions as its base, whichever planner method the scene names (the default contact method,
+and the thesis method where a scene names it); the status is `found` or `exhausted`, or a node
+budget (`max_nodes`, as scenes/two-link.yaml sets) reached in every description.
 The planning runs through `regrasp batch --jobs 2` (summary.csv), so the test also exercises
 the batch runner on generated scenes. Exit 0 and "N passed, 0 failed" when every group agrees.
 
@@ -185,12 +186,16 @@ def main(argv):
             rows = {r["scene"]: r for r in csv.DictReader(f)}
         passed = failed = 0
         for name, variants in table:
-            answers = []
+            answers, node_budgets = [], True
             for v in variants:
                 r = rows.get(v["name"])
                 answers.append((v["name"], r["status"] if r else "missing", r["cf_transitions"] if r else "-"))
+                node_budgets = node_budgets and r is not None and r["message"].startswith("budget: max_nodes")
             base = answers[0][1:]
-            ok = all(a[1:] == base for a in answers) and base[0] in ("found", "exhausted")
+            # A node budget (max_nodes, not the clock) is an answer too: the same in every
+            # description when the searches are.
+            ok = all(a[1:] == base for a in answers) and (base[0] in ("found", "exhausted") or
+                                                          (base[0] == "budget" and node_budgets))
             line = ", ".join(f"{n}: {s} {c}" for n, s, c in answers)
             if ok:
                 passed += 1

@@ -53,7 +53,7 @@ constexpr int kMaxIncrementsPerMove = 4000;
 // coordinate: the quasi-static step's first-order motion must agree with the curve (its
 // continuity check, quasi_static.h), which at a finger lying flat — two contacts with one
 // normal — needs increments well below the spokes'.
-constexpr double kFamilyIncrement = 0.125;
+constexpr double kFamilyIncrement = 0.25;
 
 class Search {
  public:
@@ -187,6 +187,32 @@ class Search {
     }
     std::sort(keys.begin(), keys.end());
     return keys;
+  }
+  /// The contact method adds a node's children in an order that does not depend on how the
+  /// problem is described (vertex numbering, finger order, mirroring), so that the tree keeps
+  /// the same representative of two nearby entries into one CF: by the joint path length of
+  /// each child's move, shortest first (stable: equal lengths keep the order they were found in).
+  static void OrderChildren(const CfNode& parent, std::vector<CfNode>* children) {
+    auto length = [&](const CfNode& c) {
+      double sum = 0.0;
+      const HandObjectState* prev = &parent.state;
+      for (const HandObjectState& s : c.segment) {
+        double sq = 0.0;
+        for (std::size_t k = 0; k < s.joints_rad.size(); ++k) {
+          const double d = s.joints_rad[k] - prev->joints_rad[k];
+          sq += d * d;
+        }
+        sum += std::sqrt(sq);
+        prev = &s;
+      }
+      return sum;
+    };
+    std::vector<std::pair<double, std::size_t>> keys;
+    for (std::size_t i = 0; i < children->size(); ++i) keys.push_back({length((*children)[i]), i});
+    std::stable_sort(keys.begin(), keys.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::vector<CfNode> ordered;
+    for (const auto& [key, i] : keys) ordered.push_back(std::move((*children)[i]));
+    *children = std::move(ordered);
   }
   std::vector<TrajectorySample> Sample(const std::vector<HandObjectState>& states) const;
   void Verify(const std::vector<TrajectorySample>& trajectory, const HandObjectState& first,
@@ -918,7 +944,9 @@ Plan Search::Run() {
       bool added = false;
       for (int id : trees[t].Row(row)) {
         const CfNode parent = trees[t].node(id);
-        for (CfNode& child : Expand(parent)) {
+        std::vector<CfNode> children = Expand(parent);
+        if (scene_.planner.method != PlannerMethod::kThesis) OrderChildren(parent, &children);
+        for (CfNode& child : children) {
           // The goal tree grows backward in time: a plan plays its moves reversed. A move whose
           // reversal the mechanics do not follow (a push reversed is a retreat nothing follows on
           // a frictionless palm) cannot be on any plan; it is not added.

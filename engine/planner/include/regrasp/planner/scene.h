@@ -16,24 +16,25 @@ namespace regrasp::planner {
 /// Which moves the planner grows its trees with (scene key `planner.method`).
 enum class PlannerMethod {
   /// The thesis' move set (§4.4: spokes in the first two joints, the compliant edge search;
-  /// straight-line connections), with the forward-validity checks: the reproduction, the
-  /// baseline, and the default.
+  /// straight-line connections), with the forward-validity checks: the reproduction of the
+  /// thesis and the baseline (`planner.method: thesis`).
   kThesis,
-  /// The thesis' moves plus contact-constrained moves (rolls and slides that keep chosen
-  /// contacts, followed by continuation on the contact constraints, mechanics/contact_family.h),
-  /// released contacts, re-closed fingers and spokes in the full joint space (planner.h). It
-  /// finds what the thesis method misses (the heptagon's roll, most of the feasibility corpus'
-  /// reachable pairs) but at 5-30 times the cost, so it is not yet the default (README "Planner
-  /// methods").
+  /// The default: the thesis' moves plus contact-constrained moves (rolls and slides that keep
+  /// chosen contacts, followed by continuation on the contact constraints,
+  /// mechanics/contact_family.h), released contacts, re-closed fingers and spokes in the full
+  /// joint space (planner.h). It finds what the thesis method misses (the heptagon's roll, most
+  /// of the feasibility corpus' reachable pairs) at several times the cost per node (README
+  /// "Planner methods").
   kContact,
 };
 
 /// "thesis" or "contact" (docs/formats.md §1).
 std::string_view ToString(PlannerMethod method);
 
-/// Planner parameters (scene key `planner`). Defaults are the thesis program's constants.
+/// Planner parameters (scene key `planner`). Defaults are the thesis program's constants, and
+/// the contact method.
 struct PlannerOptions {
-  PlannerMethod method = PlannerMethod::kThesis;
+  PlannerMethod method = PlannerMethod::kContact;
   /// Joint-velocity directions tried around the unit circle (thesis SPOKES).
   int spokes = 12;
   /// Distance under which two features are in contact (thesis EPSILON), scene length unit.
