@@ -1,7 +1,7 @@
 // Whole plans (regrasp plan without writing files) for every shipped scene, by both planner
-// methods side by side. The thesis method's search ends on its own (found or exhausted) well
-// inside the time limit, so each iteration does the same work; the contact method's often runs
-// into its time limit, capped here at 10 s (label `budget`), so its time is a bound, not a cost.
+// methods side by side (the scene's own planner.method overridden). Every search ends on its own
+// — found, exhausted, or the node budget of scenes/two-link.yaml — with no wall-clock limit, so
+// each iteration does the same work.
 #include <benchmark/benchmark.h>
 
 #include <string>
@@ -16,8 +16,7 @@ void BM_PlanScene(benchmark::State& st, const std::string& file, PlannerMethod m
   Scene scene = io::LoadSceneFile(std::string(REGRASP_SOURCE_DIR) + "/scenes/" + file);
   scene.planner.method = method;
   PlanOptions options;
-  options.use_time_limit = method != PlannerMethod::kThesis;
-  scene.planner.time_limit_s = 10.0;
+  options.use_time_limit = false;
   Plan plan;
   for (auto _ : st) {
     plan = PlanScene(scene, options);

@@ -13,8 +13,8 @@
 //    closed back onto the object (mechanics::CloseFinger), until the CF or grasp changes.
 //  A child must be a legal grasp (the program's rejections): at least three contacts, a palm
 //  contact, no finger contact within epsilon of a palm contact, form or force closure.
-// The contact method (scene.h PlannerMethod::kContact) adds, at every node, in force and form
-// closure alike:
+// The contact method (scene.h PlannerMethod::kContact, the default) adds, at every node, in
+// force and form closure alike:
 //  - contact-constrained moves: the node's touching contacts (and, with four or more, each set
 //    less one: a released contact) are kept touching while the family they leave is cut to a
 //    curve: by rolling about a palm vertex (its palm x pinned), by sliding at a fixed angle, or
@@ -29,7 +29,9 @@
 //    there, e.g. just past a balance angle, docs/physics.md);
 //  - a finger that touches nothing is re-closed onto the object (object still);
 //  - spokes also along every other joint and joint pair (multi-link fingers).
-//  Its nodes are also told apart by their touching and releasable contacts (cf_tree.h); its
+//  Its nodes are also told apart by their touching and releasable contacts (cf_tree.h), a
+//  node's children enter the tree shortest move (joint path) first, so that which of two nearby
+//  entries into one CF the tree keeps does not depend on how the problem is described; its
 //  connections halve a piece whose pose solve fails or jumps (down to min_step_rad), and a found
 //  plan is shortened: inside each CF a stretch is replaced by the straight joint line between
 //  its ends where that line stays in the CF (every state re-solved), kept when the whole
