@@ -255,10 +255,10 @@ Vertex CheapestVertex(const MatrixXd& A, const VectorXd& b, const VectorXd& cost
 
 // True when no ray can be improving, decided from the data alone (the enumeration of the ray
 // polytope below would find nothing): a non-negative cost (feasibility problems, residual
-// LPs), or a row whose
-// entries all have one sign and are at least kBoundingRow of its largest in magnitude — then
-// |a^T d| >= kBoundingRow 1^T d for d >= 0, far above any tolerance on the normalised rays,
-// and the only ray is d = 0 (a row such as sum c = 1 bounds the feasible set).
+// LPs), or a row whose entries all have one sign and are at least kBoundingRow of its largest
+// in magnitude — then |a^T d| >= kBoundingRow max|a| 1^T d for d >= 0, far above any
+// tolerance on the normalised rays, and the only ray is d = 0 (a row such as sum c = 1 bounds
+// the feasible set).
 constexpr double kBoundingRow = 1e-6;
 bool NoImprovingRay(const ScaledLp& s) {
   // A non-negative cost (zero included) has no ray with cost^T d < 0 for d >= 0.
