@@ -121,6 +121,39 @@ TEST(PlannerTest, ContactMovesReplayForward) {
   EXPECT_GE(four_touching, 1);
 }
 
+// Under the contact method a node's children enter its tree shortest move first (the joint
+// path of the move's segment from the parent), so the tree does not depend on the order in
+// which the moves were generated (finger order, vertex numbering). Among the children of each
+// parent, in the order they were added, the lengths never decrease (1e-12 relative), and some
+// parent has children of clearly different lengths (the order is not vacuous).
+TEST(PlannerTest, ContactMethodAddsChildrenShortestMoveFirst) {
+  Scene scene = Heptagon();
+  scene.planner.method = PlannerMethod::kContact;
+  const Collected c = Collect(scene, 60);
+  std::map<std::pair<int, int>, std::vector<double>> lengths;  // (tree, parent) -> in order
+  for (const auto& key : c.order) {
+    const CfNode& node = c.nodes.at(key);
+    if (node.parent < 0) continue;
+    const mechanics::HandObjectState* prev = &c.nodes.at({key.first, node.parent}).state;
+    double length = 0.0;
+    for (const auto& state : node.segment) {
+      double sq = 0.0;
+      for (std::size_t k = 0; k < state.joints_rad.size(); ++k)
+        sq += (state.joints_rad[k] - prev->joints_rad[k]) * (state.joints_rad[k] - prev->joints_rad[k]);
+      length += std::sqrt(sq);
+      prev = &state;
+    }
+    lengths[{key.first, node.parent}].push_back(length);
+  }
+  int spread = 0;
+  for (const auto& [parent, ls] : lengths) {
+    for (std::size_t i = 1; i < ls.size(); ++i)
+      EXPECT_LE(ls[i - 1], ls[i] * (1.0 + 1e-12)) << "tree " << parent.first << " parent " << parent.second;
+    if (ls.size() >= 2 && ls.back() > 2.0 * ls.front()) ++spread;
+  }
+  EXPECT_GE(spread, 1);
+}
+
 // A node's releasable contacts are those the others can take over: with four touching, letting
 // go of contact k leaves three whose forces are unique — the 3x3 solve W_rest f = -w_g — and k
 // is releasable exactly when that solve gives non-negative forces (the planner decides by the
