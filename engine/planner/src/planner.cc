@@ -55,6 +55,16 @@ constexpr int kMaxIncrementsPerMove = 4000;
 // normal — needs increments well below the spokes'.
 constexpr double kFamilyIncrement = 0.25;
 
+// The Euclidean distance between two joint vectors (radians): one step of a joint path's length.
+double JointDistance(const std::vector<double>& a, const std::vector<double>& b) {
+  double sq = 0.0;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    const double d = a[k] - b[k];
+    sq += d * d;
+  }
+  return std::sqrt(sq);
+}
+
 class Search {
  public:
   Search(const Scene& scene, const PlanOptions& options)
@@ -197,12 +207,7 @@ class Search {
       double sum = 0.0;
       const HandObjectState* prev = &parent.state;
       for (const HandObjectState& s : c.segment) {
-        double sq = 0.0;
-        for (std::size_t k = 0; k < s.joints_rad.size(); ++k) {
-          const double d = s.joints_rad[k] - prev->joints_rad[k];
-          sq += d * d;
-        }
-        sum += std::sqrt(sq);
+        sum += JointDistance(s.joints_rad, prev->joints_rad);
         prev = &s;
       }
       return sum;
@@ -729,16 +734,8 @@ std::vector<HandObjectState> Search::Shorten(const std::vector<HandObjectState>&
   for (const HandObjectState& s : states)
     cfs.push_back(contact::ContactFormation::FromContacts(finder_.Find(s.X_WO, hand_.PolygonPoses(s.joints_rad)),
                                                           finder_.object().size(), sizes_));
-  auto distance = [](const HandObjectState& a, const HandObjectState& b) {
-    double sq = 0.0;
-    for (std::size_t k = 0; k < a.joints_rad.size(); ++k) {
-      const double d = a.joints_rad[k] - b.joints_rad[k];
-      sq += d * d;
-    }
-    return std::sqrt(sq);
-  };
   std::vector<double> along = {0.0};  // joint path length from states[0]
-  for (std::size_t i = 1; i < states.size(); ++i) along.push_back(along.back() + distance(states[i - 1], states[i]));
+  for (std::size_t i = 1; i < states.size(); ++i) along.push_back(along.back() + JointDistance(states[i - 1].joints_rad, states[i].joints_rad));
   std::vector<HandObjectState> out = {states.front()};
   std::size_t i = 0;
   while (i + 1 < states.size()) {
@@ -749,7 +746,7 @@ std::vector<HandObjectState> Search::Shorten(const std::vector<HandObjectState>&
     for (std::size_t hop = 2; i + hop <= end && !OutOfTime(); hop *= 2) {
       const std::size_t j = i + hop;
       // Nothing to gain on a stretch that is straight already (to 1e-6 of its length).
-      if (along[j] - along[i] <= (1.0 + 1e-6) * distance(states[i], states[j])) continue;
+      if (along[j] - along[i] <= (1.0 + 1e-6) * JointDistance(states[i].joints_rad, states[j].joints_rad)) continue;
       std::optional<std::vector<HandObjectState>> line = Line(states[i], states[j], cfs[i]);
       if (!line) break;
       best = std::move(line);
@@ -999,14 +996,9 @@ Plan Search::Finish(Plan plan, const CfTree& start, const CfTree& goal) const {
   plan.stats.cf_transitions = plan.path.empty() ? 0 : static_cast<int>(plan.path.size()) - 2;
   plan.stats.steps = steps_;
   plan.stats.method = std::string(ToString(scene_.planner.method));
-  for (std::size_t i = 1; i < plan.trajectory.size(); ++i) {
-    double sq = 0.0;
-    for (std::size_t k = 0; k < plan.trajectory[i].state.joints_rad.size(); ++k) {
-      const double d = plan.trajectory[i].state.joints_rad[k] - plan.trajectory[i - 1].state.joints_rad[k];
-      sq += d * d;
-    }
-    plan.stats.joint_path_rad += std::sqrt(sq);
-  }
+  for (std::size_t i = 1; i < plan.trajectory.size(); ++i)
+    plan.stats.joint_path_rad +=
+        JointDistance(plan.trajectory[i].state.joints_rad, plan.trajectory[i - 1].state.joints_rad);
   plan.stats.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
   return plan;
 }
