@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
+#include <set>
 
 #include <Eigen/LU>
 
@@ -152,6 +154,62 @@ TEST(PlannerTest, ContactMethodAddsChildrenShortestMoveFirst) {
     if (ls.size() >= 2 && ls.back() > 2.0 * ls.front()) ++spread;
   }
   EXPECT_GE(spread, 1);
+}
+
+// The two growths' expansion orders, watched through on_node and on_expand. The contact method
+// expands, each time, the unexpanded node (of either tree) nearest to the other tree: its
+// distance to the other tree's nearest node — sqrt(dθ² + (|dp| / R)² + |dq|²), object rotation
+// wrapped to (-π, π], translation over the bounding radius R, joints in rad — is the least of
+// every unexpanded node's, recomputed here from the nodes seen so far (ties within 1e-9
+// relative allowed). The thesis method expands row by row (never a shallower row after a deeper
+// one).
+TEST(PlannerTest, ContactMethodExpandsTheNodeNearestTheOtherTree) {
+  for (PlannerMethod method : {PlannerMethod::kContact, PlannerMethod::kThesis}) {
+    Scene scene = Heptagon();
+    scene.planner.method = method;
+    scene.planner.max_nodes = 40;
+    double R = 0.0;
+    for (const auto& v : scene.object) R = std::max(R, std::hypot(v.x, v.y));
+    std::map<std::pair<int, int>, CfNode> nodes;
+    std::set<std::pair<int, int>> expanded;
+    int checked = 0, last_row = 0;
+    auto separation = [&](const CfNode& a, const CfNode& b) {
+      const double dtheta = std::remainder(a.state.X_WO.angle_rad() - b.state.X_WO.angle_rad(), 2.0 * geometry::kPi);
+      const double dp = std::hypot(a.state.X_WO.translation().x - b.state.X_WO.translation().x,
+                                   a.state.X_WO.translation().y - b.state.X_WO.translation().y) / R;
+      double sq = dtheta * dtheta + dp * dp;
+      for (std::size_t k = 0; k < a.state.joints_rad.size(); ++k)
+        sq += (a.state.joints_rad[k] - b.state.joints_rad[k]) * (a.state.joints_rad[k] - b.state.joints_rad[k]);
+      return std::sqrt(sq);
+    };
+    auto to_other = [&](int tree, const CfNode& n) {
+      double d = std::numeric_limits<double>::infinity();
+      for (const auto& [key, m] : nodes)
+        if (key.first != tree) d = std::min(d, separation(n, m));
+      return d;
+    };
+    PlanOptions options;
+    options.use_time_limit = false;
+    options.on_node = [&](int tree, const CfNode& node) { nodes[{tree, node.id}] = node; };
+    options.on_expand = [&](int tree, const CfNode& node) {
+      ASSERT_TRUE(nodes.count({tree, node.id}));
+      ASSERT_FALSE(expanded.count({tree, node.id})) << "expanded twice";
+      if (method == PlannerMethod::kThesis) {
+        EXPECT_GE(node.row, last_row);
+        last_row = node.row;
+      } else {
+        const double mine = to_other(tree, node);
+        double least = mine;
+        for (const auto& [key, m] : nodes)
+          if (!expanded.count(key)) least = std::min(least, to_other(key.first, m));
+        EXPECT_LE(mine, least * (1.0 + 1e-9)) << "tree " << tree << " node " << node.id;
+      }
+      expanded.insert({tree, node.id});
+      ++checked;
+    };
+    (void)PlanScene(scene, options);
+    EXPECT_GE(checked, 5) << ToString(method);
+  }
 }
 
 // A node's releasable contacts are those the others can take over: with four touching, letting

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <functional>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <optional>
 #include <set>
@@ -153,6 +154,16 @@ class Search {
                scene_.planner.time_limit_s;
   }
   Plan Finish(Plan plan, const CfTree& start, const CfTree& goal) const;
+  Plan GrowByRows(Plan plan, CfTree (&trees)[2]);
+  Plan GrowBestFirst(Plan plan, CfTree (&trees)[2]);
+  /// The stitched plan through start node a_id and goal node b_id when the connection, the
+  /// forward replay and the self-check hold (found); nullopt otherwise (counted).
+  std::optional<Plan> TryConnect(const Plan& plan, const CfTree (&trees)[2], int a_id, int b_id);
+  Plan Exhausted(Plan plan, const CfTree (&trees)[2]) const;
+  Plan NodeBudget(Plan plan, const CfTree (&trees)[2], int t) const;
+  /// The configuration distance the contact method's growth orders nodes by: object rotation
+  /// (rad), translation over the object's size and joint angles (rad), Euclidean.
+  double Separation(const HandObjectState& a, const HandObjectState& b) const;
   /// Whether driving the fingers from `child` back through its segment to `parent` reproduces
   /// the segment (replayed at the increments it was grown with).
   bool ReversalReplays(const CfNode& parent, const CfNode& child);
@@ -847,128 +858,212 @@ Plan Search::Run() {
     options_.on_node(0, trees[0].node(0));
     options_.on_node(1, trees[1].node(0));
   }
+  if (scene_.planner.method == PlannerMethod::kThesis) return GrowByRows(std::move(plan), trees);
+  return GrowBestFirst(std::move(plan), trees);
+}
+
+std::optional<Plan> Search::TryConnect(const Plan& plan_so_far, const CfTree (&trees)[2], int a_id, int b_id) {
+  Plan plan = plan_so_far;
+  tried_.insert({a_id, b_id});
+  const CfNode& a = trees[0].node(a_id);
+  const CfNode& b = trees[1].node(b_id);
+  const auto line = Connect(a, b);
+  if (!line) {
+    ++failed_connections_;
+    return std::nullopt;
+  }
+  const std::vector<HandObjectState> states = Stitch(trees[0], a.id, *line, trees[1], b.id);
+  // Forward validity: the goal tree's segments were grown backward in time; the stitched
+  // motion must be what the mechanics do when the fingers are driven forward along it.
+  // The start tree's part, root to a, is replayed once per node a; the rest continues from
+  // where that replay got to (the same replay as the whole, done once).
+  auto prefix = prefix_replays_.find(a.id);
+  if (prefix == prefix_replays_.end()) {
+    const std::vector<HandObjectState> down = StatesFromRoot(trees[0], a.id);
+    ReplayResult r = ReplayStates(hand_, finder_, scene_.g_ext_W, down, PlannerReplayOptions());
+    steps_ += r.steps;
+    prefix = prefix_replays_.emplace(a.id, PrefixReplay{std::move(r), down.size()}).first;
+  }
+  ReplayResult replay = prefix->second.result;
+  if (replay.status == ReplayStatus::kReplays) {
+    std::vector<HandObjectState> rest = {replay.final_state};
+    rest.insert(rest.end(), states.begin() + static_cast<std::ptrdiff_t>(prefix->second.samples), states.end());
+    replay = ReplayStates(hand_, finder_, scene_.g_ext_W, rest, PlannerReplayOptions());
+    steps_ += replay.steps;
+  }
+  if (replay.status != ReplayStatus::kReplays) {
+    ++failed_replays_;
+    last_replay_failure_ = replay.message;
+    return std::nullopt;
+  }
+  std::vector<HandObjectState> plan_states = states;
+  if (scene_.planner.method != PlannerMethod::kThesis && options_.shorten) {
+    // Plan quality: the shortcut plan, if it has fewer samples and replays forward as a
+    // whole (its joint path is never longer: each replaced stretch becomes the straight
+    // line between its ends).
+    std::vector<HandObjectState> shorter = Shorten(states);
+    if (shorter.size() < states.size()) {
+      const ReplayResult r = ReplayStates(hand_, finder_, scene_.g_ext_W, shorter, PlannerReplayOptions());
+      steps_ += r.steps;
+      if (r.status == ReplayStatus::kReplays) plan_states = std::move(shorter);
+    }
+  }
+  const std::vector<int> up = trees[0].PathFromRoot(a.id);
+  for (int id : up) plan.path.push_back({"start", id, trees[0].node(id).cf.ToString(),
+                                         std::string(mechanics::ToString(trees[0].node(id).grasp))});
+  for (int x = b.id; x >= 0; x = trees[1].node(x).parent)
+    plan.path.push_back({"goal", x, trees[1].node(x).cf.ToString(), std::string(mechanics::ToString(trees[1].node(x).grasp))});
+  plan.trajectory = Sample(plan_states);
+  Verify(plan.trajectory, trees[0].node(0).state, trees[1].node(0).state);
+  plan.status = PlanStatus::kFound;
+  plan.message = "found: the trees meet in " + a.cf.ToString();
+  if (failed_connections_ > 0 || failed_replays_ > 0)
+    plan.message += " (before: " + std::to_string(failed_connections_) +
+                    " straight-line connections through shared CFs failed, " + std::to_string(failed_replays_) +
+                    " stitched plans did not replay forward)";
+  return Finish(plan, trees[0], trees[1]);
+}
+
+// The thesis' growth (§4.5): connect through every CF both trees hold (in the start tree's node
+// order), then grow one row of each tree; exhausted when neither adds a node.
+Plan Search::GrowByRows(Plan plan, CfTree (&trees)[2]) {
   bool growing[2] = {true, true};
   for (int row = 0;; ++row) {
-    // Connect through every CF both trees hold, in the start tree's node order; the contact
-    // method tries the pairs with the fewest CF transitions (row of a + row of b) first, so
-    // that the plan found keeps the fewest among those available.
     std::vector<std::pair<int, int>> pairs;
     for (const CfNode& a : trees[0].nodes())
       for (int b_id : trees[1].Find(a.cf, a.grasp))
         if (!tried_.count({a.id, b_id})) pairs.push_back({a.id, b_id});
-    if (scene_.planner.method != PlannerMethod::kThesis)
-      std::stable_sort(pairs.begin(), pairs.end(), [&](const auto& x, const auto& y) {
-        return trees[0].node(x.first).row + trees[1].node(x.second).row <
-               trees[0].node(y.first).row + trees[1].node(y.second).row;
-      });
     for (const auto& [a_id, b_id] : pairs) {
       if (OutOfTime()) return OutOfTimeBudget(plan, trees[0], trees[1]);
-      tried_.insert({a_id, b_id});
-      const CfNode& a = trees[0].node(a_id);
-      const CfNode& b = trees[1].node(b_id);
-      const auto line = Connect(a, b);
-      if (!line) {
-        ++failed_connections_;
-        continue;
-      }
-      const std::vector<HandObjectState> states = Stitch(trees[0], a.id, *line, trees[1], b.id);
-      // Forward validity: the goal tree's segments were grown backward in time; the stitched
-      // motion must be what the mechanics do when the fingers are driven forward along it.
-      // The start tree's part, root to a, is replayed once per node a; the rest continues from
-      // where that replay got to (the same replay as the whole, done once).
-      auto prefix = prefix_replays_.find(a.id);
-      if (prefix == prefix_replays_.end()) {
-        const std::vector<HandObjectState> down = StatesFromRoot(trees[0], a.id);
-        ReplayResult r = ReplayStates(hand_, finder_, scene_.g_ext_W, down, PlannerReplayOptions());
-        steps_ += r.steps;
-        prefix = prefix_replays_.emplace(a.id, PrefixReplay{std::move(r), down.size()}).first;
-      }
-      ReplayResult replay = prefix->second.result;
-      if (replay.status == ReplayStatus::kReplays) {
-        std::vector<HandObjectState> rest = {replay.final_state};
-        rest.insert(rest.end(), states.begin() + static_cast<std::ptrdiff_t>(prefix->second.samples), states.end());
-        replay = ReplayStates(hand_, finder_, scene_.g_ext_W, rest, PlannerReplayOptions());
-        steps_ += replay.steps;
-      }
-      if (replay.status != ReplayStatus::kReplays) {
-        ++failed_replays_;
-        last_replay_failure_ = replay.message;
-        continue;
-      }
-      std::vector<HandObjectState> plan_states = states;
-      if (scene_.planner.method != PlannerMethod::kThesis && options_.shorten) {
-        // Plan quality: the shortcut plan, if it has fewer samples and replays forward as a
-        // whole (its joint path is never longer: each replaced stretch becomes the straight
-        // line between its ends).
-        std::vector<HandObjectState> shorter = Shorten(states);
-        if (shorter.size() < states.size()) {
-          const ReplayResult r = ReplayStates(hand_, finder_, scene_.g_ext_W, shorter, PlannerReplayOptions());
-          steps_ += r.steps;
-          if (r.status == ReplayStatus::kReplays) plan_states = std::move(shorter);
-        }
-      }
-      const std::vector<int> up = trees[0].PathFromRoot(a.id);
-      for (int id : up) plan.path.push_back({"start", id, trees[0].node(id).cf.ToString(),
-                                             std::string(mechanics::ToString(trees[0].node(id).grasp))});
-      for (int x = b.id; x >= 0; x = trees[1].node(x).parent)
-        plan.path.push_back({"goal", x, trees[1].node(x).cf.ToString(), std::string(mechanics::ToString(trees[1].node(x).grasp))});
-      plan.trajectory = Sample(plan_states);
-      Verify(plan.trajectory, trees[0].node(0).state, trees[1].node(0).state);
-      plan.status = PlanStatus::kFound;
-      plan.message = "found: the trees meet in " + a.cf.ToString();
-      if (failed_connections_ > 0 || failed_replays_ > 0)
-        plan.message += " (before: " + std::to_string(failed_connections_) +
-                        " straight-line connections through shared CFs failed, " + std::to_string(failed_replays_) +
-                        " stitched plans did not replay forward)";
-      return Finish(plan, trees[0], trees[1]);
+      if (std::optional<Plan> found = TryConnect(plan, trees, a_id, b_id)) return std::move(*found);
     }
-    if (!growing[0] && !growing[1]) {
-      plan.status = PlanStatus::kExhausted;
-      plan.message = "exhausted: neither tree can add a node (no plan at this resolution)";
-      if (failed_connections_ > 0)
-        plan.message += "; " + std::to_string(failed_connections_) +
-                        " straight-line connections through shared CFs failed";
-      if (failed_replays_ > 0)
-        plan.message += "; " + std::to_string(failed_replays_) + " stitched plans did not replay forward (last: " +
-                        last_replay_failure_ + ")";
-      if (irreversible_moves_ > 0)
-        plan.message += "; " + std::to_string(irreversible_moves_) + " goal-tree moves do not replay reversed";
-      return Finish(plan, trees[0], trees[1]);
-    }
-    // Grow one row of each tree.
+    if (!growing[0] && !growing[1]) return Exhausted(std::move(plan), trees);
     for (int t = 0; t < 2; ++t) {
       if (!growing[t]) continue;
       bool added = false;
       for (int id : trees[t].Row(row)) {
         const CfNode parent = trees[t].node(id);
-        std::vector<CfNode> children = Expand(parent);
-        if (scene_.planner.method != PlannerMethod::kThesis) OrderChildren(parent, &children);
-        for (CfNode& child : children) {
-          // The goal tree grows backward in time: a plan plays its moves reversed. A move whose
-          // reversal the mechanics do not follow (a push reversed is a retreat nothing follows on
-          // a frictionless palm) cannot be on any plan; it is not added.
+        if (options_.on_expand) options_.on_expand(t, parent);
+        for (CfNode& child : Expand(parent)) {
           if (t == 1 && !ReversalReplays(parent, child)) {
             ++irreversible_moves_;
             continue;
           }
-          if (scene_.planner.method != PlannerMethod::kThesis) SetTouching(&child);
           const int added_id = trees[t].Add(std::move(child));
           if (added_id >= 0) {
             added = true;
             if (options_.on_node) options_.on_node(t, trees[t].node(added_id));
           }
-          if (trees[t].size() >= scene_.planner.max_nodes) {
-            plan.status = PlanStatus::kBudget;
-            plan.message = std::string("budget: max_nodes ") + std::to_string(scene_.planner.max_nodes) +
-                           " reached in the " + (t == 0 ? "start" : "goal") + " tree";
-            return Finish(plan, trees[0], trees[1]);
-          }
+          if (trees[t].size() >= scene_.planner.max_nodes) return NodeBudget(std::move(plan), trees, t);
         }
         if (OutOfTime()) return OutOfTimeBudget(plan, trees[0], trees[1]);
       }
       growing[t] = added;
     }
   }
+}
+
+double Search::Separation(const HandObjectState& a, const HandObjectState& b) const {
+  const double R = std::max(1.0, finder_.object().BoundingRadius());
+  const double dtheta = geometry::WrapAngle(a.X_WO.angle_rad() - b.X_WO.angle_rad());
+  const double dp = geometry::Distance(a.X_WO.translation(), b.X_WO.translation()) / R;
+  const double dq = JointDistance(a.joints_rad, b.joints_rad);
+  return std::sqrt(dtheta * dtheta + dp * dp + dq * dq);
+}
+
+// The contact method's growth: the trees grow toward each other. The next node expanded (of
+// either tree) is the one nearest to the other tree (Separation to its nearest node; the tree
+// and id break ties); a node's children are tried for a connection to the other tree's entries
+// into the same CF as they enter (fewest CF transitions first). Exhausted when every node of
+// both trees has been expanded.
+Plan Search::GrowBestFirst(Plan plan, CfTree (&trees)[2]) {
+  std::vector<double> nearest[2];
+  std::vector<bool> expanded[2];
+  auto enter = [&](int t, int id) {
+    const CfNode& n = trees[t].node(id);
+    double d = std::numeric_limits<double>::infinity();
+    for (const CfNode& m : trees[1 - t].nodes()) {
+      const double sep = Separation(n.state, m.state);
+      d = std::min(d, sep);
+      auto& other = nearest[1 - t][static_cast<std::size_t>(m.id)];
+      other = std::min(other, sep);
+    }
+    nearest[t].push_back(d);
+    expanded[t].push_back(false);
+  };
+  nearest[0].push_back(std::numeric_limits<double>::infinity());
+  expanded[0].push_back(false);
+  enter(1, 0);
+  // Connections of a new node of tree t to the other tree's entries into its CF.
+  auto connect = [&](int t, int id) -> std::optional<Plan> {
+    const CfNode& n = trees[t].node(id);
+    std::vector<int> others = trees[1 - t].Find(n.cf, n.grasp);
+    std::stable_sort(others.begin(), others.end(), [&](int x, int y) {
+      return trees[1 - t].node(x).row < trees[1 - t].node(y).row;
+    });
+    for (int m : others) {
+      const int a_id = t == 0 ? id : m;
+      const int b_id = t == 0 ? m : id;
+      if (tried_.count({a_id, b_id})) continue;
+      if (OutOfTime()) return OutOfTimeBudget(plan, trees[0], trees[1]);
+      if (std::optional<Plan> found = TryConnect(plan, trees, a_id, b_id)) return found;
+    }
+    return std::nullopt;
+  };
+  if (std::optional<Plan> done = connect(0, 0)) return std::move(*done);
+  for (;;) {
+    int t = -1, id = -1;
+    for (int u = 0; u < 2; ++u)
+      for (std::size_t k = 0; k < nearest[u].size(); ++k)
+        if (!expanded[u][k] && (t < 0 || nearest[u][k] < nearest[t][static_cast<std::size_t>(id)])) {
+          t = u;
+          id = static_cast<int>(k);
+        }
+    if (t < 0) return Exhausted(std::move(plan), trees);
+    expanded[t][static_cast<std::size_t>(id)] = true;
+    const CfNode parent = trees[t].node(id);
+    if (options_.on_expand) options_.on_expand(t, parent);
+    std::vector<CfNode> children = Expand(parent);
+    OrderChildren(parent, &children);
+    for (CfNode& child : children) {
+      SetTouching(&child);
+      if (trees[t].IsDuplicate(child)) continue;
+      // The goal tree grows backward in time: a plan plays its moves reversed. A move whose
+      // reversal the mechanics do not follow (a push reversed is a retreat nothing follows on
+      // a frictionless palm) cannot be on any plan; it is not added.
+      if (t == 1 && !ReversalReplays(parent, child)) {
+        ++irreversible_moves_;
+        continue;
+      }
+      const int added_id = trees[t].Add(std::move(child));
+      REGRASP_DEMAND(added_id >= 0);
+      enter(t, added_id);
+      if (options_.on_node) options_.on_node(t, trees[t].node(added_id));
+      if (std::optional<Plan> done = connect(t, added_id)) return std::move(*done);
+      if (trees[t].size() >= scene_.planner.max_nodes) return NodeBudget(std::move(plan), trees, t);
+    }
+    if (OutOfTime()) return OutOfTimeBudget(plan, trees[0], trees[1]);
+  }
+}
+
+Plan Search::Exhausted(Plan plan, const CfTree (&trees)[2]) const {
+  plan.status = PlanStatus::kExhausted;
+  plan.message = "exhausted: neither tree can add a node (no plan at this resolution)";
+  if (failed_connections_ > 0)
+    plan.message += "; " + std::to_string(failed_connections_) + " straight-line connections through shared CFs failed";
+  if (failed_replays_ > 0)
+    plan.message += "; " + std::to_string(failed_replays_) + " stitched plans did not replay forward (last: " +
+                    last_replay_failure_ + ")";
+  if (irreversible_moves_ > 0)
+    plan.message += "; " + std::to_string(irreversible_moves_) + " goal-tree moves do not replay reversed";
+  return Finish(plan, trees[0], trees[1]);
+}
+
+Plan Search::NodeBudget(Plan plan, const CfTree (&trees)[2], int t) const {
+  plan.status = PlanStatus::kBudget;
+  plan.message = std::string("budget: max_nodes ") + std::to_string(scene_.planner.max_nodes) + " reached in the " +
+                 (t == 0 ? "start" : "goal") + " tree";
+  return Finish(plan, trees[0], trees[1]);
 }
 
 bool Search::ReversalReplays(const CfNode& parent, const CfNode& child) {

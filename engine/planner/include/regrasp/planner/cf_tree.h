@@ -7,7 +7,7 @@
 // condition, touching and releasable contacts) at about the same configuration — every joint
 // within `joint_tol_rad` and the object within `position_tol` and `joint_tol_rad` of rotation.
 // The same CF entered far from its earlier entries is kept (a CF region can be entered at
-// several places). Breadth-first growth keeps the shallowest entry.
+// several places): the tree keeps the entry added first (breadth-first growth: the shallowest).
 #pragma once
 
 #include <string>
@@ -24,7 +24,7 @@ struct CfNode {
   int id = 0;
   /// Index of the parent node, -1 for the root.
   int parent = -1;
-  /// Breadth-first row: root 0, its children 1, ...
+  /// Depth in the tree (the thesis method's breadth-first row): root 0, its children 1, ...
   int row = 0;
   contact::ContactFormation cf;
   mechanics::GraspCondition grasp = mechanics::GraspCondition::kUnstable;

@@ -1,5 +1,6 @@
-// The CF-tree planner (thesis ch. 4): two trees grown one row at a time from the start and the
-// goal grasp until they share a contact formation, then stitched into one trajectory.
+// The CF-tree planner (thesis ch. 4): two trees grown from the start and the goal grasp until
+// they share a contact formation, then stitched into one trajectory. The thesis method grows them
+// one row at a time; the contact method grows them toward each other (below).
 //
 // Expanding a node (§4.4):
 //  - force closure: for each of `spokes` joint-velocity directions (cos a_k, sin a_k),
@@ -31,21 +32,28 @@
 //  - spokes also along every other joint and joint pair (multi-link fingers).
 //  Its nodes are also told apart by their touching and releasable contacts (cf_tree.h), a
 //  node's children enter the tree shortest move (joint path) first, so that which of two nearby
-//  entries into one CF the tree keeps does not depend on how the problem is described; its
-//  connections halve a piece whose pose solve fails or jumps (down to min_step_rad), and a found
-//  plan is shortened: inside each CF a stretch is replaced by the straight joint line between
-//  its ends where that line stays in the CF (every state re-solved), kept when the whole
-//  shortened plan replays forward.
-// Connecting (§4.5): after each row, for each CF in both trees, the straight joint-space line
-// between the two entry configurations is followed quasi-statically; it connects if it stays in
-// that CF and ends at the other tree's configuration. The plan is start root -> shared CF
+//  entries into one CF the tree keeps does not depend on how the problem is described. Its trees
+//  grow toward each other: the next node expanded, of either tree, is the one whose
+//  configuration is nearest to the other tree's nodes (object rotation in rad, translation over
+//  the object's bounding radius and the joint angles in rad, Euclidean); each child that enters
+//  is tried at once for a connection with the other tree's entries into its CF (the shallowest
+//  first), and a goal-tree child's reversal is replayed only once it is known not to be a
+//  duplicate. Its connections halve a piece whose pose solve fails or jumps (down to
+//  min_step_rad), and a found plan is shortened: inside each CF a stretch is replaced by the
+//  straight joint line between its ends where that line stays in the CF (every state
+//  re-solved), kept when the whole shortened plan replays forward.
+// Connecting (§4.5): after each row (the contact method: as each node enters), for each CF in
+// both trees, the straight joint-space line between the two entry configurations is followed
+// quasi-statically; it connects if it stays in that CF and ends at the other tree's
+// configuration. The plan is start root -> shared CF
 // (start tree) -> shared CF (goal tree) -> goal root, the goal side played in reverse.
 // Forward validity (docs/physics.md): frictionless quasi-static motion is NOT reversible in
 // general — a push reversed is a retreat that nothing follows on a horizontal palm. So a goal-tree
 // move enters the tree only when its reversal replays (planner/replay.h, at the increments it was
 // grown with), and a connection is accepted only when the whole stitched plan replays forward
 // in ten times finer increments; otherwise the next connection is tried.
-// Ends: `found`; `exhausted` when neither tree can add a node; `budget` when max_nodes (per
+// Ends: `found`; `exhausted` when neither tree can add a node (the contact method: every node
+// of both trees has been expanded); `budget` when max_nodes (per
 // tree) or time_limit_s runs out. Before a found plan is returned every trajectory sample is
 // re-verified (penetration, contacts, at least three, force only on touching contacts,
 // equilibrium, joint limits, continuity); a failure there is a bug and throws InternalError.
@@ -76,6 +84,9 @@ struct PlanOptions {
   /// Called for every node as it enters a tree (the two roots first), with the tree (0 start,
   /// 1 goal). Used to broadcast the search (io/plan_messages.h); must not throw.
   std::function<void(int tree, const CfNode& node)> on_node;
+  /// Called as a node is expanded (its moves tried), before its children enter: the thesis
+  /// method row by row, the contact method in the order its growth picks them. Must not throw.
+  std::function<void(int tree, const CfNode& node)> on_expand;
   /// When set and true, the search stops at its next check and ends as `budget` with the
   /// message "cancelled" (the daemon's cancel requests and shutdown).
   const std::atomic<bool>* cancel = nullptr;
