@@ -160,8 +160,8 @@ TEST(PlannerTest, ContactMethodAddsChildrenShortestMoveFirst) {
 // expands, each time, the unexpanded node (of either tree) nearest to the other tree: its
 // distance to the other tree's nearest node — sqrt(dθ² + (|dp| / R)² + |dq|²), object rotation
 // wrapped to (-π, π], translation over the bounding radius R, joints in rad — is the least of
-// every unexpanded node's, recomputed here from the nodes seen so far (ties within 1e-9
-// relative allowed). The thesis method expands row by row (never a shallower row after a deeper
+// every unexpanded node's, recomputed here from the nodes seen so far (the planner treats
+// separations within 1e-9 of max(1, least) as ties; 2e-9 allowed here). The thesis method expands row by row (never a shallower row after a deeper
 // one).
 TEST(PlannerTest, ContactMethodExpandsTheNodeNearestTheOtherTree) {
   for (PlannerMethod method : {PlannerMethod::kContact, PlannerMethod::kThesis}) {
@@ -202,7 +202,7 @@ TEST(PlannerTest, ContactMethodExpandsTheNodeNearestTheOtherTree) {
         double least = mine;
         for (const auto& [key, m] : nodes)
           if (!expanded.count(key)) least = std::min(least, to_other(key.first, m));
-        EXPECT_LE(mine, least * (1.0 + 1e-9)) << "tree " << tree << " node " << node.id;
+        EXPECT_LE(mine, least + 2e-9 * std::max(1.0, least)) << "tree " << tree << " node " << node.id;
       }
       expanded.insert({tree, node.id});
       ++checked;

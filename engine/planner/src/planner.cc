@@ -165,7 +165,8 @@ class Search {
   /// (rad), translation over the object's size and joint angles (rad), Euclidean.
   double Separation(const HandObjectState& a, const HandObjectState& b) const;
   /// Whether driving the fingers from `child` back through its segment to `parent` reproduces
-  /// the segment (replayed at the increments it was grown with).
+  /// the segment (thesis method: replayed at the increments it was grown with; contact method:
+  /// at the written plan's replay resolution).
   bool ReversalReplays(const CfNode& parent, const CfNode& child);
   /// `budget` (or "cancelled"): the time limit ran out or the search was cancelled.
   Plan OutOfTimeBudget(Plan plan, const CfTree& start, const CfTree& goal) const;
@@ -251,6 +252,11 @@ class Search {
     std::size_t samples = 0;
   };
   std::map<int, PrefixReplay> prefix_replays_;
+  /// Per goal-tree node b (contact method): the replay of its reversed path, b to the goal root,
+  /// from b's own state. A stitched plan ends with that path; when it does not replay from b,
+  /// connections into b are not replayed as a whole (they fail there: the same fingers' motion
+  /// from the same state, up to the connection's round-off).
+  std::map<int, ReplayResult> suffix_replays_;
   std::string last_replay_failure_;
 };
 
@@ -872,6 +878,21 @@ std::optional<Plan> Search::TryConnect(const Plan& plan_so_far, const CfTree (&t
     ++failed_connections_;
     return std::nullopt;
   }
+  if (scene_.planner.method != PlannerMethod::kThesis) {
+    auto suffix = suffix_replays_.find(b.id);
+    if (suffix == suffix_replays_.end()) {
+      std::vector<HandObjectState> up = StatesFromRoot(trees[1], b.id);
+      std::reverse(up.begin(), up.end());
+      ReplayResult r = ReplayStates(hand_, finder_, scene_.g_ext_W, up, PlannerReplayOptions());
+      steps_ += r.steps;
+      suffix = suffix_replays_.emplace(b.id, std::move(r)).first;
+    }
+    if (suffix->second.status != ReplayStatus::kReplays) {
+      ++failed_replays_;
+      last_replay_failure_ = suffix->second.message;
+      return std::nullopt;
+    }
+  }
   const std::vector<HandObjectState> states = Stitch(trees[0], a.id, *line, trees[1], b.id);
   // Forward validity: the goal tree's segments were grown backward in time; the stitched
   // motion must be what the mechanics do when the fingers are driven forward along it.
@@ -971,6 +992,11 @@ double Search::Separation(const HandObjectState& a, const HandObjectState& b) co
   return std::sqrt(dtheta * dtheta + dp * dp + dq * dq);
 }
 
+// Separations (dimensionless: radians and sizes) closer than this are one value when the
+// growth picks the next node to expand; far above round-off (1e-16 relative), far below the
+// difference one planner step makes (1.5 deg = 0.026).
+constexpr double kSeparationTie = 1e-9;
+
 // The contact method's growth: the trees grow toward each other. The next node expanded (of
 // either tree) is the one nearest to the other tree (Separation to its nearest node; the tree
 // and id break ties); a node's children are tried for a connection to the other tree's entries
@@ -1012,12 +1038,20 @@ Plan Search::GrowBestFirst(Plan plan, CfTree (&trees)[2]) {
   };
   if (std::optional<Plan> done = connect(0, 0)) return std::move(*done);
   for (;;) {
-    int t = -1, id = -1;
+    // The smallest separation, then the first node (start tree first, then by id) within a
+    // relative kSeparationTie of it: separations that differ only by round-off (a mirrored or
+    // rotated description of the same problem) are a tie, broken by the trees' own order.
+    double least = std::numeric_limits<double>::infinity();
     for (int u = 0; u < 2; ++u)
       for (std::size_t k = 0; k < nearest[u].size(); ++k)
-        if (!expanded[u][k] && (t < 0 || nearest[u][k] < nearest[t][static_cast<std::size_t>(id)])) {
+        if (!expanded[u][k]) least = std::min(least, nearest[u][k]);
+    int t = -1, id = -1;
+    for (int u = 0; u < 2 && t < 0; ++u)
+      for (std::size_t k = 0; k < nearest[u].size(); ++k)
+        if (!expanded[u][k] && nearest[u][k] <= least + kSeparationTie * std::max(1.0, least)) {
           t = u;
           id = static_cast<int>(k);
+          break;
         }
     if (t < 0) return Exhausted(std::move(plan), trees);
     expanded[t][static_cast<std::size_t>(id)] = true;
@@ -1071,8 +1105,14 @@ bool Search::ReversalReplays(const CfNode& parent, const CfNode& child) {
   const std::vector<HandObjectState> reversed = ReversedMove(child, parent.state);
   back.insert(back.end(), reversed.begin(), reversed.end());
   ReplayOptions options = PlannerReplayOptions();
-  options.subdivisions = 1;
-  options.grasp_at_every_sample = false;
+  if (scene_.planner.method == PlannerMethod::kThesis) {
+    // The thesis method checks at the increments the move was grown with; the contact method
+    // at the written plan's own replay resolution (ten sub-steps per sample, the grasp at
+    // every one): a goal-tree move that reverses only coarsely ends every plan through it in a
+    // failed replay.
+    options.subdivisions = 1;
+    options.grasp_at_every_sample = false;
+  }
   const ReplayResult r = ReplayStates(hand_, finder_, scene_.g_ext_W, back, options);
   steps_ += r.steps;
   return r.status == ReplayStatus::kReplays;
