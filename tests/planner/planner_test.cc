@@ -13,6 +13,7 @@
 #include "regrasp/contact/contact_finder.h"
 #include "regrasp/mechanics/wrench.h"
 #include "regrasp/io/scene_file.h"
+#include "regrasp/planner/random_scene.h"
 #include "regrasp/planner/replay.h"
 
 namespace regrasp::planner {
@@ -210,6 +211,41 @@ TEST(PlannerTest, ContactMethodExpandsTheNodeNearestTheOtherTree) {
     (void)PlanScene(scene, options);
     EXPECT_GE(checked, 5) << ToString(method);
   }
+}
+
+// The goal tree grows backward in time: a plan plays its moves reversed, at the replay's
+// resolution (ten sub-steps per sample, the grasp checked at each). Under the contact method
+// every goal-tree node the search grows from has a move that reverses at that resolution — the
+// reversed segment replayed here from the node's state, independently — on the random object
+// (gen-scenes seed 1, scene 21) whose search used to spend its time limit on stitched plans
+// failing in one goal-tree move that reversed only at its own increments; and that search is
+// found, a plan the replay follows forward.
+TEST(PlannerTest, ContactMethodGrowsTheGoalTreeOnlyFromMovesThatReverseAtReplayResolution) {
+  const Scene scene = RandomScene(RandomSceneOptions{}, 1, 21);
+  ASSERT_EQ(scene.planner.method, PlannerMethod::kContact);
+  const geometry::Hand hand(scene.hand);
+  const contact::ContactFinder finder(geometry::ConvexPolygon(scene.object), hand.polygons(),
+                                      contact::ContactOptions{scene.planner.contact_epsilon});
+  std::map<int, CfNode> goal_nodes;
+  int checked = 0;
+  PlanOptions options;
+  options.use_time_limit = false;
+  options.on_node = [&](int tree, const CfNode& node) {
+    if (tree == 1) goal_nodes[node.id] = node;
+  };
+  options.on_expand = [&](int tree, const CfNode& node) {
+    if (tree != 1 || node.parent < 0) return;
+    std::vector<mechanics::HandObjectState> back = {node.state};
+    const auto reversed = ReversedMove(node, goal_nodes.at(node.parent).state);
+    back.insert(back.end(), reversed.begin(), reversed.end());
+    const ReplayResult r = ReplayStates(hand, finder, scene.g_ext_W, back);
+    EXPECT_EQ(r.status, ReplayStatus::kReplays) << "goal node " << node.id << " (" << node.move << "): " << r.message;
+    ++checked;
+  };
+  const Plan plan = PlanScene(scene, options);
+  EXPECT_GE(checked, 3);
+  ASSERT_EQ(plan.status, PlanStatus::kFound) << plan.message;
+  EXPECT_EQ(ReplayPlan(scene, plan).status, ReplayStatus::kReplays);
 }
 
 // A node's releasable contacts are those the others can take over: with four touching, letting

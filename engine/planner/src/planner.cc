@@ -165,9 +165,9 @@ class Search {
   /// (rad), translation over the object's size and joint angles (rad), Euclidean.
   double Separation(const HandObjectState& a, const HandObjectState& b) const;
   /// Whether driving the fingers from `child` back through its segment to `parent` reproduces
-  /// the segment (thesis method: replayed at the increments it was grown with; contact method:
-  /// at the written plan's replay resolution).
-  bool ReversalReplays(const CfNode& parent, const CfNode& child);
+  /// the segment: replayed at the increments it was grown with, or (`fine`) at the written
+  /// plan's replay resolution (ten sub-steps per sample, the grasp at each).
+  bool ReversalReplays(const CfNode& parent, const CfNode& child, bool fine = false);
   /// `budget` (or "cancelled"): the time limit ran out or the search was cancelled.
   Plan OutOfTimeBudget(Plan plan, const CfTree& start, const CfTree& goal) const;
   CfTree::Tolerance Tolerance() const {
@@ -1056,6 +1056,16 @@ Plan Search::GrowBestFirst(Plan plan, CfTree (&trees)[2]) {
     if (t < 0) return Exhausted(std::move(plan), trees);
     expanded[t][static_cast<std::size_t>(id)] = true;
     const CfNode parent = trees[t].node(id);
+    // A goal-tree move entered on its reversal at its own increments; before the tree grows
+    // from it, also at the plan's replay resolution. One that reverses only coarsely steps over
+    // a moment where the object is locked and a finger would push into it: every plan through
+    // it (its subtree's) would fail its replay, so it is not grown from. (Checked here, not
+    // on entry: most goal-tree nodes are never expanded, and the check costs ten times the
+    // coarse one.)
+    if (t == 1 && id != 0 && !ReversalReplays(trees[1].node(parent.parent), parent, /*fine=*/true)) {
+      ++irreversible_moves_;
+      continue;
+    }
     if (options_.on_expand) options_.on_expand(t, parent);
     std::vector<CfNode> children = Expand(parent);
     OrderChildren(parent, &children);
@@ -1100,16 +1110,12 @@ Plan Search::NodeBudget(Plan plan, const CfTree (&trees)[2], int t) const {
   return Finish(plan, trees[0], trees[1]);
 }
 
-bool Search::ReversalReplays(const CfNode& parent, const CfNode& child) {
+bool Search::ReversalReplays(const CfNode& parent, const CfNode& child, bool fine) {
   std::vector<HandObjectState> back = {child.state};
   const std::vector<HandObjectState> reversed = ReversedMove(child, parent.state);
   back.insert(back.end(), reversed.begin(), reversed.end());
   ReplayOptions options = PlannerReplayOptions();
-  if (scene_.planner.method == PlannerMethod::kThesis) {
-    // The thesis method checks at the increments the move was grown with; the contact method
-    // at the written plan's own replay resolution (ten sub-steps per sample, the grasp at
-    // every one): a goal-tree move that reverses only coarsely ends every plan through it in a
-    // failed replay.
+  if (!fine) {
     options.subdivisions = 1;
     options.grasp_at_every_sample = false;
   }
