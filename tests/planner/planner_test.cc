@@ -213,39 +213,53 @@ TEST(PlannerTest, ContactMethodExpandsTheNodeNearestTheOtherTree) {
   }
 }
 
-// The goal tree grows backward in time: a plan plays its moves reversed, at the replay's
+// A plan plays the start tree's moves forward and the goal tree's reversed, at the replay's
 // resolution (ten sub-steps per sample, the grasp checked at each). Under the contact method
-// every goal-tree node the search grows from has a move that reverses at that resolution — the
-// reversed segment replayed here from the node's state, independently — on the random object
-// (gen-scenes seed 1, scene 21) whose search used to spend its time limit on stitched plans
-// failing in one goal-tree move that reversed only at its own increments; and that search is
-// found, a plan the replay follows forward.
-TEST(PlannerTest, ContactMethodGrowsTheGoalTreeOnlyFromMovesThatReverseAtReplayResolution) {
-  const Scene scene = RandomScene(RandomSceneOptions{}, 1, 21);
-  ASSERT_EQ(scene.planner.method, PlannerMethod::kContact);
-  const geometry::Hand hand(scene.hand);
-  const contact::ContactFinder finder(geometry::ConvexPolygon(scene.object), hand.polygons(),
-                                      contact::ContactOptions{scene.planner.contact_epsilon});
-  std::map<int, CfNode> goal_nodes;
-  int checked = 0;
-  PlanOptions options;
-  options.use_time_limit = false;
-  options.on_node = [&](int tree, const CfNode& node) {
-    if (tree == 1) goal_nodes[node.id] = node;
-  };
-  options.on_expand = [&](int tree, const CfNode& node) {
-    if (tree != 1 || node.parent < 0) return;
-    std::vector<mechanics::HandObjectState> back = {node.state};
-    const auto reversed = ReversedMove(node, goal_nodes.at(node.parent).state);
-    back.insert(back.end(), reversed.begin(), reversed.end());
-    const ReplayResult r = ReplayStates(hand, finder, scene.g_ext_W, back);
-    EXPECT_EQ(r.status, ReplayStatus::kReplays) << "goal node " << node.id << " (" << node.move << "): " << r.message;
-    ++checked;
-  };
-  const Plan plan = PlanScene(scene, options);
-  EXPECT_GE(checked, 3);
-  ASSERT_EQ(plan.status, PlanStatus::kFound) << plan.message;
-  EXPECT_EQ(ReplayPlan(scene, plan).status, ReplayStatus::kReplays);
+// the search grows only from nodes every plan through which can replay there: for a start-tree
+// node its whole path from the start grasp replays forward, for a goal-tree node its move
+// reverses — both replayed here, independently, from the nodes the search reports. Two random
+// objects (gen-scenes seed 1, scenes 21 and 67) whose searches used to spend their 30 s time
+// limit on stitched plans failing in one goal-tree move (21) or one start-tree move (67) that
+// replayed only at their own increments; both are found now, plans the replay follows.
+TEST(PlannerTest, ContactMethodGrowsOnlyFromNodesWhosePlansCanReplay) {
+  for (std::uint64_t index : {21u, 67u}) {
+    const Scene scene = RandomScene(RandomSceneOptions{}, 1, index);
+    ASSERT_EQ(scene.planner.method, PlannerMethod::kContact);
+    const geometry::Hand hand(scene.hand);
+    const contact::ContactFinder finder(geometry::ConvexPolygon(scene.object), hand.polygons(),
+                                        contact::ContactOptions{scene.planner.contact_epsilon});
+    std::map<std::pair<int, int>, CfNode> nodes;
+    int checked[2] = {0, 0};
+    PlanOptions options;
+    options.use_time_limit = false;
+    options.on_node = [&](int tree, const CfNode& node) { nodes[{tree, node.id}] = node; };
+    options.on_expand = [&](int tree, const CfNode& node) {
+      if (node.parent < 0) return;
+      if (tree == 1) {
+        std::vector<mechanics::HandObjectState> back = {node.state};
+        const auto reversed = ReversedMove(node, nodes.at({1, node.parent}).state);
+        back.insert(back.end(), reversed.begin(), reversed.end());
+        const ReplayResult r = ReplayStates(hand, finder, scene.g_ext_W, back);
+        EXPECT_EQ(r.status, ReplayStatus::kReplays) << "goal node " << node.id << " (" << node.move << "): " << r.message;
+      } else {
+        std::vector<int> up;
+        for (int x = node.id; x > 0; x = nodes.at({0, x}).parent) up.push_back(x);
+        std::vector<mechanics::HandObjectState> down = {nodes.at({0, 0}).state};
+        for (auto it = up.rbegin(); it != up.rend(); ++it) {
+          const auto& seg = nodes.at({0, *it}).segment;
+          down.insert(down.end(), seg.begin(), seg.end());
+        }
+        const ReplayResult r = ReplayStates(hand, finder, scene.g_ext_W, down);
+        EXPECT_EQ(r.status, ReplayStatus::kReplays) << "start node " << node.id << " (" << node.move << "): " << r.message;
+      }
+      ++checked[tree];
+    };
+    const Plan plan = PlanScene(scene, options);
+    EXPECT_GE(checked[0], 3) << index;
+    EXPECT_GE(checked[1], 3) << index;
+    ASSERT_EQ(plan.status, PlanStatus::kFound) << index << ": " << plan.message;
+    EXPECT_EQ(ReplayPlan(scene, plan).status, ReplayStatus::kReplays) << index;
+  }
 }
 
 // A node's releasable contacts are those the others can take over: with four touching, letting

@@ -252,11 +252,14 @@ class Search {
     std::size_t samples = 0;
   };
   std::map<int, PrefixReplay> prefix_replays_;
-  /// Per goal-tree node b (contact method): the replay of its reversed path, b to the goal root,
-  /// from b's own state. A stitched plan ends with that path; when it does not replay from b,
-  /// connections into b are not replayed as a whole (they fail there: the same fingers' motion
-  /// from the same state, up to the connection's round-off).
-  std::map<int, ReplayResult> suffix_replays_;
+  /// The forward replay of the start tree's path root -> id (StatesFromRoot), continued from
+  /// its parent's (exactly the replay of the whole path, each move replayed once); cached.
+  const PrefixReplay& PrefixOf(const CfTree& start, int id);
+  /// Per goal-tree node (contact method): whether its move reverses at the plan's replay
+  /// resolution (ReversalReplays fine); cached.
+  bool GoalMoveReversesFinely(const CfTree& goal, int id);
+  std::map<int, bool> goal_fine_;
+  int unreplayable_moves_ = 0;
   std::string last_replay_failure_;
 };
 
@@ -878,37 +881,22 @@ std::optional<Plan> Search::TryConnect(const Plan& plan_so_far, const CfTree (&t
     ++failed_connections_;
     return std::nullopt;
   }
-  if (scene_.planner.method != PlannerMethod::kThesis) {
-    auto suffix = suffix_replays_.find(b.id);
-    if (suffix == suffix_replays_.end()) {
-      std::vector<HandObjectState> up = StatesFromRoot(trees[1], b.id);
-      std::reverse(up.begin(), up.end());
-      ReplayResult r = ReplayStates(hand_, finder_, scene_.g_ext_W, up, PlannerReplayOptions());
-      steps_ += r.steps;
-      suffix = suffix_replays_.emplace(b.id, std::move(r)).first;
-    }
-    if (suffix->second.status != ReplayStatus::kReplays) {
-      ++failed_replays_;
-      last_replay_failure_ = suffix->second.message;
-      return std::nullopt;
-    }
+  if (scene_.planner.method != PlannerMethod::kThesis && b.id != 0 && !GoalMoveReversesFinely(trees[1], b.id)) {
+    // Its own move is the first of the goal tree's part a plan plays; it would fail there.
+    ++failed_replays_;
+    last_replay_failure_ = "goal-tree node " + std::to_string(b.id) + "'s move does not reverse at the replay's resolution";
+    return std::nullopt;
   }
   const std::vector<HandObjectState> states = Stitch(trees[0], a.id, *line, trees[1], b.id);
   // Forward validity: the goal tree's segments were grown backward in time; the stitched
   // motion must be what the mechanics do when the fingers are driven forward along it.
-  // The start tree's part, root to a, is replayed once per node a; the rest continues from
-  // where that replay got to (the same replay as the whole, done once).
-  auto prefix = prefix_replays_.find(a.id);
-  if (prefix == prefix_replays_.end()) {
-    const std::vector<HandObjectState> down = StatesFromRoot(trees[0], a.id);
-    ReplayResult r = ReplayStates(hand_, finder_, scene_.g_ext_W, down, PlannerReplayOptions());
-    steps_ += r.steps;
-    prefix = prefix_replays_.emplace(a.id, PrefixReplay{std::move(r), down.size()}).first;
-  }
-  ReplayResult replay = prefix->second.result;
+  // The start tree's part, root to a, is replayed move by move, each move once (PrefixOf); the
+  // rest continues from where that replay got to (the same replay as the whole).
+  const PrefixReplay& prefix = PrefixOf(trees[0], a.id);
+  ReplayResult replay = prefix.result;
   if (replay.status == ReplayStatus::kReplays) {
     std::vector<HandObjectState> rest = {replay.final_state};
-    rest.insert(rest.end(), states.begin() + static_cast<std::ptrdiff_t>(prefix->second.samples), states.end());
+    rest.insert(rest.end(), states.begin() + static_cast<std::ptrdiff_t>(prefix.samples), states.end());
     replay = ReplayStates(hand_, finder_, scene_.g_ext_W, rest, PlannerReplayOptions());
     steps_ += replay.steps;
   }
@@ -1062,8 +1050,14 @@ Plan Search::GrowBestFirst(Plan plan, CfTree (&trees)[2]) {
     // it (its subtree's) would fail its replay, so it is not grown from. (Checked here, not
     // on entry: most goal-tree nodes are never expanded, and the check costs ten times the
     // coarse one.)
-    if (t == 1 && id != 0 && !ReversalReplays(trees[1].node(parent.parent), parent, /*fine=*/true)) {
+    if (t == 1 && id != 0 && !GoalMoveReversesFinely(trees[1], id)) {
       ++irreversible_moves_;
+      continue;
+    }
+    // Likewise a start-tree node whose path from the start grasp does not replay forward at
+    // that resolution: every plan through it would fail there.
+    if (t == 0 && id != 0 && PrefixOf(trees[0], id).result.status != ReplayStatus::kReplays) {
+      ++unreplayable_moves_;
       continue;
     }
     if (options_.on_expand) options_.on_expand(t, parent);
@@ -1100,6 +1094,8 @@ Plan Search::Exhausted(Plan plan, const CfTree (&trees)[2]) const {
                     last_replay_failure_ + ")";
   if (irreversible_moves_ > 0)
     plan.message += "; " + std::to_string(irreversible_moves_) + " goal-tree moves do not replay reversed";
+  if (unreplayable_moves_ > 0)
+    plan.message += "; " + std::to_string(unreplayable_moves_) + " start-tree paths do not replay forward";
   return Finish(plan, trees[0], trees[1]);
 }
 
@@ -1108,6 +1104,48 @@ Plan Search::NodeBudget(Plan plan, const CfTree (&trees)[2], int t) const {
   plan.message = std::string("budget: max_nodes ") + std::to_string(scene_.planner.max_nodes) + " reached in the " +
                  (t == 0 ? "start" : "goal") + " tree";
   return Finish(plan, trees[0], trees[1]);
+}
+
+const Search::PrefixReplay& Search::PrefixOf(const CfTree& start, int id) {
+  std::vector<int> chain;
+  for (int x = id; x >= 0 && !prefix_replays_.count(x); x = start.node(x).parent) chain.push_back(x);
+  for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
+    const CfNode& n = start.node(*it);
+    PrefixReplay p;
+    if (n.parent < 0) {
+      p.result.final_state = n.state;  // the root: nothing to replay
+      p.samples = 1;
+    } else {
+      const PrefixReplay& up = prefix_replays_.at(n.parent);
+      p.samples = up.samples + n.segment.size();
+      if (up.result.status != ReplayStatus::kReplays) {
+        p.result = up.result;
+        p.result.steps = 0;
+      } else {
+        std::vector<HandObjectState> states = {up.result.final_state};
+        states.insert(states.end(), n.segment.begin(), n.segment.end());
+        p.result = ReplayStates(hand_, finder_, scene_.g_ext_W, states, PlannerReplayOptions());
+        steps_ += p.result.steps;
+        if (p.result.status != ReplayStatus::kReplays) {
+          p.result.sample += static_cast<int>(up.samples) - 1;
+          p.result.message = "start-tree node " + std::to_string(n.id) + "'s move: " + p.result.message;
+        }
+        p.result.max_position_error = std::max(p.result.max_position_error, up.result.max_position_error);
+        p.result.max_angle_error_rad = std::max(p.result.max_angle_error_rad, up.result.max_angle_error_rad);
+      }
+    }
+    prefix_replays_.emplace(*it, std::move(p));
+  }
+  return prefix_replays_.at(id);
+}
+
+bool Search::GoalMoveReversesFinely(const CfTree& goal, int id) {
+  auto it = goal_fine_.find(id);
+  if (it == goal_fine_.end()) {
+    const CfNode& n = goal.node(id);
+    it = goal_fine_.emplace(id, ReversalReplays(goal.node(n.parent), n, /*fine=*/true)).first;
+  }
+  return it->second;
 }
 
 bool Search::ReversalReplays(const CfNode& parent, const CfNode& child, bool fine) {
