@@ -988,8 +988,8 @@ constexpr double kSeparationTie = 1e-9;
 // The contact method's growth: the trees grow toward each other. The next node expanded (of
 // either tree) is the one nearest to the other tree (Separation to its nearest node; the tree
 // and id break ties); a node's children are tried for a connection to the other tree's entries
-// into the same CF as they enter (fewest CF transitions first). Exhausted when every node of
-// both trees has been expanded.
+// into the same CF as they enter (the shallowest first). Exhausted when every node of both
+// trees has been expanded (or found unable to carry a plan: the gates below).
 Plan Search::GrowBestFirst(Plan plan, CfTree (&trees)[2]) {
   std::vector<double> nearest[2];
   std::vector<bool> expanded[2];
@@ -1052,12 +1052,14 @@ Plan Search::GrowBestFirst(Plan plan, CfTree (&trees)[2]) {
     // coarse one.)
     if (t == 1 && id != 0 && !GoalMoveReversesFinely(trees[1], id)) {
       ++irreversible_moves_;
+      if (OutOfTime()) return OutOfTimeBudget(plan, trees[0], trees[1]);
       continue;
     }
     // Likewise a start-tree node whose path from the start grasp does not replay forward at
     // that resolution: every plan through it would fail there.
     if (t == 0 && id != 0 && PrefixOf(trees[0], id).result.status != ReplayStatus::kReplays) {
       ++unreplayable_moves_;
+      if (OutOfTime()) return OutOfTimeBudget(plan, trees[0], trees[1]);
       continue;
     }
     if (options_.on_expand) options_.on_expand(t, parent);

@@ -51,7 +51,12 @@
 // general — a push reversed is a retreat that nothing follows on a horizontal palm. So a goal-tree
 // move enters the tree only when its reversal replays (planner/replay.h, at the increments it was
 // grown with), and a connection is accepted only when the whole stitched plan replays forward
-// in ten times finer increments; otherwise the next connection is tried.
+// in ten times finer increments; otherwise the next connection is tried. The contact method
+// also grows from (and connects to) a goal-tree node only when its move reverses at that finer
+// resolution, and from a start-tree node only when its path from the start grasp replays
+// forward at it (each move replayed once, continuing from its parent's replay): a move checked
+// only at its own increments can step over a moment where the object is locked and a finger
+// would push into it, and every plan through it would fail its replay.
 // Ends: `found`; `exhausted` when neither tree can add a node (the contact method: every node
 // of both trees has been expanded); `budget` when max_nodes (per
 // tree) or time_limit_s runs out. Before a found plan is returned every trajectory sample is
