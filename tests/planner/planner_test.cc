@@ -162,8 +162,10 @@ TEST(PlannerTest, ContactMethodAddsChildrenShortestMoveFirst) {
 // distance to the other tree's nearest node — sqrt(dθ² + (|dp| / R)² + |dq|²), object rotation
 // wrapped to (-π, π], translation over the bounding radius R, joints in rad — is the least of
 // every unexpanded node's, recomputed here from the nodes seen so far (the planner treats
-// separations within 1e-9 of max(1, least) as ties; 2e-9 allowed here). The thesis method expands row by row (never a shallower row after a deeper
-// one).
+// separations within 1e-9 of max(1, least) as ties; 2e-9 allowed here). The thesis method
+// expands row by row (never a shallower row after a deeper one). (A node the replay gates keep
+// from growing is picked but never reported; it would count as unexpanded here. This search,
+// 40 nodes of the heptagon, has none; one would make this test fail.)
 TEST(PlannerTest, ContactMethodExpandsTheNodeNearestTheOtherTree) {
   for (PlannerMethod method : {PlannerMethod::kContact, PlannerMethod::kThesis}) {
     Scene scene = Heptagon();

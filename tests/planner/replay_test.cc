@@ -6,6 +6,7 @@
 
 #include "regrasp/io/scene_file.h"
 #include "regrasp/mechanics/quasi_static.h"
+#include "regrasp/planner/planner.h"
 
 namespace regrasp::planner {
 namespace {
@@ -23,6 +24,44 @@ struct Fixture {
     return placed.state;
   }();
 };
+
+// Replaying states[k..] from a replay's final_state continues that replay exactly (replay.h;
+// the planner replays a start-tree path move by move on this). The heptagon-contact plan (116
+// samples) replayed whole, and replayed in three pieces — each piece starting from where the
+// previous piece's replay ended — give the same outcome, the same final configuration bit for
+// bit and the same number of increments.
+TEST(ReplayTest, ContinuingFromTheFinalStateIsTheWholeReplay) {
+  const Scene scene = io::LoadSceneFile(std::string(REGRASP_SOURCE_DIR) + "/scenes/heptagon-contact.yaml");
+  PlanOptions options;
+  options.use_time_limit = false;
+  const Plan plan = PlanScene(scene, options);
+  ASSERT_EQ(plan.status, PlanStatus::kFound) << plan.message;
+  ASSERT_GE(plan.trajectory.size(), 30u);
+  const geometry::Hand hand(scene.hand);
+  const contact::ContactFinder finder(geometry::ConvexPolygon(scene.object), hand.polygons(),
+                                      contact::ContactOptions{scene.planner.contact_epsilon});
+  std::vector<mechanics::HandObjectState> states;
+  for (const TrajectorySample& s : plan.trajectory) states.push_back(s.state);
+  const ReplayResult whole = ReplayStates(hand, finder, scene.g_ext_W, states);
+  ASSERT_EQ(whole.status, ReplayStatus::kReplays) << whole.message;
+  const std::size_t cuts[] = {0, states.size() / 3, 2 * states.size() / 3, states.size() - 1};
+  mechanics::HandObjectState from = states.front();
+  long long steps = 0;
+  for (int piece = 0; piece < 3; ++piece) {
+    std::vector<mechanics::HandObjectState> part = {from};
+    part.insert(part.end(), states.begin() + static_cast<std::ptrdiff_t>(cuts[piece] + 1),
+                states.begin() + static_cast<std::ptrdiff_t>(cuts[piece + 1] + 1));
+    const ReplayResult r = ReplayStates(hand, finder, scene.g_ext_W, part);
+    ASSERT_EQ(r.status, ReplayStatus::kReplays) << "piece " << piece << ": " << r.message;
+    steps += r.steps;
+    from = r.final_state;
+  }
+  EXPECT_EQ(steps, whole.steps);
+  EXPECT_EQ(from.joints_rad, whole.final_state.joints_rad);
+  EXPECT_EQ(from.X_WO.translation().x, whole.final_state.X_WO.translation().x);
+  EXPECT_EQ(from.X_WO.translation().y, whole.final_state.X_WO.translation().y);
+  EXPECT_EQ(from.X_WO.angle_rad(), whole.final_state.X_WO.angle_rad());
+}
 
 // Opening the right finger by 3 deg leaves the object where it is (palm and left finger hold it;
 // nothing pushes): the two-sample plan [start, opened with the same pose] replays, with a

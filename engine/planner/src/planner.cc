@@ -872,7 +872,6 @@ Plan Search::Run() {
 }
 
 std::optional<Plan> Search::TryConnect(const Plan& plan_so_far, const CfTree (&trees)[2], int a_id, int b_id) {
-  Plan plan = plan_so_far;
   tried_.insert({a_id, b_id});
   const CfNode& a = trees[0].node(a_id);
   const CfNode& b = trees[1].node(b_id);
@@ -917,6 +916,7 @@ std::optional<Plan> Search::TryConnect(const Plan& plan_so_far, const CfTree (&t
       if (r.status == ReplayStatus::kReplays) plan_states = std::move(shorter);
     }
   }
+  Plan plan = plan_so_far;
   const std::vector<int> up = trees[0].PathFromRoot(a.id);
   for (int id : up) plan.path.push_back({"start", id, trees[0].node(id).cf.ToString(),
                                          std::string(mechanics::ToString(trees[0].node(id).grasp))});
