@@ -73,8 +73,11 @@ With three independent touching contacts this is Newton's method on them; with f
 the contacts' curvature; a direction nothing constrains and gravity does not pull (a slide along
 the palm under vertical gravity) does not move. When the linearised contacts cannot all hold
 within the box (the hand moves faster than one step resolves, or squeezes the object) the step is
-elastic: an exact l1 penalty on the violations. Converged when the step and the largest
-violation are below CONVERGE_TOL R; a violation that no step reduces is a squeeze.
+elastic: an exact l1 penalty on the violations. Converged when the step is below CONVERGE_TOL R
+(with three independent contacts the violation is then as small); a violation left that no step
+reduces is a squeeze when it is deeper than PEN_TOL R, the penetration every pose is allowed (a
+hand whose joint angles are rounded in the plan closes onto a form-closed object to within
+round-off, not exactly).
 """
 import math
 import pathlib
@@ -108,6 +111,7 @@ FALL_DISTANCE = 1.0  # times R: farther than this in one sub-increment and the o
 FALL_ANGLE = 1.0  # rad, likewise
 MAX_ITERATIONS = 200  # SQP iterations per sub-increment
 MAX_REPORTED = 25  # pose mismatches listed one by one; the rest are summarised
+FORCE_TOL = 1e-9  # times |g|: a contact with a larger multiplier carries force
 TP_TOL = 1e-9  # a vertex "projects onto" an edge with its parameter in [-TP_TOL, 1 + TP_TOL]
 
 
@@ -394,7 +398,10 @@ class _Replayer:
             p = (s[0], s[1], s[2] / R)
             keys, gaps, grads, hessians = self.pairs(p, hd, 4.0 * self.eps + 3.0 * bound)
             if step <= CONVERGE_TOL * R:
-                if gaps.size == 0 or -gaps.min() <= CONVERGE_TOL * R:
+                # Converged. A violation left within PEN_TOL R is the contacts' round-off (the
+                # hand's own joint angles are rounded), not a squeeze: verify() judges it against
+                # the same PEN_TOL as every other pose.
+                if gaps.size == 0 or -gaps.min() <= PEN_TOL * R:
                     hd["last"] = (p, keys, gaps, grads, hessians)  # for verify()
                     return p, lam, hd, None
                 return p, lam, hd, (f"no pose satisfies the contacts: the hand squeezes the object "
@@ -408,13 +415,20 @@ class _Replayer:
             sol = _qp_on(G, self.grad_u, C, b, guess) if guess else None
             if sol is None:
                 sol = _qp(G, self.grad_u, C, b)
-            if sol is None:
+            if sol is not None:
+                d, mult = sol
+                lam = {key: float(m) for key, m in zip(keys, mult[:len(keys)]) if m > 0.0}
+            else:
                 # The linearised contacts cannot all hold within the step bound (the hand moved
                 # into the object faster than one step resolves, or it squeezes it): an elastic
                 # step that reduces the violation, with an exact l1 penalty (rho above any force).
+                # Its multipliers are penalty weights, not forces: the Hessian keeps the last
+                # forces (weights of rho would make it stiff in one direction and the next QPs
+                # ill-conditioned).
                 sol = self.elastic_step(G, grads, gaps, box, bound)
-            d, mult = sol
-            lam = {key: float(m) for key, m in zip(keys, mult[:len(keys)]) if m > 0.0}
+                if sol is None:
+                    return p, lam, hd, "the pose solve's elastic QP failed (round-off)"
+                d = sol[0]
             s = s + d
             moved = np.array([s[0], s[1], s[2] / R]) - start
             if math.hypot(moved[0], moved[1]) > FALL_DISTANCE * R or abs(moved[2]) > FALL_ANGLE:
@@ -428,7 +442,8 @@ class _Replayer:
 
     def elastic_step(self, G, grads, gaps, box, bound):
         """The QP with a slack s_j >= 0 on every contact constraint, penalised by RHO s_j
-        (plus a small quadratic term): (d, multipliers of the contact constraints)."""
+        (plus a small quadratic term): (d, multipliers of the contact constraints), or None if
+        the QP solver fails on it (round-off)."""
         m = len(gaps)
         rho = 1e3 * self.g_norm
         Ge = np.zeros((3 + m, 3 + m))
@@ -439,8 +454,8 @@ class _Replayer:
                        np.hstack([box, np.zeros((6, m))])])
         b = np.concatenate([-gaps, np.zeros(m), -bound * np.ones(6)])
         sol = _qp(Ge, ce, C, b)
-        if sol is None:  # cannot happen (the slacks make it feasible) but for round-off
-            return np.zeros(3), np.zeros(m)
+        if sol is None:  # the slacks make it feasible: only round-off can fail it
+            return None
         return sol[0][:3], sol[1][:m]
 
     # --- verification --------------------------------------------------------------------------
@@ -472,6 +487,9 @@ class _Replayer:
             f, res = _nnls(grads.T, self.grad_u)
         else:
             f, res = np.zeros(0), float(np.linalg.norm(self.grad_u))
+        # The balance's forces, for the next solve's warm start: after an elastic step the
+        # solve's own multipliers are penalty weights, not forces.
+        self.forces = {k: float(v) for k, v in zip(keys, f) if v > 0.0}
         if res > BALANCE_TOL * self.g_norm:
             return "balance", (f"no non-negative contact forces balance g_ext (residual {res:.3g}, "
                                f"{len(keys)} contacts): the object would fall")
@@ -524,7 +542,7 @@ def _settle(rp, pose, hand, motion, lam, reference=True):
             return pose, lam, err
         bad = rp.verify(pose, hd, reference)
         if bad is None:
-            return pose, lam, None
+            return pose, rp.forces, None
         kind, why = bad
         if not (isinstance(kind, tuple) and kind[0] == "unstable"):
             return pose, lam, why
@@ -532,6 +550,30 @@ def _settle(rp, pose, hand, motion, lam, reference=True):
         pose = (pose[0] + d[0], pose[1] + d[1], pose[2] + d[2] / rp.R)
         motion = 1e-4 * rp.R
     return pose, lam, f"no stable resting pose: {why}"
+
+
+def _follow(rp, pose, previous, hand, motion, lam, reference=True):
+    """The sub-increment's settled pose, continuing the contact mode the object moves in.
+    The solve starts from the last pose. When that lets go of a contact that carried force, it
+    is solved again from the prediction 2 pose - previous (inside a segment the hand moves at a
+    constant joint velocity, so the object's last sub-increment motion predicts the next one to
+    first order); if that equilibrium keeps every contact that carried force, it is the one:
+    quasi-static motion follows its equilibrium branch continuously, and a contact is let go
+    only where the branch that keeps it ends. From the last pose alone, a warm start the hand has
+    moved into by a whole sub-increment, the first linearised step can land in another
+    equilibrium's basin when the touching contacts are nearly singular (their lines of action
+    almost concurrent), and the object would jump. The prediction is not the first try because
+    along a direction no force acts on (a slide along a level palm) the object would coast.
+    Returns (pose, lam, error or None)."""
+    carried = {k for k, f in lam.items() if f > FORCE_TOL * rp.g_norm}
+    plain = _settle(rp, pose, hand, motion, lam, reference)
+    if previous is None or (plain[2] is None and carried <= set(plain[1])):
+        return plain
+    guess = tuple(2.0 * a - b for a, b in zip(pose, previous))
+    predicted = _settle(rp, guess, hand, motion, lam, reference)
+    if predicted[2] is None and carried <= set(predicted[1]):
+        return predicted
+    return plain
 
 
 def replay(scene, plan, per_segment=False):
@@ -587,11 +629,13 @@ def replay(scene, plan, per_segment=False):
         if np.array_equal(qa, qb):  # the hand holds still: so does the settled object
             compare(i + 1, pose)
             continue
+        previous = None
         for k in range(1, SUBSTEPS + 1):
             q = qa + (k / SUBSTEPS) * (qb - qa)
             nxt = hand_polygons_world(scene["hand"], q)
             before = pose
-            pose, lam, err = _settle(rp, pose, nxt, _motion(hand, nxt), lam, reference=k == SUBSTEPS)
+            pose, lam, err = _follow(rp, pose, previous, nxt, _motion(hand, nxt), lam, reference=k == SUBSTEPS)
+            previous = before
             hand = nxt
             if err:
                 failures.append(f"replay: sample {i + 1}: between samples {i} and {i + 1} (sub-step {k} of "
