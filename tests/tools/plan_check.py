@@ -381,6 +381,96 @@ def _follow_x(delta):
     return 3.0 - (3.0 - 20.0 * math.sin(delta)) / math.cos(delta)
 
 
+def _fixture_plan(scene, samples):
+    """A found plan of (joints_rad, (x, y, theta_rad)) samples, exactly as a planner wrote them."""
+    _, _, speed = options(scene)
+    out, t = [], 0.0
+    for i, (q, (x, y, th)) in enumerate(samples):
+        if i:
+            t += max(abs(a - b) for a, b in zip(q, samples[i - 1][0])) / speed
+        out.append({"t": t, "joints_rad": list(q), "object": {"x": x, "y": y, "theta_rad": th},
+                    "grasp": "force_closure", "contacts": []})
+    return _plan(scene, out)
+
+
+def _thesis_hand_scene(name, obj):
+    """scenes/heptagon.yaml (the thesis hand) holding another object."""
+    import yaml
+    scene = yaml.safe_load((ROOT / "scenes" / "heptagon.yaml").read_text())
+    scene["name"], scene["object"] = name, obj
+    return scene
+
+
+def _recorded_cases():
+    """Segments of plans the planner found, where earlier versions of the replay went wrong
+    (each replays only if the replay follows the physics described; the numbers are the plans'
+    samples, bit for bit)."""
+    # The regular 10-gon rolling on its vertex 6, the right finger flat on its edge 8-9 (both
+    # vertices touching, vertex 8 at zero force) and the left finger on vertex 3: form closure on
+    # a one-dimensional curve of four contacts whose lines of action are almost concurrent. The
+    # object follows the curve; a solve started from the last pose alone landed, at the last
+    # sub-increment, on the three-contact equilibrium with vertex 9 open by 0.0106 instead.
+    decagon = _thesis_hand_scene("decagon-roll", {"regular": {"sides": 10, "circumradius": 22, "rotation_deg": 0}})
+    roll = _fixture_plan(decagon, [
+        ([1.5174165527189525, 0.9166673305445923], (12.21643008868058, 21.968664038700553, 0.889098022000994)),
+        ([1.510879119934111, 0.9148832105473896], (12.351139197991504, 21.960521024691705, 0.8825605892161527))])
+    # An irregular hexagon tipping onto its edge 1-2 under the left finger, which then goes on
+    # turning away: the object lands in the first sub-increment and stays where it landed (on a
+    # level palm nothing pushes it sideways); extrapolating its landing motion would slide it
+    # 0.02 along the palm.
+    hexagon = _thesis_hand_scene("hexagon-landing", {"polygon": [
+        [-17.637217632138416, -20.237255325564377], [16.584572246192977, -15.701806850962729],
+        [26.402037797094334, 5.807967826973817], [14.814486474156713, 21.291707630424792],
+        [-16.70544939737326, 15.349734276109944], [-26.128674715625746, -8.601088664353947]]})
+    landing = _fixture_plan(hexagon, [
+        ([1.328523894493105, 1.0594054178729264], (10.585717993351933, 21.613009960188883, -1.1418035643330413)),
+        ([1.3023439557131902, 1.0594054178729264], (10.58788639358322, 21.606996522668286, -1.1426173625238492))])
+    # scenes/hexagon-roll.yaml's object pushed by its left finger into a grasp with exactly one
+    # pose (form closure with no room): reaching it takes an elastic step, whose penalty weights
+    # once went on as forces and stalled the next solve with 0.0015 of penetration left.
+    import yaml
+    roll_scene = yaml.safe_load((ROOT / "scenes" / "hexagon-roll.yaml").read_text())
+    wedged = _fixture_plan(roll_scene, [
+        ([2.364147209277365, 1.7385818980180763], (-17.265162587652515, 25.56768873923114, -2.5398664350846927)),
+        ([2.3903271480572803, 1.7385818980180763], (-18.734077083519242, 25.754035320629093, -2.634378510448015))])
+    return [
+        ("replay: a four-contact roll on nearly concurrent contacts follows its curve", decagon, roll, None),
+        ("replay: an object that lands on a level palm stays where it landed", hexagon, landing, None),
+        ("replay: pushed into a form closure with exactly one pose", roll_scene, wedged, None),
+    ]
+
+
+def _recorded_facts():
+    """What makes each recorded case's second pose the physical one, checked by geometry alone:
+    (description, failure or None)."""
+    out = []
+    cases = {name: (scene, plan) for name, scene, plan, _ in _recorded_cases()}
+
+    def at(name, i):
+        scene, plan = cases[name]
+        o = plan["trajectory"][i]["object"]
+        obj = transform(o["x"], o["y"], o["theta_rad"], np.array(object_vertices(scene["object"]), dtype=float))
+        return obj, hand_polygons_world(scene["hand"], plan["trajectory"][i]["joints_rad"])
+
+    # Decagon: vertices 8 and 9 both on the right finger's face (its edge 2), vertex 6 on the palm
+    # and vertex 3 on the left finger; nothing penetrates.
+    obj, hand = at("replay: a four-contact roll on nearly concurrent contacts follows its curve", 1)
+    face = hand[1]
+    d = [float(np.dot(obj[v] - face[2], outward(face, 2))) for v in (8, 9)]
+    pen = min(separation(obj, h) for h in hand)
+    bad = max(abs(x) for x in d) > 1e-9 * 22 or pen < -1e-9 * 22
+    out.append(("decagon: vertices 8 and 9 flat on the right finger, no penetration",
+                f"distances {d}, separation {pen}" if bad else None))
+    # Wedged hexagon: touching the palm and both fingers, penetrating none (a witness that a pose
+    # without penetration exists where the old replay reported a squeeze).
+    obj, hand = at("replay: pushed into a form closure with exactly one pose", 1)
+    seps = [separation(obj, h) for h in hand]
+    bad = max(abs(x) for x in seps) > 1e-9 * 30
+    out.append(("wedged hexagon: touches the palm and both fingers without penetration",
+                f"separations {seps}" if bad else None))
+    return out
+
+
 def _replay_cases():
     """(name, scene, plan, None for a plan that must replay or a substring one of its replay
     failures must contain)."""
@@ -422,7 +512,7 @@ def _replay_cases():
         ("replay: the finger lets go and the object slides away", tilted, fall, "no stable resting pose"),
         ("replay: the square balanced on a corner", scene, corner, "replay: sample 0: object at"),
         ("replay: closing a finger on the form-closure grasp", h_scene, squeeze, "squeezes"),
-    ]
+    ] + _recorded_cases()
 
 
 def self_test():
@@ -531,6 +621,11 @@ def self_test():
         print(f"{'ok  ' if hit else 'FAIL'} {name}: {hit or got or 'accepted'}")
         if not hit:
             failures.append(f"{name}: no failure containing {needle!r}; got {got}")
+    facts = _recorded_facts()
+    for name, bad in facts:
+        print(f"{'ok  ' if bad is None else 'FAIL'} {name}{': ' + bad if bad else ''}")
+        if bad:
+            failures.append(f"{name}: {bad}")
     # ... and check_plan replays: the heptagon plan with the held object moved 0.5 along x in the
     # middle sample (0.023 R; the contact-point checks fail there too, the replay must as well).
     plan = copy.deepcopy(h_plan)
@@ -541,7 +636,7 @@ def self_test():
     if not hit:
         failures.append(f"check_plan replays: no replay failure at sample 1; got {got}")
 
-    n = 2 + len(cases) + 1 + 3 + len(replay_cases) + 1
+    n = 2 + len(cases) + 1 + 3 + len(replay_cases) + len(facts) + 1
     for f in failures:
         print("FAIL:", f)
     print(f"self-test: {n} cases, {len(failures)} failures")
