@@ -447,25 +447,33 @@ def _recorded_facts():
     cases = {name: (scene, plan) for name, scene, plan, _ in _recorded_cases()}
 
     def at(name, i):
+        """(object vertices in W, hand polygons in W, tolerance 1e-9 R) at sample i."""
         scene, plan = cases[name]
         o = plan["trajectory"][i]["object"]
-        obj = transform(o["x"], o["y"], o["theta_rad"], np.array(object_vertices(scene["object"]), dtype=float))
-        return obj, hand_polygons_world(scene["hand"], plan["trajectory"][i]["joints_rad"])
+        local = np.array(object_vertices(scene["object"]), dtype=float)
+        obj = transform(o["x"], o["y"], o["theta_rad"], local)
+        tol = 1e-9 * float(np.linalg.norm(local, axis=1).max())
+        return obj, hand_polygons_world(scene["hand"], plan["trajectory"][i]["joints_rad"]), tol
 
-    # Decagon: vertices 8 and 9 both on the right finger's face (its edge 2), vertex 6 on the palm
-    # and vertex 3 on the left finger; nothing penetrates.
-    obj, hand = at("replay: a four-contact roll on nearly concurrent contacts follows its curve", 1)
+    # Decagon: vertices 8 and 9 both on the right finger's face (its edge 2); nothing penetrates.
+    obj, hand, tol = at("replay: a four-contact roll on nearly concurrent contacts follows its curve", 1)
     face = hand[1]
     d = [float(np.dot(obj[v] - face[2], outward(face, 2))) for v in (8, 9)]
     pen = min(separation(obj, h) for h in hand)
-    bad = max(abs(x) for x in d) > 1e-9 * 22 or pen < -1e-9 * 22
+    bad = max(abs(x) for x in d) > tol or pen < -tol
     out.append(("decagon: vertices 8 and 9 flat on the right finger, no penetration",
                 f"distances {d}, separation {pen}" if bad else None))
+    # Landing hexagon: edge 1-2 lies on the palm's top face (y = 0), nothing penetrates.
+    obj, hand, tol = at("replay: an object that lands on a level palm stays where it landed", 1)
+    pen = min(separation(obj, h) for h in hand)
+    bad = max(abs(obj[1][1]), abs(obj[2][1])) > tol or pen < -tol
+    out.append(("landing hexagon: edge 1-2 flat on the palm, no penetration",
+                f"heights {obj[1][1]}, {obj[2][1]}, separation {pen}" if bad else None))
     # Wedged hexagon: touching the palm and both fingers, penetrating none (a witness that a pose
     # without penetration exists where the old replay reported a squeeze).
-    obj, hand = at("replay: pushed into a form closure with exactly one pose", 1)
+    obj, hand, tol = at("replay: pushed into a form closure with exactly one pose", 1)
     seps = [separation(obj, h) for h in hand]
-    bad = max(abs(x) for x in seps) > 1e-9 * 30
+    bad = max(abs(x) for x in seps) > tol
     out.append(("wedged hexagon: touches the palm and both fingers without penetration",
                 f"separations {seps}" if bad else None))
     return out

@@ -25,7 +25,9 @@ What is checked:
 * the object is settled at the first sample's joints, starting from the first sample's pose;
 * for each pair of consecutive samples i, i+1 the joints go linearly from sample i's to sample
   i+1's in SUBSTEPS = 10 equal sub-increments; at each the object pose is solved as the local
-  minimum of U under non-penetration, warm-started from the previous replayed pose;
+  minimum of U under non-penetration, warm-started from the previous replayed pose (where that
+  solve lets go of a contact that carried force, also from the pose the last sub-increment's
+  motion predicts, and the equilibrium that keeps the loaded contacts is taken: _follow);
 * every solved pose is verified: no hand polygon penetrates it deeper than PEN_TOL R (separating
   axes: geometry_model.separation at the samples, its vectorised twin at the sub-increments
   between them); it is an equilibrium: the touching constraints' wrenches balance g_ext with
