@@ -327,12 +327,7 @@ TEST(PlannerTest, ShorteningKeepsTheEndsAndReplays) {
   EXPECT_EQ(shorter.stats.cf_transitions, raw.stats.cf_transitions);
   EXPECT_EQ(shorter.trajectory.front().state.joints_rad, raw.trajectory.front().state.joints_rad);
   EXPECT_EQ(shorter.trajectory.back().state.joints_rad, raw.trajectory.back().state.joints_rad);
-  const geometry::Hand hand(scene.hand);
-  const contact::ContactFinder finder(geometry::ConvexPolygon(scene.object), hand.polygons(),
-                                      contact::ContactOptions{scene.planner.contact_epsilon});
-  std::vector<mechanics::HandObjectState> states;
-  for (const auto& sample : shorter.trajectory) states.push_back(sample.state);
-  const ReplayResult r = ReplayStates(hand, finder, scene.g_ext_W, states);
+  const ReplayResult r = ReplayPlan(scene, shorter);
   EXPECT_EQ(r.status, ReplayStatus::kReplays) << r.message;
 }
 

@@ -13,8 +13,11 @@ namespace {
 
 using geometry::DegToRad;
 
+// A shipped scene (scenes/<name>.yaml), its hand and contact finder, and its start grasp.
 struct Fixture {
-  Scene scene = io::LoadSceneFile(std::string(REGRASP_SOURCE_DIR) + "/scenes/heptagon.yaml");
+  explicit Fixture(const std::string& name = "heptagon")
+      : scene(io::LoadSceneFile(std::string(REGRASP_SOURCE_DIR) + "/scenes/" + name + ".yaml")) {}
+  Scene scene;
   geometry::Hand hand{scene.hand};
   contact::ContactFinder finder{geometry::ConvexPolygon(scene.object), hand.polygons(),
                                 contact::ContactOptions{scene.planner.contact_epsilon}};
@@ -31,19 +34,16 @@ struct Fixture {
 // previous piece's replay ended — give the same outcome, the same final configuration bit for
 // bit and the same number of increments.
 TEST(ReplayTest, ContinuingFromTheFinalStateIsTheWholeReplay) {
-  const Scene scene = io::LoadSceneFile(std::string(REGRASP_SOURCE_DIR) + "/scenes/heptagon-contact.yaml");
+  const Fixture f("heptagon-contact");
   PlanOptions options;
   options.use_time_limit = false;
-  const Plan plan = PlanScene(scene, options);
+  const Plan plan = PlanScene(f.scene, options);
   ASSERT_EQ(plan.status, PlanStatus::kFound) << plan.message;
   ASSERT_GE(plan.trajectory.size(), 30u);
-  const geometry::Hand hand(scene.hand);
-  const contact::ContactFinder finder(geometry::ConvexPolygon(scene.object), hand.polygons(),
-                                      contact::ContactOptions{scene.planner.contact_epsilon});
+  const ReplayResult whole = ReplayPlan(f.scene, plan);
+  ASSERT_EQ(whole.status, ReplayStatus::kReplays) << whole.message;
   std::vector<mechanics::HandObjectState> states;
   for (const TrajectorySample& s : plan.trajectory) states.push_back(s.state);
-  const ReplayResult whole = ReplayStates(hand, finder, scene.g_ext_W, states);
-  ASSERT_EQ(whole.status, ReplayStatus::kReplays) << whole.message;
   const std::size_t cuts[] = {0, states.size() / 3, 2 * states.size() / 3, states.size() - 1};
   mechanics::HandObjectState from = states.front();
   long long steps = 0;
@@ -51,7 +51,7 @@ TEST(ReplayTest, ContinuingFromTheFinalStateIsTheWholeReplay) {
     std::vector<mechanics::HandObjectState> part = {from};
     part.insert(part.end(), states.begin() + static_cast<std::ptrdiff_t>(cuts[piece] + 1),
                 states.begin() + static_cast<std::ptrdiff_t>(cuts[piece + 1] + 1));
-    const ReplayResult r = ReplayStates(hand, finder, scene.g_ext_W, part);
+    const ReplayResult r = ReplayStates(f.hand, f.finder, f.scene.g_ext_W, part);
     ASSERT_EQ(r.status, ReplayStatus::kReplays) << "piece " << piece << ": " << r.message;
     steps += r.steps;
     from = r.final_state;
