@@ -440,11 +440,11 @@ def _recorded_cases():
     ]
 
 
-def _recorded_facts():
+def _recorded_facts(replay_cases):
     """What makes each recorded case's second pose the physical one, checked by geometry alone:
-    (description, failure or None)."""
+    (description, failure or None). replay_cases: _replay_cases()' list, which holds them."""
     out = []
-    cases = {name: (scene, plan) for name, scene, plan, _ in _recorded_cases()}
+    cases = {name: (scene, plan) for name, scene, plan, _ in replay_cases}
 
     def at(name, i):
         """(object vertices in W, hand polygons in W, tolerance 1e-9 R) at sample i."""
@@ -629,7 +629,7 @@ def self_test():
         print(f"{'ok  ' if hit else 'FAIL'} {name}: {hit or got or 'accepted'}")
         if not hit:
             failures.append(f"{name}: no failure containing {needle!r}; got {got}")
-    facts = _recorded_facts()
+    facts = _recorded_facts(replay_cases)
     for name, bad in facts:
         print(f"{'ok  ' if bad is None else 'FAIL'} {name}{': ' + bad if bad else ''}")
         if bad:
