@@ -31,7 +31,9 @@ TEST_P(ObjectMotionTest, CatalogueMotions) {
         for (int i = 0; i < W.cols(); ++i) EXPECT_NEAR(r.c(i), (*m.c)[i], 1e-9) << c.name << " contact " << i;
       }
       if (m.nu) {
-        for (int k = 0; k < 3; ++k) EXPECT_NEAR(r.nu(k), (*m.nu)[k], 1e-9) << c.name << " nu " << k;
+        // The laziest motion may trade 1e-9 (1 + |best|) of gravity work for less motion
+        // (object_motion.cc, kLazyAllowance): nu is exact to a few 1e-9.
+        for (int k = 0; k < 3; ++k) EXPECT_NEAR(r.nu(k), (*m.nu)[k], 1e-8) << c.name << " nu " << k;
       }
       if (m.maintained) {
         EXPECT_EQ(r.maintained, *m.maintained) << c.name;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/LU>
@@ -237,6 +238,49 @@ TEST(MoveFingersTest, ThreeContactsDoNotCrossAFoldAtTheBalanceAngle) {
   EXPECT_GT(det(r.state) * det(a), 0.0);
   EXPECT_LT(r.state.X_WO.angle_rad(), DegToRad(-135.0));
   EXPECT_GT(std::abs(r.state.X_WO.angle_rad() - b.X_WO.angle_rad()), DegToRad(0.3));
+}
+
+// An irregular pentagon (a seeded random scene's object) in the thesis hand, resting on the palm
+// at vertex 0, the right finger on vertex 1 and the left finger's face (edge 0) on vertex 3,
+// 0.009 from the finger's corner; the finger's face and the object's edge 3 are 4.6 deg apart.
+// Turning the left finger 0.047 deg further slides vertex 3 past the corner: the contact goes on
+// as the finger's corner (vertex 1) on the object's edge 3. The step keeps it there: the corner
+// lies on edge 3's line and vertex 3 is past the end of the finger's face, nothing penetrates,
+// and the pose is the one tests/tools/plan_replay.py (an independent SQP replay, ten
+// sub-increments) reaches from the same state: (11.359063757919358, 25.45014691097728,
+// -2.488241040769887), to 1e-6.
+TEST(QuasiStaticStepTest, AContactGoesOnRoundAFingersCorner) {
+  const geometry::Hand hand{geometry::ThesisHand()};
+  const geometry::ConvexPolygon object(std::vector<Vec2>{{11.290379179961993, 23.408165489259858},
+                                                         {-4.100964409197825, 27.12720615844877},
+                                                         {-15.360156803816281, -4.401499186962368},
+                                                         {-4.523589291385206, -27.679083307176718},
+                                                         {11.229266786214156, -19.755897547310234}});
+  const contact::ContactFinder finder(object, hand.polygons(), contact::ContactOptions{0.05});
+  HandObjectState from;
+  from.joints_rad = {1.7055191417394389, 1.0379673110373646};
+  from.X_WO = geometry::Pose2({11.327643123557852, 25.442241167125303}, -2.486744473773273);
+  const std::vector<double> q_next = {1.7055191417394389, 1.0371491879504924};
+  const StepResult r = QuasiStaticStep(hand, finder, {0, -1}, from, q_next);
+  ASSERT_EQ(r.outcome, MotionOutcome::kReached) << r.message;
+  const double R = object.BoundingRadius();
+  const geometry::Pose2 X_WF = hand.PolygonPoses(q_next)[2];
+  const geometry::ConvexPolygon& finger = hand.polygons()[2];
+  const Vec2 corner = X_WF * finger.vertex(1);
+  const Vec2 a = r.state.X_WO * object.vertex(3), b = r.state.X_WO * object.vertex(4);
+  const Vec2 along = geometry::Normalized(b - a);
+  EXPECT_NEAR(along.x * (corner.y - a.y) - along.y * (corner.x - a.x), 0.0, 1e-9 * R);  // on edge 3's line
+  const Vec2 f0 = X_WF * finger.vertex(0), f1 = X_WF * finger.vertex(1);
+  EXPECT_GT(geometry::Dot(a - f0, f1 - f0) / geometry::Dot(f1 - f0, f1 - f0), 1.0);  // vertex 3 past the face
+  EXPECT_LE(contact::MaxPenetration(object, r.state.X_WO, hand.polygons(), hand.PolygonPoses(q_next)), 1e-9 * R);
+  EXPECT_NEAR(r.state.X_WO.translation().x, 11.359063757919358, 1e-6);
+  EXPECT_NEAR(r.state.X_WO.translation().y, 25.45014691097728, 1e-6);
+  EXPECT_NEAR(r.state.X_WO.angle_rad(), -2.488241040769887, 1e-6);
+  const bool listed = std::any_of(r.contacts.begin(), r.contacts.end(), [](const contact::Contact& c) {
+    return c.hand_polygon == 2 && c.kind == contact::ContactKind::kEdgeVertex && c.object_feature == 3 &&
+           c.hand_feature == 1;
+  });
+  EXPECT_TRUE(listed);
 }
 
 TEST(MoveFingersTest, DiscontinuousOutcomeName) { EXPECT_EQ(ToString(MotionOutcome::kDiscontinuous), "discontinuous"); }

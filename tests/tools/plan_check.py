@@ -433,10 +433,23 @@ def _recorded_cases():
     wedged = _fixture_plan(roll_scene, [
         ([2.364147209277365, 1.7385818980180763], (-17.265162587652515, 25.56768873923114, -2.5398664350846927)),
         ([2.3903271480572803, 1.7385818980180763], (-18.734077083519242, 25.754035320629093, -2.634378510448015))])
+    # An irregular pentagon (an ellipse's five points) whose vertex 3 slides to the left finger's
+    # tip, where the finger's corner goes on along the object's edge 3 (the two lines 4.6 deg
+    # apart). The hand's motion puts vertex 3 just inside the finger's corner; it leaves through
+    # the face that pushed it (edge 0, whose pair carried the force), not through the tip face it
+    # is least deep behind, which would push the object along the finger into a squeeze.
+    pentagon = _thesis_hand_scene("pentagon-corner", {"polygon": [
+        [11.290379179961993, 23.408165489259858], [-4.100964409197825, 27.12720615844877],
+        [-15.360156803816281, -4.401499186962368], [-4.523589291385206, -27.679083307176718],
+        [11.229266786214156, -19.755897547310234]]})
+    corner = _fixture_plan(pentagon, [
+        ([1.7055191417394389, 1.0379673110373646], (11.327643123557852, 25.442241167125303, -2.486744473773273)),
+        ([1.7055191417394389, 1.0371491879504924], (11.35906375791936, 25.450146910977278, -2.4882410407698865))])
     return [
         ("replay: a four-contact roll on nearly concurrent contacts follows its curve", decagon, roll, None),
         ("replay: an object that lands on a level palm stays where it landed", hexagon, landing, None),
         ("replay: pushed into a form closure with exactly one pose", roll_scene, wedged, None),
+        ("replay: an object vertex passes a finger's corner, the corner slides on", pentagon, corner, None),
     ]
 
 
@@ -476,6 +489,18 @@ def _recorded_facts(replay_cases):
     bad = max(abs(x) for x in seps) > tol
     out.append(("wedged hexagon: touches the palm and both fingers without penetration",
                 f"separations {seps}" if bad else None))
+    # Pentagon at the corner: the left finger's corner (its vertex 1) lies on the object's edge
+    # 3-4, the object's vertex 3 is past the end of the finger's face (edge 0-1), and nothing
+    # penetrates.
+    obj, hand, tol = at("replay: an object vertex passes a finger's corner, the corner slides on", 1)
+    finger = hand[2]
+    on_edge = float(np.dot(finger[1] - obj[3], outward(obj, 3)))
+    face = finger[1] - finger[0]
+    past = float(np.dot(obj[3] - finger[0], face) / np.dot(face, face))
+    pen = min(separation(obj, h) for h in hand)
+    bad = abs(on_edge) > tol or past <= 1.0 or pen < -tol
+    out.append(("pentagon: the finger's corner on edge 3-4, vertex 3 past the finger's face, no penetration",
+                f"distance {on_edge}, face parameter {past}, separation {pen}" if bad else None))
     return out
 
 

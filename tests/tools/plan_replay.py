@@ -313,11 +313,12 @@ class _Replayer:
                 "ea": np.vstack(ea), "ed": np.vstack(ed), "el2": np.concatenate(el2), "en": np.vstack(en),
                 "epoly": np.array(vpoly), "eidx": np.array(vidx), "starts": starts, "polys": hand}
 
-    def pairs(self, pose, hd, radius):
+    def pairs(self, pose, hd, radius, held=()):
         """The candidate pairs at `pose` (see the module docstring) with their gaps, gradients and
         Hessians in the scaled variables; `hd` is hand_data(). Each key is (hand polygon, kind,
         vertex, edge): kind 0 an object vertex against a hand edge, 1 a hand vertex against an
-        object edge."""
+        object edge. `held`: the keys that carried force in the last solve; a vertex inside a
+        polygon exits through the edge of its held pair, if it has one."""
         x, y, th = pose
         R = self.R
         t0 = np.array([x, y])
@@ -333,7 +334,8 @@ class _Replayer:
         take = (sd >= -tiny) & (sd <= radius) & (tp >= -TP_TOL) & (tp <= 1 + TP_TOL) & outside[:, hd["epoly"]]
         for vi, k in zip(*np.nonzero(~outside)):  # inside polygon k: its exit edge only
             cols = np.nonzero(hd["epoly"] == k)[0]
-            take[vi, cols[np.argmax(sd[vi, cols])]] = True
+            pushed = [c for c in cols if (int(k), 0, int(vi), int(hd["eidx"][c])) in held]
+            take[vi, pushed[0] if pushed else cols[np.argmax(sd[vi, cols])]] = True
         # A vertex in two edges' strips sits on the other polygon's vertex: keep the edge whose
         # line best separates the two polygons (the separating axis), not both.
         axis = sd.min(axis=0)  # per hand edge: the object's least signed distance to its line
@@ -350,8 +352,9 @@ class _Replayer:
         tp = np.einsum("vek,ek->ve", rel, od) / (olen ** 2)[None, :]
         outside = sd.max(axis=1) >= -tiny
         take = (sd >= -tiny) & (sd <= radius) & (tp >= -TP_TOL) & (tp <= 1 + TP_TOL) & outside[:, None]
-        inside = np.nonzero(~outside)[0]
-        take[inside, np.argmax(sd[inside], axis=1)] = True
+        for h in np.nonzero(~outside)[0]:
+            pushed = [o for o in range(len(V)) if (int(hd["vpoly"][h]), 1, int(hd["vidx"][h]), o) in held]
+            take[h, pushed[0] if pushed else int(np.argmax(sd[h]))] = True
         several = np.nonzero(take.sum(axis=1) > 1)[0]
         if len(several):
             axis = np.minimum.reduceat(sd, hd["starts"], axis=0)  # (hand polygon, object edge)
@@ -398,7 +401,7 @@ class _Replayer:
         step = math.inf
         for _ in range(MAX_ITERATIONS):
             p = (s[0], s[1], s[2] / R)
-            keys, gaps, grads, hessians = self.pairs(p, hd, 4.0 * self.eps + 3.0 * bound)
+            keys, gaps, grads, hessians = self.pairs(p, hd, 4.0 * self.eps + 3.0 * bound, lam)
             if step <= CONVERGE_TOL * R:
                 # Converged. A violation left within PEN_TOL R is the contacts' round-off (the
                 # hand's own joint angles are rounded), not a squeeze: verify() judges it against

@@ -23,6 +23,12 @@ std::string_view ToString(MotionStatus status) {
 
 namespace {
 
+// The laziest motion may give up this much (times 1 + |best|) of the optimal gravity work for a
+// smaller motion. It sits a decade above the active-set solve's feasibility tolerance (1e-10
+// times the data's scale, below) so that the projection is feasible whenever the LP's optimum
+// is, however the problem is described (a tighter 1e-12 failed on a mirrored dodecagon's grasp).
+constexpr double kLazyAllowance = 1e-9;
+
 // The laziest optimal motion: the nu of least weighted norm |D nu|, D = diag(1, 1, L), among
 // those with W^T nu >= v and -g^T nu <= best (+ a round-off allowance). With u = D nu this is
 // the projection of the origin onto a polyhedron in R^3: its KKT point u = sum_S lambda_i a_i,
@@ -39,7 +45,7 @@ std::optional<Eigen::Vector3d> LaziestMotion(const Eigen::Matrix3Xd& W, const Ei
   A.leftCols(n) = W;
   b.head(n) = v;
   A.col(n) = g;  // g^T nu >= -(best + allowance)
-  b(n) = -(best + 1e-12 * (1.0 + std::abs(best)));
+  b(n) = -(best + kLazyAllowance * (1.0 + std::abs(best)));
   A.row(2) /= length_scale;
   const double scale = 1.0 + b.cwiseAbs().maxCoeff();
   const double tol = 1e-10 * scale;

@@ -30,6 +30,9 @@ namespace {
 // kContinuityRel of the predicted motion plus kContinuityAbs of the object's size.
 constexpr double kContinuityRel = 0.25;
 constexpr double kContinuityAbs = 1e-6;
+// Corner switch (below): two candidate contacts whose normals' alignment with the lost
+// contact's differs by no more than this (a cosine) are a tie, and nothing is switched.
+constexpr double kCornerAlignTie = 1e-6;
 
 }  // namespace
 
@@ -123,30 +126,86 @@ StepResult QuasiStaticStep(const geometry::Hand& hand, const contact::ContactFin
     return result;
   }
   // Continuity: the pose must be the one the object reaches along its motion, not another
-  // root of the contact equations (e.g. across a balance point the LP did not see).
-  {
-    const double length = std::max(1.0, finder.object().BoundingRadius());
+  // root of the contact equations (e.g. across a balance point the LP did not see). Empty when
+  // `solved` passes, else why not.
+  const double length = std::max(1.0, finder.object().BoundingRadius());
+  auto jump = [&](const PoseResult& solved) -> std::string {
     const Eigen::Vector3d& predicted = motion.nu;
-    const geometry::Vec2 dp = pose.X_WO.translation() - from.X_WO.translation();
-    const double dtheta = geometry::WrapAngle(pose.X_WO.angle_rad() - from.X_WO.angle_rad());
+    const geometry::Vec2 dp = solved.X_WO.translation() - from.X_WO.translation();
+    const double dtheta = geometry::WrapAngle(solved.X_WO.angle_rad() - from.X_WO.angle_rad());
     const double off = std::hypot(dp.x - predicted(0), dp.y - predicted(1)) + length * std::abs(dtheta - predicted(2));
     const double size = std::hypot(predicted(0), predicted(1)) + length * std::abs(predicted(2));
-    if (off > kContinuityRel * size + kContinuityAbs * length) {
-      result.outcome = MotionOutcome::kDiscontinuous;
-      std::ostringstream out;
-      out << "the solved pose is " << off << " from the first-order motion of size " << size
-          << " (a jump to another branch)";
-      result.message = out.str();
-      return result;
-    }
+    if (off <= kContinuityRel * size + kContinuityAbs * length) return {};
+    std::ostringstream out;
+    out << "the solved pose is " << off << " from the first-order motion of size " << size
+        << " (a jump to another branch)";
+    return out.str();
+  };
+  if (std::string why = jump(pose); !why.empty()) {
+    result.outcome = MotionOutcome::kDiscontinuous;
+    result.message = std::move(why);
+    return result;
   }
   // Check the new configuration before accepting it.
   const std::vector<geometry::Pose2> X_WH_next = hand.PolygonPoses(q_next);
-  const double penetration = contact::MaxPenetration(finder.object(), pose.X_WO, finder.hand_polygons(), X_WH_next);
   std::vector<contact::Contact> after = finder.Find(pose.X_WO, X_WH_next);
-  bool kept = true;
-  for (const auto& m : problem.maintained)
-    kept = kept && std::any_of(after.begin(), after.end(), [&](const auto& c) { return contact::Features(c) == contact::Features(m); });
+  // The maintained contacts (indices into p.maintained) that `at` does not list.
+  auto lost = [](const PoseProblem& p, const std::vector<contact::Contact>& at) {
+    std::vector<std::size_t> out;
+    for (std::size_t i = 0; i < p.maintained.size(); ++i)
+      if (std::none_of(at.begin(), at.end(),
+                       [&](const auto& c) { return contact::Features(c) == contact::Features(p.maintained[i]); }))
+        out.push_back(i);
+    return out;
+  };
+  std::vector<std::size_t> gone = lost(problem, after);
+  if (!gone.empty()) {
+    // Step 5's corner switch (see the header): each lost contact continues as the other
+    // polygon's vertex on the adjacent edge at the same corner.
+    PoseProblem switched = problem;
+    bool all = true;
+    for (std::size_t i : gone) {
+      const contact::Contact& m = problem.maintained[i];
+      // Of the other kind's contacts between the same two polygons within epsilon of the lost
+      // contact's point, the one whose normal is nearest the lost one's (both of the corner
+      // vertex's edges are candidates; the one facing the other polygon continues the contact).
+      // Two about equally near are a degenerate corner: no switch.
+      const contact::Contact* best = nullptr;
+      double align_best = -2.0, align_second = -2.0;
+      for (const auto& c : after) {
+        if (c.hand_polygon != m.hand_polygon || c.kind == m.kind || geometry::Distance(c.p_WC, m.p_WC) > eps) continue;
+        const double align = geometry::Dot(c.n_C_W, m.n_C_W);
+        if (align > align_best) {
+          align_second = align_best;
+          align_best = align;
+          best = &c;
+        } else if (align > align_second) {
+          align_second = align;
+        }
+      }
+      if (best == nullptr || align_best - align_second <= kCornerAlignTie) {
+        all = false;
+        break;
+      }
+      switched.maintained[i] = *best;
+    }
+    if (all) {
+      const PoseResult again = SolvePose(switched);
+      if (again.status == PoseStatus::kSolved && jump(again).empty()) {
+        std::vector<contact::Contact> at = finder.Find(again.X_WO, X_WH_next);
+        if (lost(switched, at).empty() &&
+            contact::MaxPenetration(finder.object(), again.X_WO, finder.hand_polygons(), X_WH_next) <= eps) {
+          pose = again;
+          result.solver = pose.solver;
+          result.residual = pose.residual;
+          after = std::move(at);
+          gone.clear();
+        }
+      }
+    }
+  }
+  const double penetration = contact::MaxPenetration(finder.object(), pose.X_WO, finder.hand_polygons(), X_WH_next);
+  const bool kept = gone.empty();
   if (penetration > eps || !kept) {
     result.outcome = MotionOutcome::kPoseFailed;
     std::ostringstream out;

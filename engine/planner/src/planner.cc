@@ -173,7 +173,7 @@ class Search {
   CfTree::Tolerance Tolerance() const {
     // Two entries of one CF are the same node when every joint is within two steps and the
     // object within that rotation and a tenth of its size.
-    return {2.0 * scene_.planner.step_rad, 0.1 * finder_.object().BoundingRadius()};
+    return {1.75 * scene_.planner.step_rad, 0.1 * finder_.object().BoundingRadius()};
   }
   /// The contacts of `contacts` that touch (contact::Touching): the ones that carry force.
   std::vector<contact::Contact> TouchingOnly(const std::vector<contact::Contact>& contacts) const {
@@ -210,6 +210,8 @@ class Search {
     std::sort(keys.begin(), keys.end());
     return keys;
   }
+  /// Relative: two moves' joint path lengths (or object turns) closer than this are equal.
+  static constexpr double kMoveLengthTie = 1e-9;
   /// The contact method adds a node's children in an order that does not depend on how the
   /// problem is described (vertex numbering, finger order, mirroring), so that the tree keeps
   /// the same representative of two nearby entries into one CF: by the joint path length of
@@ -224,11 +226,39 @@ class Search {
       }
       return sum;
     };
-    std::vector<std::pair<double, std::size_t>> keys;
-    for (std::size_t i = 0; i < children->size(); ++i) keys.push_back({length((*children)[i]), i});
-    std::stable_sort(keys.begin(), keys.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    // Secondary key, for moves of equal length (two spokes that take the same increments): how
+    // far the move turns and then shifts the object, which no description changes either.
+    auto turn = [&](const CfNode& c) {
+      return std::abs(geometry::WrapAngle(c.state.X_WO.angle_rad() - parent.state.X_WO.angle_rad()));
+    };
+    auto shift = [&](const CfNode& c) {
+      return geometry::Distance(c.state.X_WO.translation(), parent.state.X_WO.translation());
+    };
+    struct Key {
+      double length, turn, shift;
+      std::size_t index;
+    };
+    std::vector<Key> keys;
+    for (std::size_t i = 0; i < children->size(); ++i) {
+      const CfNode& c = (*children)[i];
+      keys.push_back({length(c), turn(c), shift(c), i});
+    }
+    std::stable_sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) { return a.length < b.length; });
+    // Lengths within kMoveLengthTie of the first of a run are one length (they differ by
+    // round-off only: the same number of equal increments); a run is ordered by turn, then shift.
+    for (std::size_t lo = 0; lo < keys.size();) {
+      std::size_t hi = lo + 1;
+      while (hi < keys.size() && keys[hi].length - keys[lo].length <= kMoveLengthTie * std::max(1e-300, keys[lo].length))
+        ++hi;
+      std::stable_sort(keys.begin() + static_cast<std::ptrdiff_t>(lo), keys.begin() + static_cast<std::ptrdiff_t>(hi),
+                       [](const Key& a, const Key& b) {
+                         if (std::abs(a.turn - b.turn) > kMoveLengthTie * std::max(a.turn, b.turn)) return a.turn < b.turn;
+                         return a.shift < b.shift;
+                       });
+      lo = hi;
+    }
     std::vector<CfNode> ordered;
-    for (const auto& [key, i] : keys) ordered.push_back(std::move((*children)[i]));
+    for (const Key& k : keys) ordered.push_back(std::move((*children)[k.index]));
     *children = std::move(ordered);
   }
   std::vector<TrajectorySample> Sample(const std::vector<HandObjectState>& states) const;

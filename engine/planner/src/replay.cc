@@ -1,6 +1,7 @@
 #include "regrasp/planner/replay.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <optional>
 #include <set>
@@ -24,13 +25,39 @@ std::string_view ToString(ReplayStatus status) {
 
 namespace {
 
-// The first contact of `a` touching within `limit` whose features are not among `b`'s contacts.
-std::optional<contact::Contact> FirmContactMissing(const std::vector<contact::Contact>& a,
+// The (object vertex, hand vertex) corners a contact can stand for: the contact finder names a
+// vertex within epsilon of the other polygon's vertex by one of four feature pairs (the two
+// vertices against each other's two edges at the corner: contact_finder.h), chosen by which
+// edge separates best, which for nearly parallel edges is a matter of round-off. A vertex-edge
+// contact is at the corners of its vertex and either end of its edge; likewise edge-vertex.
+std::array<std::pair<int, int>, 2> Corners(const contact::Contact& c, int object_vertices, int hand_vertices) {
+  if (c.kind == contact::ContactKind::kVertexEdge)
+    return {{{c.object_feature, c.hand_feature}, {c.object_feature, (c.hand_feature + 1) % hand_vertices}}};
+  return {{{c.object_feature, c.hand_feature}, {(c.object_feature + 1) % object_vertices, c.hand_feature}}};
+}
+
+// The first contact of `a` touching within `limit` that `b` does not have: neither the same
+// features nor, for a contact at a vertex, another name of the same corner of the same hand
+// polygon with its point within epsilon (the finder's distance for one corner).
+std::optional<contact::Contact> FirmContactMissing(const contact::ContactFinder& finder,
+                                                   const std::vector<contact::Contact>& a,
                                                    const std::vector<contact::Contact>& b, double limit) {
+  const int no = finder.object().size();
+  const double eps = finder.options().epsilon;
+  auto same_corner = [&](const contact::Contact& c, const contact::Contact& d) {
+    if (c.hand_polygon != d.hand_polygon || geometry::Distance(c.p_WC, d.p_WC) >= eps) return false;
+    const int nh = finder.hand_polygons()[static_cast<std::size_t>(c.hand_polygon)].size();
+    for (const auto& x : Corners(c, no, nh))
+      for (const auto& y : Corners(d, no, nh))
+        if (x == y) return true;
+    return false;
+  };
   std::set<contact::FeatureKey> in_b;
   for (const auto& c : b) in_b.insert(contact::Features(c));
-  for (const auto& c : a)
-    if (std::abs(c.gap) <= limit && !in_b.count(contact::Features(c))) return c;
+  for (const auto& c : a) {
+    if (std::abs(c.gap) > limit || in_b.count(contact::Features(c))) continue;
+    if (std::none_of(b.begin(), b.end(), [&](const contact::Contact& d) { return same_corner(c, d); })) return c;
+  }
   return std::nullopt;
 }
 
@@ -104,9 +131,9 @@ ReplayResult ReplayStates(const geometry::Hand& hand, const contact::ContactFind
     }
     const std::vector<contact::Contact>& got_c = classify ? got_report.contacts : got_contacts;
     const std::vector<contact::Contact>& want_c = classify ? want_report.contacts : want_contacts;
-    if (const auto c = FirmContactMissing(got_c, want_c, 0.5 * eps))
+    if (const auto c = FirmContactMissing(finder, got_c, want_c, 0.5 * eps))
       return stop(ReplayStatus::kDiverges, "the replay touches at " + Describe(*c) + ", the plan does not");
-    if (const auto c = FirmContactMissing(want_c, got_c, 0.5 * eps))
+    if (const auto c = FirmContactMissing(finder, want_c, got_c, 0.5 * eps))
       return stop(ReplayStatus::kDiverges, "the plan touches at " + Describe(*c) + ", the replay does not");
     if (classify && got_report.grasp != want_report.grasp)
       return stop(ReplayStatus::kDiverges,

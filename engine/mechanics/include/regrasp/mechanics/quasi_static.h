@@ -18,7 +18,14 @@
 //      a pose from another root of the contact equations (a jump across a balance point)
 //      does not, at any increment;
 //   5. check the new configuration: no penetration deeper than contact epsilon, every
-//      maintained contact still within epsilon, joint limits held.
+//      maintained contact still within epsilon, joint limits held. A maintained contact whose
+//      vertex has slid past the end of its edge (the contact finder no longer lists it) goes on
+//      at that corner as the other polygon's vertex on the other polygon's edge there (thesis
+//      §3.3's point-to-point case, met in motion): among the contacts of the other kind
+//      between the same two polygons within epsilon of its point, the one whose normal is
+//      nearest its own (no switch when the best two are within a cosine of 1e-6 of each
+//      other). The pose is solved again keeping the switched contacts and must pass steps 4
+//      and 5 itself.
 // The result is the last configuration that passed, with why the motion stopped.
 #pragma once
 
