@@ -57,8 +57,11 @@ pairs are chosen afresh at every iterate of the solve, per (vertex, polygon):
     polygon's vertex (in two strips) keeps the edge whose line best separates the two polygons
     (the separating axis; e.g. a square sliding off the palm's corner stays on the palm's top
     face, not against its side);
-  - a vertex inside the polygon (the fingers moved into the warm start): only its exit edge, the
-    edge it is least deep behind (for an interior point that edge's foot lies on the segment).
+  - a vertex inside the polygon (the fingers moved into the warm start): only its exit edge —
+    the edge of its pair that carried force in the last solve, if it has one (the face that
+    pushed it: at a finger's corner the vertex may be least deep behind the tip face, and
+    leaving through that would push the object along the finger into a squeeze), else the edge
+    it is least deep behind (for an interior point that edge's foot lies on the segment).
 The search radius is 4 contact_epsilon plus the farthest any vertex can move in one step (3 times
 the step bound, itself at least twice the hand's motion over the sub-increment), so no pair that
 can touch during a step is missed; the step bound stays below a tenth of the thinnest polygon's
