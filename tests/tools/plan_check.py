@@ -445,11 +445,35 @@ def _recorded_cases():
     corner = _fixture_plan(pentagon, [
         ([1.7055191417394389, 1.0379673110373646], (11.327643123557852, 25.442241167125303, -2.486744473773273)),
         ([1.7055191417394389, 1.0371491879504924], (11.35906375791936, 25.450146910977278, -2.4882410407698865))])
+    # A nonagon (a seeded random object) wedged on its vertex 6 between both fingers, the three
+    # contact normals almost through one point (forces 1,000 to 2,000 |g|). The hand's next
+    # motion moves the wedged object by 0.05; from the last pose, or the pose the last motion
+    # predicts, the solve's first step lands instead in the basin of the object dropped onto its
+    # edge 5-6 (2.9 away). Followed over eighths of the sub-increment the wedge goes on.
+    nonagon = _thesis_hand_scene("nonagon-wedge", {"polygon": [
+        [8.467393602072391, -11.77009879335189], [19.397926448153704, 1.8637974263605839],
+        [17.56655679123605, 15.141463933294212], [4.481618166817859, 17.888177058928417],
+        [-0.2395938115328145, 16.546564383229807], [-15.193016591830709, 5.619071689481777],
+        [-20.152707129182158, -10.205125673680921], [-12.966440010057624, -17.375675335068994],
+        [-1.3428198953793817, -16.799389610385052]]})
+    wedge = _fixture_plan(nonagon, [
+        ([2.56664452132553, 2.1290289035202665], (-24.60182670438521, 18.115161927614746, 1.7423178500467063)),
+        ([2.5660600262637963, 2.125754171148294], (-24.599477772713335, 18.16658643920902, 1.738497431854198))])
+    # The same nonagon on its vertex 5, the right finger's corner (vertex 2) on the object's
+    # edge 8 running off at the object's corner (vertex 0), which goes on along the finger's
+    # face (edge 2). A full step from the corner overshoots into the finger and the next one
+    # back out, forever (the pairs change at the corner); halving the step bound on an
+    # overshoot converges.
+    round_corner = _fixture_plan(nonagon, [
+        ([2.6003738096334277, 2.3858858727676338], (-25.892915442195182, 16.196953615288933, 1.9402145049581598)),
+        ([2.6007828711768637, 2.3851773573909796], (-25.938100808762666, 16.198062086134616, 1.9347042672038102))])
     return [
         ("replay: a four-contact roll on nearly concurrent contacts follows its curve", decagon, roll, None),
         ("replay: an object that lands on a level palm stays where it landed", hexagon, landing, None),
         ("replay: pushed into a form closure with exactly one pose", roll_scene, wedged, None),
         ("replay: an object vertex passes a finger's corner, the corner slides on", pentagon, corner, None),
+        ("replay: an object wedged on nearly concurrent contacts stays wedged", nonagon, wedge, None),
+        ("replay: a finger's corner runs off an object edge onto its corner", nonagon, round_corner, None),
     ]
 
 
@@ -501,6 +525,22 @@ def _recorded_facts(replay_cases):
     bad = abs(on_edge) > tol or past <= 1.0 or pen < -tol
     out.append(("pentagon: the finger's corner on edge 3-4, vertex 3 past the finger's face, no penetration",
                 f"distance {on_edge}, face parameter {past}, separation {pen}" if bad else None))
+    # Nonagon wedge: vertex 6 on the palm, vertex 0 on the right finger's face (edge 2), vertex 4
+    # on the left finger's (edge 0), nothing penetrating: the wedged pose exists at the new joints.
+    obj, hand, tol = at("replay: an object wedged on nearly concurrent contacts stays wedged", 1)
+    d = [float(obj[6][1]), float(np.dot(obj[0] - hand[1][2], outward(hand[1], 2))),
+         float(np.dot(obj[4] - hand[2][0], outward(hand[2], 0)))]
+    pen = min(separation(obj, h) for h in hand)
+    bad = max(abs(x) for x in d) > tol or pen < -tol
+    out.append(("nonagon wedge: vertices 6, 0 and 4 on the palm and both fingers, no penetration",
+                f"distances {d}, separation {pen}" if bad else None))
+    # Nonagon corner: vertex 0 on the right finger's face (edge 2), nothing penetrating.
+    obj, hand, tol = at("replay: a finger's corner runs off an object edge onto its corner", 1)
+    on_face = float(np.dot(obj[0] - hand[1][2], outward(hand[1], 2)))
+    pen = min(separation(obj, h) for h in hand)
+    bad = abs(on_face) > tol or pen < -tol
+    out.append(("nonagon corner: vertex 0 on the right finger's face, no penetration",
+                f"distance {on_face}, separation {pen}" if bad else None))
     return out
 
 

@@ -27,7 +27,8 @@ What is checked:
   i+1's in SUBSTEPS = 10 equal sub-increments; at each the object pose is solved as the local
   minimum of U under non-penetration, warm-started from the previous replayed pose (where that
   solve lets go of a contact that carried force, also from the pose the last sub-increment's
-  motion predicts, and the equilibrium that keeps the loaded contacts is taken: _follow);
+  motion predicts, and the equilibrium that keeps the loaded contacts is taken; where neither
+  does, over REFINE equal parts of the sub-increment by the same rule: _follow);
 * every solved pose is verified: no hand polygon penetrates it deeper than PEN_TOL R (separating
   axes: geometry_model.separation at the samples, its vectorised twin at the sub-increments
   between them); it is an equilibrium: the touching constraints' wrenches balance g_ext with
@@ -78,7 +79,10 @@ With three independent touching contacts this is Newton's method on them; with f
 the contacts' curvature; a direction nothing constrains and gravity does not pull (a slide along
 the palm under vertical gravity) does not move. When the linearised contacts cannot all hold
 within the box (the hand moves faster than one step resolves, or squeezes the object) the step is
-elastic: an exact l1 penalty on the violations. Converged when the step is below CONVERGE_TOL R
+elastic: an exact l1 penalty on the violations. A step after which the worst violation is larger
+than before (more than PEN_TOL R) is taken back and the bound halved for the rest of the solve
+(a trust region: past a corner the pairs change between iterates, and full steps can go into a
+polygon and back out forever). Converged when the step is below CONVERGE_TOL R
 (with three independent contacts the violation is then as small); a violation left that no step
 reduces is a squeeze when it is deeper than PEN_TOL R, the penetration every pose is allowed (a
 hand whose joint angles are rounded in the plan closes onto a form-closed object to within
@@ -110,6 +114,7 @@ POS_TOL = 1e-4  # times the object's radius R
 ANGLE_TOL = 1e-4  # rad
 
 PEN_TOL = 1e-8  # times R: the replayed pose may penetrate no hand polygon deeper
+REFINE = 8  # parts of a sub-increment when neither warm start keeps the loaded contacts (_follow)
 BALANCE_TOL = 1e-7  # times |g| (force) and |g| R (moment): the equilibrium residual
 CONVERGE_TOL = 1e-11  # times R: SQP step and constraint violation at convergence
 FALL_DISTANCE = 1.0  # times R: farther than this in one sub-increment and the object has fallen
@@ -402,9 +407,20 @@ class _Replayer:
         hd = self.hand_data(hand)
         box = np.vstack([np.eye(3), -np.eye(3)])
         step = math.inf
+        last = None  # (s, violation, multipliers) of the last iterate
+        shrunk = False
         for _ in range(MAX_ITERATIONS):
             p = (s[0], s[1], s[2] / R)
             keys, gaps, grads, hessians = self.pairs(p, hd, 4.0 * self.eps + 3.0 * bound, lam)
+            violation = max(0.0, -float(gaps.min())) if gaps.size else 0.0
+            if last is not None and violation > last[1] + PEN_TOL * R and step > CONVERGE_TOL * R:
+                # The step overshot into a polygon (past a corner, where the pairs change, the
+                # linearisation is only local): back to the last iterate with half the bound,
+                # which stays small for the rest of this solve (a trust region).
+                s, lam, bound, shrunk = last[0], last[2], 0.5 * bound, True
+                last = None
+                continue
+            last = (s.copy(), violation, dict(lam))
             if step <= CONVERGE_TOL * R:
                 # Converged. A violation left within PEN_TOL R is the contacts' round-off (the
                 # hand's own joint angles are rounded), not a squeeze: verify() judges it against
@@ -444,7 +460,7 @@ class _Replayer:
                     f"no stable resting pose: the object falls (moved {math.hypot(moved[0], moved[1]):.3g} "
                     f"and turned {math.degrees(moved[2]):.3g} deg without coming to rest)")
             step = float(np.abs(d).max())
-            if step >= 0.999 * bound:
+            if step >= 0.999 * bound and not shrunk:
                 bound = min(self.max_step, 2.0 * bound)
         return (s[0], s[1], s[2] / R), lam, hd, f"the pose solve did not converge in {MAX_ITERATIONS} iterations"
 
@@ -560,7 +576,7 @@ def _settle(rp, pose, hand, motion, lam, reference=True):
     return pose, lam, f"no stable resting pose: {why}"
 
 
-def _follow(rp, pose, previous, hand, motion, lam, reference=True):
+def _follow(rp, pose, previous, hand, motion, lam, reference=True, hand_at=None):
     """The sub-increment's settled pose, continuing the contact mode the object moves in.
     The solve starts from the last pose. When that lets go of a contact that carried force, it
     is solved again from the prediction 2 pose - previous (inside a segment the hand moves at a
@@ -572,15 +588,36 @@ def _follow(rp, pose, previous, hand, motion, lam, reference=True):
     equilibrium's basin when the touching contacts are nearly singular (their lines of action
     almost concurrent), and the object would jump. The prediction is not the first try because
     along a direction no force acts on (a slide along a level palm) the object would coast.
+    When neither start keeps the loaded contacts and `hand_at` (the hand polygons at a fraction
+    of this sub-increment's motion) is given, the sub-increment is followed over REFINE equal
+    parts, each by this rule (without further refinement); if every part keeps the loaded
+    contacts, that is the pose (near a singular contact set a whole sub-increment is too coarse
+    a warm start), else the plain solve's.
     Returns (pose, lam, error or None)."""
     carried = {k for k, f in lam.items() if f > FORCE_TOL * rp.g_norm}
     plain = _settle(rp, pose, hand, motion, lam, reference)
-    if previous is None or (plain[2] is None and carried <= set(plain[1])):
+    if plain[2] is None and carried <= set(plain[1]):
         return plain
-    guess = tuple(2.0 * a - b for a, b in zip(pose, previous))
-    predicted = _settle(rp, guess, hand, motion, lam, reference)
-    if predicted[2] is None and carried <= set(predicted[1]):
-        return predicted
+    if previous is not None:
+        guess = tuple(2.0 * a - b for a, b in zip(pose, previous))
+        predicted = _settle(rp, guess, hand, motion, lam, reference)
+        if predicted[2] is None and carried <= set(predicted[1]):
+            return predicted
+    if hand_at is not None:
+        # Neither start keeps the loaded contacts: follow the same rule over REFINE equal parts
+        # of the hand's motion. If the branch that keeps them goes on through every part, the
+        # object is on it (near a singular contact set a whole sub-increment is too coarse a
+        # warm start); if a part lets go of one, so does the object.
+        p, l = pose, lam
+        # The last sub-increment's motion, scaled to one part, predicts the first part.
+        before = None if previous is None else tuple(a - (a - b) / REFINE for a, b in zip(pose, previous))
+        for j in range(1, REFINE + 1):
+            h = hand_at(j / REFINE)
+            r = _follow(rp, p, before, h, motion / REFINE, l, reference and j == REFINE)
+            if r[2] is not None or not carried <= set(r[1]):
+                return plain
+            before, p, l = p, r[0], r[1]
+        return p, l, None
     return plain
 
 
@@ -642,7 +679,9 @@ def replay(scene, plan, per_segment=False):
             q = qa + (k / SUBSTEPS) * (qb - qa)
             nxt = hand_polygons_world(scene["hand"], q)
             before = pose
-            pose, lam, err = _follow(rp, pose, previous, nxt, _motion(hand, nxt), lam, reference=k == SUBSTEPS)
+            q_before = qa + ((k - 1) / SUBSTEPS) * (qb - qa)
+            pose, lam, err = _follow(rp, pose, previous, nxt, _motion(hand, nxt), lam, reference=k == SUBSTEPS,
+                                     hand_at=lambda f, q0=q_before, q1=q: hand_polygons_world(scene["hand"], q0 + f * (q1 - q0)))
             previous = before
             hand = nxt
             if err:

@@ -171,8 +171,9 @@ class Search {
   /// `budget` (or "cancelled"): the time limit ran out or the search was cancelled.
   Plan OutOfTimeBudget(Plan plan, const CfTree& start, const CfTree& goal) const;
   CfTree::Tolerance Tolerance() const {
-    // Two entries of one CF are the same node when every joint is within two steps and the
-    // object within that rotation and a tenth of its size.
+    // Two entries of one CF are the same node when every joint is within 1.75 steps and the
+    // object within that rotation and a tenth of its size (not 2: entries exactly two equal
+    // increments apart would sit on the tolerance, and round-off would decide).
     return {1.75 * scene_.planner.step_rad, 0.1 * finder_.object().BoundingRadius()};
   }
   /// The contacts of `contacts` that touch (contact::Touching): the ones that carry force.
@@ -215,7 +216,8 @@ class Search {
   /// The contact method adds a node's children in an order that does not depend on how the
   /// problem is described (vertex numbering, finger order, mirroring), so that the tree keeps
   /// the same representative of two nearby entries into one CF: by the joint path length of
-  /// each child's move, shortest first (stable: equal lengths keep the order they were found in).
+  /// each child's move, shortest first; lengths equal to kMoveLengthTie by how far the move
+  /// turns the object, then how far it shifts it (stable: a full tie keeps the order found).
   static void OrderChildren(const CfNode& parent, std::vector<CfNode>* children) {
     auto length = [&](const CfNode& c) {
       double sum = 0.0;
