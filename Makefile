@@ -44,8 +44,8 @@ bench: build
 	$(BUILD_DIR)/bin/regrasp-bench --benchmark_min_time=0.5 --benchmark_filter=-BM_PlanRandomObject
 
 # Planning cost against vertex count on a seeded corpus of random objects, both planner methods
-# (docs/corpus.md): out/scaling.json and out/scaling/scaling.{png,svg}; about 8 minutes of CPU on
-# one core (the thesis method's 140 searches about 1.4 of them, the contact method's 42 the rest).
+# (docs/corpus.md): out/scaling.json and out/scaling/scaling.{png,svg}; about 9 minutes of CPU on
+# one core (the thesis method's 140 searches about 2.4 of them, the contact method's 42 the rest).
 scaling: build
 	mkdir -p out
 	$(BUILD_DIR)/bin/regrasp-bench --benchmark_filter='^BM_PlanRandomObject/' \
