@@ -228,7 +228,7 @@ class Search {
       }
       return sum;
     };
-    // Secondary key, for moves of equal length (two spokes that take the same increments): how
+    // Secondary keys, for moves of equal length (two spokes that take the same increments): how
     // far the move turns and then shifts the object, which no description changes either.
     auto turn = [&](const CfNode& c) {
       return std::abs(geometry::WrapAngle(c.state.X_WO.angle_rad() - parent.state.X_WO.angle_rad()));
@@ -245,20 +245,24 @@ class Search {
       const CfNode& c = (*children)[i];
       keys.push_back({length(c), turn(c), shift(c), i});
     }
-    std::stable_sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) { return a.length < b.length; });
-    // Lengths within kMoveLengthTie of the first of a run are one length (they differ by
-    // round-off only: the same number of equal increments); a run is ordered by turn, then shift.
-    for (std::size_t lo = 0; lo < keys.size();) {
-      std::size_t hi = lo + 1;
-      while (hi < keys.size() && keys[hi].length - keys[lo].length <= kMoveLengthTie * std::max(1e-300, keys[lo].length))
-        ++hi;
-      std::stable_sort(keys.begin() + static_cast<std::ptrdiff_t>(lo), keys.begin() + static_cast<std::ptrdiff_t>(hi),
-                       [](const Key& a, const Key& b) {
-                         if (std::abs(a.turn - b.turn) > kMoveLengthTie * std::max(a.turn, b.turn)) return a.turn < b.turn;
-                         return a.shift < b.shift;
-                       });
-      lo = hi;
-    }
+    // Sorts [lo, hi) by `value`, then treats values within kMoveLengthTie (relative) of a run's
+    // first as one value (they differ by round-off only: the same number of equal increments)
+    // and hands each such run to `within`. Every sort is by a plain `<`, a strict weak order.
+    using It = std::vector<Key>::iterator;
+    auto banded = [](It lo, It hi, double Key::*value, const auto& within) {
+      std::stable_sort(lo, hi, [value](const Key& x, const Key& y) { return x.*value < y.*value; });
+      for (It run = lo; run != hi;) {
+        It end = run + 1;
+        while (end != hi && (*end).*value - (*run).*value <= kMoveLengthTie * std::max(1e-300, (*run).*value)) ++end;
+        within(run, end);
+        run = end;
+      }
+    };
+    banded(keys.begin(), keys.end(), &Key::length, [&](It lo, It hi) {
+      banded(lo, hi, &Key::turn, [](It l, It h) {
+        std::stable_sort(l, h, [](const Key& x, const Key& y) { return x.shift < y.shift; });
+      });
+    });
     std::vector<CfNode> ordered;
     for (const Key& k : keys) ordered.push_back(std::move((*children)[k.index]));
     *children = std::move(ordered);
