@@ -364,14 +364,7 @@ def _replay_scene(gravity=(0.0, -1.0)):
 def _replay_plan_of(scene, joints_deg, poses):
     """A found plan with these joint angles (deg) and object poses (x, y, theta_rad); the contacts
     are left empty (replay_plan reads only joints and poses)."""
-    _, _, speed = options(scene)
-    samples, t = [], 0.0
-    for i, (q, (x, y, th)) in enumerate(zip(joints_deg, poses)):
-        if i:
-            t += max(abs(math.radians(a - b)) for a, b in zip(q, joints_deg[i - 1])) / speed
-        samples.append({"t": t, "joints_rad": [math.radians(a) for a in q], "object": {"x": x, "y": y, "theta_rad": th},
-                        "grasp": "force_closure", "contacts": []})
-    return _plan(scene, samples)
+    return _fixture_plan(scene, [([math.radians(a) for a in q], pose) for q, pose in zip(joints_deg, poses)])
 
 
 def _follow_x(delta):
@@ -382,7 +375,8 @@ def _follow_x(delta):
 
 
 def _fixture_plan(scene, samples):
-    """A found plan of (joints_rad, (x, y, theta_rad)) samples, exactly as a planner wrote them."""
+    """A found plan of (joints_rad, (x, y, theta_rad)) samples, exactly as a planner wrote them
+    (the contacts left empty: replay_plan reads only joints and poses)."""
     _, _, speed = options(scene)
     out, t = [], 0.0
     for i, (q, (x, y, th)) in enumerate(samples):
