@@ -29,7 +29,10 @@ out by hand, not taken from the reference itself:
 * the sheets of a two-dimensional mode: the octagon's stable samples on one palm vertex with
   point fingers lie on one sheet before its balance angle and on the other after it (a stable
   equilibrium at the balance needs concurrent normals, a singular W); samples across it are not
-  neighbours;
+  neighbours; at the balance angle itself a three-contact grasp's finger forces are zero for any
+  X (the palm's force through the centre balances gravity alone, and W is non-singular), and at
+  X = 0 the grasp is its own mirror image, so its three normals meet on the vertical through the
+  pivot and W is singular;
 * `label` twice gives the same JSON bytes; `compare` counts found plans from a directory of plan
   files, from a batch summary.csv and from each method of a `regrasp compare` compare.csv, labels
   them by their directories, and lists the reference-reachable pairs a method missed.
@@ -323,6 +326,27 @@ def check_sheets():
     check(d[a, b] <= 1.0 and not fz.neighbour_rule(model, sample(info, i), sample(info, j)),
           f"octagon: samples {i} and {j} across the balance ({th[i]:.2f} / {th[j]:.2f} deg, {d[a, b]:.3f} bounds "
           f"apart) are neighbours")
+    # At the balance angle: forces (1, 0, 0) |g| off the mirror line, a singular W on it.
+    sc = yaml.safe_load(texts["regular-08-e0-e1"])
+    model = fz.Model(sc)
+    theta = np.full(3, math.radians(-135.0))
+    Y, pidx = fz.rest_pose(model, theta)
+    check(bool(np.all(pidx[:, 0] == 1)), f"octagon at -135 deg rests on {pidx[:, 0]}, not vertex 1")
+    X = np.array([0.0, 0.5, -0.5])
+    Wv = fz.rotate(theta, np.broadcast_to(model.V, (3,) + model.V.shape)) + np.stack([X, Y], -1)[:, None, :]
+    C = np.stack([X, Y], -1)
+    pts, nrms = [Wv[:, 1]], [np.tile([0.0, 1.0], (3, 1))]
+    for finger in model.fingers:
+        ok, _, _, p, n = fz.close_finger(model, finger, theta, Wv, C)
+        check(bool(ok.all()), "octagon at -135 deg: a finger does not close")
+        pts.append(p)
+        nrms.append(n)
+    W = fz.wrenches(np.stack(pts, 1), np.stack(nrms, 1), C, model.R)
+    check(abs(np.linalg.det(W[0])) < 1e-9, f"octagon at the balance, X = 0: det W = {np.linalg.det(W[0]):.3g}, not 0")
+    for k in (1, 2):
+        c = fz.contact_forces(np.stack(pts, 1)[k], np.stack(nrms, 1)[k], C[k], model.g, model.R)
+        check(c is not None and near(c, [model.g, 0.0, 0.0], 1e-9),
+              f"octagon at the balance, X = {X[k]}: forces {c}, not (|g|, 0, 0)")
 
 
 def check_cli():
