@@ -4,5 +4,9 @@ regrasp_layer(planner
     src/random_scene.cc
     src/cf_tree.cc
     src/planner.cc
+    src/search.cc
+    src/expansion.cc
+    src/connection.cc
+    src/verification.cc
     src/replay.cc
   PUBLIC_DEPS regrasp::mechanics)
