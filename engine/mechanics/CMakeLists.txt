@@ -6,6 +6,8 @@ regrasp_layer(mechanics
   SOURCES
     src/grasp.cc
     src/lp.cc
+    src/lp_clp.cc
+    src/lp_enumeration.cc
     src/wrench.cc
     src/object_motion.cc
     src/grasp_condition.cc
