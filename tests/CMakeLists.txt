@@ -98,6 +98,8 @@ add_test(NAME cli_compare COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/
          $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR})
 add_test(NAME cli_plan COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/plan_test.py
          $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR})
+add_test(NAME scene_schema COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/scene_schema_test.py
+         $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR})
 add_test(NAME gen_scenes COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/gen_scenes_test.py
          $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR})
 add_test(NAME plot_batch COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/plot_batch_test.py
