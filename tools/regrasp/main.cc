@@ -1,4 +1,4 @@
-// regrasp: the command-line front end (docs/formats.md §2-6). The commands live in groups
+// regrasp: the command-line front end (docs/formats.md §2-9). The commands live in groups
 // (commands.h); main() parses, dispatches, and turns every exception into one stderr line:
 // bad input (InputError) exits 1, a bug (InternalError or anything else) exits 2.
 #include <exception>

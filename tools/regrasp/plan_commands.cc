@@ -1,5 +1,5 @@
 // regrasp inspect | step | plan | replay | serve | request: the single-scene commands
-// (docs/formats.md §2-6).
+// (docs/formats.md §2-5, §8).
 #include "commands.h"
 
 #include <cstdio>
