@@ -380,24 +380,10 @@ void Refine(const PoseNlp& nlp, const std::vector<Contact>& pairs, const std::ve
   for (Eigen::Index i = 0; i < k; ++i) (*forces)[i] = c[i];
 }
 
-}  // namespace
-
-PoseResult SolvePoseIpopt(const PoseProblem& p) {
-  REGRASP_DEMAND(p.hand != nullptr && p.object != nullptr);
-  REGRASP_DEMAND(p.search_radius >= 0.0);
-  PoseResult r;
-  r.solver = PoseSolver::kIpopt;
-  r.status = PoseStatus::kFailed;
-  r.X_WO = p.X_WO_guess;
-
-  const std::vector<Pose2> X_WH = p.hand->PolygonPoses(p.joints_rad);
-  const double radius = p.object->BoundingRadius();
-  const double scale = std::max(1.0, radius);
-  const std::vector<Contact> pairs = CandidatePairs(p, X_WH, scale);
-  Ipopt::SmartPtr<PoseNlp> nlp = new PoseNlp(p, X_WH, pairs, scale, p.search_radius + 2.0 * radius);
-
-  // A fresh application per solve: no state shared between solves. Initialize("") skips the
-  // ipopt.opt file, so the working directory cannot change the options.
+// A fresh application per solve, with the pose problem's options: no state shared between
+// solves. Initialize("") skips the ipopt.opt file, so the working directory cannot change the
+// options. Null when it fails to initialise.
+Ipopt::SmartPtr<Ipopt::IpoptApplication> PoseApplication() {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   Ipopt::OptionsList& o = *app->Options();
   o.SetIntegerValue("print_level", 0);
@@ -417,7 +403,64 @@ PoseResult SolvePoseIpopt(const PoseProblem& p) {
   // The restoration phase could never meet tol 1e-12 at a point of local infeasibility (its dual
   // error stalls near 1e-10), so it would spin to max_iter instead of reporting infeasibility.
   o.SetNumericValue("resto.tol", 1e-8);
-  if (app->Initialize("") != Ipopt::Solve_Succeeded) {
+  if (app->Initialize("") != Ipopt::Solve_Succeeded) return nullptr;
+  return app;
+}
+
+// Why the object is not held at the optimum z (pose X_WO), or empty: it ended on the search
+// box's edge (or Ipopt's iterates diverged), or it moved farther than the search radius. The
+// pair set is complete only near the guess: a pair left out was at least search_radius apart
+// there, and no object point moves farther than its farthest vertex (the displacement of a
+// rigid motion is affine). An object that moves farther is not held where it was (it tips,
+// falls or escapes a squeeze), and the answer could not be trusted anyway.
+std::string NotHeld(const PoseProblem& p, const PoseNlp& nlp, const std::vector<double>& z, const Pose2& X_WO,
+                    Ipopt::ApplicationReturnStatus status) {
+  bool on_box = false;
+  for (int i = 0; i < 3; ++i)
+    on_box = on_box || std::abs(std::abs(z[i] - nlp.start(i)) - nlp.half_box(i)) <= kOnBox * nlp.half_box(i);
+  if (on_box || status == Ipopt::Diverging_Iterates)
+    return "object not held: under g_ext it moves to the edge of the search box around the guess, " +
+           PoseText(X_WO) + " (ipopt: " + std::string(StatusName(status)) + ")";
+  double moved = 0.0;
+  for (const Vec2& v : p.object->vertices()) moved = std::max(moved, geometry::Distance(X_WO * v, p.X_WO_guess * v));
+  if (moved < p.search_radius) return {};
+  std::ostringstream out;
+  out << "object not held: under g_ext it moves " << moved << ", beyond the search radius " << p.search_radius
+      << ", to " << PoseText(X_WO);
+  return out.str();
+}
+
+// The pairs carrying more than kActiveForce |g| (indices into the pair set) and their forces.
+void ActivePairs(const PoseNlp& nlp, std::size_t num_pairs, const Vec2& g_ext_W, std::vector<int>* active,
+                 std::vector<double>* forces) {
+  const double g_norm = geometry::Norm(g_ext_W);
+  const double threshold = kActiveForce * (g_norm > 0.0 ? g_norm : 1.0);
+  for (std::size_t j = 0; j < num_pairs; ++j) {
+    const double force = -nlp.multipliers[j];  // see the sign convention at the top
+    if (force > threshold) {
+      active->push_back(static_cast<int>(j));
+      forces->push_back(force);
+    }
+  }
+}
+
+}  // namespace
+
+PoseResult SolvePoseIpopt(const PoseProblem& p) {
+  REGRASP_DEMAND(p.hand != nullptr && p.object != nullptr);
+  REGRASP_DEMAND(p.search_radius >= 0.0);
+  PoseResult r;
+  r.solver = PoseSolver::kIpopt;
+  r.status = PoseStatus::kFailed;
+  r.X_WO = p.X_WO_guess;
+
+  const std::vector<Pose2> X_WH = p.hand->PolygonPoses(p.joints_rad);
+  const double radius = p.object->BoundingRadius();
+  const double scale = std::max(1.0, radius);
+  const std::vector<Contact> pairs = CandidatePairs(p, X_WH, scale);
+  Ipopt::SmartPtr<PoseNlp> nlp = new PoseNlp(p, X_WH, pairs, scale, p.search_radius + 2.0 * radius);
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = PoseApplication();
+  if (!Ipopt::IsValid(app)) {
     r.message = "ipopt failed to initialise";
     return r;
   }
@@ -442,45 +485,18 @@ PoseResult SolvePoseIpopt(const PoseProblem& p) {
     r.message = out.str();
     return r;
   }
-  bool on_box = false;
-  for (int i = 0; i < 3; ++i)
-    on_box = on_box || std::abs(std::abs(z[i] - nlp->start(i)) - nlp->half_box(i)) <= kOnBox * nlp->half_box(i);
-  if (on_box || status == Ipopt::Diverging_Iterates) {
+  if (std::string why = NotHeld(p, *nlp, z, r.X_WO, status); !why.empty()) {
     r.status = PoseStatus::kLostContact;
-    r.message = "object not held: under g_ext it moves to the edge of the search box around the "
-                "guess, " + PoseText(r.X_WO) + " (ipopt: " + std::string(StatusName(status)) + ")";
+    r.message = std::move(why);
     return r;
   }
   if (status != Ipopt::Solve_Succeeded && status != Ipopt::Solved_To_Acceptable_Level) {
     r.message = std::string(StatusName(status));
     return r;
   }
-  // The pair set is complete only near the guess: a pair left out was at least search_radius
-  // apart there, and no object point moves farther than its farthest vertex (the displacement
-  // of a rigid motion is affine). An object that moves farther is not held where it was (it
-  // tips, falls or escapes a squeeze), and the answer could not be trusted anyway.
-  double moved = 0.0;
-  for (const Vec2& v : p.object->vertices())
-    moved = std::max(moved, geometry::Distance(r.X_WO * v, p.X_WO_guess * v));
-  if (moved >= p.search_radius) {
-    std::ostringstream out;
-    out << "object not held: under g_ext it moves " << moved << ", beyond the search radius "
-        << p.search_radius << ", to " << PoseText(r.X_WO);
-    r.status = PoseStatus::kLostContact;
-    r.message = out.str();
-    return r;
-  }
-  const double g_norm = geometry::Norm(p.g_ext_W);
-  const double threshold = kActiveForce * (g_norm > 0.0 ? g_norm : 1.0);
   std::vector<int> active;
   std::vector<double> forces;
-  for (std::size_t j = 0; j < pairs.size(); ++j) {
-    const double force = -nlp->multipliers[j];  // see the sign convention at the top
-    if (force > threshold) {
-      active.push_back(static_cast<int>(j));
-      forces.push_back(force);
-    }
-  }
+  ActivePairs(*nlp, pairs.size(), p.g_ext_W, &active, &forces);
   Refine(*nlp, pairs, active, p.g_ext_W, scale, &r.X_WO, &forces, &r.residual);
   // Safety net for what the pair set approximates (edge lines, projection window).
   const double penetration = contact::MaxPenetration(*p.object, r.X_WO, p.hand->polygons(), X_WH);
