@@ -336,7 +336,6 @@ std::vector<Search::FamilyMove> Search::FamilyMoves(const CfNode& node,
 std::optional<CfNode> Search::FollowFamily(const CfNode& node, const std::vector<contact::Contact>& contacts_at_node,
                                            const FamilyMove& move, double sign) {
   const mechanics::ContactFamily family(hand_, finder_.object(), move.def);
-  const double R = finder_.object().BoundingRadius();
   const double largest = kFamilyIncrement * scene_.planner.step_rad;
   Eigen::VectorXd z = family.ToZ(node.state);
   std::optional<Eigen::VectorXd> t = family.Tangent(z, nullptr, sign);
@@ -345,11 +344,6 @@ std::optional<CfNode> Search::FollowFamily(const CfNode& node, const std::vector
   HandObjectState s = node.state;
   std::vector<contact::Contact> contacts = contacts_at_node;
   std::vector<HandObjectState> segment;
-  auto is_kept = [&](const contact::Contact& c) {
-    for (const auto& k : move.def.kept)
-      if (contact::Features(k) == contact::Features(c)) return true;
-    return false;
-  };
   double increment = largest;
   // Where letting go of a kept contact becomes possible (a flat finger's end whose force the
   // others can take over), the move ends: that node's release moves start there.
@@ -363,35 +357,14 @@ std::optional<CfNode> Search::FollowFamily(const CfNode& node, const std::vector
       if (segment.empty()) return std::nullopt;
       return Child(node, Describe(s, contacts), s, name, std::move(segment));
     }
-    // Predict and correct: at most `increment` in any coordinate.
-    std::optional<Eigen::VectorXd> next = family.Step(z, *t, increment / t->cwiseAbs().maxCoeff());
-    // The corrected point must lie ahead along the tangent by a clear margin (no decision on the
-    // sign of a vanishing dot product).
-    const double ahead = 1e-3 * increment;
-    if (!next || (*next - z).cwiseAbs().maxCoeff() > 2.0 * increment || (*next - z).dot(*t) <= ahead) {
+    const FamilyPoint point = NextOnFamily(family, move, z, *t, increment, contacts);
+    if (point.kind == FamilyPoint::kHalve) {
       increment *= 0.5;
       continue;
     }
-    // A contact in the band that the curve would push into: stop the curve where it touches.
-    bool landed = false;
-    const contact::Contact* deepest = nullptr;
-    // Landing well inside the touching tolerance, so that the pose solve (which lets a feature
-    // it does not keep penetrate by 1e-9 R at most) never meets a contact the curve crossed.
-    double deepest_gap = -1e-3 * contact::kTouchingTolerance * std::max(1.0, R);
-    for (const auto& c : contacts) {
-      if (is_kept(c)) continue;
-      const double g = family.Gap(*next, c);
-      if (g < deepest_gap) {
-        deepest = &c;
-        deepest_gap = g;
-      }
-    }
-    if (deepest != nullptr) {
-      const std::optional<Eigen::VectorXd> land = family.Land(*next, *deepest);
-      if (!land || (*land - z).cwiseAbs().maxCoeff() > 2.0 * increment || (*land - z).dot(*t) <= ahead) return std::nullopt;
-      next = land;
-      landed = true;
-    }
+    if (point.kind == FamilyPoint::kStop) return std::nullopt;
+    const std::optional<Eigen::VectorXd> next = point.z;
+    const bool landed = point.landed;
     const HandObjectState target = family.FromZ(*next);
     if (!hand_.WithinLimits(target.joints_rad)) return std::nullopt;
     ++steps_;
@@ -405,13 +378,7 @@ std::optional<CfNode> Search::FollowFamily(const CfNode& node, const std::vector
     const Description d = Describe(r.state, r.contacts);
     if (!d.legal) return std::nullopt;
     const Eigen::VectorXd z_done = family.ToZ(r.state);
-    bool follows = (z_done.head<3>() - next->head<3>()).cwiseAbs().maxCoeff() <= 1e-6;
-    const std::vector<geometry::Pose2> X_WH = hand_.PolygonPoses(r.state.joints_rad);
-    for (const auto& k : move.def.kept) {
-      contact::Contact c = k;
-      c.gap = mechanics::EvaluateGap(k, finder_.object(), r.state.X_WO, hand_.polygon(k.hand_polygon), X_WH[k.hand_polygon]).gap;
-      follows = follows && contact::Touching(c, R);
-    }
+    const bool follows = OnFamily(move, *next, z_done, r.state);
     s = r.state;
     contacts = r.contacts;
     segment.push_back(s);
@@ -430,6 +397,66 @@ std::optional<CfNode> Search::FollowFamily(const CfNode& node, const std::vector
     increment = std::min(largest, 2.0 * increment);
   }
   return std::nullopt;
+}
+
+// One predictor-corrector point of the family ahead of z along tangent t, at most `increment` in
+// any coordinate. The corrected point must lie ahead along the tangent by a clear margin (no
+// decision on the sign of a vanishing dot product); kHalve when it does not. A contact in the
+// band that the curve would push into stops the curve where it touches (landed; kStop when
+// that point cannot be solved or lies behind): landing well inside the touching tolerance, so
+// that the pose solve (which lets a feature it does not keep penetrate by 1e-9 R at most)
+// never meets a contact the curve crossed.
+Search::FamilyPoint Search::NextOnFamily(const mechanics::ContactFamily& family, const FamilyMove& move,
+                                         const Eigen::VectorXd& z, const Eigen::VectorXd& t, double increment,
+                                         const std::vector<contact::Contact>& contacts) const {
+  const double R = finder_.object().BoundingRadius();
+  FamilyPoint point;
+  std::optional<Eigen::VectorXd> next = family.Step(z, t, increment / t.cwiseAbs().maxCoeff());
+  const double ahead = 1e-3 * increment;
+  if (!next || (*next - z).cwiseAbs().maxCoeff() > 2.0 * increment || (*next - z).dot(t) <= ahead) return point;
+  auto is_kept = [&](const contact::Contact& c) {
+    for (const auto& k : move.def.kept)
+      if (contact::Features(k) == contact::Features(c)) return true;
+    return false;
+  };
+  const contact::Contact* deepest = nullptr;
+  double deepest_gap = -1e-3 * contact::kTouchingTolerance * std::max(1.0, R);
+  for (const auto& c : contacts) {
+    if (is_kept(c)) continue;
+    const double g = family.Gap(*next, c);
+    if (g < deepest_gap) {
+      deepest = &c;
+      deepest_gap = g;
+    }
+  }
+  if (deepest != nullptr) {
+    const std::optional<Eigen::VectorXd> land = family.Land(*next, *deepest);
+    if (!land || (*land - z).cwiseAbs().maxCoeff() > 2.0 * increment || (*land - z).dot(t) <= ahead) {
+      point.kind = FamilyPoint::kStop;
+      return point;
+    }
+    next = land;
+    point.landed = true;
+  }
+  point.kind = FamilyPoint::kNext;
+  point.z = *next;
+  return point;
+}
+
+// Whether the mechanics followed the curve to `reached` (family coordinates z_done): the
+// object's pose within 1e-6 (scaled length) of the family's point `next` and every kept contact
+// still touching.
+bool Search::OnFamily(const FamilyMove& move, const Eigen::VectorXd& next, const Eigen::VectorXd& z_done,
+                      const HandObjectState& reached) const {
+  const double R = finder_.object().BoundingRadius();
+  bool follows = (z_done.head<3>() - next.head<3>()).cwiseAbs().maxCoeff() <= 1e-6;
+  const std::vector<geometry::Pose2> X_WH = hand_.PolygonPoses(reached.joints_rad);
+  for (const auto& k : move.def.kept) {
+    contact::Contact c = k;
+    c.gap = mechanics::EvaluateGap(k, finder_.object(), reached.X_WO, hand_.polygon(k.hand_polygon), X_WH[k.hand_polygon]).gap;
+    follows = follows && contact::Touching(c, R);
+  }
+  return follows;
 }
 
 // Re-close a finger that touches nothing (thesis §4.4's compliant placement as a move of its

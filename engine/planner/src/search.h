@@ -130,6 +130,17 @@ class Search {
   std::optional<CfNode> FollowFamily(const CfNode& node, const std::vector<contact::Contact>& contacts,
                                      const FamilyMove& move, double sign);
   std::optional<CfNode> Reclose(const CfNode& node, const std::vector<contact::Contact>& contacts, int finger);
+  /// A family's next point ahead (FollowFamily's predictor-corrector, see the definition).
+  struct FamilyPoint {
+    enum Kind { kHalve, kStop, kNext } kind = kHalve;
+    Eigen::VectorXd z;
+    bool landed = false;  // stopped where a contact in the band comes to touch
+  };
+  FamilyPoint NextOnFamily(const mechanics::ContactFamily& family, const FamilyMove& move, const Eigen::VectorXd& z,
+                           const Eigen::VectorXd& t, double increment,
+                           const std::vector<contact::Contact>& contacts) const;
+  bool OnFamily(const FamilyMove& move, const Eigen::VectorXd& next, const Eigen::VectorXd& z_done,
+                const HandObjectState& reached) const;
   std::optional<CfNode> EdgeSearch(const CfNode& node, int finger, double sign);
   std::vector<CfNode> Expand(const CfNode& node);
   std::optional<std::vector<HandObjectState>> Connect(const CfNode& a, const CfNode& b);
