@@ -32,8 +32,10 @@ import re
 import sys
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
-from plot_common import PROG, PlotError, _one_line, _Parser, add_output_options, family_main  # noqa: E402
-from regrasp_plot import _save, make_out_dir, parse_formats, plt  # noqa: E402
+from plotting.cli import Parser, add_output_options, family_main  # noqa: E402
+from plotting.errors import PROG, PlotError, one_line  # noqa: E402
+from plotting.figures import make_out_dir, parse_formats, plt, save  # noqa: E402
+from plotting.logs import load_json  # noqa: E402
 from matplotlib.colors import ListedColormap  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
 import numpy as np  # noqa: E402
@@ -63,22 +65,6 @@ def category(status):
 
 def _is_int(v):
     return isinstance(v, int) and not isinstance(v, bool)
-
-
-def load_json(path, what):
-    path = pathlib.Path(path)
-    if path.is_dir():
-        raise PlotError(f"{path}: is a directory, not {what}")
-    try:
-        text = path.read_text()
-    except FileNotFoundError:
-        raise PlotError(f"{path}: no such file") from None
-    except (OSError, UnicodeDecodeError) as e:
-        raise PlotError(f"cannot read {path}: {_one_line(getattr(e, 'strerror', None) or e)}") from None
-    try:
-        return json.loads(text)
-    except json.JSONDecodeError as e:
-        raise PlotError(f"{path}: not JSON: {e.msg} at line {e.lineno} column {e.colno}") from None
 
 
 def atlas_matrix(doc, source="atlas.json"):
@@ -160,7 +146,7 @@ def plot_atlas(matrix, out_dir, formats):
                for k, name in enumerate(CATEGORIES)]
     ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8, frameon=False)
     fig.tight_layout()
-    return _save(fig, out_dir, "atlas", formats)
+    return save(fig, out_dir, "atlas", formats)
 
 
 def run_atlas(args):
@@ -224,7 +210,7 @@ def scaling_series(doc, source="scaling.json", method="thesis"):
         if index_of_method >= len(SCALING_METHODS) or SCALING_METHODS[index_of_method] != method:
             continue
         if entry.get("error_occurred"):
-            raise PlotError(f"{where} ({name}): the run failed: {_one_line(entry.get('error_message', ''))}")
+            raise PlotError(f"{where} ({name}): the run failed: {one_line(entry.get('error_message', ''))}")
         sides = int(m.group(1))
         scenes = _number(entry, "scenes", where)
         if scenes < 1:
@@ -309,7 +295,7 @@ def plot_scaling(by_method, out_dir, formats, title=""):
     fig.suptitle(f"Planning random objects against vertex count ({'/'.join(map(str, scenes))} scenes per count)"
                  + (f" — {title}" if title else ""), fontsize=11)
     fig.tight_layout()
-    return _save(fig, out_dir, "scaling", formats)
+    return save(fig, out_dir, "scaling", formats)
 
 
 def run_scaling(args):
@@ -339,8 +325,8 @@ def run_scaling(args):
 
 def build_parser(family):
     doc = __doc__.split("\n\n")
-    p = _Parser(prog=f"{PROG} {family}", description=doc[0].split(": ", 1)[1],
-                epilog="\n\n".join(doc[2:-1]), formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = Parser(prog=f"{PROG} {family}", description=doc[0].split(": ", 1)[1],
+               epilog="\n\n".join(doc[2:-1]), formatter_class=argparse.RawDescriptionHelpFormatter)
     if family == "atlas":
         p.add_argument("input", metavar="DIR", help="directory holding atlas.json (written by regrasp atlas)")
     else:

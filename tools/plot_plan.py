@@ -5,8 +5,9 @@ and object rotation against time.
 Usage: plot_plan.py SCENE.yaml PLAN.json OUT.png [--frames N]
 
 Geometry comes from the scene file and each sample's joints and object pose
-(tools/geometry_model.py), so the picture shows exactly what plan.json says. The frame
-drawing is shared with tools/regrasp_plot.py through tools/plot_common.py.
+(tools/geometry_model.py), so the picture shows exactly what plan.json says. A frame is
+drawn and the frames are picked as regrasp-plot does it, by the plotting package
+(tools/plotting/: figures.draw_frame, series.pick_frames).
 """
 import argparse
 import json
@@ -23,7 +24,8 @@ import yaml  # noqa: E402
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 from geometry_model import object_vertices  # noqa: E402
-from plot_common import draw_frame, pick_frames  # noqa: E402
+from plotting.figures import draw_frame  # noqa: E402
+from plotting.series import pick_frames  # noqa: E402
 
 
 def main():

@@ -29,14 +29,15 @@ status 1.
 """
 import argparse
 import csv
-import json
 import math
 import pathlib
 import sys
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
-from plot_common import PROG, PlotError, _one_line, _Parser, add_output_options, family_main  # noqa: E402
-from regrasp_plot import _save, make_out_dir, parse_formats, plt  # noqa: E402
+from plotting.cli import Parser, add_output_options, family_main  # noqa: E402
+from plotting.errors import PROG, PlotError, one_line  # noqa: E402
+from plotting.figures import make_out_dir, parse_formats, plt, save  # noqa: E402
+from plotting.logs import load_json  # noqa: E402
 import numpy as np  # noqa: E402
 
 FITNESS_COLUMNS = ("epoch", "tournaments", "evaluations", "best", "mean", "worst")
@@ -76,7 +77,7 @@ def read_csv(path, required, what):
                 rows.append(dict(zip(header, cells)))
             return header, rows
     except (OSError, UnicodeDecodeError, csv.Error) as e:
-        raise PlotError(f"cannot read {path}: {_one_line(getattr(e, 'strerror', None) or e)}") from None
+        raise PlotError(f"cannot read {path}: {one_line(getattr(e, 'strerror', None) or e)}") from None
 
 
 def _number(row, key, path, line_no, integer=False):
@@ -173,10 +174,10 @@ def torque_ratio(shoulder, elbow):
 def read_run(dir_path):
     """run.json as a dict, or {} when absent or unreadable (it only gives the title)."""
     try:
-        doc = json.loads((pathlib.Path(dir_path) / "run.json").read_text())
-        return doc if isinstance(doc, dict) else {}
-    except (OSError, ValueError):
+        doc = load_json(pathlib.Path(dir_path) / "run.json", "run.json of regrasp evolve")
+    except PlotError:
         return {}
+    return doc if isinstance(doc, dict) else {}
 
 
 def study_series(dir_path):
@@ -247,7 +248,7 @@ def plot_fitness(series, title, out_dir, formats):
     ax.set_title(f"Fitness during evolution: {title}", fontsize=10)
     ax.grid(alpha=0.3)
     ax.legend(loc="lower right", fontsize=8)
-    return _save(fig, out_dir, "fitness", formats)
+    return save(fig, out_dir, "fitness", formats)
 
 
 def plot_reach(arms, neurons, targets, title, out_dir, formats):
@@ -284,7 +285,7 @@ def plot_reach(arms, neurons, targets, title, out_dir, formats):
             ax.set_ylabel("neuron outputs")
     fig.suptitle(f"The best agent reaching: {title}", fontsize=10)
     fig.tight_layout()
-    return _save(fig, out_dir, "reach", formats)
+    return save(fig, out_dir, "reach", formats)
 
 
 def plot_torque(arms, targets, title, out_dir, formats):
@@ -309,7 +310,7 @@ def plot_torque(arms, targets, title, out_dir, formats):
         ax.grid(alpha=0.3)
     fig.suptitle(f"Shoulder against elbow torque: {title}", fontsize=10)
     fig.tight_layout()
-    return _save(fig, out_dir, "torque", formats), ratios
+    return save(fig, out_dir, "torque", formats), ratios
 
 
 def plot_paths(arms, targets, run_title, out_dir, formats, shoulder_x_m=None):
@@ -329,7 +330,7 @@ def plot_paths(arms, targets, run_title, out_dir, formats, shoulder_x_m=None):
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7, loc="best")
     ax.set_title(f"Hand paths: {run_title}", fontsize=10)
-    return _save(fig, out_dir, "paths", formats)
+    return save(fig, out_dir, "paths", formats)
 
 
 def plot_study(series, out_dir, formats, title=""):
@@ -359,7 +360,7 @@ def plot_study(series, out_dir, formats, title=""):
     ax.set_title(title or "Final fitness per experiment: runs, mean and 95 % CI", fontsize=10)
     ax.grid(axis="y", alpha=0.3)
     fig.tight_layout()
-    return _save(fig, out_dir, "study", formats)
+    return save(fig, out_dir, "study", formats)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -414,8 +415,8 @@ def run_study(args):
 
 
 def build_parser(family):
-    p = _Parser(prog=f"{PROG} {family}", description=__doc__.split("\n\n")[0].split(": ", 1)[1],
-                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = Parser(prog=f"{PROG} {family}", description=__doc__.split("\n\n")[0].split(": ", 1)[1],
+               formatter_class=argparse.RawDescriptionHelpFormatter)
     what = "a regrasp evolve output directory" if family == "evolve" else "a regrasp evolve-study output directory"
     p.add_argument("dir", metavar="DIR", help=what)
     add_output_options(p)
