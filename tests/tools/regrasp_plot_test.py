@@ -7,6 +7,7 @@ numbers behind the figures (recomputed here from plan.json and the raw log, inde
 tool), the choice of request, the trees-only case, live mode (an LCM file:// provider replays a
 log) and the error cases. The counts the summaries must show (request ids, nodes per tree,
 samples) come from the `regrasp plan --json` summaries of the same runs, not from constants.
+It also checks that the modules of the package tools/plotting/ import one another one way only.
 
 Usage: regrasp_plot_test.py REGRASP_BINARY PROJECT_ROOT BUILD_DIR
 Prints one line per failure and finally "regrasp-plot checks: K failures"; exits 1 on any failure.
@@ -345,7 +346,7 @@ def test_errors(tmp, slide_log):
 
 
 def test_plot_plan(tmp, slide_dir):
-    """tools/plot_plan.py, which shares tools/plot_common.py, still draws plan.json."""
+    """tools/plot_plan.py, which shares the frame drawing of tools/plotting/, still draws plan.json."""
     out = tmp / "plot_plan.png"
     r = run([sys.executable, ROOT / "tools" / "plot_plan.py", SLIDE, slide_dir / "plan.json", out])
     check(r.returncode == 0, f"plot_plan.py: exit {r.returncode}: {r.stderr.strip()}")
@@ -365,7 +366,25 @@ def test_closed_stdout(tmp, square_log):
     check((out / "trees.png").is_file(), "closed stdout: trees.png not written")
 
 
+PLOTTING_LAYERS = ("errors", "scene", "logs", "series", "figures", "report", "live", "cli")
+
+
+def test_package_layers():
+    """Each module of tools/plotting/ imports only the package's modules listed before it in its
+    __init__.py (PLOTTING_LAYERS here), and every module is listed."""
+    package = ROOT / "tools" / "plotting"
+    modules = sorted(p.stem for p in package.glob("*.py") if p.stem != "__init__")
+    check(modules == sorted(PLOTTING_LAYERS), f"tools/plotting/ holds {modules}, the layers are {PLOTTING_LAYERS}")
+    for name in modules:
+        if name not in PLOTTING_LAYERS:
+            continue
+        allowed = PLOTTING_LAYERS[:PLOTTING_LAYERS.index(name)]
+        for used in re.findall(r"^from \.(\w+) import", (package / f"{name}.py").read_text(), re.MULTILINE):
+            check(used in allowed, f"plotting/{name}.py imports .{used}, which is not below it")
+
+
 def main():
+    test_package_layers()
     with tempfile.TemporaryDirectory(prefix="regrasp-plot-test-") as d:
         tmp = pathlib.Path(d)
         slide_dir, square_dir = tmp / "hept", tmp / "square"

@@ -1,6 +1,7 @@
-"""The plotting package behind `regrasp-plot` (tools/regrasp_plot.py) and tools/plot_plan.py.
+"""The plotting package behind `regrasp-plot` (tools/regrasp_plot.py), its figure families
+(tools/plot_batch.py: atlas, scaling; tools/plot_reach.py: evolve, study) and tools/plot_plan.py.
 
-Modules, each depending only on those above it:
+Modules, each importing only modules listed above it (tests/tools/regrasp_plot_test.py checks):
   errors   PlotError (bad input: one stderr line) and one_line(); the program name PROG
   scene    the scene file as the plots need it (Scene) and the geometry of a drawn motion frame
   logs     reading the engine's LCM messages (a log file, or one message at a time) and JSON files
