@@ -199,29 +199,79 @@ double Search::Separation(const HandObjectState& a, const HandObjectState& b) co
 // difference one planner step makes (1.5 deg = 0.026).
 constexpr double kSeparationTie = 1e-9;
 
-// The contact method's growth: the trees grow toward each other. The next node expanded (of
-// either tree) is the one nearest to the other tree (Separation to its nearest node; the tree
-// and id break ties); a node's children are tried for a connection to the other tree's entries
-// into the same CF as they enter (the shallowest first). Exhausted when every node of both
-// trees has been expanded (or found unable to carry a plan: the gates below).
-Plan Search::GrowBestFirst(Plan plan, CfTree (&trees)[2]) {
+namespace {
+
+// The contact method's frontier (GrowBestFirst): per node of each tree, its separation from the
+// nearest node of the other tree, and whether it has been expanded.
+struct Frontier {
   std::vector<double> nearest[2];
   std::vector<bool> expanded[2];
-  auto enter = [&](int t, int id) {
+
+  // Node id of tree t enters: its own separation, and the other tree's nodes' updated.
+  template <class Separation>
+  void Enter(const CfTree (&trees)[2], int t, int id, const Separation& separation) {
     const CfNode& n = trees[t].node(id);
     double d = std::numeric_limits<double>::infinity();
     for (const CfNode& m : trees[1 - t].nodes()) {
-      const double sep = Separation(n.state, m.state);
+      const double sep = separation(n.state, m.state);
       d = std::min(d, sep);
       auto& other = nearest[1 - t][static_cast<std::size_t>(m.id)];
       other = std::min(other, sep);
     }
     nearest[t].push_back(d);
     expanded[t].push_back(false);
-  };
-  nearest[0].push_back(std::numeric_limits<double>::infinity());
-  expanded[0].push_back(false);
-  enter(1, 0);
+  }
+
+  // The next node to expand, (tree, id), or (-1, -1) when every node is expanded: the smallest
+  // separation, then the first node (start tree first, then by id) within a relative
+  // kSeparationTie of it — separations that differ only by round-off (a mirrored or rotated
+  // description of the same problem) are a tie, broken by the trees' own order.
+  std::pair<int, int> Next() const {
+    double least = std::numeric_limits<double>::infinity();
+    for (int u = 0; u < 2; ++u)
+      for (std::size_t k = 0; k < nearest[u].size(); ++k)
+        if (!expanded[u][k]) least = std::min(least, nearest[u][k]);
+    for (int u = 0; u < 2; ++u)
+      for (std::size_t k = 0; k < nearest[u].size(); ++k)
+        if (!expanded[u][k] && nearest[u][k] <= least + kSeparationTie * std::max(1.0, least))
+          return {u, static_cast<int>(k)};
+    return {-1, -1};
+  }
+};
+
+}  // namespace
+
+// The gates on growing from node id of tree t (counted when closed). A goal-tree move entered
+// on its reversal at its own increments; before the tree grows from it, also at the plan's
+// replay resolution. One that reverses only coarsely steps over a moment where the object is
+// locked and a finger would push into it: every plan through it (its subtree's) would fail its
+// replay, so it is not grown from. (Checked here, not on entry: most goal-tree nodes are never
+// expanded, and the check costs ten times the coarse one.) Likewise a start-tree node whose
+// path from the start grasp does not replay forward at that resolution: every plan through it
+// would fail there.
+bool Search::MayGrowFrom(const CfTree (&trees)[2], int t, int id) {
+  if (t == 1 && id != 0 && !GoalMoveReversesFinely(trees[1], id)) {
+    ++irreversible_moves_;
+    return false;
+  }
+  if (t == 0 && id != 0 && PrefixOf(trees[0], id).result.status != ReplayStatus::kReplays) {
+    ++unreplayable_moves_;
+    return false;
+  }
+  return true;
+}
+
+// The contact method's growth: the trees grow toward each other. The next node expanded (of
+// either tree) is the one nearest to the other tree (Separation to its nearest node; the tree
+// and id break ties); a node's children are tried for a connection to the other tree's entries
+// into the same CF as they enter (the shallowest first). Exhausted when every node of both
+// trees has been expanded (or found unable to carry a plan: the gates below).
+Plan Search::GrowBestFirst(Plan plan, CfTree (&trees)[2]) {
+  Frontier frontier;
+  auto separation = [this](const HandObjectState& a, const HandObjectState& b) { return Separation(a, b); };
+  frontier.nearest[0].push_back(std::numeric_limits<double>::infinity());
+  frontier.expanded[0].push_back(false);
+  frontier.Enter(trees, 1, 0, separation);
   // Connections of a new node of tree t to the other tree's entries into its CF.
   auto connect = [&](int t, int id) -> std::optional<Plan> {
     const CfNode& n = trees[t].node(id);
@@ -240,39 +290,11 @@ Plan Search::GrowBestFirst(Plan plan, CfTree (&trees)[2]) {
   };
   if (std::optional<Plan> done = connect(0, 0)) return std::move(*done);
   for (;;) {
-    // The smallest separation, then the first node (start tree first, then by id) within a
-    // relative kSeparationTie of it: separations that differ only by round-off (a mirrored or
-    // rotated description of the same problem) are a tie, broken by the trees' own order.
-    double least = std::numeric_limits<double>::infinity();
-    for (int u = 0; u < 2; ++u)
-      for (std::size_t k = 0; k < nearest[u].size(); ++k)
-        if (!expanded[u][k]) least = std::min(least, nearest[u][k]);
-    int t = -1, id = -1;
-    for (int u = 0; u < 2 && t < 0; ++u)
-      for (std::size_t k = 0; k < nearest[u].size(); ++k)
-        if (!expanded[u][k] && nearest[u][k] <= least + kSeparationTie * std::max(1.0, least)) {
-          t = u;
-          id = static_cast<int>(k);
-          break;
-        }
+    const auto [t, id] = frontier.Next();
     if (t < 0) return Exhausted(std::move(plan), trees);
-    expanded[t][static_cast<std::size_t>(id)] = true;
+    frontier.expanded[t][static_cast<std::size_t>(id)] = true;
     const CfNode parent = trees[t].node(id);
-    // A goal-tree move entered on its reversal at its own increments; before the tree grows
-    // from it, also at the plan's replay resolution. One that reverses only coarsely steps over
-    // a moment where the object is locked and a finger would push into it: every plan through
-    // it (its subtree's) would fail its replay, so it is not grown from. (Checked here, not
-    // on entry: most goal-tree nodes are never expanded, and the check costs ten times the
-    // coarse one.)
-    if (t == 1 && id != 0 && !GoalMoveReversesFinely(trees[1], id)) {
-      ++irreversible_moves_;
-      if (OutOfTime()) return OutOfTimeBudget(plan, trees[0], trees[1]);
-      continue;
-    }
-    // Likewise a start-tree node whose path from the start grasp does not replay forward at
-    // that resolution: every plan through it would fail there.
-    if (t == 0 && id != 0 && PrefixOf(trees[0], id).result.status != ReplayStatus::kReplays) {
-      ++unreplayable_moves_;
+    if (!MayGrowFrom(trees, t, id)) {
       if (OutOfTime()) return OutOfTimeBudget(plan, trees[0], trees[1]);
       continue;
     }
@@ -291,7 +313,7 @@ Plan Search::GrowBestFirst(Plan plan, CfTree (&trees)[2]) {
       }
       const int added_id = trees[t].Add(std::move(child));
       REGRASP_DEMAND(added_id >= 0);
-      enter(t, added_id);
+      frontier.Enter(trees, t, added_id, separation);
       if (options_.on_node) options_.on_node(t, trees[t].node(added_id));
       if (std::optional<Plan> done = connect(t, added_id)) return std::move(*done);
       if (trees[t].size() >= scene_.planner.max_nodes) return NodeBudget(std::move(plan), trees, t);

@@ -161,6 +161,8 @@ class Search {
   Plan Finish(Plan plan, const CfTree& start, const CfTree& goal) const;
   Plan GrowByRows(Plan plan, CfTree (&trees)[2]);
   Plan GrowBestFirst(Plan plan, CfTree (&trees)[2]);
+  /// Whether the contact method grows from node id of tree t (the replay gates; see the definition).
+  bool MayGrowFrom(const CfTree (&trees)[2], int t, int id);
   /// The stitched plan through start node a_id and goal node b_id when the connection, the
   /// forward replay and the self-check hold (found); nullopt otherwise (counted).
   std::optional<Plan> TryConnect(const Plan& plan, const CfTree (&trees)[2], int a_id, int b_id);
