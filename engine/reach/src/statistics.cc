@@ -121,6 +121,84 @@ MeanInterval MeanConfidenceInterval(std::span<const double> x, double confidence
   return {mean, mean - half, mean + half, static_cast<int>(x.size())};
 }
 
+namespace {
+
+// The pooled sample's doubled mid-ranks: each value gets twice its mid-rank, so a tie group
+// over ranks a..b (1-based) gets a + b, an integer, and rank sums stay exact for the counting
+// in ExactTwoSidedP. doubled_rank is in sorted order; the sum is over x's values; tie_term is
+// sum(t^3 - t) over tie groups.
+struct DoubledRanks {
+  std::vector<std::int64_t> doubled_rank;
+  std::int64_t doubled_rank_sum_x = 0;
+  double tie_term = 0.0;
+};
+
+DoubledRanks RankPooled(std::span<const double> x, std::span<const double> y) {
+  const int n = static_cast<int>(x.size() + y.size());
+  struct Item {
+    double value;
+    bool in_x;
+  };
+  std::vector<Item> pooled;
+  pooled.reserve(static_cast<std::size_t>(n));
+  for (double v : x) pooled.push_back({v, true});
+  for (double v : y) pooled.push_back({v, false});
+  std::stable_sort(pooled.begin(), pooled.end(),
+                   [](const Item& a, const Item& b) { return a.value < b.value; });
+  DoubledRanks out;
+  out.doubled_rank.resize(static_cast<std::size_t>(n));
+  for (int i = 0; i < n;) {
+    int j = i;
+    while (j + 1 < n && pooled[static_cast<std::size_t>(j + 1)].value ==
+                            pooled[static_cast<std::size_t>(i)].value) {
+      ++j;
+    }
+    const std::int64_t r2 = static_cast<std::int64_t>(i + 1) + static_cast<std::int64_t>(j + 1);
+    for (int k = i; k <= j; ++k) {
+      out.doubled_rank[static_cast<std::size_t>(k)] = r2;
+      if (pooled[static_cast<std::size_t>(k)].in_x) out.doubled_rank_sum_x += r2;
+    }
+    const double t = static_cast<double>(j - i + 1);
+    out.tie_term += t * t * t - t;
+    i = j + 1;
+  }
+  return out;
+}
+
+// The exact two-sided p-value of x's doubled rank sum among all n1-subsets of the pooled ranks.
+// count[k][s]: the number of k-element subsets of the pooled items seen so far whose doubled
+// ranks sum to s. Every n1-subset is one equally likely labelling under the null hypothesis.
+// Counts are doubles: C(120, 60) ~ 1e35 is far inside their range, and the ratios below need
+// no more than double precision.
+double ExactTwoSidedP(const DoubledRanks& ranks, int n1) {
+  const int n = static_cast<int>(ranks.doubled_rank.size());
+  const std::int64_t max_sum = static_cast<std::int64_t>(n) * (n + 1);
+  const std::size_t width = static_cast<std::size_t>(max_sum + 1);
+  std::vector<double> count(static_cast<std::size_t>(n1 + 1) * width, 0.0);
+  count[0] = 1.0;
+  for (int i = 0; i < n; ++i) {
+    const std::int64_t r2 = ranks.doubled_rank[static_cast<std::size_t>(i)];
+    for (int k = std::min(i + 1, n1); k >= 1; --k) {
+      double* row = &count[static_cast<std::size_t>(k) * width];
+      const double* below = &count[static_cast<std::size_t>(k - 1) * width];
+      for (std::int64_t s = max_sum; s >= r2; --s) row[s] += below[s - r2];
+    }
+  }
+  const double* row = &count[static_cast<std::size_t>(n1) * width];
+  double total = 0.0;
+  double at_most = 0.0;
+  double at_least = 0.0;
+  for (std::int64_t s = 0; s <= max_sum; ++s) {
+    total += row[s];
+    if (s <= ranks.doubled_rank_sum_x) at_most += row[s];
+    if (s >= ranks.doubled_rank_sum_x) at_least += row[s];
+  }
+  REGRASP_DEMAND(total > 0.0);
+  return std::min(1.0, 2.0 * std::min(at_most, at_least) / total);
+}
+
+}  // namespace
+
 RankTest MannWhitneyU(std::span<const double> x, std::span<const double> y, RankMethod method) {
   if (x.empty() || y.empty()) {
     throw InputError("Mann-Whitney U: both samples need at least one value, got " +
@@ -139,41 +217,13 @@ RankTest MannWhitneyU(std::span<const double> x, std::span<const double> y, Rank
                      std::to_string(2 * kExactRankLimit) + ", got " + std::to_string(n));
   }
 
-  // Pool, sort, and give each value twice its mid-rank: a tie group over ranks a..b (1-based)
-  // gets a + b, an integer, so rank sums stay exact for the counting below.
-  struct Item {
-    double value;
-    bool in_x;
-  };
-  std::vector<Item> pooled;
-  pooled.reserve(static_cast<std::size_t>(n));
-  for (double v : x) pooled.push_back({v, true});
-  for (double v : y) pooled.push_back({v, false});
-  std::stable_sort(pooled.begin(), pooled.end(),
-                   [](const Item& a, const Item& b) { return a.value < b.value; });
-  std::vector<std::int64_t> doubled_rank(static_cast<std::size_t>(n));
-  std::int64_t doubled_rank_sum_x = 0;
-  double tie_term = 0.0;  // sum(t^3 - t) over tie groups
-  for (int i = 0; i < n;) {
-    int j = i;
-    while (j + 1 < n && pooled[static_cast<std::size_t>(j + 1)].value ==
-                            pooled[static_cast<std::size_t>(i)].value) {
-      ++j;
-    }
-    const std::int64_t r2 = static_cast<std::int64_t>(i + 1) + static_cast<std::int64_t>(j + 1);
-    for (int k = i; k <= j; ++k) {
-      doubled_rank[static_cast<std::size_t>(k)] = r2;
-      if (pooled[static_cast<std::size_t>(k)].in_x) doubled_rank_sum_x += r2;
-    }
-    const double t = static_cast<double>(j - i + 1);
-    tie_term += t * t * t - t;
-    i = j + 1;
-  }
+  const DoubledRanks ranks = RankPooled(x, y);
+  const double tie_term = ranks.tie_term;
   const std::int64_t doubled_min_sum = static_cast<std::int64_t>(n1) * (n1 + 1);
   RankTest result;
   result.n1 = n1;
   result.n2 = n2;
-  result.u = 0.5 * static_cast<double>(doubled_rank_sum_x - doubled_min_sum);
+  result.u = 0.5 * static_cast<double>(ranks.doubled_rank_sum_x - doubled_min_sum);
 
   const double nn = static_cast<double>(n);
   const double mean_u = 0.5 * n1 * static_cast<double>(n2);
@@ -191,33 +241,7 @@ RankTest MannWhitneyU(std::span<const double> x, std::span<const double> y, Rank
                                        : 1.0;
     return result;
   }
-  // count[k][s]: the number of k-element subsets of the pooled items seen so far whose doubled
-  // ranks sum to s. Every n1-subset is one equally likely labelling under the null hypothesis.
-  // Counts are doubles: C(120, 60) ~ 1e35 is far inside their range, and the ratios below need
-  // no more than double precision.
-  const std::int64_t max_sum = static_cast<std::int64_t>(n) * (n + 1);
-  const std::size_t width = static_cast<std::size_t>(max_sum + 1);
-  std::vector<double> count(static_cast<std::size_t>(n1 + 1) * width, 0.0);
-  count[0] = 1.0;
-  for (int i = 0; i < n; ++i) {
-    const std::int64_t r2 = doubled_rank[static_cast<std::size_t>(i)];
-    for (int k = std::min(i + 1, n1); k >= 1; --k) {
-      double* row = &count[static_cast<std::size_t>(k) * width];
-      const double* below = &count[static_cast<std::size_t>(k - 1) * width];
-      for (std::int64_t s = max_sum; s >= r2; --s) row[s] += below[s - r2];
-    }
-  }
-  const double* row = &count[static_cast<std::size_t>(n1) * width];
-  double total = 0.0;
-  double at_most = 0.0;
-  double at_least = 0.0;
-  for (std::int64_t s = 0; s <= max_sum; ++s) {
-    total += row[s];
-    if (s <= doubled_rank_sum_x) at_most += row[s];
-    if (s >= doubled_rank_sum_x) at_least += row[s];
-  }
-  REGRASP_DEMAND(total > 0.0);
-  result.p_two_sided = std::min(1.0, 2.0 * std::min(at_most, at_least) / total);
+  result.p_two_sided = ExactTwoSidedP(ranks, n1);
   result.exact = true;
   return result;
 }
