@@ -124,5 +124,31 @@ TEST(InspectTest, UnreachableGoalNamesGoal) {
   }
 }
 
+// TryInspectScene: the same grasps as InspectScene, and for a grasp that cannot be built its
+// error text as a value (the start built, the goal named), no exception.
+TEST(InspectTest, TryInspectSceneReportsWithoutThrowing) {
+  const Scene good = RegularScene(4, 21.0, 0, 1);
+  const InspectAttempt ok = TryInspectScene(good);
+  ASSERT_TRUE(ok.ok()) << ok.problem;
+  const InspectReport direct = InspectScene(good);
+  EXPECT_EQ(ok.report.start.cf.ToString(), direct.start.cf.ToString());
+  EXPECT_EQ(ok.report.goal.cf.ToString(), direct.goal.cf.ToString());
+  EXPECT_EQ(ok.report.goal.state.joints_rad, direct.goal.state.joints_rad);
+
+  Scene bad = good;
+  bad.goal.x = 48.0;  // pushes the object off the palm's end
+  const InspectAttempt attempt = TryInspectScene(bad);
+  EXPECT_FALSE(attempt.ok());
+  EXPECT_TRUE(std::regex_search(attempt.problem, std::regex(R"(^goal: object edge 1 would span palm x)")))
+      << attempt.problem;
+  EXPECT_EQ(attempt.report.start.cf.ToString(), direct.start.cf.ToString());
+  try {
+    (void)InspectScene(bad);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), attempt.problem);
+  }
+}
+
 }  // namespace
 }  // namespace regrasp::planner

@@ -9,16 +9,24 @@
 
 #include <cmath>
 #include <sstream>
+#include <string>
+#include <utility>
 
 namespace regrasp::planner {
 namespace {
 
-GraspReport Place(const geometry::Hand& hand, const contact::ContactFinder& finder,
-                  const geometry::Vec2& g_ext_W, const mechanics::GraspDef& grasp, const char* which) {
+// The report of one scene grasp, or false with *problem naming it (`which`) and why it cannot be
+// built.
+bool Place(const geometry::Hand& hand, const contact::ContactFinder& finder, const geometry::Vec2& g_ext_W,
+           const mechanics::GraspDef& grasp, const char* which, GraspReport* report, std::string* problem) {
   const mechanics::PlacementResult placed =
       mechanics::PlaceGrasp(hand, finder.object(), grasp, finder.options().epsilon);
-  if (!placed.ok()) throw InputError(std::string(which) + ": " + placed.message);
-  return DescribeState(hand, finder, g_ext_W, placed.state);
+  if (!placed.ok()) {
+    *problem = std::string(which) + ": " + placed.message;
+    return false;
+  }
+  *report = DescribeState(hand, finder, g_ext_W, placed.state);
+  return true;
 }
 
 std::string Deg(double rad) {
@@ -98,15 +106,21 @@ StepReport StepScene(const Scene& scene, const std::string& from, const std::vec
   return report;
 }
 
-InspectReport InspectScene(const Scene& scene) {
+InspectAttempt TryInspectScene(const Scene& scene) {
   const geometry::Hand hand(scene.hand);
   const contact::ContactFinder finder(geometry::ConvexPolygon(scene.object), hand.polygons(),
                                       contact::ContactOptions{scene.planner.contact_epsilon});
-  InspectReport report;
-  report.scene = scene.name;
-  report.start = Place(hand, finder, scene.g_ext_W, scene.start, "start");
-  report.goal = Place(hand, finder, scene.g_ext_W, scene.goal, "goal");
-  return report;
+  InspectAttempt attempt;
+  attempt.report.scene = scene.name;
+  if (Place(hand, finder, scene.g_ext_W, scene.start, "start", &attempt.report.start, &attempt.problem))
+    Place(hand, finder, scene.g_ext_W, scene.goal, "goal", &attempt.report.goal, &attempt.problem);
+  return attempt;
+}
+
+InspectReport InspectScene(const Scene& scene) {
+  InspectAttempt attempt = TryInspectScene(scene);
+  if (!attempt.ok()) throw InputError(attempt.problem);
+  return std::move(attempt.report);
 }
 
 }  // namespace regrasp::planner

@@ -119,15 +119,13 @@ Scene RandomScene(const RandomSceneOptions& options, std::uint64_t seed, std::ui
     scene.object = std::move(object.polygon);
     scene.start = {start_edge, 0.0};
     scene.goal = {goal_edge, 0.0};
-    // InspectScene throws InputError for a grasp that cannot be built: an expected outcome of a
-    // random draw here, so it is caught and the next draw taken.
-    std::optional<InspectReport> report;
-    try {
-      report = InspectScene(scene);
-    } catch (const InputError& e) {
-      last_problem = e.what();
+    // A grasp that cannot be built is an expected outcome of a random draw: the next draw is taken.
+    const InspectAttempt inspected = TryInspectScene(scene);
+    if (!inspected.ok()) {
+      last_problem = inspected.problem;
       continue;
     }
+    const InspectReport* report = &inspected.report;
     if (report->start.grasp == "unstable" || report->goal.grasp == "unstable") {
       last_problem = std::string("the ") + (report->start.grasp == "unstable" ? "start" : "goal") +
                      " grasp is unstable";

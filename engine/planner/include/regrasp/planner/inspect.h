@@ -39,6 +39,16 @@ struct InspectReport {
 /// built, e.g. a finger cannot reach the object.
 InspectReport InspectScene(const Scene& scene);
 
+/// InspectScene for callers to whom a grasp that cannot be built is an expected outcome (the
+/// random scene generator's draws): `problem` is InspectScene's error text (empty when both
+/// grasps were built), `report` holds the grasps built.
+struct InspectAttempt {
+  InspectReport report;
+  std::string problem;
+  bool ok() const { return problem.empty(); }
+};
+[[nodiscard]] InspectAttempt TryInspectScene(const Scene& scene);
+
 /// Contacts, CF, grasp condition, balancing forces and penetration of one configuration.
 GraspReport DescribeState(const geometry::Hand& hand, const contact::ContactFinder& finder,
                           const geometry::Vec2& g_ext_W, const mechanics::HandObjectState& state);
