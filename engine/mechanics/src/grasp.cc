@@ -31,30 +31,34 @@ std::string Deg(double rad) {
   return out.str();
 }
 
-// Smallest separating-axis value between the object and the links of one finger (> 0: apart).
-double FingerSeparation(const geometry::Hand& hand, int finger, std::span<const double> joints,
-                        std::span<const Vec2> object_W) {
+// The least of `measure(object_W, link_W)` over the links of one finger at `joints`.
+template <class Measure>
+double LeastOverLinks(const geometry::Hand& hand, int finger, std::span<const double> joints,
+                      std::span<const Vec2> object_W, const Measure& measure) {
   const std::vector<Pose2> poses = hand.PolygonPoses(joints);
-  double sep = std::numeric_limits<double>::infinity();
+  double least = std::numeric_limits<double>::infinity();
   const int links = static_cast<int>(hand.def().fingers[finger].links.size());
   for (int j = 0; j < links; ++j) {
     const int h = hand.PolygonIndex(finger, j);
-    sep = std::min(sep, geometry::Separation(object_W, hand.polygon(h).Transformed(poses[h])));
+    least = std::min(least, measure(object_W, hand.polygon(h).Transformed(poses[h])));
   }
-  return sep;
+  return least;
+}
+
+// Smallest separating-axis value between the object and the links of one finger (> 0: apart).
+double FingerSeparation(const geometry::Hand& hand, int finger, std::span<const double> joints,
+                        std::span<const Vec2> object_W) {
+  return LeastOverLinks(hand, finger, joints, object_W, [](std::span<const Vec2> a, const auto& b) {
+    return geometry::Separation(a, b);
+  });
 }
 
 // Smallest distance between the object and the links of one finger (0 when they overlap).
 double FingerDistance(const geometry::Hand& hand, int finger, std::span<const double> joints,
                       std::span<const Vec2> object_W) {
-  const std::vector<Pose2> poses = hand.PolygonPoses(joints);
-  double d = std::numeric_limits<double>::infinity();
-  const int links = static_cast<int>(hand.def().fingers[finger].links.size());
-  for (int j = 0; j < links; ++j) {
-    const int h = hand.PolygonIndex(finger, j);
-    d = std::min(d, geometry::PolygonDistance(object_W, hand.polygon(h).Transformed(poses[h])));
-  }
-  return d;
+  return LeastOverLinks(hand, finger, joints, object_W, [](std::span<const Vec2> a, const auto& b) {
+    return geometry::PolygonDistance(a, b);
+  });
 }
 
 // Farthest any point of the finger can be from its joint 0 (bounds tip speed per radian).
