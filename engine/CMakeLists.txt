@@ -1,6 +1,6 @@
 # One library per layer. Dependencies point one way only (checked by tests/layering_test.py):
-#   geometry <- contact <- mechanics <- planner <- io <- tools
-#   geometry <- reach <- io
+#   base <- geometry <- contact <- mechanics <- planner <- io <- tools
+#   base <- geometry <- reach <- io
 function(regrasp_layer name)
   cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(regrasp_${name} STATIC ${ARG_SOURCES})
@@ -9,6 +9,7 @@ function(regrasp_layer name)
   target_link_libraries(regrasp_${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
 endfunction()
 
+add_subdirectory(base)
 add_subdirectory(geometry)
 add_subdirectory(reach)
 add_subdirectory(contact)

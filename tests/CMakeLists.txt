@@ -10,14 +10,23 @@ function(regrasp_test_binary name)
 endfunction()
 include(GoogleTest)
 
+regrasp_test_binary(base_tests
+  SOURCES
+    base/check_test.cc
+    base/random_test.cc
+    base/utf8_test.cc
+    base/number_text_test.cc
+    base/files_test.cc
+    base/sha256_test.cc
+    base/version_test.cc
+  DEPS regrasp::base)
+
 regrasp_test_binary(geometry_tests
   SOURCES
     geometry/vec2_test.cc
     geometry/pose2_test.cc
     geometry/polygon_test.cc
     geometry/hand_test.cc
-    geometry/check_test.cc
-    geometry/random_test.cc
   DEPS regrasp::geometry)
 
 regrasp_test_binary(contact_tests
@@ -61,7 +70,6 @@ regrasp_test_binary(io_tests
     io/bus_test.cc
     io/plan_messages_test.cc
     io/daemon_test.cc
-    io/version_test.cc
     io/batch_test.cc
     io/atlas_test.cc
     io/compare_test.cc

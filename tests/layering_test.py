@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Checks the dependency rule written in the README's codemap:
 
-    geometry <- contact <- mechanics <- planner <- io <- tools
-    geometry <- reach <- io
+    base <- geometry <- contact <- mechanics <- planner <- io <- tools
+    base <- geometry <- reach <- io
 
 * a layer's files include regrasp headers of its own layer or of layers below it only
   (reach sits beside contact..planner: it may include geometry only, io may include it, and
@@ -21,15 +21,16 @@ import re
 import sys
 import tempfile
 
-LAYERS = ["geometry", "contact", "mechanics", "planner", "reach", "io"]
+LAYERS = ["base", "geometry", "contact", "mechanics", "planner", "reach", "io"]
 # The layers each layer may use (its own aside): a partial order, not a chain.
 BELOW = {
-    "geometry": set(),
-    "contact": {"geometry"},
-    "mechanics": {"geometry", "contact"},
-    "planner": {"geometry", "contact", "mechanics"},
-    "reach": {"geometry"},
-    "io": {"geometry", "contact", "mechanics", "planner", "reach"},
+    "base": set(),
+    "geometry": {"base"},
+    "contact": {"base", "geometry"},
+    "mechanics": {"base", "geometry", "contact"},
+    "planner": {"base", "geometry", "contact", "mechanics"},
+    "reach": {"base", "geometry"},
+    "io": {"base", "geometry", "contact", "mechanics", "planner", "reach"},
 }
 OWNERS = {  # include prefix -> the layers allowed to include it (in src/ only)
     "CGAL/": {"geometry"},
@@ -119,8 +120,14 @@ def self_test():
         (root / "engine/planner/src/bad.cc").write_text('#include "regrasp/reach/trial.h"\n')
         (root / "engine/reach/include/regrasp/reach/bad.h").write_text("#include <box2d/box2d.h>\n")
         (root / "engine/reach/CMakeLists.txt").write_text("regrasp_layer(reach PUBLIC_DEPS regrasp::mechanics)\n")
+        # base is the lowest layer: it includes no other layer, and every layer may include it.
+        (root / "engine/base/src/bad.cc").write_text('#include "regrasp/geometry/vec2.h"\n')
+        (root / "engine/geometry/src/ok_base.cc").write_text('#include "regrasp/base/check.h"\n')
+        (root / "engine/base/CMakeLists.txt").write_text("regrasp_layer(base PUBLIC_DEPS regrasp::geometry)\n")
         got = violations(root)
-        assert len(got) == 9, got
+        assert len(got) == 11, got
+        assert any("base must not include geometry" in v for v in got), got
+        assert any("base must not depend on geometry" in v for v in got), got
         assert any("belongs to the io layer, not planner" in v for v in got), got
         # contact/bad.h and reach/bad.h
         assert len(missing_tests(root)) == 2, missing_tests(root)

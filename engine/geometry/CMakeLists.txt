@@ -1,8 +1,7 @@
 regrasp_layer(geometry
   SOURCES
-    src/check.cc
     src/pose2.cc
     src/polygon.cc
     src/hand.cc
-    src/random.cc
+  PUBLIC_DEPS regrasp::base
   PRIVATE_DEPS CGAL::CGAL)

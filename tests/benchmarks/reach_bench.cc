@@ -6,7 +6,7 @@
 #include <array>
 #include <vector>
 
-#include "regrasp/geometry/random.h"
+#include "regrasp/base/random.h"
 #include "regrasp/reach/arm_world.h"
 #include "regrasp/reach/genotype.h"
 #include "regrasp/reach/trial.h"
@@ -21,7 +21,7 @@ ExperimentDef Def(Variant v) {
 }
 
 Agent RandomAgent(const ExperimentDef& def, std::uint64_t seed) {
-  geometry::Rng rng(seed);
+  base::Rng rng(seed);
   std::vector<double> genes(GenotypeLength(def));
   for (double& g : genes) g = rng.Uniform01();
   return Decode(def, genes);
@@ -71,7 +71,7 @@ BENCHMARK(BM_ArmSteps)
 void BM_Evaluation(benchmark::State& st) {
   const ExperimentDef def = Def(static_cast<Variant>(st.range(0)));
   const Agent agent = RandomAgent(def, 4);
-  geometry::Rng rng(5);
+  base::Rng rng(5);
   const std::vector<Target> targets = SampleTargets(def, rng, def.trials.targets);
   std::int64_t steps = 0;
   for (const Target& t : targets) steps += t.steps;

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 
 namespace regrasp::geometry {
 namespace {
@@ -106,10 +106,10 @@ TEST(HandTest, WithinLimits) {
 TEST(HandTest, BadDefinitions) {
   HandDef def = ThesisHand();
   def.fingers[0].links[0].polygon = {{0, 0}, {0, 1}, {1, 1}};  // clockwise
-  EXPECT_THROW(Hand{def}, InputError);
+  EXPECT_THROW(Hand{def}, base::InputError);
   def = ThesisHand();
   def.fingers[1].links.clear();
-  EXPECT_THROW(Hand{def}, InternalError);
+  EXPECT_THROW(Hand{def}, base::InternalError);
 }
 
 }  // namespace

@@ -7,7 +7,7 @@
 #include <random>
 #include <regex>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 
 namespace regrasp::geometry {
 namespace {
@@ -42,7 +42,7 @@ TEST(PolygonValidationTest, ExactPredicatesSeeTinyTurns) {
 
 // Constructing an invalid ConvexPolygon throws InputError with the problem.
 TEST(ConvexPolygonTest, InvalidThrowsInputError) {
-  EXPECT_THROW(ConvexPolygon({{0, 0}, {0, 1}, {1, 1}}), InputError);
+  EXPECT_THROW(ConvexPolygon({{0, 0}, {0, 1}, {1, 1}}), base::InputError);
   EXPECT_NO_THROW(ConvexPolygon({{0, 0}, {1, 0}, {0, 1}}));
 }
 

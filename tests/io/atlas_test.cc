@@ -15,7 +15,7 @@
 #include <utility>
 #include <vector>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 #include "regrasp/io/scene_file.h"
 
 namespace regrasp::io {
@@ -84,7 +84,7 @@ TEST(AtlasScenesTest, RefusesANameTooLongForItsCells) {
   try {
     AtlasScenes(scene);
     FAIL() << "no error";
-  } catch (const InputError& e) {
+  } catch (const base::InputError& e) {
     EXPECT_CONTAINS(e.what(), "has 101 characters, at most 100");
   }
 }
@@ -152,8 +152,8 @@ TEST(MakeAtlasTest, PlacesRowsAndFillsTheDiagonal) {
   }
   std::vector<BatchRow> swapped = rows;
   std::swap(swapped[0].scene, swapped[1].scene);
-  EXPECT_THROW(MakeAtlas(scene, "f", swapped, "v1"), InternalError);
-  EXPECT_THROW(MakeAtlas(scene, "f", std::vector<BatchRow>(rows.begin(), rows.end() - 1), "v1"), InternalError);
+  EXPECT_THROW(MakeAtlas(scene, "f", swapped, "v1"), base::InternalError);
+  EXPECT_THROW(MakeAtlas(scene, "f", std::vector<BatchRow>(rows.begin(), rows.end() - 1), "v1"), base::InternalError);
 }
 
 // atlas.json: the header keys, n * n cells in row-major order with every key, nulls where a

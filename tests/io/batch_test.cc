@@ -1,7 +1,6 @@
-// Tests for regrasp/io/batch.h: SHA-256 against the FIPS 180-2 vectors, scene discovery (order,
-// dedupe, other regrasp formats), name clashes, sharding, the summary CSV and row JSON, resume
-// decisions and merging. The process side of RunBatch is tested end to end in
-// tests/tools/batch_test.py.
+// Tests for regrasp/io/batch.h: scene discovery (order, dedupe, other regrasp formats), name
+// clashes, sharding, the summary CSV and row JSON, resume decisions and merging. The process side
+// of RunBatch is tested end to end in tests/tools/batch_test.py.
 #include "regrasp/io/batch.h"
 
 #include <gtest/gtest.h>
@@ -17,7 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
+#include "regrasp/base/sha256.h"
 
 namespace regrasp::io {
 namespace {
@@ -74,7 +74,7 @@ BatchRow PlannedRow(int index, const std::string& scene) {
   r.index = index;
   r.scene = scene;
   r.file = "scenes/" + scene + ".yaml";
-  r.scene_sha256 = Sha256Hex(scene);
+  r.scene_sha256 = base::Sha256Hex(scene);
   r.status = BatchStatus::kExhausted;
   r.message = "exhausted: neither tree can add a node";
   r.nodes_start_tree = 8 + index;
@@ -84,28 +84,6 @@ BatchRow PlannedRow(int index, const std::string& scene) {
   r.method = "contact";
   r.engine_version = "0.2.0+abc";
   return r;
-}
-
-// --- SHA-256 ------------------------------------------------------------------------------
-
-// FIPS 180-2 appendix B: one block ("abc"), two blocks (448 bits), and a million 'a's; plus the
-// empty message (padding alone).
-TEST(Sha256Test, MatchesTheFipsVectors) {
-  EXPECT_EQ(Sha256Hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
-  EXPECT_EQ(Sha256Hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
-            "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
-  EXPECT_EQ(Sha256Hex(std::string(1000000, 'a')),
-            "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
-  EXPECT_EQ(Sha256Hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
-}
-
-// A file is hashed in 64 KiB pieces: the million 'a's read from disk give the same digest.
-TEST(Sha256Test, FileDigestEqualsTheDigestOfItsBytes) {
-  TempDir dir;
-  Write(dir.path() / "a.txt", std::string(1000000, 'a'));
-  EXPECT_EQ(FileSha256Hex(dir.path() / "a.txt"),
-            "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
-  EXPECT_THROW(FileSha256Hex(dir.path() / "missing.txt"), InputError);
 }
 
 // --- Discovery ----------------------------------------------------------------------------
@@ -147,7 +125,7 @@ TEST(FindSceneFilesTest, RefusesAMissingArgument) {
   try {
     FindSceneFiles({"/nonexistent/scenes"});
     FAIL() << "no error";
-  } catch (const InputError& e) {
+  } catch (const base::InputError& e) {
     EXPECT_STREQ(e.what(), "/nonexistent/scenes: no such file or directory");
   }
 }
@@ -169,7 +147,7 @@ TEST(LoadBatchScenesTest, NamesHashesAndProblems) {
   for (int k = 0; k < 5; ++k) EXPECT_EQ(s[k].index, k);
   EXPECT_EQ(s[0].name, "tri");
   EXPECT_EQ(s[0].problem, "");
-  EXPECT_EQ(s[0].sha256, Sha256Hex(TriangleNamed("tri")));
+  EXPECT_EQ(s[0].sha256, base::Sha256Hex(TriangleNamed("tri")));
   EXPECT_EQ(s[1].name, "broken");
   EXPECT_CONTAINS(s[1].problem, "broken.yaml:");
   EXPECT_EQ(s[2].name, "tri");
@@ -202,7 +180,7 @@ TEST(ShardTest, ParsesAndValidates) {
     try {
       ParseShard(bad);
       ADD_FAILURE() << "accepted " << bad;
-    } catch (const InputError& e) {
+    } catch (const base::InputError& e) {
       EXPECT_CONTAINS(e.what(), std::string("--shard ") + bad + ":") << bad;
     }
   }
@@ -335,7 +313,7 @@ TEST(SummaryCsvTest, RefusesMalformedFiles) {
     try {
       ParseSummaryCsv(c.text, "s.csv");
       ADD_FAILURE() << "accepted: " << c.text;
-    } catch (const InputError& e) {
+    } catch (const base::InputError& e) {
       EXPECT_CONTAINS(e.what(), c.message) << c.text;
     }
   }
@@ -352,8 +330,8 @@ TEST(BatchRowJsonTest, RoundTrips) {
   EXPECT_EQ(ParseBatchRowJson(BatchRowJson(r), "r.json"), r);
   EXPECT_CONTAINS(BatchRowJson(r), "\"nodes_start_tree\": null");
   EXPECT_CONTAINS(BatchRowJson(r), "\"method\": \"contact\",\n  \"engine_version\"");
-  EXPECT_THROW(ParseBatchRowJson("{\"format\": \"other\"}", "r.json"), InputError);
-  EXPECT_THROW(ParseBatchRowJson("not json", "r.json"), InputError);
+  EXPECT_THROW(ParseBatchRowJson("{\"format\": \"other\"}", "r.json"), base::InputError);
+  EXPECT_THROW(ParseBatchRowJson("not json", "r.json"), base::InputError);
 }
 
 // A row recorded before the method was reads with method ""; a method that is not one is refused.
@@ -366,7 +344,7 @@ TEST(BatchRowJsonTest, MethodKey) {
   try {
     (void)ParseBatchRowJson(j.dump(), "r.json");
     ADD_FAILURE() << "accepted method rrt";
-  } catch (const InputError& e) {
+  } catch (const base::InputError& e) {
     EXPECT_STREQ(e.what(), "r.json: method: expected thesis, contact or empty");
   }
 }
@@ -487,7 +465,7 @@ TEST(MergeSummariesTest, RefusesInconsistentInputs) {
     try {
       MergeSummaries(inputs, false);
       ADD_FAILURE() << "accepted; expected " << pattern;
-    } catch (const InputError& e) {
+    } catch (const base::InputError& e) {
       EXPECT_CONTAINS(e.what(), pattern);
     }
   };
@@ -552,12 +530,12 @@ TEST(ReadSummaryInputsTest, ReadsDirectoriesAndFiles) {
   EXPECT_EQ(plain[0].rows, rows);
 
   Write(shared / "summary.csv", SummaryCsv(rows));
-  EXPECT_THROW(ReadSummaryInputs({shared.string()}), InputError);
+  EXPECT_THROW(ReadSummaryInputs({shared.string()}), base::InputError);
   fs::create_directories(tmp.path() / "empty");
   try {
     ReadSummaryInputs({(tmp.path() / "empty").string()});
     FAIL() << "no error";
-  } catch (const InputError& e) {
+  } catch (const base::InputError& e) {
     EXPECT_CONTAINS(e.what(), "no summary.csv or summary-I-of-N.csv");
   }
 }

@@ -6,7 +6,7 @@
 #include <lcm/lcm-cpp.hpp>
 #include <regex>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 
 namespace regrasp::io {
 namespace {
@@ -69,13 +69,13 @@ TEST(BusTest, BadTargetsAreInputErrors) {
   try {
     (void)OpenLogFileBus("/nonexistent-dir/x.lcmlog");
     FAIL() << "expected InputError";
-  } catch (const InputError& e) {
+  } catch (const base::InputError& e) {
     EXPECT_TRUE(std::regex_search(e.what(), std::regex("/nonexistent-dir/x.lcmlog: cannot open"))) << e.what();
   }
   try {
     (void)OpenLcmBus("bogus://nowhere");
     FAIL() << "expected InputError";
-  } catch (const InputError& e) {
+  } catch (const base::InputError& e) {
     EXPECT_TRUE(std::regex_search(e.what(), std::regex("--lcm-url bogus://nowhere: LCM could not be initialised")))
         << e.what();
   }

@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 #include "regrasp/io/scene_file.h"
 #include "regrasp/planner/planner.h"
 
@@ -34,7 +34,7 @@ fs::path ShippedFile(const std::string& name) { return fs::path(REGRASP_SOURCE_D
 std::string ErrorOf(const std::function<void()>& f) {
   try {
     f();
-  } catch (const InputError& e) {
+  } catch (const base::InputError& e) {
     return e.what();
   }
   return "<no error>";

@@ -12,7 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
+#include "regrasp/base/files.h"
 #include "regrasp/reach/genotype.h"
 
 namespace regrasp::io {
@@ -134,7 +135,7 @@ TEST(EvolveFilesTest, GenotypeRoundTrip) {
 std::string GenotypeError(const std::string& text, const reach::ExperimentDef& def) {
   try {
     (void)ParseGenotype(text, "g.json", def, "");
-  } catch (const InputError& e) {
+  } catch (const base::InputError& e) {
     return e.what();
   }
   return "";
@@ -221,7 +222,7 @@ TEST(EvolveFilesTest, BestEvalRowOneArm) {
             "2,150,1.5,0.5,1.25,1.5,-0.25,0.75,0.1,-0.2,3,-4.5,-1,1.5,0.3,0.125,0.25,0.5,0.875\n");
   EXPECT_EQ(Cells(Lines(row)[0]).size(), Cells(Lines(BestEvalCsvHeader(def))[0]).size());
   r.outputs.pop_back();  // a record that does not fit the experiment is a bug
-  EXPECT_THROW((void)BestEvalCsvRow(def, r), InternalError);
+  EXPECT_THROW((void)BestEvalCsvRow(def, r), base::InternalError);
 }
 
 // run.json reads back field for field; a missing or broken file is nullopt.
@@ -244,7 +245,7 @@ TEST(EvolveFilesTest, RunJsonRoundTrip) {
   r.wall_time_s = 1.5;
   const auto dir = std::filesystem::temp_directory_path() / "evolve_files_test_run";
   std::filesystem::create_directories(dir);
-  WriteFileAtomically(dir / "run.json", RunJson(r));
+  base::WriteFileAtomically(dir / "run.json", RunJson(r));
   const std::optional<RunRecord> back = ReadRunJson(dir / "run.json");
   ASSERT_TRUE(back.has_value());
   EXPECT_EQ(RunJson(*back), RunJson(r));
@@ -357,31 +358,6 @@ TEST(EvolveFilesTest, StudyTestsByHand) {
   EXPECT_EQ(c[7], "0");
   EXPECT_NEAR(std::stod(c[9]), 0.2, 1e-15);
   EXPECT_EQ(c[10], "true");
-}
-
-// Atomic writes replace the file, leave no temporary behind, and fail with the path's reason.
-TEST(EvolveFilesTest, WriteFileAtomically) {
-  const auto dir = std::filesystem::temp_directory_path() / "evolve_files_test_atomic";
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  WriteFileAtomically(dir / "f.txt", "one\n");
-  WriteFileAtomically(dir / "f.txt", "two\n");
-  std::ifstream in(dir / "f.txt");
-  std::stringstream text;
-  text << in.rdbuf();
-  EXPECT_EQ(text.str(), "two\n");
-  int files = 0;
-  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir)) ++files;
-  EXPECT_EQ(files, 1);
-  try {
-    WriteFileAtomically(dir / "no" / "such" / "f.txt", "x");
-    ADD_FAILURE() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()),
-              (dir / "no" / "such" / "f.txt").string() +
-                  ": cannot write: No such file or directory");
-  }
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "regrasp/evo_progress_t.hpp"
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 
 namespace regrasp::io {
 namespace {
@@ -94,7 +94,7 @@ TEST(EvolveMessagesTest, BadBytes) {
 TEST(EvolveMessagesTest, NonFiniteIsInternalError) {
   InMemoryBus bus;
   EvolveProgressPublisher pub(bus, Channels{}, Info());
-  EXPECT_THROW(pub.Epoch({0, 1, 2, std::nan(""), 0.0, 0.0}), InternalError);
+  EXPECT_THROW(pub.Epoch({0, 1, 2, std::nan(""), 0.0, 0.0}), base::InternalError);
   EXPECT_TRUE(bus.messages().empty());
 }
 

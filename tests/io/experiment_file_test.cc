@@ -14,7 +14,7 @@
 #include <string>
 #include <string_view>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 #include "regrasp/geometry/pose2.h"
 
 namespace regrasp::io {
@@ -91,7 +91,7 @@ std::string Replace(std::string text, std::string_view from, std::string_view to
 std::string ErrorOf(std::string_view text) {
   try {
     (void)ParseExperiment(text, "t.yaml");
-  } catch (const InputError& e) {
+  } catch (const base::InputError& e) {
     return e.what();
   }
   return "";
@@ -333,11 +333,11 @@ TEST(ExperimentFileTest, Files) {
   try {
     (void)LoadExperimentFile(dir / "missing.yaml");
     ADD_FAILURE() << "no error for a missing file";
-  } catch (const InputError& e) {
+  } catch (const base::InputError& e) {
     EXPECT_EQ(std::string(e.what()),
               (dir / "missing.yaml").string() + ": cannot read experiment file: no such file");
   }
-  EXPECT_THROW((void)LoadExperimentFile(dir), InputError);
+  EXPECT_THROW((void)LoadExperimentFile(dir), base::InputError);
   std::ofstream(dir / "ok.yaml") << kMinimal;
   EXPECT_EQ(LoadExperimentFile(dir / "ok.yaml").name, "m");
   std::filesystem::remove_all(dir);
@@ -355,7 +355,7 @@ retest_targets: 10
 std::string StudyErrorOf(std::string_view text) {
   try {
     (void)ParseStudy(text, "s.yaml", "/base");
-  } catch (const InputError& e) {
+  } catch (const base::InputError& e) {
     return e.what();
   }
   return "";

@@ -18,7 +18,7 @@
 #include <utility>
 #include <vector>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 #include "regrasp/geometry/pose2.h"
 #include "regrasp/io/scene_file.h"
 #include "regrasp/planner/inspect.h"
@@ -278,25 +278,25 @@ TEST(PlanFileTest, NotFoundPlansHaveEmptyArrays) {
 TEST(PlanFileTest, InconsistentPlanIsInternalError) {
   planner::Plan forces = HandMadePlan();
   forces.trajectory[1].forces.pop_back();
-  EXPECT_THROW(PlanJson(forces), InternalError);
-  EXPECT_THROW(TrajectoryCsv(forces), InternalError);
+  EXPECT_THROW(PlanJson(forces), base::InternalError);
+  EXPECT_THROW(TrajectoryCsv(forces), base::InternalError);
   planner::Plan joints = HandMadePlan();
   joints.trajectory[2].state.joints_rad.push_back(0.0);
-  EXPECT_THROW(TrajectoryCsv(joints), InternalError);
+  EXPECT_THROW(TrajectoryCsv(joints), base::InternalError);
   planner::Plan twice = HandMadePlan();
   twice.trajectory[0].contacts[1] = twice.trajectory[0].contacts[0];
-  EXPECT_THROW(TrajectoryCsv(twice), InternalError);
+  EXPECT_THROW(TrajectoryCsv(twice), base::InternalError);
   planner::Plan nan = HandMadePlan();
   nan.trajectory[0].forces[0] = std::nan("");
-  EXPECT_THROW(PlanJson(nan), InternalError);
+  EXPECT_THROW(PlanJson(nan), base::InternalError);
   planner::Plan length = HandMadePlan();
   length.stats.joint_path_rad = std::nan("");
-  EXPECT_THROW(PlanJson(length), InternalError);
+  EXPECT_THROW(PlanJson(length), base::InternalError);
   length.stats.joint_path_rad = -1.0;
-  EXPECT_THROW(PlanSummaryJson(length), InternalError);
+  EXPECT_THROW(PlanSummaryJson(length), base::InternalError);
   planner::Plan method = HandMadePlan();
   method.stats.method = "rrt";
-  EXPECT_THROW(PlanJson(method), InternalError);
+  EXPECT_THROW(PlanJson(method), base::InternalError);
 }
 
 // WritePlanFiles creates missing parents and writes exactly the two files, nothing else.
@@ -335,7 +335,7 @@ TEST_F(PlanFileDirTest, RefusesRegularFile) {
   try {
     WritePlanFiles(HandMadePlan(), file);
     FAIL() << "no InputError";
-  } catch (const InputError& e) {
+  } catch (const base::InputError& e) {
     EXPECT_EQ(std::string(e.what()), "--out " + file.string() + ": exists and is not a directory");
   }
   EXPECT_EQ(ReadFile(file), "data\n");
@@ -349,7 +349,7 @@ TEST_F(PlanFileDirTest, RefusesDirectoryUnderAFile) {
   try {
     WritePlanFiles(HandMadePlan(), out);
     FAIL() << "no InputError";
-  } catch (const InputError& e) {
+  } catch (const base::InputError& e) {
     EXPECT_EQ(std::string(e.what()), "--out " + out.string() + ": cannot create directory: Not a directory");
   }
 }
@@ -363,13 +363,13 @@ TEST_F(PlanFileDirTest, RefusesUnwritableDirectory) {
   try {
     WritePlanFiles(HandMadePlan(), locked);
     FAIL() << "no InputError";
-  } catch (const InputError& e) {
+  } catch (const base::InputError& e) {
     EXPECT_EQ(std::string(e.what()), "--out " + locked.string() + ": cannot write plan.json: Permission denied");
   }
   try {
     WritePlanFiles(HandMadePlan(), locked / "sub");
     FAIL() << "no InputError";
-  } catch (const InputError& e) {
+  } catch (const base::InputError& e) {
     EXPECT_EQ(std::string(e.what()),
               "--out " + (locked / "sub").string() + ": cannot create directory: Permission denied");
   }
@@ -560,7 +560,7 @@ TEST(PlanFileReadTest, IgnoresUnknownKeysAndAcceptsIntegers) {
 std::string ReadErrorOf(const std::string& text, const planner::Scene& scene = HandMadeScene()) {
   try {
     (void)ParsePlanJson(text, "p.json", scene);
-  } catch (const InputError& e) {
+  } catch (const base::InputError& e) {
     return e.what();
   }
   return "";
@@ -696,14 +696,14 @@ TEST_F(PlanFileDirTest, ReadPlanFileNamesAMissingFile) {
   try {
     (void)ReadPlanFile(root_ / "missing.json", HandMadeScene());
     FAIL() << "no InputError";
-  } catch (const InputError& e) {
+  } catch (const base::InputError& e) {
     EXPECT_EQ(std::string(e.what()), (root_ / "missing.json").string() + ": cannot read plan file: no such file");
   }
   WriteFile(root_ / "plan.json", "{\"format\": \"regrasp.plan/1\"}");
   try {
     (void)ReadPlanFile(root_ / "plan.json", HandMadeScene());
     FAIL() << "no InputError";
-  } catch (const InputError& e) {
+  } catch (const base::InputError& e) {
     EXPECT_EQ(std::string(e.what()), (root_ / "plan.json").string() + ": scene: missing");
   }
 }

@@ -12,7 +12,7 @@
 #include <string>
 #include <string_view>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 #include "regrasp/geometry/pose2.h"
 
 namespace regrasp::io {
@@ -88,7 +88,7 @@ std::string Mutated(std::string_view from, std::string_view to, int nth = 0) {
 std::string ErrorOf(std::string_view yaml) {
   try {
     (void)ParseScene(yaml, "scene.yaml");
-  } catch (const InputError& e) {
+  } catch (const base::InputError& e) {
     return e.what();
   } catch (const std::exception& e) {
     return std::string("<not an InputError> ") + e.what();
@@ -99,7 +99,7 @@ std::string ErrorOf(std::string_view yaml) {
 std::string LoadError(const std::filesystem::path& path) {
   try {
     (void)LoadSceneFile(path);
-  } catch (const InputError& e) {
+  } catch (const base::InputError& e) {
     return e.what();
   } catch (const std::exception& e) {
     return std::string("<not an InputError> ") + e.what();

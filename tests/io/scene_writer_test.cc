@@ -17,10 +17,10 @@
 #include <string>
 #include <vector>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 #include "regrasp/geometry/hand.h"
 #include "regrasp/geometry/pose2.h"
-#include "regrasp/geometry/random.h"
+#include "regrasp/base/random.h"
 #include "regrasp/io/scene_file.h"
 #include "regrasp/planner/random_scene.h"
 
@@ -124,7 +124,7 @@ std::vector<std::filesystem::path> ShippedScenes() {
 std::string ErrorOf(const planner::Scene& scene) {
   try {
     (void)SceneYaml(scene);
-  } catch (const InputError& e) {
+  } catch (const base::InputError& e) {
     return e.what();
   }
   return "<no error>";
@@ -276,7 +276,7 @@ TEST(SceneWriterTest, PlannerMethodRoundTrips) {
 // doubles the written degree reads back within one double (relative 2.2e-16, the header's bound)
 // and exactly for most (77 % measured over a million angles in [-2 pi, 2 pi]; 70 % asserted).
 TEST(SceneWriterTest, DegreeTextIsExactForDegreeAnglesAndNearestOtherwise) {
-  geometry::Rng rng(20240611);
+  base::Rng rng(20240611);
   planner::Scene scene;
   scene.object = {{-10, -10}, {10, -10}, {10, 10}, {-10, 10}};
   scene.start = {0, 0.0};
@@ -403,7 +403,7 @@ TEST_F(SceneFileDir, RefusesToOverwriteUnlessAsked) {
   try {
     WriteSceneFile(scene, path);
     ADD_FAILURE() << "no error";
-  } catch (const InputError& e) {
+  } catch (const base::InputError& e) {
     EXPECT_EQ(std::string(e.what()), path.string() + ": refusing to overwrite an existing file");
   }
   EXPECT_EQ(Read(path), "previous");
@@ -420,14 +420,14 @@ TEST_F(SceneFileDir, UnwritablePathsNameThePath) {
   try {
     WriteSceneFile(scene, dir_ / "d.yaml", true);
     ADD_FAILURE() << "no error";
-  } catch (const InputError& e) {
+  } catch (const base::InputError& e) {
     EXPECT_EQ(std::string(e.what()),
               (dir_ / "d.yaml").string() + ": cannot write scene file: it is a directory");
   }
   try {
     WriteSceneFile(scene, dir_ / "missing" / "x.yaml");
     ADD_FAILURE() << "no error";
-  } catch (const InputError& e) {
+  } catch (const base::InputError& e) {
     EXPECT_EQ(std::string(e.what()),
               (dir_ / "missing" / "x.yaml").string() +
                   ": cannot write scene file: No such file or directory");

@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "lp_catalogue.h"
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 
 namespace regrasp::mechanics {
 namespace {
@@ -448,7 +448,7 @@ TEST_P(LpBackendTest, ValidatesSizesAndValues) {
     try {
       (void)SolveLp(lp, GetParam(), options);
       ADD_FAILURE() << "no throw; expected " << pattern;
-    } catch (const InternalError& e) {
+    } catch (const base::InternalError& e) {
       EXPECT_TRUE(std::regex_search(e.what(), std::regex(pattern))) << e.what();
     }
   };

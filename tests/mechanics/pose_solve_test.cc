@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "regrasp/contact/contact_finder.h"
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 #include "regrasp/mechanics/grasp.h"
 #include "regrasp/mechanics/object_motion.h"
 #include "regrasp/mechanics/wrench.h"

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 
 namespace regrasp::planner {
 namespace {
@@ -164,7 +164,7 @@ TEST(CfTreeTest, ReleasableContactsTellNodesApart) {
 // Adding under a parent that does not exist is a bug.
 TEST(CfTreeTest, BadParentIsABug) {
   CfTree tree(Node(-1, 0, 0.0), kTol);
-  EXPECT_THROW(tree.Add(Node(7, 1, 0.0)), InternalError);
+  EXPECT_THROW(tree.Add(Node(7, 1, 0.0)), base::InternalError);
 }
 
 }  // namespace

@@ -10,7 +10,7 @@
 #include <iterator>
 
 #include "regrasp/contact/contact_finder.h"
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 #include "regrasp/io/scene_file.h"
 
 namespace regrasp::planner {
@@ -119,7 +119,7 @@ TEST(InspectTest, UnreachableGoalNamesGoal) {
   try {
     (void)InspectScene(s);
     FAIL() << "expected InputError";
-  } catch (const InputError& e) {
+  } catch (const base::InputError& e) {
     EXPECT_TRUE(std::regex_search(e.what(), std::regex(R"(^goal: object edge 1 would span palm x)"))) << e.what();
   }
 }

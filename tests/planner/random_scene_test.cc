@@ -14,9 +14,9 @@
 #include <string>
 #include <vector>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 #include "regrasp/geometry/pose2.h"
-#include "regrasp/geometry/random.h"
+#include "regrasp/base/random.h"
 #include "regrasp/io/scene_file.h"
 #include "regrasp/io/scene_writer.h"
 #include "regrasp/planner/inspect.h"
@@ -81,7 +81,7 @@ TEST(RandomObjectTest, PropertiesHoldForEveryDraw) {
   for (std::uint64_t seed = 0; seed < 200; ++seed) {
     for (int sides = 3; sides <= 16; ++sides) {
       SCOPED_TRACE("seed " + std::to_string(seed) + " sides " + std::to_string(sides));
-      geometry::Rng rng = geometry::Rng(seed).Fork(static_cast<std::uint64_t>(sides));
+      base::Rng rng = base::Rng(seed).Fork(static_cast<std::uint64_t>(sides));
       const RandomObject object = DrawRandomObject(rng, sides, options);
       ASSERT_EQ(object.polygon.size(), static_cast<std::size_t>(sides));
       EXPECT_EQ(object.problem, "");
@@ -106,7 +106,7 @@ TEST(RandomObjectTest, NoJitterCircleGivesRegularPolygon) {
   options.max_aspect_ratio = 1.0;
   options.angle_jitter = 0.0;
   options.min_circumradius = options.max_circumradius = 20.0;
-  geometry::Rng rng(3);
+  base::Rng rng(3);
   for (int sides : {3, 5, 8, 13}) {
     const RandomObject object = DrawRandomObject(rng, sides, options);
     const double edge = 2.0 * 20.0 * std::sin(geometry::kPi / sides);
@@ -124,7 +124,7 @@ TEST(RandomObjectTest, SixtyFourVerticesStayValid) {
   RandomSceneOptions options;
   options.max_aspect_ratio = 2.0;
   for (std::uint64_t seed = 0; seed < 50; ++seed) {
-    geometry::Rng rng(seed);
+    base::Rng rng(seed);
     const RandomObject object = DrawRandomObject(rng, 64, options);
     EXPECT_EQ(object.problem, "") << "seed " << seed;
     EXPECT_TRUE(IsStrictlyConvexCcw(object.polygon)) << "seed " << seed;
@@ -244,7 +244,7 @@ TEST(RandomSceneTest, GivesUpWithOneClearError) {
   try {
     (void)RandomScene(options, 9, 2);
     ADD_FAILURE() << "no error";
-  } catch (const InputError& e) {
+  } catch (const base::InputError& e) {
     const std::string what = e.what();
     EXPECT_EQ(what.find('\n'), std::string::npos);
     EXPECT_EQ(what.rfind("no valid random scene for seed 9, scene 2 in 20 draws (3 to 4 vertices, "

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <vector>
 
-#include "regrasp/geometry/check.h"
-#include "regrasp/geometry/random.h"
+#include "regrasp/base/check.h"
+#include "regrasp/base/random.h"
 #include "regrasp/reach/genotype.h"
 #include "regrasp/reach/trial.h"
 
@@ -136,7 +136,7 @@ TEST(ArmWorldTest, RandomControllersStayFiniteAndWithinLimits) {
   for (Variant v : {Variant::kUcu, Variant::kFsb}) {
     ExperimentDef def = Def(v);
     ArmWorld world(def);
-    geometry::Rng rng(2024);
+    base::Rng rng(2024);
     double worst_rad = 0.0;
     long steps = 0;
     for (int c = 0; c < 200; ++c) {
@@ -246,7 +246,7 @@ TEST(ArmWorldTest, ConstantTorqueWorkBalance) {
 // a new world yields bit-identical states at every step (also when the first run hit contacts).
 TEST(ArmWorldTest, ResetEqualsFresh) {
   const ExperimentDef def = Def(Variant::kUcb);
-  geometry::Rng rng(9);
+  base::Rng rng(9);
   std::vector<std::array<double, 4>> torques(300);
   for (auto& t : torques)
     for (double& x : t) x = rng.Uniform(-10, 10);
@@ -308,9 +308,9 @@ TEST(ArmWorldTest, ArmsDoNotPassThroughEachOther) {
 TEST(ArmWorldTest, RejectsBadArguments) {
   ArmWorld world(Def(Variant::kUcu));
   const std::array<double, 4> four{};
-  EXPECT_THROW(world.Step(four), InternalError);
-  EXPECT_THROW(world.State(1), InternalError);
-  EXPECT_THROW(world.HandDistance(-1, {0, 0}), InternalError);
+  EXPECT_THROW(world.Step(four), base::InternalError);
+  EXPECT_THROW(world.State(1), base::InternalError);
+  EXPECT_THROW(world.HandDistance(-1, {0, 0}), base::InternalError);
 }
 
 }  // namespace

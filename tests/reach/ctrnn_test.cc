@@ -7,8 +7,8 @@
 #include <cmath>
 #include <vector>
 
-#include "regrasp/geometry/check.h"
-#include "regrasp/geometry/random.h"
+#include "regrasp/base/check.h"
+#include "regrasp/base/random.h"
 
 namespace regrasp::reach {
 namespace {
@@ -26,7 +26,7 @@ CtrnnParams Single(double tau_s, double bias, double self_weight, double gain) {
   return p;
 }
 
-CtrnnParams Random(int n, int inputs, double tau_s, geometry::Rng& rng) {
+CtrnnParams Random(int n, int inputs, double tau_s, base::Rng& rng) {
   CtrnnParams p;
   p.neurons = n;
   p.inputs = inputs;
@@ -110,7 +110,7 @@ TEST(CtrnnTest, StableAtSmallestTimeConstant) {
 // Every state stays inside the drive's bounds |y_i| <= sum_j |w_ji| + sum_k |g_ki u_k| (a convex
 // combination of y and the drive each step) for 8 random neurons at tau = dt for 2000 steps.
 TEST(CtrnnTest, StateBoundedByDrive) {
-  geometry::Rng rng(3);
+  base::Rng rng(3);
   for (int trial = 0; trial < 20; ++trial) {
     const CtrnnParams p = Random(8, 3, 0.01, rng);
     Ctrnn net(p);
@@ -131,7 +131,7 @@ TEST(CtrnnTest, StateBoundedByDrive) {
 // First order: against a dt = 1e-5 reference over 1 s, halving dt from 0.01 s about halves the
 // error of a random 4-neuron network (ratio in [1.6, 3]: first order gives 2, second order 4).
 TEST(CtrnnTest, FirstOrderConvergence) {
-  geometry::Rng rng(11);
+  base::Rng rng(11);
   const CtrnnParams p = Random(4, 1, 0.0, rng);
   const std::array<double, 1> u{0.7};
   auto run = [&](double dt) {
@@ -155,7 +155,7 @@ TEST(CtrnnTest, FirstOrderConvergence) {
 
 // Reset returns the state to 0 and the outputs to sigma(theta).
 TEST(CtrnnTest, ResetRestoresInitialState) {
-  geometry::Rng rng(5);
+  base::Rng rng(5);
   Ctrnn net(Random(5, 2, 0.0, rng));
   const std::array<double, 2> u{1.0, -1.0};
   for (int k = 0; k < 10; ++k) net.Step(0.01, u);
@@ -171,17 +171,17 @@ TEST(CtrnnTest, ResetRestoresInitialState) {
 TEST(CtrnnTest, RejectsBadParameters) {
   CtrnnParams p = Single(0.1, 0, 0, 1);
   p.tau_s = {0.0};
-  EXPECT_THROW(Ctrnn{p}, InternalError);
+  EXPECT_THROW(Ctrnn{p}, base::InternalError);
   p = Single(0.1, 0, 0, 1);
   p.weight = {1.0, 2.0};
-  EXPECT_THROW(Ctrnn{p}, InternalError);
+  EXPECT_THROW(Ctrnn{p}, base::InternalError);
   p = Single(0.1, 0, 0, 1);
   p.bias = {std::nan("")};
-  EXPECT_THROW(Ctrnn{p}, InternalError);
+  EXPECT_THROW(Ctrnn{p}, base::InternalError);
   Ctrnn net(Single(0.1, 0, 0, 1));
   const std::array<double, 2> two{1, 2};
-  EXPECT_THROW(net.Step(0.01, two), InternalError);
-  EXPECT_THROW(net.Output(1), InternalError);
+  EXPECT_THROW(net.Step(0.01, two), base::InternalError);
+  EXPECT_THROW(net.Output(1), base::InternalError);
 }
 
 }  // namespace

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 
 namespace regrasp::reach {
 namespace {
@@ -51,7 +51,7 @@ TEST(GenotypeTest, Lengths) {
   EXPECT_EQ(GenotypeLength(Def(Variant::kUcb)), 212);
   EXPECT_EQ(GenotypeLength(Def(Variant::kFsb)), 214);
   EXPECT_EQ(GenotypeLength(Def(Variant::kUcu, 4)), 12 + 4 + 4 + 16 + 2);
-  EXPECT_THROW(GenesPerArm(Def(Variant::kUcu, 3)), InternalError);  // no room for 2 motor pairs
+  EXPECT_THROW(GenesPerArm(Def(Variant::kUcu, 3)), base::InternalError);  // no room for 2 motor pairs
 }
 
 // Names: one per gene, all distinct, at the header's positions.
@@ -159,12 +159,12 @@ TEST(GenotypeTest, SynergyIndependentOfMotorGains) {
 // A genotype of the wrong length or with a gene outside [0, 1] is an internal error.
 TEST(GenotypeTest, RejectsBadGenes) {
   const ExperimentDef def = Def(Variant::kUcu);
-  EXPECT_THROW(Decode(def, std::vector<double>(105, 0.5)), InternalError);
+  EXPECT_THROW(Decode(def, std::vector<double>(105, 0.5)), base::InternalError);
   std::vector<double> genes(106, 0.5);
   genes[7] = 1.0 + 1e-9;
-  EXPECT_THROW(Decode(def, genes), InternalError);
+  EXPECT_THROW(Decode(def, genes), base::InternalError);
   genes[7] = std::nan("");
-  EXPECT_THROW(Decode(def, genes), InternalError);
+  EXPECT_THROW(Decode(def, genes), base::InternalError);
 }
 
 }  // namespace

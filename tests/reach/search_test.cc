@@ -21,8 +21,8 @@
 #include <vector>
 
 #include "../../engine/reach/src/search_internal.h"
-#include "regrasp/geometry/check.h"
-#include "regrasp/geometry/random.h"
+#include "regrasp/base/check.h"
+#include "regrasp/base/random.h"
 #include "regrasp/reach/arm_world.h"
 #include "regrasp/reach/genotype.h"
 #include "regrasp/reach/trial.h"
@@ -74,7 +74,7 @@ double Quadratic(std::span<const double> g) {
 // A per-stream offset in [0, 10): the same for both members of a tournament (or a CMA-ES
 // generation) if and only if they share the stream, so it ruins any search that compares
 // candidates across streams.
-double StreamOffset(std::uint64_t stream) { return 10.0 * geometry::Rng(stream).Uniform01(); }
+double StreamOffset(std::uint64_t stream) { return 10.0 * base::Rng(stream).Uniform01(); }
 
 FitnessFn Plain(Objective f) {
   return [f](std::span<const double> g, std::uint64_t s, int) { return f(g, s); };
@@ -164,7 +164,7 @@ TEST(MicrobialGaTest, RecombinationProbability) {
   SearchDef s;
   s.recombination = 0.6;
   s.mutation_probability = 0.0;
-  geometry::Rng rng(3);
+  base::Rng rng(3);
   const Genes winner(100, 1.0);
   const int tournaments = 2000;
   long taken = 0;
@@ -188,7 +188,7 @@ TEST(MicrobialGaTest, MutationRateAndSd) {
   s.recombination = 0.0;
   s.mutation_probability = 0.5;
   s.mutation_sd = 0.01;
-  geometry::Rng rng(4);
+  base::Rng rng(4);
   const Genes winner(100, 0.9);
   std::vector<double> changes;
   const int tournaments = 1000;
@@ -214,7 +214,7 @@ TEST(MicrobialGaTest, HugeMutationStaysInBounds) {
   SearchDef s;
   s.mutation_probability = 1.0;
   s.mutation_sd = 1e6;
-  geometry::Rng rng(5);
+  base::Rng rng(5);
   const Genes winner(50, 0.5);
   int at_bound = 0;
   for (int t = 0; t < 200; ++t) {
@@ -413,7 +413,7 @@ TEST(MicrobialGaTest, BeatsRandomSearchOnQuadratic) {
   auto f = Plain([](std::span<const double> g, std::uint64_t) { return Quadratic(g); });
   const EvolveResult r = RunMicrobialGa(s, n, f, f, Options(31));
   ASSERT_EQ(r.evaluations, 4000);
-  geometry::Rng rng(99);
+  base::Rng rng(99);
   double random_best = -1e300;
   Genes g(n);
   for (int i = 0; i < 4000; ++i) {
@@ -452,7 +452,7 @@ TEST(MicrobialGaTest, BadSettingsAreInputErrors) {
     try {
       (void)RunMicrobialGa(s, 2, f, f, Options(1, jobs));
       ADD_FAILURE() << "no error for " << pattern;
-    } catch (const InputError& e) {
+    } catch (const base::InputError& e) {
       EXPECT_NE(std::string(e.what()).find(pattern), std::string::npos) << e.what();
     }
   };
@@ -518,7 +518,7 @@ double Sphere(std::span<const double> g) {
 
 // A random rotation (Gram-Schmidt of a Gaussian matrix, rows orthonormal), fixed by its seed.
 std::vector<std::vector<double>> Rotation(int n, std::uint64_t seed) {
-  geometry::Rng rng(seed);
+  base::Rng rng(seed);
   std::vector<std::vector<double>> r(n, std::vector<double>(n));
   for (auto& row : r) {
     for (double& x : row) x = rng.Normal();
@@ -751,7 +751,7 @@ TEST(EvolveTest, TinyRunIndependentOfJobs) {
     ExpectSameResult(one, Evolve(def, Options(5, 2)));
     EXPECT_EQ(one.evaluations, 20);
     ASSERT_EQ(static_cast<int>(one.best_genes.size()), GenotypeLength(def));
-    geometry::Rng rng = geometry::Rng(5).Fork((std::uint64_t{1} << 62) + 1);
+    base::Rng rng = base::Rng(5).Fork((std::uint64_t{1} << 62) + 1);
     const std::vector<Target> targets = SampleTargets(def, rng, 20);
     ArmWorld world(def);
     EXPECT_EQ(one.best_fitness, Evaluate(def, Decode(def, one.best_genes), targets, world).fitness);
@@ -762,11 +762,11 @@ TEST(EvolveTest, TinyRunIndependentOfJobs) {
 // each target separately, combined by the paper's rule, the same for 1 and 3 jobs.
 TEST(EvolveTest, EvaluateOnFreshTargets) {
   const ExperimentDef def = TinyExperiment(SearchMethod::kMicrobial);
-  geometry::Rng genes_rng(8);
+  base::Rng genes_rng(8);
   Genes genes(GenotypeLength(def));
   for (double& g : genes) g = genes_rng.Uniform01();
   const ReTest one = EvaluateOnFreshTargets(def, genes, 5, 123, 1);
-  geometry::Rng rng(123);
+  base::Rng rng(123);
   const std::vector<Target> targets = SampleTargets(def, rng, 5);
   ArmWorld world(def);
   ASSERT_EQ(one.per_target.size(), 5u);

@@ -8,7 +8,7 @@
 #include <limits>
 #include <vector>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 
 namespace regrasp::reach {
 namespace {
@@ -78,12 +78,12 @@ TEST(StudentTTest, CdfMatchesIntegratedDensity) {
 
 // Out-of-domain arguments are InputError, not a hang or NaN.
 TEST(StudentTTest, RejectsBadArguments) {
-  EXPECT_THROW(StudentTQuantile(0.0, 3), InputError);
-  EXPECT_THROW(StudentTQuantile(1.0, 3), InputError);
-  EXPECT_THROW(StudentTQuantile(std::nan(""), 3), InputError);
-  EXPECT_THROW(StudentTQuantile(0.9, 0), InputError);
-  EXPECT_THROW(StudentTCdf(1.0, 100001), InputError);
-  EXPECT_THROW(StudentTCdf(std::nan(""), 3), InputError);
+  EXPECT_THROW(StudentTQuantile(0.0, 3), base::InputError);
+  EXPECT_THROW(StudentTQuantile(1.0, 3), base::InputError);
+  EXPECT_THROW(StudentTQuantile(std::nan(""), 3), base::InputError);
+  EXPECT_THROW(StudentTQuantile(0.9, 0), base::InputError);
+  EXPECT_THROW(StudentTCdf(1.0, 100001), base::InputError);
+  EXPECT_THROW(StudentTCdf(std::nan(""), 3), base::InputError);
 }
 
 // {1..5}: mean 3, s = sqrt(2.5), t(0.975, 4) = 2.776445 -> half width 1.963243 (by hand).
@@ -122,11 +122,11 @@ TEST(MeanIntervalTest, ConstantAndShiftedData) {
 
 // Fewer than two values, non-finite values and confidences outside (0, 1) are refused.
 TEST(MeanIntervalTest, RejectsBadInput) {
-  EXPECT_THROW(MeanConfidenceInterval(std::vector<double>{1.0}), InputError);
-  EXPECT_THROW(MeanConfidenceInterval(std::vector<double>{}), InputError);
-  EXPECT_THROW(MeanConfidenceInterval(std::vector<double>{1.0, std::nan("")}), InputError);
-  EXPECT_THROW(MeanConfidenceInterval(std::vector<double>{1.0, 2.0}, 1.0), InputError);
-  EXPECT_THROW(MeanConfidenceInterval(std::vector<double>{1.0, 2.0}, 0.0), InputError);
+  EXPECT_THROW(MeanConfidenceInterval(std::vector<double>{1.0}), base::InputError);
+  EXPECT_THROW(MeanConfidenceInterval(std::vector<double>{}), base::InputError);
+  EXPECT_THROW(MeanConfidenceInterval(std::vector<double>{1.0, std::nan("")}), base::InputError);
+  EXPECT_THROW(MeanConfidenceInterval(std::vector<double>{1.0, 2.0}, 1.0), base::InputError);
+  EXPECT_THROW(MeanConfidenceInterval(std::vector<double>{1.0, 2.0}, 0.0), base::InputError);
 }
 
 // x = {1.1, 2.2, 3.3} all below y = {4.4, 5.5}: U = 0, one of C(5, 3) = 10 splits is as
@@ -256,12 +256,12 @@ TEST(MannWhitneyTest, AutoChoosesByTotalSize) {
 // Empty samples, non-finite values and an exact test too large to count are InputError.
 TEST(MannWhitneyTest, RejectsBadInput) {
   const std::vector<double> ok = {1, 2};
-  EXPECT_THROW(MannWhitneyU(std::vector<double>{}, ok), InputError);
-  EXPECT_THROW(MannWhitneyU(ok, std::vector<double>{}), InputError);
-  EXPECT_THROW(MannWhitneyU(ok, std::vector<double>{1, std::nan("")}), InputError);
+  EXPECT_THROW(MannWhitneyU(std::vector<double>{}, ok), base::InputError);
+  EXPECT_THROW(MannWhitneyU(ok, std::vector<double>{}), base::InputError);
+  EXPECT_THROW(MannWhitneyU(ok, std::vector<double>{1, std::nan("")}), base::InputError);
   EXPECT_THROW(MannWhitneyU(std::vector<double>(61, 1.0), std::vector<double>(60, 2.0),
                             RankMethod::kExact),
-               InputError);
+               base::InputError);
 }
 
 }  // namespace

@@ -8,7 +8,7 @@
 #include <thread>
 #include <vector>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 #include "regrasp/geometry/pose2.h"
 
 namespace regrasp::reach {
@@ -23,7 +23,7 @@ ExperimentDef Def(Variant v) {
   return def;
 }
 
-std::vector<double> RandomGenes(const ExperimentDef& def, geometry::Rng& rng) {
+std::vector<double> RandomGenes(const ExperimentDef& def, base::Rng& rng) {
   std::vector<double> genes(GenotypeLength(def));
   for (double& g : genes) g = rng.Uniform01();
   return genes;
@@ -52,7 +52,7 @@ double Logistic(double x) { return 1.0 / (1.0 + std::exp(-x)); }
 // torso centre, steps in [800, 1400]; the draws fill the region (ends reached within 1 %).
 TEST(TrialTest, TargetsInsideRegion) {
   const ExperimentDef def = Def(Variant::kUcu);
-  geometry::Rng rng(42);
+  base::Rng rng(42);
   const std::vector<Target> targets = SampleTargets(def, rng, 20000);
   ASSERT_EQ(targets.size(), 20000u);
   double d_min = 1e9, d_max = 0, a_min = 1e9, a_max = -1e9;
@@ -82,7 +82,7 @@ TEST(TrialTest, TargetPlacementMatchesHandCalculation) {
   ExperimentDef def = Def(Variant::kUcb);
   def.trials.target_angle_lo_rad = 0.3;
   def.trials.target_angle_hi_rad = 1.2;
-  geometry::Rng rng(7), copy(7);
+  base::Rng rng(7), copy(7);
   for (const Target& t : SampleTargets(def, rng, 50)) {
     const double a = copy.Uniform(0.3, 1.2);
     const double d = 1.7 * copy.Uniform(0.25, 0.75);
@@ -150,7 +150,7 @@ TEST(TrialTest, TargetFitnessByHand) {
   const std::vector<double> d0s{1.0, 2.0};
   EXPECT_NEAR(TargetFitness(two, d0s), (0.25 + 0.75) / 2, 1e-15);
   EXPECT_EQ(ProgressTerm(0.3, 0.0), 1.0);
-  EXPECT_THROW(TargetFitness(std::vector<double>{1.0, 2.0, 3.0}, d0s), InternalError);
+  EXPECT_THROW(TargetFitness(std::vector<double>{1.0, 2.0, 3.0}, d0s), base::InternalError);
 }
 
 // The overall fitness subtracts 0.2 x the population standard deviation: for 1, 2, 3, 4 that is
@@ -187,7 +187,7 @@ TEST(TrialTest, MotionlessAgentScoresZero) {
 // per-target fitness recomputed from the recorded distances equals Evaluate's.
 TEST(TrialTest, RecordFollowsProtocol) {
   const ExperimentDef def = Def(Variant::kFsb);
-  geometry::Rng rng(5);
+  base::Rng rng(5);
   const Agent agent = Decode(def, RandomGenes(def, rng));
   const std::vector<Target> targets = SampleTargets(def, rng, 2);
   ArmWorld world(def);
@@ -243,7 +243,7 @@ TEST(TrialTest, RecordFollowsProtocol) {
 // the same numbers, bit for bit; every per-target fitness lies in [0, 1].
 TEST(TrialTest, EvaluateDeterministic) {
   const ExperimentDef def = Def(Variant::kUcb);
-  geometry::Rng rng(8);
+  base::Rng rng(8);
   const Agent a = Decode(def, RandomGenes(def, rng));
   const Agent b = Decode(def, RandomGenes(def, rng));
   const std::vector<Target> targets = SampleTargets(def, rng, 3);
@@ -264,7 +264,7 @@ TEST(TrialTest, EvaluateDeterministic) {
 // created inside the thread, get the serial results bit for bit.
 TEST(TrialTest, WorldsOnSeveralThreadsMatchSerial) {
   const ExperimentDef def = Def(Variant::kFsb);
-  geometry::Rng rng(21);
+  base::Rng rng(21);
   std::vector<Agent> agents;
   for (int i = 0; i < 4; ++i) agents.push_back(Decode(def, RandomGenes(def, rng)));
   std::vector<Target> targets = SampleTargets(def, rng, 2);
@@ -291,9 +291,9 @@ TEST(TrialTest, EvaluateRejectsBadArguments) {
   const Agent agent = Decode(one, std::vector<double>(GenotypeLength(one), 0.5));
   ArmWorld world(def);
   const std::vector<Target> targets{{{0.3, 0.8}, 10}};
-  EXPECT_THROW(Evaluate(def, agent, targets, world), InternalError);
+  EXPECT_THROW(Evaluate(def, agent, targets, world), base::InternalError);
   const Agent two = Decode(def, std::vector<double>(GenotypeLength(def), 0.5));
-  EXPECT_THROW(Evaluate(def, two, std::vector<Target>{}, world), InternalError);
+  EXPECT_THROW(Evaluate(def, two, std::vector<Target>{}, world), base::InternalError);
 }
 
 }  // namespace

@@ -18,17 +18,17 @@
 #include <vector>
 
 #include "commands.h"
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 #include "regrasp/io/atlas.h"
 #include "regrasp/io/batch.h"
 #include "regrasp/io/compare.h"
 #include "regrasp/io/scene_file.h"
-#include "regrasp/io/version.h"
+#include "regrasp/base/version.h"
 
 namespace {
 
 namespace fs = std::filesystem;
-using regrasp::InputError;
+using regrasp::base::InputError;
 using regrasp::cli::kExitOk;
 using regrasp::cli::kExitStopped;
 using regrasp::io::BatchEvent;
@@ -214,7 +214,7 @@ int RunBatchCommand(const std::vector<std::string>& inputs, const std::string& o
   options.method = regrasp::cli::MethodOption(method);
   if (!shard_text.empty()) options.shard = regrasp::io::ParseShard(shard_text);
   options.worker = WorkerProgram();
-  options.engine_version = std::string(regrasp::io::EngineVersion());
+  options.engine_version = std::string(regrasp::base::EngineVersion());
   std::vector<fs::path> not_scenes;
   const std::vector<fs::path> files = SceneFilesInto(inputs, out_dir, &not_scenes);
   // Every shard reads the whole list: indices and name clashes must not depend on the slice.
@@ -290,7 +290,7 @@ int RunAtlasCommand(const std::string& scene_path, const std::string& out_dir, s
   options.timeout_s = CheckTimeout(timeout_s);
   options.force = force;
   options.worker = WorkerProgram();
-  options.engine_version = std::string(regrasp::io::EngineVersion());
+  options.engine_version = std::string(regrasp::base::EngineVersion());
   std::error_code ec;
   if (fs::exists(out_dir, ec) && !fs::is_directory(out_dir, ec)) {
     throw InputError("--out " + out_dir + ": exists and is not a directory");
@@ -306,7 +306,7 @@ int RunAtlasCommand(const std::string& scene_path, const std::string& out_dir, s
     return kExitStopped;
   }
   regrasp::io::Atlas atlas = regrasp::io::MakeAtlas(scene, scene_path, result.rows,
-                                                    std::string(regrasp::io::EngineVersion()));
+                                                    std::string(regrasp::base::EngineVersion()));
   regrasp::io::WriteAtlasFiles(atlas, out_dir);
   std::cout << regrasp::io::AtlasText(atlas);
   PrintPlannedSkipped(result);

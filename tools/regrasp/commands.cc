@@ -6,7 +6,7 @@
 
 #include <cstdio>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 #include "regrasp/io/scene_file.h"
 
 namespace regrasp::cli {
@@ -28,7 +28,7 @@ std::string Seconds(double s) {
 std::optional<planner::PlannerMethod> MethodOption(const std::string& text) {
   if (text.empty()) return std::nullopt;
   if (const auto method = io::ParsePlannerMethod(text)) return method;
-  throw InputError("--method " + text + ": unknown method (expected thesis or contact)");
+  throw base::InputError("--method " + text + ": unknown method (expected thesis or contact)");
 }
 
 }  // namespace regrasp::cli

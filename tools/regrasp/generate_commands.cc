@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 #include "regrasp/io/scene_file.h"
 #include "regrasp/io/scene_writer.h"
 #include "regrasp/planner/random_scene.h"
@@ -46,7 +46,7 @@ bool ParseUnsigned(const std::string& text, std::uint64_t& value) {
 std::uint64_t ParseCount(const std::string& text) {
   std::uint64_t count = 0;
   if (!ParseUnsigned(text, count) || count < 1 || count > kMaxCount) {
-    throw regrasp::InputError("--count: must be an integer in [1, " + std::to_string(kMaxCount) +
+    throw regrasp::base::InputError("--count: must be an integer in [1, " + std::to_string(kMaxCount) +
                               "], got '" + text + "'");
   }
   return count;
@@ -55,7 +55,7 @@ std::uint64_t ParseCount(const std::string& text) {
 std::uint64_t ParseSeed(const std::string& text) {
   std::uint64_t seed = 0;
   if (!ParseUnsigned(text, seed)) {
-    throw regrasp::InputError("--seed: must be an integer in [0, 18446744073709551615], got '" +
+    throw regrasp::base::InputError("--seed: must be an integer in [0, 18446744073709551615], got '" +
                               text + "'");
   }
   return seed;
@@ -64,7 +64,7 @@ std::uint64_t ParseSeed(const std::string& text) {
 // "A-B" or "A", 3 <= A <= B <= 64.
 std::pair<int, int> ParseSides(const std::string& text) {
   auto fail = [&]() -> std::pair<int, int> {
-    throw regrasp::InputError("--sides: expected A-B with " + std::to_string(kMinSides) +
+    throw regrasp::base::InputError("--sides: expected A-B with " + std::to_string(kMinSides) +
                               " <= A <= B <= " + std::to_string(kMaxSides) +
                               " (e.g. 3-16, or 7 for 7-7), got '" + text + "'");
   };
@@ -100,17 +100,17 @@ int RunGenerate(const GenerateOptions& o) {
   if (!o.max_nodes.empty()) {
     std::uint64_t n = 0;
     if (!ParseUnsigned(o.max_nodes, n) || n < 1 || n > kMaxNodes) {
-      throw regrasp::InputError("--max-nodes: must be an integer in [1, " +
+      throw regrasp::base::InputError("--max-nodes: must be an integer in [1, " +
                                 std::to_string(kMaxNodes) + "], got '" + o.max_nodes + "'");
     }
     options.planner.max_nodes = static_cast<int>(n);
   }
 
   const std::filesystem::path out(o.out_dir);
-  if (o.out_dir.empty()) throw regrasp::InputError("--out: empty directory name");
+  if (o.out_dir.empty()) throw regrasp::base::InputError("--out: empty directory name");
   std::error_code ec;
   if (std::filesystem::exists(out, ec) && !std::filesystem::is_directory(out, ec)) {
-    throw regrasp::InputError("--out " + o.out_dir + ": exists and is not a directory");
+    throw regrasp::base::InputError("--out " + o.out_dir + ": exists and is not a directory");
   }
   // Refuse before writing anything, so that a refused run leaves the directory as it was.
   std::vector<std::filesystem::path> paths;
@@ -124,14 +124,14 @@ int RunGenerate(const GenerateOptions& o) {
     }
   }
   if (existing > 0 && !o.force) {
-    throw regrasp::InputError(
+    throw regrasp::base::InputError(
         "--out " + o.out_dir + ": " + first_existing.string() + " exists" +
         (existing > 1 ? " (and " + std::to_string(existing - 1) + " more of the scenes)" : "") +
         "; pass --force to overwrite");
   }
   std::filesystem::create_directories(out, ec);
   if (ec) {
-    throw regrasp::InputError("--out " + o.out_dir + ": cannot create directory: " + ec.message());
+    throw regrasp::base::InputError("--out " + o.out_dir + ": cannot create directory: " + ec.message());
   }
 
   for (std::uint64_t k = 0; k < count; ++k) {

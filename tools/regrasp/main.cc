@@ -6,13 +6,13 @@
 #include <string>
 
 #include "commands.h"
-#include "regrasp/geometry/check.h"
-#include "regrasp/io/version.h"
+#include "regrasp/base/check.h"
+#include "regrasp/base/version.h"
 
 int main(int argc, char** argv) {
   using namespace regrasp::cli;
   CLI::App app{"regrasp: plans how a planar hand turns a polygonal object over in its grip"};
-  app.set_version_flag("--version", "regrasp " + std::string(regrasp::io::EngineVersion()));
+  app.set_version_flag("--version", "regrasp " + std::string(regrasp::base::EngineVersion()));
   app.require_subcommand(1);
 
   Commands commands;
@@ -46,10 +46,10 @@ int main(int argc, char** argv) {
     for (const Command& command : commands) {
       if (*command.app) return command.run();
     }
-  } catch (const regrasp::InputError& e) {
+  } catch (const regrasp::base::InputError& e) {
     std::cerr << "regrasp: error: " << e.what() << "\n";
     return kExitInputError;
-  } catch (const regrasp::InternalError& e) {
+  } catch (const regrasp::base::InternalError& e) {
     std::cerr << "regrasp: " << e.what() << "\n";
     return kExitInternalError;
   } catch (const std::exception& e) {

@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 #include "regrasp/geometry/pose2.h"
 #include "regrasp/io/bus.h"
 #include "regrasp/io/daemon.h"
@@ -44,8 +44,8 @@ int RunInspect(const std::string& scene_path, bool json) {
   regrasp::planner::InspectReport report;
   try {
     report = regrasp::planner::InspectScene(scene);
-  } catch (const regrasp::InputError& e) {
-    throw regrasp::InputError(scene_path + ": " + e.what());
+  } catch (const regrasp::base::InputError& e) {
+    throw regrasp::base::InputError(scene_path + ": " + e.what());
   }
   std::cout << (json ? regrasp::io::InspectJson(report) : regrasp::io::InspectText(report));
   return 0;
@@ -85,9 +85,9 @@ int RunPlan(const std::string& scene_path, const std::string& out_dir, const std
   // Refuse an unusable --out before spending the planning time.
   std::error_code ec;
   if (std::filesystem::exists(out_dir, ec) && !std::filesystem::is_directory(out_dir, ec))
-    throw regrasp::InputError("--out " + out_dir + ": exists and is not a directory");
+    throw regrasp::base::InputError("--out " + out_dir + ": exists and is not a directory");
   std::filesystem::create_directories(out_dir, ec);
-  if (ec) throw regrasp::InputError("--out " + out_dir + ": cannot create directory: " + ec.message());
+  if (ec) throw regrasp::base::InputError("--out " + out_dir + ": cannot create directory: " + ec.message());
   // The broadcast: OUT/plan.lcmlog always, the LCM bus too when asked for.
   TeeBus bus;
   bus.Add(regrasp::io::OpenLogFileBus(std::filesystem::path(out_dir) / "plan.lcmlog"));
@@ -118,7 +118,7 @@ int RunPlan(const std::string& scene_path, const std::string& out_dir, const std
 // reproduces (or there is nothing to replay), 3 when it diverges or stalls.
 int RunReplay(const std::string& scene_path, const std::string& plan_path, int subdivisions, bool json) {
   if (subdivisions < 1 || subdivisions > 1000)
-    throw regrasp::InputError("--subdivisions: must be 1..1000, got " + std::to_string(subdivisions));
+    throw regrasp::base::InputError("--subdivisions: must be 1..1000, got " + std::to_string(subdivisions));
   const regrasp::planner::Scene scene = regrasp::io::LoadSceneFile(scene_path);
   // Refuses a plan for another scene (by name) or another hand (joint count).
   const regrasp::planner::Plan plan = regrasp::io::ReadPlanFile(plan_path, scene);
@@ -134,7 +134,7 @@ extern "C" void OnSignal(int) { g_stop.store(true); }
 
 int RunServe(const std::string& lcm_url, const std::string& channel_suffix, int workers,
              const std::string& ready_file) {
-  if (workers < 1 || workers > 64) throw regrasp::InputError("--workers: must be 1..64, got " + std::to_string(workers));
+  if (workers < 1 || workers > 64) throw regrasp::base::InputError("--workers: must be 1..64, got " + std::to_string(workers));
   const auto bus = regrasp::io::OpenLcmBus(lcm_url);
   regrasp::io::DaemonOptions options;
   options.channels.suffix = channel_suffix;
@@ -190,7 +190,7 @@ int RunRequest(const std::string& scene_path, const std::string& lcm_url, const 
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   while (!final_status && std::chrono::steady_clock::now() < deadline) bus->Handle(100);
   if (!final_status)
-    throw regrasp::InputError("request " + request_id + ": no answer from a daemon on " + channels.PlanRequest() +
+    throw regrasp::base::InputError("request " + request_id + ": no answer from a daemon on " + channels.PlanRequest() +
                               " within " + std::to_string(timeout_s) + " s");
   const auto& st = *final_status;
   static const char* kStates[] = {"queued", "running", "found", "exhausted", "budget", "error", "cancelled"};

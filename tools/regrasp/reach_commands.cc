@@ -23,14 +23,16 @@
 #include <vector>
 
 #include "commands.h"
-#include "regrasp/geometry/check.h"
-#include "regrasp/geometry/random.h"
+#include "regrasp/base/check.h"
+#include "regrasp/base/files.h"
+#include "regrasp/base/random.h"
+#include "regrasp/base/sha256.h"
 #include "regrasp/io/batch.h"
 #include "regrasp/io/bus.h"
 #include "regrasp/io/evolve_files.h"
 #include "regrasp/io/evolve_messages.h"
 #include "regrasp/io/experiment_file.h"
-#include "regrasp/io/version.h"
+#include "regrasp/base/version.h"
 #include "regrasp/reach/arm_world.h"
 #include "regrasp/reach/genotype.h"
 #include "regrasp/reach/search.h"
@@ -40,9 +42,10 @@
 namespace {
 
 namespace fs = std::filesystem;
-using regrasp::InputError;
+using regrasp::base::InputError;
 using regrasp::cli::kExitOk;
 using regrasp::cli::kExitStopped;
+namespace base = regrasp::base;
 namespace io = regrasp::io;
 namespace reach = regrasp::reach;
 
@@ -115,7 +118,7 @@ Experiment LoadExperiment(const std::string& file) {
   text << in.rdbuf();
   if (!in && !in.eof()) throw InputError(file + ": cannot read experiment file");
   e.bytes = text.str();
-  e.sha256 = io::Sha256Hex(e.bytes);
+  e.sha256 = base::Sha256Hex(e.bytes);
   return e;
 }
 
@@ -269,7 +272,7 @@ RunOutcome EvolveInto(const Experiment& experiment, const EvolveSettings& settin
   def.seed = settings.seed;
   const std::int64_t tournaments = settings.tournaments.value_or(def.search.tournaments);
 
-  io::WriteFileAtomically(dir / "experiment.yaml", experiment.bytes);
+  base::WriteFileAtomically(dir / "experiment.yaml", experiment.bytes);
   TeeBus bus;
   bus.Add(io::OpenLogFileBus(dir / "evolve.lcmlog"));
   if (settings.live != nullptr) bus.Add(std::make_unique<Forward>(*settings.live));
@@ -296,18 +299,18 @@ RunOutcome EvolveInto(const Experiment& experiment, const EvolveSettings& settin
   progress.Done();
   const reach::EvolveResult& r = out.result;
 
-  io::WriteFileAtomically(dir / "fitness.csv", io::FitnessCsv(r.epochs));
+  base::WriteFileAtomically(dir / "fitness.csv", io::FitnessCsv(r.epochs));
   if (!r.best_genes.empty()) {
-    io::WriteFileAtomically(
+    base::WriteFileAtomically(
         dir / "best_genotype.json",
         io::GenotypeJson(io::MakeGenotypeRecord(def, experiment.sha256, settings.seed,
-                                                std::string(io::EngineVersion()), r.evaluations,
+                                                std::string(base::EngineVersion()), r.evaluations,
                                                 r.best_fitness, r.best_genes)));
-    regrasp::geometry::Rng validation =
-        regrasp::geometry::Rng(settings.seed).Fork(kValidationStream);
+    regrasp::base::Rng validation =
+        regrasp::base::Rng(settings.seed).Fork(kValidationStream);
     const std::vector<reach::Target> targets =
         reach::SampleTargets(def, validation, kBestEvalTargets);
-    io::WriteFileAtomically(dir / "best_eval.csv", RecordTrials(def, r.best_genes, targets));
+    base::WriteFileAtomically(dir / "best_eval.csv", RecordTrials(def, r.best_genes, targets));
   }
   io::RunRecord& rec = out.record;
   rec.experiment = def.name;
@@ -316,7 +319,7 @@ RunOutcome EvolveInto(const Experiment& experiment, const EvolveSettings& settin
   rec.variant = def.variant;
   rec.method = def.search.method;
   rec.seed = settings.seed;
-  rec.engine_version = std::string(io::EngineVersion());
+  rec.engine_version = std::string(base::EngineVersion());
   rec.tournaments = tournaments;
   rec.tournaments_overridden = settings.tournaments.has_value();
   rec.jobs = settings.jobs;
@@ -326,7 +329,7 @@ RunOutcome EvolveInto(const Experiment& experiment, const EvolveSettings& settin
   rec.validation_fitness = r.best_genes.empty() ? 0.0 : r.best_fitness;
   rec.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  io::WriteFileAtomically(dir / "run.json", io::RunJson(rec));
+  base::WriteFileAtomically(dir / "run.json", io::RunJson(rec));
   return out;
 }
 
@@ -397,9 +400,9 @@ int RunEvalAgent(const std::string& file, const std::string& genotype_file, int 
   // Random controllers on the same targets: what the agent's numbers must be compared with.
   std::vector<double> random_means, random_fitness, random_reached;
   constexpr double kReachedWithinM = 0.05;  // half the default hand's side
-  const regrasp::geometry::Rng root(*seed);
+  const regrasp::base::Rng root(*seed);
   for (int i = 0; i < random_count; ++i) {
-    regrasp::geometry::Rng rng = root.Fork(kRandomGenotypeStream + static_cast<std::uint64_t>(i));
+    regrasp::base::Rng rng = root.Fork(kRandomGenotypeStream + static_cast<std::uint64_t>(i));
     std::vector<double> g(genes.size());
     for (double& x : g) x = rng.Uniform01();
     const reach::ReTest r = reach::EvaluateOnFreshTargets(def, g, targets, *seed, jobs);
@@ -413,9 +416,9 @@ int RunEvalAgent(const std::string& file, const std::string& genotype_file, int 
     return x.empty() ? 0.0 : s / static_cast<double>(x.size());
   };
   if (!out_dir.empty()) {
-    regrasp::geometry::Rng rng(*seed);
+    regrasp::base::Rng rng(*seed);
     const std::vector<reach::Target> t = reach::SampleTargets(def, rng, targets);
-    io::WriteFileAtomically(fs::path(out_dir) / "best_eval.csv", RecordTrials(def, genes, t));
+    base::WriteFileAtomically(fs::path(out_dir) / "best_eval.csv", RecordTrials(def, genes, t));
   }
   if (json) {
     io::AgentReport report;
@@ -461,7 +464,7 @@ struct StudyRun {
 };
 
 std::uint64_t RetestSeed(std::uint64_t run_seed) {
-  return regrasp::geometry::Rng(run_seed).Fork(kRetestStream).NextU64();
+  return regrasp::base::Rng(run_seed).Fork(kRetestStream).NextU64();
 }
 
 std::optional<io::StudyRow> RecordedRow(const StudyRun& run, std::int64_t tournaments,
@@ -480,9 +483,9 @@ std::optional<io::StudyRow> RecordedRow(const StudyRun& run, std::int64_t tourna
 }
 
 void WriteStudyTables(const fs::path& dir, const std::vector<io::StudyRow>& rows) {
-  io::WriteFileAtomically(dir / "study.csv", io::StudyCsv(rows));
-  io::WriteFileAtomically(dir / "study_summary.csv", io::StudySummaryCsv(rows));
-  io::WriteFileAtomically(dir / "study_tests.csv", io::StudyTestsCsv(rows));
+  base::WriteFileAtomically(dir / "study.csv", io::StudyCsv(rows));
+  base::WriteFileAtomically(dir / "study_summary.csv", io::StudySummaryCsv(rows));
+  base::WriteFileAtomically(dir / "study_tests.csv", io::StudyTestsCsv(rows));
 }
 
 void PrintStudySummary(const std::vector<io::StudyRow>& rows) {
@@ -604,8 +607,8 @@ int RunStudy(const std::string& study_file, const std::string& out_dir, std::opt
     row.retest_mean_per_target = retest.mean_per_target;
     row.retest_fitness = retest.fitness;
     row.experiment_sha256 = run.experiment->sha256;
-    row.engine_version = std::string(io::EngineVersion());
-    io::WriteFileAtomically(partial / "study-row.json", io::StudyRowJson(row));
+    row.engine_version = std::string(base::EngineVersion());
+    base::WriteFileAtomically(partial / "study-row.json", io::StudyRowJson(row));
     fs::remove_all(run.dir, ec);
     fs::rename(partial, run.dir, ec);
     if (ec) {

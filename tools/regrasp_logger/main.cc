@@ -34,7 +34,7 @@
 #include <string>
 #include <vector>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 #include "regrasp/io/bus.h"
 #include "regrasp/io/plan_file.h"
 #include "regrasp/io/plan_messages.h"
@@ -150,7 +150,7 @@ class Logger {
       try {
         regrasp::io::WritePlanFiles(*plan, out_dir_ / id);
         ++written_;
-      } catch (const regrasp::InputError& e) {
+      } catch (const regrasp::base::InputError& e) {
         ++write_failures_;
         std::cerr << "regrasp-logger: request " << id << ": " << e.what() << "\n";
       }
@@ -182,13 +182,13 @@ void WriteReadyFile(const fs::path& path) {
   {
     std::ofstream f(tmp);
     f << ::getpid() << "\n";
-    if (!f) throw regrasp::InputError("--ready-file " + path.string() + ": cannot write");
+    if (!f) throw regrasp::base::InputError("--ready-file " + path.string() + ": cannot write");
   }
   std::error_code ec;
   fs::rename(tmp, path, ec);
   if (ec) {
     fs::remove(tmp, ec);
-    throw regrasp::InputError("--ready-file " + path.string() + ": cannot write");
+    throw regrasp::base::InputError("--ready-file " + path.string() + ": cannot write");
   }
 }
 
@@ -223,9 +223,9 @@ int Run(const Options& options) {
     std::error_code ec;
     const fs::path out_dir(options.out_dir);
     if (fs::exists(out_dir, ec) && !fs::is_directory(out_dir, ec))
-      throw regrasp::InputError("--out " + options.out_dir + ": exists and is not a directory");
+      throw regrasp::base::InputError("--out " + options.out_dir + ": exists and is not a directory");
     fs::create_directories(out_dir, ec);
-    if (ec) throw regrasp::InputError("--out " + options.out_dir + ": cannot create directory: " + ec.message());
+    if (ec) throw regrasp::base::InputError("--out " + options.out_dir + ": cannot create directory: " + ec.message());
     logger = std::make_unique<Logger>(options, regrasp::io::OpenLogFileBus(out_dir / kLogName));
     for (const std::string& channel : logger->ChannelNames())
       bus->Subscribe(channel, [&l = *logger](const regrasp::io::BusMessage& m) { l.OnMessage(m); }, options.queue);
@@ -282,7 +282,7 @@ int main(int argc, char** argv) {
 
   try {
     return Run(options);
-  } catch (const regrasp::InputError& e) {
+  } catch (const regrasp::base::InputError& e) {
     std::cerr << "regrasp-logger: error: " << e.what() << "\n";
     return kExitInputError;
   } catch (const std::exception& e) {

@@ -10,7 +10,7 @@
 #include <set>
 #include <tuple>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 
 namespace regrasp::contact {
 namespace {

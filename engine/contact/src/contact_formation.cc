@@ -6,7 +6,7 @@
 #include <tuple>
 #include <utility>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 
 namespace regrasp::contact {
 namespace {

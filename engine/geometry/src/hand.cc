@@ -1,6 +1,6 @@
 #include "regrasp/geometry/hand.h"
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 
 namespace regrasp::geometry {
 

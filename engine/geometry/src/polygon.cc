@@ -8,7 +8,7 @@
 #include <limits>
 #include <sstream>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 
 namespace regrasp::geometry {
 namespace {
@@ -64,7 +64,7 @@ std::optional<std::string> FindPolygonProblem(std::span<const Vec2> vertices) {
 }
 
 ConvexPolygon::ConvexPolygon(std::vector<Vec2> vertices) : vertices_(std::move(vertices)) {
-  if (auto problem = FindPolygonProblem(vertices_)) throw InputError(*problem);
+  if (auto problem = FindPolygonProblem(vertices_)) throw base::InputError(*problem);
 }
 
 Vec2 ConvexPolygon::OutwardNormal(int edge) const {

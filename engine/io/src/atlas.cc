@@ -9,8 +9,8 @@
 #include <utility>
 
 #include "batch_internal.h"
-#include "temp_file.h"
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/files.h"
+#include "regrasp/base/check.h"
 #include "regrasp/io/scene_writer.h"
 
 namespace regrasp::io {
@@ -48,7 +48,7 @@ std::vector<planner::Scene> AtlasScenes(const planner::Scene& scene) {
   // The longest name has the two largest edge numbers.
   const std::string longest = AtlasCellName(scene.name, n - 1, n - 2);
   if (longest.size() > kMaxSceneNameLength) {
-    throw InputError("name: '" + scene.name + "' is too long for the atlas' cell names ('" + longest + "' has " +
+    throw base::InputError("name: '" + scene.name + "' is too long for the atlas' cell names ('" + longest + "' has " +
                      std::to_string(longest.size()) + " characters, at most " +
                      std::to_string(kMaxSceneNameLength) + "); shorten the scene's name");
   }
@@ -72,7 +72,7 @@ std::vector<planner::Scene> AtlasScenes(const planner::Scene& scene) {
 std::vector<fs::path> WriteAtlasScenes(const planner::Scene& scene, const fs::path& scenes_dir) {
   std::error_code ec;
   fs::create_directories(scenes_dir, ec);
-  if (ec) throw InputError(scenes_dir.string() + ": cannot create directory: " + ec.message());
+  if (ec) throw base::InputError(scenes_dir.string() + ": cannot create directory: " + ec.message());
   std::vector<fs::path> files;
   for (const planner::Scene& cell : AtlasScenes(scene)) {
     const fs::path file = scenes_dir / (cell.name + ".yaml");
@@ -80,12 +80,12 @@ std::vector<fs::path> WriteAtlasScenes(const planner::Scene& scene, const fs::pa
     bool same = false;
     if (fs::is_regular_file(file, ec)) {
       try {
-        same = internal::ReadFile(file) == text;
-      } catch (const InputError&) {
+        same = base::ReadFile(file) == text;
+      } catch (const base::InputError&) {
         same = false;  // unreadable: written again below, which reports the reason if it fails
       }
     }
-    if (!same) WriteFileAtomically(file, text);
+    if (!same) base::WriteFileAtomically(file, text);
     files.push_back(file);
   }
   return files;
@@ -202,9 +202,9 @@ std::string AtlasText(const Atlas& atlas) {
 void WriteAtlasFiles(const Atlas& atlas, const fs::path& out_dir) {
   std::error_code ec;
   fs::create_directories(out_dir, ec);
-  if (ec) throw InputError("--out " + out_dir.string() + ": cannot create directory: " + ec.message());
-  WriteFileAtomically(out_dir / "atlas.json", AtlasJson(atlas));
-  WriteFileAtomically(out_dir / "atlas.csv", AtlasCsv(atlas));
+  if (ec) throw base::InputError("--out " + out_dir.string() + ": cannot create directory: " + ec.message());
+  base::WriteFileAtomically(out_dir / "atlas.json", AtlasJson(atlas));
+  base::WriteFileAtomically(out_dir / "atlas.csv", AtlasCsv(atlas));
 }
 
 }  // namespace regrasp::io

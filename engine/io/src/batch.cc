@@ -23,8 +23,9 @@
 #include <vector>
 
 #include "batch_internal.h"
-#include "temp_file.h"
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/files.h"
+#include "regrasp/base/sha256.h"
+#include "regrasp/base/check.h"
 #include "regrasp/io/scene_file.h"
 
 namespace regrasp::io {
@@ -74,16 +75,16 @@ std::vector<fs::path> YamlFilesBelow(const fs::path& dir, const std::string& arg
   std::vector<fs::path> relative;
   std::error_code ec;
   fs::recursive_directory_iterator it(dir, fs::directory_options::none, ec);
-  if (ec) throw InputError(arg + ": cannot read directory: " + ec.message());
+  if (ec) throw base::InputError(arg + ": cannot read directory: " + ec.message());
   for (const fs::recursive_directory_iterator end; it != end; it.increment(ec)) {
-    if (ec) throw InputError(arg + ": cannot read directory: " + ec.message());
+    if (ec) throw base::InputError(arg + ": cannot read directory: " + ec.message());
     const fs::path& p = it->path();
     if (p.extension() != ".yaml") continue;
     std::error_code type_ec;
     if (!fs::is_regular_file(it->status(type_ec))) continue;  // follows a link to a file
     relative.push_back(p.lexically_relative(dir));
   }
-  if (ec) throw InputError(arg + ": cannot read directory: " + ec.message());
+  if (ec) throw base::InputError(arg + ": cannot read directory: " + ec.message());
   SortPaths(relative);
   std::vector<fs::path> out;
   out.reserve(relative.size());
@@ -132,7 +133,7 @@ std::vector<std::string> ReadCsvRecord(std::string_view text, std::size_t& pos, 
   while (true) {
     if (pos == text.size()) {
       if (quoted) {
-        throw InputError(std::string(source) + ":" + std::to_string(first_line) +
+        throw base::InputError(std::string(source) + ":" + std::to_string(first_line) +
                          ": unterminated quoted field");
       }
       fields.push_back(std::move(field));
@@ -165,12 +166,12 @@ std::vector<std::string> ReadCsvRecord(std::string_view text, std::size_t& pos, 
       ++line;
       return fields;
     } else if (after_quote) {
-      throw InputError(std::string(source) + ":" + std::to_string(line) +
+      throw base::InputError(std::string(source) + ":" + std::to_string(line) +
                        ": text after a closing quote");
     } else if (c == '"' && field.empty()) {
       quoted = true;
     } else if (c == '"') {
-      throw InputError(std::string(source) + ":" + std::to_string(line) +
+      throw base::InputError(std::string(source) + ":" + std::to_string(line) +
                        ": a double quote inside an unquoted field");
     } else {
       field += c;
@@ -217,18 +218,6 @@ std::string OneLine(std::string text) {
   return text;
 }
 
-std::string ReadFile(const fs::path& file) {
-  errno = 0;
-  std::ifstream in(file, std::ios::binary);
-  if (!in) {
-    throw InputError(file.string() + ": cannot read: " + (errno != 0 ? std::strerror(errno) : "cannot open"));
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError(file.string() + ": cannot read: read error");
-  return text.str();
-}
-
 void AppendCsvField(std::string& out, std::string_view field) {
   if (field.find_first_of(",\"\r\n") == std::string_view::npos) {
     out += field;
@@ -254,9 +243,9 @@ std::vector<fs::path> FindSceneFiles(const std::vector<std::string>& args, std::
     const fs::file_status status = fs::status(arg, ec);
     if (ec || !fs::exists(status)) {
       if (ec && ec != std::errc::no_such_file_or_directory) {
-        throw InputError(arg + ": " + ec.message());
+        throw base::InputError(arg + ": " + ec.message());
       }
-      throw InputError(arg + ": no such file or directory");
+      throw base::InputError(arg + ": no such file or directory");
     }
     std::vector<fs::path> found;
     if (fs::is_directory(status)) {
@@ -283,11 +272,11 @@ std::vector<BatchScene> LoadBatchScenes(const std::vector<fs::path>& files) {
     s.file = files[i];
     s.name = files[i].stem().string();
     try {
-      s.sha256 = FileSha256Hex(files[i]);
+      s.sha256 = base::FileSha256Hex(files[i]);
       const planner::Scene scene = LoadSceneFile(files[i]);
       s.name = scene.name;
       s.method = scene.planner.method;
-    } catch (const InputError& e) {
+    } catch (const base::InputError& e) {
       s.problem = internal::OneLine(e.what());
     }
     if (s.problem.empty()) s.problem = ReservedNameProblem(s.name);
@@ -304,18 +293,18 @@ Shard ParseShard(std::string_view text) {
   const std::string shown = "--shard " + internal::OneLine(std::string(text));
   const std::size_t slash = text.find('/');
   if (slash == std::string_view::npos) {
-    throw InputError(shown + ": expected I/N, e.g. --shard 0/4 (slice I of N, I from 0 to N-1)");
+    throw base::InputError(shown + ": expected I/N, e.g. --shard 0/4 (slice I of N, I from 0 to N-1)");
   }
   const auto i = ParseInteger<int>(text.substr(0, slash));
   const auto n = ParseInteger<int>(text.substr(slash + 1));
   if (!i || !n) {
-    throw InputError(shown + ": I and N must be whole numbers, e.g. --shard 0/4");
+    throw base::InputError(shown + ": I and N must be whole numbers, e.g. --shard 0/4");
   }
   if (*n < 1 || *n > kMaxShards) {
-    throw InputError(shown + ": N must be 1.." + std::to_string(kMaxShards));
+    throw base::InputError(shown + ": N must be 1.." + std::to_string(kMaxShards));
   }
   if (*i < 0 || *i >= *n) {
-    throw InputError(shown + ": I must be in 0..N-1 (I is 0-based: --shard 0/" +
+    throw base::InputError(shown + ": I must be in 0..N-1 (I is 0-based: --shard 0/" +
                      std::to_string(*n) + " .. --shard " + std::to_string(*n - 1) + "/" +
                      std::to_string(*n) + ")");
   }
@@ -388,7 +377,7 @@ std::string SummaryCsv(const std::vector<BatchRow>& rows) {
 }
 
 void WriteSummaryFile(const fs::path& file, const std::vector<BatchRow>& rows) {
-  WriteFileAtomically(file, SummaryCsv(rows));
+  base::WriteFileAtomically(file, SummaryCsv(rows));
 }
 
 std::vector<BatchRow> ParseSummaryCsv(std::string_view text, std::string_view source_name) {
@@ -396,10 +385,10 @@ std::vector<BatchRow> ParseSummaryCsv(std::string_view text, std::string_view so
   const std::vector<std::string_view> columns = HeaderColumns();
   std::size_t pos = 0;
   int line = 1;
-  if (text.empty()) throw InputError(source + ": empty file (expected the summary.csv header)");
+  if (text.empty()) throw base::InputError(source + ": empty file (expected the summary.csv header)");
   const std::vector<std::string> header = ReadCsvRecord(text, pos, line, source);
   if (header.size() != columns.size() || !std::equal(header.begin(), header.end(), columns.begin())) {
-    throw InputError(source + ":1: not a regrasp batch summary: the header must be " +
+    throw base::InputError(source + ":1: not a regrasp batch summary: the header must be " +
                      std::string(kSummaryHeader));
   }
   std::vector<BatchRow> rows;
@@ -409,11 +398,11 @@ std::vector<BatchRow> ParseSummaryCsv(std::string_view text, std::string_view so
     if (f.size() == 1 && f[0].empty() && pos == text.size()) break;  // no newline after the last line
     const std::string where = source + ":" + std::to_string(row_line) + ": ";
     if (f.size() != columns.size()) {
-      throw InputError(where + "expected " + std::to_string(columns.size()) + " fields, got " +
+      throw base::InputError(where + "expected " + std::to_string(columns.size()) + " fields, got " +
                        std::to_string(f.size()));
     }
-    auto bad = [&](std::size_t k, const std::string& what) -> InputError {
-      return InputError(where + std::string(columns[k]) + ": " + what + ", got '" +
+    auto bad = [&](std::size_t k, const std::string& what) -> base::InputError {
+      return base::InputError(where + std::string(columns[k]) + ": " + what + ", got '" +
                         internal::OneLine(f[k]) + "'");
     };
     auto int_field = [&](std::size_t k, bool required) -> std::optional<int> {
@@ -474,41 +463,41 @@ std::string BatchRowJson(const BatchRow& r) {
 BatchRow ParseBatchRowJson(std::string_view text, std::string_view source_name) {
   const std::string source(source_name);
   const nlohmann::json j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
-  if (j.is_discarded() || !j.is_object()) throw InputError(source + ": not a JSON object");
+  if (j.is_discarded() || !j.is_object()) throw base::InputError(source + ": not a JSON object");
   if (!j.contains("format") || j["format"] != kRowFormat) {
-    throw InputError(source + ": format: expected " + std::string(kRowFormat));
+    throw base::InputError(source + ": format: expected " + std::string(kRowFormat));
   }
   auto field = [&](const char* key) -> const nlohmann::json& {
-    if (!j.contains(key)) throw InputError(source + ": " + key + ": missing");
+    if (!j.contains(key)) throw base::InputError(source + ": " + key + ": missing");
     return j[key];
   };
   auto text_field = [&](const char* key) {
     const nlohmann::json& v = field(key);
-    if (!v.is_string()) throw InputError(source + ": " + key + ": expected a string");
+    if (!v.is_string()) throw base::InputError(source + ": " + key + ": expected a string");
     return v.get<std::string>();
   };
   auto count_field = [&](const char* key) -> std::optional<long long> {
     const nlohmann::json& v = field(key);
     if (v.is_null()) return std::nullopt;
     if (!v.is_number_integer() || v.get<long long>() < 0) {
-      throw InputError(source + ": " + key + ": expected a whole number >= 0 or null");
+      throw base::InputError(source + ": " + key + ": expected a whole number >= 0 or null");
     }
     return v.get<long long>();
   };
   auto int_field = [&](const char* key) -> std::optional<int> {
     const auto v = count_field(key);
-    if (v && *v > std::numeric_limits<int>::max()) throw InputError(source + ": " + key + ": too large");
+    if (v && *v > std::numeric_limits<int>::max()) throw base::InputError(source + ": " + key + ": too large");
     return v ? std::optional<int>(static_cast<int>(*v)) : std::nullopt;
   };
   BatchRow r;
   const auto index = int_field("index");
-  if (!index) throw InputError(source + ": index: expected a whole number >= 0");
+  if (!index) throw base::InputError(source + ": index: expected a whole number >= 0");
   r.index = *index;
   r.scene = text_field("scene");
   r.file = text_field("file");
   r.scene_sha256 = text_field("scene_sha256");
   const auto status = ParseBatchStatus(text_field("status"));
-  if (!status) throw InputError(source + ": status: not a batch status");
+  if (!status) throw base::InputError(source + ": status: not a batch status");
   r.status = *status;
   r.message = text_field("message");
   r.cf_transitions = int_field("cf_transitions");
@@ -518,7 +507,7 @@ BatchRow ParseBatchRowJson(std::string_view text, std::string_view source_name) 
   const nlohmann::json& t = field("wall_time_s");
   if (!t.is_null()) {
     if (!t.is_number() || t.get<double>() < 0) {
-      throw InputError(source + ": wall_time_s: expected a number >= 0 or null");
+      throw base::InputError(source + ": wall_time_s: expected a number >= 0 or null");
     }
     r.wall_time_s = t.get<double>();
   }
@@ -526,7 +515,7 @@ BatchRow ParseBatchRowJson(std::string_view text, std::string_view source_name) 
   if (j.contains("method")) {
     r.method = text_field("method");
     if (!r.method.empty() && !ParsePlannerMethod(r.method)) {
-      throw InputError(source + ": method: expected thesis, contact or empty");
+      throw base::InputError(source + ": method: expected thesis, contact or empty");
     }
   }
   r.engine_version = text_field("engine_version");
@@ -545,8 +534,8 @@ ResumeDecision DecideResume(const fs::path& scene_dir, std::string_view scene_na
   if (force) return {ResumeAction::kReplan, "--force", std::nullopt};
   BatchRow recorded;
   try {
-    recorded = ParseBatchRowJson(internal::ReadFile(row_file), row_file.string());
-  } catch (const InputError& e) {
+    recorded = ParseBatchRowJson(base::ReadFile(row_file), row_file.string());
+  } catch (const base::InputError& e) {
     return {ResumeAction::kReplan, std::string("its recorded row is unreadable (") + e.what() + ")",
             std::nullopt};
   }
@@ -580,7 +569,7 @@ std::vector<SummaryInput> ReadSummaryInputs(const std::vector<std::string>& args
   for (const std::string& arg : args) {
     std::error_code ec;
     const fs::file_status status = fs::status(arg, ec);
-    if (ec || !fs::exists(status)) throw InputError(arg + ": no such file or directory");
+    if (ec || !fs::exists(status)) throw base::InputError(arg + ": no such file or directory");
     std::vector<fs::path> files;
     if (fs::is_directory(status)) {
       std::vector<std::pair<Shard, fs::path>> shards;
@@ -594,13 +583,13 @@ std::vector<SummaryInput> ReadSummaryInputs(const std::vector<std::string>& args
           shards.emplace_back(*shard, e.path());
         }
       }
-      if (ec) throw InputError(arg + ": cannot read directory: " + ec.message());
+      if (ec) throw base::InputError(arg + ": cannot read directory: " + ec.message());
       if (has_plain && !shards.empty()) {
-        throw InputError(arg + ": holds both summary.csv and shard summaries (summary-I-of-N.csv); "
+        throw base::InputError(arg + ": holds both summary.csv and shard summaries (summary-I-of-N.csv); "
                                "name the files to merge");
       }
       if (!has_plain && shards.empty()) {
-        throw InputError(arg + ": no summary.csv or summary-I-of-N.csv (has the batch run there?)");
+        throw base::InputError(arg + ": no summary.csv or summary-I-of-N.csv (has the batch run there?)");
       }
       std::sort(shards.begin(), shards.end(), [](const auto& a, const auto& b) {
         return std::pair(a.first.count, a.first.index) < std::pair(b.first.count, b.first.index);
@@ -614,7 +603,7 @@ std::vector<SummaryInput> ReadSummaryInputs(const std::vector<std::string>& args
       SummaryInput input;
       input.source = file.string();
       input.shard = ShardOfSummaryFile(file.filename().string());
-      input.rows = ParseSummaryCsv(internal::ReadFile(file), input.source);
+      input.rows = ParseSummaryCsv(base::ReadFile(file), input.source);
       inputs.push_back(std::move(input));
     }
   }
@@ -632,7 +621,7 @@ MergeResult MergeSummaries(const std::vector<SummaryInput>& inputs, bool allow_m
   for (const SummaryInput& input : inputs) {
     if (input.shard && input.shard->count > 1) {
       if (shard_count && shard_count->first != input.shard->count) {
-        throw InputError(input.source + ": a slice of " + std::to_string(input.shard->count) +
+        throw base::InputError(input.source + ": a slice of " + std::to_string(input.shard->count) +
                          " shards, but " + shard_count->second + " is a slice of " +
                          std::to_string(shard_count->first) + ": merge the shards of one run");
       }
@@ -641,20 +630,20 @@ MergeResult MergeSummaries(const std::vector<SummaryInput>& inputs, bool allow_m
     }
     for (const BatchRow& r : input.rows) {
       if (input.shard && !InShard(r.index, *input.shard)) {
-        throw InputError(input.source + ": index " + std::to_string(r.index) + " (scene " + r.scene +
+        throw base::InputError(input.source + ": index " + std::to_string(r.index) + " (scene " + r.scene +
                          ") does not belong to shard " + std::to_string(input.shard->index) + "/" +
                          std::to_string(input.shard->count) + " (index mod N must be I)");
       }
       const auto [it, fresh] = by_index.emplace(r.index, std::pair(&r, &input));
       if (!fresh) {
-        throw InputError("index " + std::to_string(r.index) + " appears twice: scene " + r.scene + " in " +
+        throw base::InputError("index " + std::to_string(r.index) + " appears twice: scene " + r.scene + " in " +
                          input.source + " and scene " + it->second.first->scene + " in " +
                          it->second.second->source + " (overlapping summaries)");
       }
       if (r.status != BatchStatus::kInvalid) {
         const auto [named, fresh_name] = planned_by_name.emplace(r.scene, std::pair(&r, &input));
         if (!fresh_name) {
-          throw InputError("scene " + r.scene + " appears twice: index " + std::to_string(r.index) + " in " +
+          throw base::InputError("scene " + r.scene + " appears twice: index " + std::to_string(r.index) + " in " +
                            input.source + " and index " + std::to_string(named->second.first->index) +
                            " in " + named->second.second->source + " (summaries of different scene lists?)");
         }
@@ -675,7 +664,7 @@ MergeResult MergeSummaries(const std::vector<SummaryInput>& inputs, bool allow_m
       if (!list.empty()) list += ", ";
       list += version + " (" + std::to_string(seen.first) + " rows, first in " + seen.second + ")";
     }
-    throw InputError("the rows come from different engine versions: " + list +
+    throw base::InputError("the rows come from different engine versions: " + list +
                      "; re-plan with one engine or pass --allow-mixed-versions");
   }
   for (const auto& [index, entry] : by_index) result.rows.push_back(*entry.first);

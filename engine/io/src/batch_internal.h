@@ -8,7 +8,7 @@
 #include <string_view>
 #include <type_traits>
 
-#include "number_text.h"  // ShortestDouble
+#include "regrasp/base/number_text.h"  // ShortestDouble
 
 namespace regrasp::io::internal {
 
@@ -18,9 +18,6 @@ inline constexpr std::string_view kRowFileName = "batch-row.json";
 /// `text` with every CR and LF replaced by a space and trailing spaces removed: a CSV message
 /// or an error line stays one line.
 std::string OneLine(std::string text);
-
-/// The whole file. Throws InputError "<file>: cannot read: <reason>".
-std::string ReadFile(const std::filesystem::path& file);
 
 /// An optional count or time as JSON: the value, or null.
 template <typename T>
@@ -33,7 +30,7 @@ template <typename T>
 std::string OptionalText(const std::optional<T>& v) {
   if (!v) return "";
   if constexpr (std::is_floating_point_v<T>) {
-    return ShortestDouble(*v);
+    return base::ShortestDouble(*v);
   } else {
     return std::to_string(*v);
   }

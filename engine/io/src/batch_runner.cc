@@ -29,8 +29,8 @@
 #include <vector>
 
 #include "batch_internal.h"
-#include "temp_file.h"
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/files.h"
+#include "regrasp/base/check.h"
 #include "regrasp/io/batch.h"
 
 extern char** environ;
@@ -64,9 +64,9 @@ void CheckWorker(const std::string& worker) {
     std::error_code ec;
     return fs::is_regular_file(p, ec) && ::access(p.c_str(), X_OK) == 0;
   };
-  if (worker.empty()) throw InputError("batch worker: no program given");
+  if (worker.empty()) throw base::InputError("batch worker: no program given");
   if (worker.find('/') != std::string::npos) {
-    if (!executable(worker)) throw InputError("batch worker " + worker + ": not an executable file");
+    if (!executable(worker)) throw base::InputError("batch worker " + worker + ": not an executable file");
     return;
   }
   const char* path = std::getenv("PATH");
@@ -78,7 +78,7 @@ void CheckWorker(const std::string& worker) {
     if (colon == std::string_view::npos) break;
     dirs.remove_prefix(colon + 1);
   }
-  throw InputError("batch worker " + worker + ": not found in PATH");
+  throw base::InputError("batch worker " + worker + ": not found in PATH");
 }
 
 // A scene folder the batch may replace: it records a row (DecideResume's test of ownership).
@@ -231,7 +231,7 @@ BatchRow WorkerRow(const Worker& w, const BatchOptions& options) {
   };
   if (w.timed_out) {
     row.status = BatchStatus::kTimeout;
-    row.message = "stopped after --timeout " + internal::ShortestDouble(*options.timeout_s) + " s";
+    row.message = "stopped after --timeout " + base::ShortestDouble(*options.timeout_s) + " s";
     return row;
   }
   if (WIFSIGNALED(w.wait_status)) {
@@ -319,16 +319,16 @@ class Runner {
 
  private:
   void Prepare(const std::vector<BatchScene>& scenes) {
-    if (options_.jobs < 1) throw InputError("--jobs: must be >= 1, got " + std::to_string(options_.jobs));
-    if (options_.timeout_s && !(*options_.timeout_s > 0)) throw InputError("--timeout: must be > 0 seconds");
+    if (options_.jobs < 1) throw base::InputError("--jobs: must be >= 1, got " + std::to_string(options_.jobs));
+    if (options_.timeout_s && !(*options_.timeout_s > 0)) throw base::InputError("--timeout: must be > 0 seconds");
     CheckWorker(options_.worker);
     const fs::path& dir = options_.out_dir;
     std::error_code ec;
     if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
-      throw InputError("--out " + dir.string() + ": exists and is not a directory");
+      throw base::InputError("--out " + dir.string() + ": exists and is not a directory");
     }
     fs::create_directories(dir, ec);
-    if (ec) throw InputError("--out " + dir.string() + ": cannot create directory: " + ec.message());
+    if (ec) throw base::InputError("--out " + dir.string() + ": cannot create directory: " + ec.message());
     result_.summary_path = dir / SummaryFileName(options_.shard);
 
     std::vector<std::string> foreign;
@@ -377,7 +377,7 @@ class Runner {
       }
     }
     if (!foreign.empty()) {
-      throw InputError(foreign.front() + ": exists and was not written by regrasp batch (no " +
+      throw base::InputError(foreign.front() + ": exists and was not written by regrasp batch (no " +
                        std::string(internal::kRowFileName) + ")" +
                        (foreign.size() > 1 ? " (and " + std::to_string(foreign.size() - 1) + " more)" : "") +
                        "; move it away or choose another --out");
@@ -385,7 +385,7 @@ class Runner {
     // One batch directory holds one method's plans per scene: replacing them silently would
     // lose the other method's results, keeping them would mix the methods in one summary.
     if (!other_method.empty()) {
-      throw InputError(other_method.front() +
+      throw base::InputError(other_method.front() +
                        (other_method.size() > 1 ? " (and " + std::to_string(other_method.size() - 1) + " more)"
                                                 : "") +
                        "; plan another method into another --out, or pass --force to plan every scene "
@@ -432,7 +432,7 @@ class Runner {
       WriteSummaryFile(result_.summary_path, rows);
       summary_dirty_ = false;
       last_summary_ = Clock::now();
-    } catch (const InputError&) {
+    } catch (const base::InputError&) {
       if (must) throw;
     }
   }
@@ -496,22 +496,22 @@ class Runner {
     const fs::path final_dir = options_.out_dir / w.scene->name;
     if (IsPlanned(row.status)) {
       try {
-        WriteFileAtomically(w.partial / internal::kRowFileName, BatchRowJson(row));
+        base::WriteFileAtomically(w.partial / internal::kRowFileName, BatchRowJson(row));
         std::error_code ec;
         if (fs::exists(fs::symlink_status(final_dir, ec))) {
           if (!IsBatchFolder(final_dir)) {
-            throw InputError(final_dir.string() +
+            throw base::InputError(final_dir.string() +
                              " appeared during the batch and was not written by it; left alone");
           }
           fs::remove_all(final_dir, ec);
-          if (ec) throw InputError("cannot remove the old " + final_dir.string() + ": " + ec.message());
+          if (ec) throw base::InputError("cannot remove the old " + final_dir.string() + ": " + ec.message());
         }
         fs::rename(w.partial, final_dir, ec);
         if (ec) {
-          throw InputError("cannot rename " + w.partial.string() + " to " + final_dir.string() + ": " +
+          throw base::InputError("cannot rename " + w.partial.string() + " to " + final_dir.string() + ": " +
                            ec.message());
         }
-      } catch (const InputError& e) {
+      } catch (const base::InputError& e) {
         row.status = BatchStatus::kCrashed;
         row.message = internal::OneLine(e.what());
         row.cf_transitions.reset();

@@ -2,7 +2,7 @@
 
 #include <lcm/lcm-cpp.hpp>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 
 namespace regrasp::io {
 
@@ -31,7 +31,7 @@ const std::string& CheckedUrl(const std::string& url) {
   if (url.empty()) return url;  // LCM_DEFAULT_URL, or LCM's default
   for (const char* scheme : {"udpm://", "file://", "memq://", "tcpq://"})
     if (url.rfind(scheme, 0) == 0) return url;
-  throw InputError("--lcm-url " + url + ": LCM could not be initialised on this URL (providers: udpm://, "
+  throw base::InputError("--lcm-url " + url + ": LCM could not be initialised on this URL (providers: udpm://, "
                    "file://, memq://, tcpq://)");
 }
 
@@ -39,7 +39,7 @@ class LcmBus : public MessageBus {
  public:
   explicit LcmBus(const std::string& url) : lcm_(CheckedUrl(url)) {
     if (!lcm_.good())
-      throw InputError("--lcm-url " + (url.empty() ? std::string("(LCM_DEFAULT_URL)") : url) +
+      throw base::InputError("--lcm-url " + (url.empty() ? std::string("(LCM_DEFAULT_URL)") : url) +
                        ": LCM could not be initialised on this URL");
   }
   void Publish(const std::string& channel, const std::vector<std::uint8_t>& bytes, std::int64_t) override {
@@ -74,7 +74,7 @@ class LcmBus : public MessageBus {
 class LogFileBus : public MessageBus {
  public:
   explicit LogFileBus(const std::filesystem::path& path) : log_(path.string(), "w") {
-    if (!log_.good()) throw InputError(path.string() + ": cannot open the LCM log for writing");
+    if (!log_.good()) throw base::InputError(path.string() + ": cannot open the LCM log for writing");
   }
   void Subscribe(const std::string&, Handler, int) override {
     REGRASP_DEMAND_MSG(false, "a log file bus only records");

@@ -10,11 +10,11 @@
 #include <utility>
 
 #include "batch_internal.h"
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 #include "regrasp/geometry/pose2.h"
 #include "regrasp/io/scene_file.h"
 #include "regrasp/planner/planner.h"
-#include "temp_file.h"
+#include "regrasp/base/files.h"
 
 namespace regrasp::io {
 namespace {
@@ -56,17 +56,17 @@ std::vector<planner::PlannerMethod> ParseMethodList(std::string_view text) {
     const std::string_view word =
         text.substr(start, comma == std::string_view::npos ? text.npos : comma - start);
     if (word.empty()) {
-      throw InputError(shown +
+      throw base::InputError(shown +
                        ": expected a comma-separated list of methods (thesis, contact), e.g. "
                        "--methods thesis,contact");
     }
     const std::optional<planner::PlannerMethod> method = ParsePlannerMethod(word);
     if (!method) {
-      throw InputError(shown + ": unknown method '" + internal::OneLine(std::string(word)) +
+      throw base::InputError(shown + ": unknown method '" + internal::OneLine(std::string(word)) +
                        "' (expected thesis or contact)");
     }
     if (!seen.insert(*method).second) {
-      throw InputError(shown + ": method '" + std::string(word) + "' listed twice");
+      throw base::InputError(shown + ": method '" + std::string(word) + "' listed twice");
     }
     methods.push_back(*method);
     if (comma == std::string_view::npos) break;
@@ -78,8 +78,8 @@ std::vector<planner::PlannerMethod> ParseMethodList(std::string_view text) {
 Comparison CompareScenes(const std::vector<fs::path>& files,
                          const std::vector<planner::PlannerMethod>& methods,
                          const CompareProgress& on_plan) {
-  if (files.empty()) throw InputError("compare: no scene files given");
-  if (methods.empty()) throw InputError("compare: no planner methods given");
+  if (files.empty()) throw base::InputError("compare: no scene files given");
+  if (methods.empty()) throw base::InputError("compare: no planner methods given");
   // Every file first: a bad one is reported before any planning time is spent.
   std::vector<planner::Scene> scenes;
   scenes.reserve(files.size());
@@ -134,11 +134,11 @@ std::string CompareCsv(const Comparison& comparison) {
       out += ",";
       if (Found(c)) out += std::to_string(c.cf_transitions);
       out += ",";
-      if (Found(c)) out += internal::ShortestDouble(geometry::RadToDeg(c.joint_path_rad));
+      if (Found(c)) out += base::ShortestDouble(geometry::RadToDeg(c.joint_path_rad));
       out += ",";
       out += std::to_string(c.steps);
       out += ",";
-      out += internal::ShortestDouble(c.wall_time_s);
+      out += base::ShortestDouble(c.wall_time_s);
     }
     out += "\n";
   }
@@ -206,14 +206,14 @@ void WriteCompareFiles(const Comparison& comparison, const fs::path& out_dir) {
   const std::string md = CompareMarkdown(comparison);
   std::error_code ec;
   if (fs::exists(out_dir, ec) && !fs::is_directory(out_dir, ec)) {
-    throw InputError("--out " + out_dir.string() + ": exists and is not a directory");
+    throw base::InputError("--out " + out_dir.string() + ": exists and is not a directory");
   }
   fs::create_directories(out_dir, ec);
   if (ec) {
-    throw InputError("--out " + out_dir.string() + ": cannot create directory: " + ec.message());
+    throw base::InputError("--out " + out_dir.string() + ": cannot create directory: " + ec.message());
   }
-  WriteFileAtomically(out_dir / "compare.csv", csv);
-  WriteFileAtomically(out_dir / "compare.md", md);
+  base::WriteFileAtomically(out_dir / "compare.csv", csv);
+  base::WriteFileAtomically(out_dir / "compare.md", md);
 }
 
 }  // namespace regrasp::io

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "regrasp/cancel_t.hpp"
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 #include "regrasp/heartbeat_t.hpp"
 #include "regrasp/io/plan_messages.h"
 #include "regrasp/io/scene_file.h"
@@ -156,7 +156,7 @@ void PlanDaemon::RunJob(const Job& job) {
       return;
     }
     publisher.Finish(plan);
-  } catch (const InputError& e) {
+  } catch (const base::InputError& e) {
     PublishStatus(job.request_id, ::regrasp::plan_status_t::STATE_ERROR, e.what());
   } catch (const std::exception& e) {
     // A bug in one job must not take the daemon down; it is reported as such.

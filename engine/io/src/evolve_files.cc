@@ -11,11 +11,11 @@
 #include <system_error>
 #include <utility>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 #include "regrasp/reach/genotype.h"
 #include "regrasp/reach/statistics.h"
-#include "number_text.h"
-#include "temp_file.h"
+#include "regrasp/base/number_text.h"
+#include "regrasp/base/files.h"
 #include "yaml_reader.h"
 
 namespace regrasp::io {
@@ -31,7 +31,7 @@ constexpr std::uintmax_t kMaxGenotypeBytes = 16u << 20;
 // The shortest text that parses back to the same double (std::to_chars), e.g. "0.1", "1e-05".
 void AppendNumber(std::string& out, double v) {
   REGRASP_DEMAND_MSG(std::isfinite(v), "a non-finite number in an experiment output");
-  out += internal::ShortestDouble(v);
+  out += base::ShortestDouble(v);
 }
 
 std::string Number(double v) {
@@ -92,7 +92,7 @@ class JsonReader {
  public:
   explicit JsonReader(std::string source) : source_(std::move(source)) {}
   [[noreturn]] void Fail(const std::string& what) const {
-    throw InputError(internal::OneLine(internal::Printable(source_, 4096) + ": " + what));
+    throw base::InputError(internal::OneLine(internal::Printable(source_, 4096) + ": " + what));
   }
   const nlohmann::json& Key(const nlohmann::json& j, const char* key) const {
     if (!j.contains(key)) Fail(std::string("missing key '") + key + "'");
@@ -442,7 +442,7 @@ std::optional<RunRecord> ReadRunJson(const std::filesystem::path& path) {
     out.validation_fitness = r.Double(j, "validation_fitness");
     out.wall_time_s = r.Double(j, "wall_time_s");
     return out;
-  } catch (const InputError&) {
+  } catch (const base::InputError&) {
     return std::nullopt;
   } catch (const nlohmann::json::exception&) {
     return std::nullopt;
@@ -507,7 +507,7 @@ std::optional<StudyRow> ParseStudyRowJson(std::string_view text) {
     row.experiment_sha256 = r.String(j, "experiment_sha256");
     row.engine_version = r.String(j, "engine_version");
     return row;
-  } catch (const InputError&) {
+  } catch (const base::InputError&) {
     return std::nullopt;
   } catch (const nlohmann::json::exception&) {
     return std::nullopt;

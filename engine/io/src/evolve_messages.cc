@@ -4,7 +4,7 @@
 #include <utility>
 
 #include "regrasp/evo_progress_t.hpp"
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 #include "regrasp/io/plan_messages.h"
 
 namespace regrasp::io {

@@ -9,14 +9,14 @@
 #include <set>
 #include <string>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 #include "regrasp/geometry/pose2.h"
 #include "yaml_reader.h"
 
 namespace regrasp::io {
 namespace {
 
-using internal::FormatNumber;
+using base::FormatNumber;
 using internal::Guarded;
 using internal::YamlMap;
 using internal::YamlReader;

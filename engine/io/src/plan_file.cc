@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "json_fields.h"
-#include "temp_file.h"
+#include "regrasp/base/files.h"
 #include <set>
 #include <string_view>
 #include <system_error>
@@ -17,7 +17,7 @@
 #include <utility>
 #include <vector>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 #include "regrasp/geometry/pose2.h"
 #include "regrasp/io/scene_file.h"
 
@@ -119,12 +119,12 @@ std::string ColumnName(const ContactKey& key) {
 }
 
 [[noreturn]] void FailOut(const std::filesystem::path& dir, const std::string& what) {
-  throw InputError("--out " + dir.string() + ": " + what);
+  throw base::InputError("--out " + dir.string() + ": " + what);
 }
 
 // Writes `text` to a new synced temporary file next to dir/name and returns its path.
 std::filesystem::path WriteTemp(const std::filesystem::path& dir, const std::string& name, const std::string& text) {
-  const internal::TempFile tmp = internal::WriteTempFile(dir, name, text, /*sync=*/true);
+  const base::TempFile tmp = base::WriteTempFile(dir, name, text, /*sync=*/true);
   if (tmp.error != 0) FailOut(dir, "cannot write " + name + ": " + std::strerror(tmp.error));
   return tmp.path;
 }
@@ -207,7 +207,7 @@ std::string TrajectoryCsv(const planner::Plan& plan) {
 }
 
 void WritePlanFiles(const planner::Plan& plan, const std::filesystem::path& out_dir) {
-  if (out_dir.empty()) throw InputError("--out: empty directory name");
+  if (out_dir.empty()) throw base::InputError("--out: empty directory name");
   // Render first: a plan the writers refuse must not leave anything behind.
   const std::string json = PlanJson(plan);
   const std::string csv = TrajectoryCsv(plan);

@@ -11,7 +11,7 @@
 #include <tuple>
 #include <vector>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 #include "regrasp/geometry/pose2.h"
 #include "regrasp/plan_node_t.hpp"
 #include "regrasp/plan_request_t.hpp"

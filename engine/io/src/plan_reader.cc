@@ -8,7 +8,7 @@
 #include <string_view>
 #include <vector>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 #include "regrasp/geometry/hand.h"
 #include "regrasp/geometry/pose2.h"
 #include "regrasp/io/plan_file.h"
@@ -38,7 +38,7 @@ class PlanReader {
 
   [[noreturn]] void Fail(const std::string& path, const std::string& what) const {
     const std::string where = path.empty() ? "" : path + ": ";
-    throw InputError(internal::OneLine(source_ + ": " + where + what));
+    throw base::InputError(internal::OneLine(source_ + ": " + where + what));
   }
   [[noreturn]] void Expected(const At& v, const std::string& what) const {
     Fail(v.path, "expected " + what + ", got " + Show(*v.j));

@@ -18,7 +18,7 @@
 #include <utility>
 #include <vector>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 #include "regrasp/geometry/hand.h"
 #include "regrasp/geometry/polygon.h"
 #include "regrasp/geometry/pose2.h"
@@ -31,7 +31,7 @@ namespace {
 
 using geometry::Vec2;
 using internal::Describe;
-using internal::FormatNumber;
+using base::FormatNumber;
 using internal::YamlMap;
 using internal::YamlReader;
 using internal::YamlValue;
@@ -337,13 +337,13 @@ planner::Scene SceneParser::Parse(const YAML::Node& document) const {
   std::optional<geometry::Hand> hand;
   try {
     hand.emplace(scene.hand);
-  } catch (const InputError& e) {
+  } catch (const base::InputError& e) {
     r_.Fail(hand_value, e.what());
   }
   std::optional<geometry::ConvexPolygon> object;
   try {
     object.emplace(scene.object);
-  } catch (const InputError& e) {
+  } catch (const base::InputError& e) {
     r_.Fail(object_value, e.what());
   }
   for (const auto& [key, grasp] :

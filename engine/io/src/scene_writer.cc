@@ -18,14 +18,14 @@
 #include <system_error>
 #include <utility>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 #include "regrasp/geometry/hand.h"
 #include "regrasp/geometry/pose2.h"
 #include "regrasp/geometry/vec2.h"
 #include "regrasp/io/scene_file.h"
-#include "number_text.h"
-#include "temp_file.h"
-#include "utf8.h"
+#include "regrasp/base/number_text.h"
+#include "regrasp/base/files.h"
+#include "regrasp/base/utf8.h"
 
 namespace regrasp::io {
 namespace {
@@ -35,13 +35,13 @@ using geometry::Vec2;
 constexpr std::size_t kMaxNameLength = 100;
 
 [[noreturn]] void FailField(std::string_view path, std::string_view what) {
-  throw InputError("cannot write scene: " + std::string(path) + ": " + std::string(what));
+  throw base::InputError("cannot write scene: " + std::string(path) + ": " + std::string(what));
 }
 
 // Shortest text that reads back to exactly `v`, exponent without '+' or leading zeros.
 std::string Number(double v, std::string_view path) {
   if (!std::isfinite(v)) FailField(path, "not a finite number");
-  return internal::FormatNumber(v);
+  return base::FormatNumber(v);
 }
 
 // Degrees for a radian value. The reader computes DegToRad(d) = d * kPi / 180, which is
@@ -145,8 +145,8 @@ std::string Quoted(std::string_view text, std::string_view path) {
       ++i;
       continue;
     }
-    using Problem = internal::Utf8Char::Problem;
-    const internal::Utf8Char ch = internal::DecodeUtf8(text, i);
+    using Problem = base::Utf8Char::Problem;
+    const base::Utf8Char ch = base::DecodeUtf8(text, i);
     if (ch.problem == Problem::kTruncated) FailField(path, "not valid UTF-8 (truncated at the end)");
     if (ch.problem != Problem::kNone) {
       const std::size_t bad = ch.problem == Problem::kBadContinuation ? ch.bad_at : i;
@@ -163,13 +163,13 @@ std::string Quoted(std::string_view text, std::string_view path) {
 }
 
 [[noreturn]] void FailPath(const std::filesystem::path& path, const std::string& what) {
-  throw InputError(path.string() + ": " + what);
+  throw base::InputError(path.string() + ": " + what);
 }
 
 // A synced temporary file next to `path`, holding `text`.
 std::filesystem::path WriteTemp(const std::filesystem::path& path, const std::string& text) {
-  const internal::TempFile tmp =
-      internal::WriteTempFile(path.parent_path(), path.filename().string(), text, /*sync=*/true);
+  const base::TempFile tmp =
+      base::WriteTempFile(path.parent_path(), path.filename().string(), text, /*sync=*/true);
   if (tmp.error != 0) {
     FailPath(path, std::string("cannot write scene file: ") + std::strerror(tmp.error));
   }
@@ -246,7 +246,7 @@ std::string SceneYaml(const planner::Scene& scene) {
 
 void WriteSceneFile(const planner::Scene& scene, const std::filesystem::path& path,
                     bool overwrite) {
-  if (path.empty()) throw InputError("cannot write scene file: empty file name");
+  if (path.empty()) throw base::InputError("cannot write scene file: empty file name");
   const std::string text = SceneYaml(scene);
   std::error_code ec;
   const std::filesystem::file_status status = std::filesystem::symlink_status(path, ec);

@@ -15,8 +15,8 @@
 #include <sstream>
 #include <system_error>
 
-#include "regrasp/geometry/check.h"
-#include "utf8.h"
+#include "regrasp/base/check.h"
+#include "regrasp/base/utf8.h"
 
 namespace regrasp::io::internal {
 namespace {
@@ -137,8 +137,8 @@ void CheckText(const YamlReader& reader, std::string_view text, std::string_view
       ++i;
       continue;
     }
-    using Problem = Utf8Char::Problem;
-    const Utf8Char ch = DecodeUtf8(text, i);
+    using Problem = base::Utf8Char::Problem;
+    const base::Utf8Char ch = base::DecodeUtf8(text, i);
     if (ch.problem == Problem::kBadLeadByte) fail("invalid UTF-8 byte " + hex(c));
     if (ch.problem == Problem::kTruncated) fail("truncated UTF-8 sequence");
     if (ch.problem == Problem::kBadContinuation) {
@@ -376,7 +376,7 @@ void YamlReader::Fail(const YAML::Mark& mark, std::string_view path, std::string
   message += ": ";
   if (!path.empty()) message += std::string(path) + ": ";
   message += what;
-  throw InputError(OneLine(message));
+  throw base::InputError(OneLine(message));
 }
 
 std::string YamlReader::Text(const YamlValue& v) const { return Printable(v.node.Scalar()); }
@@ -403,7 +403,7 @@ double YamlReader::Number(const YamlValue& v, double max_abs) const {
       break;
   }
   if (std::fabs(p.value) > max_abs) {
-    Fail(v, "absurdly large number (|value| must be <= " + FormatNumber(max_abs) + "), got " +
+    Fail(v, "absurdly large number (|value| must be <= " + base::FormatNumber(max_abs) + "), got " +
                 Text(v));
   }
   return p.value;
@@ -412,7 +412,7 @@ double YamlReader::Number(const YamlValue& v, double max_abs) const {
 double YamlReader::NumberIn(const YamlValue& v, double lo, double hi) const {
   const double d = Number(v, std::numeric_limits<double>::max());
   if (d < lo || d > hi) {
-    Fail(v, "must be in [" + FormatNumber(lo) + ", " + FormatNumber(hi) + "], got " + Text(v));
+    Fail(v, "must be in [" + base::FormatNumber(lo) + ", " + base::FormatNumber(hi) + "], got " + Text(v));
   }
   return d;
 }
@@ -420,7 +420,7 @@ double YamlReader::NumberIn(const YamlValue& v, double lo, double hi) const {
 double YamlReader::Positive(const YamlValue& v, double hi, double max_abs) const {
   const double d = Number(v, max_abs);
   if (!(d > 0.0)) Fail(v, "must be > 0, got " + Text(v));
-  if (d > hi) Fail(v, "must be <= " + FormatNumber(hi) + ", got " + Text(v));
+  if (d > hi) Fail(v, "must be <= " + base::FormatNumber(hi) + ", got " + Text(v));
   return d;
 }
 
@@ -575,7 +575,7 @@ std::string ReadSmallFile(const std::filesystem::path& path, std::string_view ki
   const std::string name = path.string();
   const std::string k(kind);
   auto fail = [&](const std::string& what) {
-    throw InputError(OneLine(Printable(name, 4096) + ": " + what));
+    throw base::InputError(OneLine(Printable(name, 4096) + ": " + what));
   };
   std::error_code ec;
   const std::filesystem::file_status status = std::filesystem::status(path, ec);
@@ -620,13 +620,13 @@ void RethrowAsInput(const YamlReader& reader, std::string_view kind) {
   const std::string k(kind);
   try {
     throw;
-  } catch (const InputError&) {
+  } catch (const base::InputError&) {
     throw;
   } catch (const YAML::ParserException& e) {
     reader.Fail(e.mark, "", "not valid YAML: " + e.msg);
   } catch (const YAML::Exception& e) {
     reader.Fail(e.mark, "", "could not read the YAML: " + e.msg);
-  } catch (const InternalError& e) {
+  } catch (const base::InternalError& e) {
     reader.Fail(YAML::Mark::null_mark(), "", e.what());
   } catch (const std::exception& e) {
     reader.Fail(YAML::Mark::null_mark(), "",

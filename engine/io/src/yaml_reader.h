@@ -21,7 +21,7 @@
 #include <utility>
 #include <vector>
 
-#include "number_text.h"
+#include "regrasp/base/number_text.h"
 
 namespace regrasp::io::internal {
 

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 #include "regrasp/mechanics/pose_solve.h"
 #include "regrasp/mechanics/wrench.h"
 

@@ -5,7 +5,7 @@
 #include <limits>
 #include <sstream>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 
 namespace regrasp::mechanics {
 namespace {

@@ -6,7 +6,7 @@
 #include <optional>
 #include <vector>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 #include "regrasp/mechanics/wrench.h"
 
 namespace regrasp::mechanics {

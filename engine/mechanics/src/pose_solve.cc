@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "regrasp/contact/contact_finder.h"
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 #include "regrasp/mechanics/wrench.h"
 
 namespace regrasp::mechanics {

@@ -49,7 +49,7 @@
 #include <vector>
 
 #include "regrasp/contact/contact_finder.h"
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 #include "regrasp/mechanics/pose_solve.h"
 
 namespace regrasp::mechanics {

@@ -6,7 +6,7 @@
 
 #include <Eigen/Dense>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 #include "regrasp/mechanics/object_motion.h"
 #include "regrasp/mechanics/wrench.h"
 

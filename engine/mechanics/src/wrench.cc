@@ -1,6 +1,6 @@
 #include "regrasp/mechanics/wrench.h"
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 
 namespace regrasp::mechanics {
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 
 namespace regrasp::planner {
 

@@ -1,7 +1,7 @@
 #include "regrasp/planner/inspect.h"
 
 #include "regrasp/contact/contact_finder.h"
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 #include "regrasp/mechanics/contact_forces.h"
 #include "regrasp/mechanics/grasp_condition.h"
 #include "regrasp/mechanics/quasi_static.h"
@@ -17,7 +17,7 @@ GraspReport Place(const geometry::Hand& hand, const contact::ContactFinder& find
                   const geometry::Vec2& g_ext_W, const mechanics::GraspDef& grasp, const char* which) {
   const mechanics::PlacementResult placed =
       mechanics::PlaceGrasp(hand, finder.object(), grasp, finder.options().epsilon);
-  if (!placed.ok()) throw InputError(std::string(which) + ": " + placed.message);
+  if (!placed.ok()) throw base::InputError(std::string(which) + ": " + placed.message);
   return DescribeState(hand, finder, g_ext_W, placed.state);
 }
 
@@ -61,17 +61,17 @@ GraspReport DescribeState(const geometry::Hand& hand, const contact::ContactFind
 StepReport StepScene(const Scene& scene, const std::string& from, const std::vector<double>& target,
                      double max_increment_rad) {
   if (from != "start" && from != "goal")
-    throw InputError("--grasp: expected 'start' or 'goal', got '" + from + "'");
+    throw base::InputError("--grasp: expected 'start' or 'goal', got '" + from + "'");
   if (!(max_increment_rad > 0.0 && max_increment_rad <= geometry::DegToRad(10.0)))
-    throw InputError("--increment-deg: must be > 0 and <= 10, got " + Deg(max_increment_rad));
+    throw base::InputError("--increment-deg: must be > 0 and <= 10, got " + Deg(max_increment_rad));
   const geometry::Hand hand(scene.hand);
   if (static_cast<int>(target.size()) != hand.num_joints())
-    throw InputError("--joints-deg: expected " + std::to_string(hand.num_joints()) +
+    throw base::InputError("--joints-deg: expected " + std::to_string(hand.num_joints()) +
                      " angles (one per joint), got " + std::to_string(target.size()));
   for (int k = 0; k < hand.num_joints(); ++k) {
     const geometry::JointRange r = hand.limits(k);
     if (!std::isfinite(target[k]) || !r.Contains(target[k]))
-      throw InputError("--joints-deg: joint " + std::to_string(k) + " = " + Deg(target[k]) +
+      throw base::InputError("--joints-deg: joint " + std::to_string(k) + " = " + Deg(target[k]) +
                        " deg is outside its limits [" + Deg(r.lower_rad) + ", " + Deg(r.upper_rad) + "]");
   }
   const contact::ContactFinder finder(geometry::ConvexPolygon(scene.object), hand.polygons(),
@@ -79,7 +79,7 @@ StepReport StepScene(const Scene& scene, const std::string& from, const std::vec
   const mechanics::GraspDef& grasp = from == "start" ? scene.start : scene.goal;
   const mechanics::PlacementResult placed =
       mechanics::PlaceGrasp(hand, finder.object(), grasp, finder.options().epsilon);
-  if (!placed.ok()) throw InputError(from + ": " + placed.message);
+  if (!placed.ok()) throw base::InputError(from + ": " + placed.message);
   mechanics::MotionOptions options;
   options.max_increment_rad = max_increment_rad;
   const mechanics::MotionResult motion =

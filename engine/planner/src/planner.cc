@@ -12,7 +12,7 @@
 #include <sstream>
 
 #include "regrasp/contact/contact_finder.h"
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 #include "regrasp/mechanics/contact_family.h"
 #include "regrasp/mechanics/contact_forces.h"
 #include "regrasp/mechanics/grasp_condition.h"
@@ -321,7 +321,7 @@ Search::Description Search::Describe(const HandObjectState& s, const std::vector
 HandObjectState Search::Root(const mechanics::GraspDef& grasp, const char* which) const {
   const mechanics::PlacementResult placed =
       mechanics::PlaceGrasp(hand_, finder_.object(), grasp, finder_.options().epsilon);
-  if (!placed.ok()) throw InputError(std::string(which) + ": " + placed.message);
+  if (!placed.ok()) throw base::InputError(std::string(which) + ": " + placed.message);
   return placed.state;
 }
 

@@ -9,7 +9,7 @@
 #include <utility>
 #include <vector>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 #include "regrasp/geometry/polygon.h"
 #include "regrasp/planner/inspect.h"
 
@@ -58,7 +58,7 @@ std::string RandomSceneName(std::uint64_t seed, std::uint64_t index) {
   return buf;
 }
 
-RandomObject DrawRandomObject(geometry::Rng& rng, int sides, const RandomSceneOptions& options) {
+RandomObject DrawRandomObject(base::Rng& rng, int sides, const RandomSceneOptions& options) {
   REGRASP_DEMAND(sides >= 3);
   REGRASP_DEMAND(options.min_circumradius > 0.0 &&
                  options.min_circumradius <= options.max_circumradius);
@@ -97,7 +97,7 @@ Scene RandomScene(const RandomSceneOptions& options, std::uint64_t seed, std::ui
   REGRASP_DEMAND(3 <= options.min_sides && options.min_sides <= options.max_sides &&
                  options.max_sides <= 64);
   REGRASP_DEMAND(options.max_attempts >= 1);
-  geometry::Rng rng = geometry::Rng(seed).Fork(index);
+  base::Rng rng = base::Rng(seed).Fork(index);
   Scene scene;
   scene.name = RandomSceneName(seed, index);
   scene.g_ext_W = options.g_ext_W;
@@ -124,7 +124,7 @@ Scene RandomScene(const RandomSceneOptions& options, std::uint64_t seed, std::ui
     std::optional<InspectReport> report;
     try {
       report = InspectScene(scene);
-    } catch (const InputError& e) {
+    } catch (const base::InputError& e) {
       last_problem = e.what();
       continue;
     }
@@ -143,7 +143,7 @@ Scene RandomScene(const RandomSceneOptions& options, std::uint64_t seed, std::ui
                         "; " + options.hand_source + ".";
     return scene;
   }
-  throw InputError("no valid random scene for seed " + std::to_string(seed) + ", scene " +
+  throw base::InputError("no valid random scene for seed " + std::to_string(seed) + ", scene " +
                    std::to_string(index) + " in " + std::to_string(options.max_attempts) +
                    " draws (" + std::to_string(options.min_sides) + " to " +
                    std::to_string(options.max_sides) + " vertices, circumradius " +

@@ -8,7 +8,7 @@
 #include <sstream>
 #include <string>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 #include "regrasp/mechanics/quasi_static.h"
 #include "regrasp/planner/inspect.h"
 

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <vector>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 
 namespace regrasp::reach {
 namespace {

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <utility>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 
 namespace regrasp::reach {
 namespace {

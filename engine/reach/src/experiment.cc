@@ -1,6 +1,6 @@
 #include "regrasp/reach/experiment.h"
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 
 namespace regrasp::reach {
 

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 
 namespace regrasp::reach {
 namespace {

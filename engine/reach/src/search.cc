@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "regrasp/geometry/check.h"
-#include "regrasp/geometry/random.h"
+#include "regrasp/base/check.h"
+#include "regrasp/base/random.h"
 #include "regrasp/reach/arm_world.h"
 #include "regrasp/reach/genotype.h"
 #include "regrasp/reach/trial.h"
@@ -36,21 +36,21 @@ class Worlds {
 }  // namespace
 
 EvolveResult Evolve(const ExperimentDef& def, const EvolveOptions& options) {
-  if (options.jobs < 1) throw InputError("jobs: must be at least 1, got " +
+  if (options.jobs < 1) throw base::InputError("jobs: must be at least 1, got " +
                                          std::to_string(options.jobs));
   if (def.trials.targets < 1) {
-    throw InputError("trials.targets: must be at least 1, got " +
+    throw base::InputError("trials.targets: must be at least 1, got " +
                      std::to_string(def.trials.targets));
   }
   Worlds worlds(def, options.jobs);
   // options.seed, not def.seed: the caller resolves def.seed against a --seed override.
-  const geometry::Rng root(options.seed);
+  const base::Rng root(options.seed);
   // The same function serves the search (def.trials.targets targets of stream k) and the
   // validation (kValidationTargets targets of kValidationStream): both are Rng(seed).Fork(stream).
   auto on_targets = [&](int count) -> FitnessFn {
     return [&def, &worlds, root, count](std::span<const double> genes, std::uint64_t stream,
                                         int worker) {
-      geometry::Rng rng = root.Fork(stream);
+      base::Rng rng = root.Fork(stream);
       const std::vector<Target> targets = SampleTargets(def, rng, count);
       return Evaluate(def, Decode(def, genes), targets, worlds[worker]).fitness;
     };
@@ -70,9 +70,9 @@ EvolveResult Evolve(const ExperimentDef& def, const EvolveOptions& options) {
 
 ReTest EvaluateOnFreshTargets(const ExperimentDef& def, std::span<const double> genes, int count,
                               std::uint64_t seed, int jobs) {
-  if (count < 1) throw InputError("targets: must be at least 1, got " + std::to_string(count));
-  if (jobs < 1) throw InputError("jobs: must be at least 1, got " + std::to_string(jobs));
-  geometry::Rng rng(seed);
+  if (count < 1) throw base::InputError("targets: must be at least 1, got " + std::to_string(count));
+  if (jobs < 1) throw base::InputError("jobs: must be at least 1, got " + std::to_string(jobs));
+  base::Rng rng(seed);
   const std::vector<Target> targets = SampleTargets(def, rng, count);
   const Agent agent = Decode(def, genes);
   Worlds worlds(def, std::min(jobs, count));

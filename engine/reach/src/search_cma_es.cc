@@ -12,8 +12,8 @@
 
 #include <Eigen/Dense>
 
-#include "regrasp/geometry/check.h"
-#include "regrasp/geometry/random.h"
+#include "regrasp/base/check.h"
+#include "regrasp/base/random.h"
 #include "regrasp/reach/search.h"
 #include "search_internal.h"
 
@@ -82,7 +82,7 @@ class CmaEs {
 
   // y = B D z with z ~ N(0, I) drawn from rng (n normals in coordinate order); the candidate is
   // x = m + sigma y.
-  VectorXd SampleStep(geometry::Rng& rng) const {
+  VectorXd SampleStep(base::Rng& rng) const {
     VectorXd z(n_);
     for (int i = 0; i < n_; ++i) z[i] = rng.Normal();
     return b_ * d_.cwiseProduct(z);
@@ -181,7 +181,7 @@ EvolveResult RunCmaEs(const SearchDef& search, int genes, const FitnessFn& fitne
   // generation.
   const std::int64_t epoch_evaluations = 2 * static_cast<std::int64_t>(search.population);
 
-  geometry::Rng rng(options.seed);  // the samples, in generation order, on this thread
+  base::Rng rng(options.seed);  // the samples, in generation order, on this thread
   EvolveResult result;
   std::vector<double> values;  // the current generation's fitness
   auto close_epoch = [&] {     // stats over the current generation

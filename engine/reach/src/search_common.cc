@@ -8,7 +8,7 @@
 #include <thread>
 #include <vector>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 #include "search_internal.h"
 
 namespace regrasp::reach {
@@ -70,7 +70,7 @@ void CheckSearchInputs(const SearchDef& search, int genes, std::int64_t tourname
                        const EvolveOptions& options) {
   REGRASP_DEMAND(genes >= 1);
   auto fail = [](const std::string& key, const std::string& what) {
-    throw InputError(key + ": " + what);
+    throw base::InputError(key + ": " + what);
   };
   if (search.population < 2) {
     fail("search.population", "must be at least 2, got " + std::to_string(search.population));

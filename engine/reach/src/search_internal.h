@@ -15,7 +15,7 @@
 #include <span>
 #include <vector>
 
-#include "regrasp/geometry/random.h"
+#include "regrasp/base/random.h"
 #include "regrasp/reach/experiment.h"
 #include "regrasp/reach/search.h"
 
@@ -60,7 +60,7 @@ std::int64_t GaEvaluations(const SearchDef& search, std::int64_t tournaments);
 /// probability search.mutation_probability (one Uniform01 draw) loser[i] += mutation_sd * N(0, 1)
 /// (one Normal draw, only when mutating), clipped to [0, 1]. The winner is not touched.
 void MicrobialVariation(const SearchDef& search, std::span<const double> winner,
-                        std::span<double> loser, geometry::Rng& rng);
+                        std::span<double> loser, base::Rng& rng);
 
 /// x folded into [0, 1] by mirror reflection at 0 and 1 (period 2: ... 1.2 -> 0.8, -0.3 -> 0.3,
 /// 2.5 -> 0.5). Used to evaluate CMA-ES candidates; the distribution itself stays unbounded.

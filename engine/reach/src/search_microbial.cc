@@ -10,8 +10,8 @@
 #include <utility>
 #include <vector>
 
-#include "regrasp/geometry/check.h"
-#include "regrasp/geometry/random.h"
+#include "regrasp/base/check.h"
+#include "regrasp/base/random.h"
 #include "regrasp/reach/search.h"
 #include "search_internal.h"
 
@@ -19,7 +19,7 @@ namespace regrasp::reach {
 namespace internal {
 
 void MicrobialVariation(const SearchDef& search, std::span<const double> winner,
-                        std::span<double> loser, geometry::Rng& rng) {
+                        std::span<double> loser, base::Rng& rng) {
   REGRASP_DEMAND(winner.size() == loser.size());
   for (std::size_t i = 0; i < loser.size(); ++i) {
     // Both uniforms are always drawn, so the stream advances the same way whatever the rates.
@@ -43,7 +43,7 @@ EvolveResult RunMicrobialGa(const SearchDef& search, int genes, const FitnessFn&
   // All of the search's own randomness comes from Rng(seed) on this thread, in a fixed order
   // (initial population, then per round: the pairing, then each pair's variation in pair order),
   // so it cannot depend on jobs. Targets come from the tournament's stream inside `fitness`.
-  geometry::Rng rng(options.seed);
+  base::Rng rng(options.seed);
   std::vector<std::vector<double>> population(population_size, std::vector<double>(genes));
   for (auto& individual : population) {
     for (double& gene : individual) gene = rng.Uniform01();

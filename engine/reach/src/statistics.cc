@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 #include "regrasp/geometry/pose2.h"
 
 namespace regrasp::reach {
@@ -18,14 +18,14 @@ constexpr int kMaxDof = 100000;
 void RequireFinite(std::span<const double> x, const char* what) {
   for (std::size_t i = 0; i < x.size(); ++i) {
     if (!std::isfinite(x[i])) {
-      throw InputError(std::string(what) + ": value " + std::to_string(i) + " is not finite");
+      throw base::InputError(std::string(what) + ": value " + std::to_string(i) + " is not finite");
     }
   }
 }
 
 void RequireDof(int dof) {
   if (dof < 1 || dof > kMaxDof) {
-    throw InputError("Student t: degrees of freedom must be in [1, " + std::to_string(kMaxDof) +
+    throw base::InputError("Student t: degrees of freedom must be in [1, " + std::to_string(kMaxDof) +
                      "], got " + std::to_string(dof));
   }
 }
@@ -64,7 +64,7 @@ double NormalUpperTail(double z) { return 0.5 * std::erfc(z / std::sqrt(2.0)); }
 
 double StudentTCdf(double t, int dof) {
   RequireDof(dof);
-  if (std::isnan(t)) throw InputError("Student t: the argument is not a number");
+  if (std::isnan(t)) throw base::InputError("Student t: the argument is not a number");
   if (std::isinf(t)) return t > 0 ? 1.0 : 0.0;
   const double half = 0.5 * AbsBelow(t, dof);
   return t >= 0 ? 0.5 + half : 0.5 - half;
@@ -73,7 +73,7 @@ double StudentTCdf(double t, int dof) {
 double StudentTQuantile(double p, int dof) {
   RequireDof(dof);
   if (!(p > 0.0 && p < 1.0)) {
-    throw InputError("Student t quantile: p must be in (0, 1), got " + std::to_string(p));
+    throw base::InputError("Student t quantile: p must be in (0, 1), got " + std::to_string(p));
   }
   if (p == 0.5) return 0.0;
   // Solve for |t| against the upper half (symmetry), then put the sign back.
@@ -98,15 +98,15 @@ double StudentTQuantile(double p, int dof) {
 
 MeanInterval MeanConfidenceInterval(std::span<const double> x, double confidence) {
   if (x.size() < 2) {
-    throw InputError("confidence interval: needs at least 2 values, got " +
+    throw base::InputError("confidence interval: needs at least 2 values, got " +
                      std::to_string(x.size()));
   }
   if (x.size() > static_cast<std::size_t>(kMaxDof)) {
-    throw InputError("confidence interval: at most " + std::to_string(kMaxDof) + " values, got " +
+    throw base::InputError("confidence interval: at most " + std::to_string(kMaxDof) + " values, got " +
                      std::to_string(x.size()));
   }
   if (!(confidence > 0.0 && confidence < 1.0)) {
-    throw InputError("confidence interval: confidence must be in (0, 1), got " +
+    throw base::InputError("confidence interval: confidence must be in (0, 1), got " +
                      std::to_string(confidence));
   }
   RequireFinite(x, "confidence interval");
@@ -123,11 +123,11 @@ MeanInterval MeanConfidenceInterval(std::span<const double> x, double confidence
 
 RankTest MannWhitneyU(std::span<const double> x, std::span<const double> y, RankMethod method) {
   if (x.empty() || y.empty()) {
-    throw InputError("Mann-Whitney U: both samples need at least one value, got " +
+    throw base::InputError("Mann-Whitney U: both samples need at least one value, got " +
                      std::to_string(x.size()) + " and " + std::to_string(y.size()));
   }
   if (x.size() + y.size() > static_cast<std::size_t>(kMaxDof)) {
-    throw InputError("Mann-Whitney U: at most " + std::to_string(kMaxDof) + " values in all");
+    throw base::InputError("Mann-Whitney U: at most " + std::to_string(kMaxDof) + " values in all");
   }
   RequireFinite(x, "Mann-Whitney U: first sample");
   RequireFinite(y, "Mann-Whitney U: second sample");
@@ -135,7 +135,7 @@ RankTest MannWhitneyU(std::span<const double> x, std::span<const double> y, Rank
   const int n2 = static_cast<int>(y.size());
   const int n = n1 + n2;
   if (method == RankMethod::kExact && n > 2 * kExactRankLimit) {
-    throw InputError("Mann-Whitney U: the exact test is limited to n1 + n2 <= " +
+    throw base::InputError("Mann-Whitney U: the exact test is limited to n1 + n2 <= " +
                      std::to_string(2 * kExactRankLimit) + ", got " + std::to_string(n));
   }
 

@@ -3,13 +3,13 @@
 #include <algorithm>
 #include <cmath>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 
 namespace regrasp::reach {
 
 using geometry::Vec2;
 
-std::vector<Target> SampleTargets(const ExperimentDef& def, geometry::Rng& rng, int count) {
+std::vector<Target> SampleTargets(const ExperimentDef& def, base::Rng& rng, int count) {
   REGRASP_DEMAND(count >= 0);
   const TrialsDef& t = def.trials;
   REGRASP_DEMAND(t.min_steps >= 1 && t.min_steps <= t.max_steps);

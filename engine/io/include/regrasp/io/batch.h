@@ -36,15 +36,6 @@
 namespace regrasp::io {
 
 // ------------------------------------------------------------------------------------------
-// SHA-256 (FIPS 180-4), for the scene_sha256 column: the identity of a scene file's bytes.
-
-/// SHA-256 of `bytes`, as 64 lower-case hex digits.
-std::string Sha256Hex(std::string_view bytes);
-
-/// Sha256Hex of a file's bytes. Throws InputError "<file>: cannot read: <reason>".
-std::string FileSha256Hex(const std::filesystem::path& file);
-
-// ------------------------------------------------------------------------------------------
 // Scene discovery.
 
 /// The scene files named by `args`, in order: a file argument is itself (whatever its

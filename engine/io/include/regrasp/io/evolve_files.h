@@ -185,8 +185,4 @@ std::vector<std::pair<std::string, std::string>> StudyPairs(std::span<const Stud
 /// the fresh-target measure (the validation fitness chose the agent, so it is biased upward).
 std::string StudyTestsCsv(std::span<const StudyRow> rows);
 
-/// Writes `text` to `path` through a temporary file in the same directory and a rename, so a
-/// reader never sees half a file. InputError "<path>: cannot write: <reason>".
-void WriteFileAtomically(const std::filesystem::path& path, std::string_view text);
-
 }  // namespace regrasp::io

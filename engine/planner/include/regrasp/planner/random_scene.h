@@ -29,7 +29,7 @@
 #include <vector>
 
 #include "regrasp/geometry/hand.h"
-#include "regrasp/geometry/random.h"
+#include "regrasp/base/random.h"
 #include "regrasp/geometry/vec2.h"
 #include "regrasp/planner/scene.h"
 
@@ -89,7 +89,7 @@ struct RandomObject {
 };
 
 /// Draws one object with `sides` vertices from `rng` (steps 2-4 of the model).
-RandomObject DrawRandomObject(geometry::Rng& rng, int sides, const RandomSceneOptions& options);
+RandomObject DrawRandomObject(base::Rng& rng, int sides, const RandomSceneOptions& options);
 
 /// Scene `index` of corpus `seed`: named `gen-<seed>-<index, 4 digits at least>`, its
 /// description recording the generator version, seed, index, draw count, vertex count, aspect

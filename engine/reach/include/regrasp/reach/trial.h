@@ -26,7 +26,7 @@
 #include <span>
 #include <vector>
 
-#include "regrasp/geometry/random.h"
+#include "regrasp/base/random.h"
 #include "regrasp/geometry/vec2.h"
 #include "regrasp/reach/arm_world.h"
 #include "regrasp/reach/ctrnn.h"
@@ -43,7 +43,7 @@ struct Target {
 
 /// count (>= 0) targets drawn from rng as TrialsDef says (header comment: angle, distance from the
 /// torso centre, steps), in T.
-std::vector<Target> SampleTargets(const ExperimentDef& def, geometry::Rng& rng, int count);
+std::vector<Target> SampleTargets(const ExperimentDef& def, base::Rng& rng, int count);
 
 /// The three inputs of arm `arm`'s controller: target - hand (x, y, in the arm's mirrored frame,
 /// i.e. x negated for arm 1), m, and the target's angle seen from that arm's shoulder (mirrored:

@@ -4,11 +4,11 @@
 
 #include <string_view>
 
-namespace regrasp::io {
+namespace regrasp::base {
 
 /// "<project version>+<git commit>", e.g. "0.2.0+1a2b3c4d5e6f" or "0.2.0+1a2b3c4d5e6f-dirty"
 /// (uncommitted changes at build time) or "0.2.0+unknown" (not built from a git checkout).
 /// The commit is read at build time, not at configure time.
 std::string_view EngineVersion();
 
-}  // namespace regrasp::io
+}  // namespace regrasp::base

@@ -1,6 +1,6 @@
-// SHA-256 (FIPS 180-4 §6.2) for batch.h: a scene file's identity in summary.csv, so a rerun can
+// SHA-256 (FIPS 180-4 §6.2) for sha256.h: a scene file's identity in summary.csv, so a rerun can
 // tell an unchanged scene from an edited one. Written here to avoid a crypto dependency for one
-// hash of small files; checked against the FIPS 180-2 example vectors in tests/io/batch_test.cc.
+// hash of small files; checked against the FIPS 180-2 example vectors in tests/base/sha256_test.cc.
 #include <algorithm>
 #include <array>
 #include <cerrno>
@@ -10,10 +10,10 @@
 #include <string>
 #include <string_view>
 
-#include "regrasp/geometry/check.h"
-#include "regrasp/io/batch.h"
+#include "regrasp/base/check.h"
+#include "regrasp/base/sha256.h"
 
-namespace regrasp::io {
+namespace regrasp::base {
 namespace {
 
 // First 32 bits of the fractional parts of the cube roots of the first 64 primes (§4.2.2).
@@ -144,4 +144,4 @@ std::string FileSha256Hex(const std::filesystem::path& file) {
   return sha.HexDigest();
 }
 
-}  // namespace regrasp::io
+}  // namespace regrasp::base

@@ -1,5 +1,5 @@
-// Shortest round-trip text of a double, shared by the io readers (messages) and writers (scene,
-// experiment and batch files). Private to the io layer.
+// Shortest round-trip text of a double, shared by the file readers (messages) and writers (scene,
+// experiment and batch files).
 #pragma once
 
 #include <algorithm>
@@ -8,9 +8,9 @@
 #include <string>
 #include <system_error>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 
-namespace regrasp::io::internal {
+namespace regrasp::base {
 
 /// The shortest decimal text that parses back to the same double, as std::to_chars writes it
 /// ("0.1", "1e-05", "1e+06"; "inf", "nan" for non-finite values).
@@ -37,4 +37,4 @@ inline std::string FormatNumber(double v) {
   return s.substr(0, e) + "e" + sign + exponent;
 }
 
-}  // namespace regrasp::io::internal
+}  // namespace regrasp::base

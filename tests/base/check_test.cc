@@ -1,10 +1,10 @@
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 
 #include <gtest/gtest.h>
 
 #include <regex>
 
-namespace regrasp {
+namespace regrasp::base {
 namespace {
 
 // A failed REGRASP_DEMAND throws InternalError naming the condition and the detail.
@@ -33,4 +33,4 @@ TEST(CheckTest, InputErrorIsSeparateTier) {
 }
 
 }  // namespace
-}  // namespace regrasp
+}  // namespace regrasp::base

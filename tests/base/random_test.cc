@@ -1,4 +1,4 @@
-#include "regrasp/geometry/random.h"
+#include "regrasp/base/random.h"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace regrasp::geometry {
+namespace regrasp::base {
 namespace {
 
 // The first outputs for seed 0 equal the reference xoshiro256** seeded by splitmix64, computed by
@@ -117,4 +117,4 @@ TEST(RngTest, ForkIsIndependentOfParentState) {
 }
 
 }  // namespace
-}  // namespace regrasp::geometry
+}  // namespace regrasp::base

@@ -1,12 +1,12 @@
 // UTF-8 decoding shared by the YAML reader (which rejects text that is not UTF-8) and the scene
-// writer (which escapes control characters and refuses invalid text). Private to the io layer.
+// writer (which escapes control characters and refuses invalid text).
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 #include <string_view>
 
-namespace regrasp::io::internal {
+namespace regrasp::base {
 
 /// One character of UTF-8 text, or why the bytes where it starts are not one.
 struct Utf8Char {
@@ -57,4 +57,4 @@ inline Utf8Char DecodeUtf8(std::string_view text, std::size_t at) {
   return {Problem::kNone, code, length, 0};
 }
 
-}  // namespace regrasp::io::internal
+}  // namespace regrasp::base

@@ -1,13 +1,18 @@
-// Atomic file writes, shared by the io writers (scene_writer.cc, plan_file.cc, evolve_files.cc,
-// batch.cc, atlas.cc); WriteTempFile is the first half: the text goes into a new temporary file next to the target,
-// which the caller then renames (or links) into place, so that a reader sees the old file or the
-// new one, never a part. Private to the io layer.
+// Whole-file reads and atomic file writes, shared by the file writers (scene_writer.cc,
+// plan_file.cc, evolve_files.cc, batch.cc, atlas.cc, compare.cc) and the command line.
+//
+// WriteTempFile is the first half of an atomic write: the text goes into a new temporary file
+// next to the target, which the caller then renames (or links) into place, so that a reader sees
+// the old file or the new one, never a part. What can fail: the file system (no such directory,
+// no permission, disk full); WriteTempFile returns the errno, the others throw
+// regrasp::base::InputError naming the path.
 #pragma once
 
 #include <filesystem>
+#include <string>
 #include <string_view>
 
-namespace regrasp::io::internal {
+namespace regrasp::base {
 
 /// A temporary file written by WriteTempFile.
 struct TempFile {
@@ -23,13 +28,11 @@ struct TempFile {
 TempFile WriteTempFile(const std::filesystem::path& dir, std::string_view name,
                        std::string_view text, bool sync);
 
-}  // namespace regrasp::io::internal
-
-namespace regrasp::io {
-
 /// Writes `text` to `path` through WriteTempFile (no fsync) and a rename, so a reader never sees
-/// half a file. InputError "<path>: cannot write: <reason>". Also declared publicly in
-/// regrasp/io/evolve_files.h for the tools.
+/// half a file. InputError "<path>: cannot write: <reason>".
 void WriteFileAtomically(const std::filesystem::path& path, std::string_view text);
 
-}  // namespace regrasp::io
+/// The whole file, byte for byte. InputError "<file>: cannot read: <reason>".
+std::string ReadFile(const std::filesystem::path& file);
+
+}  // namespace regrasp::base

@@ -1,11 +1,11 @@
-#include "regrasp/geometry/random.h"
+#include "regrasp/base/random.h"
 
 #include <cmath>
 #include <numbers>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 
-namespace regrasp::geometry {
+namespace regrasp::base {
 namespace {
 
 std::uint64_t SplitMix64(std::uint64_t& x) {
@@ -74,4 +74,4 @@ Rng Rng::Fork(std::uint64_t stream) const {
   return Rng(SplitMix64(y));
 }
 
-}  // namespace regrasp::geometry
+}  // namespace regrasp::base

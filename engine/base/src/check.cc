@@ -1,6 +1,6 @@
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 
-namespace regrasp::internal {
+namespace regrasp::base::internal {
 
 void FailDemand(const char* condition, const char* file, int line, const std::string& detail) {
   std::string message = std::string("internal error (a bug in regrasp): ") + file + ":" +
@@ -9,4 +9,4 @@ void FailDemand(const char* condition, const char* file, int line, const std::st
   throw InternalError(message);
 }
 
-}  // namespace regrasp::internal
+}  // namespace regrasp::base::internal

@@ -1,4 +1,4 @@
-#include "temp_file.h"
+#include "regrasp/base/files.h"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -7,12 +7,14 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <system_error>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 
-namespace regrasp::io::internal {
+namespace regrasp::base {
 
 TempFile WriteTempFile(const std::filesystem::path& dir, std::string_view name,
                        std::string_view text, bool sync) {
@@ -50,17 +52,12 @@ TempFile WriteTempFile(const std::filesystem::path& dir, std::string_view name,
   }
 }
 
-}  // namespace regrasp::io::internal
-
-namespace regrasp::io {
-
 void WriteFileAtomically(const std::filesystem::path& path, std::string_view text) {
   auto fail = [&](int error) {
     throw InputError(path.string() + ": cannot write: " + std::strerror(error));
   };
   const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
-  const internal::TempFile tmp =
-      internal::WriteTempFile(dir, path.filename().string(), text, /*sync=*/false);
+  const TempFile tmp = WriteTempFile(dir, path.filename().string(), text, /*sync=*/false);
   if (tmp.error != 0) fail(tmp.error);
   if (::rename(tmp.path.c_str(), path.c_str()) != 0) {
     const int error = errno;
@@ -70,4 +67,16 @@ void WriteFileAtomically(const std::filesystem::path& path, std::string_view tex
   }
 }
 
-}  // namespace regrasp::io
+std::string ReadFile(const std::filesystem::path& file) {
+  errno = 0;
+  std::ifstream in(file, std::ios::binary);
+  if (!in) {
+    throw InputError(file.string() + ": cannot read: " + (errno != 0 ? std::strerror(errno) : "cannot open"));
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw InputError(file.string() + ": cannot read: read error");
+  return text.str();
+}
+
+}  // namespace regrasp::base

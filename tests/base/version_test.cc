@@ -1,11 +1,11 @@
-#include "regrasp/io/version.h"
+#include "regrasp/base/version.h"
 
 #include <gtest/gtest.h>
 
 #include <regex>
 #include <string>
 
-namespace regrasp::io {
+namespace regrasp::base {
 namespace {
 
 // The version names the project version and a commit (12 hex digits, maybe -dirty) or "unknown".
@@ -15,4 +15,4 @@ TEST(VersionTest, NamesProjectVersionAndCommit) {
 }
 
 }  // namespace
-}  // namespace regrasp::io
+}  // namespace regrasp::base

@@ -13,7 +13,7 @@
 #include <array>
 #include <cstdint>
 
-namespace regrasp::geometry {
+namespace regrasp::base {
 
 class Rng {
  public:
@@ -42,4 +42,4 @@ class Rng {
   std::array<std::uint64_t, 4> s_;
 };
 
-}  // namespace regrasp::geometry
+}  // namespace regrasp::base
