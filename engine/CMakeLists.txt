@@ -1,6 +1,6 @@
 # One library per layer. Dependencies point one way only (checked by tests/layering_test.py):
-#   base <- geometry <- contact <- mechanics <- planner <- io <- tools
-#   base <- geometry <- reach <- io
+#   base <- geometry <- contact <- mechanics <- planner <- formats <- bus <- app <- tools
+#   base <- geometry <- reach;  formats + reach <- formats_reach;  bus + reach <- bus_reach
 function(regrasp_layer name)
   cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(regrasp_${name} STATIC ${ARG_SOURCES})
@@ -15,4 +15,6 @@ add_subdirectory(reach)
 add_subdirectory(contact)
 add_subdirectory(mechanics)
 add_subdirectory(planner)
-add_subdirectory(io)
+add_subdirectory(formats)
+add_subdirectory(bus)
+add_subdirectory(app)

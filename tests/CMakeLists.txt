@@ -59,24 +59,33 @@ regrasp_test_binary(planner_tests
     planner/plan_test.cc
     planner/planner_test.cc
     planner/replay_test.cc
-  DEPS regrasp::planner regrasp::io)
+  DEPS regrasp::planner regrasp::formats)
 
-regrasp_test_binary(io_tests
+regrasp_test_binary(formats_tests
   SOURCES
-    io/scene_file_test.cc
-    io/scene_writer_test.cc
-    io/report_test.cc
-    io/plan_file_test.cc
-    io/bus_test.cc
-    io/plan_messages_test.cc
-    io/daemon_test.cc
-    io/batch_test.cc
-    io/atlas_test.cc
-    io/compare_test.cc
-    io/experiment_file_test.cc
-    io/evolve_files_test.cc
-    io/evolve_messages_test.cc
-  DEPS regrasp::io nlohmann_json::nlohmann_json regrasp::lcmtypes lcm)
+    formats/scene_file_test.cc
+    formats/scene_writer_test.cc
+    formats/report_test.cc
+    formats/plan_file_test.cc
+    formats/plan_stats_test.cc
+    formats/experiment_file_test.cc
+    formats/evolve_files_test.cc
+  DEPS regrasp::formats regrasp::formats_reach nlohmann_json::nlohmann_json)
+
+regrasp_test_binary(bus_tests
+  SOURCES
+    bus/bus_test.cc
+    bus/plan_messages_test.cc
+    bus/evolve_messages_test.cc
+  DEPS regrasp::bus regrasp::bus_reach regrasp::formats regrasp::lcmtypes lcm)
+
+regrasp_test_binary(app_tests
+  SOURCES
+    app/daemon_test.cc
+    app/batch_test.cc
+    app/atlas_test.cc
+    app/compare_test.cc
+  DEPS regrasp::app regrasp::formats nlohmann_json::nlohmann_json regrasp::lcmtypes lcm)
 
 regrasp_test_binary(reach_tests
   SOURCES
@@ -128,5 +137,5 @@ add_executable(regrasp-bench benchmarks/contact_finder_bench.cc benchmarks/mecha
                benchmarks/planner_bench.cc
                benchmarks/scaling_bench.cc
                benchmarks/reach_bench.cc)
-target_link_libraries(regrasp-bench PRIVATE regrasp::io regrasp::reach benchmark::benchmark)
+target_link_libraries(regrasp-bench PRIVATE regrasp::formats regrasp::reach benchmark::benchmark)
 target_compile_definitions(regrasp-bench PRIVATE REGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -5,11 +5,12 @@ add_executable(regrasp
   regrasp/batch_commands.cc
   regrasp/generate_commands.cc
   regrasp/reach_commands.cc)
-target_link_libraries(regrasp PRIVATE regrasp::io regrasp::lcmtypes CLI11::CLI11)
+target_link_libraries(regrasp PRIVATE regrasp::app regrasp::formats_reach regrasp::bus_reach
+                      regrasp::lcmtypes CLI11::CLI11)
 
 # regrasp-logger: records the engine's LCM channels and files every finished plan.
 add_executable(regrasp-logger regrasp_logger/main.cc)
-target_link_libraries(regrasp-logger PRIVATE regrasp::io CLI11::CLI11)
+target_link_libraries(regrasp-logger PRIVATE regrasp::bus regrasp::formats CLI11::CLI11)
 
 # build/bin/regrasp-plot: the plotting tool (tools/regrasp_plot.py) run by the project venv's Python
 # with the generated LCM Python types on its path. A generated wrapper, so nothing is copied.

@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "regrasp/io/scene_file.h"
+#include "regrasp/formats/scene_file.h"
 #include "regrasp/planner/planner.h"
 
 namespace regrasp::planner {

@@ -11,7 +11,7 @@
 
 #include "regrasp/contact/contact_finder.h"
 #include "regrasp/base/check.h"
-#include "regrasp/io/scene_file.h"
+#include "regrasp/formats/scene_file.h"
 
 namespace regrasp::planner {
 namespace {

@@ -12,7 +12,7 @@
 
 #include "regrasp/contact/contact_finder.h"
 #include "regrasp/mechanics/wrench.h"
-#include "regrasp/io/scene_file.h"
+#include "regrasp/formats/scene_file.h"
 #include "regrasp/planner/random_scene.h"
 #include "regrasp/planner/replay.h"
 

@@ -17,8 +17,8 @@
 #include "regrasp/base/check.h"
 #include "regrasp/geometry/pose2.h"
 #include "regrasp/base/random.h"
-#include "regrasp/io/scene_file.h"
-#include "regrasp/io/scene_writer.h"
+#include "regrasp/formats/scene_file.h"
+#include "regrasp/formats/scene_writer.h"
 #include "regrasp/planner/inspect.h"
 
 namespace regrasp::planner {
@@ -158,7 +158,7 @@ TEST_F(RandomSceneFiles, EveryGeneratedSceneIsValid) {
       const Scene scene = RandomScene(options, seed, 0);
       const std::filesystem::path path =
           dir_ / (scene.name + "-" + std::to_string(sides) + ".yaml");
-      // The text WriteSceneFile writes (io/scene_writer_test.cc), without its fsync per file.
+      // The text WriteSceneFile writes (formats/scene_writer_test.cc), without its fsync per file.
       std::ofstream(path, std::ios::binary) << io::SceneYaml(scene);
       const Scene loaded = io::LoadSceneFile(path);  // throws InputError if invalid
       ASSERT_EQ(loaded.object.size(), static_cast<std::size_t>(sides)) << path;

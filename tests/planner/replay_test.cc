@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "regrasp/io/scene_file.h"
+#include "regrasp/formats/scene_file.h"
 #include "regrasp/mechanics/quasi_static.h"
 #include "regrasp/planner/planner.h"
 

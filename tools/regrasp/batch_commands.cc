@@ -1,5 +1,5 @@
 // regrasp batch | batch-merge | atlas | compare: many scenes at once (docs/batch.md). The work is
-// in io/batch.h, io/atlas.h and io/compare.h; this file parses options, installs the stop
+// in app/batch.h, app/atlas.h and app/compare.h; this file parses options, installs the stop
 // signals, draws the progress and prints the final tables.
 #include <signal.h>
 #include <unistd.h>
@@ -19,10 +19,10 @@
 
 #include "commands.h"
 #include "regrasp/base/check.h"
-#include "regrasp/io/atlas.h"
-#include "regrasp/io/batch.h"
-#include "regrasp/io/compare.h"
-#include "regrasp/io/scene_file.h"
+#include "regrasp/app/atlas.h"
+#include "regrasp/app/batch.h"
+#include "regrasp/app/compare.h"
+#include "regrasp/formats/scene_file.h"
 #include "regrasp/base/version.h"
 
 namespace {

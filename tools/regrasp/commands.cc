@@ -7,7 +7,7 @@
 #include <cstdio>
 
 #include "regrasp/base/check.h"
-#include "regrasp/io/scene_file.h"
+#include "regrasp/formats/scene_file.h"
 
 namespace regrasp::cli {
 

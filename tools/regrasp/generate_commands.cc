@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "regrasp/base/check.h"
-#include "regrasp/io/scene_file.h"
-#include "regrasp/io/scene_writer.h"
+#include "regrasp/formats/scene_file.h"
+#include "regrasp/formats/scene_writer.h"
 #include "regrasp/planner/random_scene.h"
 
 namespace {

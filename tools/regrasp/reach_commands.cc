@@ -1,6 +1,6 @@
 // regrasp evolve | eval-agent | evolve-study: the reaching experiment (docs/reach.md). The
-// search and the physics are in the reach layer, the files in io/experiment_file.h,
-// io/evolve_files.h and io/evolve_messages.h; this file parses options, installs the stop
+// search and the physics are in the reach layer, the files in formats/experiment_file.h,
+// formats/evolve_files.h and bus/evolve_messages.h; this file parses options, installs the stop
 // signals, draws the progress and prints the results.
 #include <signal.h>
 #include <unistd.h>
@@ -27,11 +27,11 @@
 #include "regrasp/base/files.h"
 #include "regrasp/base/random.h"
 #include "regrasp/base/sha256.h"
-#include "regrasp/io/batch.h"
-#include "regrasp/io/bus.h"
-#include "regrasp/io/evolve_files.h"
-#include "regrasp/io/evolve_messages.h"
-#include "regrasp/io/experiment_file.h"
+#include "regrasp/app/batch.h"
+#include "regrasp/bus/bus.h"
+#include "regrasp/formats/evolve_files.h"
+#include "regrasp/bus/evolve_messages.h"
+#include "regrasp/formats/experiment_file.h"
 #include "regrasp/base/version.h"
 #include "regrasp/reach/arm_world.h"
 #include "regrasp/reach/genotype.h"

@@ -35,9 +35,9 @@
 #include <vector>
 
 #include "regrasp/base/check.h"
-#include "regrasp/io/bus.h"
-#include "regrasp/io/plan_file.h"
-#include "regrasp/io/plan_messages.h"
+#include "regrasp/bus/bus.h"
+#include "regrasp/formats/plan_file.h"
+#include "regrasp/bus/plan_messages.h"
 
 namespace {
 

@@ -1,0 +1,210 @@
+// The reconfigurability atlas (atlas.h): cell scenes, and the matrix built from batch rows.
+#include "regrasp/app/atlas.h"
+
+#include <array>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <system_error>
+#include <utility>
+
+#include "batch_internal.h"
+#include "regrasp/base/files.h"
+#include "regrasp/base/check.h"
+#include "regrasp/formats/scene_writer.h"
+
+namespace regrasp::io {
+namespace {
+
+namespace fs = std::filesystem;
+using internal::OptionalText;
+using nlohmann::ordered_json;
+
+constexpr std::size_t kMaxSceneNameLength = 100;  // scene_file.cc's limit for `name`
+constexpr std::string_view kAtlasFormat = "regrasp.atlas/1";
+constexpr std::string_view kSame = "same";
+
+// The matrix symbol of a cell (AtlasText's legend).
+std::string Symbol(const AtlasCell& c) {
+  if (c.status == kSame) return ".";
+  if (c.status == "found") return c.cf_transitions ? std::to_string(*c.cf_transitions) : "?";
+  if (c.status == "exhausted") return "x";
+  if (c.status == "budget") return "b";
+  if (c.status == "invalid") return "!";
+  if (c.status == "crashed") return "c";
+  if (c.status == "timeout") return "t";
+  return "?";
+}
+
+}  // namespace
+
+std::string AtlasCellName(std::string_view scene_name, int start_edge, int goal_edge) {
+  return std::string(scene_name) + "-e" + std::to_string(start_edge) + "-to-e" + std::to_string(goal_edge);
+}
+
+std::vector<planner::Scene> AtlasScenes(const planner::Scene& scene) {
+  const int n = static_cast<int>(scene.object.size());
+  REGRASP_DEMAND(n >= 3);
+  // The longest name has the two largest edge numbers.
+  const std::string longest = AtlasCellName(scene.name, n - 1, n - 2);
+  if (longest.size() > kMaxSceneNameLength) {
+    throw base::InputError("name: '" + scene.name + "' is too long for the atlas' cell names ('" + longest + "' has " +
+                     std::to_string(longest.size()) + " characters, at most " +
+                     std::to_string(kMaxSceneNameLength) + "); shorten the scene's name");
+  }
+  std::vector<planner::Scene> out;
+  out.reserve(static_cast<std::size_t>(n) * static_cast<std::size_t>(n - 1));
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      if (i == j) continue;
+      planner::Scene cell = scene;
+      cell.name = AtlasCellName(scene.name, i, j);
+      cell.start.palm_edge = i;
+      cell.goal.palm_edge = j;
+      cell.description = "regrasp atlas of " + scene.name + ": edge " + std::to_string(i) +
+                         " on the palm at the start, edge " + std::to_string(j) + " at the goal";
+      out.push_back(std::move(cell));
+    }
+  }
+  return out;
+}
+
+std::vector<fs::path> WriteAtlasScenes(const planner::Scene& scene, const fs::path& scenes_dir) {
+  std::error_code ec;
+  fs::create_directories(scenes_dir, ec);
+  if (ec) throw base::InputError(scenes_dir.string() + ": cannot create directory: " + ec.message());
+  std::vector<fs::path> files;
+  for (const planner::Scene& cell : AtlasScenes(scene)) {
+    const fs::path file = scenes_dir / (cell.name + ".yaml");
+    const std::string text = SceneYaml(cell);
+    bool same = false;
+    if (fs::is_regular_file(file, ec)) {
+      try {
+        same = base::ReadFile(file) == text;
+      } catch (const base::InputError&) {
+        same = false;  // unreadable: written again below, which reports the reason if it fails
+      }
+    }
+    if (!same) base::WriteFileAtomically(file, text);
+    files.push_back(file);
+  }
+  return files;
+}
+
+Atlas MakeAtlas(const planner::Scene& scene, std::string scene_file, const std::vector<BatchRow>& rows,
+                std::string engine_version) {
+  Atlas atlas;
+  atlas.scene = scene.name;
+  atlas.scene_file = std::move(scene_file);
+  atlas.edges = static_cast<int>(scene.object.size());
+  atlas.engine_version = std::move(engine_version);
+  const int n = atlas.edges;
+  REGRASP_DEMAND_MSG(rows.size() == static_cast<std::size_t>(n) * static_cast<std::size_t>(n - 1),
+                     "atlas: " + std::to_string(rows.size()) + " rows for " + std::to_string(n) + " edges");
+  int k = 0;  // the row of the next off-diagonal cell
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      AtlasCell cell;
+      cell.start_edge = i;
+      cell.goal_edge = j;
+      if (i == j) {
+        cell.status = std::string(kSame);
+      } else {
+        const BatchRow& r = rows[static_cast<std::size_t>(k)];
+        REGRASP_DEMAND_MSG(r.index == k && r.scene == AtlasCellName(scene.name, i, j),
+                           "atlas: row " + std::to_string(k) + " is scene " + r.scene);
+        ++k;
+        cell.scene = r.scene;
+        cell.status = std::string(ToString(r.status));
+        cell.message = r.message;
+        cell.cf_transitions = r.cf_transitions;
+        cell.nodes_start_tree = r.nodes_start_tree;
+        cell.nodes_goal_tree = r.nodes_goal_tree;
+        cell.steps = r.steps;
+        cell.wall_time_s = r.wall_time_s;
+      }
+      atlas.cells.push_back(std::move(cell));
+    }
+  }
+  return atlas;
+}
+
+std::string AtlasJson(const Atlas& atlas) {
+  ordered_json j;
+  j["format"] = kAtlasFormat;
+  j["scene"] = atlas.scene;
+  j["scene_file"] = atlas.scene_file;
+  j["edges"] = atlas.edges;
+  j["engine_version"] = atlas.engine_version;
+  ordered_json cells = ordered_json::array();
+  for (const AtlasCell& c : atlas.cells) {
+    ordered_json cell;
+    cell["start_edge"] = c.start_edge;
+    cell["goal_edge"] = c.goal_edge;
+    cell["scene"] = c.scene;
+    cell["status"] = c.status;
+    internal::AddOutcomeJson(cell, c);
+    cells.push_back(std::move(cell));
+  }
+  j["cells"] = std::move(cells);
+  return j.dump(2) + "\n";
+}
+
+std::string AtlasCsv(const Atlas& atlas) {
+  std::string out =
+      "start_edge,goal_edge,scene,status,message,cf_transitions,nodes_start_tree,nodes_goal_tree,steps,"
+      "wall_time_s\n";
+  for (const AtlasCell& c : atlas.cells) {
+    out += std::to_string(c.start_edge);
+    for (const std::string& field :
+         {std::to_string(c.goal_edge), c.scene, c.status, c.message, OptionalText(c.cf_transitions),
+          OptionalText(c.nodes_start_tree), OptionalText(c.nodes_goal_tree), OptionalText(c.steps),
+          OptionalText(c.wall_time_s)}) {
+      out += ",";
+      internal::AppendCsvField(out, field);
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+std::string AtlasText(const Atlas& atlas) {
+  const int n = atlas.edges;
+  std::size_t width = 3;  // "e11" and symbols such as "17"
+  for (const AtlasCell& c : atlas.cells) width = std::max(width, Symbol(c).size());
+  width = std::max(width, ("e" + std::to_string(n - 1)).size());
+  auto pad = [&](const std::string& s) { return std::string(width + 1 - s.size(), ' ') + s; };
+
+  std::string out = "atlas of " + atlas.scene + " (" + std::to_string(n) +
+                    " edges): rows = start edge, columns = goal edge\n";
+  out += std::string(width + 3, ' ');
+  for (int j = 0; j < n; ++j) out += pad("e" + std::to_string(j));
+  out += "\n";
+  for (int i = 0; i < n; ++i) {
+    out += "  " + pad("e" + std::to_string(i));
+    for (int j = 0; j < n; ++j) out += pad(Symbol(atlas.cells[static_cast<std::size_t>(i * n + j)]));
+    out += "\n";
+  }
+  out += "number: found, with that many CF transitions; x exhausted, b budget, ! invalid, c crashed, "
+         "t timeout, . same edge\n";
+  constexpr std::array<std::string_view, 6> kStatuses = {"found", "exhausted", "budget",
+                                                         "invalid", "crashed", "timeout"};
+  std::string counts;
+  for (std::string_view status : kStatuses) {
+    int count = 0;
+    for (const AtlasCell& c : atlas.cells) count += c.status == status ? 1 : 0;
+    counts += (counts.empty() ? "" : ", ") + std::string(status) + " " + std::to_string(count);
+  }
+  out += counts + " (of " + std::to_string(n * (n - 1)) + " ordered pairs)\n";
+  return out;
+}
+
+void WriteAtlasFiles(const Atlas& atlas, const fs::path& out_dir) {
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec) throw base::InputError("--out " + out_dir.string() + ": cannot create directory: " + ec.message());
+  base::WriteFileAtomically(out_dir / "atlas.json", AtlasJson(atlas));
+  base::WriteFileAtomically(out_dir / "atlas.csv", AtlasCsv(atlas));
+}
+
+}  // namespace regrasp::io

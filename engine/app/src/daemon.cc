@@ -1,0 +1,228 @@
+#include "regrasp/app/daemon.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "regrasp/cancel_t.hpp"
+#include "regrasp/base/check.h"
+#include "regrasp/heartbeat_t.hpp"
+#include "regrasp/bus/plan_messages.h"
+#include "regrasp/formats/scene_file.h"
+#include "regrasp/plan_request_t.hpp"
+#include "regrasp/plan_status_t.hpp"
+#include "regrasp/planner/planner.h"
+
+namespace regrasp::io {
+namespace {
+
+// lcm-gen's decoders can throw (std::length_error, std::bad_alloc) on hostile bytes, and a
+// handler runs inside LCM's C dispatch: nothing may escape.
+template <class T>
+bool Decode(const BusMessage& m, T* out) {
+  try {
+    return out->decode(m.bytes.data(), 0, static_cast<int>(m.bytes.size())) == static_cast<int>(m.bytes.size());
+  } catch (...) {
+    return false;
+  }
+}
+
+template <class T>
+std::vector<std::uint8_t> Encode(const T& msg) {
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(msg.getEncodedSize()));
+  REGRASP_DEMAND(msg.encode(bytes.data(), 0, static_cast<int>(bytes.size())) == static_cast<int>(bytes.size()));
+  return bytes;
+}
+
+}  // namespace
+
+PlanDaemon::PlanDaemon(MessageBus& bus, DaemonOptions options) : bus_(bus), options_(std::move(options)) {
+  REGRASP_DEMAND(options_.workers >= 1);
+  bus_.Subscribe(options_.channels.PlanRequest(), [this](const BusMessage& m) { OnRequest(m); }, 10000);
+  bus_.Subscribe(options_.channels.PlanCancel(), [this](const BusMessage& m) { OnCancel(m); }, 10000);
+  for (int i = 0; i < options_.workers; ++i) workers_.emplace_back([this] { WorkerLoop(); });
+}
+
+PlanDaemon::~PlanDaemon() { Shutdown(); }
+
+void PlanDaemon::PublishStatus(const std::string& request_id, std::int8_t state, const std::string& message) {
+  ::regrasp::plan_status_t st{};
+  st.utime = NowUtime();
+  st.request_id = request_id;
+  st.state = state;
+  st.message = message;
+  st.nodes_start_tree = st.nodes_goal_tree = st.cf_transitions = 0;
+  st.steps = 0;
+  st.elapsed_s = 0.0;
+  bus_.Publish(options_.channels.PlanStatus(), Encode(st), st.utime);
+}
+
+void PlanDaemon::OnRequest(const BusMessage& m) {
+  ::regrasp::plan_request_t req{};
+  if (!Decode(m, &req)) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    ++counters_.undecodable;
+    return;
+  }
+  std::string problem;
+  if (req.request_id.empty() || req.request_id.size() > 128) {
+    problem = "request_id must have 1 to 128 characters";
+  } else if (req.scene_yaml.size() > options_.max_scene_bytes) {
+    problem = "scene_yaml is " + std::to_string(req.scene_yaml.size()) + " bytes, more than the " +
+              std::to_string(options_.max_scene_bytes) + " accepted";
+  } else if (req.max_nodes < 0 || req.max_nodes > 10000000) {
+    problem = "max_nodes override must be 0 (the scene's) or 1..10000000, got " + std::to_string(req.max_nodes);
+  } else if (!std::isfinite(req.time_limit_s) || req.time_limit_s < 0 || req.time_limit_s > 1e6) {
+    problem = "time_limit_s override must be 0 (the scene's) or in (0, 1e6]";
+  }
+  std::unique_lock<std::mutex> lock(mutex_);
+  ++counters_.received;
+  if (problem.empty()) {
+    bool duplicate = active_.count(req.request_id) > 0;
+    for (const Job& j : queue_) duplicate = duplicate || j.request_id == req.request_id;
+    if (duplicate) problem = "request_id '" + req.request_id + "' is already queued or running";
+    else if (shutting_down_) problem = "the daemon is shutting down";
+    else if (queue_.size() >= options_.max_queue)
+      problem = "queue full (" + std::to_string(options_.max_queue) + " requests waiting); request dropped";
+  }
+  if (!problem.empty()) {
+    ++counters_.rejected;
+    lock.unlock();
+    PublishStatus(req.request_id, ::regrasp::plan_status_t::STATE_ERROR, problem);
+    return;
+  }
+  Job job;
+  job.request_id = req.request_id;
+  job.scene_yaml = std::move(req.scene_yaml);
+  job.max_nodes = req.max_nodes;
+  job.time_limit_s = req.time_limit_s;
+  queue_.push_back(std::move(job));
+  lock.unlock();
+  PublishStatus(req.request_id, ::regrasp::plan_status_t::STATE_QUEUED, "queued");
+  wake_.notify_one();
+}
+
+void PlanDaemon::OnCancel(const BusMessage& m) {
+  ::regrasp::cancel_t c{};
+  if (!Decode(m, &c)) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    ++counters_.undecodable;
+    return;
+  }
+  std::unique_lock<std::mutex> lock(mutex_);
+  for (auto it = queue_.begin(); it != queue_.end(); ++it) {
+    if (it->request_id != c.request_id) continue;
+    queue_.erase(it);
+    lock.unlock();
+    PublishStatus(c.request_id, ::regrasp::plan_status_t::STATE_CANCELLED, "cancelled before it started");
+    return;
+  }
+  const auto running = active_.find(c.request_id);
+  if (running != active_.end()) running->second->store(true);  // the worker reports it
+}
+
+void PlanDaemon::WorkerLoop() {
+  for (;;) {
+    Job job;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      wake_.wait(lock, [this] { return shutting_down_ || !queue_.empty(); });
+      if (queue_.empty()) return;  // shutting down
+      job = std::move(queue_.front());
+      queue_.pop_front();
+      active_[job.request_id] = job.cancel;
+      if (shutting_down_) job.cancel->store(true);
+    }
+    RunJob(job);
+    const std::lock_guard<std::mutex> lock(mutex_);
+    active_.erase(job.request_id);
+    ++counters_.finished;
+  }
+}
+
+void PlanDaemon::RunJob(const Job& job) {
+  PublishStatus(job.request_id, ::regrasp::plan_status_t::STATE_RUNNING, "running");
+  planner::Plan plan;
+  try {
+    planner::Scene scene = ParseScene(job.scene_yaml, "request " + job.request_id);
+    if (job.max_nodes > 0) scene.planner.max_nodes = job.max_nodes;
+    if (job.time_limit_s > 0) scene.planner.time_limit_s = job.time_limit_s;
+    PlanPublisher publisher(bus_, options_.channels, job.request_id);
+    planner::PlanOptions options;
+    options.cancel = job.cancel.get();
+    options.on_node = [&publisher](int tree, const planner::CfNode& node) { publisher.Node(tree, node); };
+    plan = planner::PlanScene(scene, options);
+    if (job.cancel->load() && plan.status != planner::PlanStatus::kFound) {
+      PublishStatus(job.request_id, ::regrasp::plan_status_t::STATE_CANCELLED, "cancelled while running");
+      return;
+    }
+    publisher.Finish(plan);
+  } catch (const base::InputError& e) {
+    PublishStatus(job.request_id, ::regrasp::plan_status_t::STATE_ERROR, e.what());
+  } catch (const std::exception& e) {
+    // A bug in one job must not take the daemon down; it is reported as such.
+    PublishStatus(job.request_id, ::regrasp::plan_status_t::STATE_ERROR,
+                  std::string("internal error (a bug in regrasp): ") + e.what());
+  }
+}
+
+void PlanDaemon::Heartbeat() {
+  ::regrasp::heartbeat_t hb{};
+  hb.utime = NowUtime();
+  hb.engine_id = options_.engine_id;
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    hb.jobs_running = static_cast<std::int32_t>(active_.size());
+    hb.jobs_queued = static_cast<std::int32_t>(queue_.size());
+    hb.requests_dropped = counters_.rejected;
+    hb.messages_undecodable = counters_.undecodable;
+  }
+  bus_.Publish(options_.channels.Heartbeat(), Encode(hb), hb.utime);
+}
+
+void PlanDaemon::Run(const std::atomic<bool>& stop) {
+  using Clock = std::chrono::steady_clock;
+  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.heartbeat_period_s));
+  auto next = Clock::now();
+  while (!stop.load()) {
+    if (Clock::now() >= next) {
+      Heartbeat();
+      next += period;
+    }
+    bus_.Handle(100);
+  }
+}
+
+void PlanDaemon::Shutdown() {
+  std::vector<std::string> dropped;
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (shutting_down_ && workers_.empty()) return;
+    shutting_down_ = true;
+    for (const Job& j : queue_) dropped.push_back(j.request_id);
+    queue_.clear();
+    for (auto& [id, flag] : active_) flag->store(true);
+  }
+  for (const std::string& id : dropped)
+    PublishStatus(id, ::regrasp::plan_status_t::STATE_CANCELLED, "cancelled: the daemon is shutting down");
+  wake_.notify_all();
+  for (std::thread& t : workers_) t.join();
+  workers_.clear();
+  Heartbeat();
+}
+
+DaemonCounters PlanDaemon::counters() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return counters_;
+}
+
+int PlanDaemon::running() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return static_cast<int>(active_.size());
+}
+
+std::size_t PlanDaemon::queued() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return queue_.size();
+}
+
+}  // namespace regrasp::io

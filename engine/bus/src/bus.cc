@@ -1,0 +1,108 @@
+#include "regrasp/bus/bus.h"
+
+#include <lcm/lcm-cpp.hpp>
+
+#include "regrasp/base/check.h"
+
+namespace regrasp::io {
+
+void InMemoryBus::Publish(const std::string& channel, const std::vector<std::uint8_t>& bytes, std::int64_t utime) {
+  std::vector<Handler> to_call;
+  Message message{channel, bytes, utime};
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    messages_.push_back(message);
+    const auto range = handlers_.equal_range(channel);
+    for (auto it = range.first; it != range.second; ++it) to_call.push_back(it->second);
+  }
+  for (const Handler& h : to_call) h(message);  // outside the lock: a handler may publish
+}
+
+void InMemoryBus::Subscribe(const std::string& channel, Handler handler, int) {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  handlers_.emplace(channel, std::move(handler));
+}
+
+namespace {
+
+// LCM prints its own complaint for an unknown provider; refuse those before it is asked, so
+// the user sees one line.
+const std::string& CheckedUrl(const std::string& url) {
+  if (url.empty()) return url;  // LCM_DEFAULT_URL, or LCM's default
+  for (const char* scheme : {"udpm://", "file://", "memq://", "tcpq://"})
+    if (url.rfind(scheme, 0) == 0) return url;
+  throw base::InputError("--lcm-url " + url + ": LCM could not be initialised on this URL (providers: udpm://, "
+                   "file://, memq://, tcpq://)");
+}
+
+class LcmBus : public MessageBus {
+ public:
+  explicit LcmBus(const std::string& url) : lcm_(CheckedUrl(url)) {
+    if (!lcm_.good())
+      throw base::InputError("--lcm-url " + (url.empty() ? std::string("(LCM_DEFAULT_URL)") : url) +
+                       ": LCM could not be initialised on this URL");
+  }
+  void Publish(const std::string& channel, const std::vector<std::uint8_t>& bytes, std::int64_t) override {
+    const std::lock_guard<std::mutex> lock(publish_mutex_);
+    REGRASP_DEMAND_MSG(lcm_.publish(channel, bytes.data(), static_cast<unsigned>(bytes.size())) == 0,
+                       "lcm publish failed on " + channel);
+  }
+  void Subscribe(const std::string& channel, Handler handler, int queue_capacity) override {
+    handlers_.push_back(std::make_unique<Handler>(std::move(handler)));
+    // The channel is a regular expression to LCM: match this name exactly.
+    std::string pattern;
+    for (char c : channel) {
+      if (std::string("\\^$.|?*+()[]{}").find(c) != std::string::npos) pattern += '\\';
+      pattern += c;
+    }
+    lcm::Subscription* sub = lcm_.subscribeFunction(pattern, &LcmBus::Dispatch, handlers_.back().get());
+    REGRASP_DEMAND(sub != nullptr);
+    sub->setQueueCapacity(queue_capacity);
+  }
+  int Handle(int timeout_ms) override { return lcm_.handleTimeout(timeout_ms) > 0 ? 1 : 0; }
+
+ private:
+  static void Dispatch(const lcm::ReceiveBuffer* rbuf, const std::string& channel, Handler* handler) {
+    const auto* data = static_cast<const std::uint8_t*>(rbuf->data);
+    (*handler)(BusMessage{channel, std::vector<std::uint8_t>(data, data + rbuf->data_size), rbuf->recv_utime});
+  }
+  lcm::LCM lcm_;
+  std::mutex publish_mutex_;
+  std::vector<std::unique_ptr<Handler>> handlers_;
+};
+
+class LogFileBus : public MessageBus {
+ public:
+  explicit LogFileBus(const std::filesystem::path& path) : log_(path.string(), "w") {
+    if (!log_.good()) throw base::InputError(path.string() + ": cannot open the LCM log for writing");
+  }
+  void Subscribe(const std::string&, Handler, int) override {
+    REGRASP_DEMAND_MSG(false, "a log file bus only records");
+  }
+  int Handle(int) override { return 0; }
+  void Publish(const std::string& channel, const std::vector<std::uint8_t>& bytes, std::int64_t utime) override {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    lcm::LogEvent event;
+    event.eventnum = next_++;
+    event.timestamp = utime;
+    event.channel = channel;
+    event.datalen = static_cast<std::int32_t>(bytes.size());
+    event.data = const_cast<std::uint8_t*>(bytes.data());
+    REGRASP_DEMAND_MSG(log_.writeEvent(&event) == 0, "cannot write to the LCM log");
+  }
+
+ private:
+  std::mutex mutex_;
+  lcm::LogFile log_;
+  std::int64_t next_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<MessageBus> OpenLcmBus(const std::string& url) { return std::make_unique<LcmBus>(url); }
+
+std::unique_ptr<MessageBus> OpenLogFileBus(const std::filesystem::path& path) {
+  return std::make_unique<LogFileBus>(path);
+}
+
+}  // namespace regrasp::io

@@ -1,0 +1,72 @@
+#include "regrasp/bus/evolve_messages.h"
+
+#include <cmath>
+#include <utility>
+
+#include "regrasp/evo_progress_t.hpp"
+#include "regrasp/base/check.h"
+#include "regrasp/bus/plan_messages.h"
+
+namespace regrasp::io {
+
+EvolveProgressPublisher::EvolveProgressPublisher(MessageBus& bus, Channels channels,
+                                                 EvolveRunInfo info)
+    : bus_(bus), channel_(channels.Name(kEvoProgressChannel)), info_(std::move(info)) {}
+
+void EvolveProgressPublisher::Epoch(const reach::EpochStats& stats,
+                                    std::optional<std::int64_t> utime) {
+  REGRASP_DEMAND(std::isfinite(stats.best) && std::isfinite(stats.mean) &&
+                 std::isfinite(stats.worst));
+  ::regrasp::evo_progress_t m{};
+  m.utime = utime ? *utime : NowUtime();
+  m.run_id = info_.RunId();
+  m.experiment = info_.experiment;
+  m.variant = std::string(reach::VariantName(info_.variant));
+  m.method = std::string(reach::SearchMethodName(info_.method));
+  // LCM has no unsigned type: the seed travels bit for bit in an int64.
+  m.seed = static_cast<std::int64_t>(info_.seed);
+  m.epoch = stats.epoch;
+  m.tournaments = stats.tournaments;
+  m.tournaments_total = info_.tournaments_total;
+  m.evaluations = stats.evaluations;
+  m.best = stats.best;
+  m.mean = stats.mean;
+  m.worst = stats.worst;
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(m.getEncodedSize()));
+  REGRASP_DEMAND(m.encode(bytes.data(), 0, static_cast<int>(bytes.size())) ==
+                 static_cast<int>(bytes.size()));
+  bus_.Publish(channel_, bytes, m.utime);
+  ++published_;
+}
+
+std::optional<EvolveProgress> DecodeEvolveProgress(const std::vector<std::uint8_t>& bytes) {
+  ::regrasp::evo_progress_t m{};
+  try {  // lcm-gen's decoder can throw (std::bad_alloc on a hostile string length)
+    if (m.decode(bytes.data(), 0, static_cast<int>(bytes.size())) !=
+        static_cast<int>(bytes.size())) {
+      return std::nullopt;
+    }
+  } catch (...) {
+    return std::nullopt;
+  }
+  const auto variant = reach::ParseVariant(m.variant);
+  const auto method = reach::ParseSearchMethod(m.method);
+  if (!variant || !method) return std::nullopt;
+  EvolveProgress p;
+  p.utime = m.utime;
+  p.run_id = m.run_id;
+  p.info.experiment = m.experiment;
+  p.info.variant = *variant;
+  p.info.method = *method;
+  p.info.seed = static_cast<std::uint64_t>(m.seed);
+  p.info.tournaments_total = m.tournaments_total;
+  p.stats.epoch = m.epoch;
+  p.stats.tournaments = m.tournaments;
+  p.stats.evaluations = m.evaluations;
+  p.stats.best = m.best;
+  p.stats.mean = m.mean;
+  p.stats.worst = m.worst;
+  return p;
+}
+
+}  // namespace regrasp::io

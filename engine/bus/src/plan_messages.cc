@@ -1,0 +1,519 @@
+#include "regrasp/bus/plan_messages.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <set>
+#include <tuple>
+#include <vector>
+
+#include "regrasp/base/check.h"
+#include "regrasp/geometry/pose2.h"
+#include "regrasp/plan_node_t.hpp"
+#include "regrasp/plan_request_t.hpp"
+#include "regrasp/plan_status_t.hpp"
+#include "regrasp/trajectory_t.hpp"
+#include "regrasp/formats/plan_stats.h"
+
+namespace regrasp::io {
+namespace {
+
+// lcm-gen's C++ encoder trusts the num_* length fields: every array goes through here.
+template <class T>
+std::vector<std::uint8_t> Encode(const T& msg) {
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(msg.getEncodedSize()));
+  REGRASP_DEMAND(msg.encode(bytes.data(), 0, static_cast<int>(bytes.size())) == static_cast<int>(bytes.size()));
+  return bytes;
+}
+
+::regrasp::pose2_t Pose(const geometry::Pose2& X_WO) {
+  ::regrasp::pose2_t p;
+  p.x = X_WO.translation().x;
+  p.y = X_WO.translation().y;
+  p.theta_rad = geometry::WrapAngle(X_WO.angle_rad());
+  return p;
+}
+
+std::int8_t Grasp(const std::string& grasp) {
+  if (grasp == "form_closure") return ::regrasp::plan_node_t::GRASP_FORM_CLOSURE;
+  if (grasp == "force_closure") return ::regrasp::plan_node_t::GRASP_FORCE_CLOSURE;
+  return ::regrasp::plan_node_t::GRASP_UNSTABLE;
+}
+
+}  // namespace
+
+std::int64_t NowUtime() {
+  return std::chrono::duration_cast<std::chrono::microseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+PlanPublisher::PlanPublisher(MessageBus& bus, Channels channels, std::string request_id)
+    : bus_(bus), channels_(std::move(channels)), request_id_(std::move(request_id)) {}
+
+void PlanPublisher::Node(int tree, const planner::CfNode& node) {
+  ::regrasp::plan_node_t m{};
+  m.utime = NowUtime();
+  m.request_id = request_id_;
+  m.tree = tree == 0 ? ::regrasp::plan_node_t::TREE_START : ::regrasp::plan_node_t::TREE_GOAL;
+  m.node_id = node.id;
+  m.parent_id = node.parent;
+  m.row = node.row;
+  m.cf = node.cf.ToString();
+  m.grasp = Grasp(std::string(mechanics::ToString(node.grasp)));
+  m.move = node.move;
+  m.joints_rad = node.state.joints_rad;
+  m.num_joints = static_cast<std::int32_t>(m.joints_rad.size());
+  m.X_WO = Pose(node.state.X_WO);
+  bus_.Publish(channels_.PlanNode(), Encode(m), m.utime);
+  ++nodes_;
+}
+
+void PlanPublisher::Finish(const planner::Plan& plan) {
+  const std::int64_t now = NowUtime();
+  if (plan.status == planner::PlanStatus::kFound) {
+    ::regrasp::trajectory_t t{};
+    t.utime = now;
+    t.request_id = request_id_;
+    t.scene = plan.scene;
+    for (const planner::PathNode& p : plan.path) {
+      ::regrasp::path_node_t n{};
+      n.tree = p.tree == "start" ? ::regrasp::plan_node_t::TREE_START : ::regrasp::plan_node_t::TREE_GOAL;
+      n.node_id = p.node;
+      n.cf = p.cf;
+      n.grasp = Grasp(p.grasp);
+      t.path.push_back(n);
+    }
+    t.num_path = static_cast<std::int32_t>(t.path.size());
+    for (const planner::TrajectorySample& s : plan.trajectory) {
+      ::regrasp::trajectory_sample_t out{};
+      out.t_s = s.t_s;
+      out.grasp = Grasp(s.grasp);
+      out.joints_rad = s.state.joints_rad;
+      out.num_joints = static_cast<std::int32_t>(out.joints_rad.size());
+      out.X_WO = Pose(s.state.X_WO);
+      for (std::size_t i = 0; i < s.contacts.size(); ++i) {
+        const contact::Contact& c = s.contacts[i];
+        ::regrasp::contact_t k{};
+        k.hand_polygon = c.hand_polygon;
+        k.kind = c.kind == contact::ContactKind::kVertexEdge ? ::regrasp::contact_t::KIND_VERTEX_EDGE
+                                                            : ::regrasp::contact_t::KIND_EDGE_VERTEX;
+        k.object_feature = c.object_feature;
+        k.hand_feature = c.hand_feature;
+        k.p_WC[0] = c.p_WC.x;
+        k.p_WC[1] = c.p_WC.y;
+        k.n_C_W[0] = c.n_C_W.x;
+        k.n_C_W[1] = c.n_C_W.y;
+        k.force = s.forces[i];
+        out.contacts.push_back(k);
+      }
+      out.num_contacts = static_cast<std::int32_t>(out.contacts.size());
+      t.samples.push_back(std::move(out));
+    }
+    t.num_samples = static_cast<std::int32_t>(t.samples.size());
+    bus_.Publish(channels_.PlanTrajectory(), Encode(t), now);
+  }
+  ::regrasp::plan_status_t st{};
+  st.utime = now;
+  st.request_id = request_id_;
+  switch (plan.status) {
+    case planner::PlanStatus::kFound: st.state = ::regrasp::plan_status_t::STATE_FOUND; break;
+    case planner::PlanStatus::kExhausted: st.state = ::regrasp::plan_status_t::STATE_EXHAUSTED; break;
+    case planner::PlanStatus::kBudget: st.state = ::regrasp::plan_status_t::STATE_BUDGET; break;
+  }
+  st.message = plan.message;
+  st.nodes_start_tree = plan.stats.nodes_start_tree;
+  st.nodes_goal_tree = plan.stats.nodes_goal_tree;
+  st.cf_transitions = plan.stats.cf_transitions;
+  st.steps = plan.stats.steps;
+  st.elapsed_s = plan.stats.wall_time_s;
+  bus_.Publish(channels_.PlanStatus(), Encode(st), now);
+}
+
+// ---- PlanAssembler ------------------------------------------------------------------------
+
+namespace {
+
+// lcm-gen's C++ decoder resizes every vector to the count it has just read, before checking
+// that the bytes are there: a corrupt count in one datagram could make it allocate (and zero)
+// gigabytes. WireCheck walks the encoding first, allocating nothing: big-endian integers, a
+// string is an int32 length (NUL included, so >= 1) then that many bytes ending in NUL. The
+// walkers below follow lcmtypes/regrasp/*.lcm field by field; a field added there and not here
+// makes every message undecodable, which the round-trip tests catch at once.
+class WireCheck {
+ public:
+  explicit WireCheck(const std::vector<std::uint8_t>& bytes) : p_(bytes.data()), left_(bytes.size()) {}
+  /// The whole buffer was consumed, exactly, without a failed check.
+  bool done() const { return ok_ && left_ == 0; }
+  bool ok() const { return ok_; }
+
+  void Skip(std::size_t n) {
+    if (!ok_ || n > left_) {
+      ok_ = false;
+      return;
+    }
+    p_ += n;
+    left_ -= n;
+  }
+  std::uint64_t Uint(int bytes) {
+    if (!ok_ || left_ < static_cast<std::size_t>(bytes)) {
+      ok_ = false;
+      return 0;
+    }
+    std::uint64_t v = 0;
+    for (int i = 0; i < bytes; ++i) v = (v << 8) | p_[i];
+    Skip(static_cast<std::size_t>(bytes));
+    return v;
+  }
+  void Hash(std::int64_t expected) {
+    if (Uint(8) != static_cast<std::uint64_t>(expected)) ok_ = false;
+  }
+  /// An array length: a non-negative int32 (0 after a failure, which ends the caller's loop).
+  std::int32_t Count() {
+    const auto n = static_cast<std::int32_t>(static_cast<std::uint32_t>(Uint(4)));
+    if (n < 0) ok_ = false;
+    return ok_ ? n : 0;
+  }
+  void String() {
+    const auto n = static_cast<std::int32_t>(static_cast<std::uint32_t>(Uint(4)));
+    if (!ok_ || n < 1 || static_cast<std::size_t>(n) > left_ || p_[n - 1] != 0) {
+      ok_ = false;
+      return;
+    }
+    Skip(static_cast<std::size_t>(n));
+  }
+
+ private:
+  const std::uint8_t* p_;
+  std::size_t left_;
+  bool ok_ = true;
+};
+
+constexpr std::size_t kInt8 = 1, kInt32 = 4, kDouble = 8, kPose = 3 * kDouble;
+// contact_t: hand_polygon, kind, object_feature, hand_feature, p_WC[2], n_C_W[2], force.
+constexpr std::size_t kContact = kInt32 + kInt8 + 2 * kInt32 + 5 * kDouble;
+
+bool WellFormedNode(const std::vector<std::uint8_t>& b) {
+  WireCheck w(b);
+  w.Hash(::regrasp::plan_node_t::getHash());
+  w.Skip(kDouble);  // utime
+  w.String();       // request_id
+  w.Skip(kInt8 + 3 * kInt32);  // tree, node_id, parent_id, row
+  w.String();                  // cf
+  w.Skip(kInt8);               // grasp
+  w.String();                  // move
+  const std::int32_t joints = w.Count();
+  w.Skip(static_cast<std::size_t>(joints) * kDouble);
+  w.Skip(kPose);
+  return w.done();
+}
+
+bool WellFormedStatus(const std::vector<std::uint8_t>& b) {
+  WireCheck w(b);
+  w.Hash(::regrasp::plan_status_t::getHash());
+  w.Skip(kDouble);  // utime
+  w.String();       // request_id
+  w.Skip(kInt8);    // state
+  w.String();       // message
+  w.Skip(3 * kInt32 + 2 * kDouble);  // nodes_start_tree, nodes_goal_tree, cf_transitions, steps, elapsed_s
+  return w.done();
+}
+
+bool WellFormedRequest(const std::vector<std::uint8_t>& b) {
+  WireCheck w(b);
+  w.Hash(::regrasp::plan_request_t::getHash());
+  w.Skip(kDouble);  // utime
+  w.String();       // request_id
+  w.String();       // scene_yaml
+  w.Skip(kInt32 + kDouble);  // max_nodes, time_limit_s
+  return w.done();
+}
+
+bool WellFormedTrajectory(const std::vector<std::uint8_t>& b) {
+  WireCheck w(b);
+  w.Hash(::regrasp::trajectory_t::getHash());
+  w.Skip(kDouble);  // utime
+  w.String();       // request_id
+  w.String();       // scene
+  const std::int32_t path = w.Count();
+  for (std::int32_t i = 0; i < path && w.ok(); ++i) {
+    w.Skip(kInt8 + kInt32);  // tree, node_id
+    w.String();              // cf
+    w.Skip(kInt8);           // grasp
+  }
+  const std::int32_t samples = w.Count();
+  for (std::int32_t i = 0; i < samples && w.ok(); ++i) {
+    w.Skip(kDouble + kInt8);  // t_s, grasp
+    const std::int32_t joints = w.Count();
+    w.Skip(static_cast<std::size_t>(joints) * kDouble);
+    w.Skip(kPose);
+    const std::int32_t contacts = w.Count();
+    w.Skip(static_cast<std::size_t>(contacts) * kContact);
+  }
+  return w.done();
+}
+
+// Decodes after the walk; the generated decoder can still throw (std::string::assign on a
+// length the walk did not vouch for would), so everything it does is caught here.
+template <class T>
+std::optional<T> Decode(const std::vector<std::uint8_t>& bytes, bool (*well_formed)(const std::vector<std::uint8_t>&)) {
+  if (bytes.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()) || !well_formed(bytes))
+    return std::nullopt;
+  try {
+    T msg;
+    if (msg.decode(bytes.data(), 0, static_cast<int>(bytes.size())) != static_cast<int>(bytes.size()))
+      return std::nullopt;
+    return msg;
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+std::optional<std::string> GraspName(std::int8_t grasp) {
+  using mechanics::GraspCondition;
+  switch (grasp) {
+    case ::regrasp::plan_node_t::GRASP_FORM_CLOSURE: return std::string(ToString(GraspCondition::kFormClosure));
+    case ::regrasp::plan_node_t::GRASP_FORCE_CLOSURE: return std::string(ToString(GraspCondition::kForceClosure));
+    case ::regrasp::plan_node_t::GRASP_UNSTABLE: return std::string(ToString(GraspCondition::kUnstable));
+    default: return std::nullopt;
+  }
+}
+
+std::optional<std::string> TreeName(std::int8_t tree) {
+  if (tree == ::regrasp::plan_node_t::TREE_START) return std::string("start");
+  if (tree == ::regrasp::plan_node_t::TREE_GOAL) return std::string("goal");
+  return std::nullopt;
+}
+
+std::optional<RequestState> StateOf(std::int8_t state) {
+  if (state < ::regrasp::plan_status_t::STATE_QUEUED || state > ::regrasp::plan_status_t::STATE_CANCELLED)
+    return std::nullopt;
+  return static_cast<RequestState>(state - ::regrasp::plan_status_t::STATE_QUEUED);
+}
+
+bool Finite(const ::regrasp::pose2_t& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta_rad);
+}
+
+// The path and trajectory of a trajectory_t, refused (nullopt) when they break an invariant
+// the plan writers enforce (formats/plan_file.h): a refused message is counted, not thrown later.
+std::optional<planner::Plan> PlanOf(const ::regrasp::trajectory_t& t) {
+  planner::Plan plan;
+  plan.scene = t.scene;
+  for (const ::regrasp::path_node_t& n : t.path) {
+    const auto tree = TreeName(n.tree);
+    const auto grasp = GraspName(n.grasp);
+    if (!tree || !grasp) return std::nullopt;
+    plan.path.push_back({*tree, n.node_id, n.cf, *grasp});
+  }
+  for (const ::regrasp::trajectory_sample_t& in : t.samples) {
+    planner::TrajectorySample s;
+    const auto grasp = GraspName(in.grasp);
+    if (!grasp || !std::isfinite(in.t_s) || !Finite(in.X_WO)) return std::nullopt;
+    if (!t.samples.empty() && in.num_joints != t.samples.front().num_joints) return std::nullopt;
+    for (double q : in.joints_rad)
+      if (!std::isfinite(q)) return std::nullopt;
+    s.t_s = in.t_s;
+    s.grasp = *grasp;
+    s.state.joints_rad = in.joints_rad;
+    // PlanPublisher sent the wrapped angle; PlanJson wraps again, which leaves it unchanged.
+    s.state.X_WO = geometry::Pose2(geometry::Vec2{in.X_WO.x, in.X_WO.y}, in.X_WO.theta_rad);
+    std::set<std::tuple<int, int, int, int>> seen;
+    for (const ::regrasp::contact_t& k : in.contacts) {
+      if (k.kind != ::regrasp::contact_t::KIND_VERTEX_EDGE && k.kind != ::regrasp::contact_t::KIND_EDGE_VERTEX)
+        return std::nullopt;
+      for (double v : {k.p_WC[0], k.p_WC[1], k.n_C_W[0], k.n_C_W[1], k.force})
+        if (!std::isfinite(v)) return std::nullopt;
+      if (!seen.insert({k.hand_polygon, k.kind, k.object_feature, k.hand_feature}).second) return std::nullopt;
+      contact::Contact c;
+      c.hand_polygon = k.hand_polygon;
+      c.kind = k.kind == ::regrasp::contact_t::KIND_VERTEX_EDGE ? contact::ContactKind::kVertexEdge
+                                                                : contact::ContactKind::kEdgeVertex;
+      c.object_feature = k.object_feature;
+      c.hand_feature = k.hand_feature;
+      c.p_WC = {k.p_WC[0], k.p_WC[1]};
+      c.n_C_W = {k.n_C_W[0], k.n_C_W[1]};
+      s.contacts.push_back(c);
+      s.forces.push_back(k.force);
+    }
+    plan.trajectory.push_back(std::move(s));
+  }
+  return plan;
+}
+
+// The `name` of a scene file's text, or "" when the text is not YAML or names no scene. Only
+// the name is read: validating the scene is the daemon's business, not an observer's.
+std::string SceneNameOf(const std::string& yaml_text) {
+  try {
+    const YAML::Node root = YAML::Load(yaml_text);
+    if (root.IsMap()) {
+      const YAML::Node name = root["name"];
+      if (name && name.IsScalar()) return name.Scalar();
+    }
+  } catch (const std::exception&) {
+  }
+  return {};
+}
+
+}  // namespace
+
+std::string_view ToString(RequestState state) {
+  switch (state) {
+    case RequestState::kQueued: return "queued";
+    case RequestState::kRunning: return "running";
+    case RequestState::kFound: return "found";
+    case RequestState::kExhausted: return "exhausted";
+    case RequestState::kBudget: return "budget";
+    case RequestState::kError: return "error";
+    case RequestState::kCancelled: return "cancelled";
+  }
+  return "?";
+}
+
+bool IsFinal(RequestState state) { return state != RequestState::kQueued && state != RequestState::kRunning; }
+
+int RequestProgress::missing() const {
+  if (!finished()) return 0;
+  const int nodes = std::max(0, reported_nodes_start_tree - nodes_start_tree) +
+                    std::max(0, reported_nodes_goal_tree - nodes_goal_tree);
+  return nodes + (*state == RequestState::kFound && !trajectory ? 1 : 0);
+}
+
+PlanAssembler::PlanAssembler(Channels channels) : channels_(std::move(channels)) {}
+
+PlanAssembler::Record& PlanAssembler::RecordFor(const std::string& request_id) {
+  const auto [it, inserted] = records_.try_emplace(request_id);
+  if (inserted) order_.push_back(request_id);
+  return it->second;
+}
+
+bool PlanAssembler::Add(const BusMessage& message) {
+  const std::string& channel = message.channel;
+  const auto bad = [this] {
+    ++undecodable_;
+    return false;
+  };
+  // True when the request is already closed (the message is then counted and ignored).
+  const auto late = [this](const std::string& id) {
+    const auto it = records_.find(id);
+    if (it == records_.end() || !it->second.progress.finished()) return false;
+    ++late_;
+    return true;
+  };
+
+  if (channel == channels_.PlanNode()) {
+    const auto m = Decode<::regrasp::plan_node_t>(message.bytes, WellFormedNode);
+    if (!m || !TreeName(m->tree)) return bad();
+    if (late(m->request_id)) return true;
+    RequestProgress& p = RecordFor(m->request_id).progress;
+    ++(m->tree == ::regrasp::plan_node_t::TREE_START ? p.nodes_start_tree : p.nodes_goal_tree);
+    return true;
+  }
+  if (channel == channels_.PlanTrajectory()) {
+    const auto m = Decode<::regrasp::trajectory_t>(message.bytes, WellFormedTrajectory);
+    if (!m) return bad();
+    std::optional<planner::Plan> plan = PlanOf(*m);
+    if (!plan) return bad();
+    if (late(m->request_id)) return true;
+    Record& r = RecordFor(m->request_id);
+    r.plan = std::move(*plan);
+    r.progress.trajectory = true;
+    return true;
+  }
+  if (channel == channels_.PlanStatus()) {
+    const auto m = Decode<::regrasp::plan_status_t>(message.bytes, WellFormedStatus);
+    if (!m) return bad();
+    const std::optional<RequestState> state = StateOf(m->state);
+    if (!state || !std::isfinite(m->elapsed_s)) return bad();
+    if (late(m->request_id)) return true;
+    Record& r = RecordFor(m->request_id);
+    r.progress.state = *state;
+    r.progress.message = m->message;
+    if (IsFinal(*state)) {
+      r.progress.reported_nodes_start_tree = m->nodes_start_tree;
+      r.progress.reported_nodes_goal_tree = m->nodes_goal_tree;
+      r.plan.message = m->message;
+      r.plan.stats.nodes_start_tree = m->nodes_start_tree;
+      r.plan.stats.nodes_goal_tree = m->nodes_goal_tree;
+      r.plan.stats.cf_transitions = m->cf_transitions;
+      r.plan.stats.steps = m->steps;
+      r.plan.stats.wall_time_s = m->elapsed_s;
+      if (*state == RequestState::kFound) r.plan.status = planner::PlanStatus::kFound;
+      if (*state == RequestState::kExhausted) r.plan.status = planner::PlanStatus::kExhausted;
+      if (*state == RequestState::kBudget) r.plan.status = planner::PlanStatus::kBudget;
+      newly_finished_.push_back(m->request_id);
+    }
+    return true;
+  }
+  if (channel == channels_.PlanRequest()) {
+    const auto m = Decode<::regrasp::plan_request_t>(message.bytes, WellFormedRequest);
+    if (!m) return bad();
+    if (late(m->request_id)) return true;
+    Record& r = RecordFor(m->request_id);
+    if (r.request_scene.empty()) r.request_scene = SceneNameOf(m->scene_yaml);
+    return true;
+  }
+  return false;
+}
+
+std::vector<std::string> PlanAssembler::RequestIds() const { return order_; }
+
+bool PlanAssembler::Finished(const std::string& request_id) const {
+  const auto it = records_.find(request_id);
+  return it != records_.end() && it->second.progress.finished();
+}
+
+std::optional<RequestProgress> PlanAssembler::Progress(const std::string& request_id) const {
+  const auto it = records_.find(request_id);
+  if (it == records_.end()) return std::nullopt;
+  return it->second.progress;
+}
+
+std::optional<planner::Plan> PlanAssembler::AssembledPlan(const std::string& request_id) const {
+  const auto it = records_.find(request_id);
+  if (it == records_.end()) return std::nullopt;
+  const Record& r = it->second;
+  if (!r.progress.finished()) return std::nullopt;
+  switch (*r.progress.state) {
+    case RequestState::kFound: {
+      if (!r.progress.trajectory) return std::nullopt;
+      planner::Plan plan = r.plan;
+      // Not in plan_status_t: the length follows from the trajectory (bit for bit the planner's);
+      // the method is not carried, so it is "" (not recorded).
+      plan.stats.joint_path_rad = JointPathRad(plan.trajectory);
+      plan.stats.method.clear();
+      return plan;
+    }
+    case RequestState::kExhausted:
+    case RequestState::kBudget: {
+      planner::Plan plan;
+      plan.scene = r.request_scene.empty() ? request_id : r.request_scene;
+      plan.status = r.plan.status;
+      plan.message = r.plan.message;
+      plan.stats = r.plan.stats;
+      plan.stats.joint_path_rad = 0.0;
+      plan.stats.method.clear();
+      return plan;
+    }
+    default: return std::nullopt;  // error, cancelled
+  }
+}
+
+std::vector<std::string> PlanAssembler::TakeNewlyFinished() {
+  std::vector<std::string> out;
+  out.swap(newly_finished_);
+  return out;
+}
+
+void PlanAssembler::Forget(const std::string& request_id) {
+  if (records_.erase(request_id) == 0) return;
+  order_.erase(std::remove(order_.begin(), order_.end(), request_id), order_.end());
+  newly_finished_.erase(std::remove(newly_finished_.begin(), newly_finished_.end(), request_id),
+                        newly_finished_.end());
+}
+
+}  // namespace regrasp::io

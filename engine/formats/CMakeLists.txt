@@ -1,0 +1,21 @@
+# The planner's files: scene files (yaml-cpp) and the scene writer, reports, plan files (JSON, CSV;
+# plan.json read back).
+regrasp_layer(formats
+  SOURCES
+    src/yaml_reader.cc
+    src/scene_file.cc
+    src/scene_writer.cc
+    src/report.cc
+    src/plan_file.cc
+    src/plan_reader.cc
+  PUBLIC_DEPS regrasp::planner
+  PRIVATE_DEPS yaml-cpp nlohmann_json::nlohmann_json)
+
+# The reaching experiment's files, in their own library so that the planner's programs do not
+# link the Box2D arms of engine/reach.
+regrasp_layer(formats_reach
+  SOURCES
+    src/experiment_file.cc
+    src/evolve_files.cc
+  PUBLIC_DEPS regrasp::formats regrasp::reach
+  PRIVATE_DEPS yaml-cpp nlohmann_json::nlohmann_json)

@@ -1,0 +1,201 @@
+#include "regrasp/app/daemon.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <fstream>
+#include <sstream>
+
+#include "regrasp/cancel_t.hpp"
+#include "regrasp/heartbeat_t.hpp"
+#include "regrasp/bus/plan_messages.h"
+#include "regrasp/plan_request_t.hpp"
+#include "regrasp/plan_status_t.hpp"
+
+namespace regrasp::io {
+namespace {
+
+using Status = ::regrasp::plan_status_t;
+
+std::string SceneText(const std::string& file) {
+  std::ifstream in(std::string(REGRASP_SOURCE_DIR) + "/scenes/" + file);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+template <class T>
+std::vector<std::uint8_t> Encode(const T& msg) {
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(msg.getEncodedSize()));
+  msg.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+  return bytes;
+}
+
+// Records every status and lets a test wait (bounded) for a request's final one.
+class StatusLog {
+ public:
+  explicit StatusLog(InMemoryBus& bus) {
+    bus.Subscribe(Channels{}.PlanStatus(), [this](const BusMessage& m) {
+      Status st;
+      st.decode(m.bytes.data(), 0, static_cast<int>(m.bytes.size()));
+      const std::lock_guard<std::mutex> lock(mutex_);
+      all_.push_back(st);
+      changed_.notify_all();
+    });
+  }
+  static bool Final(std::int8_t s) { return s >= Status::STATE_FOUND; }
+  // The final status of `id`, waiting up to 60 s for it.
+  Status WaitFinal(const std::string& id) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    Status found;
+    const bool ok = changed_.wait_for(lock, std::chrono::seconds(60), [&] {
+      for (const Status& s : all_)
+        if (s.request_id == id && Final(s.state)) {
+          found = s;
+          return true;
+        }
+      return false;
+    });
+    EXPECT_TRUE(ok) << "no final status for " << id;
+    return found;
+  }
+  // The states published for `id`, in order.
+  std::vector<std::int8_t> States(const std::string& id) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<std::int8_t> out;
+    for (const Status& s : all_)
+      if (s.request_id == id) out.push_back(s.state);
+    return out;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::vector<Status> all_;
+};
+
+void Request(InMemoryBus& bus, const std::string& id, const std::string& yaml, int max_nodes = 0) {
+  ::regrasp::plan_request_t r;
+  r.utime = NowUtime();
+  r.request_id = id;
+  r.scene_yaml = yaml;
+  r.max_nodes = max_nodes;
+  r.time_limit_s = 0;
+  bus.Publish(Channels{}.PlanRequest(), Encode(r), r.utime);
+}
+
+void Cancel(InMemoryBus& bus, const std::string& id) {
+  ::regrasp::cancel_t c;
+  c.utime = NowUtime();
+  c.request_id = id;
+  bus.Publish(Channels{}.PlanCancel(), Encode(c), c.utime);
+}
+
+// A good request goes queued -> running -> its plan's final status, with its nodes published
+// under its id.
+TEST(DaemonTest, ServesAGoodRequest) {
+  InMemoryBus bus;
+  StatusLog log(bus);
+  PlanDaemon daemon(bus, DaemonOptions{});
+  Request(bus, "tri", SceneText("triangle.yaml"));
+  const Status st = log.WaitFinal("tri");
+  EXPECT_EQ(st.state, Status::STATE_EXHAUSTED) << st.message;
+  EXPECT_EQ(log.States("tri"), (std::vector<std::int8_t>{Status::STATE_QUEUED, Status::STATE_RUNNING,
+                                                         Status::STATE_EXHAUSTED}));
+  int nodes = 0;
+  for (const auto& m : bus.messages()) nodes += m.channel == "REGRASP_PLAN_NODE";
+  EXPECT_EQ(nodes, st.nodes_start_tree + st.nodes_goal_tree);
+}
+
+// Bad requests get one error status each (or, undecodable, are counted), and the next good
+// request is still served.
+TEST(DaemonTest, BadInputNeverStopsIt) {
+  InMemoryBus bus;
+  StatusLog log(bus);
+  DaemonOptions options;
+  options.max_scene_bytes = 100000;
+  PlanDaemon daemon(bus, options);
+  bus.Publish(Channels{}.PlanRequest(), {1, 2, 3, 4, 5}, 0);  // random bytes
+  Request(bus, "bad-scene", "format: regrasp.scene/1\nname: x\n");
+  Request(bus, "huge", std::string(200000, '#'));
+  Request(bus, "", SceneText("triangle.yaml"));
+  Request(bus, "neg", SceneText("triangle.yaml"), -5);
+  EXPECT_EQ(log.WaitFinal("bad-scene").state, Status::STATE_ERROR);
+  const Status huge = log.WaitFinal("huge");
+  EXPECT_EQ(huge.state, Status::STATE_ERROR);
+  EXPECT_NE(huge.message.find("more than the 100000 accepted"), std::string::npos) << huge.message;
+  EXPECT_EQ(log.WaitFinal("").state, Status::STATE_ERROR);
+  EXPECT_EQ(log.WaitFinal("neg").state, Status::STATE_ERROR);
+  EXPECT_EQ(daemon.counters().undecodable, 1);
+  Request(bus, "good", SceneText("square.yaml"));
+  EXPECT_EQ(log.WaitFinal("good").state, Status::STATE_EXHAUSTED);
+  // The scene error names the request and the missing key.
+  const auto states = log.States("bad-scene");
+  ASSERT_FALSE(states.empty());
+}
+
+// Cancelling a queued request and a running one: both end `cancelled`; a worker busy with the
+// first job keeps the second queued until then.
+TEST(DaemonTest, CancelQueuedAndRunning) {
+  InMemoryBus bus;
+  StatusLog log(bus);
+  PlanDaemon daemon(bus, DaemonOptions{});  // one worker
+  Request(bus, "long", SceneText("heptagon.yaml"));
+  Request(bus, "waiting", SceneText("triangle.yaml"));
+  Cancel(bus, "waiting");
+  EXPECT_EQ(log.WaitFinal("waiting").state, Status::STATE_CANCELLED);
+  Cancel(bus, "long");
+  EXPECT_EQ(log.WaitFinal("long").state, Status::STATE_CANCELLED);
+}
+
+// A burst of 100 requests into a queue of 10: every request gets a final status — the ones that
+// did not fit an error saying so — and the heartbeat counts the refusals.
+TEST(DaemonTest, BurstGetsAnAnswerForEveryRequest) {
+  InMemoryBus bus;
+  StatusLog log(bus);
+  DaemonOptions options;
+  options.max_queue = 10;
+  options.workers = 2;
+  PlanDaemon daemon(bus, options);
+  const std::string tri = SceneText("triangle.yaml");
+  for (int i = 0; i < 100; ++i) Request(bus, "b" + std::to_string(i), tri);
+  int refused = 0, planned = 0;
+  for (int i = 0; i < 100; ++i) {
+    const Status st = log.WaitFinal("b" + std::to_string(i));
+    if (st.state == Status::STATE_ERROR) {
+      ++refused;
+      EXPECT_NE(st.message.find("queue full"), std::string::npos) << st.message;
+    } else {
+      EXPECT_EQ(st.state, Status::STATE_EXHAUSTED);
+      ++planned;
+    }
+  }
+  EXPECT_GE(planned, 10);
+  EXPECT_GT(refused, 0);
+  EXPECT_EQ(daemon.counters().rejected, refused);
+  daemon.Heartbeat();
+  ::regrasp::heartbeat_t hb;
+  const auto& last = bus.messages().back();
+  ASSERT_EQ(last.channel, "REGRASP_HEARTBEAT");
+  hb.decode(last.bytes.data(), 0, static_cast<int>(last.bytes.size()));
+  EXPECT_EQ(hb.requests_dropped, refused);
+}
+
+// Shutdown during a job: the running job ends `cancelled`, queued ones too, and Shutdown
+// returns (the daemon's SIGTERM path).
+TEST(DaemonTest, ShutdownCancelsRunningAndQueued) {
+  InMemoryBus bus;
+  StatusLog log(bus);
+  auto daemon = std::make_unique<PlanDaemon>(bus, DaemonOptions{});
+  Request(bus, "run", SceneText("heptagon.yaml"));
+  Request(bus, "queued", SceneText("heptagon.yaml"));
+  // Wait until the first job runs (bounded), then shut down.
+  for (int i = 0; i < 6000 && daemon->running() == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  daemon->Shutdown();
+  EXPECT_EQ(log.WaitFinal("run").state, Status::STATE_CANCELLED);
+  EXPECT_EQ(log.WaitFinal("queued").state, Status::STATE_CANCELLED);
+}
+
+}  // namespace
+}  // namespace regrasp::io

@@ -1,0 +1,103 @@
+#include "regrasp/bus/bus.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <lcm/lcm-cpp.hpp>
+#include <regex>
+
+#include "regrasp/base/check.h"
+
+namespace regrasp::io {
+namespace {
+
+// Channel names are the documented ones, with the optional suffix.
+TEST(BusTest, ChannelNames) {
+  const Channels plain;
+  EXPECT_EQ(plain.PlanRequest(), "REGRASP_PLAN_REQUEST");
+  EXPECT_EQ(plain.PlanNode(), "REGRASP_PLAN_NODE");
+  EXPECT_EQ(plain.PlanTrajectory(), "REGRASP_PLAN_TRAJECTORY");
+  EXPECT_EQ(plain.PlanStatus(), "REGRASP_PLAN_STATUS");
+  EXPECT_EQ(plain.PlanCancel(), "REGRASP_PLAN_CANCEL");
+  EXPECT_EQ(plain.Heartbeat(), "REGRASP_HEARTBEAT");
+  EXPECT_EQ(Channels{"lab2"}.PlanNode(), "REGRASP_PLAN_NODE_lab2");
+}
+
+// The in-memory bus keeps every message in order and calls only the channel's subscribers,
+// before Publish returns.
+TEST(BusTest, InMemoryDeliversInOrder) {
+  InMemoryBus bus;
+  std::vector<std::string> seen;
+  bus.Subscribe("A", [&seen](const InMemoryBus::Message& m) { seen.push_back("A:" + std::to_string(m.bytes.size())); });
+  bus.Subscribe("A", [&seen](const InMemoryBus::Message& m) { seen.push_back("A2:" + std::to_string(m.utime)); });
+  bus.Publish("A", {1, 2, 3}, 10);
+  bus.Publish("B", {4}, 11);
+  bus.Publish("A", {}, 12);
+  ASSERT_EQ(bus.messages().size(), 3u);
+  EXPECT_EQ(bus.messages()[1].channel, "B");
+  EXPECT_EQ(bus.messages()[1].bytes, std::vector<std::uint8_t>{4});
+  EXPECT_EQ(seen, (std::vector<std::string>{"A:3", "A2:10", "A:0", "A2:12"}));
+}
+
+// The log file bus writes a standard LCM log that lcm::LogFile reads back: channels, bytes and
+// the engine's own timestamps, in order.
+TEST(BusTest, LogFileRoundTrip) {
+  const auto path = std::filesystem::temp_directory_path() / ("regrasp_bus_test_" + std::to_string(::getpid()) + ".lcmlog");
+  {
+    const auto bus = OpenLogFileBus(path);
+    bus->Publish("REGRASP_PLAN_NODE", {9, 8, 7}, 1234567);
+    bus->Publish("REGRASP_PLAN_STATUS", {1}, 1234999);
+  }
+  lcm::LogFile log(path.string(), "r");
+  ASSERT_TRUE(log.good());
+  const lcm::LogEvent* e = log.readNextEvent();
+  ASSERT_NE(e, nullptr);
+  EXPECT_EQ(e->channel, "REGRASP_PLAN_NODE");
+  EXPECT_EQ(e->timestamp, 1234567);
+  ASSERT_EQ(e->datalen, 3);
+  EXPECT_EQ(static_cast<const std::uint8_t*>(e->data)[2], 7);
+  e = log.readNextEvent();
+  ASSERT_NE(e, nullptr);
+  EXPECT_EQ(e->channel, "REGRASP_PLAN_STATUS");
+  EXPECT_EQ(e->timestamp, 1234999);
+  EXPECT_EQ(log.readNextEvent(), nullptr);
+  std::filesystem::remove(path);
+}
+
+// A log path that cannot be written and an LCM URL LCM does not understand are bad input.
+TEST(BusTest, BadTargetsAreInputErrors) {
+  try {
+    (void)OpenLogFileBus("/nonexistent-dir/x.lcmlog");
+    FAIL() << "expected InputError";
+  } catch (const base::InputError& e) {
+    EXPECT_TRUE(std::regex_search(e.what(), std::regex("/nonexistent-dir/x.lcmlog: cannot open"))) << e.what();
+  }
+  try {
+    (void)OpenLcmBus("bogus://nowhere");
+    FAIL() << "expected InputError";
+  } catch (const base::InputError& e) {
+    EXPECT_TRUE(std::regex_search(e.what(), std::regex("--lcm-url bogus://nowhere: LCM could not be initialised")))
+        << e.what();
+  }
+}
+
+// An in-process LCM (memq://): a subscriber gets exactly its channel's messages through
+// Handle(), and a channel name with regex characters matches only itself.
+TEST(BusTest, LcmMemqSubscribeAndHandle) {
+  const auto bus = OpenLcmBus("memq://");
+  std::vector<BusMessage> got;
+  bus->Subscribe("REGRASP_HEARTBEAT", [&got](const BusMessage& m) { got.push_back(m); });
+  bus->Subscribe("A.B", [&got](const BusMessage& m) { got.push_back(m); });
+  bus->Publish("REGRASP_HEARTBEAT", {0, 1}, 0);
+  bus->Publish("AxB", {7}, 0);
+  bus->Publish("A.B", {5}, 0);
+  while (bus->Handle(50) > 0) {
+  }
+  ASSERT_EQ(got.size(), 2u);
+  EXPECT_EQ(got[0].channel, "REGRASP_HEARTBEAT");
+  EXPECT_EQ(got[0].bytes, (std::vector<std::uint8_t>{0, 1}));
+  EXPECT_EQ(got[1].channel, "A.B");
+}
+
+}  // namespace
+}  // namespace regrasp::io
