@@ -18,7 +18,7 @@
 #include "regrasp/base/check.h"
 #include "regrasp/formats/scene_file.h"
 
-namespace regrasp::io {
+namespace regrasp::app {
 namespace {
 
 namespace fs = std::filesystem;
@@ -27,7 +27,7 @@ namespace fs = std::filesystem;
   EXPECT_NE(std::string(text).find(part), std::string::npos) << "'" << (text) << "' lacks '" << (part) << "'"
 
 planner::Scene Shipped(const std::string& file) {
-  return LoadSceneFile(fs::path(REGRASP_SOURCE_DIR) / "scenes" / file);
+  return formats::LoadSceneFile(fs::path(REGRASP_SOURCE_DIR) / "scenes" / file);
 }
 
 // Rows as a batch of the cell scenes would give them: row k is the k-th cell.
@@ -100,7 +100,7 @@ TEST(WriteAtlasScenesTest, WritesReadableFilesAndKeepsUnchangedOnes) {
   ASSERT_EQ(files.size(), cells.size());
   for (std::size_t k = 0; k < files.size(); ++k) {
     EXPECT_EQ(files[k], dir / "scenes" / (cells[k].name + ".yaml"));
-    const planner::Scene back = LoadSceneFile(files[k]);
+    const planner::Scene back = formats::LoadSceneFile(files[k]);
     EXPECT_EQ(back.name, cells[k].name);
     EXPECT_EQ(back.start.palm_edge, cells[k].start.palm_edge);
     EXPECT_EQ(back.goal.palm_edge, cells[k].goal.palm_edge);
@@ -216,4 +216,4 @@ TEST(AtlasTextTest, PrintsTheMatrix) {
 }
 
 }  // namespace
-}  // namespace regrasp::io
+}  // namespace regrasp::app

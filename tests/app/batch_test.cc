@@ -19,7 +19,7 @@
 #include "regrasp/base/check.h"
 #include "regrasp/base/sha256.h"
 
-namespace regrasp::io {
+namespace regrasp::app {
 namespace {
 
 namespace fs = std::filesystem;
@@ -541,4 +541,4 @@ TEST(ReadSummaryInputsTest, ReadsDirectoriesAndFiles) {
 }
 
 }  // namespace
-}  // namespace regrasp::io
+}  // namespace regrasp::app

@@ -22,7 +22,7 @@
 #include "regrasp/formats/scene_file.h"
 #include "regrasp/planner/planner.h"
 
-namespace regrasp::io {
+namespace regrasp::app {
 namespace {
 
 namespace fs = std::filesystem;
@@ -165,7 +165,7 @@ TEST_F(CompareDirTest, CellsArePlansOfEachMethod) {
   EXPECT_EQ(calls, (std::vector<std::string>{"heptagon-slide contact", "heptagon-slide thesis",
                                              "square-0-to-1 contact", "square-0-to-1 thesis"}));
   for (std::size_t i = 0; i < files.size(); ++i) {
-    planner::Scene scene = LoadSceneFile(files[i]);
+    planner::Scene scene = formats::LoadSceneFile(files[i]);
     EXPECT_EQ(c.rows[i].scene, scene.name);
     EXPECT_EQ(c.rows[i].file, files[i].string());
     ASSERT_EQ(c.rows[i].cells.size(), 2u);
@@ -220,4 +220,4 @@ TEST_F(CompareDirTest, WritesBothFiles) {
 }
 
 }  // namespace
-}  // namespace regrasp::io
+}  // namespace regrasp::app

@@ -13,7 +13,7 @@
 #include "regrasp/plan_request_t.hpp"
 #include "regrasp/plan_status_t.hpp"
 
-namespace regrasp::io {
+namespace regrasp::app {
 namespace {
 
 using Status = ::regrasp::plan_status_t;
@@ -35,8 +35,8 @@ std::vector<std::uint8_t> Encode(const T& msg) {
 // Records every status and lets a test wait (bounded) for a request's final one.
 class StatusLog {
  public:
-  explicit StatusLog(InMemoryBus& bus) {
-    bus.Subscribe(Channels{}.PlanStatus(), [this](const BusMessage& m) {
+  explicit StatusLog(bus::InMemoryBus& bus) {
+    bus.Subscribe(bus::Channels{}.PlanStatus(), [this](const bus::BusMessage& m) {
       Status st;
       st.decode(m.bytes.data(), 0, static_cast<int>(m.bytes.size()));
       const std::lock_guard<std::mutex> lock(mutex_);
@@ -75,27 +75,27 @@ class StatusLog {
   std::vector<Status> all_;
 };
 
-void Request(InMemoryBus& bus, const std::string& id, const std::string& yaml, int max_nodes = 0) {
+void Request(bus::InMemoryBus& bus, const std::string& id, const std::string& yaml, int max_nodes = 0) {
   ::regrasp::plan_request_t r;
-  r.utime = NowUtime();
+  r.utime = bus::NowUtime();
   r.request_id = id;
   r.scene_yaml = yaml;
   r.max_nodes = max_nodes;
   r.time_limit_s = 0;
-  bus.Publish(Channels{}.PlanRequest(), Encode(r), r.utime);
+  bus.Publish(bus::Channels{}.PlanRequest(), Encode(r), r.utime);
 }
 
-void Cancel(InMemoryBus& bus, const std::string& id) {
+void Cancel(bus::InMemoryBus& bus, const std::string& id) {
   ::regrasp::cancel_t c;
-  c.utime = NowUtime();
+  c.utime = bus::NowUtime();
   c.request_id = id;
-  bus.Publish(Channels{}.PlanCancel(), Encode(c), c.utime);
+  bus.Publish(bus::Channels{}.PlanCancel(), Encode(c), c.utime);
 }
 
 // A good request goes queued -> running -> its plan's final status, with its nodes published
 // under its id.
 TEST(DaemonTest, ServesAGoodRequest) {
-  InMemoryBus bus;
+  bus::InMemoryBus bus;
   StatusLog log(bus);
   PlanDaemon daemon(bus, DaemonOptions{});
   Request(bus, "tri", SceneText("triangle.yaml"));
@@ -111,12 +111,12 @@ TEST(DaemonTest, ServesAGoodRequest) {
 // Bad requests get one error status each (or, undecodable, are counted), and the next good
 // request is still served.
 TEST(DaemonTest, BadInputNeverStopsIt) {
-  InMemoryBus bus;
+  bus::InMemoryBus bus;
   StatusLog log(bus);
   DaemonOptions options;
   options.max_scene_bytes = 100000;
   PlanDaemon daemon(bus, options);
-  bus.Publish(Channels{}.PlanRequest(), {1, 2, 3, 4, 5}, 0);  // random bytes
+  bus.Publish(bus::Channels{}.PlanRequest(), {1, 2, 3, 4, 5}, 0);  // random bytes
   Request(bus, "bad-scene", "format: regrasp.scene/1\nname: x\n");
   Request(bus, "huge", std::string(200000, '#'));
   Request(bus, "", SceneText("triangle.yaml"));
@@ -138,7 +138,7 @@ TEST(DaemonTest, BadInputNeverStopsIt) {
 // Cancelling a queued request and a running one: both end `cancelled`; a worker busy with the
 // first job keeps the second queued until then.
 TEST(DaemonTest, CancelQueuedAndRunning) {
-  InMemoryBus bus;
+  bus::InMemoryBus bus;
   StatusLog log(bus);
   PlanDaemon daemon(bus, DaemonOptions{});  // one worker
   Request(bus, "long", SceneText("heptagon.yaml"));
@@ -152,7 +152,7 @@ TEST(DaemonTest, CancelQueuedAndRunning) {
 // A burst of 100 requests into a queue of 10: every request gets a final status — the ones that
 // did not fit an error saying so — and the heartbeat counts the refusals.
 TEST(DaemonTest, BurstGetsAnAnswerForEveryRequest) {
-  InMemoryBus bus;
+  bus::InMemoryBus bus;
   StatusLog log(bus);
   DaemonOptions options;
   options.max_queue = 10;
@@ -185,7 +185,7 @@ TEST(DaemonTest, BurstGetsAnAnswerForEveryRequest) {
 // Shutdown during a job: the running job ends `cancelled`, queued ones too, and Shutdown
 // returns (the daemon's SIGTERM path).
 TEST(DaemonTest, ShutdownCancelsRunningAndQueued) {
-  InMemoryBus bus;
+  bus::InMemoryBus bus;
   StatusLog log(bus);
   auto daemon = std::make_unique<PlanDaemon>(bus, DaemonOptions{});
   Request(bus, "run", SceneText("heptagon.yaml"));
@@ -198,4 +198,4 @@ TEST(DaemonTest, ShutdownCancelsRunningAndQueued) {
 }
 
 }  // namespace
-}  // namespace regrasp::io
+}  // namespace regrasp::app

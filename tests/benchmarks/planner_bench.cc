@@ -13,7 +13,7 @@ namespace regrasp::planner {
 namespace {
 
 void BM_PlanScene(benchmark::State& st, const std::string& file, PlannerMethod method) {
-  Scene scene = io::LoadSceneFile(std::string(REGRASP_SOURCE_DIR) + "/scenes/" + file);
+  Scene scene = formats::LoadSceneFile(std::string(REGRASP_SOURCE_DIR) + "/scenes/" + file);
   scene.planner.method = method;
   PlanOptions options;
   options.use_time_limit = false;

@@ -8,7 +8,7 @@
 
 #include "regrasp/base/check.h"
 
-namespace regrasp::io {
+namespace regrasp::bus {
 namespace {
 
 // Channel names are the documented ones, with the optional suffix.
@@ -100,4 +100,4 @@ TEST(BusTest, LcmMemqSubscribeAndHandle) {
 }
 
 }  // namespace
-}  // namespace regrasp::io
+}  // namespace regrasp::bus

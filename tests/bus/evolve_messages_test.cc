@@ -13,7 +13,7 @@
 #include "regrasp/evo_progress_t.hpp"
 #include "regrasp/base/check.h"
 
-namespace regrasp::io {
+namespace regrasp::bus {
 namespace {
 
 EvolveRunInfo Info() {
@@ -119,4 +119,4 @@ TEST(EvolveMessagesTest, LogFileGetsEveryEpoch) {
 }
 
 }  // namespace
-}  // namespace regrasp::io
+}  // namespace regrasp::bus

@@ -14,7 +14,7 @@
 #include "regrasp/plan_status_t.hpp"
 #include "regrasp/trajectory_t.hpp"
 
-namespace regrasp::io {
+namespace regrasp::bus {
 namespace {
 
 template <class T>
@@ -228,9 +228,9 @@ TEST(PlanAssemblerTest, FoundPlanRoundTrip) {
   EXPECT_TRUE(assembler.Finished("heptagon-1-to-2"));
   const auto plan = assembler.AssembledPlan("heptagon-1-to-2");
   ASSERT_TRUE(plan.has_value());
-  EXPECT_EQ(PlanJson(*plan), PlanJson(OverLcm(original)));
-  EXPECT_EQ(TrajectoryCsv(*plan), TrajectoryCsv(original));
-  EXPECT_NE(PlanJson(original).find("\"wall_time_s\": 0.012345678901234567"), std::string::npos);
+  EXPECT_EQ(formats::PlanJson(*plan), formats::PlanJson(OverLcm(original)));
+  EXPECT_EQ(formats::TrajectoryCsv(*plan), formats::TrajectoryCsv(original));
+  EXPECT_NE(formats::PlanJson(original).find("\"wall_time_s\": 0.012345678901234567"), std::string::npos);
   EXPECT_GT(original.stats.joint_path_rad, 0.0);
   EXPECT_EQ(plan->stats.joint_path_rad, original.stats.joint_path_rad);
   EXPECT_EQ(plan->stats.method, "");
@@ -258,7 +258,7 @@ TEST(PlanAssemblerTest, UnfoundPlansRoundTrip) {
     const PlanAssembler assembler = FeedAll(bus);
     const auto plan = assembler.AssembledPlan("square");
     ASSERT_TRUE(plan.has_value());
-    EXPECT_EQ(PlanJson(*plan), PlanJson(OverLcm(original)));
+    EXPECT_EQ(formats::PlanJson(*plan), formats::PlanJson(OverLcm(original)));
     EXPECT_EQ(assembler.Progress("square")->missing(), 0);
 
     InMemoryBus daemon_bus;
@@ -269,7 +269,7 @@ TEST(PlanAssemblerTest, UnfoundPlansRoundTrip) {
     PublishPlan(daemon_bus, {}, "job-7", original, 20, 5);
     const auto from_daemon = FeedAll(daemon_bus).AssembledPlan("job-7");
     ASSERT_TRUE(from_daemon.has_value());
-    EXPECT_EQ(PlanJson(*from_daemon), PlanJson(OverLcm(original)));
+    EXPECT_EQ(formats::PlanJson(*from_daemon), formats::PlanJson(OverLcm(original)));
   }
 }
 
@@ -368,7 +368,7 @@ TEST(PlanAssemblerTest, UndecodableBytesAreCounted) {
   // The good messages still assemble afterwards.
   for (const BusMessage& m : bus.messages()) EXPECT_TRUE(assembler.Add(m));
   ASSERT_TRUE(assembler.AssembledPlan("r").has_value());
-  EXPECT_EQ(PlanJson(*assembler.AssembledPlan("r")), PlanJson(OverLcm(FoundPlan("r"))));
+  EXPECT_EQ(formats::PlanJson(*assembler.AssembledPlan("r")), formats::PlanJson(OverLcm(FoundPlan("r"))));
 }
 
 // Messages on other channels (cancel, heartbeat, another suffix, anything else) are ignored:
@@ -412,8 +412,8 @@ TEST(PlanAssemblerTest, InterleavedRequestsKeptApart) {
   PlanAssembler assembler = FeedAll(bus);
   EXPECT_EQ(assembler.RequestIds(), (std::vector<std::string>{"two", "one"}));
   EXPECT_EQ(assembler.TakeNewlyFinished(), (std::vector<std::string>{"two", "one"}));
-  EXPECT_EQ(PlanJson(*assembler.AssembledPlan("one")), PlanJson(OverLcm(plan1)));
-  EXPECT_EQ(PlanJson(*assembler.AssembledPlan("two")), PlanJson(OverLcm(plan2)));
+  EXPECT_EQ(formats::PlanJson(*assembler.AssembledPlan("one")), formats::PlanJson(OverLcm(plan1)));
+  EXPECT_EQ(formats::PlanJson(*assembler.AssembledPlan("two")), formats::PlanJson(OverLcm(plan2)));
   EXPECT_EQ(assembler.Progress("one")->nodes_start_tree, 3);
   EXPECT_EQ(assembler.Progress("one")->nodes_goal_tree, 1);
   EXPECT_EQ(assembler.Progress("two")->nodes_start_tree, 2);
@@ -441,7 +441,7 @@ TEST(PlanAssemblerTest, LateMessagesAreIgnored) {
   EXPECT_EQ(assembler.late(), 2);
   EXPECT_EQ(assembler.Progress("r")->state, RequestState::kFound);
   EXPECT_EQ(assembler.Progress("r")->nodes_start_tree, 1);
-  EXPECT_EQ(PlanJson(*assembler.AssembledPlan("r")), PlanJson(OverLcm(original)));
+  EXPECT_EQ(formats::PlanJson(*assembler.AssembledPlan("r")), formats::PlanJson(OverLcm(original)));
   EXPECT_EQ(assembler.TakeNewlyFinished(), std::vector<std::string>{"r"});
 }
 
@@ -463,4 +463,4 @@ TEST(PlanAssemblerTest, FoundWithoutTrajectoryIsIncomplete) {
 }
 
 }  // namespace
-}  // namespace regrasp::io
+}  // namespace regrasp::bus

@@ -16,7 +16,7 @@
 #include "regrasp/base/files.h"
 #include "regrasp/reach/genotype.h"
 
-namespace regrasp::io {
+namespace regrasp::formats {
 namespace {
 
 // A small experiment: 4 neurons -> 3*4 + 4 + 4 + 16 + 2 = 38 genes per arm (+1 with synergy).
@@ -361,4 +361,4 @@ TEST(EvolveFilesTest, StudyTestsByHand) {
 }
 
 }  // namespace
-}  // namespace regrasp::io
+}  // namespace regrasp::formats

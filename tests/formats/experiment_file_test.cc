@@ -17,7 +17,7 @@
 #include "regrasp/base/check.h"
 #include "regrasp/geometry/pose2.h"
 
-namespace regrasp::io {
+namespace regrasp::formats {
 namespace {
 
 using geometry::DegToRad;
@@ -408,4 +408,4 @@ TEST(StudyFileTest, Errors) {
 }
 
 }  // namespace
-}  // namespace regrasp::io
+}  // namespace regrasp::formats

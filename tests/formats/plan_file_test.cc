@@ -23,7 +23,7 @@
 #include "regrasp/formats/scene_file.h"
 #include "regrasp/planner/inspect.h"
 
-namespace regrasp::io {
+namespace regrasp::formats {
 namespace {
 
 namespace fs = std::filesystem;
@@ -709,4 +709,4 @@ TEST_F(PlanFileDirTest, ReadPlanFileNamesAMissingFile) {
 }
 
 }  // namespace
-}  // namespace regrasp::io
+}  // namespace regrasp::formats

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <vector>
 
-namespace regrasp::io {
+namespace regrasp::formats {
 namespace {
 
 // A trajectory of samples at the given joint angles (radians), nothing else set.
@@ -47,4 +47,4 @@ TEST(PlanStatsTest, SameDoubleAsTheLoop) {
 }
 
 }  // namespace
-}  // namespace regrasp::io
+}  // namespace regrasp::formats

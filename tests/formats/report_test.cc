@@ -4,7 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace regrasp::io {
+namespace regrasp::formats {
 namespace {
 
 planner::InspectReport HandMadeReport() {
@@ -145,4 +145,4 @@ TEST(ReportTest, ReplayJson) {
 }
 
 }  // namespace
-}  // namespace regrasp::io
+}  // namespace regrasp::formats

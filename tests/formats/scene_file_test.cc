@@ -15,7 +15,7 @@
 #include "regrasp/base/check.h"
 #include "regrasp/geometry/pose2.h"
 
-namespace regrasp::io {
+namespace regrasp::formats {
 namespace {
 
 using geometry::DegToRad;
@@ -967,4 +967,4 @@ TEST(SceneFileTest, OnlyInputErrorEscapes) {
 }
 
 }  // namespace
-}  // namespace regrasp::io
+}  // namespace regrasp::formats

@@ -1,4 +1,4 @@
-// Tests for regrasp/formats/scene_writer.h: SceneYaml is the exact inverse of io::ParseScene (field by
+// Tests for regrasp/formats/scene_writer.h: SceneYaml is the exact inverse of formats::ParseScene (field by
 // field, bit for bit) and idempotent; WriteSceneFile refuses to overwrite and writes atomically.
 #include "regrasp/formats/scene_writer.h"
 
@@ -24,7 +24,7 @@
 #include "regrasp/formats/scene_file.h"
 #include "regrasp/planner/random_scene.h"
 
-namespace regrasp::io {
+namespace regrasp::formats {
 namespace {
 
 using geometry::DegToRad;
@@ -436,4 +436,4 @@ TEST_F(SceneFileDir, UnwritablePathsNameThePath) {
 }
 
 }  // namespace
-}  // namespace regrasp::io
+}  // namespace regrasp::formats

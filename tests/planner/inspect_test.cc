@@ -85,7 +85,7 @@ TEST(InspectTest, EveryShippedSceneGraspsTouchWithoutPenetration) {
     // reach-*.yaml are experiment and study files (another format), not scenes.
     if (text.find("format: regrasp.scene/1") == std::string::npos) continue;
     ++scenes;
-    const Scene scene = io::LoadSceneFile(entry.path());
+    const Scene scene = formats::LoadSceneFile(entry.path());
     const geometry::Hand hand(scene.hand);
     const geometry::ConvexPolygon object(scene.object);
     const InspectReport r = InspectScene(scene);

@@ -19,7 +19,7 @@
 namespace regrasp::planner {
 namespace {
 
-Scene Heptagon() { return io::LoadSceneFile(std::string(REGRASP_SOURCE_DIR) + "/scenes/heptagon.yaml"); }
+Scene Heptagon() { return formats::LoadSceneFile(std::string(REGRASP_SOURCE_DIR) + "/scenes/heptagon.yaml"); }
 
 // Start and goal the same grasp: the roots share their CF and the straight line between them is
 // empty, so the plan is found at once, with the start and goal grasps as its two samples, and
@@ -312,7 +312,7 @@ TEST(PlannerTest, ReleasableContactsAreThoseTheOthersCanTakeOver) {
 // straight line between its ends), keeps its first and last state bit for bit, and replays
 // forward by itself (the replay verifier at ten times finer increments).
 TEST(PlannerTest, ShorteningKeepsTheEndsAndReplays) {
-  Scene scene = io::LoadSceneFile(std::string(REGRASP_SOURCE_DIR) + "/scenes/hexagon-roll.yaml");
+  Scene scene = formats::LoadSceneFile(std::string(REGRASP_SOURCE_DIR) + "/scenes/hexagon-roll.yaml");
   scene.planner.method = PlannerMethod::kContact;
   PlanOptions options;
   options.use_time_limit = false;
@@ -352,7 +352,7 @@ TEST(PlannerTest, ThesisMethodKeepsTheThesisMoves) {
 // joint (1 or 3) away from where the grasp placed it, by more than a step's thousandth; under
 // the thesis method the distal joints never move.
 TEST(PlannerTest, ContactMethodMovesEveryJoint) {
-  Scene scene = io::LoadSceneFile(std::string(REGRASP_SOURCE_DIR) + "/scenes/two-link.yaml");
+  Scene scene = formats::LoadSceneFile(std::string(REGRASP_SOURCE_DIR) + "/scenes/two-link.yaml");
   auto distal_moved = [&](PlannerMethod method) {
     scene.planner.method = method;
     const Collected c = Collect(scene, 10);

@@ -159,8 +159,8 @@ TEST_F(RandomSceneFiles, EveryGeneratedSceneIsValid) {
       const std::filesystem::path path =
           dir_ / (scene.name + "-" + std::to_string(sides) + ".yaml");
       // The text WriteSceneFile writes (formats/scene_writer_test.cc), without its fsync per file.
-      std::ofstream(path, std::ios::binary) << io::SceneYaml(scene);
-      const Scene loaded = io::LoadSceneFile(path);  // throws InputError if invalid
+      std::ofstream(path, std::ios::binary) << formats::SceneYaml(scene);
+      const Scene loaded = formats::LoadSceneFile(path);  // throws InputError if invalid
       ASSERT_EQ(loaded.object.size(), static_cast<std::size_t>(sides)) << path;
       EXPECT_NE(loaded.start.palm_edge, loaded.goal.palm_edge) << path;
       const InspectReport report = InspectScene(loaded);
@@ -175,21 +175,21 @@ TEST_F(RandomSceneFiles, EveryGeneratedSceneIsValid) {
 // scene k of a seed is the same scene whichever other scenes are generated around it.
 TEST(RandomSceneTest, DeterministicBySeedAndIndex) {
   const RandomSceneOptions options = Sides(3, 16);
-  EXPECT_EQ(io::SceneYaml(RandomScene(options, 11, 4)), io::SceneYaml(RandomScene(options, 11, 4)));
+  EXPECT_EQ(formats::SceneYaml(RandomScene(options, 11, 4)), formats::SceneYaml(RandomScene(options, 11, 4)));
   std::set<std::string> texts;
   for (std::uint64_t seed : {11u, 12u, 13u}) {
     for (std::uint64_t k = 0; k < 5; ++k) {
       Scene scene = RandomScene(options, seed, k);
       scene.name = "x";  // compare the problems, not their names
       scene.description.clear();
-      texts.insert(io::SceneYaml(scene));
+      texts.insert(formats::SceneYaml(scene));
     }
   }
   EXPECT_EQ(texts.size(), 15u);
   // Generating other scenes first (scenes 0..9 of seed 11) does not change scene 4.
-  const std::string alone = io::SceneYaml(RandomScene(options, 11, 4));
+  const std::string alone = formats::SceneYaml(RandomScene(options, 11, 4));
   for (std::uint64_t k = 0; k < 10; ++k) (void)RandomScene(options, 11, k);
-  EXPECT_EQ(io::SceneYaml(RandomScene(options, 11, 4)), alone);
+  EXPECT_EQ(formats::SceneYaml(RandomScene(options, 11, 4)), alone);
 }
 
 // The vertex count follows --sides: every count in the range occurs over 300 scenes, none outside.

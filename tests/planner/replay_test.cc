@@ -16,7 +16,7 @@ using geometry::DegToRad;
 // A shipped scene (scenes/<name>.yaml), its hand and contact finder, and its start grasp.
 struct Fixture {
   explicit Fixture(const std::string& name = "heptagon")
-      : scene(io::LoadSceneFile(std::string(REGRASP_SOURCE_DIR) + "/scenes/" + name + ".yaml")) {}
+      : scene(formats::LoadSceneFile(std::string(REGRASP_SOURCE_DIR) + "/scenes/" + name + ".yaml")) {}
   Scene scene;
   geometry::Hand hand{scene.hand};
   contact::ContactFinder finder{geometry::ConvexPolygon(scene.object), hand.polygons(),

@@ -31,9 +31,9 @@ namespace fs = std::filesystem;
 using regrasp::base::InputError;
 using regrasp::cli::kExitOk;
 using regrasp::cli::kExitStopped;
-using regrasp::io::BatchEvent;
-using regrasp::io::BatchRow;
-using regrasp::io::BatchStatus;
+using regrasp::app::BatchEvent;
+using regrasp::app::BatchRow;
+using regrasp::app::BatchStatus;
 
 std::atomic<bool> g_stop{false};  // set by SIGINT/SIGTERM/SIGHUP only (lock-free: signal-safe)
 extern "C" void OnStopSignal(int) { g_stop.store(true); }
@@ -67,7 +67,7 @@ std::optional<double> CheckTimeout(std::optional<double> timeout_s) {
 }
 
 std::string RowDetail(const BatchRow& r) {
-  std::string d(regrasp::io::ToString(r.status));
+  std::string d(regrasp::app::ToString(r.status));
   if (r.cf_transitions) d += ", " + std::to_string(*r.cf_transitions) + " CF transitions";
   if (r.nodes_start_tree && r.nodes_goal_tree) {
     d += ", nodes " + std::to_string(*r.nodes_start_tree) + "+" + std::to_string(*r.nodes_goal_tree);
@@ -141,8 +141,8 @@ class Progress {
   void Bar(const BatchEvent& e) {
     std::ostringstream bar;
     bar << Counter(e) << " " << (e.total ? 100 * e.done / e.total : 100) << "%";
-    for (int k = 0; k < regrasp::io::kBatchStatusCount; ++k) {
-      if (e.counts[k]) bar << " " << regrasp::io::ToString(static_cast<BatchStatus>(k)) << " " << e.counts[k];
+    for (int k = 0; k < regrasp::app::kBatchStatusCount; ++k) {
+      if (e.counts[k]) bar << " " << regrasp::app::ToString(static_cast<BatchStatus>(k)) << " " << e.counts[k];
     }
     if (e.running) bar << " | " << e.running << " running";
     std::cerr << "\r\x1b[K" << bar.str() << std::flush;
@@ -157,28 +157,28 @@ class Progress {
 
 // The final table of rows per status, on stdout.
 void PrintStatusTable(const std::vector<BatchRow>& rows) {
-  std::array<int, regrasp::io::kBatchStatusCount> counts{};
+  std::array<int, regrasp::app::kBatchStatusCount> counts{};
   for (const BatchRow& r : rows) ++counts[static_cast<int>(r.status)];
   std::printf("%-10s %7s\n", "status", "scenes");
-  for (int k = 0; k < regrasp::io::kBatchStatusCount; ++k) {
-    std::printf("%-10s %7d\n", std::string(regrasp::io::ToString(static_cast<BatchStatus>(k))).c_str(), counts[k]);
+  for (int k = 0; k < regrasp::app::kBatchStatusCount; ++k) {
+    std::printf("%-10s %7d\n", std::string(regrasp::app::ToString(static_cast<BatchStatus>(k))).c_str(), counts[k]);
   }
   std::printf("%-10s %7zu\n", "total", rows.size());
 }
 
 // Runs the batch with progress and the stop signals; prints the interruption notice.
-regrasp::io::BatchResult RunWithProgress(const std::vector<regrasp::io::BatchScene>& scenes,
-                                         const regrasp::io::BatchOptions& options, const std::string& command,
+regrasp::app::BatchResult RunWithProgress(const std::vector<regrasp::app::BatchScene>& scenes,
+                                         const regrasp::app::BatchOptions& options, const std::string& command,
                                          const std::string& preamble = "") {
   Progress progress(command, preamble);
   InstallStopSignals();
-  const regrasp::io::BatchResult result = regrasp::io::RunBatch(
+  const regrasp::app::BatchResult result = regrasp::app::RunBatch(
       scenes, options, g_stop, [&progress](const BatchEvent& e) { progress(e); });
   progress.End();
   return result;
 }
 
-void PrintPlannedSkipped(const regrasp::io::BatchResult& result) {
+void PrintPlannedSkipped(const regrasp::app::BatchResult& result) {
   std::printf("%d planned now, %d skipped (planned before; --force plans them again), %d invalid\n",
               result.planned, result.skipped, result.invalid);
   if (result.skipped_other_engine) {
@@ -196,7 +196,7 @@ std::vector<fs::path> SceneFilesInto(const std::vector<std::string>& inputs, con
   if (fs::exists(out_dir, ec) && !fs::is_directory(out_dir, ec)) {
     throw InputError("--out " + out_dir + ": exists and is not a directory");
   }
-  std::vector<fs::path> files = regrasp::io::FindSceneFiles(inputs, not_scenes);
+  std::vector<fs::path> files = regrasp::app::FindSceneFiles(inputs, not_scenes);
   if (files.empty()) {
     throw InputError("no scene files found (directories are searched for *.yaml files)");
   }
@@ -206,19 +206,19 @@ std::vector<fs::path> SceneFilesInto(const std::vector<std::string>& inputs, con
 int RunBatchCommand(const std::vector<std::string>& inputs, const std::string& out_dir,
                     std::optional<int> jobs, const std::string& shard_text, std::optional<double> timeout_s,
                     bool force, const std::string& method) {
-  regrasp::io::BatchOptions options;
+  regrasp::app::BatchOptions options;
   options.out_dir = out_dir;
   options.jobs = CheckJobs(jobs);
   options.timeout_s = CheckTimeout(timeout_s);
   options.force = force;
   options.method = regrasp::cli::MethodOption(method);
-  if (!shard_text.empty()) options.shard = regrasp::io::ParseShard(shard_text);
+  if (!shard_text.empty()) options.shard = regrasp::app::ParseShard(shard_text);
   options.worker = WorkerProgram();
   options.engine_version = std::string(regrasp::base::EngineVersion());
   std::vector<fs::path> not_scenes;
   const std::vector<fs::path> files = SceneFilesInto(inputs, out_dir, &not_scenes);
   // Every shard reads the whole list: indices and name clashes must not depend on the slice.
-  const std::vector<regrasp::io::BatchScene> scenes = regrasp::io::LoadBatchScenes(files);
+  const std::vector<regrasp::app::BatchScene> scenes = regrasp::app::LoadBatchScenes(files);
   // Said once the batch has started (after every check that can refuse it).
   std::string preamble;
   if (!not_scenes.empty()) {
@@ -231,12 +231,12 @@ int RunBatchCommand(const std::vector<std::string>& inputs, const std::string& o
   }
   if (options.shard.count > 1) {
     int mine = 0;
-    for (const auto& s : scenes) mine += regrasp::io::InShard(s.index, options.shard) ? 1 : 0;
+    for (const auto& s : scenes) mine += regrasp::app::InShard(s.index, options.shard) ? 1 : 0;
     preamble += "regrasp batch: shard " + std::to_string(options.shard.index) + "/" +
                 std::to_string(options.shard.count) + " takes " + std::to_string(mine) + " of " +
                 std::to_string(scenes.size()) + " scenes\n";
   }
-  const regrasp::io::BatchResult result = RunWithProgress(scenes, options, "regrasp batch", preamble);
+  const regrasp::app::BatchResult result = RunWithProgress(scenes, options, "regrasp batch", preamble);
   if (result.interrupted) {
     std::cerr << "regrasp batch: interrupted: " << result.rows.size() << " rows kept in "
               << result.summary_path.string() << "; run the same command again to resume\n";
@@ -253,7 +253,7 @@ int RunMergeCommand(const std::vector<std::string>& inputs, const std::string& o
   if (fs::exists(out_dir, ec) && !fs::is_directory(out_dir, ec)) {
     throw InputError("--out " + out_dir + ": exists and is not a directory");
   }
-  const std::vector<regrasp::io::SummaryInput> summaries = regrasp::io::ReadSummaryInputs(inputs);
+  const std::vector<regrasp::app::SummaryInput> summaries = regrasp::app::ReadSummaryInputs(inputs);
   const fs::path target = fs::path(out_dir) / "summary.csv";
   for (const auto& s : summaries) {
     if (fs::exists(target, ec) && fs::equivalent(s.source, target, ec)) {
@@ -267,15 +267,15 @@ int RunMergeCommand(const std::vector<std::string>& inputs, const std::string& o
     std::ifstream in(target);
     std::getline(in, first_line);
     if (!first_line.empty() && first_line.back() == '\r') first_line.pop_back();
-    if (first_line != regrasp::io::kSummaryHeader) {
+    if (first_line != regrasp::app::kSummaryHeader) {
       throw InputError(target.string() + ": exists and is not a batch summary; not replacing it");
     }
   }
-  const regrasp::io::MergeResult merged = regrasp::io::MergeSummaries(summaries, allow_mixed);
+  const regrasp::app::MergeResult merged = regrasp::app::MergeSummaries(summaries, allow_mixed);
   for (const std::string& w : merged.warnings) std::cerr << "regrasp batch-merge: warning: " << w << "\n";
   fs::create_directories(out_dir, ec);
   if (ec) throw InputError("--out " + out_dir + ": cannot create directory: " + ec.message());
-  regrasp::io::WriteSummaryFile(target, merged.rows);
+  regrasp::app::WriteSummaryFile(target, merged.rows);
   PrintStatusTable(merged.rows);
   std::printf("merged %zu summaries into %s (plan folders stay where each shard wrote them)\n",
               summaries.size(), target.string().c_str());
@@ -284,7 +284,7 @@ int RunMergeCommand(const std::vector<std::string>& inputs, const std::string& o
 
 int RunAtlasCommand(const std::string& scene_path, const std::string& out_dir, std::optional<int> jobs,
                     std::optional<double> timeout_s, bool force) {
-  regrasp::io::BatchOptions options;
+  regrasp::app::BatchOptions options;
   options.out_dir = fs::path(out_dir) / "runs";
   options.jobs = CheckJobs(jobs);
   options.timeout_s = CheckTimeout(timeout_s);
@@ -295,20 +295,20 @@ int RunAtlasCommand(const std::string& scene_path, const std::string& out_dir, s
   if (fs::exists(out_dir, ec) && !fs::is_directory(out_dir, ec)) {
     throw InputError("--out " + out_dir + ": exists and is not a directory");
   }
-  const regrasp::planner::Scene scene = regrasp::io::LoadSceneFile(scene_path);
-  const std::vector<fs::path> files = regrasp::io::WriteAtlasScenes(scene, fs::path(out_dir) / "scenes");
-  const std::vector<regrasp::io::BatchScene> scenes = regrasp::io::LoadBatchScenes(files);
-  const regrasp::io::BatchResult result = RunWithProgress(scenes, options, "regrasp atlas");
+  const regrasp::planner::Scene scene = regrasp::formats::LoadSceneFile(scene_path);
+  const std::vector<fs::path> files = regrasp::app::WriteAtlasScenes(scene, fs::path(out_dir) / "scenes");
+  const std::vector<regrasp::app::BatchScene> scenes = regrasp::app::LoadBatchScenes(files);
+  const regrasp::app::BatchResult result = RunWithProgress(scenes, options, "regrasp atlas");
   if (result.interrupted) {
     std::cerr << "regrasp atlas: interrupted: " << result.rows.size() << " of " << scenes.size()
               << " plans kept in " << options.out_dir.string()
               << "; run the same command again to resume (atlas.json is written when all are done)\n";
     return kExitStopped;
   }
-  regrasp::io::Atlas atlas = regrasp::io::MakeAtlas(scene, scene_path, result.rows,
+  regrasp::app::Atlas atlas = regrasp::app::MakeAtlas(scene, scene_path, result.rows,
                                                     std::string(regrasp::base::EngineVersion()));
-  regrasp::io::WriteAtlasFiles(atlas, out_dir);
-  std::cout << regrasp::io::AtlasText(atlas);
+  regrasp::app::WriteAtlasFiles(atlas, out_dir);
+  std::cout << regrasp::app::AtlasText(atlas);
   PrintPlannedSkipped(result);
   std::printf("wrote %s and %s\n", (fs::path(out_dir) / "atlas.json").string().c_str(),
               (fs::path(out_dir) / "atlas.csv").string().c_str());
@@ -319,7 +319,7 @@ int RunAtlasCommand(const std::string& scene_path, const std::string& out_dir, s
 // stderr, then writes DIR/compare.csv and DIR/compare.md and prints the Markdown table.
 int RunCompareCommand(const std::vector<std::string>& inputs, const std::string& out_dir,
                       const std::string& methods_text) {
-  const std::vector<regrasp::planner::PlannerMethod> methods = regrasp::io::ParseMethodList(methods_text);
+  const std::vector<regrasp::planner::PlannerMethod> methods = regrasp::app::ParseMethodList(methods_text);
   std::vector<fs::path> not_scenes;
   const std::vector<fs::path> files = SceneFilesInto(inputs, out_dir, &not_scenes);
   if (!not_scenes.empty()) {
@@ -328,9 +328,9 @@ int RunCompareCommand(const std::vector<std::string>& inputs, const std::string&
   }
   const std::size_t total = files.size() * methods.size();
   std::size_t done = 0;
-  const regrasp::io::Comparison comparison = regrasp::io::CompareScenes(
-      files, methods, [&](const regrasp::io::CompareRow& row, std::size_t k) {
-        const regrasp::io::CompareCell& c = row.cells[k];
+  const regrasp::app::Comparison comparison = regrasp::app::CompareScenes(
+      files, methods, [&](const regrasp::app::CompareRow& row, std::size_t k) {
+        const regrasp::app::CompareCell& c = row.cells[k];
         std::ostringstream line;
         line << "[" << ++done << "/" << total << "] " << row.scene << " "
              << regrasp::planner::ToString(methods[k]) << ": " << regrasp::planner::ToString(c.status);
@@ -338,8 +338,8 @@ int RunCompareCommand(const std::vector<std::string>& inputs, const std::string&
         line << ", " << c.steps << " steps, " << regrasp::cli::Seconds(c.wall_time_s);
         std::cerr << line.str() << "\n";
       });
-  regrasp::io::WriteCompareFiles(comparison, out_dir);
-  std::cout << regrasp::io::CompareMarkdown(comparison);
+  regrasp::app::WriteCompareFiles(comparison, out_dir);
+  std::cout << regrasp::app::CompareMarkdown(comparison);
   std::printf("wrote %s and %s\n", (fs::path(out_dir) / "compare.csv").string().c_str(),
               (fs::path(out_dir) / "compare.md").string().c_str());
   return kExitOk;

@@ -27,7 +27,7 @@ std::string Seconds(double s) {
 
 std::optional<planner::PlannerMethod> MethodOption(const std::string& text) {
   if (text.empty()) return std::nullopt;
-  if (const auto method = io::ParsePlannerMethod(text)) return method;
+  if (const auto method = formats::ParsePlannerMethod(text)) return method;
   throw base::InputError("--method " + text + ": unknown method (expected thesis or contact)");
 }
 

@@ -90,7 +90,7 @@ int RunGenerate(const GenerateOptions& o) {
   options.max_sides = max_sides;
   if (!o.hand_scene.empty()) {
     // The scene's hand, gravity and planner block (its max_nodes too, unless --max-nodes).
-    const regrasp::planner::Scene base = regrasp::io::LoadSceneFile(o.hand_scene);
+    const regrasp::planner::Scene base = regrasp::formats::LoadSceneFile(o.hand_scene);
     options.hand = base.hand;
     options.g_ext_W = base.g_ext_W;
     options.planner = base.planner;
@@ -135,7 +135,7 @@ int RunGenerate(const GenerateOptions& o) {
   }
 
   for (std::uint64_t k = 0; k < count; ++k) {
-    regrasp::io::WriteSceneFile(regrasp::planner::RandomScene(options, seed, k), paths[k], o.force);
+    regrasp::formats::WriteSceneFile(regrasp::planner::RandomScene(options, seed, k), paths[k], o.force);
   }
   std::cout << "wrote " << count << (count == 1 ? " scene" : " scenes") << " to " << o.out_dir
             << " (seed " << seed << ", " << min_sides << " to " << max_sides

@@ -40,32 +40,32 @@ using regrasp::cli::kExitInputError;
 using regrasp::cli::kExitStopped;
 
 int RunInspect(const std::string& scene_path, bool json) {
-  const regrasp::planner::Scene scene = regrasp::io::LoadSceneFile(scene_path);
+  const regrasp::planner::Scene scene = regrasp::formats::LoadSceneFile(scene_path);
   regrasp::planner::InspectReport report;
   try {
     report = regrasp::planner::InspectScene(scene);
   } catch (const regrasp::base::InputError& e) {
     throw regrasp::base::InputError(scene_path + ": " + e.what());
   }
-  std::cout << (json ? regrasp::io::InspectJson(report) : regrasp::io::InspectText(report));
+  std::cout << (json ? regrasp::formats::InspectJson(report) : regrasp::formats::InspectText(report));
   return 0;
 }
 
 int RunStep(const std::string& scene_path, const std::string& from, const std::vector<double>& joints_deg,
             double increment_deg, bool json) {
-  const regrasp::planner::Scene scene = regrasp::io::LoadSceneFile(scene_path);
+  const regrasp::planner::Scene scene = regrasp::formats::LoadSceneFile(scene_path);
   std::vector<double> target;
   for (double d : joints_deg) target.push_back(regrasp::geometry::DegToRad(d));
   const regrasp::planner::StepReport report =
       regrasp::planner::StepScene(scene, from, target, regrasp::geometry::DegToRad(increment_deg));
-  std::cout << (json ? regrasp::io::StepJson(report) : regrasp::io::StepText(report));
+  std::cout << (json ? regrasp::formats::StepJson(report) : regrasp::formats::StepText(report));
   return report.outcome == "reached" ? 0 : kExitStopped;
 }
 
 // Publishes to several buses at once (the log file, and LCM when --lcm-url is given).
-class TeeBus : public regrasp::io::MessageBus {
+class TeeBus : public regrasp::bus::MessageBus {
  public:
-  void Add(std::unique_ptr<regrasp::io::MessageBus> bus) { buses_.push_back(std::move(bus)); }
+  void Add(std::unique_ptr<regrasp::bus::MessageBus> bus) { buses_.push_back(std::move(bus)); }
   void Publish(const std::string& channel, const std::vector<std::uint8_t>& bytes, std::int64_t utime) override {
     for (auto& b : buses_) b->Publish(channel, bytes, utime);
   }
@@ -73,14 +73,14 @@ class TeeBus : public regrasp::io::MessageBus {
   int Handle(int) override { return 0; }
 
  private:
-  std::vector<std::unique_ptr<regrasp::io::MessageBus>> buses_;
+  std::vector<std::unique_ptr<regrasp::bus::MessageBus>> buses_;
 };
 
 int RunPlan(const std::string& scene_path, const std::string& out_dir, const std::string& lcm_url,
             const std::string& channel_suffix, const std::string& method, bool json) {
   // --method is checked before the scene, like every other option.
   const std::optional<regrasp::planner::PlannerMethod> method_override = regrasp::cli::MethodOption(method);
-  regrasp::planner::Scene scene = regrasp::io::LoadSceneFile(scene_path);
+  regrasp::planner::Scene scene = regrasp::formats::LoadSceneFile(scene_path);
   if (method_override) scene.planner.method = *method_override;
   // Refuse an unusable --out before spending the planning time.
   std::error_code ec;
@@ -90,16 +90,16 @@ int RunPlan(const std::string& scene_path, const std::string& out_dir, const std
   if (ec) throw regrasp::base::InputError("--out " + out_dir + ": cannot create directory: " + ec.message());
   // The broadcast: OUT/plan.lcmlog always, the LCM bus too when asked for.
   TeeBus bus;
-  bus.Add(regrasp::io::OpenLogFileBus(std::filesystem::path(out_dir) / "plan.lcmlog"));
-  if (!lcm_url.empty()) bus.Add(regrasp::io::OpenLcmBus(lcm_url));
-  regrasp::io::PlanPublisher publisher(bus, regrasp::io::Channels{channel_suffix}, scene.name);
+  bus.Add(regrasp::bus::OpenLogFileBus(std::filesystem::path(out_dir) / "plan.lcmlog"));
+  if (!lcm_url.empty()) bus.Add(regrasp::bus::OpenLcmBus(lcm_url));
+  regrasp::bus::PlanPublisher publisher(bus, regrasp::bus::Channels{channel_suffix}, scene.name);
   regrasp::planner::PlanOptions options;
   options.on_node = [&publisher](int tree, const regrasp::planner::CfNode& node) { publisher.Node(tree, node); };
   const regrasp::planner::Plan plan = regrasp::planner::PlanScene(scene, options);
   publisher.Finish(plan);
-  regrasp::io::WritePlanFiles(plan, out_dir);
+  regrasp::formats::WritePlanFiles(plan, out_dir);
   if (json) {
-    std::cout << regrasp::io::PlanSummaryJson(plan);
+    std::cout << regrasp::formats::PlanSummaryJson(plan);
   } else {
     std::cout << "scene " << plan.scene << ": " << plan.message << "\n"
               << "nodes " << plan.stats.nodes_start_tree << " (start tree) + " << plan.stats.nodes_goal_tree
@@ -119,13 +119,13 @@ int RunPlan(const std::string& scene_path, const std::string& out_dir, const std
 int RunReplay(const std::string& scene_path, const std::string& plan_path, int subdivisions, bool json) {
   if (subdivisions < 1 || subdivisions > 1000)
     throw regrasp::base::InputError("--subdivisions: must be 1..1000, got " + std::to_string(subdivisions));
-  const regrasp::planner::Scene scene = regrasp::io::LoadSceneFile(scene_path);
+  const regrasp::planner::Scene scene = regrasp::formats::LoadSceneFile(scene_path);
   // Refuses a plan for another scene (by name) or another hand (joint count).
-  const regrasp::planner::Plan plan = regrasp::io::ReadPlanFile(plan_path, scene);
+  const regrasp::planner::Plan plan = regrasp::formats::ReadPlanFile(plan_path, scene);
   regrasp::planner::ReplayOptions options;
   options.subdivisions = subdivisions;
   const regrasp::planner::ReplayResult result = regrasp::planner::ReplayPlan(scene, plan, options);
-  std::cout << (json ? regrasp::io::ReplayJson(plan, result) : regrasp::io::ReplayText(plan, result));
+  std::cout << (json ? regrasp::formats::ReplayJson(plan, result) : regrasp::formats::ReplayText(plan, result));
   return result.status == regrasp::planner::ReplayStatus::kReplays ? 0 : kExitStopped;
 }
 
@@ -135,8 +135,8 @@ extern "C" void OnSignal(int) { g_stop.store(true); }
 int RunServe(const std::string& lcm_url, const std::string& channel_suffix, int workers,
              const std::string& ready_file) {
   if (workers < 1 || workers > 64) throw regrasp::base::InputError("--workers: must be 1..64, got " + std::to_string(workers));
-  const auto bus = regrasp::io::OpenLcmBus(lcm_url);
-  regrasp::io::DaemonOptions options;
+  const auto bus = regrasp::bus::OpenLcmBus(lcm_url);
+  regrasp::app::DaemonOptions options;
   options.channels.suffix = channel_suffix;
   options.workers = workers;
   struct sigaction action {};
@@ -144,7 +144,7 @@ int RunServe(const std::string& lcm_url, const std::string& channel_suffix, int 
   sigemptyset(&action.sa_mask);
   sigaction(SIGTERM, &action, nullptr);
   sigaction(SIGINT, &action, nullptr);
-  regrasp::io::PlanDaemon daemon(*bus, options);
+  regrasp::app::PlanDaemon daemon(*bus, options);
   if (!ready_file.empty()) std::ofstream(ready_file) << "ready\n";
   std::cerr << "regrasp serve: listening on " << options.channels.PlanRequest() << " with " << workers
             << " worker(s)\n";
@@ -159,16 +159,16 @@ int RunServe(const std::string& lcm_url, const std::string& channel_suffix, int 
 int RunRequest(const std::string& scene_path, const std::string& lcm_url, const std::string& channel_suffix,
                double timeout_s, std::string request_id, bool json) {
   // Validate locally first: a bad scene is reported here, with its file and line.
-  const regrasp::planner::Scene scene = regrasp::io::LoadSceneFile(scene_path);
+  const regrasp::planner::Scene scene = regrasp::formats::LoadSceneFile(scene_path);
   std::ifstream in(scene_path);
   std::stringstream text;
   text << in.rdbuf();
   if (request_id.empty()) request_id = scene.name + "-" + std::to_string(::getpid());
-  const auto bus = regrasp::io::OpenLcmBus(lcm_url);
-  const regrasp::io::Channels channels{channel_suffix};
+  const auto bus = regrasp::bus::OpenLcmBus(lcm_url);
+  const regrasp::bus::Channels channels{channel_suffix};
   std::optional<::regrasp::plan_status_t> final_status;
   int nodes = 0;
-  bus->Subscribe(channels.PlanStatus(), [&](const regrasp::io::BusMessage& m) {
+  bus->Subscribe(channels.PlanStatus(), [&](const regrasp::bus::BusMessage& m) {
     ::regrasp::plan_status_t st{};
     try {  // hostile bytes can make lcm-gen's decoder throw; nothing may escape a handler
       if (st.decode(m.bytes.data(), 0, static_cast<int>(m.bytes.size())) != static_cast<int>(m.bytes.size())) return;
@@ -177,9 +177,9 @@ int RunRequest(const std::string& scene_path, const std::string& lcm_url, const 
     }
     if (st.request_id == request_id && st.state >= ::regrasp::plan_status_t::STATE_FOUND) final_status = st;
   });
-  bus->Subscribe(channels.PlanNode(), [&](const regrasp::io::BusMessage&) { ++nodes; }, 100000);
+  bus->Subscribe(channels.PlanNode(), [&](const regrasp::bus::BusMessage&) { ++nodes; }, 100000);
   ::regrasp::plan_request_t req{};
-  req.utime = regrasp::io::NowUtime();
+  req.utime = regrasp::bus::NowUtime();
   req.request_id = request_id;
   req.scene_yaml = text.str();
   req.max_nodes = 0;

@@ -46,7 +46,8 @@ using regrasp::base::InputError;
 using regrasp::cli::kExitOk;
 using regrasp::cli::kExitStopped;
 namespace base = regrasp::base;
-namespace io = regrasp::io;
+namespace bus = regrasp::bus;
+namespace formats = regrasp::formats;
 namespace reach = regrasp::reach;
 
 // Random streams of a run with seed s beyond those of the search (search.h, "Best genotype":
@@ -81,9 +82,9 @@ int CheckJobs(std::optional<int> jobs) {
 }
 
 std::optional<std::int64_t> CheckTournaments(std::optional<std::int64_t> t) {
-  if (t && (*t < 1 || *t > io::ExperimentLimits::kMaxTournaments)) {
+  if (t && (*t < 1 || *t > formats::ExperimentLimits::kMaxTournaments)) {
     throw InputError("--tournaments: must be 1.." +
-                     std::to_string(io::ExperimentLimits::kMaxTournaments) + ", got " +
+                     std::to_string(formats::ExperimentLimits::kMaxTournaments) + ", got " +
                      std::to_string(*t));
   }
   return t;
@@ -112,7 +113,7 @@ struct Experiment {
 Experiment LoadExperiment(const std::string& file) {
   Experiment e;
   e.file = file;
-  e.def = io::LoadExperimentFile(file);
+  e.def = formats::LoadExperimentFile(file);
   std::ifstream in(file, std::ios::binary);
   std::ostringstream text;
   text << in.rdbuf();
@@ -123,9 +124,9 @@ Experiment LoadExperiment(const std::string& file) {
 }
 
 // Publishes to several buses at once (the log file, and LCM when --lcm-url is given).
-class TeeBus : public io::MessageBus {
+class TeeBus : public bus::MessageBus {
  public:
-  void Add(std::unique_ptr<io::MessageBus> bus) { buses_.push_back(std::move(bus)); }
+  void Add(std::unique_ptr<bus::MessageBus> bus) { buses_.push_back(std::move(bus)); }
   void Publish(const std::string& channel, const std::vector<std::uint8_t>& bytes,
                std::int64_t utime) override {
     for (auto& b : buses_) b->Publish(channel, bytes, utime);
@@ -134,13 +135,13 @@ class TeeBus : public io::MessageBus {
   int Handle(int) override { return 0; }
 
  private:
-  std::vector<std::unique_ptr<io::MessageBus>> buses_;
+  std::vector<std::unique_ptr<bus::MessageBus>> buses_;
 };
 
 // Forwards to a bus owned elsewhere (so that TeeBus can hold it next to the buses it owns).
-class Forward : public io::MessageBus {
+class Forward : public bus::MessageBus {
  public:
-  explicit Forward(io::MessageBus& to) : to_(to) {}
+  explicit Forward(bus::MessageBus& to) : to_(to) {}
   void Publish(const std::string& channel, const std::vector<std::uint8_t>& bytes,
                std::int64_t utime) override {
     to_.Publish(channel, bytes, utime);
@@ -149,7 +150,7 @@ class Forward : public io::MessageBus {
   int Handle(int) override { return 0; }
 
  private:
-  io::MessageBus& to_;
+  bus::MessageBus& to_;
 };
 
 // A seed: decimal digits only, up to 2^64 - 1 (CLI11 would wrap "-3" into an unsigned value).
@@ -211,13 +212,13 @@ struct EvolveSettings {
   int jobs = 1;
   std::optional<std::int64_t> tournaments;
   std::optional<reach::SearchMethod> method;
-  io::MessageBus* live = nullptr;  // also publish here (--lcm-url), besides DIR/evolve.lcmlog
+  bus::MessageBus* live = nullptr;  // also publish here (--lcm-url), besides DIR/evolve.lcmlog
   std::string channel_suffix;
   bool progress_lines = true;  // plain epoch lines off a terminal
 };
 
 struct RunOutcome {
-  io::RunRecord record;
+  formats::RunRecord record;
   reach::EvolveResult result;
   reach::ExperimentDef def;  // with the overrides applied
 };
@@ -255,10 +256,10 @@ void PrepareOut(const fs::path& dir, bool force) {
 // best_eval.csv: the agent's every step on `targets`.
 std::string RecordTrials(const reach::ExperimentDef& def, std::span<const double> genes,
                          std::span<const reach::Target> targets) {
-  std::string csv = io::BestEvalCsvHeader(def);
+  std::string csv = formats::BestEvalCsvHeader(def);
   reach::ArmWorld world(def);
   (void)reach::Evaluate(def, reach::Decode(def, genes), targets, world,
-                        [&](const reach::StepRecord& r) { csv += io::BestEvalCsvRow(def, r); });
+                        [&](const reach::StepRecord& r) { csv += formats::BestEvalCsvRow(def, r); });
   return csv;
 }
 
@@ -274,15 +275,15 @@ RunOutcome EvolveInto(const Experiment& experiment, const EvolveSettings& settin
 
   base::WriteFileAtomically(dir / "experiment.yaml", experiment.bytes);
   TeeBus bus;
-  bus.Add(io::OpenLogFileBus(dir / "evolve.lcmlog"));
+  bus.Add(bus::OpenLogFileBus(dir / "evolve.lcmlog"));
   if (settings.live != nullptr) bus.Add(std::make_unique<Forward>(*settings.live));
-  io::EvolveRunInfo info;
+  bus::EvolveRunInfo info;
   info.experiment = def.name;
   info.variant = def.variant;
   info.method = def.search.method;
   info.seed = settings.seed;
   info.tournaments_total = tournaments;
-  io::EvolveProgressPublisher publisher(bus, io::Channels{settings.channel_suffix}, info);
+  bus::EvolveProgressPublisher publisher(bus, bus::Channels{settings.channel_suffix}, info);
   EpochProgress progress(label, tournaments, settings.progress_lines);
 
   reach::EvolveOptions options;
@@ -299,11 +300,11 @@ RunOutcome EvolveInto(const Experiment& experiment, const EvolveSettings& settin
   progress.Done();
   const reach::EvolveResult& r = out.result;
 
-  base::WriteFileAtomically(dir / "fitness.csv", io::FitnessCsv(r.epochs));
+  base::WriteFileAtomically(dir / "fitness.csv", formats::FitnessCsv(r.epochs));
   if (!r.best_genes.empty()) {
     base::WriteFileAtomically(
         dir / "best_genotype.json",
-        io::GenotypeJson(io::MakeGenotypeRecord(def, experiment.sha256, settings.seed,
+        formats::GenotypeJson(formats::MakeGenotypeRecord(def, experiment.sha256, settings.seed,
                                                 std::string(base::EngineVersion()), r.evaluations,
                                                 r.best_fitness, r.best_genes)));
     regrasp::base::Rng validation =
@@ -312,7 +313,7 @@ RunOutcome EvolveInto(const Experiment& experiment, const EvolveSettings& settin
         reach::SampleTargets(def, validation, kBestEvalTargets);
     base::WriteFileAtomically(dir / "best_eval.csv", RecordTrials(def, r.best_genes, targets));
   }
-  io::RunRecord& rec = out.record;
+  formats::RunRecord& rec = out.record;
   rec.experiment = def.name;
   rec.experiment_file = experiment.file;
   rec.experiment_sha256 = experiment.sha256;
@@ -329,7 +330,7 @@ RunOutcome EvolveInto(const Experiment& experiment, const EvolveSettings& settin
   rec.validation_fitness = r.best_genes.empty() ? 0.0 : r.best_fitness;
   rec.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  base::WriteFileAtomically(dir / "run.json", io::RunJson(rec));
+  base::WriteFileAtomically(dir / "run.json", formats::RunJson(rec));
   return out;
 }
 
@@ -345,14 +346,14 @@ int RunEvolve(const std::string& file, const std::string& out_dir,
   settings.method = CheckMethod(method);
   settings.channel_suffix = channel_suffix;
   // Everything that can be refused is checked before DIR is touched.
-  std::unique_ptr<io::MessageBus> live;
-  if (!lcm_url.empty()) live = io::OpenLcmBus(lcm_url);
+  std::unique_ptr<bus::MessageBus> live;
+  if (!lcm_url.empty()) live = bus::OpenLcmBus(lcm_url);
   settings.live = live.get();
   PrepareOut(out_dir, force);
   InstallStopSignals();
   const std::string label = experiment.def.name + " seed " + std::to_string(settings.seed);
   const RunOutcome o = EvolveInto(experiment, settings, out_dir, label);
-  const io::RunRecord& rec = o.record;
+  const formats::RunRecord& rec = o.record;
   std::cout << label << " (" << reach::VariantName(rec.variant) << ", "
             << reach::SearchMethodName(rec.method) << "): " << rec.status << " after " << rec.epochs
             << " epochs, " << rec.evaluations << " evaluations, "
@@ -380,7 +381,7 @@ int RunEvalAgent(const std::string& file, const std::string& genotype_file, int 
   const int jobs = CheckJobs(jobs_opt);
   const Experiment experiment = LoadExperiment(file);
   const reach::ExperimentDef& def = experiment.def;
-  const io::LoadedGenotype genotype = io::LoadGenotypeFile(genotype_file, def, experiment.sha256);
+  const formats::LoadedGenotype genotype = formats::LoadGenotypeFile(genotype_file, def, experiment.sha256);
   for (const std::string& w : genotype.warnings) std::cerr << "regrasp: warning: " << w << "\n";
   if (!out_dir.empty()) {
     std::error_code ec;
@@ -421,7 +422,7 @@ int RunEvalAgent(const std::string& file, const std::string& genotype_file, int 
     base::WriteFileAtomically(fs::path(out_dir) / "best_eval.csv", RecordTrials(def, genes, t));
   }
   if (json) {
-    io::AgentReport report;
+    formats::AgentReport report;
     report.experiment = def.name;
     report.genotype_file = genotype_file;
     report.targets = targets;
@@ -432,7 +433,7 @@ int RunEvalAgent(const std::string& file, const std::string& genotype_file, int 
     report.random_fitness = mean(random_fitness);
     report.reached_within_m = kReachedWithinM;
     report.random_fraction_reached = mean(random_reached);
-    std::cout << io::AgentReportJson(report);
+    std::cout << formats::AgentReportJson(report);
   } else {
     std::cout << "agent " << genotype_file << " on " << targets << " fresh targets (seed " << *seed
               << ") of " << def.name << ":\n  mean per-target fitness "
@@ -467,13 +468,13 @@ std::uint64_t RetestSeed(std::uint64_t run_seed) {
   return regrasp::base::Rng(run_seed).Fork(kRetestStream).NextU64();
 }
 
-std::optional<io::StudyRow> RecordedRow(const StudyRun& run, std::int64_t tournaments,
+std::optional<formats::StudyRow> RecordedRow(const StudyRun& run, std::int64_t tournaments,
                                         int retest_targets) {
   std::ifstream in(run.dir / "study-row.json");
   if (!in) return std::nullopt;
   std::ostringstream text;
   text << in.rdbuf();
-  std::optional<io::StudyRow> row = io::ParseStudyRowJson(text.str());
+  std::optional<formats::StudyRow> row = formats::ParseStudyRowJson(text.str());
   if (!row || row->run != run.run || row->seed != run.seed || row->method != run.method ||
       row->tournaments != tournaments || row->retest_targets != retest_targets ||
       row->experiment_sha256 != run.experiment->sha256) {
@@ -482,16 +483,16 @@ std::optional<io::StudyRow> RecordedRow(const StudyRun& run, std::int64_t tourna
   return row;
 }
 
-void WriteStudyTables(const fs::path& dir, const std::vector<io::StudyRow>& rows) {
-  base::WriteFileAtomically(dir / "study.csv", io::StudyCsv(rows));
-  base::WriteFileAtomically(dir / "study_summary.csv", io::StudySummaryCsv(rows));
-  base::WriteFileAtomically(dir / "study_tests.csv", io::StudyTestsCsv(rows));
+void WriteStudyTables(const fs::path& dir, const std::vector<formats::StudyRow>& rows) {
+  base::WriteFileAtomically(dir / "study.csv", formats::StudyCsv(rows));
+  base::WriteFileAtomically(dir / "study_summary.csv", formats::StudySummaryCsv(rows));
+  base::WriteFileAtomically(dir / "study_tests.csv", formats::StudyTestsCsv(rows));
 }
 
-void PrintStudySummary(const std::vector<io::StudyRow>& rows) {
+void PrintStudySummary(const std::vector<formats::StudyRow>& rows) {
   std::map<std::string, std::vector<double>> by_run;
   std::vector<std::string> order;
-  for (const io::StudyRow& r : rows) {
+  for (const formats::StudyRow& r : rows) {
     if (!by_run.count(r.run)) order.push_back(r.run);
     by_run[r.run].push_back(r.retest_fitness);
   }
@@ -511,7 +512,7 @@ void PrintStudySummary(const std::vector<io::StudyRow>& rows) {
     const std::size_t n = s.size();
     std::cout << ", median " << Fixed(n % 2 ? s[n / 2] : 0.5 * (s[n / 2 - 1] + s[n / 2])) << "\n";
   }
-  const auto pairs = io::StudyPairs(rows);
+  const auto pairs = formats::StudyPairs(rows);
   if (!pairs.empty()) std::cout << "Mann-Whitney U tests (two-sided):\n";
   for (const auto& [a, b] : pairs) {
     const reach::RankTest t = reach::MannWhitneyU(by_run[a], by_run[b]);
@@ -521,7 +522,7 @@ void PrintStudySummary(const std::vector<io::StudyRow>& rows) {
 }
 
 int RunStudy(const std::string& study_file, const std::string& out_dir, std::optional<int> jobs) {
-  const io::StudyDef study = io::LoadStudyFile(study_file);
+  const formats::StudyDef study = formats::LoadStudyFile(study_file);
   EvolveSettings base;
   base.jobs = CheckJobs(jobs);
   base.tournaments = study.tournaments;
@@ -562,7 +563,7 @@ int RunStudy(const std::string& study_file, const std::string& out_dir, std::opt
     }
   }
   InstallStopSignals();
-  std::vector<io::StudyRow> rows;
+  std::vector<formats::StudyRow> rows;
   int ran = 0, skipped = 0;
   const int width = static_cast<int>(std::to_string(runs.size()).size());
   for (std::size_t i = 0; i < runs.size(); ++i) {
@@ -572,7 +573,7 @@ int RunStudy(const std::string& study_file, const std::string& out_dir, std::opt
     char counter[32];
     std::snprintf(counter, sizeof counter, "[%*zu/%zu] ", width, i + 1, runs.size());
     const std::string label = run.run + " seed " + std::to_string(run.seed);
-    if (std::optional<io::StudyRow> row = RecordedRow(run, tournaments, study.retest_targets)) {
+    if (std::optional<formats::StudyRow> row = RecordedRow(run, tournaments, study.retest_targets)) {
       rows.push_back(*row);
       ++skipped;
       std::cerr << counter << label << ": finished earlier (skipped)\n";
@@ -594,7 +595,7 @@ int RunStudy(const std::string& study_file, const std::string& out_dir, std::opt
     }
     const reach::ReTest retest = reach::EvaluateOnFreshTargets(
         o.def, o.result.best_genes, study.retest_targets, RetestSeed(run.seed), base.jobs);
-    io::StudyRow row;
+    formats::StudyRow row;
     row.run = run.run;
     row.experiment = o.def.name;
     row.variant = o.def.variant;
@@ -608,7 +609,7 @@ int RunStudy(const std::string& study_file, const std::string& out_dir, std::opt
     row.retest_fitness = retest.fitness;
     row.experiment_sha256 = run.experiment->sha256;
     row.engine_version = std::string(base::EngineVersion());
-    base::WriteFileAtomically(partial / "study-row.json", io::StudyRowJson(row));
+    base::WriteFileAtomically(partial / "study-row.json", formats::StudyRowJson(row));
     fs::remove_all(run.dir, ec);
     fs::rename(partial, run.dir, ec);
     if (ec) {

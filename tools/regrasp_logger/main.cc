@@ -4,12 +4,12 @@
 //   regrasp-logger --out DIR [--lcm-url URL] [--channel-suffix S] [--queue N]
 //                  [--max-messages N] [--ready-file PATH]
 //
-// It subscribes to the six engine channels (io::Channels, with the suffix) and
+// It subscribes to the six engine channels (bus::Channels, with the suffix) and
 //  - appends every message it receives to DIR/engine.lcmlog (a standard LCM event log, stamped
 //    with the receive time; lcm-logplayer replays it), replacing an earlier log there;
-//  - feeds the plan messages to an io::PlanAssembler and, when a request reaches its final
+//  - feeds the plan messages to an bus::PlanAssembler and, when a request reaches its final
 //    status with a plan (found, exhausted, budget), writes DIR/<request id>/plan.json and
-//    trajectory.csv (io::WritePlanFiles). Error and cancelled requests are reported on stderr.
+//    trajectory.csv (formats::WritePlanFiles). Error and cancelled requests are reported on stderr.
 //    A request id that is not a plain file name ([A-Za-z0-9._-]+, not "." or "..", at most 255
 //    characters, not the log's own name) is counted, reported and skipped.
 // LCM drops messages silently when a subscription queue is full (and the kernel when a socket
@@ -18,7 +18,7 @@
 //
 // SIGTERM or SIGINT (or --max-messages) ends it: it stops handling, closes the log, prints one
 // summary line on stdout and exits 0. Bad flags and unusable targets: one line on stderr, exit 1.
-// The only LCM use is through io::OpenLcmBus and io::OpenLogFileBus.
+// The only LCM use is through bus::OpenLcmBus and bus::OpenLogFileBus.
 #include <CLI/CLI.hpp>
 #include <pthread.h>
 #include <unistd.h>
@@ -94,7 +94,7 @@ std::string FileNameProblem(const std::string& id) {
 
 class Logger {
  public:
-  Logger(const Options& options, std::unique_ptr<regrasp::io::MessageBus> log)
+  Logger(const Options& options, std::unique_ptr<regrasp::bus::MessageBus> log)
       : out_dir_(options.out_dir), channels_{options.channel_suffix}, assembler_(channels_), log_(std::move(log)) {
     for (const std::string& c : ChannelNames()) counts_.push_back({c, 0});
   }
@@ -105,7 +105,7 @@ class Logger {
   }
 
   // Runs inside MessageBus::Handle, i.e. under LCM's C dispatch: nothing may propagate out.
-  void OnMessage(const regrasp::io::BusMessage& message) noexcept {
+  void OnMessage(const regrasp::bus::BusMessage& message) noexcept {
     if (!fatal_.empty()) return;
     try {
       ++total_;
@@ -137,7 +137,7 @@ class Logger {
 
  private:
   void FileRequest(const std::string& id) {
-    const regrasp::io::RequestProgress progress = *assembler_.Progress(id);
+    const regrasp::bus::RequestProgress progress = *assembler_.Progress(id);
     missed_ += progress.missing();
     if (progress.missing() > 0)
       std::cerr << "regrasp-logger: request " << Printable(id) << ": " << progress.missing()
@@ -148,7 +148,7 @@ class Logger {
       std::cerr << "regrasp-logger: request id '" << Printable(id) << "' " << problem << ": not written\n";
     } else if (const auto plan = assembler_.AssembledPlan(id)) {
       try {
-        regrasp::io::WritePlanFiles(*plan, out_dir_ / id);
+        regrasp::formats::WritePlanFiles(*plan, out_dir_ / id);
         ++written_;
       } catch (const regrasp::base::InputError& e) {
         ++write_failures_;
@@ -156,9 +156,9 @@ class Logger {
       }
     } else {
       ++no_plan_;
-      const std::string state(regrasp::io::ToString(*progress.state));
+      const std::string state(regrasp::bus::ToString(*progress.state));
       std::cerr << "regrasp-logger: request " << id << " ended " << state
-                << (progress.state == regrasp::io::RequestState::kFound ? " but its trajectory never arrived"
+                << (progress.state == regrasp::bus::RequestState::kFound ? " but its trajectory never arrived"
                                                                         : ": " + Printable(progress.message))
                 << "\n";
     }
@@ -166,9 +166,9 @@ class Logger {
   }
 
   fs::path out_dir_;
-  regrasp::io::Channels channels_;
-  regrasp::io::PlanAssembler assembler_;
-  std::unique_ptr<regrasp::io::MessageBus> log_;
+  regrasp::bus::Channels channels_;
+  regrasp::bus::PlanAssembler assembler_;
+  std::unique_ptr<regrasp::bus::MessageBus> log_;
   std::vector<std::pair<std::string, long long>> counts_;
   long long total_ = 0;
   long long written_ = 0, no_plan_ = 0, rejected_ = 0, write_failures_ = 0, missed_ = 0;
@@ -215,20 +215,20 @@ class BlockStopSignals {
 };
 
 int Run(const Options& options) {
-  std::unique_ptr<regrasp::io::MessageBus> bus;
+  std::unique_ptr<regrasp::bus::MessageBus> bus;
   std::unique_ptr<Logger> logger;
   {
     const BlockStopSignals blocked;
-    bus = regrasp::io::OpenLcmBus(options.lcm_url);  // a bad URL fails before anything is created
+    bus = regrasp::bus::OpenLcmBus(options.lcm_url);  // a bad URL fails before anything is created
     std::error_code ec;
     const fs::path out_dir(options.out_dir);
     if (fs::exists(out_dir, ec) && !fs::is_directory(out_dir, ec))
       throw regrasp::base::InputError("--out " + options.out_dir + ": exists and is not a directory");
     fs::create_directories(out_dir, ec);
     if (ec) throw regrasp::base::InputError("--out " + options.out_dir + ": cannot create directory: " + ec.message());
-    logger = std::make_unique<Logger>(options, regrasp::io::OpenLogFileBus(out_dir / kLogName));
+    logger = std::make_unique<Logger>(options, regrasp::bus::OpenLogFileBus(out_dir / kLogName));
     for (const std::string& channel : logger->ChannelNames())
-      bus->Subscribe(channel, [&l = *logger](const regrasp::io::BusMessage& m) { l.OnMessage(m); }, options.queue);
+      bus->Subscribe(channel, [&l = *logger](const regrasp::bus::BusMessage& m) { l.OnMessage(m); }, options.queue);
   }
   if (!options.ready_file.empty()) WriteReadyFile(options.ready_file);
 

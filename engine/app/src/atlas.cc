@@ -13,7 +13,7 @@
 #include "regrasp/base/check.h"
 #include "regrasp/formats/scene_writer.h"
 
-namespace regrasp::io {
+namespace regrasp::app {
 namespace {
 
 namespace fs = std::filesystem;
@@ -76,7 +76,7 @@ std::vector<fs::path> WriteAtlasScenes(const planner::Scene& scene, const fs::pa
   std::vector<fs::path> files;
   for (const planner::Scene& cell : AtlasScenes(scene)) {
     const fs::path file = scenes_dir / (cell.name + ".yaml");
-    const std::string text = SceneYaml(cell);
+    const std::string text = formats::SceneYaml(cell);
     bool same = false;
     if (fs::is_regular_file(file, ec)) {
       try {
@@ -207,4 +207,4 @@ void WriteAtlasFiles(const Atlas& atlas, const fs::path& out_dir) {
   base::WriteFileAtomically(out_dir / "atlas.csv", AtlasCsv(atlas));
 }
 
-}  // namespace regrasp::io
+}  // namespace regrasp::app

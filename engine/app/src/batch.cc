@@ -28,7 +28,7 @@
 #include "regrasp/base/check.h"
 #include "regrasp/formats/scene_file.h"
 
-namespace regrasp::io {
+namespace regrasp::app {
 namespace {
 
 namespace fs = std::filesystem;
@@ -273,7 +273,7 @@ std::vector<BatchScene> LoadBatchScenes(const std::vector<fs::path>& files) {
     s.name = files[i].stem().string();
     try {
       s.sha256 = base::FileSha256Hex(files[i]);
-      const planner::Scene scene = LoadSceneFile(files[i]);
+      const planner::Scene scene = formats::LoadSceneFile(files[i]);
       s.name = scene.name;
       s.method = scene.planner.method;
     } catch (const base::InputError& e) {
@@ -436,7 +436,7 @@ std::vector<BatchRow> ParseSummaryCsv(std::string_view text, std::string_view so
       r.wall_time_s = t;
     }
     r.method = f[11];
-    if (!r.method.empty() && !ParsePlannerMethod(r.method)) {
+    if (!r.method.empty() && !formats::ParsePlannerMethod(r.method)) {
       throw bad(11, "expected thesis, contact or empty (not known)");
     }
     r.engine_version = f[12];
@@ -514,7 +514,7 @@ BatchRow ParseBatchRowJson(std::string_view text, std::string_view source_name) 
   // Rows recorded before the method was have no "method": not known.
   if (j.contains("method")) {
     r.method = text_field("method");
-    if (!r.method.empty() && !ParsePlannerMethod(r.method)) {
+    if (!r.method.empty() && !formats::ParsePlannerMethod(r.method)) {
       throw base::InputError(source + ": method: expected thesis, contact or empty");
     }
   }
@@ -707,4 +707,4 @@ MergeResult MergeSummaries(const std::vector<SummaryInput>& inputs, bool allow_m
   return result;
 }
 
-}  // namespace regrasp::io
+}  // namespace regrasp::app

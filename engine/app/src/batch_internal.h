@@ -10,7 +10,7 @@
 
 #include "regrasp/base/number_text.h"  // ShortestDouble
 
-namespace regrasp::io::internal {
+namespace regrasp::app::internal {
 
 /// The row a batch records in each planned scene's folder (DIR/<name>/batch-row.json).
 inline constexpr std::string_view kRowFileName = "batch-row.json";
@@ -53,4 +53,4 @@ void AddOutcomeJson(nlohmann::ordered_json& j, const Outcome& o) {
 /// it holds a comma, a double quote, CR or LF; as it is otherwise.
 void AppendCsvField(std::string& line, std::string_view field);
 
-}  // namespace regrasp::io::internal
+}  // namespace regrasp::app::internal

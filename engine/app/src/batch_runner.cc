@@ -35,7 +35,7 @@
 
 extern char** environ;
 
-namespace regrasp::io {
+namespace regrasp::app {
 namespace {
 
 namespace fs = std::filesystem;
@@ -643,4 +643,4 @@ BatchResult RunBatch(const std::vector<BatchScene>& scenes, const BatchOptions& 
   return runner.Run(scenes);
 }
 
-}  // namespace regrasp::io
+}  // namespace regrasp::app

@@ -16,7 +16,7 @@
 #include "regrasp/planner/planner.h"
 #include "regrasp/base/files.h"
 
-namespace regrasp::io {
+namespace regrasp::app {
 namespace {
 
 namespace fs = std::filesystem;
@@ -60,7 +60,7 @@ std::vector<planner::PlannerMethod> ParseMethodList(std::string_view text) {
                        ": expected a comma-separated list of methods (thesis, contact), e.g. "
                        "--methods thesis,contact");
     }
-    const std::optional<planner::PlannerMethod> method = ParsePlannerMethod(word);
+    const std::optional<planner::PlannerMethod> method = formats::ParsePlannerMethod(word);
     if (!method) {
       throw base::InputError(shown + ": unknown method '" + internal::OneLine(std::string(word)) +
                        "' (expected thesis or contact)");
@@ -83,7 +83,7 @@ Comparison CompareScenes(const std::vector<fs::path>& files,
   // Every file first: a bad one is reported before any planning time is spent.
   std::vector<planner::Scene> scenes;
   scenes.reserve(files.size());
-  for (const fs::path& file : files) scenes.push_back(LoadSceneFile(file));
+  for (const fs::path& file : files) scenes.push_back(formats::LoadSceneFile(file));
 
   Comparison comparison;
   comparison.methods = methods;
@@ -216,4 +216,4 @@ void WriteCompareFiles(const Comparison& comparison, const fs::path& out_dir) {
   base::WriteFileAtomically(out_dir / "compare.md", md);
 }
 
-}  // namespace regrasp::io
+}  // namespace regrasp::app

@@ -12,13 +12,13 @@
 #include "regrasp/plan_status_t.hpp"
 #include "regrasp/planner/planner.h"
 
-namespace regrasp::io {
+namespace regrasp::app {
 namespace {
 
 // lcm-gen's decoders can throw (std::length_error, std::bad_alloc) on hostile bytes, and a
 // handler runs inside LCM's C dispatch: nothing may escape.
 template <class T>
-bool Decode(const BusMessage& m, T* out) {
+bool Decode(const bus::BusMessage& m, T* out) {
   try {
     return out->decode(m.bytes.data(), 0, static_cast<int>(m.bytes.size())) == static_cast<int>(m.bytes.size());
   } catch (...) {
@@ -35,10 +35,10 @@ std::vector<std::uint8_t> Encode(const T& msg) {
 
 }  // namespace
 
-PlanDaemon::PlanDaemon(MessageBus& bus, DaemonOptions options) : bus_(bus), options_(std::move(options)) {
+PlanDaemon::PlanDaemon(bus::MessageBus& bus, DaemonOptions options) : bus_(bus), options_(std::move(options)) {
   REGRASP_DEMAND(options_.workers >= 1);
-  bus_.Subscribe(options_.channels.PlanRequest(), [this](const BusMessage& m) { OnRequest(m); }, 10000);
-  bus_.Subscribe(options_.channels.PlanCancel(), [this](const BusMessage& m) { OnCancel(m); }, 10000);
+  bus_.Subscribe(options_.channels.PlanRequest(), [this](const bus::BusMessage& m) { OnRequest(m); }, 10000);
+  bus_.Subscribe(options_.channels.PlanCancel(), [this](const bus::BusMessage& m) { OnCancel(m); }, 10000);
   for (int i = 0; i < options_.workers; ++i) workers_.emplace_back([this] { WorkerLoop(); });
 }
 
@@ -46,7 +46,7 @@ PlanDaemon::~PlanDaemon() { Shutdown(); }
 
 void PlanDaemon::PublishStatus(const std::string& request_id, std::int8_t state, const std::string& message) {
   ::regrasp::plan_status_t st{};
-  st.utime = NowUtime();
+  st.utime = bus::NowUtime();
   st.request_id = request_id;
   st.state = state;
   st.message = message;
@@ -56,7 +56,7 @@ void PlanDaemon::PublishStatus(const std::string& request_id, std::int8_t state,
   bus_.Publish(options_.channels.PlanStatus(), Encode(st), st.utime);
 }
 
-void PlanDaemon::OnRequest(const BusMessage& m) {
+void PlanDaemon::OnRequest(const bus::BusMessage& m) {
   ::regrasp::plan_request_t req{};
   if (!Decode(m, &req)) {
     const std::lock_guard<std::mutex> lock(mutex_);
@@ -101,7 +101,7 @@ void PlanDaemon::OnRequest(const BusMessage& m) {
   wake_.notify_one();
 }
 
-void PlanDaemon::OnCancel(const BusMessage& m) {
+void PlanDaemon::OnCancel(const bus::BusMessage& m) {
   ::regrasp::cancel_t c{};
   if (!Decode(m, &c)) {
     const std::lock_guard<std::mutex> lock(mutex_);
@@ -143,10 +143,10 @@ void PlanDaemon::RunJob(const Job& job) {
   PublishStatus(job.request_id, ::regrasp::plan_status_t::STATE_RUNNING, "running");
   planner::Plan plan;
   try {
-    planner::Scene scene = ParseScene(job.scene_yaml, "request " + job.request_id);
+    planner::Scene scene = formats::ParseScene(job.scene_yaml, "request " + job.request_id);
     if (job.max_nodes > 0) scene.planner.max_nodes = job.max_nodes;
     if (job.time_limit_s > 0) scene.planner.time_limit_s = job.time_limit_s;
-    PlanPublisher publisher(bus_, options_.channels, job.request_id);
+    bus::PlanPublisher publisher(bus_, options_.channels, job.request_id);
     planner::PlanOptions options;
     options.cancel = job.cancel.get();
     options.on_node = [&publisher](int tree, const planner::CfNode& node) { publisher.Node(tree, node); };
@@ -167,7 +167,7 @@ void PlanDaemon::RunJob(const Job& job) {
 
 void PlanDaemon::Heartbeat() {
   ::regrasp::heartbeat_t hb{};
-  hb.utime = NowUtime();
+  hb.utime = bus::NowUtime();
   hb.engine_id = options_.engine_id;
   {
     const std::lock_guard<std::mutex> lock(mutex_);
@@ -225,4 +225,4 @@ std::size_t PlanDaemon::queued() const {
   return queue_.size();
 }
 
-}  // namespace regrasp::io
+}  // namespace regrasp::app

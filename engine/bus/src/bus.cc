@@ -4,7 +4,7 @@
 
 #include "regrasp/base/check.h"
 
-namespace regrasp::io {
+namespace regrasp::bus {
 
 void InMemoryBus::Publish(const std::string& channel, const std::vector<std::uint8_t>& bytes, std::int64_t utime) {
   std::vector<Handler> to_call;
@@ -105,4 +105,4 @@ std::unique_ptr<MessageBus> OpenLogFileBus(const std::filesystem::path& path) {
   return std::make_unique<LogFileBus>(path);
 }
 
-}  // namespace regrasp::io
+}  // namespace regrasp::bus

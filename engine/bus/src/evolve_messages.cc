@@ -7,7 +7,7 @@
 #include "regrasp/base/check.h"
 #include "regrasp/bus/plan_messages.h"
 
-namespace regrasp::io {
+namespace regrasp::bus {
 
 EvolveProgressPublisher::EvolveProgressPublisher(MessageBus& bus, Channels channels,
                                                  EvolveRunInfo info)
@@ -69,4 +69,4 @@ std::optional<EvolveProgress> DecodeEvolveProgress(const std::vector<std::uint8_
   return p;
 }
 
-}  // namespace regrasp::io
+}  // namespace regrasp::bus

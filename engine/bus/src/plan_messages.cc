@@ -19,7 +19,7 @@
 #include "regrasp/trajectory_t.hpp"
 #include "regrasp/formats/plan_stats.h"
 
-namespace regrasp::io {
+namespace regrasp::bus {
 namespace {
 
 // lcm-gen's C++ encoder trusts the num_* length fields: every array goes through here.
@@ -484,7 +484,7 @@ std::optional<planner::Plan> PlanAssembler::AssembledPlan(const std::string& req
       planner::Plan plan = r.plan;
       // Not in plan_status_t: the length follows from the trajectory (bit for bit the planner's);
       // the method is not carried, so it is "" (not recorded).
-      plan.stats.joint_path_rad = JointPathRad(plan.trajectory);
+      plan.stats.joint_path_rad = formats::JointPathRad(plan.trajectory);
       plan.stats.method.clear();
       return plan;
     }
@@ -516,4 +516,4 @@ void PlanAssembler::Forget(const std::string& request_id) {
                         newly_finished_.end());
 }
 
-}  // namespace regrasp::io
+}  // namespace regrasp::bus

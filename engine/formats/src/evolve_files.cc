@@ -18,7 +18,7 @@
 #include "regrasp/base/files.h"
 #include "yaml_reader.h"
 
-namespace regrasp::io {
+namespace regrasp::formats {
 namespace {
 
 using nlohmann::ordered_json;
@@ -569,4 +569,4 @@ std::string StudyTestsCsv(std::span<const StudyRow> rows) {
   return out;
 }
 
-}  // namespace regrasp::io
+}  // namespace regrasp::formats

@@ -13,7 +13,7 @@
 #include "regrasp/geometry/pose2.h"
 #include "yaml_reader.h"
 
-namespace regrasp::io {
+namespace regrasp::formats {
 namespace {
 
 using base::FormatNumber;
@@ -324,4 +324,4 @@ StudyDef LoadStudyFile(const std::filesystem::path& path) {
                     path.parent_path());
 }
 
-}  // namespace regrasp::io
+}  // namespace regrasp::formats

@@ -8,7 +8,7 @@
 #include "regrasp/contact/contact.h"
 #include "regrasp/geometry/pose2.h"
 
-namespace regrasp::io::internal {
+namespace regrasp::formats::internal {
 
 /// docs/formats.md §2 CONTACT, with its force (units of |g_ext|).
 inline nlohmann::ordered_json ContactJson(const contact::Contact& c, double force) {
@@ -30,4 +30,4 @@ inline nlohmann::ordered_json PoseJson(const geometry::Pose2& X_WO) {
           {"theta_rad", geometry::WrapAngle(X_WO.angle_rad())}};
 }
 
-}  // namespace regrasp::io::internal
+}  // namespace regrasp::formats::internal

@@ -21,7 +21,7 @@
 #include "regrasp/geometry/pose2.h"
 #include "regrasp/formats/scene_file.h"
 
-namespace regrasp::io {
+namespace regrasp::formats {
 namespace {
 
 using nlohmann::ordered_json;
@@ -243,4 +243,4 @@ void WritePlanFiles(const planner::Plan& plan, const std::filesystem::path& out_
   }
 }
 
-}  // namespace regrasp::io
+}  // namespace regrasp::formats

@@ -16,7 +16,7 @@
 #include "regrasp/formats/plan_stats.h"
 #include "yaml_reader.h"
 
-namespace regrasp::io {
+namespace regrasp::formats {
 namespace {
 
 using nlohmann::json;
@@ -286,4 +286,4 @@ planner::Plan ReadPlanFile(const std::filesystem::path& path, const planner::Sce
   return ParsePlanJson(internal::ReadSmallFile(path, "plan", kMaxPlanBytes), path.string(), scene);
 }
 
-}  // namespace regrasp::io
+}  // namespace regrasp::formats

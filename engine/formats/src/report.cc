@@ -8,7 +8,7 @@
 
 #include "regrasp/geometry/pose2.h"
 
-namespace regrasp::io {
+namespace regrasp::formats {
 namespace {
 
 using nlohmann::ordered_json;
@@ -154,4 +154,4 @@ std::string ReplayText(const planner::Plan& plan, const planner::ReplayResult& r
          std::to_string(result.sample) + ": " + ReplayMessage(result) + "\n";
 }
 
-}  // namespace regrasp::io
+}  // namespace regrasp::formats

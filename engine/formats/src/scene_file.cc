@@ -26,7 +26,7 @@
 #include "regrasp/mechanics/grasp.h"
 #include "yaml_reader.h"
 
-namespace regrasp::io {
+namespace regrasp::formats {
 namespace {
 
 using geometry::Vec2;
@@ -384,4 +384,4 @@ planner::Scene LoadSceneFile(const std::filesystem::path& path) {
   return ParseScene(internal::ReadSmallFile(path, "scene", kMaxFileBytes), path.string());
 }
 
-}  // namespace regrasp::io
+}  // namespace regrasp::formats

@@ -27,7 +27,7 @@
 #include "regrasp/base/files.h"
 #include "regrasp/base/utf8.h"
 
-namespace regrasp::io {
+namespace regrasp::formats {
 namespace {
 
 using geometry::Vec2;
@@ -279,4 +279,4 @@ void WriteSceneFile(const planner::Scene& scene, const std::filesystem::path& pa
   std::filesystem::remove(tmp, ignored);
 }
 
-}  // namespace regrasp::io
+}  // namespace regrasp::formats

@@ -18,7 +18,7 @@
 #include "regrasp/base/check.h"
 #include "regrasp/base/utf8.h"
 
-namespace regrasp::io::internal {
+namespace regrasp::formats::internal {
 namespace {
 
 std::string Lower(std::string_view s) {
@@ -637,4 +637,4 @@ void RethrowAsInput(const YamlReader& reader, std::string_view kind) {
   }
 }
 
-}  // namespace regrasp::io::internal
+}  // namespace regrasp::formats::internal

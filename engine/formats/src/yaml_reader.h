@@ -23,7 +23,7 @@
 
 #include "regrasp/base/number_text.h"
 
-namespace regrasp::io::internal {
+namespace regrasp::formats::internal {
 
 /// `s` with control characters escaped and cut at max_chars, so a message stays one line.
 std::string Printable(std::string_view s, std::size_t max_chars = 60);
@@ -148,4 +148,4 @@ auto Guarded(const YamlReader& reader, std::string_view kind, F&& parse) -> decl
   }
 }
 
-}  // namespace regrasp::io::internal
+}  // namespace regrasp::formats::internal

@@ -25,7 +25,7 @@
 #include "regrasp/app/batch.h"
 #include "regrasp/planner/scene.h"
 
-namespace regrasp::io {
+namespace regrasp::app {
 
 /// "<scene_name>-e<start_edge>-to-e<goal_edge>": a cell's scene name.
 std::string AtlasCellName(std::string_view scene_name, int start_edge, int goal_edge);
@@ -37,7 +37,7 @@ std::string AtlasCellName(std::string_view scene_name, int start_edge, int goal_
 /// Throws InputError when a cell name would be longer than a scene name may be (100 characters).
 std::vector<planner::Scene> AtlasScenes(const planner::Scene& scene);
 
-/// Writes AtlasScenes(scene) as scene files (io::SceneYaml) into `scenes_dir` (created if
+/// Writes AtlasScenes(scene) as scene files (formats::SceneYaml) into `scenes_dir` (created if
 /// missing), <cell name>.yaml each, and returns their paths in cell order. A file that already
 /// holds the same text is left untouched (so a rerun keeps its hash and its plan); a different
 /// one is replaced atomically. Throws InputError naming the file when it cannot be written.
@@ -91,4 +91,4 @@ std::string AtlasText(const Atlas& atlas);
 /// Writes out_dir/atlas.json and out_dir/atlas.csv, each atomically. Throws InputError.
 void WriteAtlasFiles(const Atlas& atlas, const std::filesystem::path& out_dir);
 
-}  // namespace regrasp::io
+}  // namespace regrasp::app

@@ -33,7 +33,7 @@
 
 #include "regrasp/planner/scene.h"
 
-namespace regrasp::io {
+namespace regrasp::app {
 
 // ------------------------------------------------------------------------------------------
 // Scene discovery.
@@ -326,4 +326,4 @@ struct MergeResult {
 /// how a name clash is reported); different engine versions unless `allow_mixed_versions`.
 MergeResult MergeSummaries(const std::vector<SummaryInput>& inputs, bool allow_mixed_versions);
 
-}  // namespace regrasp::io
+}  // namespace regrasp::app

@@ -23,10 +23,10 @@
 
 #include "regrasp/bus/bus.h"
 
-namespace regrasp::io {
+namespace regrasp::app {
 
 struct DaemonOptions {
-  Channels channels;
+  bus::Channels channels;
   /// Concurrent jobs (worker threads), >= 1.
   int workers = 1;
   /// Requests waiting for a worker; one more is refused with an `error` status ("queue full").
@@ -48,7 +48,7 @@ struct DaemonCounters {
 class PlanDaemon {
  public:
   /// Subscribes to the request and cancel channels and starts the workers.
-  PlanDaemon(MessageBus& bus, DaemonOptions options);
+  PlanDaemon(bus::MessageBus& bus, DaemonOptions options);
   /// Shutdown() if not done yet.
   ~PlanDaemon();
   PlanDaemon(const PlanDaemon&) = delete;
@@ -75,13 +75,13 @@ class PlanDaemon {
     std::shared_ptr<std::atomic<bool>> cancel = std::make_shared<std::atomic<bool>>(false);
   };
 
-  void OnRequest(const BusMessage& message);
-  void OnCancel(const BusMessage& message);
+  void OnRequest(const bus::BusMessage& message);
+  void OnCancel(const bus::BusMessage& message);
   void WorkerLoop();
   void RunJob(const Job& job);
   void PublishStatus(const std::string& request_id, std::int8_t state, const std::string& message);
 
-  MessageBus& bus_;
+  bus::MessageBus& bus_;
   DaemonOptions options_;
   mutable std::mutex mutex_;
   std::condition_variable wake_;
@@ -92,4 +92,4 @@ class PlanDaemon {
   std::vector<std::thread> workers_;
 };
 
-}  // namespace regrasp::io
+}  // namespace regrasp::app

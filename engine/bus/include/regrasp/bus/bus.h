@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-namespace regrasp::io {
+namespace regrasp::bus {
 
 /// Channel names, with an optional suffix ("_<suffix>") for several engines on one network.
 struct Channels {
@@ -82,4 +82,4 @@ std::unique_ptr<MessageBus> OpenLcmBus(const std::string& url);
 /// An LCM log file at `path` (created or truncated). Throws InputError when it cannot be opened.
 std::unique_ptr<MessageBus> OpenLogFileBus(const std::filesystem::path& path);
 
-}  // namespace regrasp::io
+}  // namespace regrasp::bus

@@ -1,6 +1,6 @@
 // The reaching experiment's broadcast: one regrasp.evo_progress_t (lcmtypes/regrasp/
 // evo_progress_t.lcm) per epoch of `regrasp evolve`, on channel REGRASP_EVO_PROGRESS (with the
-// optional suffix of io::Channels, bus.h). `regrasp evolve` publishes into DIR/evolve.lcmlog
+// optional suffix of bus::Channels, bus.h). `regrasp evolve` publishes into DIR/evolve.lcmlog
 // always and on LCM with --lcm-url; regrasp-plot and any LCM subscriber can follow a run live.
 #pragma once
 
@@ -13,7 +13,7 @@
 #include "regrasp/reach/experiment.h"
 #include "regrasp/reach/search.h"
 
-namespace regrasp::io {
+namespace regrasp::bus {
 
 /// Base name of the progress channel (Channels::Name appends the suffix).
 inline constexpr const char* kEvoProgressChannel = "REGRASP_EVO_PROGRESS";
@@ -57,4 +57,4 @@ class EvolveProgressPublisher {
 /// unknown variant or method (never throws: a bad sender cannot stop a subscriber).
 std::optional<EvolveProgress> DecodeEvolveProgress(const std::vector<std::uint8_t>& bytes);
 
-}  // namespace regrasp::io
+}  // namespace regrasp::bus

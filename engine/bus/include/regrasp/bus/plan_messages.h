@@ -1,5 +1,5 @@
 // The planner's broadcast (lcmtypes/regrasp/*.lcm): every CF-tree node as it is created, then
-// the trajectory of a found plan and the final status, on the channels of io::Channels.
+// the trajectory of a found plan and the final status, on the channels of bus::Channels.
 #pragma once
 
 #include <cstdint>
@@ -13,7 +13,7 @@
 #include "regrasp/planner/cf_tree.h"
 #include "regrasp/planner/plan.h"
 
-namespace regrasp::io {
+namespace regrasp::bus {
 
 /// Microseconds since the Unix epoch, system clock (the utime of every message).
 std::int64_t NowUtime();
@@ -98,7 +98,7 @@ class PlanAssembler {
   /// What has arrived for the request; nullopt for an unknown id.
   std::optional<RequestProgress> Progress(const std::string& request_id) const;
 
-  /// The plan as the engine returned it, such that io::PlanJson gives the engine's plan.json
+  /// The plan as the engine returned it, such that formats::PlanJson gives the engine's plan.json
   /// byte for byte apart from stats.method (wall_time_s is the status's elapsed_s, which
   /// PlanPublisher fills with stats.wall_time_s):
   ///  - status, message and stats from the final plan_status_t, except two stats it does not
@@ -146,4 +146,4 @@ class PlanAssembler {
   long long late_ = 0;
 };
 
-}  // namespace regrasp::io
+}  // namespace regrasp::bus

@@ -26,7 +26,7 @@
 #include "regrasp/reach/search.h"
 #include "regrasp/reach/trial.h"
 
-namespace regrasp::io {
+namespace regrasp::formats {
 
 /// fitness.csv: the header `epoch,tournaments,evaluations,best,mean,worst`, then one row per
 /// epoch in order.
@@ -39,7 +39,7 @@ struct GenotypeRecord {
   reach::Variant variant = reach::Variant::kUcu;
   reach::SearchMethod method = reach::SearchMethod::kMicrobial;
   std::uint64_t seed = 0;
-  std::string engine_version;  // io::EngineVersion()
+  std::string engine_version;  // base::EngineVersion()
   std::int64_t evaluations = 0;
   double validation_fitness = 0;
   std::vector<std::string> gene_names;  // reach::GeneNames
@@ -185,4 +185,4 @@ std::vector<std::pair<std::string, std::string>> StudyPairs(std::span<const Stud
 /// the fresh-target measure (the validation fitness chose the agent, so it is biased upward).
 std::string StudyTestsCsv(std::span<const StudyRow> rows);
 
-}  // namespace regrasp::io
+}  // namespace regrasp::formats

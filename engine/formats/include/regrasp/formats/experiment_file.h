@@ -39,7 +39,7 @@
 
 #include "regrasp/reach/experiment.h"
 
-namespace regrasp::io {
+namespace regrasp::formats {
 
 /// Domains of experiment-file values (all inclusive).
 struct ExperimentLimits {
@@ -106,4 +106,4 @@ StudyDef LoadStudyFile(const std::filesystem::path& path);
 StudyDef ParseStudy(std::string_view yaml_text, std::string_view source_name,
                     const std::filesystem::path& base_dir);
 
-}  // namespace regrasp::io
+}  // namespace regrasp::formats

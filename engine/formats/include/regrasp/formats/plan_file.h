@@ -18,7 +18,7 @@
 #include "regrasp/planner/plan.h"
 #include "regrasp/planner/scene.h"
 
-namespace regrasp::io {
+namespace regrasp::formats {
 
 /// The `regrasp.plan/1` document, pretty-printed with 2 spaces, ending in a newline:
 ///   {"format": "regrasp.plan/1", "scene", "status": "found" | "exhausted" | "budget", "message",
@@ -92,4 +92,4 @@ planner::Plan ParsePlanJson(std::string_view text, std::string_view source,
 /// when it cannot be read.
 planner::Plan ReadPlanFile(const std::filesystem::path& path, const planner::Scene& scene);
 
-}  // namespace regrasp::io
+}  // namespace regrasp::formats

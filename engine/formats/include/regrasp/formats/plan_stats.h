@@ -8,7 +8,7 @@
 
 #include "regrasp/planner/plan.h"
 
-namespace regrasp::io {
+namespace regrasp::formats {
 
 /// PlanStats::joint_path_rad of a trajectory: the sum over consecutive samples of the Euclidean
 /// norm of the joint change, radians; 0 for fewer than two samples. The same sums in the same
@@ -28,4 +28,4 @@ inline double JointPathRad(const std::vector<planner::TrajectorySample>& traject
   return length;
 }
 
-}  // namespace regrasp::io
+}  // namespace regrasp::formats

@@ -10,7 +10,7 @@
 #include "regrasp/planner/plan.h"
 #include "regrasp/planner/replay.h"
 
-namespace regrasp::io {
+namespace regrasp::formats {
 
 /// The `regrasp.inspect/1` JSON document, pretty-printed, ending in a newline.
 std::string InspectJson(const planner::InspectReport& report);
@@ -42,4 +42,4 @@ std::string ReplayJson(const planner::Plan& plan, const planner::ReplayResult& r
 /// Errors are printed with 3 significant digits.
 std::string ReplayText(const planner::Plan& plan, const planner::ReplayResult& result);
 
-}  // namespace regrasp::io
+}  // namespace regrasp::formats

@@ -15,7 +15,7 @@
 
 #include "regrasp/planner/scene.h"
 
-namespace regrasp::io {
+namespace regrasp::formats {
 
 /// Largest magnitude accepted for any length or coordinate in a scene (scene length unit).
 inline constexpr double kMaxSceneCoordinate = 1e6;
@@ -32,4 +32,4 @@ planner::Scene ParseScene(std::string_view yaml_text, std::string_view source_na
 /// other bad value: "<file>:<line>:<column>: planner.method: unknown value 'x' (...)".
 std::optional<planner::PlannerMethod> ParsePlannerMethod(std::string_view word);
 
-}  // namespace regrasp::io
+}  // namespace regrasp::formats
