@@ -76,6 +76,7 @@ regrasp_test_binary(bus_tests
   SOURCES
     bus/bus_test.cc
     bus/plan_messages_test.cc
+    bus/lcm_codec_test.cc
     bus/evolve_messages_test.cc
   DEPS regrasp::bus regrasp::bus_reach regrasp::formats regrasp::lcmtypes lcm)
 

@@ -4,7 +4,9 @@
 
 #include <filesystem>
 #include <lcm/lcm-cpp.hpp>
+#include <memory>
 #include <regex>
+#include <type_traits>
 
 #include "regrasp/base/check.h"
 
@@ -62,6 +64,20 @@ TEST(BusTest, LogFileRoundTrip) {
   EXPECT_EQ(e->timestamp, 1234999);
   EXPECT_EQ(log.readNextEvent(), nullptr);
   std::filesystem::remove(path);
+}
+
+// The log file bus only publishes: OpenLogFileBus hands back a MessagePublisher, which has no
+// Subscribe to call; the in-memory and LCM buses are publishers too.
+TEST(BusTest, LogFileBusIsAPublisherOnly) {
+  static_assert(std::is_same_v<decltype(OpenLogFileBus("")), std::unique_ptr<MessagePublisher>>);
+  static_assert(std::is_same_v<decltype(OpenLcmBus("")), std::unique_ptr<MessageBus>>);
+  static_assert(std::is_base_of_v<MessagePublisher, MessageBus>);
+  static_assert(std::is_base_of_v<MessageBus, InMemoryBus>);
+  InMemoryBus bus;
+  MessagePublisher& publisher = bus;
+  publisher.Publish("A", {1, 2}, 7);
+  ASSERT_EQ(bus.messages().size(), 1u);
+  EXPECT_EQ(bus.messages()[0].utime, 7);
 }
 
 // A log path that cannot be written and an LCM URL LCM does not understand are bad input.

@@ -24,6 +24,7 @@
 #include "regrasp/bus/bus.h"
 #include "regrasp/app/daemon.h"
 #include "regrasp/formats/plan_file.h"
+#include "regrasp/bus/lcm_codec.h"
 #include "regrasp/bus/plan_messages.h"
 #include "regrasp/formats/report.h"
 #include "regrasp/formats/scene_file.h"
@@ -63,17 +64,15 @@ int RunStep(const std::string& scene_path, const std::string& from, const std::v
 }
 
 // Publishes to several buses at once (the log file, and LCM when --lcm-url is given).
-class TeeBus : public regrasp::bus::MessageBus {
+class TeeBus : public regrasp::bus::MessagePublisher {
  public:
-  void Add(std::unique_ptr<regrasp::bus::MessageBus> bus) { buses_.push_back(std::move(bus)); }
+  void Add(std::unique_ptr<regrasp::bus::MessagePublisher> bus) { buses_.push_back(std::move(bus)); }
   void Publish(const std::string& channel, const std::vector<std::uint8_t>& bytes, std::int64_t utime) override {
     for (auto& b : buses_) b->Publish(channel, bytes, utime);
   }
-  void Subscribe(const std::string&, Handler, int) override {}
-  int Handle(int) override { return 0; }
 
  private:
-  std::vector<std::unique_ptr<regrasp::bus::MessageBus>> buses_;
+  std::vector<std::unique_ptr<regrasp::bus::MessagePublisher>> buses_;
 };
 
 int RunPlan(const std::string& scene_path, const std::string& out_dir, const std::string& lcm_url,
@@ -170,11 +169,7 @@ int RunRequest(const std::string& scene_path, const std::string& lcm_url, const 
   int nodes = 0;
   bus->Subscribe(channels.PlanStatus(), [&](const regrasp::bus::BusMessage& m) {
     ::regrasp::plan_status_t st{};
-    try {  // hostile bytes can make lcm-gen's decoder throw; nothing may escape a handler
-      if (st.decode(m.bytes.data(), 0, static_cast<int>(m.bytes.size())) != static_cast<int>(m.bytes.size())) return;
-    } catch (...) {
-      return;
-    }
+    if (!regrasp::bus::DecodeLcm(m.bytes, &st)) return;  // never throws: nothing may escape a handler
     if (st.request_id == request_id && st.state >= ::regrasp::plan_status_t::STATE_FOUND) final_status = st;
   });
   bus->Subscribe(channels.PlanNode(), [&](const regrasp::bus::BusMessage&) { ++nodes; }, 100000);
@@ -184,9 +179,7 @@ int RunRequest(const std::string& scene_path, const std::string& lcm_url, const 
   req.scene_yaml = text.str();
   req.max_nodes = 0;
   req.time_limit_s = 0;
-  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(req.getEncodedSize()));
-  req.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
-  bus->Publish(channels.PlanRequest(), bytes, req.utime);
+  bus->Publish(channels.PlanRequest(), regrasp::bus::EncodeLcm(req), req.utime);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   while (!final_status && std::chrono::steady_clock::now() < deadline) bus->Handle(100);
   if (!final_status)

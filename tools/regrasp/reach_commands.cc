@@ -124,33 +124,29 @@ Experiment LoadExperiment(const std::string& file) {
 }
 
 // Publishes to several buses at once (the log file, and LCM when --lcm-url is given).
-class TeeBus : public bus::MessageBus {
+class TeeBus : public bus::MessagePublisher {
  public:
-  void Add(std::unique_ptr<bus::MessageBus> bus) { buses_.push_back(std::move(bus)); }
+  void Add(std::unique_ptr<bus::MessagePublisher> bus) { buses_.push_back(std::move(bus)); }
   void Publish(const std::string& channel, const std::vector<std::uint8_t>& bytes,
                std::int64_t utime) override {
     for (auto& b : buses_) b->Publish(channel, bytes, utime);
   }
-  void Subscribe(const std::string&, Handler, int) override {}
-  int Handle(int) override { return 0; }
 
  private:
-  std::vector<std::unique_ptr<bus::MessageBus>> buses_;
+  std::vector<std::unique_ptr<bus::MessagePublisher>> buses_;
 };
 
 // Forwards to a bus owned elsewhere (so that TeeBus can hold it next to the buses it owns).
-class Forward : public bus::MessageBus {
+class Forward : public bus::MessagePublisher {
  public:
-  explicit Forward(bus::MessageBus& to) : to_(to) {}
+  explicit Forward(bus::MessagePublisher& to) : to_(to) {}
   void Publish(const std::string& channel, const std::vector<std::uint8_t>& bytes,
                std::int64_t utime) override {
     to_.Publish(channel, bytes, utime);
   }
-  void Subscribe(const std::string&, Handler, int) override {}
-  int Handle(int) override { return 0; }
 
  private:
-  bus::MessageBus& to_;
+  bus::MessagePublisher& to_;
 };
 
 // A seed: decimal digits only, up to 2^64 - 1 (CLI11 would wrap "-3" into an unsigned value).
@@ -212,7 +208,7 @@ struct EvolveSettings {
   int jobs = 1;
   std::optional<std::int64_t> tournaments;
   std::optional<reach::SearchMethod> method;
-  bus::MessageBus* live = nullptr;  // also publish here (--lcm-url), besides DIR/evolve.lcmlog
+  bus::MessagePublisher* live = nullptr;  // also publish here (--lcm-url), besides DIR/evolve.lcmlog
   std::string channel_suffix;
   bool progress_lines = true;  // plain epoch lines off a terminal
 };

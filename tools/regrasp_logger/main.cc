@@ -94,7 +94,7 @@ std::string FileNameProblem(const std::string& id) {
 
 class Logger {
  public:
-  Logger(const Options& options, std::unique_ptr<regrasp::bus::MessageBus> log)
+  Logger(const Options& options, std::unique_ptr<regrasp::bus::MessagePublisher> log)
       : out_dir_(options.out_dir), channels_{options.channel_suffix}, assembler_(channels_), log_(std::move(log)) {
     for (const std::string& c : ChannelNames()) counts_.push_back({c, 0});
   }
@@ -168,7 +168,7 @@ class Logger {
   fs::path out_dir_;
   regrasp::bus::Channels channels_;
   regrasp::bus::PlanAssembler assembler_;
-  std::unique_ptr<regrasp::bus::MessageBus> log_;
+  std::unique_ptr<regrasp::bus::MessagePublisher> log_;
   std::vector<std::pair<std::string, long long>> counts_;
   long long total_ = 0;
   long long written_ = 0, no_plan_ = 0, rejected_ = 0, write_failures_ = 0, missed_ = 0;

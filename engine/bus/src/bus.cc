@@ -71,15 +71,11 @@ class LcmBus : public MessageBus {
   std::vector<std::unique_ptr<Handler>> handlers_;
 };
 
-class LogFileBus : public MessageBus {
+class LogFileBus : public MessagePublisher {
  public:
   explicit LogFileBus(const std::filesystem::path& path) : log_(path.string(), "w") {
     if (!log_.good()) throw base::InputError(path.string() + ": cannot open the LCM log for writing");
   }
-  void Subscribe(const std::string&, Handler, int) override {
-    REGRASP_DEMAND_MSG(false, "a log file bus only records");
-  }
-  int Handle(int) override { return 0; }
   void Publish(const std::string& channel, const std::vector<std::uint8_t>& bytes, std::int64_t utime) override {
     const std::lock_guard<std::mutex> lock(mutex_);
     lcm::LogEvent event;
@@ -101,7 +97,7 @@ class LogFileBus : public MessageBus {
 
 std::unique_ptr<MessageBus> OpenLcmBus(const std::string& url) { return std::make_unique<LcmBus>(url); }
 
-std::unique_ptr<MessageBus> OpenLogFileBus(const std::filesystem::path& path) {
+std::unique_ptr<MessagePublisher> OpenLogFileBus(const std::filesystem::path& path) {
   return std::make_unique<LogFileBus>(path);
 }
 

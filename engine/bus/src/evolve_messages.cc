@@ -5,11 +5,12 @@
 
 #include "regrasp/evo_progress_t.hpp"
 #include "regrasp/base/check.h"
+#include "regrasp/bus/lcm_codec.h"
 #include "regrasp/bus/plan_messages.h"
 
 namespace regrasp::bus {
 
-EvolveProgressPublisher::EvolveProgressPublisher(MessageBus& bus, Channels channels,
+EvolveProgressPublisher::EvolveProgressPublisher(MessagePublisher& bus, Channels channels,
                                                  EvolveRunInfo info)
     : bus_(bus), channel_(channels.Name(kEvoProgressChannel)), info_(std::move(info)) {}
 
@@ -32,23 +33,13 @@ void EvolveProgressPublisher::Epoch(const reach::EpochStats& stats,
   m.best = stats.best;
   m.mean = stats.mean;
   m.worst = stats.worst;
-  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(m.getEncodedSize()));
-  REGRASP_DEMAND(m.encode(bytes.data(), 0, static_cast<int>(bytes.size())) ==
-                 static_cast<int>(bytes.size()));
-  bus_.Publish(channel_, bytes, m.utime);
+  bus_.Publish(channel_, EncodeLcm(m), m.utime);
   ++published_;
 }
 
 std::optional<EvolveProgress> DecodeEvolveProgress(const std::vector<std::uint8_t>& bytes) {
   ::regrasp::evo_progress_t m{};
-  try {  // lcm-gen's decoder can throw (std::bad_alloc on a hostile string length)
-    if (m.decode(bytes.data(), 0, static_cast<int>(bytes.size())) !=
-        static_cast<int>(bytes.size())) {
-      return std::nullopt;
-    }
-  } catch (...) {
-    return std::nullopt;
-  }
+  if (!DecodeLcm(bytes, &m)) return std::nullopt;
   const auto variant = reach::ParseVariant(m.variant);
   const auto method = reach::ParseSearchMethod(m.method);
   if (!variant || !method) return std::nullopt;

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "regrasp/base/check.h"
+#include "regrasp/bus/lcm_codec.h"
 #include "regrasp/geometry/pose2.h"
 #include "regrasp/plan_node_t.hpp"
 #include "regrasp/plan_request_t.hpp"
@@ -21,14 +22,6 @@
 
 namespace regrasp::bus {
 namespace {
-
-// lcm-gen's C++ encoder trusts the num_* length fields: every array goes through here.
-template <class T>
-std::vector<std::uint8_t> Encode(const T& msg) {
-  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(msg.getEncodedSize()));
-  REGRASP_DEMAND(msg.encode(bytes.data(), 0, static_cast<int>(bytes.size())) == static_cast<int>(bytes.size()));
-  return bytes;
-}
 
 ::regrasp::pose2_t Pose(const geometry::Pose2& X_WO) {
   ::regrasp::pose2_t p;
@@ -52,7 +45,7 @@ std::int64_t NowUtime() {
       .count();
 }
 
-PlanPublisher::PlanPublisher(MessageBus& bus, Channels channels, std::string request_id)
+PlanPublisher::PlanPublisher(MessagePublisher& bus, Channels channels, std::string request_id)
     : bus_(bus), channels_(std::move(channels)), request_id_(std::move(request_id)) {}
 
 void PlanPublisher::Node(int tree, const planner::CfNode& node) {
@@ -69,7 +62,7 @@ void PlanPublisher::Node(int tree, const planner::CfNode& node) {
   m.joints_rad = node.state.joints_rad;
   m.num_joints = static_cast<std::int32_t>(m.joints_rad.size());
   m.X_WO = Pose(node.state.X_WO);
-  bus_.Publish(channels_.PlanNode(), Encode(m), m.utime);
+  bus_.Publish(channels_.PlanNode(), EncodeLcm(m), m.utime);
   ++nodes_;
 }
 
@@ -115,7 +108,7 @@ void PlanPublisher::Finish(const planner::Plan& plan) {
       t.samples.push_back(std::move(out));
     }
     t.num_samples = static_cast<std::int32_t>(t.samples.size());
-    bus_.Publish(channels_.PlanTrajectory(), Encode(t), now);
+    bus_.Publish(channels_.PlanTrajectory(), EncodeLcm(t), now);
   }
   ::regrasp::plan_status_t st{};
   st.utime = now;
@@ -131,7 +124,7 @@ void PlanPublisher::Finish(const planner::Plan& plan) {
   st.cf_transitions = plan.stats.cf_transitions;
   st.steps = plan.stats.steps;
   st.elapsed_s = plan.stats.wall_time_s;
-  bus_.Publish(channels_.PlanStatus(), Encode(st), now);
+  bus_.Publish(channels_.PlanStatus(), EncodeLcm(st), now);
 }
 
 // ---- PlanAssembler ------------------------------------------------------------------------
@@ -258,19 +251,14 @@ bool WellFormedTrajectory(const std::vector<std::uint8_t>& b) {
 }
 
 // Decodes after the walk; the generated decoder can still throw (std::string::assign on a
-// length the walk did not vouch for would), so everything it does is caught here.
+// length the walk did not vouch for would), which DecodeLcm catches.
 template <class T>
 std::optional<T> Decode(const std::vector<std::uint8_t>& bytes, bool (*well_formed)(const std::vector<std::uint8_t>&)) {
   if (bytes.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()) || !well_formed(bytes))
     return std::nullopt;
-  try {
-    T msg;
-    if (msg.decode(bytes.data(), 0, static_cast<int>(bytes.size())) != static_cast<int>(bytes.size()))
-      return std::nullopt;
-    return msg;
-  } catch (const std::exception&) {
-    return std::nullopt;
-  }
+  T msg;
+  if (!DecodeLcm(bytes, &msg)) return std::nullopt;
+  return msg;
 }
 
 std::optional<std::string> GraspName(std::int8_t grasp) {

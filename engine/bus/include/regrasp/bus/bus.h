@@ -2,13 +2,16 @@
 // trajectories over LCM). Messages are already-encoded LCM bytes on named channels; no LCM type
 // appears here, and no lcm::LCM call lives outside this layer's src/.
 //
+// Two interfaces: MessagePublisher only publishes (what the plan and progress publishers need);
+// MessageBus also subscribes and dispatches (what the daemon and the logger need).
+//
 // Three implementations:
-//  - LCM (OpenLcmBus): a real lcm::LCM on a URL (udpm://..., file://...); the URL comes from
+//  - LCM (OpenLcmBus, a MessageBus): a real lcm::LCM on a URL (udpm://..., file://...); the URL comes from
 //    --lcm-url or, if empty, LCM_DEFAULT_URL (LCM's own rule). A bus that is not good() is bad
 //    input and throws InputError naming the URL.
-//  - in-memory (InMemoryBus): records every message and hands it to subscribers synchronously;
+//  - in-memory (InMemoryBus, a MessageBus): records every message and hands it to subscribers synchronously;
 //    for unit tests (no network, no threads).
-//  - LCM log file (OpenLogFileBus): writes a standard LCM event log (lcm-logplayer replays it)
+//  - LCM log file (OpenLogFileBus, a MessagePublisher only): writes a standard LCM event log (lcm-logplayer replays it)
 //    with the timestamps the engine gives, not the wall clock at write time.
 #pragma once
 
@@ -43,16 +46,22 @@ struct BusMessage {
   std::int64_t utime = 0;
 };
 
-class MessageBus {
+/// Where encoded messages go.
+class MessagePublisher {
  public:
-  using Handler = std::function<void(const BusMessage&)>;
-  virtual ~MessageBus() = default;
+  virtual ~MessagePublisher() = default;
   /// Publishes encoded bytes; `utime` (microseconds since the Unix epoch) is the message's own
   /// time stamp, used by the log file bus. Safe to call from several threads.
   virtual void Publish(const std::string& channel, const std::vector<std::uint8_t>& bytes, std::int64_t utime) = 0;
+};
+
+/// A publisher that also delivers messages to subscribers.
+class MessageBus : public MessagePublisher {
+ public:
+  using Handler = std::function<void(const BusMessage&)>;
   /// Calls `handler` for every later message on `channel` (an exact channel name). For LCM,
   /// handlers run inside Handle(); `queue_capacity` messages wait there at most (LCM discards
-  /// the newest beyond it). Not supported by the log file bus (REGRASP_DEMAND).
+  /// the newest beyond it).
   virtual void Subscribe(const std::string& channel, Handler handler, int queue_capacity = 1000) = 0;
   /// Dispatches waiting messages for up to `timeout_ms`; returns the number handled (0 on a
   /// timeout). The in-memory bus delivers inside Publish and returns 0 here.
@@ -80,6 +89,6 @@ class InMemoryBus : public MessageBus {
 std::unique_ptr<MessageBus> OpenLcmBus(const std::string& url);
 
 /// An LCM log file at `path` (created or truncated). Throws InputError when it cannot be opened.
-std::unique_ptr<MessageBus> OpenLogFileBus(const std::filesystem::path& path);
+std::unique_ptr<MessagePublisher> OpenLogFileBus(const std::filesystem::path& path);
 
 }  // namespace regrasp::bus

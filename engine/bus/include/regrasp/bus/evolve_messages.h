@@ -39,7 +39,7 @@ struct EvolveProgress {
 
 class EvolveProgressPublisher {
  public:
-  EvolveProgressPublisher(MessageBus& bus, Channels channels, EvolveRunInfo info);
+  EvolveProgressPublisher(MessagePublisher& bus, Channels channels, EvolveRunInfo info);
   /// Publishes evo_progress_t for `stats`, stamped `utime` (microseconds since the Unix epoch;
   /// default: now). Fitness values must be finite (REGRASP_DEMAND).
   void Epoch(const reach::EpochStats& stats, std::optional<std::int64_t> utime = std::nullopt);
@@ -47,7 +47,7 @@ class EvolveProgressPublisher {
   const std::string& channel() const { return channel_; }
 
  private:
-  MessageBus& bus_;
+  MessagePublisher& bus_;
   std::string channel_;
   EvolveRunInfo info_;
   int published_ = 0;

@@ -20,7 +20,7 @@ std::int64_t NowUtime();
 
 class PlanPublisher {
  public:
-  PlanPublisher(MessageBus& bus, Channels channels, std::string request_id);
+  PlanPublisher(MessagePublisher& bus, Channels channels, std::string request_id);
 
   /// plan_node_t for a node entering tree 0 (start) or 1 (goal).
   void Node(int tree, const planner::CfNode& node);
@@ -29,7 +29,7 @@ class PlanPublisher {
   int nodes_published() const { return nodes_; }
 
  private:
-  MessageBus& bus_;
+  MessagePublisher& bus_;
   Channels channels_;
   std::string request_id_;
   int nodes_ = 0;
