@@ -2,10 +2,18 @@
 
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <map>
+#include <mutex>
+#include <thread>
+#include <utility>
+#include <vector>
 
 #include "regrasp/cancel_t.hpp"
 #include "regrasp/base/check.h"
 #include "regrasp/heartbeat_t.hpp"
+#include "regrasp/bus/lcm_codec.h"
 #include "regrasp/bus/plan_messages.h"
 #include "regrasp/formats/scene_file.h"
 #include "regrasp/plan_request_t.hpp"
@@ -13,38 +21,54 @@
 #include "regrasp/planner/planner.h"
 
 namespace regrasp::app {
-namespace {
 
-// lcm-gen's decoders can throw (std::length_error, std::bad_alloc) on hostile bytes, and a
-// handler runs inside LCM's C dispatch: nothing may escape.
-template <class T>
-bool Decode(const bus::BusMessage& m, T* out) {
-  try {
-    return out->decode(m.bytes.data(), 0, static_cast<int>(m.bytes.size())) == static_cast<int>(m.bytes.size());
-  } catch (...) {
-    return false;
-  }
-}
+// Everything the daemon holds: its queue, the running jobs' cancel flags and the worker threads,
+// all behind mutex_ (the header shows none of it).
+class PlanDaemon::Impl {
+ public:
+  Impl(bus::MessageBus& bus, DaemonOptions options);
 
-template <class T>
-std::vector<std::uint8_t> Encode(const T& msg) {
-  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(msg.getEncodedSize()));
-  REGRASP_DEMAND(msg.encode(bytes.data(), 0, static_cast<int>(bytes.size())) == static_cast<int>(bytes.size()));
-  return bytes;
-}
+  void Run(const std::atomic<bool>& stop);
+  void Shutdown();
+  void Heartbeat();
+  DaemonCounters counters() const;
+  int running() const;
+  std::size_t queued() const;
 
-}  // namespace
+ private:
+  struct Job {
+    std::string request_id;
+    std::string scene_yaml;
+    std::int32_t max_nodes = 0;
+    double time_limit_s = 0.0;
+    std::shared_ptr<std::atomic<bool>> cancel = std::make_shared<std::atomic<bool>>(false);
+  };
 
-PlanDaemon::PlanDaemon(bus::MessageBus& bus, DaemonOptions options) : bus_(bus), options_(std::move(options)) {
+  void OnRequest(const bus::BusMessage& message);
+  void OnCancel(const bus::BusMessage& message);
+  void WorkerLoop();
+  void RunJob(const Job& job);
+  void PublishStatus(const std::string& request_id, std::int8_t state, const std::string& message);
+
+  bus::MessageBus& bus_;
+  DaemonOptions options_;
+  mutable std::mutex mutex_;
+  std::condition_variable wake_;
+  std::deque<Job> queue_;
+  std::map<std::string, std::shared_ptr<std::atomic<bool>>> active_;  // running, by id
+  DaemonCounters counters_;
+  bool shutting_down_ = false;
+  std::vector<std::thread> workers_;
+};
+
+PlanDaemon::Impl::Impl(bus::MessageBus& bus, DaemonOptions options) : bus_(bus), options_(std::move(options)) {
   REGRASP_DEMAND(options_.workers >= 1);
   bus_.Subscribe(options_.channels.PlanRequest(), [this](const bus::BusMessage& m) { OnRequest(m); }, 10000);
   bus_.Subscribe(options_.channels.PlanCancel(), [this](const bus::BusMessage& m) { OnCancel(m); }, 10000);
   for (int i = 0; i < options_.workers; ++i) workers_.emplace_back([this] { WorkerLoop(); });
 }
 
-PlanDaemon::~PlanDaemon() { Shutdown(); }
-
-void PlanDaemon::PublishStatus(const std::string& request_id, std::int8_t state, const std::string& message) {
+void PlanDaemon::Impl::PublishStatus(const std::string& request_id, std::int8_t state, const std::string& message) {
   ::regrasp::plan_status_t st{};
   st.utime = bus::NowUtime();
   st.request_id = request_id;
@@ -53,12 +77,12 @@ void PlanDaemon::PublishStatus(const std::string& request_id, std::int8_t state,
   st.nodes_start_tree = st.nodes_goal_tree = st.cf_transitions = 0;
   st.steps = 0;
   st.elapsed_s = 0.0;
-  bus_.Publish(options_.channels.PlanStatus(), Encode(st), st.utime);
+  bus_.Publish(options_.channels.PlanStatus(), bus::EncodeLcm(st), st.utime);
 }
 
-void PlanDaemon::OnRequest(const bus::BusMessage& m) {
+void PlanDaemon::Impl::OnRequest(const bus::BusMessage& m) {
   ::regrasp::plan_request_t req{};
-  if (!Decode(m, &req)) {
+  if (!bus::DecodeLcm(m.bytes, &req)) {
     const std::lock_guard<std::mutex> lock(mutex_);
     ++counters_.undecodable;
     return;
@@ -101,9 +125,9 @@ void PlanDaemon::OnRequest(const bus::BusMessage& m) {
   wake_.notify_one();
 }
 
-void PlanDaemon::OnCancel(const bus::BusMessage& m) {
+void PlanDaemon::Impl::OnCancel(const bus::BusMessage& m) {
   ::regrasp::cancel_t c{};
-  if (!Decode(m, &c)) {
+  if (!bus::DecodeLcm(m.bytes, &c)) {
     const std::lock_guard<std::mutex> lock(mutex_);
     ++counters_.undecodable;
     return;
@@ -120,7 +144,7 @@ void PlanDaemon::OnCancel(const bus::BusMessage& m) {
   if (running != active_.end()) running->second->store(true);  // the worker reports it
 }
 
-void PlanDaemon::WorkerLoop() {
+void PlanDaemon::Impl::WorkerLoop() {
   for (;;) {
     Job job;
     {
@@ -139,7 +163,7 @@ void PlanDaemon::WorkerLoop() {
   }
 }
 
-void PlanDaemon::RunJob(const Job& job) {
+void PlanDaemon::Impl::RunJob(const Job& job) {
   PublishStatus(job.request_id, ::regrasp::plan_status_t::STATE_RUNNING, "running");
   planner::Plan plan;
   try {
@@ -165,7 +189,7 @@ void PlanDaemon::RunJob(const Job& job) {
   }
 }
 
-void PlanDaemon::Heartbeat() {
+void PlanDaemon::Impl::Heartbeat() {
   ::regrasp::heartbeat_t hb{};
   hb.utime = bus::NowUtime();
   hb.engine_id = options_.engine_id;
@@ -176,10 +200,10 @@ void PlanDaemon::Heartbeat() {
     hb.requests_dropped = counters_.rejected;
     hb.messages_undecodable = counters_.undecodable;
   }
-  bus_.Publish(options_.channels.Heartbeat(), Encode(hb), hb.utime);
+  bus_.Publish(options_.channels.Heartbeat(), bus::EncodeLcm(hb), hb.utime);
 }
 
-void PlanDaemon::Run(const std::atomic<bool>& stop) {
+void PlanDaemon::Impl::Run(const std::atomic<bool>& stop) {
   using Clock = std::chrono::steady_clock;
   const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.heartbeat_period_s));
   auto next = Clock::now();
@@ -192,7 +216,7 @@ void PlanDaemon::Run(const std::atomic<bool>& stop) {
   }
 }
 
-void PlanDaemon::Shutdown() {
+void PlanDaemon::Impl::Shutdown() {
   std::vector<std::string> dropped;
   {
     const std::lock_guard<std::mutex> lock(mutex_);
@@ -210,19 +234,31 @@ void PlanDaemon::Shutdown() {
   Heartbeat();
 }
 
-DaemonCounters PlanDaemon::counters() const {
+DaemonCounters PlanDaemon::Impl::counters() const {
   const std::lock_guard<std::mutex> lock(mutex_);
   return counters_;
 }
 
-int PlanDaemon::running() const {
+int PlanDaemon::Impl::running() const {
   const std::lock_guard<std::mutex> lock(mutex_);
   return static_cast<int>(active_.size());
 }
 
-std::size_t PlanDaemon::queued() const {
+std::size_t PlanDaemon::Impl::queued() const {
   const std::lock_guard<std::mutex> lock(mutex_);
   return queue_.size();
 }
+
+PlanDaemon::PlanDaemon(bus::MessageBus& bus, DaemonOptions options)
+    : impl_(std::make_unique<Impl>(bus, std::move(options))) {}
+
+PlanDaemon::~PlanDaemon() { Shutdown(); }
+
+void PlanDaemon::Run(const std::atomic<bool>& stop) { impl_->Run(stop); }
+void PlanDaemon::Shutdown() { impl_->Shutdown(); }
+void PlanDaemon::Heartbeat() { impl_->Heartbeat(); }
+DaemonCounters PlanDaemon::counters() const { return impl_->counters(); }
+int PlanDaemon::running() const { return impl_->running(); }
+std::size_t PlanDaemon::queued() const { return impl_->queued(); }
 
 }  // namespace regrasp::app

@@ -10,16 +10,10 @@
 #pragma once
 
 #include <atomic>
-#include <condition_variable>
 #include <cstddef>
 #include <cstdint>
-#include <deque>
-#include <map>
 #include <memory>
-#include <mutex>
 #include <string>
-#include <thread>
-#include <vector>
 
 #include "regrasp/bus/bus.h"
 
@@ -67,29 +61,8 @@ class PlanDaemon {
   std::size_t queued() const;
 
  private:
-  struct Job {
-    std::string request_id;
-    std::string scene_yaml;
-    std::int32_t max_nodes = 0;
-    double time_limit_s = 0.0;
-    std::shared_ptr<std::atomic<bool>> cancel = std::make_shared<std::atomic<bool>>(false);
-  };
-
-  void OnRequest(const bus::BusMessage& message);
-  void OnCancel(const bus::BusMessage& message);
-  void WorkerLoop();
-  void RunJob(const Job& job);
-  void PublishStatus(const std::string& request_id, std::int8_t state, const std::string& message);
-
-  bus::MessageBus& bus_;
-  DaemonOptions options_;
-  mutable std::mutex mutex_;
-  std::condition_variable wake_;
-  std::deque<Job> queue_;
-  std::map<std::string, std::shared_ptr<std::atomic<bool>>> active_;  // running, by id
-  DaemonCounters counters_;
-  bool shutting_down_ = false;
-  std::vector<std::thread> workers_;
+  class Impl;  // the queue, the jobs, the worker threads and their mutex (daemon.cc)
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace regrasp::app
