@@ -7,9 +7,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "regrasp/bus/plan_messages.h"
 #include "regrasp/cancel_t.hpp"
 #include "regrasp/heartbeat_t.hpp"
-#include "regrasp/bus/plan_messages.h"
 #include "regrasp/plan_request_t.hpp"
 #include "regrasp/plan_status_t.hpp"
 

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "regrasp/evo_progress_t.hpp"
 #include "regrasp/base/check.h"
+#include "regrasp/evo_progress_t.hpp"
 
 namespace regrasp::bus {
 namespace {

@@ -19,8 +19,8 @@
 #include <vector>
 
 #include "regrasp/base/check.h"
-#include "regrasp/geometry/pose2.h"
 #include "regrasp/formats/scene_file.h"
+#include "regrasp/geometry/pose2.h"
 #include "regrasp/planner/inspect.h"
 
 namespace regrasp::formats {

@@ -18,10 +18,10 @@
 #include <vector>
 
 #include "regrasp/base/check.h"
-#include "regrasp/geometry/hand.h"
-#include "regrasp/geometry/pose2.h"
 #include "regrasp/base/random.h"
 #include "regrasp/formats/scene_file.h"
+#include "regrasp/geometry/hand.h"
+#include "regrasp/geometry/pose2.h"
 #include "regrasp/planner/random_scene.h"
 
 namespace regrasp::formats {

@@ -14,8 +14,8 @@
 #include <tuple>
 #include <vector>
 
-#include "regrasp/contact/contact_finder.h"
 #include "regrasp/base/check.h"
+#include "regrasp/contact/contact_finder.h"
 #include "regrasp/mechanics/grasp.h"
 #include "regrasp/mechanics/object_motion.h"
 #include "regrasp/mechanics/wrench.h"

@@ -9,8 +9,8 @@
 #include <fstream>
 #include <iterator>
 
-#include "regrasp/contact/contact_finder.h"
 #include "regrasp/base/check.h"
+#include "regrasp/contact/contact_finder.h"
 #include "regrasp/formats/scene_file.h"
 
 namespace regrasp::planner {

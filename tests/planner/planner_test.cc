@@ -11,8 +11,8 @@
 #include <Eigen/LU>
 
 #include "regrasp/contact/contact_finder.h"
-#include "regrasp/mechanics/wrench.h"
 #include "regrasp/formats/scene_file.h"
+#include "regrasp/mechanics/wrench.h"
 #include "regrasp/planner/random_scene.h"
 #include "regrasp/planner/replay.h"
 

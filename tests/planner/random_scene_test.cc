@@ -15,10 +15,10 @@
 #include <vector>
 
 #include "regrasp/base/check.h"
-#include "regrasp/geometry/pose2.h"
 #include "regrasp/base/random.h"
 #include "regrasp/formats/scene_file.h"
 #include "regrasp/formats/scene_writer.h"
+#include "regrasp/geometry/pose2.h"
 #include "regrasp/planner/inspect.h"
 
 namespace regrasp::planner {

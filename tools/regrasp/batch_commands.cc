@@ -18,12 +18,12 @@
 #include <vector>
 
 #include "commands.h"
-#include "regrasp/base/check.h"
 #include "regrasp/app/atlas.h"
 #include "regrasp/app/batch.h"
 #include "regrasp/app/compare.h"
-#include "regrasp/formats/scene_file.h"
+#include "regrasp/base/check.h"
 #include "regrasp/base/version.h"
+#include "regrasp/formats/scene_file.h"
 
 namespace {
 

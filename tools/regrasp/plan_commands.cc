@@ -19,18 +19,18 @@
 #include <string>
 #include <vector>
 
-#include "regrasp/base/check.h"
-#include "regrasp/geometry/pose2.h"
-#include "regrasp/bus/bus.h"
 #include "regrasp/app/daemon.h"
-#include "regrasp/formats/plan_file.h"
+#include "regrasp/base/check.h"
+#include "regrasp/bus/bus.h"
 #include "regrasp/bus/lcm_codec.h"
 #include "regrasp/bus/plan_messages.h"
+#include "regrasp/formats/plan_file.h"
 #include "regrasp/formats/report.h"
 #include "regrasp/formats/scene_file.h"
-#include "regrasp/planner/inspect.h"
+#include "regrasp/geometry/pose2.h"
 #include "regrasp/plan_request_t.hpp"
 #include "regrasp/plan_status_t.hpp"
+#include "regrasp/planner/inspect.h"
 #include "regrasp/planner/planner.h"
 #include "regrasp/planner/replay.h"
 

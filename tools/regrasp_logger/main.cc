@@ -36,8 +36,8 @@
 
 #include "regrasp/base/check.h"
 #include "regrasp/bus/bus.h"
-#include "regrasp/formats/plan_file.h"
 #include "regrasp/bus/plan_messages.h"
+#include "regrasp/formats/plan_file.h"
 
 namespace {
 

@@ -9,8 +9,8 @@
 #include <utility>
 
 #include "batch_internal.h"
-#include "regrasp/base/files.h"
 #include "regrasp/base/check.h"
+#include "regrasp/base/files.h"
 #include "regrasp/formats/scene_writer.h"
 
 namespace regrasp::app {

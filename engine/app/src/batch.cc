@@ -23,9 +23,9 @@
 #include <vector>
 
 #include "batch_internal.h"
+#include "regrasp/base/check.h"
 #include "regrasp/base/files.h"
 #include "regrasp/base/sha256.h"
-#include "regrasp/base/check.h"
 #include "regrasp/formats/scene_file.h"
 
 namespace regrasp::app {

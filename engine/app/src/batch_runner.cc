@@ -29,9 +29,9 @@
 #include <vector>
 
 #include "batch_internal.h"
-#include "regrasp/base/files.h"
-#include "regrasp/base/check.h"
 #include "regrasp/app/batch.h"
+#include "regrasp/base/check.h"
+#include "regrasp/base/files.h"
 
 extern char** environ;
 

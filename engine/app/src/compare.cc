@@ -11,10 +11,10 @@
 
 #include "batch_internal.h"
 #include "regrasp/base/check.h"
-#include "regrasp/geometry/pose2.h"
-#include "regrasp/formats/scene_file.h"
-#include "regrasp/planner/planner.h"
 #include "regrasp/base/files.h"
+#include "regrasp/formats/scene_file.h"
+#include "regrasp/geometry/pose2.h"
+#include "regrasp/planner/planner.h"
 
 namespace regrasp::app {
 namespace {

@@ -10,12 +10,12 @@
 #include <utility>
 #include <vector>
 
-#include "regrasp/cancel_t.hpp"
 #include "regrasp/base/check.h"
-#include "regrasp/heartbeat_t.hpp"
 #include "regrasp/bus/lcm_codec.h"
 #include "regrasp/bus/plan_messages.h"
+#include "regrasp/cancel_t.hpp"
 #include "regrasp/formats/scene_file.h"
+#include "regrasp/heartbeat_t.hpp"
 #include "regrasp/plan_request_t.hpp"
 #include "regrasp/plan_status_t.hpp"
 #include "regrasp/planner/planner.h"

@@ -3,10 +3,10 @@
 #include <cmath>
 #include <utility>
 
-#include "regrasp/evo_progress_t.hpp"
 #include "regrasp/base/check.h"
 #include "regrasp/bus/lcm_codec.h"
 #include "regrasp/bus/plan_messages.h"
+#include "regrasp/evo_progress_t.hpp"
 
 namespace regrasp::bus {
 

@@ -13,12 +13,12 @@
 
 #include "regrasp/base/check.h"
 #include "regrasp/bus/lcm_codec.h"
+#include "regrasp/formats/plan_stats.h"
 #include "regrasp/geometry/pose2.h"
 #include "regrasp/plan_node_t.hpp"
 #include "regrasp/plan_request_t.hpp"
 #include "regrasp/plan_status_t.hpp"
 #include "regrasp/trajectory_t.hpp"
-#include "regrasp/formats/plan_stats.h"
 
 namespace regrasp::bus {
 namespace {

@@ -12,10 +12,10 @@
 #include <utility>
 
 #include "regrasp/base/check.h"
+#include "regrasp/base/files.h"
+#include "regrasp/base/number_text.h"
 #include "regrasp/reach/genotype.h"
 #include "regrasp/reach/statistics.h"
-#include "regrasp/base/number_text.h"
-#include "regrasp/base/files.h"
 #include "yaml_reader.h"
 
 namespace regrasp::formats {

@@ -18,8 +18,8 @@
 #include <vector>
 
 #include "regrasp/base/check.h"
-#include "regrasp/geometry/pose2.h"
 #include "regrasp/formats/scene_file.h"
+#include "regrasp/geometry/pose2.h"
 
 namespace regrasp::formats {
 namespace {

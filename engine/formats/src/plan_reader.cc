@@ -9,11 +9,11 @@
 #include <vector>
 
 #include "regrasp/base/check.h"
+#include "regrasp/formats/plan_file.h"
+#include "regrasp/formats/plan_stats.h"
+#include "regrasp/formats/scene_file.h"
 #include "regrasp/geometry/hand.h"
 #include "regrasp/geometry/pose2.h"
-#include "regrasp/formats/plan_file.h"
-#include "regrasp/formats/scene_file.h"
-#include "regrasp/formats/plan_stats.h"
 #include "yaml_reader.h"
 
 namespace regrasp::formats {

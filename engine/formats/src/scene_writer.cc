@@ -19,13 +19,13 @@
 #include <utility>
 
 #include "regrasp/base/check.h"
+#include "regrasp/base/files.h"
+#include "regrasp/base/number_text.h"
+#include "regrasp/base/utf8.h"
+#include "regrasp/formats/scene_file.h"
 #include "regrasp/geometry/hand.h"
 #include "regrasp/geometry/pose2.h"
 #include "regrasp/geometry/vec2.h"
-#include "regrasp/formats/scene_file.h"
-#include "regrasp/base/number_text.h"
-#include "regrasp/base/files.h"
-#include "regrasp/base/utf8.h"
 
 namespace regrasp::formats {
 namespace {

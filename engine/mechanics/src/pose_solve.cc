@@ -4,8 +4,8 @@
 #include <cmath>
 #include <sstream>
 
-#include "regrasp/contact/contact_finder.h"
 #include "regrasp/base/check.h"
+#include "regrasp/contact/contact_finder.h"
 #include "regrasp/mechanics/wrench.h"
 
 namespace regrasp::mechanics {

@@ -48,8 +48,8 @@
 #include <tuple>
 #include <vector>
 
-#include "regrasp/contact/contact_finder.h"
 #include "regrasp/base/check.h"
+#include "regrasp/contact/contact_finder.h"
 #include "regrasp/mechanics/pose_solve.h"
 
 namespace regrasp::mechanics {

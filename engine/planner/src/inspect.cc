@@ -1,7 +1,7 @@
 #include "regrasp/planner/inspect.h"
 
-#include "regrasp/contact/contact_finder.h"
 #include "regrasp/base/check.h"
+#include "regrasp/contact/contact_finder.h"
 #include "regrasp/mechanics/contact_forces.h"
 #include "regrasp/mechanics/grasp_condition.h"
 #include "regrasp/mechanics/quasi_static.h"

@@ -1,7 +1,7 @@
 // Private pieces of the searches (search.h), shared by search.cc, search_microbial.cc and
 // search_cma_es.cc and tested directly by tests/reach/search_test.cc.
 //
-// Random streams of one run with seed s (geometry::Rng):
+// Random streams of one run with seed s (base::Rng):
 //   Rng(s).Fork(k), 0 <= k < 2^62   the targets of fitness stream k: GA tournament k, CMA-ES
 //                                   generation k (the FitnessFn's `stream`);
 //   Rng(s).Fork(2^62 + 1)           the validation targets (kValidationStream);

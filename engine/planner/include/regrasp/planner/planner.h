@@ -87,7 +87,7 @@ struct PlanOptions {
   /// method, which never shortens.
   bool shorten = true;
   /// Called for every node as it enters a tree (the two roots first), with the tree (0 start,
-  /// 1 goal). Used to broadcast the search (io/plan_messages.h); must not throw.
+  /// 1 goal). Used to broadcast the search (bus/plan_messages.h); must not throw.
   std::function<void(int tree, const CfNode& node)> on_node;
   /// Called as a node is expanded (its moves tried), before its children enter: the thesis
   /// method row by row, the contact method in the order its growth picks them. Must not throw.

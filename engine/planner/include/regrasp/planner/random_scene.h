@@ -28,8 +28,8 @@
 #include <string>
 #include <vector>
 
-#include "regrasp/geometry/hand.h"
 #include "regrasp/base/random.h"
+#include "regrasp/geometry/hand.h"
 #include "regrasp/geometry/vec2.h"
 #include "regrasp/planner/scene.h"
 

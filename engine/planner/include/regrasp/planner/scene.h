@@ -1,5 +1,5 @@
 // The problem a scene file describes (docs/formats.md §1). Definition structs with the thesis'
-// defaults; io/scene_file.h reads them from YAML (degrees there, radians here).
+// defaults; formats/scene_file.h reads them from YAML (degrees there, radians here).
 #pragma once
 
 #include <string>

@@ -1,6 +1,6 @@
 // The reaching experiment's definition (reach.md; the paper "On Reductions in Dynamic Degrees of
 // Freedom", seed 001). These structs, with their defaults, are the schema of an experiment file
-// (`format: regrasp.experiment/1`, read by io/experiment_file.h; degrees there, radians here).
+// (`format: regrasp.experiment/1`, read by formats/experiment_file.h; degrees there, radians here).
 //
 // Units: SI throughout (m, kg, s, N m). Frames: T is the torso frame = the world frame of the
 // plane the arms move in (no gravity in it): origin at the torso centre, +x to the agent's right,
