@@ -6,14 +6,14 @@
 
 #include <string>
 
-#include "regrasp/io/scene_file.h"
+#include "regrasp/formats/scene_file.h"
 #include "regrasp/planner/planner.h"
 
 namespace regrasp::planner {
 namespace {
 
 void BM_PlanScene(benchmark::State& st, const std::string& file, PlannerMethod method) {
-  Scene scene = io::LoadSceneFile(std::string(REGRASP_SOURCE_DIR) + "/scenes/" + file);
+  Scene scene = formats::LoadSceneFile(std::string(REGRASP_SOURCE_DIR) + "/scenes/" + file);
   scene.planner.method = method;
   PlanOptions options;
   options.use_time_limit = false;

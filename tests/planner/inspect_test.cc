@@ -9,9 +9,9 @@
 #include <fstream>
 #include <iterator>
 
+#include "regrasp/base/check.h"
 #include "regrasp/contact/contact_finder.h"
-#include "regrasp/geometry/check.h"
-#include "regrasp/io/scene_file.h"
+#include "regrasp/formats/scene_file.h"
 
 namespace regrasp::planner {
 namespace {
@@ -85,7 +85,7 @@ TEST(InspectTest, EveryShippedSceneGraspsTouchWithoutPenetration) {
     // reach-*.yaml are experiment and study files (another format), not scenes.
     if (text.find("format: regrasp.scene/1") == std::string::npos) continue;
     ++scenes;
-    const Scene scene = io::LoadSceneFile(entry.path());
+    const Scene scene = formats::LoadSceneFile(entry.path());
     const geometry::Hand hand(scene.hand);
     const geometry::ConvexPolygon object(scene.object);
     const InspectReport r = InspectScene(scene);
@@ -119,7 +119,7 @@ TEST(InspectTest, UnreachableGoalNamesGoal) {
   try {
     (void)InspectScene(s);
     FAIL() << "expected InputError";
-  } catch (const InputError& e) {
+  } catch (const base::InputError& e) {
     EXPECT_TRUE(std::regex_search(e.what(), std::regex(R"(^goal: object edge 1 would span palm x)"))) << e.what();
   }
 }
@@ -145,7 +145,7 @@ TEST(InspectTest, TryInspectSceneReportsWithoutThrowing) {
   try {
     (void)InspectScene(bad);
     FAIL() << "expected InputError";
-  } catch (const InputError& e) {
+  } catch (const base::InputError& e) {
     EXPECT_EQ(std::string(e.what()), attempt.problem);
   }
 }

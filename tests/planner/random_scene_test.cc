@@ -14,11 +14,11 @@
 #include <string>
 #include <vector>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
+#include "regrasp/base/random.h"
+#include "regrasp/formats/scene_file.h"
+#include "regrasp/formats/scene_writer.h"
 #include "regrasp/geometry/pose2.h"
-#include "regrasp/geometry/random.h"
-#include "regrasp/io/scene_file.h"
-#include "regrasp/io/scene_writer.h"
 #include "regrasp/planner/inspect.h"
 
 namespace regrasp::planner {
@@ -81,7 +81,7 @@ TEST(RandomObjectTest, PropertiesHoldForEveryDraw) {
   for (std::uint64_t seed = 0; seed < 200; ++seed) {
     for (int sides = 3; sides <= 16; ++sides) {
       SCOPED_TRACE("seed " + std::to_string(seed) + " sides " + std::to_string(sides));
-      geometry::Rng rng = geometry::Rng(seed).Fork(static_cast<std::uint64_t>(sides));
+      base::Rng rng = base::Rng(seed).Fork(static_cast<std::uint64_t>(sides));
       const RandomObject object = DrawRandomObject(rng, sides, options);
       ASSERT_EQ(object.polygon.size(), static_cast<std::size_t>(sides));
       EXPECT_EQ(object.problem, "");
@@ -106,7 +106,7 @@ TEST(RandomObjectTest, NoJitterCircleGivesRegularPolygon) {
   options.max_aspect_ratio = 1.0;
   options.angle_jitter = 0.0;
   options.min_circumradius = options.max_circumradius = 20.0;
-  geometry::Rng rng(3);
+  base::Rng rng(3);
   for (int sides : {3, 5, 8, 13}) {
     const RandomObject object = DrawRandomObject(rng, sides, options);
     const double edge = 2.0 * 20.0 * std::sin(geometry::kPi / sides);
@@ -124,7 +124,7 @@ TEST(RandomObjectTest, SixtyFourVerticesStayValid) {
   RandomSceneOptions options;
   options.max_aspect_ratio = 2.0;
   for (std::uint64_t seed = 0; seed < 50; ++seed) {
-    geometry::Rng rng(seed);
+    base::Rng rng(seed);
     const RandomObject object = DrawRandomObject(rng, 64, options);
     EXPECT_EQ(object.problem, "") << "seed " << seed;
     EXPECT_TRUE(IsStrictlyConvexCcw(object.polygon)) << "seed " << seed;
@@ -158,9 +158,9 @@ TEST_F(RandomSceneFiles, EveryGeneratedSceneIsValid) {
       const Scene scene = RandomScene(options, seed, 0);
       const std::filesystem::path path =
           dir_ / (scene.name + "-" + std::to_string(sides) + ".yaml");
-      // The text WriteSceneFile writes (io/scene_writer_test.cc), without its fsync per file.
-      std::ofstream(path, std::ios::binary) << io::SceneYaml(scene);
-      const Scene loaded = io::LoadSceneFile(path);  // throws InputError if invalid
+      // The text WriteSceneFile writes (formats/scene_writer_test.cc), without its fsync per file.
+      std::ofstream(path, std::ios::binary) << formats::SceneYaml(scene);
+      const Scene loaded = formats::LoadSceneFile(path);  // throws InputError if invalid
       ASSERT_EQ(loaded.object.size(), static_cast<std::size_t>(sides)) << path;
       EXPECT_NE(loaded.start.palm_edge, loaded.goal.palm_edge) << path;
       const InspectReport report = InspectScene(loaded);
@@ -175,21 +175,21 @@ TEST_F(RandomSceneFiles, EveryGeneratedSceneIsValid) {
 // scene k of a seed is the same scene whichever other scenes are generated around it.
 TEST(RandomSceneTest, DeterministicBySeedAndIndex) {
   const RandomSceneOptions options = Sides(3, 16);
-  EXPECT_EQ(io::SceneYaml(RandomScene(options, 11, 4)), io::SceneYaml(RandomScene(options, 11, 4)));
+  EXPECT_EQ(formats::SceneYaml(RandomScene(options, 11, 4)), formats::SceneYaml(RandomScene(options, 11, 4)));
   std::set<std::string> texts;
   for (std::uint64_t seed : {11u, 12u, 13u}) {
     for (std::uint64_t k = 0; k < 5; ++k) {
       Scene scene = RandomScene(options, seed, k);
       scene.name = "x";  // compare the problems, not their names
       scene.description.clear();
-      texts.insert(io::SceneYaml(scene));
+      texts.insert(formats::SceneYaml(scene));
     }
   }
   EXPECT_EQ(texts.size(), 15u);
   // Generating other scenes first (scenes 0..9 of seed 11) does not change scene 4.
-  const std::string alone = io::SceneYaml(RandomScene(options, 11, 4));
+  const std::string alone = formats::SceneYaml(RandomScene(options, 11, 4));
   for (std::uint64_t k = 0; k < 10; ++k) (void)RandomScene(options, 11, k);
-  EXPECT_EQ(io::SceneYaml(RandomScene(options, 11, 4)), alone);
+  EXPECT_EQ(formats::SceneYaml(RandomScene(options, 11, 4)), alone);
 }
 
 // The vertex count follows --sides: every count in the range occurs over 300 scenes, none outside.
@@ -244,7 +244,7 @@ TEST(RandomSceneTest, GivesUpWithOneClearError) {
   try {
     (void)RandomScene(options, 9, 2);
     ADD_FAILURE() << "no error";
-  } catch (const InputError& e) {
+  } catch (const base::InputError& e) {
     const std::string what = e.what();
     EXPECT_EQ(what.find('\n'), std::string::npos);
     EXPECT_EQ(what.rfind("no valid random scene for seed 9, scene 2 in 20 draws (3 to 4 vertices, "

@@ -6,8 +6,8 @@
 
 #include <cstdio>
 
-#include "regrasp/geometry/check.h"
-#include "regrasp/io/scene_file.h"
+#include "regrasp/base/check.h"
+#include "regrasp/formats/scene_file.h"
 
 namespace regrasp::cli {
 
@@ -27,8 +27,8 @@ std::string Seconds(double s) {
 
 std::optional<planner::PlannerMethod> MethodOption(const std::string& text) {
   if (text.empty()) return std::nullopt;
-  if (const auto method = io::ParsePlannerMethod(text)) return method;
-  throw InputError("--method " + text + ": unknown method (expected thesis or contact)");
+  if (const auto method = formats::ParsePlannerMethod(text)) return method;
+  throw base::InputError("--method " + text + ": unknown method (expected thesis or contact)");
 }
 
 }  // namespace regrasp::cli

@@ -19,17 +19,18 @@
 #include <string>
 #include <vector>
 
-#include "regrasp/geometry/check.h"
+#include "regrasp/app/daemon.h"
+#include "regrasp/base/check.h"
+#include "regrasp/bus/bus.h"
+#include "regrasp/bus/lcm_codec.h"
+#include "regrasp/bus/plan_messages.h"
+#include "regrasp/formats/plan_file.h"
+#include "regrasp/formats/report.h"
+#include "regrasp/formats/scene_file.h"
 #include "regrasp/geometry/pose2.h"
-#include "regrasp/io/bus.h"
-#include "regrasp/io/daemon.h"
-#include "regrasp/io/plan_file.h"
-#include "regrasp/io/plan_messages.h"
-#include "regrasp/io/report.h"
-#include "regrasp/io/scene_file.h"
-#include "regrasp/planner/inspect.h"
 #include "regrasp/plan_request_t.hpp"
 #include "regrasp/plan_status_t.hpp"
+#include "regrasp/planner/inspect.h"
 #include "regrasp/planner/planner.h"
 #include "regrasp/planner/replay.h"
 
@@ -40,66 +41,64 @@ using regrasp::cli::kExitInputError;
 using regrasp::cli::kExitStopped;
 
 int RunInspect(const std::string& scene_path, bool json) {
-  const regrasp::planner::Scene scene = regrasp::io::LoadSceneFile(scene_path);
+  const regrasp::planner::Scene scene = regrasp::formats::LoadSceneFile(scene_path);
   regrasp::planner::InspectReport report;
   try {
     report = regrasp::planner::InspectScene(scene);
-  } catch (const regrasp::InputError& e) {
-    throw regrasp::InputError(scene_path + ": " + e.what());
+  } catch (const regrasp::base::InputError& e) {
+    throw regrasp::base::InputError(scene_path + ": " + e.what());
   }
-  std::cout << (json ? regrasp::io::InspectJson(report) : regrasp::io::InspectText(report));
+  std::cout << (json ? regrasp::formats::InspectJson(report) : regrasp::formats::InspectText(report));
   return 0;
 }
 
 int RunStep(const std::string& scene_path, const std::string& from, const std::vector<double>& joints_deg,
             double increment_deg, bool json) {
-  const regrasp::planner::Scene scene = regrasp::io::LoadSceneFile(scene_path);
+  const regrasp::planner::Scene scene = regrasp::formats::LoadSceneFile(scene_path);
   std::vector<double> target;
   for (double d : joints_deg) target.push_back(regrasp::geometry::DegToRad(d));
   const regrasp::planner::StepReport report =
       regrasp::planner::StepScene(scene, from, target, regrasp::geometry::DegToRad(increment_deg));
-  std::cout << (json ? regrasp::io::StepJson(report) : regrasp::io::StepText(report));
+  std::cout << (json ? regrasp::formats::StepJson(report) : regrasp::formats::StepText(report));
   return report.outcome == "reached" ? 0 : kExitStopped;
 }
 
 // Publishes to several buses at once (the log file, and LCM when --lcm-url is given).
-class TeeBus : public regrasp::io::MessageBus {
+class TeeBus : public regrasp::bus::MessagePublisher {
  public:
-  void Add(std::unique_ptr<regrasp::io::MessageBus> bus) { buses_.push_back(std::move(bus)); }
+  void Add(std::unique_ptr<regrasp::bus::MessagePublisher> bus) { buses_.push_back(std::move(bus)); }
   void Publish(const std::string& channel, const std::vector<std::uint8_t>& bytes, std::int64_t utime) override {
     for (auto& b : buses_) b->Publish(channel, bytes, utime);
   }
-  void Subscribe(const std::string&, Handler, int) override {}
-  int Handle(int) override { return 0; }
 
  private:
-  std::vector<std::unique_ptr<regrasp::io::MessageBus>> buses_;
+  std::vector<std::unique_ptr<regrasp::bus::MessagePublisher>> buses_;
 };
 
 int RunPlan(const std::string& scene_path, const std::string& out_dir, const std::string& lcm_url,
             const std::string& channel_suffix, const std::string& method, bool json) {
   // --method is checked before the scene, like every other option.
   const std::optional<regrasp::planner::PlannerMethod> method_override = regrasp::cli::MethodOption(method);
-  regrasp::planner::Scene scene = regrasp::io::LoadSceneFile(scene_path);
+  regrasp::planner::Scene scene = regrasp::formats::LoadSceneFile(scene_path);
   if (method_override) scene.planner.method = *method_override;
   // Refuse an unusable --out before spending the planning time.
   std::error_code ec;
   if (std::filesystem::exists(out_dir, ec) && !std::filesystem::is_directory(out_dir, ec))
-    throw regrasp::InputError("--out " + out_dir + ": exists and is not a directory");
+    throw regrasp::base::InputError("--out " + out_dir + ": exists and is not a directory");
   std::filesystem::create_directories(out_dir, ec);
-  if (ec) throw regrasp::InputError("--out " + out_dir + ": cannot create directory: " + ec.message());
+  if (ec) throw regrasp::base::InputError("--out " + out_dir + ": cannot create directory: " + ec.message());
   // The broadcast: OUT/plan.lcmlog always, the LCM bus too when asked for.
   TeeBus bus;
-  bus.Add(regrasp::io::OpenLogFileBus(std::filesystem::path(out_dir) / "plan.lcmlog"));
-  if (!lcm_url.empty()) bus.Add(regrasp::io::OpenLcmBus(lcm_url));
-  regrasp::io::PlanPublisher publisher(bus, regrasp::io::Channels{channel_suffix}, scene.name);
+  bus.Add(regrasp::bus::OpenLogFileBus(std::filesystem::path(out_dir) / "plan.lcmlog"));
+  if (!lcm_url.empty()) bus.Add(regrasp::bus::OpenLcmBus(lcm_url));
+  regrasp::bus::PlanPublisher publisher(bus, regrasp::bus::Channels{channel_suffix}, scene.name);
   regrasp::planner::PlanOptions options;
   options.on_node = [&publisher](int tree, const regrasp::planner::CfNode& node) { publisher.Node(tree, node); };
   const regrasp::planner::Plan plan = regrasp::planner::PlanScene(scene, options);
   publisher.Finish(plan);
-  regrasp::io::WritePlanFiles(plan, out_dir);
+  regrasp::formats::WritePlanFiles(plan, out_dir);
   if (json) {
-    std::cout << regrasp::io::PlanSummaryJson(plan);
+    std::cout << regrasp::formats::PlanSummaryJson(plan);
   } else {
     std::cout << "scene " << plan.scene << ": " << plan.message << "\n"
               << "nodes " << plan.stats.nodes_start_tree << " (start tree) + " << plan.stats.nodes_goal_tree
@@ -118,14 +117,14 @@ int RunPlan(const std::string& scene_path, const std::string& out_dir, const std
 // reproduces (or there is nothing to replay), 3 when it diverges or stalls.
 int RunReplay(const std::string& scene_path, const std::string& plan_path, int subdivisions, bool json) {
   if (subdivisions < 1 || subdivisions > 1000)
-    throw regrasp::InputError("--subdivisions: must be 1..1000, got " + std::to_string(subdivisions));
-  const regrasp::planner::Scene scene = regrasp::io::LoadSceneFile(scene_path);
+    throw regrasp::base::InputError("--subdivisions: must be 1..1000, got " + std::to_string(subdivisions));
+  const regrasp::planner::Scene scene = regrasp::formats::LoadSceneFile(scene_path);
   // Refuses a plan for another scene (by name) or another hand (joint count).
-  const regrasp::planner::Plan plan = regrasp::io::ReadPlanFile(plan_path, scene);
+  const regrasp::planner::Plan plan = regrasp::formats::ReadPlanFile(plan_path, scene);
   regrasp::planner::ReplayOptions options;
   options.subdivisions = subdivisions;
   const regrasp::planner::ReplayResult result = regrasp::planner::ReplayPlan(scene, plan, options);
-  std::cout << (json ? regrasp::io::ReplayJson(plan, result) : regrasp::io::ReplayText(plan, result));
+  std::cout << (json ? regrasp::formats::ReplayJson(plan, result) : regrasp::formats::ReplayText(plan, result));
   return result.status == regrasp::planner::ReplayStatus::kReplays ? 0 : kExitStopped;
 }
 
@@ -134,9 +133,9 @@ extern "C" void OnSignal(int) { g_stop.store(true); }
 
 int RunServe(const std::string& lcm_url, const std::string& channel_suffix, int workers,
              const std::string& ready_file) {
-  if (workers < 1 || workers > 64) throw regrasp::InputError("--workers: must be 1..64, got " + std::to_string(workers));
-  const auto bus = regrasp::io::OpenLcmBus(lcm_url);
-  regrasp::io::DaemonOptions options;
+  if (workers < 1 || workers > 64) throw regrasp::base::InputError("--workers: must be 1..64, got " + std::to_string(workers));
+  const auto bus = regrasp::bus::OpenLcmBus(lcm_url);
+  regrasp::app::DaemonOptions options;
   options.channels.suffix = channel_suffix;
   options.workers = workers;
   struct sigaction action {};
@@ -144,7 +143,7 @@ int RunServe(const std::string& lcm_url, const std::string& channel_suffix, int 
   sigemptyset(&action.sa_mask);
   sigaction(SIGTERM, &action, nullptr);
   sigaction(SIGINT, &action, nullptr);
-  regrasp::io::PlanDaemon daemon(*bus, options);
+  regrasp::app::PlanDaemon daemon(*bus, options);
   if (!ready_file.empty()) std::ofstream(ready_file) << "ready\n";
   std::cerr << "regrasp serve: listening on " << options.channels.PlanRequest() << " with " << workers
             << " worker(s)\n";
@@ -159,38 +158,32 @@ int RunServe(const std::string& lcm_url, const std::string& channel_suffix, int 
 int RunRequest(const std::string& scene_path, const std::string& lcm_url, const std::string& channel_suffix,
                double timeout_s, std::string request_id, bool json) {
   // Validate locally first: a bad scene is reported here, with its file and line.
-  const regrasp::planner::Scene scene = regrasp::io::LoadSceneFile(scene_path);
+  const regrasp::planner::Scene scene = regrasp::formats::LoadSceneFile(scene_path);
   std::ifstream in(scene_path);
   std::stringstream text;
   text << in.rdbuf();
   if (request_id.empty()) request_id = scene.name + "-" + std::to_string(::getpid());
-  const auto bus = regrasp::io::OpenLcmBus(lcm_url);
-  const regrasp::io::Channels channels{channel_suffix};
+  const auto bus = regrasp::bus::OpenLcmBus(lcm_url);
+  const regrasp::bus::Channels channels{channel_suffix};
   std::optional<::regrasp::plan_status_t> final_status;
   int nodes = 0;
-  bus->Subscribe(channels.PlanStatus(), [&](const regrasp::io::BusMessage& m) {
+  bus->Subscribe(channels.PlanStatus(), [&](const regrasp::bus::BusMessage& m) {
     ::regrasp::plan_status_t st{};
-    try {  // hostile bytes can make lcm-gen's decoder throw; nothing may escape a handler
-      if (st.decode(m.bytes.data(), 0, static_cast<int>(m.bytes.size())) != static_cast<int>(m.bytes.size())) return;
-    } catch (...) {
-      return;
-    }
+    if (!regrasp::bus::DecodeLcm(m.bytes, &st)) return;  // never throws: nothing may escape a handler
     if (st.request_id == request_id && st.state >= ::regrasp::plan_status_t::STATE_FOUND) final_status = st;
   });
-  bus->Subscribe(channels.PlanNode(), [&](const regrasp::io::BusMessage&) { ++nodes; }, 100000);
+  bus->Subscribe(channels.PlanNode(), [&](const regrasp::bus::BusMessage&) { ++nodes; }, 100000);
   ::regrasp::plan_request_t req{};
-  req.utime = regrasp::io::NowUtime();
+  req.utime = regrasp::bus::NowUtime();
   req.request_id = request_id;
   req.scene_yaml = text.str();
   req.max_nodes = 0;
   req.time_limit_s = 0;
-  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(req.getEncodedSize()));
-  req.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
-  bus->Publish(channels.PlanRequest(), bytes, req.utime);
+  bus->Publish(channels.PlanRequest(), regrasp::bus::EncodeLcm(req), req.utime);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   while (!final_status && std::chrono::steady_clock::now() < deadline) bus->Handle(100);
   if (!final_status)
-    throw regrasp::InputError("request " + request_id + ": no answer from a daemon on " + channels.PlanRequest() +
+    throw regrasp::base::InputError("request " + request_id + ": no answer from a daemon on " + channels.PlanRequest() +
                               " within " + std::to_string(timeout_s) + " s");
   const auto& st = *final_status;
   static const char* kStates[] = {"queued", "running", "found", "exhausted", "budget", "error", "cancelled"};

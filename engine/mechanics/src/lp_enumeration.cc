@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "lp_internal.h"
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 
 namespace regrasp::mechanics::lp_detail {
 namespace {

@@ -26,7 +26,7 @@ Search::Description Search::Describe(const HandObjectState& s, const std::vector
 HandObjectState Search::Root(const mechanics::GraspDef& grasp, const char* which) const {
   const mechanics::PlacementResult placed =
       mechanics::PlaceGrasp(hand_, finder_.object(), grasp, finder_.options().epsilon);
-  if (!placed.ok()) throw InputError(std::string(which) + ": " + placed.message);
+  if (!placed.ok()) throw base::InputError(std::string(which) + ": " + placed.message);
   return placed.state;
 }
 

@@ -24,7 +24,7 @@
 #include <vector>
 
 #include "regrasp/contact/contact_finder.h"
-#include "regrasp/geometry/check.h"
+#include "regrasp/base/check.h"
 #include "regrasp/mechanics/contact_family.h"
 #include "regrasp/mechanics/contact_forces.h"
 #include "regrasp/mechanics/grasp_condition.h"

@@ -1,7 +1,7 @@
 // Private pieces of the searches (search.h), shared by search.cc, search_microbial.cc and
 // search_cma_es.cc and tested directly by tests/reach/search_test.cc.
 //
-// Random streams of one run with seed s (geometry::Rng):
+// Random streams of one run with seed s (base::Rng):
 //   Rng(s).Fork(k), 0 <= k < 2^62   the targets of fitness stream k: GA tournament k, CMA-ES
 //                                   generation k (the FitnessFn's `stream`);
 //   Rng(s).Fork(2^62 + 1)           the validation targets (kValidationStream);
@@ -15,7 +15,7 @@
 #include <span>
 #include <vector>
 
-#include "regrasp/geometry/random.h"
+#include "regrasp/base/random.h"
 #include "regrasp/reach/experiment.h"
 #include "regrasp/reach/search.h"
 
@@ -60,7 +60,7 @@ std::int64_t GaEvaluations(const SearchDef& search, std::int64_t tournaments);
 /// probability search.mutation_probability (one Uniform01 draw) loser[i] += mutation_sd * N(0, 1)
 /// (one Normal draw, only when mutating), clipped to [0, 1]. The winner is not touched.
 void MicrobialVariation(const SearchDef& search, std::span<const double> winner,
-                        std::span<double> loser, geometry::Rng& rng);
+                        std::span<double> loser, base::Rng& rng);
 
 /// x folded into [0, 1] by mirror reflection at 0 and 1 (period 2: ... 1.2 -> 0.8, -0.3 -> 0.3,
 /// 2.5 -> 0.5). Used to evaluate CMA-ES candidates; the distribution itself stays unbounded.

@@ -1,0 +1,68 @@
+// `regrasp serve`: the headless engine daemon. It plans the requests that arrive on the bus
+// (regrasp.plan_request_t on REGRASP_PLAN_REQUEST[_suffix]) with a fixed pool of worker
+// threads, publishes each job's nodes, trajectory and status tagged with its request id,
+// honours cancel requests, and publishes a heartbeat every period.
+//
+// Bad input never takes it down: an undecodable message is counted (the heartbeat says how
+// many); a request without an id, with an oversized scene, with bad overrides, with an id
+// already queued or running, arriving while the queue is full, or whose scene fails
+// validation gets an `error` status naming the problem — and the next good request is served.
+#pragma once
+
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "regrasp/bus/bus.h"
+
+namespace regrasp::app {
+
+struct DaemonOptions {
+  bus::Channels channels;
+  /// Concurrent jobs (worker threads), >= 1.
+  int workers = 1;
+  /// Requests waiting for a worker; one more is refused with an `error` status ("queue full").
+  std::size_t max_queue = 64;
+  /// Largest scene text accepted, bytes.
+  std::size_t max_scene_bytes = 1 << 20;
+  /// Heartbeat period, seconds.
+  double heartbeat_period_s = 1.0;
+  std::string engine_id = "regrasp";
+};
+
+struct DaemonCounters {
+  std::int64_t received = 0;      // plan requests decoded
+  std::int64_t undecodable = 0;   // messages on the request/cancel channels that did not decode
+  std::int64_t rejected = 0;      // requests answered with an error status before running
+  std::int64_t finished = 0;      // jobs that published a final status after running
+};
+
+class PlanDaemon {
+ public:
+  /// Subscribes to the request and cancel channels and starts the workers.
+  PlanDaemon(bus::MessageBus& bus, DaemonOptions options);
+  /// Shutdown() if not done yet.
+  ~PlanDaemon();
+  PlanDaemon(const PlanDaemon&) = delete;
+  PlanDaemon& operator=(const PlanDaemon&) = delete;
+
+  /// Handles the bus and sends heartbeats until `stop` becomes true (checked every 100 ms).
+  void Run(const std::atomic<bool>& stop);
+  /// Cancels queued and running jobs, waits for the workers (each publishes its final status)
+  /// and sends a last heartbeat.
+  void Shutdown();
+  /// Publishes one heartbeat now.
+  void Heartbeat();
+
+  DaemonCounters counters() const;
+  int running() const;
+  std::size_t queued() const;
+
+ private:
+  class Impl;  // the queue, the jobs, the worker threads and their mutex (daemon.cc)
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace regrasp::app
