@@ -3,6 +3,8 @@ project(regrasp VERSION 0.2.0 LANGUAGES CXX)
 
 # Options live here only (engine/ and tools/ never define options).
 option(REGRASP_BUILD_TESTS "Build the tests and benchmarks" ${PROJECT_IS_TOP_LEVEL})
+# The Makefile (the README's `make test`, which CI runs) turns this on: a warning fails the build.
+option(REGRASP_WERROR "Treat compiler warnings as errors" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -17,6 +19,9 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 add_compile_options(-ffp-contract=off -Wall -Wextra)
 # GCC 12 reports a false -Wrestrict inside std::string concatenation (GCC bug 105329).
 add_compile_options($<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+if(REGRASP_WERROR)
+  add_compile_options(-Werror)
+endif()
 
 # The project virtualenv (made by `make setup`) provides Python and, later, LCM.
 set(REGRASP_VENV ${PROJECT_SOURCE_DIR}/.venv CACHE PATH "Project virtualenv")

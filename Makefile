@@ -11,7 +11,7 @@ setup:
 	@tools/setup.sh
 
 $(BUILD_DIR)/build.ninja: CMakeLists.txt | setup
-	cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release
+	cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release -DREGRASP_WERROR=ON
 
 configure: setup $(BUILD_DIR)/build.ninja
 

@@ -100,6 +100,8 @@ regrasp_test_binary(reach_tests
   DEPS regrasp::reach)
 
 # Python checks run with the project virtualenv.
+# Every C++ file as .clang-format says (clang-format from tools/apt-packages.txt).
+add_test(NAME clang_format COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/format_test.py ${PROJECT_SOURCE_DIR})
 add_test(NAME layering COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.py
          ${PROJECT_SOURCE_DIR})
 add_test(NAME cli_inspect COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli_test.py

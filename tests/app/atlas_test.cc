@@ -23,8 +23,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-#define EXPECT_CONTAINS(text, part) \
-  EXPECT_NE(std::string(text).find(part), std::string::npos) << "'" << (text) << "' lacks '" << (part) << "'"
+#define EXPECT_CONTAINS(text, part)                          \
+  EXPECT_NE(std::string(text).find(part), std::string::npos) \
+      << "'" << (text) << "' lacks '" << (part) << "'"
 
 planner::Scene Shipped(const std::string& file) {
   return formats::LoadSceneFile(fs::path(REGRASP_SOURCE_DIR) / "scenes" / file);
@@ -92,7 +93,8 @@ TEST(AtlasScenesTest, RefusesANameTooLongForItsCells) {
 // The written files read back to the cell scenes' problems (names and edges); a second write
 // leaves unchanged files alone (same modification time) and rewrites one that was changed.
 TEST(WriteAtlasScenesTest, WritesReadableFilesAndKeepsUnchangedOnes) {
-  const fs::path dir = fs::temp_directory_path() / ("regrasp-atlas-test-" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("regrasp-atlas-test-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   const planner::Scene scene = Shipped("triangle.yaml");
   const std::vector<fs::path> files = WriteAtlasScenes(scene, dir / "scenes");
@@ -153,7 +155,8 @@ TEST(MakeAtlasTest, PlacesRowsAndFillsTheDiagonal) {
   std::vector<BatchRow> swapped = rows;
   std::swap(swapped[0].scene, swapped[1].scene);
   EXPECT_THROW(MakeAtlas(scene, "f", swapped, "v1"), base::InternalError);
-  EXPECT_THROW(MakeAtlas(scene, "f", std::vector<BatchRow>(rows.begin(), rows.end() - 1), "v1"), base::InternalError);
+  EXPECT_THROW(MakeAtlas(scene, "f", std::vector<BatchRow>(rows.begin(), rows.end() - 1), "v1"),
+               base::InternalError);
 }
 
 // atlas.json: the header keys, n * n cells in row-major order with every key, nulls where a
@@ -168,18 +171,18 @@ TEST(AtlasJsonTest, HoldsEveryCell) {
   EXPECT_EQ(j["edges"], 3);
   EXPECT_EQ(j["engine_version"], "v1");
   ASSERT_EQ(j["cells"].size(), 9u);
-  const std::vector<std::string> keys = {"start_edge", "goal_edge", "scene", "status", "message",
-                                         "cf_transitions", "nodes_start_tree", "nodes_goal_tree",
-                                         "steps", "wall_time_s"};
+  const std::vector<std::string> keys = {
+      "start_edge",     "goal_edge",        "scene",           "status", "message",
+      "cf_transitions", "nodes_start_tree", "nodes_goal_tree", "steps",  "wall_time_s"};
   for (int k = 0; k < 9; ++k) {
     const nlohmann::json& c = j["cells"][k];
     EXPECT_EQ(c["start_edge"], k / 3);
     EXPECT_EQ(c["goal_edge"], k % 3);
     for (const std::string& key : keys) EXPECT_TRUE(c.contains(key)) << key;
   }
-  EXPECT_TRUE(j["cells"][0]["steps"].is_null());                  // diagonal
-  EXPECT_TRUE(j["cells"][1]["cf_transitions"].is_null());         // row 0: exhausted
-  EXPECT_EQ(j["cells"][2]["cf_transitions"], 11);                 // row 1: found, 10 + 1
+  EXPECT_TRUE(j["cells"][0]["steps"].is_null());           // diagonal
+  EXPECT_TRUE(j["cells"][1]["cf_transitions"].is_null());  // row 0: exhausted
+  EXPECT_EQ(j["cells"][2]["cf_transitions"], 11);          // row 1: found, 10 + 1
   EXPECT_EQ(j["cells"][2]["scene"], AtlasCellName(scene.name, 0, 2));
 }
 
@@ -188,7 +191,8 @@ TEST(AtlasTextTest, PrintsTheMatrix) {
   Atlas atlas;
   atlas.scene = "tri";
   atlas.edges = 3;
-  const char* statuses[9] = {"same", "found", "exhausted", "budget", "same", "invalid", "crashed", "timeout", "same"};
+  const char* statuses[9] = {"same",    "found",   "exhausted", "budget", "same",
+                             "invalid", "crashed", "timeout",   "same"};
   for (int k = 0; k < 9; ++k) {
     AtlasCell c;
     c.start_edge = k / 3;
@@ -198,18 +202,20 @@ TEST(AtlasTextTest, PrintsTheMatrix) {
     if (c.status == "invalid") c.message = "bad, \"very\"";
     atlas.cells.push_back(c);
   }
-  EXPECT_EQ(AtlasText(atlas),
-            "atlas of tri (3 edges): rows = start edge, columns = goal edge\n"
-            "        e0  e1  e2\n"
-            "    e0   .  17   x\n"
-            "    e1   b   .   !\n"
-            "    e2   c   t   .\n"
-            "number: found, with that many CF transitions; x exhausted, b budget, ! invalid, c crashed, "
-            "t timeout, . same edge\n"
-            "found 1, exhausted 1, budget 1, invalid 1, crashed 1, timeout 1 (of 6 ordered pairs)\n");
+  EXPECT_EQ(
+      AtlasText(atlas),
+      "atlas of tri (3 edges): rows = start edge, columns = goal edge\n"
+      "        e0  e1  e2\n"
+      "    e0   .  17   x\n"
+      "    e1   b   .   !\n"
+      "    e2   c   t   .\n"
+      "number: found, with that many CF transitions; x exhausted, b budget, ! invalid, c crashed, "
+      "t timeout, . same edge\n"
+      "found 1, exhausted 1, budget 1, invalid 1, crashed 1, timeout 1 (of 6 ordered pairs)\n");
   const std::string csv = AtlasCsv(atlas);
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
-            "start_edge,goal_edge,scene,status,message,cf_transitions,nodes_start_tree,nodes_goal_tree,steps,"
+            "start_edge,goal_edge,scene,status,message,cf_transitions,nodes_start_tree,nodes_goal_"
+            "tree,steps,"
             "wall_time_s");
   EXPECT_CONTAINS(csv, "\n0,1,,found,,17,,,,\n");
   EXPECT_CONTAINS(csv, "\n1,2,,invalid,\"bad, \"\"very\"\"\",,,,,\n");

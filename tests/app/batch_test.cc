@@ -25,8 +25,9 @@ namespace {
 namespace fs = std::filesystem;
 
 // `text` holds `part` (messages are tested by pattern).
-#define EXPECT_CONTAINS(text, part) \
-  EXPECT_NE(std::string(text).find(part), std::string::npos) << "'" << (text) << "' lacks '" << (part) << "'"
+#define EXPECT_CONTAINS(text, part)                          \
+  EXPECT_NE(std::string(text).find(part), std::string::npos) \
+      << "'" << (text) << "' lacks '" << (part) << "'"
 
 // A fresh directory under the system temporary directory, removed at the end of the test.
 class TempDir {
@@ -106,9 +107,11 @@ TEST(FindSceneFilesTest, OrdersDedupesAndLeavesOutOtherFormats) {
 
   std::vector<fs::path> not_scenes;
   const std::string ds = d.string();
-  const std::vector<fs::path> found = FindSceneFiles({ds + "/b.yaml", ds, ds + "/./a/x.yaml"}, &not_scenes);
-  const std::vector<fs::path> expected = {d / "b.yaml", d / "a" / "sub" / "z.yaml", d / "a" / "x.yaml",
-                                          d / "a-b" / "y.yaml", d / "scene.yaml"};
+  const std::vector<fs::path> found =
+      FindSceneFiles({ds + "/b.yaml", ds, ds + "/./a/x.yaml"}, &not_scenes);
+  const std::vector<fs::path> expected = {d / "b.yaml", d / "a" / "sub" / "z.yaml",
+                                          d / "a" / "x.yaml", d / "a-b" / "y.yaml",
+                                          d / "scene.yaml"};
   EXPECT_EQ(found, expected);
   EXPECT_EQ(not_scenes, std::vector<fs::path>{d / "exp.yaml"});
 }
@@ -117,7 +120,8 @@ TEST(FindSceneFilesTest, OrdersDedupesAndLeavesOutOtherFormats) {
 TEST(FindSceneFilesTest, TakesANamedFileAsItIs) {
   TempDir tmp;
   Write(tmp.path() / "exp.txt", "format: regrasp.experiment/1\n");
-  EXPECT_EQ(FindSceneFiles({(tmp.path() / "exp.txt").string()}), std::vector<fs::path>{tmp.path() / "exp.txt"});
+  EXPECT_EQ(FindSceneFiles({(tmp.path() / "exp.txt").string()}),
+            std::vector<fs::path>{tmp.path() / "exp.txt"});
 }
 
 // A missing argument is one error naming it.
@@ -141,8 +145,8 @@ TEST(LoadBatchScenesTest, NamesHashesAndProblems) {
   Write(d / "two.yaml", TriangleNamed("tri"));
   Write(d / "three.yaml", TriangleNamed("summary-0-of-2.csv"));
   Write(d / "four.yaml", TriangleNamed("x.partial"));
-  const std::vector<BatchScene> s =
-      LoadBatchScenes({d / "one.yaml", d / "broken.yaml", d / "two.yaml", d / "three.yaml", d / "four.yaml"});
+  const std::vector<BatchScene> s = LoadBatchScenes(
+      {d / "one.yaml", d / "broken.yaml", d / "two.yaml", d / "three.yaml", d / "four.yaml"});
   ASSERT_EQ(s.size(), 5u);
   for (int k = 0; k < 5; ++k) EXPECT_EQ(s[k].index, k);
   EXPECT_EQ(s[0].name, "tri");
@@ -176,7 +180,8 @@ TEST(ShardTest, ParsesAndValidates) {
   const Shard s = ParseShard("2/5");
   EXPECT_EQ(s.index, 2);
   EXPECT_EQ(s.count, 5);
-  for (const char* bad : {"5/5", "-1/3", "1/0", "a/b", "3", "1/2/3", "", "1/", "/2", " 1/2", "1/100001"}) {
+  for (const char* bad :
+       {"5/5", "-1/3", "1/0", "a/b", "3", "1/2/3", "", "1/", "/2", " 1/2", "1/100001"}) {
     try {
       ParseShard(bad);
       ADD_FAILURE() << "accepted " << bad;
@@ -196,12 +201,14 @@ TEST(ShardTest, ShardsPartitionTheListExactly) {
       for (int i = 0; i < n; ++i) {
         for (int k = 0; k < m; ++k) {
           if (!InShard(k, {i, n})) continue;
-          EXPECT_EQ(owner[k], -1) << "scene " << k << " in shards " << owner[k] << " and " << i << " of " << n;
+          EXPECT_EQ(owner[k], -1) << "scene " << k << " in shards " << owner[k] << " and " << i
+                                  << " of " << n;
           owner[k] = i;
           ++sizes[i];
         }
       }
-      for (int k = 0; k < m; ++k) EXPECT_EQ(owner[k], k % n) << "scene " << k << " of " << m << ", N " << n;
+      for (int k = 0; k < m; ++k)
+        EXPECT_EQ(owner[k], k % n) << "scene " << k << " of " << m << ", N " << n;
       const auto [lo, hi] = std::minmax_element(sizes.begin(), sizes.end());
       EXPECT_LE(*hi - *lo, 1) << "N " << n << ", " << m << " scenes";
     }
@@ -247,7 +254,8 @@ TEST(SummaryCsvTest, QuotesAsRfc4180) {
   found.method = "thesis";
   EXPECT_EQ(SummaryCsv({found, invalid}),
             std::string(kSummaryHeader) + "\n" +
-                "0,hept,\"my,scenes/hept.yaml\",ab,found,\"found: say \"\"hi\"\", then go\",17,8,9,1647,0.5,thesis,"
+                "0,hept,\"my,scenes/hept.yaml\",ab,found,\"found: say \"\"hi\"\", then "
+                "go\",17,8,9,1647,0.5,thesis,"
                 "0.2.0+abc\n"
                 "1,bad,bad.yaml,,invalid,bad.yaml:1:1: format: missing,,,,,,,v\n");
 }
@@ -299,14 +307,17 @@ TEST(SummaryCsvTest, RefusesMalformedFiles) {
       {header + good + "x" + good, "s.csv:3: index: expected a whole number >= 0, got 'x0'"},
       {header + "0,a,f,h,lost,m,,,,,,,v\n", "s.csv:2: status: expected found, exhausted"},
       {header + "0,a,f,h,found,m,two,,,,,,v\n", "s.csv:2: cf_transitions: expected a whole number"},
-      {header + "0,a,f,h,found,m,,,,,-1,,v\n", "s.csv:2: wall_time_s: expected a number of seconds"},
+      {header + "0,a,f,h,found,m,,,,,-1,,v\n",
+       "s.csv:2: wall_time_s: expected a number of seconds"},
       {header + "0,a,f,h,found,m,,,,,,rrt,v\n",
        "s.csv:2: method: expected thesis, contact or empty (not known), got 'rrt'"},
       {header + "0,a,f,h,found,\"m,,,,,,,v\n", "s.csv:2: unterminated quoted field"},
       {header + "0,a,f,h,found,\"m\"x,,,,,,,v\n", "s.csv:2: text after a closing quote"},
       // A summary from before the method column: its header is not this one.
-      {"index,scene,file,scene_sha256,status,message,cf_transitions,nodes_start_tree,nodes_goal_tree,steps,"
-       "wall_time_s,engine_version\n" + good,
+      {"index,scene,file,scene_sha256,status,message,cf_transitions,nodes_start_tree,nodes_goal_"
+       "tree,steps,"
+       "wall_time_s,engine_version\n" +
+           good,
        "s.csv:1: not a regrasp batch summary: the header must be"},
   };
   for (const Case& c : cases) {
@@ -401,7 +412,8 @@ TEST(DecideResumeTest, AnotherMethodIsRefused) {
   EXPECT_EQ(other.reason, "planned with method thesis, this run plans with contact");
   EXPECT_FALSE(other.recorded.has_value());
   EXPECT_EQ(DecideResume(dir, "sq", "h1", kContact, true).action, ResumeAction::kReplan);
-  EXPECT_EQ(DecideResume(dir, "sq", "h2", kContact, false).reason, "scene file changed since it was planned");
+  EXPECT_EQ(DecideResume(dir, "sq", "h2", kContact, false).reason,
+            "scene file changed since it was planned");
   r.method.clear();
   Write(dir / "batch-row.json", BatchRowJson(r));
   const ResumeDecision older = DecideResume(dir, "sq", "h1", kThesis, false);
@@ -503,8 +515,9 @@ TEST(MergeSummariesTest, WarnsAboutMixedMethods) {
   const MergeResult m = MergeSummaries(Shards(rows, 2), false);
   EXPECT_EQ(m.rows, rows);
   ASSERT_EQ(m.warnings.size(), 1u);
-  EXPECT_CONTAINS(m.warnings[0], "the rows were planned with different methods: contact (7 rows, first in "
-                                 "summary-0-of-2.csv), thesis (2 rows, first in summary-1-of-2.csv)");
+  EXPECT_CONTAINS(m.warnings[0],
+                  "the rows were planned with different methods: contact (7 rows, first in "
+                  "summary-0-of-2.csv), thesis (2 rows, first in summary-1-of-2.csv)");
 }
 
 // Directories: their shard summaries (sorted by I) or their summary.csv; both at once, or none,

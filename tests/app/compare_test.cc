@@ -29,7 +29,9 @@ namespace fs = std::filesystem;
 using planner::PlannerMethod;
 using planner::PlanStatus;
 
-fs::path ShippedFile(const std::string& name) { return fs::path(REGRASP_SOURCE_DIR) / "scenes" / name; }
+fs::path ShippedFile(const std::string& name) {
+  return fs::path(REGRASP_SOURCE_DIR) / "scenes" / name;
+}
 
 std::string ErrorOf(const std::function<void()>& f) {
   try {
@@ -78,12 +80,17 @@ TEST(CompareTest, MethodListInOrder) {
 
 // An empty list or item, an unknown word and a repeated method name the option and the value.
 TEST(CompareTest, BadMethodListsNameTheValue) {
-  const auto error = [](std::string_view text) { return ErrorOf([&] { (void)ParseMethodList(text); }); };
-  EXPECT_EQ(error("thesis,rrt"), "--methods thesis,rrt: unknown method 'rrt' (expected thesis or contact)");
-  EXPECT_EQ(error("Thesis"), "--methods Thesis: unknown method 'Thesis' (expected thesis or contact)");
+  const auto error = [](std::string_view text) {
+    return ErrorOf([&] { (void)ParseMethodList(text); });
+  };
+  EXPECT_EQ(error("thesis,rrt"),
+            "--methods thesis,rrt: unknown method 'rrt' (expected thesis or contact)");
+  EXPECT_EQ(error("Thesis"),
+            "--methods Thesis: unknown method 'Thesis' (expected thesis or contact)");
   EXPECT_EQ(error("thesis,thesis"), "--methods thesis,thesis: method 'thesis' listed twice");
   for (const std::string_view text : {"", "thesis,", ",contact", "thesis,,contact"}) {
-    EXPECT_TRUE(std::regex_search(error(text), std::regex("^--methods .*: expected a comma-separated list")))
+    EXPECT_TRUE(std::regex_search(error(text),
+                                  std::regex("^--methods .*: expected a comma-separated list")))
         << text << ": " << error(text);
   }
 }
@@ -93,11 +100,13 @@ TEST(CompareTest, BadMethodListsNameTheValue) {
 TEST(CompareTest, CsvLayout) {
   EXPECT_EQ(CompareCsv(HandMade()),
             "scene,file,thesis_status,thesis_cf_transitions,thesis_joint_path_deg,thesis_steps,"
-            "thesis_wall_time_s,contact_status,contact_cf_transitions,contact_joint_path_deg,contact_steps,"
+            "thesis_wall_time_s,contact_status,contact_cf_transitions,contact_joint_path_deg,"
+            "contact_steps,"
             "contact_wall_time_s\n"
-            "slide,scenes/slide.yaml,found,2," + Shortest(geometry::RadToDeg(0.5)) +
+            "slide,scenes/slide.yaml,found,2," +
+                Shortest(geometry::RadToDeg(0.5)) +
                 ",359,0.25,exhausted,,,1200,1.5\n"
-            "odd|name,\"dir,with comma/odd.yaml\",budget,,,7,0.125,budget,,,8,2\n");
+                "odd|name,\"dir,with comma/odd.yaml\",budget,,,7,0.125,budget,,,8,2\n");
   Comparison one = HandMade();
   one.methods = {PlannerMethod::kContact};
   for (CompareRow& row : one.rows) row.cells.resize(1);
@@ -112,14 +121,18 @@ TEST(CompareTest, MarkdownLayout) {
   const std::string md = CompareMarkdown(HandMade());
   EXPECT_EQ(md.substr(0, md.find('\n')), "# Planner methods compared");
   EXPECT_NE(md.find("2 scenes, each planned with thesis and contact"), std::string::npos) << md;
-  EXPECT_NE(md.find("| scene | thesis status | CF | path (deg) | steps | time (s) | contact status | CF | "
-                    "path (deg) | steps | time (s) |\n|---|---|---:|---:|---:|---:|---|---:|---:|---:|---:|\n"),
-            std::string::npos)
+  EXPECT_NE(
+      md.find(
+          "| scene | thesis status | CF | path (deg) | steps | time (s) | contact status | CF | "
+          "path (deg) | steps | time (s) "
+          "|\n|---|---|---:|---:|---:|---:|---|---:|---:|---:|---:|\n"),
+      std::string::npos)
       << md;
   EXPECT_NE(md.find("| slide | found | 2 | 28.65 | 359 | 0.25 | exhausted |  |  | 1200 | 1.50 |\n"),
             std::string::npos)
       << md;
-  EXPECT_NE(md.find("| odd\\|name | budget |  |  | 7 | 0.12 | budget |  |  | 8 | 2.00 |\n"), std::string::npos)
+  EXPECT_NE(md.find("| odd\\|name | budget |  |  | 7 | 0.12 | budget |  |  | 8 | 2.00 |\n"),
+            std::string::npos)
       << md;
   EXPECT_NE(md.find("\nFound: thesis 1 of 2, contact 0 of 2. The statuses differ in 1 scene.\n"),
             std::string::npos)
@@ -195,12 +208,15 @@ TEST(CompareTest, BadFilesAreRefusedBeforePlanning) {
   int plans = 0;
   const auto count = [&plans](const CompareRow&, std::size_t) { ++plans; };
   const std::vector<PlannerMethod> both = {PlannerMethod::kThesis, PlannerMethod::kContact};
-  const std::string missing =
-      ErrorOf([&] { (void)CompareScenes({ShippedFile("triangle.yaml"), "no/such/scene.yaml"}, both, count); });
-  EXPECT_TRUE(std::regex_search(missing, std::regex("^no/such/scene\\.yaml: cannot read scene file: ")))
+  const std::string missing = ErrorOf([&] {
+    (void)CompareScenes({ShippedFile("triangle.yaml"), "no/such/scene.yaml"}, both, count);
+  });
+  EXPECT_TRUE(
+      std::regex_search(missing, std::regex("^no/such/scene\\.yaml: cannot read scene file: ")))
       << missing;
   EXPECT_EQ(plans, 0);
-  EXPECT_EQ(ErrorOf([&] { (void)CompareScenes({}, both, count); }), "compare: no scene files given");
+  EXPECT_EQ(ErrorOf([&] { (void)CompareScenes({}, both, count); }),
+            "compare: no scene files given");
   EXPECT_EQ(ErrorOf([&] { (void)CompareScenes({ShippedFile("triangle.yaml")}, {}, count); }),
             "compare: no planner methods given");
   EXPECT_EQ(plans, 0);

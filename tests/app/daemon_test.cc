@@ -75,7 +75,8 @@ class StatusLog {
   std::vector<Status> all_;
 };
 
-void Request(bus::InMemoryBus& bus, const std::string& id, const std::string& yaml, int max_nodes = 0) {
+void Request(bus::InMemoryBus& bus, const std::string& id, const std::string& yaml,
+             int max_nodes = 0) {
   ::regrasp::plan_request_t r;
   r.utime = bus::NowUtime();
   r.request_id = id;
@@ -101,8 +102,9 @@ TEST(DaemonTest, ServesAGoodRequest) {
   Request(bus, "tri", SceneText("triangle.yaml"));
   const Status st = log.WaitFinal("tri");
   EXPECT_EQ(st.state, Status::STATE_EXHAUSTED) << st.message;
-  EXPECT_EQ(log.States("tri"), (std::vector<std::int8_t>{Status::STATE_QUEUED, Status::STATE_RUNNING,
-                                                         Status::STATE_EXHAUSTED}));
+  EXPECT_EQ(log.States("tri"),
+            (std::vector<std::int8_t>{Status::STATE_QUEUED, Status::STATE_RUNNING,
+                                      Status::STATE_EXHAUSTED}));
   int nodes = 0;
   for (const auto& m : bus.messages()) nodes += m.channel == "REGRASP_PLAN_NODE";
   EXPECT_EQ(nodes, st.nodes_start_tree + st.nodes_goal_tree);
@@ -191,7 +193,8 @@ TEST(DaemonTest, ShutdownCancelsRunningAndQueued) {
   Request(bus, "run", SceneText("heptagon.yaml"));
   Request(bus, "queued", SceneText("heptagon.yaml"));
   // Wait until the first job runs (bounded), then shut down.
-  for (int i = 0; i < 6000 && daemon->running() == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  for (int i = 0; i < 6000 && daemon->running() == 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
   daemon->Shutdown();
   EXPECT_EQ(log.WaitFinal("run").state, Status::STATE_CANCELLED);
   EXPECT_EQ(log.WaitFinal("queued").state, Status::STATE_CANCELLED);

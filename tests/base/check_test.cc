@@ -14,16 +14,15 @@ TEST(CheckTest, DemandFailureNamesCondition) {
     REGRASP_DEMAND_MSG(answer == 42, "the answer");
     FAIL() << "REGRASP_DEMAND did not throw";
   } catch (const InternalError& e) {
-    EXPECT_TRUE(std::regex_search(e.what(), std::regex(R"(REGRASP_DEMAND\(answer == 42\) failed: the answer)")))
+    EXPECT_TRUE(std::regex_search(
+        e.what(), std::regex(R"(REGRASP_DEMAND\(answer == 42\) failed: the answer)")))
         << e.what();
     EXPECT_TRUE(std::regex_search(e.what(), std::regex(R"(check_test\.cc:\d+)"))) << e.what();
   }
 }
 
 // A holding condition does nothing.
-TEST(CheckTest, DemandSuccessIsSilent) {
-  EXPECT_NO_THROW(REGRASP_DEMAND(1 + 1 == 2));
-}
+TEST(CheckTest, DemandSuccessIsSilent) { EXPECT_NO_THROW(REGRASP_DEMAND(1 + 1 == 2)); }
 
 // InputError is not an InternalError (the two tiers are told apart at the program edge).
 TEST(CheckTest, InputErrorIsSeparateTier) {

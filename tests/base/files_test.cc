@@ -33,7 +33,8 @@ class FilesTest : public ::testing::Test {
   // The names in the directory, sorted.
   std::vector<std::string> Names() const {
     std::vector<std::string> names;
-    for (const auto& e : fs::directory_iterator(dir_)) names.push_back(e.path().filename().string());
+    for (const auto& e : fs::directory_iterator(dir_))
+      names.push_back(e.path().filename().string());
     std::sort(names.begin(), names.end());
     return names;
   }
@@ -59,9 +60,8 @@ TEST_F(FilesTest, WriteFileAtomicallyReplacesTheTarget) {
     WriteFileAtomically(dir_ / "no" / "such" / "f.txt", "x");
     ADD_FAILURE() << "no error";
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()),
-              (dir_ / "no" / "such" / "f.txt").string() +
-                  ": cannot write: No such file or directory");
+    EXPECT_EQ(std::string(e.what()), (dir_ / "no" / "such" / "f.txt").string() +
+                                         ": cannot write: No such file or directory");
   }
 }
 

@@ -25,7 +25,12 @@ TEST(RngTest, MatchesReferenceAlgorithm) {
   for (int i = 0; i < 100; ++i) {
     const std::uint64_t expect = rotl(s[1] * 5, 7) * 9;
     const std::uint64_t t = s[1] << 17;
-    s[2] ^= s[0]; s[3] ^= s[1]; s[1] ^= s[2]; s[0] ^= s[3]; s[2] ^= t; s[3] = rotl(s[3], 45);
+    s[2] ^= s[0];
+    s[3] ^= s[1];
+    s[1] ^= s[2];
+    s[0] ^= s[3];
+    s[2] ^= t;
+    s[3] = rotl(s[3], 45);
     ASSERT_EQ(rng.NextU64(), expect) << "output " << i;
   }
 }

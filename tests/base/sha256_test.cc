@@ -30,7 +30,8 @@ TEST(Sha256Test, MatchesTheFipsVectors) {
 // A file is hashed in 64 KiB pieces: the million 'a's read from disk give the same digest; a
 // missing file is an InputError.
 TEST(Sha256Test, FileDigestEqualsTheDigestOfItsBytes) {
-  const fs::path dir = fs::temp_directory_path() / ("regrasp-sha256-test-" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("regrasp-sha256-test-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::ofstream(dir / "a.txt", std::ios::binary) << std::string(1000000, 'a');

@@ -44,11 +44,16 @@ TEST(Utf8Test, AcceptsTheBoundariesOfEachLength) {
     std::uint32_t code;
   };
   const std::vector<Case> cases = {
-      {std::string(1, '\0'), 0x0},   {"\x7F", 0x7F},
-      {"\xC2\x80", 0x80},            {"\xDF\xBF", 0x7FF},
-      {"\xE0\xA0\x80", 0x800},       {"\xEF\xBF\xBF", 0xFFFF},
-      {"\xF0\x90\x80\x80", 0x10000}, {"\xF4\x8F\xBF\xBF", 0x10FFFF},
-      {"\xED\x9F\xBF", 0xD7FF},      {"\xEE\x80\x80", 0xE000},  // either side of the surrogates
+      {std::string(1, '\0'), 0x0},
+      {"\x7F", 0x7F},
+      {"\xC2\x80", 0x80},
+      {"\xDF\xBF", 0x7FF},
+      {"\xE0\xA0\x80", 0x800},
+      {"\xEF\xBF\xBF", 0xFFFF},
+      {"\xF0\x90\x80\x80", 0x10000},
+      {"\xF4\x8F\xBF\xBF", 0x10FFFF},
+      {"\xED\x9F\xBF", 0xD7FF},
+      {"\xEE\x80\x80", 0xE000},  // either side of the surrogates
   };
   for (const Case& c : cases) {
     const Utf8Char ch = First(c.bytes);

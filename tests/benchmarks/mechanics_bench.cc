@@ -21,7 +21,9 @@ struct Setup {
   geometry::Hand hand{geometry::ThesisHand()};
   geometry::ConvexPolygon object{[] {
     std::vector<geometry::Vec2> v;
-    for (int k = 0; k < 7; ++k) v.push_back({22 * std::cos(2 * geometry::kPi * k / 7), 22 * std::sin(2 * geometry::kPi * k / 7)});
+    for (int k = 0; k < 7; ++k)
+      v.push_back(
+          {22 * std::cos(2 * geometry::kPi * k / 7), 22 * std::sin(2 * geometry::kPi * k / 7)});
     return v;
   }()};
   contact::ContactFinder finder{object, hand.polygons(), contact::ContactOptions{0.05}};
@@ -43,7 +45,8 @@ struct Setup {
     PoseProblem p;
     p.hand = &hand;
     p.object = &object;
-    p.joints_rad = {state.joints_rad[0] - geometry::DegToRad(0.1), state.joints_rad[1] - geometry::DegToRad(0.05)};
+    p.joints_rad = {state.joints_rad[0] - geometry::DegToRad(0.1),
+                    state.joints_rad[1] - geometry::DegToRad(0.05)};
     p.X_WO_guess = state.X_WO;
     for (int i : m.maintained) p.maintained.push_back(contacts[i]);
     p.search_radius = 0.5;
@@ -58,10 +61,13 @@ const Setup& S() {
 
 void BM_ObjectMotionLp(benchmark::State& st) {
   const auto backend = static_cast<LpBackend>(st.range(0));
-  for (auto _ : st) benchmark::DoNotOptimize(SolveObjectMotion(S().W, {0, -1}, S().normal_velocity, backend, 22.0));
+  for (auto _ : st)
+    benchmark::DoNotOptimize(SolveObjectMotion(S().W, {0, -1}, S().normal_velocity, backend, 22.0));
   st.SetLabel(std::string(ToString(backend)) + ", 4 contacts");
 }
-BENCHMARK(BM_ObjectMotionLp)->Arg(static_cast<int>(LpBackend::kClp))->Arg(static_cast<int>(LpBackend::kEnumeration));
+BENCHMARK(BM_ObjectMotionLp)
+    ->Arg(static_cast<int>(LpBackend::kClp))
+    ->Arg(static_cast<int>(LpBackend::kEnumeration));
 
 void BM_SingleLp(benchmark::State& st) {
   const auto backend = static_cast<LpBackend>(st.range(0));
@@ -69,14 +75,18 @@ void BM_SingleLp(benchmark::State& st) {
   for (auto _ : st) benchmark::DoNotOptimize(SolveLp(lp, backend));
   st.SetLabel(std::string(ToString(backend)) + ", 3x4");
 }
-BENCHMARK(BM_SingleLp)->Arg(static_cast<int>(LpBackend::kClp))->Arg(static_cast<int>(LpBackend::kEnumeration));
+BENCHMARK(BM_SingleLp)
+    ->Arg(static_cast<int>(LpBackend::kClp))
+    ->Arg(static_cast<int>(LpBackend::kEnumeration));
 
 void BM_ClassifyGrasp(benchmark::State& st) {
   const auto backend = static_cast<LpBackend>(st.range(0));
   for (auto _ : st) benchmark::DoNotOptimize(ClassifyGrasp(S().W, {0, -1}, 22.0, backend));
   st.SetLabel(std::string(ToString(backend)));
 }
-BENCHMARK(BM_ClassifyGrasp)->Arg(static_cast<int>(LpBackend::kClp))->Arg(static_cast<int>(LpBackend::kEnumeration));
+BENCHMARK(BM_ClassifyGrasp)
+    ->Arg(static_cast<int>(LpBackend::kClp))
+    ->Arg(static_cast<int>(LpBackend::kEnumeration));
 
 void BM_MinNormForces(benchmark::State& st) {
   for (auto _ : st) benchmark::DoNotOptimize(MinNormBalancingForces(S().W, {0, -1}));
@@ -99,7 +109,8 @@ BENCHMARK(BM_IpoptPoseSolve)->Unit(benchmark::kMicrosecond);
 void BM_QuasiStaticIncrement(benchmark::State& st) {
   const std::vector<double> target = {S().state.joints_rad[0] - geometry::DegToRad(0.1),
                                       S().state.joints_rad[1] - geometry::DegToRad(0.05)};
-  for (auto _ : st) benchmark::DoNotOptimize(MoveFingers(S().hand, S().finder, {0, -1}, S().state, target));
+  for (auto _ : st)
+    benchmark::DoNotOptimize(MoveFingers(S().hand, S().finder, {0, -1}, S().state, target));
   st.SetLabel("contacts + LP + pose + checks");
 }
 BENCHMARK(BM_QuasiStaticIncrement)->Unit(benchmark::kMicrosecond);

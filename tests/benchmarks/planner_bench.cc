@@ -28,12 +28,12 @@ void BM_PlanScene(benchmark::State& st, const std::string& file, PlannerMethod m
   st.SetLabel(std::string(ToString(plan.status)));
 }
 
-#define REGRASP_PLAN_BENCH(name, file)                                                                      \
-  BENCHMARK_CAPTURE(BM_PlanScene, name##_thesis, std::string(file), PlannerMethod::kThesis)                  \
-      ->Unit(benchmark::kMillisecond)                                                                         \
-      ->Iterations(3);                                                                                        \
-  BENCHMARK_CAPTURE(BM_PlanScene, name##_contact, std::string(file), PlannerMethod::kContact)                \
-      ->Unit(benchmark::kMillisecond)                                                                         \
+#define REGRASP_PLAN_BENCH(name, file)                                                        \
+  BENCHMARK_CAPTURE(BM_PlanScene, name##_thesis, std::string(file), PlannerMethod::kThesis)   \
+      ->Unit(benchmark::kMillisecond)                                                         \
+      ->Iterations(3);                                                                        \
+  BENCHMARK_CAPTURE(BM_PlanScene, name##_contact, std::string(file), PlannerMethod::kContact) \
+      ->Unit(benchmark::kMillisecond)                                                         \
       ->Iterations(1)
 
 REGRASP_PLAN_BENCH(heptagon, "heptagon.yaml");

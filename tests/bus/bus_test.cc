@@ -30,8 +30,12 @@ TEST(BusTest, ChannelNames) {
 TEST(BusTest, InMemoryDeliversInOrder) {
   InMemoryBus bus;
   std::vector<std::string> seen;
-  bus.Subscribe("A", [&seen](const InMemoryBus::Message& m) { seen.push_back("A:" + std::to_string(m.bytes.size())); });
-  bus.Subscribe("A", [&seen](const InMemoryBus::Message& m) { seen.push_back("A2:" + std::to_string(m.utime)); });
+  bus.Subscribe("A", [&seen](const InMemoryBus::Message& m) {
+    seen.push_back("A:" + std::to_string(m.bytes.size()));
+  });
+  bus.Subscribe("A", [&seen](const InMemoryBus::Message& m) {
+    seen.push_back("A2:" + std::to_string(m.utime));
+  });
   bus.Publish("A", {1, 2, 3}, 10);
   bus.Publish("B", {4}, 11);
   bus.Publish("A", {}, 12);
@@ -44,7 +48,8 @@ TEST(BusTest, InMemoryDeliversInOrder) {
 // The log file bus writes a standard LCM log that lcm::LogFile reads back: channels, bytes and
 // the engine's own timestamps, in order.
 TEST(BusTest, LogFileRoundTrip) {
-  const auto path = std::filesystem::temp_directory_path() / ("regrasp_bus_test_" + std::to_string(::getpid()) + ".lcmlog");
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("regrasp_bus_test_" + std::to_string(::getpid()) + ".lcmlog");
   {
     const auto bus = OpenLogFileBus(path);
     bus->Publish("REGRASP_PLAN_NODE", {9, 8, 7}, 1234567);
@@ -86,13 +91,15 @@ TEST(BusTest, BadTargetsAreInputErrors) {
     (void)OpenLogFileBus("/nonexistent-dir/x.lcmlog");
     FAIL() << "expected InputError";
   } catch (const base::InputError& e) {
-    EXPECT_TRUE(std::regex_search(e.what(), std::regex("/nonexistent-dir/x.lcmlog: cannot open"))) << e.what();
+    EXPECT_TRUE(std::regex_search(e.what(), std::regex("/nonexistent-dir/x.lcmlog: cannot open")))
+        << e.what();
   }
   try {
     (void)OpenLcmBus("bogus://nowhere");
     FAIL() << "expected InputError";
   } catch (const base::InputError& e) {
-    EXPECT_TRUE(std::regex_search(e.what(), std::regex("--lcm-url bogus://nowhere: LCM could not be initialised")))
+    EXPECT_TRUE(std::regex_search(
+        e.what(), std::regex("--lcm-url bogus://nowhere: LCM could not be initialised")))
         << e.what();
   }
 }

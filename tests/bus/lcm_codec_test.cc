@@ -33,7 +33,8 @@ TEST(LcmCodecTest, RoundTrip) {
   const std::vector<std::uint8_t> bytes = EncodeLcm(st);
   ASSERT_EQ(bytes.size(), static_cast<std::size_t>(st.getEncodedSize()));
   std::vector<std::uint8_t> direct(bytes.size());
-  ASSERT_EQ(st.encode(direct.data(), 0, static_cast<int>(direct.size())), static_cast<int>(direct.size()));
+  ASSERT_EQ(st.encode(direct.data(), 0, static_cast<int>(direct.size())),
+            static_cast<int>(direct.size()));
   EXPECT_EQ(bytes, direct);
   ::regrasp::plan_status_t back{};
   ASSERT_TRUE(DecodeLcm(bytes, &back));

@@ -20,7 +20,8 @@ namespace {
 template <class T>
 T Decode(const InMemoryBus::Message& m) {
   T out;
-  EXPECT_EQ(out.decode(m.bytes.data(), 0, static_cast<int>(m.bytes.size())), static_cast<int>(m.bytes.size()));
+  EXPECT_EQ(out.decode(m.bytes.data(), 0, static_cast<int>(m.bytes.size())),
+            static_cast<int>(m.bytes.size()));
   return out;
 }
 
@@ -78,7 +79,8 @@ TEST(PlanMessagesTest, FinishFound) {
   s.forces = {0.3};
   plan.trajectory = {s, s};
   plan.scene = "sc";
-  plan.path = {{"start", 0, "P0:ee(e1)", "form_closure"}, {"goal", 3, "P0:ee(e1)", "force_closure"}};
+  plan.path = {{"start", 0, "P0:ee(e1)", "form_closure"},
+               {"goal", 3, "P0:ee(e1)", "force_closure"}};
   pub.Finish(plan);
   ASSERT_EQ(bus.messages().size(), 2u);
   EXPECT_EQ(bus.messages()[0].channel, "REGRASP_PLAN_TRAJECTORY");
@@ -112,10 +114,12 @@ TEST(PlanMessagesTest, FinishBudgetSendsStatusOnly) {
   plan.status = planner::PlanStatus::kBudget;
   pub.Finish(plan);
   ASSERT_EQ(bus.messages().size(), 1u);
-  EXPECT_EQ(Decode<::regrasp::plan_status_t>(bus.messages()[0]).state, ::regrasp::plan_status_t::STATE_BUDGET);
+  EXPECT_EQ(Decode<::regrasp::plan_status_t>(bus.messages()[0]).state,
+            ::regrasp::plan_status_t::STATE_BUDGET);
   plan.status = planner::PlanStatus::kExhausted;
   pub.Finish(plan);
-  EXPECT_EQ(Decode<::regrasp::plan_status_t>(bus.messages()[1]).state, ::regrasp::plan_status_t::STATE_EXHAUSTED);
+  EXPECT_EQ(Decode<::regrasp::plan_status_t>(bus.messages()[1]).state,
+            ::regrasp::plan_status_t::STATE_EXHAUSTED);
 }
 
 // ---- PlanAssembler ------------------------------------------------------------------------
@@ -123,12 +127,13 @@ TEST(PlanMessagesTest, FinishBudgetSendsStatusOnly) {
 template <class T>
 std::vector<std::uint8_t> EncodeMessage(const T& msg) {
   std::vector<std::uint8_t> bytes(static_cast<std::size_t>(msg.getEncodedSize()));
-  EXPECT_EQ(msg.encode(bytes.data(), 0, static_cast<int>(bytes.size())), static_cast<int>(bytes.size()));
+  EXPECT_EQ(msg.encode(bytes.data(), 0, static_cast<int>(bytes.size())),
+            static_cast<int>(bytes.size()));
   return bytes;
 }
 
-contact::Contact MakeContact(int polygon, contact::ContactKind kind, int object_feature, int hand_feature,
-                             geometry::Vec2 p, geometry::Vec2 n, double gap) {
+contact::Contact MakeContact(int polygon, contact::ContactKind kind, int object_feature,
+                             int hand_feature, geometry::Vec2 p, geometry::Vec2 n, double gap) {
   contact::Contact c;
   c.hand_polygon = polygon;
   c.kind = kind;
@@ -152,15 +157,19 @@ planner::Plan FoundPlan(const std::string& scene) {
   plan.path = {{"start", 0, "P0:ee(e1) | P1:ev(e3,v1)", "form_closure"},
                {"start", 3, "P0:ee(e1) | P2:ve(v5,e0)", "force_closure"},
                {"goal", 0, "P0:ee(e2) | P1:ev(e3,v1)", "form_closure"}};
-  const contact::Contact a = MakeContact(0, ContactKind::kVertexEdge, 1, 2, {-11.0, 0.0}, {0.0, 1.0}, 1e-9);
-  const contact::Contact b = MakeContact(1, ContactKind::kEdgeVertex, 3, 1, {20.5, 0.1 + 0.2}, {-0.6, -0.8}, -2e-10);
-  const contact::Contact c = MakeContact(2, ContactKind::kVertexEdge, 5, 0, {-18.0, 9.5}, {0.8, 0.6}, 0.0);
+  const contact::Contact a =
+      MakeContact(0, ContactKind::kVertexEdge, 1, 2, {-11.0, 0.0}, {0.0, 1.0}, 1e-9);
+  const contact::Contact b =
+      MakeContact(1, ContactKind::kEdgeVertex, 3, 1, {20.5, 0.1 + 0.2}, {-0.6, -0.8}, -2e-10);
+  const contact::Contact c =
+      MakeContact(2, ContactKind::kVertexEdge, 5, 0, {-18.0, 9.5}, {0.8, 0.6}, 0.0);
   for (int i = 0; i < 3; ++i) {
     planner::TrajectorySample s;
     s.t_s = 0.1 * i;
     s.grasp = i == 1 ? "force_closure" : "form_closure";
     s.state.joints_rad = {2.5 + i / 3.0, 0.75, -1.0 / 7.0};
-    s.state.X_WO = geometry::Pose2(geometry::Vec2{0.1 * i, 19.75 + 1.0 / 3.0}, 0.5 + 2 * geometry::kPi * i);
+    s.state.X_WO =
+        geometry::Pose2(geometry::Vec2{0.1 * i, 19.75 + 1.0 / 3.0}, 0.5 + 2 * geometry::kPi * i);
     s.contacts = {b, a};
     s.forces = {0.25 + i, 1.0 / 3.0};
     if (i == 1) {
@@ -173,7 +182,8 @@ planner::Plan FoundPlan(const std::string& scene) {
   for (std::size_t i = 1; i < plan.trajectory.size(); ++i) {
     double sq = 0.0;
     for (std::size_t k = 0; k < 3; ++k) {
-      const double d = plan.trajectory[i].state.joints_rad[k] - plan.trajectory[i - 1].state.joints_rad[k];
+      const double d =
+          plan.trajectory[i].state.joints_rad[k] - plan.trajectory[i - 1].state.joints_rad[k];
       sq += d * d;
     }
     plan.stats.joint_path_rad += std::sqrt(sq);
@@ -200,8 +210,8 @@ planner::CfNode MakeNode(int id, int parent) {
 }
 
 // Publishes `start` + `goal` nodes and then `plan` under `request_id`, as `regrasp plan` does.
-void PublishPlan(MessageBus& bus, const Channels& channels, const std::string& request_id, const planner::Plan& plan,
-                 int start_nodes, int goal_nodes) {
+void PublishPlan(MessageBus& bus, const Channels& channels, const std::string& request_id,
+                 const planner::Plan& plan, int start_nodes, int goal_nodes) {
   PlanPublisher pub(bus, channels, request_id);
   for (int i = 0; i < start_nodes; ++i) pub.Node(0, MakeNode(i, i - 1));
   for (int i = 0; i < goal_nodes; ++i) pub.Node(1, MakeNode(i, i - 1));
@@ -230,7 +240,8 @@ TEST(PlanAssemblerTest, FoundPlanRoundTrip) {
   ASSERT_TRUE(plan.has_value());
   EXPECT_EQ(formats::PlanJson(*plan), formats::PlanJson(OverLcm(original)));
   EXPECT_EQ(formats::TrajectoryCsv(*plan), formats::TrajectoryCsv(original));
-  EXPECT_NE(formats::PlanJson(original).find("\"wall_time_s\": 0.012345678901234567"), std::string::npos);
+  EXPECT_NE(formats::PlanJson(original).find("\"wall_time_s\": 0.012345678901234567"),
+            std::string::npos);
   EXPECT_GT(original.stats.joint_path_rad, 0.0);
   EXPECT_EQ(plan->stats.joint_path_rad, original.stats.joint_path_rad);
   EXPECT_EQ(plan->stats.method, "");
@@ -247,7 +258,8 @@ TEST(PlanAssemblerTest, FoundPlanRoundTrip) {
 // Exhausted and budget plans come back without path or trajectory; the scene name is the
 // request id unless the request's scene_yaml named it.
 TEST(PlanAssemblerTest, UnfoundPlansRoundTrip) {
-  for (const planner::PlanStatus status : {planner::PlanStatus::kExhausted, planner::PlanStatus::kBudget}) {
+  for (const planner::PlanStatus status :
+       {planner::PlanStatus::kExhausted, planner::PlanStatus::kBudget}) {
     planner::Plan original;
     original.scene = "square";
     original.status = status;
@@ -294,7 +306,8 @@ TEST(PlanAssemblerTest, ErrorAndCancelledHaveNoPlan) {
   EXPECT_TRUE(assembler.TakeNewlyFinished().empty());
   status("a", ::regrasp::plan_status_t::STATE_ERROR, "scene_yaml:3:1: hand: missing key");
   status("b", ::regrasp::plan_status_t::STATE_CANCELLED, "cancelled");
-  for (std::size_t i = 3; i < bus.messages().size(); ++i) EXPECT_TRUE(assembler.Add(bus.messages()[i]));
+  for (std::size_t i = 3; i < bus.messages().size(); ++i)
+    EXPECT_TRUE(assembler.Add(bus.messages()[i]));
   EXPECT_TRUE(assembler.Finished("a"));
   EXPECT_TRUE(assembler.Finished("b"));
   EXPECT_FALSE(assembler.AssembledPlan("a").has_value());
@@ -347,7 +360,8 @@ TEST(PlanAssemblerTest, UndecodableBytesAreCounted) {
 
   // A trajectory with a NaN force, one with a contact listed twice, one cut short.
   ::regrasp::trajectory_t t;
-  ASSERT_EQ(t.decode(trajectory.data(), 0, static_cast<int>(trajectory.size())), static_cast<int>(trajectory.size()));
+  ASSERT_EQ(t.decode(trajectory.data(), 0, static_cast<int>(trajectory.size())),
+            static_cast<int>(trajectory.size()));
   ::regrasp::trajectory_t nan = t;
   nan.samples[1].contacts[0].force = std::numeric_limits<double>::quiet_NaN();
   ::regrasp::trajectory_t twice = t;
@@ -368,7 +382,8 @@ TEST(PlanAssemblerTest, UndecodableBytesAreCounted) {
   // The good messages still assemble afterwards.
   for (const BusMessage& m : bus.messages()) EXPECT_TRUE(assembler.Add(m));
   ASSERT_TRUE(assembler.AssembledPlan("r").has_value());
-  EXPECT_EQ(formats::PlanJson(*assembler.AssembledPlan("r")), formats::PlanJson(OverLcm(FoundPlan("r"))));
+  EXPECT_EQ(formats::PlanJson(*assembler.AssembledPlan("r")),
+            formats::PlanJson(OverLcm(FoundPlan("r"))));
 }
 
 // Messages on other channels (cancel, heartbeat, another suffix, anything else) are ignored:

@@ -35,15 +35,15 @@
 namespace regrasp::contact {
 namespace {
 
+using exact_reference::Ambiguity;
+using exact_reference::ReferenceContacts;
+using exact_reference::ReferenceResult;
+using exact_reference::ReferenceSeparation;
 using geometry::ConvexPolygon;
 using geometry::kPi;
 using geometry::Pose2;
 using geometry::Rotation2;
 using geometry::Vec2;
-using exact_reference::Ambiguity;
-using exact_reference::ReferenceContacts;
-using exact_reference::ReferenceResult;
-using exact_reference::ReferenceSeparation;
 
 constexpr double kPosTol = 1e-9;     // times the scene scale
 constexpr double kNormalTol = 1e-9;  // dimensionless
@@ -584,7 +584,8 @@ class SampleGenerator {
         s.X_WO = Pose2(target - R * q_O, R);
         return true;
       }
-      case kNumFamilies: break;
+      case kNumFamilies:
+        break;
     }
     return false;
   }
@@ -635,8 +636,8 @@ std::string Repro(const ContactFinder& finder, const Sample& s, const ReferenceR
   for (const auto& g : ref.groups) {
     os << "  vertex-vertex group P" << g.hand_polygon << " obj v" << g.object_vertex << " hand v"
        << g.hand_vertex << " values (hand edges, object edges) " << g.values[0] << " "
-       << g.values[1] << " " << g.values[2] << " " << g.values[3] << " -> keeps member "
-       << g.winner << "\n";
+       << g.values[1] << " " << g.values[2] << " " << g.values[3] << " -> keeps member " << g.winner
+       << "\n";
   }
   return os.str();
 }
@@ -730,11 +731,10 @@ TEST_P(ReferenceAgreementTest, FinderMatchesExactReference) {
       const Contact& c = got[q];
       const auto& r = ref.contacts[q];
       const double norm = std::hypot(c.n_C_W.x, c.n_C_W.y);
-      const bool ok = std::abs(c.p_WC.x - r.p_WC.x) <= tol &&
-                      std::abs(c.p_WC.y - r.p_WC.y) <= tol && std::abs(norm - 1.0) <= kUnitTol &&
-                      std::abs(c.n_C_W.x - r.n_C_W.x) <= kNormalTol &&
-                      std::abs(c.n_C_W.y - r.n_C_W.y) <= kNormalTol &&
-                      std::abs(c.gap - r.gap) <= tol;
+      const bool ok =
+          std::abs(c.p_WC.x - r.p_WC.x) <= tol && std::abs(c.p_WC.y - r.p_WC.y) <= tol &&
+          std::abs(norm - 1.0) <= kUnitTol && std::abs(c.n_C_W.x - r.n_C_W.x) <= kNormalTol &&
+          std::abs(c.n_C_W.y - r.n_C_W.y) <= kNormalTol && std::abs(c.gap - r.gap) <= tol;
       if (!ok) {
         ++st.bad_fields;
         if (++reported <= 3) {
@@ -742,8 +742,8 @@ TEST_P(ReferenceAgreementTest, FinderMatchesExactReference) {
           os.precision(17);
           os << oc.name << "/" << cfg.name << ": contact " << KeyString(KeyOf(c)) << " got p "
              << c.p_WC.x << " " << c.p_WC.y << " n " << c.n_C_W.x << " " << c.n_C_W.y << " gap "
-             << c.gap << "; expected p " << r.p_WC.x << " " << r.p_WC.y << " n " << r.n_C_W.x
-             << " " << r.n_C_W.y << " gap " << r.gap << "\n"
+             << c.gap << "; expected p " << r.p_WC.x << " " << r.p_WC.y << " n " << r.n_C_W.x << " "
+             << r.n_C_W.y << " gap " << r.gap << "\n"
              << Repro(finder, s, ref, got);
           ADD_FAILURE() << os.str();
         }

@@ -53,7 +53,7 @@ TEST(ContactFormationTest, EdgeEdgeWrapsAround) {
 // Contacts that share no edge pair stay separate elements, sorted.
 TEST(ContactFormationTest, NonAdjacentStaySeparate) {
   EXPECT_EQ(Cf({VE(1, 5, 2), VE(1, 3, 2)}), "P1:ve(v3,e2),ve(v5,e2)");
-  EXPECT_EQ(Cf({VE(1, 3, 2), VE(1, 4, 0)}), "P1:ve(v3,e2),ve(v4,e0)");  // different hand edges
+  EXPECT_EQ(Cf({VE(1, 3, 2), VE(1, 4, 0)}), "P1:ve(v3,e2),ve(v4,e0)");       // different hand edges
   EXPECT_EQ(Cf({VE(1, 3, 2), VE(2, 4, 2)}), "P1:ve(v3,e2) | P2:ve(v4,e2)");  // different polygons
   EXPECT_EQ(Cf({EV(1, 2, 1), VE(1, 0, 0)}), "P1:ev(e2,v1),ve(v0,e0)");
 }
@@ -99,8 +99,10 @@ TEST(ContactFormationTest, StringAndHashAreInjectiveOnSmallUniverse) {
   std::vector<ContactFormation> cfs;
   for (std::size_t i = 0; i < singles.size(); ++i)
     for (std::size_t j = i; j < singles.size(); j += 7)
-      cfs.push_back(ContactFormation::FromContacts(std::vector<Contact>{singles[i], singles[j]}, 7, kThesisSizes));
-  std::sort(cfs.begin(), cfs.end(), [](const auto& a, const auto& b) { return a.elements() < b.elements(); });
+      cfs.push_back(ContactFormation::FromContacts(std::vector<Contact>{singles[i], singles[j]}, 7,
+                                                   kThesisSizes));
+  std::sort(cfs.begin(), cfs.end(),
+            [](const auto& a, const auto& b) { return a.elements() < b.elements(); });
   cfs.erase(std::unique(cfs.begin(), cfs.end()), cfs.end());
   std::unordered_set<std::string> strings;
   std::unordered_set<std::size_t> hashes;

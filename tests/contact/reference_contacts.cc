@@ -83,7 +83,10 @@ class Reference {
  public:
   Reference(std::span<const Vec2> object_W, std::span<const std::vector<Vec2>> hands_W,
             double epsilon, double tolerance)
-      : object_W_(object_W), hands_W_(hands_W), eps_(epsilon), tol_(tolerance),
+      : object_W_(object_W),
+        hands_W_(hands_W),
+        eps_(epsilon),
+        tol_(tolerance),
         eps2_(FT(epsilon) * FT(epsilon)) {
     double m = 0.0;
     m = MaxAbsCoordinate(object_W, m);
@@ -203,10 +206,9 @@ class Reference {
         // edge index.
         const int he0 = std::min(Wrap(j - 1, m), j), he1 = std::max(Wrap(j - 1, m), j);
         const int oe0 = std::min(Wrap(i - 1, n), i), oe1 = std::max(Wrap(i - 1, n), i);
-        const Key members[4] = {KeyOf(k, ContactKind::kVertexEdge, i, he0),
-                                KeyOf(k, ContactKind::kVertexEdge, i, he1),
-                                KeyOf(k, ContactKind::kEdgeVertex, oe0, j),
-                                KeyOf(k, ContactKind::kEdgeVertex, oe1, j)};
+        const Key members[4] = {
+            KeyOf(k, ContactKind::kVertexEdge, i, he0), KeyOf(k, ContactKind::kVertexEdge, i, he1),
+            KeyOf(k, ContactKind::kEdgeVertex, oe0, j), KeyOf(k, ContactKind::kEdgeVertex, oe1, j)};
         const ExactSignedDistance values[4] = {EdgeSeparationExact(hand_E, he0, object_E_),
                                                EdgeSeparationExact(hand_E, he1, object_E_),
                                                EdgeSeparationExact(object_E_, oe0, hand_E),
@@ -242,8 +244,9 @@ class Reference {
     }
     for (const auto& [key, count] : membership) {
       if (count > 1) {
-        Flag(Ambiguity::kSharedGroup, "a candidate belongs to two vertex-vertex groups (an edge "
-                                      "shorter than 2 epsilon)");
+        Flag(Ambiguity::kSharedGroup,
+             "a candidate belongs to two vertex-vertex groups (an edge "
+             "shorter than 2 epsilon)");
       }
     }
     for (const auto& [key, c] : candidates) {
@@ -265,10 +268,14 @@ class Reference {
 
 const char* ToString(Ambiguity ambiguity) {
   switch (ambiguity) {
-    case Ambiguity::kNone: return "none";
-    case Ambiguity::kNearEpsilon: return "near_epsilon";
-    case Ambiguity::kNearTie: return "near_tie";
-    case Ambiguity::kSharedGroup: return "shared_group";
+    case Ambiguity::kNone:
+      return "none";
+    case Ambiguity::kNearEpsilon:
+      return "near_epsilon";
+    case Ambiguity::kNearTie:
+      return "near_tie";
+    case Ambiguity::kSharedGroup:
+      return "shared_group";
   }
   return "?";
 }

@@ -89,8 +89,8 @@ TEST(EvolveFilesTest, DecodedGeneValuesByHand) {
 GenotypeRecord Record(const reach::ExperimentDef& def, double gene = 0.25) {
   std::vector<double> genes(static_cast<std::size_t>(reach::GenotypeLength(def)), gene);
   genes[0] = 0.125;
-  return MakeGenotypeRecord(def, std::string(64, 'a'), 18446744073709551615ull, "0.2.0+test",
-                            8000, 0.625, genes);
+  return MakeGenotypeRecord(def, std::string(64, 'a'), 18446744073709551615ull, "0.2.0+test", 8000,
+                            0.625, genes);
 }
 
 // best_genotype.json has the documented keys in order, the names of GeneNames and decoded values.
@@ -294,10 +294,9 @@ TEST(EvolveFilesTest, StudyCsv) {
 // The summary by hand: retest {0.2, 0.4, 0.6}: mean 0.4, s 0.2, t(0.975, 2) = 4.3027 -> half
 // width 4.3027 * 0.2 / sqrt 3 = 0.49683, median 0.4; a group of one has empty interval cells.
 TEST(EvolveFilesTest, StudySummaryByHand) {
-  const std::vector<StudyRow> rows = {Row("a", reach::Variant::kUcu, 1, 0.2),
-                                      Row("b", reach::Variant::kFsu, 1, 0.9),
-                                      Row("a", reach::Variant::kUcu, 2, 0.6),
-                                      Row("a", reach::Variant::kUcu, 3, 0.4)};
+  const std::vector<StudyRow> rows = {
+      Row("a", reach::Variant::kUcu, 1, 0.2), Row("b", reach::Variant::kFsu, 1, 0.9),
+      Row("a", reach::Variant::kUcu, 2, 0.6), Row("a", reach::Variant::kUcu, 3, 0.4)};
   const std::vector<std::string> lines = Lines(StudySummaryCsv(rows));
   ASSERT_EQ(lines.size(), 5u);
   EXPECT_EQ(lines[0], "run,variant,arms,method,measure,n,mean,ci95_lo,ci95_hi,median");

@@ -202,8 +202,8 @@ TEST(ExperimentFileTest, UnknownKeys) {
   ExpectError("  max_torque_nm: 7.5", "  max_torque_n: 7.5", "t.yaml:19:3: arm.max_torque_n: ",
               "unknown key 'max_torque_n' \\(did you mean 'max_torque_nm'\\?\\)");
   ExpectError("fitness:\n", "fitnes:\n", "t.yaml:44:1: fitnes: ", "did you mean 'fitness'");
-  ExpectError("  std_penalty: 0.3", "  zzz: 0.3", "t.yaml:45:3: fitness.zzz: ",
-              "unknown key 'zzz' \\(expected one of: std_penalty\\)");
+  ExpectError("  std_penalty: 0.3", "  zzz: 0.3",
+              "t.yaml:45:3: fitness.zzz: ", "unknown key 'zzz' \\(expected one of: std_penalty\\)");
 }
 
 // A key given twice names both places.
@@ -215,51 +215,51 @@ TEST(ExperimentFileTest, DuplicateKeys) {
 // Missing required keys and wrong types.
 TEST(ExperimentFileTest, MissingAndWrongTypes) {
   ExpectError("variant: fsb\n", "", "t.yaml:1:1: variant: ", "missing required key 'variant'");
-  ExpectError("variant: fsb", "variant: fsbb", "t.yaml:4:10: variant: ",
-              "unknown value 'fsbb' \\(did you mean 'fsb'\\?\\)");
-  ExpectError("variant: fsb", "variant: both", "t.yaml:4:10: variant: ",
-              "expected one of: ucu, fsu, ucb, fsb");
-  ExpectError("  neurons: 6", "  neurons: \"6\"", "t.yaml:22:12: controller.neurons: ",
-              "write numbers without quotes");
-  ExpectError("  neurons: 6", "  neurons: six", "t.yaml:22:12: controller.neurons: ",
-              "expected a number, got 'six'");
-  ExpectError("  neurons: 6", "  neurons: 6.5", "t.yaml:22:12: controller.neurons: ",
-              "must be an integer, got 6.5");
+  ExpectError("variant: fsb", "variant: fsbb",
+              "t.yaml:4:10: variant: ", "unknown value 'fsbb' \\(did you mean 'fsb'\\?\\)");
+  ExpectError("variant: fsb", "variant: both",
+              "t.yaml:4:10: variant: ", "expected one of: ucu, fsu, ucb, fsb");
+  ExpectError("  neurons: 6", "  neurons: \"6\"",
+              "t.yaml:22:12: controller.neurons: ", "write numbers without quotes");
+  ExpectError("  neurons: 6", "  neurons: six",
+              "t.yaml:22:12: controller.neurons: ", "expected a number, got 'six'");
+  ExpectError("  neurons: 6", "  neurons: 6.5",
+              "t.yaml:22:12: controller.neurons: ", "must be an integer, got 6.5");
   ExpectError("body:\n  shoulder_x_m: 0.15\n  half_depth_m: 0.12\n", "body: 3\n",
               "t.yaml:6:7: body: ", "expected a mapping");
   ExpectError("  tau_s: [0.02, 3]", "  tau_s: 0.02", "t.yaml:23:10: controller.tau_s: ",
               "expected \\[lo, hi\\] \\(a list of 2 numbers\\), got '0.02'");
-  ExpectError("  tau_s: [0.02, 3]", "  tau_s: [0.02, 3, 4]", "t.yaml:23:10: controller.tau_s: ",
-              "got a list of 3 items");
-  ExpectError("seed: 18446744073709551615", "seed: 18446744073709551616", "t.yaml:5:7: seed: ",
-              "must be an integer in \\[0, 18446744073709551615\\]");
-  ExpectError("seed: 18446744073709551615", "seed: -1", "t.yaml:5:7: seed: ",
-              "expected a non-negative integer");
+  ExpectError("  tau_s: [0.02, 3]", "  tau_s: [0.02, 3, 4]",
+              "t.yaml:23:10: controller.tau_s: ", "got a list of 3 items");
+  ExpectError("seed: 18446744073709551615", "seed: 18446744073709551616",
+              "t.yaml:5:7: seed: ", "must be an integer in \\[0, 18446744073709551615\\]");
+  ExpectError("seed: 18446744073709551615", "seed: -1",
+              "t.yaml:5:7: seed: ", "expected a non-negative integer");
   ExpectError("name: reach-test", "name: a/b", "t.yaml:2:7: name: ", "not a plain name: 'a/b'");
 }
 
 // Non-finite and absurd numbers are refused with the value.
 TEST(ExperimentFileTest, NonFiniteAndHuge) {
-  ExpectError("  dt_s: 0.005", "  dt_s: .nan", "t.yaml:41:9: trials.dt_s: ",
-              "must be a finite number, got .nan");
-  ExpectError("  weight: [-6, 7]", "  weight: [-6, .inf]", "t.yaml:24:16: controller.weight[1]: ",
-              "must be a finite number, got .inf");
-  ExpectError("  weight: [-6, 7]", "  weight: [-6, 1e999]", "t.yaml:24:16: controller.weight[1]: ",
-              "does not even fit a double");
-  ExpectError("  weight: [-6, 7]", "  weight: [-6, 1e6]", "t.yaml:24:16: controller.weight[1]: ",
-              "must be in \\[-1000, 1000\\], got 1e6");
+  ExpectError("  dt_s: 0.005", "  dt_s: .nan",
+              "t.yaml:41:9: trials.dt_s: ", "must be a finite number, got .nan");
+  ExpectError("  weight: [-6, 7]", "  weight: [-6, .inf]",
+              "t.yaml:24:16: controller.weight[1]: ", "must be a finite number, got .inf");
+  ExpectError("  weight: [-6, 7]", "  weight: [-6, 1e999]",
+              "t.yaml:24:16: controller.weight[1]: ", "does not even fit a double");
+  ExpectError("  weight: [-6, 7]", "  weight: [-6, 1e6]",
+              "t.yaml:24:16: controller.weight[1]: ", "must be in \\[-1000, 1000\\], got 1e6");
   ExpectError("  tournaments: 123", "  tournaments: 1e12", "t.yaml:36:16: search.tournaments: ",
               "must be an integer in \\[1, 1000000000\\], got 1e12");
-  ExpectError("  max_steps: 200", "  max_steps: 10000000", "t.yaml:40:14: trials.max_steps: ",
-              "\\[1, 1000000\\]");
+  ExpectError("  max_steps: 200", "  max_steps: 10000000",
+              "t.yaml:40:14: trials.max_steps: ", "\\[1, 1000000\\]");
   ExpectError("  upper_length_m: 0.8", "  upper_length_m: 100",
               "t.yaml:10:19: arm.upper_length_m: ", "must be <= 10, got 100");
 }
 
 // Reversed ranges, for [lo, hi] lists and for min_steps/max_steps.
 TEST(ExperimentFileTest, ReversedRanges) {
-  ExpectError("  bias: [-2, 2.5]", "  bias: [2.5, -2]", "t.yaml:25:9: controller.bias: ",
-              "reversed range: lo 2.5 must be <= hi -2");
+  ExpectError("  bias: [-2, 2.5]", "  bias: [2.5, -2]",
+              "t.yaml:25:9: controller.bias: ", "reversed range: lo 2.5 must be <= hi -2");
   ExpectError("  elbow_limits_deg: [-85, 95]", "  elbow_limits_deg: [10, 10]",
               "t.yaml:18:21: arm.elbow_limits_deg: ", "reversed range: lo 10 must be < hi 10");
   ExpectError("  min_steps: 100", "  min_steps: 300", "t.yaml:39:14: trials.min_steps: ",
@@ -274,24 +274,23 @@ TEST(ExperimentFileTest, ReversedRanges) {
 
 // Values outside their domains: neurons, population, probabilities, steps, dt, limits, fraction.
 TEST(ExperimentFileTest, OutOfDomain) {
-  ExpectError("  neurons: 6", "  neurons: 3", "t.yaml:22:12: controller.neurons: ",
-              "\\[4, 64\\], got 3");
-  ExpectError("  neurons: 6", "  neurons: 65", "t.yaml:22:12: controller.neurons: ",
-              "\\[4, 64\\], got 65");
-  ExpectError("  population: 20", "  population: 21", "t.yaml:32:15: search.population: ",
-              "must be even .*got 21");
-  ExpectError("  population: 20", "  population: 0", "t.yaml:32:15: search.population: ",
-              "\\[2, 10000\\], got 0");
+  ExpectError("  neurons: 6", "  neurons: 3",
+              "t.yaml:22:12: controller.neurons: ", "\\[4, 64\\], got 3");
+  ExpectError("  neurons: 6", "  neurons: 65",
+              "t.yaml:22:12: controller.neurons: ", "\\[4, 64\\], got 65");
+  ExpectError("  population: 20", "  population: 21",
+              "t.yaml:32:15: search.population: ", "must be even .*got 21");
+  ExpectError("  population: 20", "  population: 0",
+              "t.yaml:32:15: search.population: ", "\\[2, 10000\\], got 0");
   ExpectError("  recombination: 0.7", "  recombination: 1.5",
-              "t.yaml:33:18: search.recombination: ",
-              "must be in \\[0, 1\\], got 1.5");
+              "t.yaml:33:18: search.recombination: ", "must be in \\[0, 1\\], got 1.5");
   ExpectError("  mutation_probability: 0.4", "  mutation_probability: -0.1",
               "t.yaml:34:25: search.mutation_probability: ", "must be in \\[0, 1\\], got -0.1");
-  ExpectError("  min_steps: 100", "  min_steps: 0", "t.yaml:39:14: trials.min_steps: ",
-              "\\[1, 1000000\\], got 0");
+  ExpectError("  min_steps: 100", "  min_steps: 0",
+              "t.yaml:39:14: trials.min_steps: ", "\\[1, 1000000\\], got 0");
   ExpectError("  dt_s: 0.005", "  dt_s: 0", "t.yaml:41:9: trials.dt_s: ", "must be > 0, got 0");
-  ExpectError("  tau_s: [0.02, 3]", "  tau_s: [0, 3]", "t.yaml:23:11: controller.tau_s[0]: ",
-              "must be > 0 .*got 0");
+  ExpectError("  tau_s: [0.02, 3]", "  tau_s: [0, 3]",
+              "t.yaml:23:11: controller.tau_s[0]: ", "must be > 0 .*got 0");
   ExpectError("  motor_gain: [0.2, 9]", "  motor_gain: [-1, 9]",
               "t.yaml:27:16: controller.motor_gain[0]: ", "must be >= 0 .*got -1");
   ExpectError("  shoulder_limits_deg: [-80, 120]", "  shoulder_limits_deg: [10, 120]",
@@ -300,14 +299,14 @@ TEST(ExperimentFileTest, OutOfDomain) {
               "t.yaml:17:30: arm.shoulder_limits_deg[1]: ", "\\[-180, 180\\] degrees, got 200");
   ExpectError("  target_distance_fraction: [0.3, 0.7]", "  target_distance_fraction: [0.3, 1.2]",
               "t.yaml:43:35: trials.target_distance_fraction[1]: ", "must be in \\[0, 1\\]");
-  ExpectError("  radius_m: 0.04", "  radius_m: 0.4", "t.yaml:12:13: arm.radius_m: ",
-              "upper_length_m 0.8 must exceed twice radius_m 0.4");
-  ExpectError("  max_torque_nm: 7.5", "  max_torque_nm: 0", "t.yaml:19:18: arm.max_torque_nm: ",
-              "must be > 0");
-  ExpectError("  std_penalty: 0.3", "  std_penalty: -1", "t.yaml:45:16: fitness.std_penalty: ",
-              "must be in \\[0, 10\\]");
-  ExpectError("  method: cma-es", "  method: cmaes", "t.yaml:31:11: search.method: ",
-              "did you mean 'cma-es'");
+  ExpectError("  radius_m: 0.04", "  radius_m: 0.4",
+              "t.yaml:12:13: arm.radius_m: ", "upper_length_m 0.8 must exceed twice radius_m 0.4");
+  ExpectError("  max_torque_nm: 7.5", "  max_torque_nm: 0",
+              "t.yaml:19:18: arm.max_torque_nm: ", "must be > 0");
+  ExpectError("  std_penalty: 0.3", "  std_penalty: -1",
+              "t.yaml:45:16: fitness.std_penalty: ", "must be in \\[0, 10\\]");
+  ExpectError("  method: cma-es", "  method: cmaes",
+              "t.yaml:31:11: search.method: ", "did you mean 'cma-es'");
 }
 
 // Not an experiment: other YAML, another format version, empty, several documents, binary.
@@ -375,8 +374,8 @@ TEST(StudyFileTest, ReadsEveryKey) {
   ASSERT_EQ(s.methods.size(), 2u);
   EXPECT_EQ(s.methods[1], reach::SearchMethod::kCmaEs);
   EXPECT_EQ(s.retest_targets, 10);
-  const StudyDef d = ParseStudy("format: regrasp.study/1\nname: d\nexperiments: [x.yaml]\n", "s",
-                                "/b");
+  const StudyDef d =
+      ParseStudy("format: regrasp.study/1\nname: d\nexperiments: [x.yaml]\n", "s", "/b");
   EXPECT_EQ(d.seed_count, 20);
   EXPECT_EQ(d.first_seed, 1u);
   EXPECT_FALSE(d.tournaments.has_value());

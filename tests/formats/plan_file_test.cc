@@ -30,8 +30,8 @@ namespace fs = std::filesystem;
 using contact::Contact;
 using contact::ContactKind;
 
-Contact MakeContact(int polygon, ContactKind kind, int object_feature, int hand_feature, geometry::Vec2 p,
-                    geometry::Vec2 n) {
+Contact MakeContact(int polygon, ContactKind kind, int object_feature, int hand_feature,
+                    geometry::Vec2 p, geometry::Vec2 n) {
   Contact c;
   c.hand_polygon = polygon;
   c.kind = kind;
@@ -56,7 +56,8 @@ planner::Plan HandMadePlan() {
                {"goal", 0, "P0:ee(e2) | P1:ev(e3,v1)", "form_closure"}};
 
   const Contact palm_a = MakeContact(0, ContactKind::kVertexEdge, 1, 2, {-11.0, 0.0}, {0.0, 1.0});
-  const Contact palm_b = MakeContact(0, ContactKind::kVertexEdge, 2, 2, {0.1 + 0.2, 0.0}, {0.0, 1.0});
+  const Contact palm_b =
+      MakeContact(0, ContactKind::kVertexEdge, 2, 2, {0.1 + 0.2, 0.0}, {0.0, 1.0});
   const Contact right = MakeContact(1, ContactKind::kEdgeVertex, 3, 1, {20.5, 12.25}, {-0.6, -0.8});
   const Contact left = MakeContact(2, ContactKind::kVertexEdge, 5, 0, {-18.0, 9.5}, {0.8, 0.6});
 
@@ -101,7 +102,8 @@ void WriteFile(const fs::path& path, const std::string& text) {
 
 std::set<std::string> Listing(const fs::path& dir) {
   std::set<std::string> names;
-  for (const fs::directory_entry& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
+  for (const fs::directory_entry& e : fs::directory_iterator(dir))
+    names.insert(e.path().filename().string());
   return names;
 }
 
@@ -135,13 +137,15 @@ TEST(PlanFileTest, JsonLayoutAndValues) {
   EXPECT_EQ(text.back(), '\n');
   EXPECT_EQ(text.substr(0, 4), "{\n  ") << "pretty-printed with 2 spaces";
   const auto j = nlohmann::ordered_json::parse(text);
-  EXPECT_EQ(Keys(j), (std::vector<std::string>{"format", "scene", "status", "message", "stats", "path", "trajectory"}));
+  EXPECT_EQ(Keys(j), (std::vector<std::string>{"format", "scene", "status", "message", "stats",
+                                               "path", "trajectory"}));
   EXPECT_EQ(j["format"], "regrasp.plan/1");
   EXPECT_EQ(j["scene"], "hand-made");
   EXPECT_EQ(j["status"], "found");
   EXPECT_EQ(j["message"], "found: trees met at start node 3, goal node 2");
-  EXPECT_EQ(Keys(j["stats"]), (std::vector<std::string>{"nodes_start_tree", "nodes_goal_tree", "cf_transitions",
-                                                         "steps", "wall_time_s", "joint_path_rad", "method"}));
+  EXPECT_EQ(Keys(j["stats"]),
+            (std::vector<std::string>{"nodes_start_tree", "nodes_goal_tree", "cf_transitions",
+                                      "steps", "wall_time_s", "joint_path_rad", "method"}));
   EXPECT_EQ(j["stats"]["nodes_start_tree"], 41);
   EXPECT_EQ(j["stats"]["nodes_goal_tree"], 37);
   EXPECT_EQ(j["stats"]["cf_transitions"], 2);
@@ -175,8 +179,8 @@ TEST(PlanFileTest, JsonLayoutAndValues) {
   // Contacts in the sample's own order, CONTACT as in inspect, with force.
   ASSERT_EQ(s1["contacts"].size(), 3u);
   const auto& left = s1["contacts"][0];
-  EXPECT_EQ(Keys(left), (std::vector<std::string>{"hand_polygon", "kind", "object_feature", "hand_feature", "point",
-                                                   "normal", "force"}));
+  EXPECT_EQ(Keys(left), (std::vector<std::string>{"hand_polygon", "kind", "object_feature",
+                                                  "hand_feature", "point", "normal", "force"}));
   EXPECT_EQ(left["hand_polygon"], 2);
   EXPECT_EQ(left["kind"], "vertex_edge");
   EXPECT_EQ(left["object_feature"], 5);
@@ -198,15 +202,17 @@ TEST(PlanFileTest, SummaryJson) {
   const std::string text = PlanSummaryJson(HandMadePlan());
   EXPECT_EQ(text.back(), '\n');
   const auto j = nlohmann::ordered_json::parse(text);
-  EXPECT_EQ(Keys(j), (std::vector<std::string>{"format", "scene", "status", "message", "stats", "path_cfs", "samples"}));
+  EXPECT_EQ(Keys(j), (std::vector<std::string>{"format", "scene", "status", "message", "stats",
+                                               "path_cfs", "samples"}));
   EXPECT_EQ(j["format"], "regrasp.plan-summary/1");
   EXPECT_EQ(j["scene"], "hand-made");
   EXPECT_EQ(j["status"], "found");
   EXPECT_EQ(j["stats"]["steps"], 5321);
   EXPECT_EQ(j["stats"]["method"], "thesis");
   EXPECT_EQ(j["stats"]["joint_path_rad"].get<double>(), 2.0 / 3.0);
-  EXPECT_EQ(j["path_cfs"], (std::vector<std::string>{"P0:ee(e1) | P1:ev(e3,v1)", "P0:ee(e1) | P2:ve(v5,e0)",
-                                                      "P0:ee(e2) | P1:ev(e3,v1)"}));
+  EXPECT_EQ(j["path_cfs"],
+            (std::vector<std::string>{"P0:ee(e1) | P1:ev(e3,v1)", "P0:ee(e1) | P2:ve(v5,e0)",
+                                      "P0:ee(e2) | P1:ev(e3,v1)"}));
   EXPECT_EQ(j["samples"], 3);
 }
 
@@ -214,12 +220,14 @@ TEST(PlanFileTest, SummaryJson) {
 // 0 where a contact is absent.
 TEST(PlanFileTest, CsvHeaderAndRows) {
   const std::string csv = TrajectoryCsv(HandMadePlan());
-  const std::string header = "t,q0_rad,q1_rad,x,y,theta_rad,f_P0_ve_v1_e2,f_P0_ve_v2_e2,f_P1_ev_e3_v1,f_P2_ve_v5_e0\n";
+  const std::string header =
+      "t,q0_rad,q1_rad,x,y,theta_rad,f_P0_ve_v1_e2,f_P0_ve_v2_e2,f_P1_ev_e3_v1,f_P2_ve_v5_e0\n";
   const std::string row0 = "0,2.5,0.75,0,19.75,0.5,0.25,0.5,0.125,0\n";
   const std::string row1 = G17(1.0 / 3.0) + "," + G17(2.5 + 1.0 / 3.0) + ",0.75,0.5,19.75," +
-                           G17(geometry::WrapAngle(0.45 + 2 * geometry::kPi)) + "," + G17(1.0 / 3.0) + ",0,0,0.375\n";
-  const std::string row2 = "0.75,2.5,0.75,0,19.75," + G17(geometry::WrapAngle(1.5 * geometry::kPi)) +
-                           ",0.25,0.5,0.125,0\n";
+                           G17(geometry::WrapAngle(0.45 + 2 * geometry::kPi)) + "," +
+                           G17(1.0 / 3.0) + ",0,0,0.375\n";
+  const std::string row2 = "0.75,2.5,0.75,0,19.75," +
+                           G17(geometry::WrapAngle(1.5 * geometry::kPi)) + ",0.25,0.5,0.125,0\n";
   EXPECT_EQ(csv, header + row0 + row1 + row2);
   EXPECT_EQ(G17(1.0 / 3.0), "0.33333333333333331");  // 17 significant digits
   // Every number parses back to the same double.
@@ -239,7 +247,8 @@ TEST(PlanFileTest, CsvColumnsSortByPolygonKindAndFeatures) {
   s.forces = {1, 2, 3, 4, 5};
   const std::string csv = TrajectoryCsv(plan);
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
-            "t,q0_rad,q1_rad,x,y,theta_rad,f_P0_ev_e10_v3,f_P1_ve_v2_e3,f_P1_ve_v4_e0,f_P1_ve_v4_e1,f_P1_ev_e0_v0");
+            "t,q0_rad,q1_rad,x,y,theta_rad,f_P0_ev_e10_v3,f_P1_ve_v2_e3,f_P1_ve_v4_e0,f_P1_ve_v4_"
+            "e1,f_P1_ev_e0_v0");
   EXPECT_EQ(csv.substr(csv.find('\n') + 1), "0,2.5,0.75,0,19.75,0.5,4,5,3,2,1\n");
 }
 
@@ -306,7 +315,8 @@ TEST_F(PlanFileDirTest, CreatesNestedDirectories) {
   WritePlanFiles(plan, out);
   EXPECT_EQ(ReadFile(out / "plan.json"), PlanJson(plan));
   EXPECT_EQ(ReadFile(out / "trajectory.csv"), TrajectoryCsv(plan));
-  EXPECT_EQ(Listing(out), (std::set<std::string>{"plan.json", "trajectory.csv"})) << "no temporary left behind";
+  EXPECT_EQ(Listing(out), (std::set<std::string>{"plan.json", "trajectory.csv"}))
+      << "no temporary left behind";
 }
 
 // A second write replaces its own two files and leaves every other entry of the directory alone.
@@ -315,7 +325,8 @@ TEST_F(PlanFileDirTest, OverwritesOwnFilesOnly) {
   fs::create_directories(out / "sub");
   WriteFile(out / "notes.txt", "keep me\n");
   WriteFile(out / "sub" / "plan.json", "{}\n");
-  WriteFile(out / "plan.json", "old plan, much longer than nothing at all ...........................\n");
+  WriteFile(out / "plan.json",
+            "old plan, much longer than nothing at all ...........................\n");
   WritePlanFiles(HandMadePlan(), out);
   planner::Plan other;
   other.scene = "second";
@@ -325,7 +336,8 @@ TEST_F(PlanFileDirTest, OverwritesOwnFilesOnly) {
   EXPECT_EQ(ReadFile(out / "trajectory.csv"), "t,x,y,theta_rad\n");
   EXPECT_EQ(ReadFile(out / "notes.txt"), "keep me\n");
   EXPECT_EQ(ReadFile(out / "sub" / "plan.json"), "{}\n");
-  EXPECT_EQ(Listing(out), (std::set<std::string>{"notes.txt", "plan.json", "sub", "trajectory.csv"}));
+  EXPECT_EQ(Listing(out),
+            (std::set<std::string>{"notes.txt", "plan.json", "sub", "trajectory.csv"}));
 }
 
 // A path that is a regular file is refused with an InputError naming it; the file is untouched.
@@ -350,7 +362,8 @@ TEST_F(PlanFileDirTest, RefusesDirectoryUnderAFile) {
     WritePlanFiles(HandMadePlan(), out);
     FAIL() << "no InputError";
   } catch (const base::InputError& e) {
-    EXPECT_EQ(std::string(e.what()), "--out " + out.string() + ": cannot create directory: Not a directory");
+    EXPECT_EQ(std::string(e.what()),
+              "--out " + out.string() + ": cannot create directory: Not a directory");
   }
 }
 
@@ -364,19 +377,19 @@ TEST_F(PlanFileDirTest, RefusesUnwritableDirectory) {
     WritePlanFiles(HandMadePlan(), locked);
     FAIL() << "no InputError";
   } catch (const base::InputError& e) {
-    EXPECT_EQ(std::string(e.what()), "--out " + locked.string() + ": cannot write plan.json: Permission denied");
+    EXPECT_EQ(std::string(e.what()),
+              "--out " + locked.string() + ": cannot write plan.json: Permission denied");
   }
   try {
     WritePlanFiles(HandMadePlan(), locked / "sub");
     FAIL() << "no InputError";
   } catch (const base::InputError& e) {
-    EXPECT_EQ(std::string(e.what()),
-              "--out " + (locked / "sub").string() + ": cannot create directory: Permission denied");
+    EXPECT_EQ(std::string(e.what()), "--out " + (locked / "sub").string() +
+                                         ": cannot create directory: Permission denied");
   }
   fs::permissions(locked, fs::perms::owner_all);
   EXPECT_TRUE(fs::is_empty(locked));
 }
-
 
 // --- Reading plan.json back (ParsePlanJson, ReadPlanFile) -----------------------------------
 
@@ -433,8 +446,9 @@ void ExpectSamePlan(const planner::Plan& plan, const planner::Plan& back) {
       want.gap = 0.0;
       const contact::Contact& got = b.contacts[k];
       EXPECT_EQ(contact::Features(got), contact::Features(want)) << "contact " << k;
-      for (const auto& [g, w] : {std::pair{got.p_WC.x, want.p_WC.x}, std::pair{got.p_WC.y, want.p_WC.y},
-                                 std::pair{got.n_C_W.x, want.n_C_W.x}, std::pair{got.n_C_W.y, want.n_C_W.y}})
+      for (const auto& [g, w] :
+           {std::pair{got.p_WC.x, want.p_WC.x}, std::pair{got.p_WC.y, want.p_WC.y},
+            std::pair{got.n_C_W.x, want.n_C_W.x}, std::pair{got.n_C_W.y, want.n_C_W.y}})
         EXPECT_EQ(Bits(g), Bits(w)) << "contact " << k;
       EXPECT_EQ(got.gap, 0.0);
       EXPECT_EQ(Bits(b.forces[k]), Bits(a.forces[k])) << "force " << k;
@@ -458,7 +472,8 @@ TEST(PlanFileReadTest, RoundTripOfHardDoubles) {
   planner::TrajectorySample& s = plan.trajectory[1];
   s.t_s = 0.1 + 0.2;
   s.state.joints_rad = {-0.0, 5e-324};
-  s.state.X_WO = geometry::Pose2(geometry::Vec2{1e300, -2.2250738585072014e-308}, -geometry::kPi + 1e-16);
+  s.state.X_WO =
+      geometry::Pose2(geometry::Vec2{1e300, -2.2250738585072014e-308}, -geometry::kPi + 1e-16);
   s.forces = {2.0, 1.0 / 3.0, 123456789.123456789};
   plan.trajectory[2].state.joints_rad = {std::nextafter(1.0, 2.0), -1.7976931348623157e308};
   plan.stats.wall_time_s = 0.0;
@@ -496,7 +511,8 @@ TEST_F(PlanFileDirTest, RoundTripThroughTheFile) {
 
 // Plans that are not found read back with their status, message, stats and nothing else.
 TEST(PlanFileReadTest, NotFoundPlans) {
-  for (const planner::PlanStatus status : {planner::PlanStatus::kExhausted, planner::PlanStatus::kBudget}) {
+  for (const planner::PlanStatus status :
+       {planner::PlanStatus::kExhausted, planner::PlanStatus::kBudget}) {
     planner::Plan plan;
     plan.scene = "hand-made";
     plan.status = status;
@@ -586,8 +602,10 @@ TEST(PlanFileReadTest, BadInputNamesTheKeyAndValue) {
   const std::vector<Case> cases = {
       {"not json", R"(^not a regrasp plan \(not JSON: parse error at line 1, column 2: .*\)$)"},
       {"", R"(^not a regrasp plan \(not JSON: parse error at line 1, column 1: .*\)$)"},
-      {good.substr(0, good.size() / 2), R"(^not a regrasp plan \(not JSON: parse error at line \d+)"},
-      {"[1, 2]", R"(^not a regrasp plan \(expected a JSON object with "format": "regrasp.plan/1", got \[1,2\]\)$)"},
+      {good.substr(0, good.size() / 2),
+       R"(^not a regrasp plan \(not JSON: parse error at line \d+)"},
+      {"[1, 2]",
+       R"(^not a regrasp plan \(expected a JSON object with "format": "regrasp.plan/1", got \[1,2\]\)$)"},
       {overflow, R"(^not a regrasp plan \(number overflow parsing '1e999'\)$)"},
       {Edited([](J& j) { j["format"] = "regrasp.inspect/1"; }),
        R"(^format: expected "regrasp\.plan/1", got "regrasp\.inspect/1"$)"},
@@ -596,7 +614,8 @@ TEST(PlanFileReadTest, BadInputNamesTheKeyAndValue) {
       {Edited([](J& j) { j.erase("scene"); }), R"(^scene: missing$)"},
       {Edited([](J& j) { j["scene"] = "two\nlines"; }),
        R"(^scene: expected "hand-made" \(the scene replayed in\), got "two\\nlines"$)"},
-      {Edited([](J& j) { j["status"] = "lost"; }), R"(^status: expected found, exhausted or budget, got "lost"$)"},
+      {Edited([](J& j) { j["status"] = "lost"; }),
+       R"(^status: expected found, exhausted or budget, got "lost"$)"},
       {Edited([](J& j) { j["message"] = 5; }), R"(^message: expected a string, got 5$)"},
       {Edited([](J& j) { j["stats"] = J::array(); }), R"(^stats: expected an object, got \[\]$)"},
       {Edited([](J& j) { j["stats"]["steps"] = -1; }),
@@ -613,13 +632,19 @@ TEST(PlanFileReadTest, BadInputNamesTheKeyAndValue) {
        R"(^stats\.joint_path_rad: expected a finite number, got "1"$)"},
       {Edited([](J& j) { j["stats"]["method"] = "rrt"; }),
        R"(^stats\.method: expected "thesis", "contact" or "" \(not recorded\), got "rrt"$)"},
-      {Edited([](J& j) { j["stats"]["method"] = 1; }), R"(^stats\.method: expected a string, got 1$)"},
-      {Edited([](J& j) { j["path"][1]["node"] = "3"; }), R"(^path\[1\]\.node: expected a whole number .*, got "3"$)"},
+      {Edited([](J& j) { j["stats"]["method"] = 1; }),
+       R"(^stats\.method: expected a string, got 1$)"},
+      {Edited([](J& j) { j["path"][1]["node"] = "3"; }),
+       R"(^path\[1\]\.node: expected a whole number .*, got "3"$)"},
       {Edited([](J& j) { j["path"][2].erase("tree"); }), R"(^path\[2\]\.tree: missing$)"},
-      {Edited([](J& j) { j["trajectory"] = J::object(); }), R"(^trajectory: expected a list, got \{\}$)"},
-      {Edited([](J& j) { j["trajectory"][2] = 7; }), R"(^trajectory\[2\]: expected an object, got 7$)"},
+      {Edited([](J& j) { j["trajectory"] = J::object(); }),
+       R"(^trajectory: expected a list, got \{\}$)"},
+      {Edited([](J& j) { j["trajectory"][2] = 7; }),
+       R"(^trajectory\[2\]: expected an object, got 7$)"},
       {Edited([](J& j) { j["trajectory"][1].erase("t"); }), R"(^trajectory\[1\]\.t: missing$)"},
-      {Edited([](J& j) { j["trajectory"][1]["joints_rad"] = {1, 2, 3}; }),
+      {Edited([](J& j) {
+         j["trajectory"][1]["joints_rad"] = {1, 2, 3};
+       }),
        R"(^trajectory\[1\]\.joints_rad: expected 2 angles \(one per joint of the hand\), got 3: \[1,2,3\]$)"},
       {Edited([](J& j) { j["trajectory"][1]["joints_rad"] = 2.5; }),
        R"(^trajectory\[1\]\.joints_rad: expected a list of joint angles \(radians\), got 2\.5$)"},
@@ -627,12 +652,16 @@ TEST(PlanFileReadTest, BadInputNamesTheKeyAndValue) {
        R"(^trajectory\[1\]\.joints_rad\[1\]: expected a finite number, got "1\.5"$)"},
       {Edited([](J& j) { j["trajectory"][1]["joints_rad"][0] = nullptr; }),
        R"(^trajectory\[1\]\.joints_rad\[0\]: expected a finite number, got null$)"},
-      {Edited([](J& j) { j["trajectory"][0]["object"].erase("x"); }), R"(^trajectory\[0\]\.object\.x: missing$)"},
+      {Edited([](J& j) { j["trajectory"][0]["object"].erase("x"); }),
+       R"(^trajectory\[0\]\.object\.x: missing$)"},
       {Edited([](J& j) { j["trajectory"][0]["object"]["theta_rad"] = true; }),
        R"(^trajectory\[0\]\.object\.theta_rad: expected a finite number, got true$)"},
-      {Edited([](J& j) { j["trajectory"][2]["object"] = {0, 19.75, 0}; }),
+      {Edited([](J& j) {
+         j["trajectory"][2]["object"] = {0, 19.75, 0};
+       }),
        R"(^trajectory\[2\]\.object: expected an object, got \[0,19\.75,0\]$)"},
-      {Edited([](J& j) { j["trajectory"][1].erase("grasp"); }), R"(^trajectory\[1\]\.grasp: missing$)"},
+      {Edited([](J& j) { j["trajectory"][1].erase("grasp"); }),
+       R"(^trajectory\[1\]\.grasp: missing$)"},
       {Edited([](J& j) { j["trajectory"][1]["contacts"] = "none"; }),
        R"(^trajectory\[1\]\.contacts: expected a list, got "none"$)"},
       {Edited([](J& j) { j["trajectory"][1]["contacts"][0]["kind"] = "edge_edge"; }),
@@ -643,13 +672,16 @@ TEST(PlanFileReadTest, BadInputNamesTheKeyAndValue) {
        R"(^trajectory\[1\]\.contacts\[2\]\.object_feature: expected a whole number in \[0, 2147483647\], got -1$)"},
       {Edited([](J& j) { j["trajectory"][1]["contacts"][0]["point"] = {1}; }),
        R"(^trajectory\[1\]\.contacts\[0\]\.point: expected \[x, y\], got \[1\]$)"},
-      {Edited([](J& j) { j["trajectory"][1]["contacts"][0]["normal"] = {1, "a"}; }),
+      {Edited([](J& j) {
+         j["trajectory"][1]["contacts"][0]["normal"] = {1, "a"};
+       }),
        R"(^trajectory\[1\]\.contacts\[0\]\.normal\[1\]: expected a finite number, got "a"$)"},
       {Edited([](J& j) { j["trajectory"][0]["contacts"][1].erase("force"); }),
        R"(^trajectory\[0\]\.contacts\[1\]\.force: missing$)"},
       {Edited([](J& j) { j["trajectory"][1]["contacts"][2] = j["trajectory"][1]["contacts"][0]; }),
        R"(^trajectory\[1\]\.contacts\[2\]: the same contact is listed twice in this sample$)"},
-      {Edited([](J& j) { j["status"] = "exhausted"; }), R"(^path: a plan that is exhausted has no path, got 3 nodes$)"},
+      {Edited([](J& j) { j["status"] = "exhausted"; }),
+       R"(^path: a plan that is exhausted has no path, got 3 nodes$)"},
       {Edited([](J& j) {
          j["status"] = "budget";
          j["path"] = J::array();
@@ -658,7 +690,8 @@ TEST(PlanFileReadTest, BadInputNamesTheKeyAndValue) {
       {Edited([](J& j) { j["trajectory"] = J::array(); }),
        R"(^trajectory: a found plan has at least one sample, got \[\]$)"},
       // A long value is cut short: the message stays one line of bounded length.
-      {Edited([](J& j) { j["trajectory"][1]["joints_rad"] = std::vector<double>(1000, 1.0 / 3.0); }),
+      {Edited(
+           [](J& j) { j["trajectory"][1]["joints_rad"] = std::vector<double>(1000, 1.0 / 3.0); }),
        R"(^trajectory\[1\]\.joints_rad: expected 2 angles \(one per joint of the hand\), got 1000: )"
        R"(\[0\.3333.{20,40}\.\.\.$)"},
   };
@@ -676,19 +709,22 @@ TEST(PlanFileReadTest, BadInputNamesTheKeyAndValue) {
 TEST(PlanFileReadTest, PlanMustFitTheScene) {
   const std::string text = PlanJson(HandMadePlan());
   planner::Scene heptagon = ShippedScene("heptagon.yaml");
-  EXPECT_EQ(ReadErrorOf(text, heptagon),
-            "p.json: scene: expected \"heptagon-1-to-2\" (the scene replayed in), got \"hand-made\"");
+  EXPECT_EQ(
+      ReadErrorOf(text, heptagon),
+      "p.json: scene: expected \"heptagon-1-to-2\" (the scene replayed in), got \"hand-made\"");
   planner::Scene two_link = ShippedScene("two-link.yaml");
   two_link.name = "hand-made";
   EXPECT_EQ(ReadErrorOf(text, two_link),
-            "p.json: trajectory[0].joints_rad: expected 4 angles (one per joint of the hand), got 2: [2.5,0.75]");
+            "p.json: trajectory[0].joints_rad: expected 4 angles (one per joint of the hand), got "
+            "2: [2.5,0.75]");
   auto j = nlohmann::ordered_json::parse(text);
   for (auto& s : j["trajectory"]) s["joints_rad"] = {1, 2, 3, 4};
   j["trajectory"][1]["contacts"][0]["hand_polygon"] = 4;  // the palm and 4 links: polygons 0..4
   EXPECT_EQ(ReadErrorOf(j.dump(), two_link), "");
   j["trajectory"][1]["contacts"][0]["hand_polygon"] = 5;
-  EXPECT_EQ(ReadErrorOf(j.dump(), two_link),
-            "p.json: trajectory[1].contacts[0].hand_polygon: expected a whole number in [0, 4], got 5");
+  EXPECT_EQ(
+      ReadErrorOf(j.dump(), two_link),
+      "p.json: trajectory[1].contacts[0].hand_polygon: expected a whole number in [0, 4], got 5");
 }
 
 // ReadPlanFile names the file when it cannot be read.
@@ -697,7 +733,8 @@ TEST_F(PlanFileDirTest, ReadPlanFileNamesAMissingFile) {
     (void)ReadPlanFile(root_ / "missing.json", HandMadeScene());
     FAIL() << "no InputError";
   } catch (const base::InputError& e) {
-    EXPECT_EQ(std::string(e.what()), (root_ / "missing.json").string() + ": cannot read plan file: no such file");
+    EXPECT_EQ(std::string(e.what()),
+              (root_ / "missing.json").string() + ": cannot read plan file: no such file");
   }
   WriteFile(root_ / "plan.json", "{\"format\": \"regrasp.plan/1\"}");
   try {

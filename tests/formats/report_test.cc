@@ -67,7 +67,6 @@ TEST(ReportTest, InspectTextShowsDegrees) {
   EXPECT_NE(text.find("cf:          P1:ev(e4,v3)"), std::string::npos) << text;
 }
 
-
 // A found plan of `samples` samples (the replay report reads its scene, status and size only).
 planner::Plan PlanOf(std::size_t samples) {
   planner::Plan plan;
@@ -85,18 +84,22 @@ TEST(ReportTest, ReplayText) {
   ok.max_position_error = 1.23456e-7;
   ok.max_angle_error_rad = geometry::DegToRad(3e-6);
   EXPECT_EQ(ReplayText(PlanOf(41), ok),
-            "replays: 41 samples, 400 increments, largest position error 1.23e-07, angle error 3e-06 deg\n");
+            "replays: 41 samples, 400 increments, largest position error 1.23e-07, angle error "
+            "3e-06 deg\n");
   ok.steps = 1;
   ok.max_position_error = 0.0;
   ok.max_angle_error_rad = 0.0;
-  EXPECT_EQ(ReplayText(PlanOf(1), ok), "replays: 1 sample, 1 increment, largest position error 0, angle error 0 deg\n");
+  EXPECT_EQ(ReplayText(PlanOf(1), ok),
+            "replays: 1 sample, 1 increment, largest position error 0, angle error 0 deg\n");
 
   planner::ReplayResult diverges;
   diverges.status = planner::ReplayStatus::kDiverges;
   diverges.sample = 5;
-  diverges.message = "sample 5: the plan touches at object vertex 1 / hand polygon 0 edge 2, the replay does not";
+  diverges.message =
+      "sample 5: the plan touches at object vertex 1 / hand polygon 0 edge 2, the replay does not";
   EXPECT_EQ(ReplayText(PlanOf(9), diverges),
-            "diverges at sample 5: the plan touches at object vertex 1 / hand polygon 0 edge 2, the replay does not\n");
+            "diverges at sample 5: the plan touches at object vertex 1 / hand polygon 0 edge 2, "
+            "the replay does not\n");
   planner::ReplayResult stalls = diverges;
   stalls.status = planner::ReplayStatus::kStalls;
   stalls.message = "the motion stops";  // no prefix: shown as it is
@@ -120,8 +123,9 @@ TEST(ReportTest, ReplayJson) {
   const auto j = nlohmann::ordered_json::parse(text);
   std::vector<std::string> keys;
   for (auto it = j.begin(); it != j.end(); ++it) keys.push_back(it.key());
-  EXPECT_EQ(keys, (std::vector<std::string>{"format", "scene", "plan_status", "status", "sample", "message", "samples",
-                                             "steps", "max_position_error", "max_angle_error_deg"}));
+  EXPECT_EQ(keys, (std::vector<std::string>{"format", "scene", "plan_status", "status", "sample",
+                                            "message", "samples", "steps", "max_position_error",
+                                            "max_angle_error_deg"}));
   EXPECT_EQ(j["format"], "regrasp.replay/1");
   EXPECT_EQ(j["scene"], "hand-made");
   EXPECT_EQ(j["plan_status"], "found");
@@ -137,7 +141,8 @@ TEST(ReportTest, ReplayJson) {
   EXPECT_EQ(ok["status"], "replays");
   EXPECT_TRUE(ok["sample"].is_null());
   EXPECT_EQ(ok["message"], "");
-  const auto nothing = nlohmann::ordered_json::parse(ReplayJson(PlanOf(0), planner::ReplayResult{}));
+  const auto nothing =
+      nlohmann::ordered_json::parse(ReplayJson(PlanOf(0), planner::ReplayResult{}));
   EXPECT_EQ(nothing["plan_status"], "exhausted");
   EXPECT_EQ(nothing["status"], "replays");
   EXPECT_EQ(nothing["samples"], 0);

@@ -1,5 +1,6 @@
-// Tests for regrasp/formats/scene_writer.h: SceneYaml is the exact inverse of formats::ParseScene (field by
-// field, bit for bit) and idempotent; WriteSceneFile refuses to overwrite and writes atomically.
+// Tests for regrasp/formats/scene_writer.h: SceneYaml is the exact inverse of formats::ParseScene
+// (field by field, bit for bit) and idempotent; WriteSceneFile refuses to overwrite and writes
+// atomically.
 #include "regrasp/formats/scene_writer.h"
 
 #include <gtest/gtest.h>
@@ -226,8 +227,9 @@ planner:
 TEST(SceneWriterTest, AwkwardValuesRoundTrip) {
   planner::Scene scene;
   scene.name = "awkward_1.0-x";
-  scene.description = "quote \" backslash \\ newline\n tab\t cr\r bell\x07 del\x7f C1 \xc2\x85 "
-                      "umlaut \xc3\xbc snowman \xe2\x98\x83 emoji \xf0\x9f\x98\x80";
+  scene.description =
+      "quote \" backslash \\ newline\n tab\t cr\r bell\x07 del\x7f C1 \xc2\x85 "
+      "umlaut \xc3\xbc snowman \xe2\x98\x83 emoji \xf0\x9f\x98\x80";
   scene.g_ext_W = {1.0 / 3.0, -2.0 / 3.0};
   scene.hand.palm.X_WP = geometry::Pose2({0.1, -1e-7}, DegToRad(7.3));
   scene.hand.palm.polygon = {{-50.1, -10.0 / 3.0}, {50.2, -10.0 / 3.0}, {50.2, 0}, {-50.1, 0}};
@@ -348,8 +350,9 @@ TEST(SceneWriterTest, UnwritableScenesNameTheField) {
   base.object = {{-10, -10}, {10, -10}, {10, 10}, {-10, 10}};
   planner::Scene s = base;
   s.name = "a/b";
-  EXPECT_EQ(ErrorOf(s), "cannot write scene: name: not a plain name (1 to 100 of the characters "
-                        "A-Z a-z 0-9 . _ -, not '.' or '..')");
+  EXPECT_EQ(ErrorOf(s),
+            "cannot write scene: name: not a plain name (1 to 100 of the characters "
+            "A-Z a-z 0-9 . _ -, not '.' or '..')");
   s = base;
   s.name = std::string(101, 'a');
   EXPECT_NE(ErrorOf(s).find("cannot write scene: name: not a plain name"), std::string::npos);
@@ -397,9 +400,7 @@ TEST_F(SceneFileDir, WritesNewFile) {
 TEST_F(SceneFileDir, RefusesToOverwriteUnlessAsked) {
   planner::Scene scene = LoadSceneFile(ScenesDir() / "square.yaml");
   const std::filesystem::path path = dir_ / "s.yaml";
-  {
-    std::ofstream(path) << "previous";
-  }
+  { std::ofstream(path) << "previous"; }
   try {
     WriteSceneFile(scene, path);
     ADD_FAILURE() << "no error";
@@ -428,9 +429,8 @@ TEST_F(SceneFileDir, UnwritablePathsNameThePath) {
     WriteSceneFile(scene, dir_ / "missing" / "x.yaml");
     ADD_FAILURE() << "no error";
   } catch (const base::InputError& e) {
-    EXPECT_EQ(std::string(e.what()),
-              (dir_ / "missing" / "x.yaml").string() +
-                  ": cannot write scene file: No such file or directory");
+    EXPECT_EQ(std::string(e.what()), (dir_ / "missing" / "x.yaml").string() +
+                                         ": cannot write scene file: No such file or directory");
   }
   EXPECT_EQ(Names(), std::vector<std::string>{"d.yaml"});
 }

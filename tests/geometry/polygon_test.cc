@@ -24,20 +24,27 @@ std::string Problem(std::vector<Vec2> v) {
 TEST(PolygonValidationTest, EveryProblemHasItsMessage) {
   EXPECT_EQ(Problem(kUnitSquare), "(valid)");
   EXPECT_EQ(Problem({{0, 0}, {1, 0}}), "a polygon needs at least 3 vertices, got 2");
-  EXPECT_EQ(Problem({{0, 0}, {1, 0}, {1, 0}, {0, 1}}), "vertices 1 and 2 are the same point (1, 0)");
-  EXPECT_EQ(Problem({{0, 0}, {1, 0}, {2, 0}, {1, 1}}), "vertices 0, 1 and 2 are collinear (remove vertex 1)");
-  EXPECT_EQ(Problem({{0, 0}, {1, 1}, {1, 0}, {0, 1}}), "edges cross each other (the polygon is not simple)");
-  EXPECT_EQ(Problem({{0, 0}, {0, 1}, {1, 1}, {1, 0}}), "vertices are clockwise; list them counter-clockwise");
+  EXPECT_EQ(Problem({{0, 0}, {1, 0}, {1, 0}, {0, 1}}),
+            "vertices 1 and 2 are the same point (1, 0)");
+  EXPECT_EQ(Problem({{0, 0}, {1, 0}, {2, 0}, {1, 1}}),
+            "vertices 0, 1 and 2 are collinear (remove vertex 1)");
+  EXPECT_EQ(Problem({{0, 0}, {1, 1}, {1, 0}, {0, 1}}),
+            "edges cross each other (the polygon is not simple)");
+  EXPECT_EQ(Problem({{0, 0}, {0, 1}, {1, 1}, {1, 0}}),
+            "vertices are clockwise; list them counter-clockwise");
   EXPECT_EQ(Problem({{0, 0}, {2, 0}, {1, 0.5}, {2, 2}, {0, 2}}), "not convex at vertex 2 (1, 0.5)");
-  EXPECT_EQ(Problem({{0, 0}, {1, 0}, {0, std::numeric_limits<double>::quiet_NaN()}}), "vertex 2 is not finite");
+  EXPECT_EQ(Problem({{0, 0}, {1, 0}, {0, std::numeric_limits<double>::quiet_NaN()}}),
+            "vertex 2 is not finite");
 }
 
 // Exact predicates: a vertex 1e-300 off a line is not collinear, one exactly on it is.
 TEST(PolygonValidationTest, ExactPredicatesSeeTinyTurns) {
   EXPECT_EQ(Problem({{0, 0}, {0.5, -1e-300}, {1, 0}, {0, 1}}), "(valid)");
-  EXPECT_EQ(Problem({{0, 0}, {0.5, 0}, {1, 0}, {0, 1}}), "vertices 0, 1 and 2 are collinear (remove vertex 1)");
+  EXPECT_EQ(Problem({{0, 0}, {0.5, 0}, {1, 0}, {0, 1}}),
+            "vertices 0, 1 and 2 are collinear (remove vertex 1)");
   // A right turn of 0.01 in a cross product of magnitude 1e8: still seen exactly.
-  EXPECT_EQ(Problem({{0, 0}, {1e8, 1}, {2e8, 1.9999999999}, {0, 1e8}}), "not convex at vertex 1 (1e+08, 1)");
+  EXPECT_EQ(Problem({{0, 0}, {1e8, 1}, {2e8, 1.9999999999}, {0, 1e8}}),
+            "not convex at vertex 1 (1e+08, 1)");
 }
 
 // Constructing an invalid ConvexPolygon throws InputError with the problem.
@@ -104,7 +111,8 @@ TEST(PolygonQueriesTest, DistanceMatchesBoundarySampling) {
     for (int i = 0; i < 3; ++i)
       for (int s = 0; s <= kSamples; ++s) {
         const Vec2 p = a[i] + (a[(i + 1) % 3] - a[i]) * (double(s) / kSamples);
-        for (int j = 0; j < 3; ++j) brute = std::min(brute, PointSegmentDistance(p, b[j], b[(j + 1) % 3]));
+        for (int j = 0; j < 3; ++j)
+          brute = std::min(brute, PointSegmentDistance(p, b[j], b[(j + 1) % 3]));
       }
     const double d = PolygonDistance(a, b);
     EXPECT_LE(d, brute + 1e-12);

@@ -110,10 +110,10 @@ TEST(ContactFamilyTest, SlideAlongThePalm) {
   EXPECT_LT(family.Residual(*next).cwiseAbs().maxCoeff(), 1e-12);
 }
 
-// Rolling about the left palm vertex (its palm x pinned, joints pinned): the tangent turns the object
-// (canonically theta increasing, i.e. counter-clockwise, which lifts vertex 0); after a step the
-// world position of vertex 1 is where it was (1e-9) and vertex 0 is above the palm by
-// 2 R sin(45 deg) sin(dtheta) = the edge length times sin(dtheta) (hand calculation).
+// Rolling about the left palm vertex (its palm x pinned, joints pinned): the tangent turns the
+// object (canonically theta increasing, i.e. counter-clockwise, which lifts vertex 0); after a step
+// the world position of vertex 1 is where it was (1e-9) and vertex 0 is above the palm by 2 R
+// sin(45 deg) sin(dtheta) = the edge length times sin(dtheta) (hand calculation).
 TEST(ContactFamilyTest, RollAboutAPalmVertex) {
   Square sq;
   const std::vector<contact::Contact> palm = sq.PalmContacts();
@@ -177,11 +177,11 @@ TEST(ContactFamilyTest, AnalyticJacobianMatchesDifferences) {
   geometry::HandDef def = geometry::ThesisHand();
   def.palm.X_WP = geometry::Pose2({3.0, -2.0}, geometry::DegToRad(10.0));
   const geometry::Hand turned(def);
-  const std::vector<contact::Contact> all = sq.finder.Find(sq.start.X_WO, sq.hand.PolygonPoses(sq.start.joints_rad));
+  const std::vector<contact::Contact> all =
+      sq.finder.Find(sq.start.X_WO, sq.hand.PolygonPoses(sq.start.joints_rad));
   ASSERT_GE(all.size(), 4u);
-  const std::vector<Pin> pins = {{PinKind::kJoint, 1, 0.3},
-                                 {PinKind::kObjectAngle, 0, 0.1},
-                                 {PinKind::kVertexPalmX, 2, 1.5}};
+  const std::vector<Pin> pins = {
+      {PinKind::kJoint, 1, 0.3}, {PinKind::kObjectAngle, 0, 0.1}, {PinKind::kVertexPalmX, 2, 1.5}};
   for (const geometry::Hand* hand : {static_cast<const geometry::Hand*>(&sq.hand), &turned}) {
     const ContactFamily family(*hand, sq.object, {all, pins});
     Eigen::VectorXd z = family.ToZ(sq.start);

@@ -14,7 +14,8 @@ namespace {
 // Independent reference: Dykstra's alternating projections of the origin onto the affine set
 // {W c = b} and the orthant {c >= 0} converge to the point of their intersection nearest the
 // origin — the minimum-norm non-negative balance.
-Eigen::VectorXd DykstraMinNorm(const Eigen::Matrix3Xd& W, const Eigen::Vector3d& b, int iterations) {
+Eigen::VectorXd DykstraMinNorm(const Eigen::Matrix3Xd& W, const Eigen::Vector3d& b,
+                               int iterations) {
   const Eigen::MatrixXd pinv = W.completeOrthogonalDecomposition().pseudoInverse();
   Eigen::VectorXd x = Eigen::VectorXd::Zero(W.cols());
   Eigen::VectorXd p = x, q = x;
@@ -37,7 +38,8 @@ TEST(ContactForcesTest, CatalogueForces) {
     const auto f = MinNormBalancingForces(W, c.g_ext);
     ASSERT_EQ(f.has_value(), c.forces.has_value()) << c.name;
     if (!f) continue;
-    for (int i = 0; i < W.cols(); ++i) EXPECT_NEAR(f->c(i), (*c.forces)[i], 1e-9) << c.name << " contact " << i;
+    for (int i = 0; i < W.cols(); ++i)
+      EXPECT_NEAR(f->c(i), (*c.forces)[i], 1e-9) << c.name << " contact " << i;
     EXPECT_LT(f->relative_residual, 1e-12) << c.name;
   }
 }
@@ -75,7 +77,8 @@ TEST(ContactForcesTest, FourContactThesisFormulaAgrees) {
   EXPECT_LT((W * thesis - b).norm(), 1e-12);
   const auto f = MinNormBalancingForces(W, c.g_ext);
   ASSERT_TRUE(f);
-  EXPECT_LT((f->c - thesis).norm(), 1e-12) << "thesis " << thesis.transpose() << " min-norm " << f->c.transpose();
+  EXPECT_LT((f->c - thesis).norm(), 1e-12)
+      << "thesis " << thesis.transpose() << " min-norm " << f->c.transpose();
 }
 
 // Five contacts: an LP's vertex of {W c = -g, c >= 0} (as the thesis chose its two null-space
@@ -98,7 +101,9 @@ TEST(ContactForcesTest, FiveContactVertexBalanceDiffers) {
 // balances g_ext to 1e-9 relative, and is non-negative.
 TEST(ContactForcesTest, MatchesDykstraOnRandomBalances) {
   std::mt19937_64 rng(77);
-  auto u = [&rng](double lo, double hi) { return lo + (hi - lo) * (static_cast<double>(rng() >> 11) * 0x1.0p-53); };
+  auto u = [&rng](double lo, double hi) {
+    return lo + (hi - lo) * (static_cast<double>(rng() >> 11) * 0x1.0p-53);
+  };
   int compared = 0;
   for (int trial = 0; trial < 300; ++trial) {
     const int n = 3 + static_cast<int>(rng() % 5);
@@ -117,8 +122,9 @@ TEST(ContactForcesTest, MatchesDykstraOnRandomBalances) {
     EXPECT_LT(f->relative_residual, 1e-9);
     EXPECT_GE(f->c.minCoeff(), 0.0);
     const Eigen::VectorXd ref = DykstraMinNorm(W, -ExternalWrench(g), 200000);
-    EXPECT_LT((f->c - ref).norm(), 1e-6 * (1 + ref.norm())) << "trial " << trial << "\n" << f->c.transpose()
-                                                           << "\n" << ref.transpose();
+    EXPECT_LT((f->c - ref).norm(), 1e-6 * (1 + ref.norm())) << "trial " << trial << "\n"
+                                                            << f->c.transpose() << "\n"
+                                                            << ref.transpose();
   }
   EXPECT_GT(compared, 100);
 }

@@ -21,16 +21,17 @@ TEST_P(GraspConditionTest, CatalogueConditions) {
   for (const auto& c : testing::Catalogue()) {
     const Eigen::Matrix3Xd W = WrenchMatrix(c.contacts, c.p_WOo);
     const GraspClassification g = ClassifyGrasp(W, c.g_ext, c.length_scale, GetParam());
-    EXPECT_EQ(ToString(g.condition), ToString(c.condition)) << c.name << " margin " << g.form_closure_margin
-                                                            << " rank " << g.rank_ratio << " residual "
-                                                            << g.balance_residual;
+    EXPECT_EQ(ToString(g.condition), ToString(c.condition))
+        << c.name << " margin " << g.form_closure_margin << " rank " << g.rank_ratio << " residual "
+        << g.balance_residual;
   }
 }
 
 // Margins are far from the thresholds on clear cases: no flip from round-off.
 TEST_P(GraspConditionTest, MarginsAreClear) {
   for (const auto& c : testing::Catalogue()) {
-    const GraspClassification g = ClassifyGrasp(WrenchMatrix(c.contacts, c.p_WOo), c.g_ext, c.length_scale, GetParam());
+    const GraspClassification g =
+        ClassifyGrasp(WrenchMatrix(c.contacts, c.p_WOo), c.g_ext, c.length_scale, GetParam());
     if (c.condition == GraspCondition::kFormClosure) {
       EXPECT_GT(g.form_closure_margin, 1e-3) << c.name;
     }
@@ -52,7 +53,8 @@ TEST_P(GraspConditionTest, RoundOffDoesNotFlip) {
         contacts[i].p_WC.x += d * c.length_scale;
         contacts[i].n_C_W.y += d;
       }
-      const GraspClassification g = ClassifyGrasp(WrenchMatrix(contacts, c.p_WOo), c.g_ext, c.length_scale, GetParam());
+      const GraspClassification g =
+          ClassifyGrasp(WrenchMatrix(contacts, c.p_WOo), c.g_ext, c.length_scale, GetParam());
       EXPECT_EQ(g.condition, c.condition) << c.name << " perturbation " << k;
     }
   }
@@ -60,7 +62,8 @@ TEST_P(GraspConditionTest, RoundOffDoesNotFlip) {
 
 // No contacts: unstable.
 TEST_P(GraspConditionTest, NoContacts) {
-  EXPECT_EQ(ClassifyGrasp(Eigen::Matrix3Xd(3, 0), {0, -1}, 1.0, GetParam()).condition, GraspCondition::kUnstable);
+  EXPECT_EQ(ClassifyGrasp(Eigen::Matrix3Xd(3, 0), {0, -1}, 1.0, GetParam()).condition,
+            GraspCondition::kUnstable);
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, GraspConditionTest,
@@ -89,14 +92,16 @@ TEST(GraspConditionThreeContacts, ClosedFormMatchesTheLps) {
     const Eigen::Matrix3Xd W = WrenchMatrix(contacts, {0.0, 0.0});
     Eigen::Matrix3d Ws = W;
     Ws.row(2) /= L;
-    const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(Eigen::MatrixXd(Ws)).singularValues();
+    const Eigen::VectorXd sv =
+        Eigen::JacobiSVD<Eigen::MatrixXd>(Eigen::MatrixXd(Ws)).singularValues();
     const double ratio = sv(2) / sv(0);
     if (std::abs(ratio - kRankTolerance) < 1e-6) continue;
     bool reference = ratio > kRankTolerance;
     if (reference) {
       const Eigen::Vector3d c = Ws.fullPivLu().solve(-ExternalWrench(g));
       const Eigen::Vector3d t = Ws.fullPivLu().solve(Eigen::Vector3d(0.0, 0.0, kTorqueMargin));
-      if (((c - t.cwiseAbs()).array().abs() < 1e-6 * (1.0 + c.cwiseAbs().maxCoeff())).any()) continue;
+      if (((c - t.cwiseAbs()).array().abs() < 1e-6 * (1.0 + c.cwiseAbs().maxCoeff())).any())
+        continue;
       for (double torque : {0.0, kTorqueMargin, -kTorqueMargin}) {
         Eigen::Vector3d b = -ExternalWrench(g);
         b(2) += torque;
@@ -106,7 +111,8 @@ TEST(GraspConditionThreeContacts, ClosedFormMatchesTheLps) {
     }
     const GraspClassification got = ClassifyGrasp(W, g, L, LpBackend::kEnumeration);
     EXPECT_EQ(got.condition == GraspCondition::kForceClosure, reference) << "grasp " << k;
-    EXPECT_NE(got.condition, GraspCondition::kFormClosure) << "grasp " << k;  // three cannot span R^3
+    EXPECT_NE(got.condition, GraspCondition::kFormClosure)
+        << "grasp " << k;  // three cannot span R^3
     ++compared;
     (reference ? stable : unstable) += 1;
   }

@@ -18,7 +18,8 @@ constexpr double kEps = 0.05;
 // The square of half-side a, vertex 0 at (a, a) (a regular 4-gon rotated 45 deg).
 ConvexPolygon Square(double a) { return ConvexPolygon({{a, a}, {-a, a}, {-a, -a}, {a, -a}}); }
 
-double FingerSeparation(const Hand& hand, const ConvexPolygon& object, const HandObjectState& s, int h) {
+double FingerSeparation(const Hand& hand, const ConvexPolygon& object, const HandObjectState& s,
+                        int h) {
   const auto X_WH = hand.PolygonPoses(s.joints_rad);
   return geometry::Separation(object.Transformed(s.X_WO), hand.polygon(h).Transformed(X_WH[h]));
 }
@@ -90,7 +91,8 @@ TEST(PlaceGraspTest, ShortFingerCannotReach) {
   const PlacementResult r = PlaceGrasp(Hand(def), Square(10), GraspDef{0, 0}, kEps);
   EXPECT_EQ(r.status, PlacementStatus::kFingerCannotReach);
   EXPECT_EQ(r.finger, 1);
-  EXPECT_NE(r.message.find("finger 'left' cannot reach the object"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("finger 'left' cannot reach the object"), std::string::npos)
+      << r.message;
 }
 
 // A finger whose base sits under the object overlaps it before closing.
@@ -104,7 +106,8 @@ TEST(PlaceGraspTest, FingerOverlappingAtOpenLimit) {
 
 // An edge that would hang over the palm's end is refused.
 TEST(PlaceGraspTest, EdgeOffPalm) {
-  const PlacementResult r = PlaceGrasp(Hand(geometry::ThesisHand()), Square(10), GraspDef{0, 45}, kEps);
+  const PlacementResult r =
+      PlaceGrasp(Hand(geometry::ThesisHand()), Square(10), GraspDef{0, 45}, kEps);
   EXPECT_EQ(r.status, PlacementStatus::kEdgeOffPalm);
   EXPECT_NE(r.message.find("off the palm's top face -50..50"), std::string::npos) << r.message;
 }
@@ -115,7 +118,8 @@ TEST(PlaceGraspTest, PalmWithoutTopFace) {
   def.palm.polygon = {{-50, -10}, {50, -10}, {0, 5}};
   const Hand hand(def);
   EXPECT_EQ(PalmTopEdge(hand.polygon(0)), -1);
-  EXPECT_EQ(PlaceGrasp(hand, Square(10), GraspDef{0, 0}, kEps).status, PlacementStatus::kNoPalmTopFace);
+  EXPECT_EQ(PlaceGrasp(hand, Square(10), GraspDef{0, 0}, kEps).status,
+            PlacementStatus::kNoPalmTopFace);
   EXPECT_EQ(PalmTopEdge(Hand(geometry::ThesisHand()).polygon(0)), 2);
 }
 
@@ -142,12 +146,12 @@ TEST(PlaceGraspTest, MultiLinkFingerHoldsRestAngle) {
   EXPECT_TRUE(hand.WithinLimits(r.state.joints_rad));
   for (int f = 0; f < 2; ++f) {
     double sep = 1e300;
-    for (int j = 0; j < 2; ++j) sep = std::min(sep, FingerSeparation(hand, square, r.state, hand.PolygonIndex(f, j)));
+    for (int j = 0; j < 2; ++j)
+      sep = std::min(sep, FingerSeparation(hand, square, r.state, hand.PolygonIndex(f, j)));
     EXPECT_GE(sep, 0.0);
     EXPECT_LE(sep, 1e-9);
   }
 }
-
 
 // Re-closing a finger that already touches (the planner's compliant edge search does this):
 // from the placed angle, and from angles 1e-13 rad to either side of it (separations of order
@@ -161,13 +165,16 @@ TEST(CloseFingerTest, AlreadyTouchingIsTouchedOnEitherSide) {
   const PlacementResult placed = PlaceGrasp(hand, square, GraspDef{0, 0.0}, kEps);
   ASSERT_TRUE(placed.ok()) << placed.message;
   const double q = placed.state.joints_rad[0];
-  const double closing = hand.def().fingers[0].upper_rad;  // the right finger closes toward its upper limit
+  const double closing =
+      hand.def().fingers[0].upper_rad;  // the right finger closes toward its upper limit
   for (double d : {0.0, -1e-13, 1e-13}) {
-    const CloseResult r = CloseFinger(hand, square, placed.state.X_WO, placed.state.joints_rad, 0, q + d, closing);
+    const CloseResult r =
+        CloseFinger(hand, square, placed.state.X_WO, placed.state.joints_rad, 0, q + d, closing);
     ASSERT_EQ(r.status, CloseStatus::kTouched) << "offset " << d;
     EXPECT_EQ(r.angle_rad, q + d);
   }
-  const CloseResult deep = CloseFinger(hand, square, placed.state.X_WO, placed.state.joints_rad, 0, q + 1e-3, closing);
+  const CloseResult deep =
+      CloseFinger(hand, square, placed.state.X_WO, placed.state.joints_rad, 0, q + 1e-3, closing);
   EXPECT_EQ(deep.status, CloseStatus::kOverlapsAtOpen);
 }
 }  // namespace

@@ -122,8 +122,8 @@ inline std::vector<LpCase> LpCatalogue() {
   std::vector<LpCase> cases;
   auto add = [&cases](std::string name, LinearProgram lp, LpStatus status, double objective = 0.0,
                       Eigen::VectorXd x = {}, std::vector<int> basis = {}) {
-    cases.push_back({std::move(name), std::move(lp), status, objective, std::move(x),
-                     std::move(basis)});
+    cases.push_back(
+        {std::move(name), std::move(lp), status, objective, std::move(x), std::move(basis)});
   };
   using enum LpStatus;
   const Eigen::Vector2d origin(0.0, 0.0);
@@ -142,11 +142,10 @@ inline std::vector<LpCase> LpCatalogue() {
   // subject to x_4 <= 2, x_5 <= 1, x_4 + x_5 <= 4 (and x_4, x_5 >= 0). Both coefficients are
   // negative and the third bound is slack, so x_4 = 2, x_5 = 1: x = (0, 1, 0, 2, 1), cost 5,
   // basis {1, 3, 4} (x_2, x_4, x_5 > 0: non-degenerate).
-  const LinearProgram three_row{Vec({1.0, 2.0, 3.0, 1.0, 1.0}),
-                                Mat({{1.0, 0.0, 0.0, 1.0, 0.0},
-                                     {0.0, 1.0, 0.0, 1.0, 1.0},
-                                     {0.0, 0.0, 1.0, 0.0, 1.0}}),
-                                Vec({2.0, 4.0, 1.0})};
+  const LinearProgram three_row{
+      Vec({1.0, 2.0, 3.0, 1.0, 1.0}),
+      Mat({{1.0, 0.0, 0.0, 1.0, 0.0}, {0.0, 1.0, 0.0, 1.0, 1.0}, {0.0, 0.0, 1.0, 0.0, 1.0}}),
+      Vec({2.0, 4.0, 1.0})};
   const Eigen::VectorXd three_row_x = Vec({0.0, 1.0, 0.0, 2.0, 1.0});
   add("ThreeRowUnique", three_row, kOptimal, 5.0, three_row_x, {1, 3, 4});
   // The same with rows scaled by 1e6, 1, 1e-6 and the cost by 1e6 (huge and tiny scales): the
@@ -179,8 +178,8 @@ inline std::vector<LpCase> LpCatalogue() {
   }
   // Heavy block (gravity 1e4) : c = (5e3, 5e3), cost -(1, 1): -1e4.
   add("BlockOnPalmHeavy",
-      ObjectMotionLp(kBlockCentre, BlockOnPalm(), 1e4 * kUnitGravity, Vec({-1.0, -1.0})),
-      kOptimal, -1e4, Vec({5e3, 5e3}), {0, 1});
+      ObjectMotionLp(kBlockCentre, BlockOnPalm(), 1e4 * kUnitGravity, Vec({-1.0, -1.0})), kOptimal,
+      -1e4, Vec({5e3, 5e3}), {0, 1});
   // A sideways load (0.1, -1, 0) on the frictionless palm: row 0 of W is zero but b_0 = -0.1.
   add("BlockOnPalmSidewaysLoad",
       ObjectMotionLp(kBlockCentre, BlockOnPalm(), Eigen::Vector3d(0.1, -1.0, 0.0),
@@ -195,11 +194,10 @@ inline std::vector<LpCase> LpCatalogue() {
   // n = (-1, 0) (moments 0): still -c_3 = 1, infeasible, although the squeeze ray (1, 1, 0) has
   // cost -2 < 0 (the problem is also dual infeasible: infeasible must win).
   add("PullWithSqueezeInfeasibleAndDualInfeasible",
-      ObjectMotionLp(kBlockCentre,
-                     {{{-1.0, 1.0}, {1.0, 0.0}},
-                      {{1.0, 1.0}, {-1.0, 0.0}},
-                      {{0.0, 2.0}, {0.0, -1.0}}},
-                     kUnitGravity, Vec({-1.0, -1.0, -1.0})),
+      ObjectMotionLp(
+          kBlockCentre,
+          {{{-1.0, 1.0}, {1.0, 0.0}}, {{1.0, 1.0}, {-1.0, 0.0}}, {{0.0, 2.0}, {0.0, -1.0}}},
+          kUnitGravity, Vec({-1.0, -1.0, -1.0})),
       kInfeasible);
   // The same squeeze pair on the palm block: W = [[0, 0, 1, -1], [1, 1, 0, 0], [-1, 1, 0, 0]]
   // (side moments: r = (-1, 0), n = (1, 0): (-1)(0) - (0)(1) = 0; likewise 0 on the right).
@@ -210,16 +208,16 @@ inline std::vector<LpCase> LpCatalogue() {
     contacts.push_back({{-1.0, 1.0}, {1.0, 0.0}});
     contacts.push_back({{1.0, 1.0}, {-1.0, 0.0}});
     add("BlockOnPalmSqueezedPalmForces",
-        ObjectMotionLp(kBlockCentre, contacts, kUnitGravity, Vec({-1.0, -1.0, 0.0, 0.0})),
-        kOptimal, -1.0);
+        ObjectMotionLp(kBlockCentre, contacts, kUnitGravity, Vec({-1.0, -1.0, 0.0, 0.0})), kOptimal,
+        -1.0);
     add("BlockOnPalmSqueezedAllForces",
         ObjectMotionLp(kBlockCentre, contacts, kUnitGravity, Vec({-1.0, -1.0, -1.0, -1.0})),
         kUnbounded);
     // Minimising the total force, cost (1, 1, 1, 1): s = 0, c = (0.5, 0.5, 0, 0), cost 1; the
     // vertex is degenerate in the squeeze row (bases {0, 1, 2} and {0, 1, 3}).
     add("BlockOnPalmSqueezedMinForce",
-        ObjectMotionLp(kBlockCentre, contacts, kUnitGravity, Vec({1.0, 1.0, 1.0, 1.0})),
-        kOptimal, 1.0, Vec({0.5, 0.5, 0.0, 0.0}));
+        ObjectMotionLp(kBlockCentre, contacts, kUnitGravity, Vec({1.0, 1.0, 1.0, 1.0})), kOptimal,
+        1.0, Vec({0.5, 0.5, 0.0, 0.0}));
   }
   // Form closure (the pinwheel): cost -(1, 1, 1, 1) gives -(2 + 4 t) along the ray: unbounded.
   add("FormClosureMaxForceUnbounded",
@@ -313,11 +311,11 @@ inline std::vector<LpCase> LpCatalogue() {
   add("AllRowsZeroNonNegativeCost",
       {Vec({1.0, 2.0}), Mat({{0.0, 0.0}, {0.0, 0.0}}), Vec({0.0, 0.0})}, kOptimal, 0.0,
       Vec({0.0, 0.0}));
-  add("AllRowsZeroNegativeCost",
-      {Vec({1.0, -1.0}), Mat({{0.0, 0.0}, {0.0, 0.0}}), Vec({0.0, 0.0})}, kUnbounded);
+  add("AllRowsZeroNegativeCost", {Vec({1.0, -1.0}), Mat({{0.0, 0.0}, {0.0, 0.0}}), Vec({0.0, 0.0})},
+      kUnbounded);
   // A zero row with b = 1e-300 (tiny but not zero): infeasible.
-  add("ZeroRowTinyRightHandSide",
-      {Vec({1.0}), Mat({{1.0}, {0.0}}), Vec({1.0, 1e-300})}, kInfeasible);
+  add("ZeroRowTinyRightHandSide", {Vec({1.0}), Mat({{1.0}, {0.0}}), Vec({1.0, 1e-300})},
+      kInfeasible);
   // Nearly parallel columns, 1e-10 apart: the right palm contact and a copy moved in to
   // p = (1 - 1e-10, 0), moment 1 - 1e-10. Row 1: c_1 + c_2 + c_3 = 1; row 2: -c_1 + c_2 +
   // (1 - e) c_3 = 0 with e = 1e-10. Bases: {0, 1}: (0.5, 0.5, 0); {0, 2}: c_3 = 1 / (2 - e),
@@ -370,8 +368,7 @@ inline std::vector<LpCase> LpCatalogue() {
       {Vec({-1.0}), Mat({{1.0}, {1.0 + 1e-6}}), Vec({1.0, 1.0})}, kInfeasible);
   // ... and 1e-12 apart: consistent within tolerance, x = 1 (to 1e-12), cost -1.
   add("NearlyDependentRowsWithinTolerance",
-      {Vec({-1.0}), Mat({{1.0}, {1.0 + 1e-12}}), Vec({1.0, 1.0})}, kOptimal, -1.0, Vec({1.0}),
-      {0});
+      {Vec({-1.0}), Mat({{1.0}, {1.0 + 1e-12}}), Vec({1.0, 1.0})}, kOptimal, -1.0, Vec({1.0}), {0});
   // A seeded random LP on which Clp's primal simplex reports "dual infeasible" although no
   // x >= 0 exists (bit-exact constants). Columns 3 and 4 are a and -a, a = (A_02, A_12): the
   // ray x_3 = x_4 has cost 0.702 - 0.956 < 0. Farkas certificate: y = (A_12, -A_02) =
@@ -395,12 +392,12 @@ inline std::vector<LpCase> LpCatalogue() {
   add("RandomPrimalSaysInfeasibleButFeasible",
       {Vec({0x1.fc05f9e0d5aa3p-1, 0x1.1cfdf4899a345p-1, 0x1.05c3a4002c9ecp-3, 0x1.82b751084b524p-2,
             0x1.b34658e88815ep-2, 0x1.ef75567b91825p-1}),
-       Mat({{-0x1.75a544fcaf75p-3, -0x1.f23bdf115165p-2, 0x1.a0f4c02a0fe7cp-1,
-             -0x1.712e3f0ef133p-4, -0x1.7295259365a1p-1, 0x1.edbb3f960dad8p-1},
+       Mat({{-0x1.75a544fcaf75p-3, -0x1.f23bdf115165p-2, 0x1.a0f4c02a0fe7cp-1, -0x1.712e3f0ef133p-4,
+             -0x1.7295259365a1p-1, 0x1.edbb3f960dad8p-1},
             {-0x1.3cca17cd983cap-1, -0x1.f6d2c95b98254p-1, 0x1.3e1698f5b2b2p-5,
              -0x1.f9063b3cfe2d8p-2, -0x1.04ef30cd9261ap-1, 0x1.eb29728de659cp-2},
-            {0x1.01915390c3c76p-1, 0x1.c42b8587a59dp-2, 0x1.079a5736d627ep-1,
-             0x1.b3696d3a03674p-2, -0x1.d1e59451fd6p-9, 0x1.ad6a14d9c1978p-3}}),
+            {0x1.01915390c3c76p-1, 0x1.c42b8587a59dp-2, 0x1.079a5736d627ep-1, 0x1.b3696d3a03674p-2,
+             -0x1.d1e59451fd6p-9, 0x1.ad6a14d9c1978p-3}}),
        Vec({-0x1.1713c8aac347p-5, -0x1.1306b88c6e791p-3, 0x1.cfc628ff68621p-4})},
       kOptimal, 0.663304296510321,
       Vec({0.07117041144045096, 0.0, 0.0, 0.0, 0.5331279068296437, 0.3782901208901114}), {0, 4, 5});

@@ -95,8 +95,7 @@ void ExpectBackendsAgree(const LpResult& clp, const LpResult& enumeration) {
       << "clp: " << ToString(clp.status) << " " << clp.message
       << ", enumeration: " << ToString(enumeration.status) << " " << enumeration.message;
   if (clp.status == LpStatus::kOptimal) {
-    EXPECT_NEAR(clp.objective, enumeration.objective,
-                kTol * RelativeScale(enumeration.objective));
+    EXPECT_NEAR(clp.objective, enumeration.objective, kTol * RelativeScale(enumeration.objective));
   }
 }
 
@@ -128,7 +127,7 @@ enum class RandomKind {
   kRandomRhs,           // A, b, cost in [-1, 1]
   kFeasibleInteger,     // A in {-2..2}, x0 in {0..2}, cost in {-2..2}: ties and degeneracy
   kFeasiblePositiveCost,  // as kFeasibleContinuous with cost in [0, 1]: always bounded
-  kRandomGrasp,         // contacts on the sides of a square, gravity, cost -1 or in [-1, 1]
+  kRandomGrasp,           // contacts on the sides of a square, gravity, cost -1 or in [-1, 1]
 };
 constexpr int kRandomKinds = 5;
 
@@ -142,10 +141,18 @@ LinearProgram RandomLp(std::mt19937_64& rng, RandomKind kind) {
       const int side = UniformInt(rng, 0, 3);
       const double t = Uniform(rng, -1.0, 1.0);
       switch (side) {
-        case 0: contacts.push_back({{-1.0, t}, {1.0, 0.0}}); break;
-        case 1: contacts.push_back({{1.0, t}, {-1.0, 0.0}}); break;
-        case 2: contacts.push_back({{t, -1.0}, {0.0, 1.0}}); break;
-        default: contacts.push_back({{t, 1.0}, {0.0, -1.0}}); break;
+        case 0:
+          contacts.push_back({{-1.0, t}, {1.0, 0.0}});
+          break;
+        case 1:
+          contacts.push_back({{1.0, t}, {-1.0, 0.0}});
+          break;
+        case 2:
+          contacts.push_back({{t, -1.0}, {0.0, 1.0}});
+          break;
+        default:
+          contacts.push_back({{t, 1.0}, {0.0, -1.0}});
+          break;
       }
     }
     const Eigen::Vector2d p_cg(Uniform(rng, -0.5, 0.5), Uniform(rng, -0.5, 0.5));
@@ -172,9 +179,15 @@ LinearProgram RandomLp(std::mt19937_64& rng, RandomKind kind) {
   }
   for (int j = 0; j < n; ++j) {
     switch (kind) {
-      case RandomKind::kFeasibleInteger: lp.cost(j) = UniformInt(rng, -2, 2); break;
-      case RandomKind::kFeasiblePositiveCost: lp.cost(j) = Uniform(rng, 0.0, 1.0); break;
-      default: lp.cost(j) = Uniform(rng, -1.0, 1.0); break;
+      case RandomKind::kFeasibleInteger:
+        lp.cost(j) = UniformInt(rng, -2, 2);
+        break;
+      case RandomKind::kFeasiblePositiveCost:
+        lp.cost(j) = Uniform(rng, 0.0, 1.0);
+        break;
+      default:
+        lp.cost(j) = Uniform(rng, -1.0, 1.0);
+        break;
     }
   }
   return lp;
@@ -193,14 +206,14 @@ TEST_P(LpCatalogueTest, MatchesHandAnswer) {
   ExpectMatchesCase(c, r);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Lp, LpCatalogueTest,
-    ::testing::Combine(::testing::ValuesIn(kBackends),
-                       ::testing::Range(0, static_cast<int>(Catalogue().size()))),
-    [](const ::testing::TestParamInfo<LpCatalogueTest::ParamType>& info) {
-      return std::string(ToString(std::get<0>(info.param))) + "_" +
-             Catalogue()[std::get<1>(info.param)].name;
-    });
+INSTANTIATE_TEST_SUITE_P(Lp, LpCatalogueTest,
+                         ::testing::Combine(::testing::ValuesIn(kBackends),
+                                            ::testing::Range(0,
+                                                             static_cast<int>(Catalogue().size()))),
+                         [](const ::testing::TestParamInfo<LpCatalogueTest::ParamType>& info) {
+                           return std::string(ToString(std::get<0>(info.param))) + "_" +
+                                  Catalogue()[std::get<1>(info.param)].name;
+                         });
 
 // Catalogue names are unique (the parameterised test names depend on it).
 TEST(LpCatalogueNamesTest, Unique) {
@@ -234,10 +247,18 @@ TEST(LpBackendAgreementTest, TwoThousandSeededRandomLps) {
     if (clp.status == LpStatus::kOptimal) ExpectValidOptimum(lp, clp);
     if (enumeration.status == LpStatus::kOptimal) ExpectValidOptimum(lp, enumeration);
     switch (enumeration.status) {
-      case LpStatus::kOptimal: ++optimal; break;
-      case LpStatus::kInfeasible: ++infeasible; break;
-      case LpStatus::kUnbounded: ++unbounded; break;
-      case LpStatus::kFailed: ADD_FAILURE() << enumeration.message; break;
+      case LpStatus::kOptimal:
+        ++optimal;
+        break;
+      case LpStatus::kInfeasible:
+        ++infeasible;
+        break;
+      case LpStatus::kUnbounded:
+        ++unbounded;
+        break;
+      case LpStatus::kFailed:
+        ADD_FAILURE() << enumeration.message;
+        break;
     }
     if (::testing::Test::HasFailure()) break;  // one diagnosed LP beats 2,000 repeats
   }
@@ -261,8 +282,8 @@ TEST(LpBackendAgreementTest, BoundedShapesNeverUnbounded) {
   auto u = [&](std::mt19937_64& r) { return Uniform(r, -1.0, 1.0); };
   int optimal = 0, unbounded_without_row = 0;
   for (int k = 0; k < 600; ++k) {
-    const int m = 2 + k % 3;       // rows besides the bounding one
-    const int n = 4 + k % 5;       // columns
+    const int m = 2 + k % 3;  // rows besides the bounding one
+    const int n = 4 + k % 5;  // columns
     const bool bounding_row = k % 2 == 0;
     LinearProgram lp;
     lp.A_eq = MatrixXd(m + (bounding_row ? 1 : 0), n);
@@ -316,7 +337,9 @@ TEST(LpBackendAgreementTest, AutoEnumeratesWideThreeRowLps) {
     lp.cost = VectorXd(n);
     for (int j = 0; j < n; ++j) lp.cost(j) = std::abs(u(rng));
     const LpResult automatic = SolveLp(lp, LpBackend::kAuto);
-    EXPECT_EQ(automatic.backend, n <= kAutoEnumerationColumnsThreeRows ? LpBackend::kEnumeration : LpBackend::kClp) << n;
+    EXPECT_EQ(automatic.backend,
+              n <= kAutoEnumerationColumnsThreeRows ? LpBackend::kEnumeration : LpBackend::kClp)
+        << n;
     ExpectBackendsAgree(SolveLp(lp, LpBackend::kClp), automatic);
   }
 }
@@ -435,10 +458,10 @@ TEST_P(LpBackendTest, EnumerationColumnLimit) {
   small.max_enumeration_columns = 2;
   const LpResult one = SolveLp({Vec({2.0}), Mat({{3.0}}), Vec({6.0})}, GetParam(), small);
   EXPECT_EQ(one.status, LpStatus::kOptimal);
-  const LpResult three = SolveLp({Vec({1.0, 1.0, 1.0}), Mat({{1.0, 1.0, 1.0}}), Vec({1.0})},
-                                 GetParam(), small);
-  EXPECT_EQ(three.status, GetParam() == LpBackend::kEnumeration ? LpStatus::kFailed
-                                                                 : LpStatus::kOptimal);
+  const LpResult three =
+      SolveLp({Vec({1.0, 1.0, 1.0}), Mat({{1.0, 1.0, 1.0}}), Vec({1.0})}, GetParam(), small);
+  EXPECT_EQ(three.status,
+            GetParam() == LpBackend::kEnumeration ? LpStatus::kFailed : LpStatus::kOptimal);
 }
 
 // Malformed problems are bugs: REGRASP_DEMAND throws InternalError naming what is wrong.

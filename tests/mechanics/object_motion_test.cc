@@ -19,7 +19,8 @@ TEST_P(ObjectMotionTest, CatalogueMotions) {
   for (const auto& c : testing::Catalogue()) {
     const Eigen::Matrix3Xd W = WrenchMatrix(c.contacts, c.p_WOo);
     for (const auto& m : c.motions) {
-      const Eigen::VectorXd v = Eigen::Map<const Eigen::VectorXd>(m.normal_velocity.data(), m.normal_velocity.size());
+      const Eigen::VectorXd v =
+          Eigen::Map<const Eigen::VectorXd>(m.normal_velocity.data(), m.normal_velocity.size());
       const ObjectMotion r = SolveObjectMotion(W, c.g_ext, v, GetParam());
       ASSERT_EQ(ToString(r.status), ToString(m.status)) << c.name << " " << r.lp.message;
       EXPECT_EQ(r.lp.backend, GetParam());
@@ -28,7 +29,8 @@ TEST_P(ObjectMotionTest, CatalogueMotions) {
       EXPECT_LT((W * r.c + ExternalWrench(c.g_ext)).norm(), 1e-9) << c.name;
       EXPECT_GE(r.c.minCoeff(), 0.0) << c.name;
       if (m.c) {
-        for (int i = 0; i < W.cols(); ++i) EXPECT_NEAR(r.c(i), (*m.c)[i], 1e-9) << c.name << " contact " << i;
+        for (int i = 0; i < W.cols(); ++i)
+          EXPECT_NEAR(r.c(i), (*m.c)[i], 1e-9) << c.name << " contact " << i;
       }
       if (m.nu) {
         // The laziest motion may trade 1e-9 (1 + |best|) of gravity work for less motion
@@ -44,7 +46,8 @@ TEST_P(ObjectMotionTest, CatalogueMotions) {
       EXPECT_EQ(r.maintained.size() + r.broken.size(), static_cast<std::size_t>(W.cols()));
       for (int i = 0; i < W.cols(); ++i) {
         if (r.c(i) > 1e-9) {
-          EXPECT_TRUE(std::find(r.maintained.begin(), r.maintained.end(), i) != r.maintained.end()) << c.name;
+          EXPECT_TRUE(std::find(r.maintained.begin(), r.maintained.end(), i) != r.maintained.end())
+              << c.name;
         }
       }
     }
@@ -53,18 +56,22 @@ TEST_P(ObjectMotionTest, CatalogueMotions) {
 
 // An object touched by nothing falls.
 TEST_P(ObjectMotionTest, NoContactsLosesStability) {
-  const ObjectMotion r = SolveObjectMotion(Eigen::Matrix3Xd(3, 0), {0, -1}, Eigen::VectorXd(0), GetParam());
+  const ObjectMotion r =
+      SolveObjectMotion(Eigen::Matrix3Xd(3, 0), {0, -1}, Eigen::VectorXd(0), GetParam());
   EXPECT_EQ(r.status, MotionStatus::kLosesStability);
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, ObjectMotionTest, ::testing::Values(LpBackend::kClp, LpBackend::kEnumeration),
+INSTANTIATE_TEST_SUITE_P(Backends, ObjectMotionTest,
+                         ::testing::Values(LpBackend::kClp, LpBackend::kEnumeration),
                          [](const auto& info) { return std::string(ToString(info.param)); });
 
 // Clp and enumeration agree on the status and optimal value of the motion LP over seeded
 // random 3-5 contact grasps and random joint velocities.
 TEST(ObjectMotionAgreement, BackendsAgreeOnRandomGrasps) {
   std::mt19937_64 rng(20261212);
-  auto u = [&rng](double lo, double hi) { return lo + (hi - lo) * (static_cast<double>(rng() >> 11) * 0x1.0p-53); };
+  auto u = [&rng](double lo, double hi) {
+    return lo + (hi - lo) * (static_cast<double>(rng() >> 11) * 0x1.0p-53);
+  };
   int stable = 0, lost = 0, inadmissible = 0;
   for (int trial = 0; trial < 500; ++trial) {
     const int n = 3 + static_cast<int>(rng() % 3);

@@ -100,7 +100,8 @@ PoseProblem Problem(const Hand& hand, const ConvexPolygon& object, std::vector<d
 // The contact with point, normal and gap evaluated at these poses.
 Contact Refreshed(Contact c, const ConvexPolygon& object, const Pose2& X_WO, const Hand& hand,
                   const std::vector<Pose2>& X_WH) {
-  const ContactGap g = EvaluateGap(c, object, X_WO, hand.polygon(c.hand_polygon), X_WH[c.hand_polygon]);
+  const ContactGap g =
+      EvaluateGap(c, object, X_WO, hand.polygon(c.hand_polygon), X_WH[c.hand_polygon]);
   c.p_WC = g.p_WC;
   c.n_C_W = g.n_C_W;
   c.gap = g.gap;
@@ -110,7 +111,8 @@ Contact Refreshed(Contact c, const ConvexPolygon& object, const Pose2& X_WO, con
 // |W c + g_ext| for Ipopt's active contacts and forces.
 double Imbalance(const PoseResult& r, const Vec2& g_ext) {
   const Eigen::Matrix3Xd W = WrenchMatrix(r.active, r.X_WO.translation());
-  const Eigen::VectorXd c = Eigen::Map<const Eigen::VectorXd>(r.forces.data(), static_cast<Eigen::Index>(r.forces.size()));
+  const Eigen::VectorXd c = Eigen::Map<const Eigen::VectorXd>(
+      r.forces.data(), static_cast<Eigen::Index>(r.forces.size()));
   return (W * c + ExternalWrench(g_ext)).cwiseAbs().maxCoeff();
 }
 
@@ -175,11 +177,13 @@ std::optional<std::vector<int>> ReferenceMotionLp(const Eigen::Matrix3Xd& W, con
 TEST(EvaluateGapTest, VertexEdgeByHand) {
   const Hand hand(geometry::ThesisHand());
   const ConvexPolygon square = Square(10.0);
-  const std::vector<Pose2> X_WH = hand.PolygonPoses(std::vector<double>{DegToRad(60.0), DegToRad(120.0)});
+  const std::vector<Pose2> X_WH =
+      hand.PolygonPoses(std::vector<double>{DegToRad(60.0), DegToRad(120.0)});
   const Pose2 X_WO(Vec2{1.0, 12.0}, 0.1);
   const double c = std::cos(0.1), s = std::sin(0.1);
   // Vertex 0 = (-10, -10) on the palm's top face (edge 2, y = 0, normal +y).
-  const ContactGap palm = EvaluateGap(Pair(0, ContactKind::kVertexEdge, 0, 2), square, X_WO, hand.polygon(0), X_WH[0]);
+  const ContactGap palm =
+      EvaluateGap(Pair(0, ContactKind::kVertexEdge, 0, 2), square, X_WO, hand.polygon(0), X_WH[0]);
   const Vec2 v0{1.0 - 10.0 * c + 10.0 * s, 12.0 - 10.0 * s - 10.0 * c};
   EXPECT_NEAR(palm.gap, v0.y, 1e-12);
   EXPECT_NEAR(palm.p_WC.x, v0.x, 1e-12);
@@ -188,7 +192,8 @@ TEST(EvaluateGapTest, VertexEdgeByHand) {
   EXPECT_NEAR(palm.n_C_W.y, 1.0, 1e-12);
   // Vertex 1 = (10, -10) against the right finger's top face (edge 2, (60, 3) -> (0, 3) in L):
   // the finger at 60 deg from (35, 0), outward normal (-sin 60, cos 60).
-  const ContactGap finger = EvaluateGap(Pair(1, ContactKind::kVertexEdge, 1, 2), square, X_WO, hand.polygon(1), X_WH[1]);
+  const ContactGap finger =
+      EvaluateGap(Pair(1, ContactKind::kVertexEdge, 1, 2), square, X_WO, hand.polygon(1), X_WH[1]);
   const Vec2 v1{1.0 + 10.0 * c + 10.0 * s, 12.0 + 10.0 * s - 10.0 * c};
   const Vec2 n{-std::sin(DegToRad(60.0)), std::cos(DegToRad(60.0))};
   const Vec2 face{35.0 - 3.0 * std::sin(DegToRad(60.0)), 3.0 * std::cos(DegToRad(60.0))};
@@ -204,11 +209,13 @@ TEST(EvaluateGapTest, VertexEdgeByHand) {
 TEST(EvaluateGapTest, EdgeVertexByHand) {
   const Hand hand(geometry::ThesisHand());
   const ConvexPolygon square = Square(10.0);
-  const std::vector<Pose2> X_WH = hand.PolygonPoses(std::vector<double>{DegToRad(20.0), DegToRad(160.0)});
+  const std::vector<Pose2> X_WH =
+      hand.PolygonPoses(std::vector<double>{DegToRad(20.0), DegToRad(160.0)});
   const Pose2 X_WO(Vec2{-45.0, 11.0}, 0.2);
   const double c = std::cos(0.2), s = std::sin(0.2);
   // Palm vertex 3 = (-50, 0); square edge 0 = (-10, -10) -> (10, -10), outward normal (0, -1).
-  const ContactGap g = EvaluateGap(Pair(0, ContactKind::kEdgeVertex, 0, 3), square, X_WO, hand.polygon(0), X_WH[0]);
+  const ContactGap g =
+      EvaluateGap(Pair(0, ContactKind::kEdgeVertex, 0, 3), square, X_WO, hand.polygon(0), X_WH[0]);
   EXPECT_NEAR(g.gap, 11.0 * c - 5.0 * s - 10.0, 1e-12);
   EXPECT_LT(g.gap, 0.0);
   EXPECT_NEAR(g.p_WC.x, -50.0, 1e-12);
@@ -226,16 +233,19 @@ TEST(EvaluateGapTest, GradientIsWrenchColumn) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   int checked = 0;
   for (int trial = 0; trial < 40; ++trial) {
-    const std::vector<double> joints{DegToRad(90.0 + 60.0 * u(rng)), DegToRad(90.0 + 60.0 * u(rng))};
+    const std::vector<double> joints{DegToRad(90.0 + 60.0 * u(rng)),
+                                     DegToRad(90.0 + 60.0 * u(rng))};
     const std::vector<Pose2> X_WH = hand.PolygonPoses(joints);
     const Pose2 X_WO(Vec2{30.0 * u(rng), 25.0 + 10.0 * u(rng)}, 3.0 * u(rng));
     const int h = trial % hand.num_polygons();
-    const ContactKind kind = (trial / 3) % 2 == 0 ? ContactKind::kVertexEdge : ContactKind::kEdgeVertex;
+    const ContactKind kind =
+        (trial / 3) % 2 == 0 ? ContactKind::kVertexEdge : ContactKind::kEdgeVertex;
     const int object_feature = static_cast<int>(7 * (0.5 + 0.5 * u(rng))) % 7;
     const int hand_feature = static_cast<int>(4 * (0.5 + 0.5 * u(rng))) % 4;
     const Contact features = Pair(h, kind, object_feature, hand_feature);
     const Contact at = Refreshed(features, object, X_WO, hand, X_WH);
-    const Eigen::Vector3d column = WrenchMatrix(std::vector<Contact>{at}, X_WO.translation()).col(0);
+    const Eigen::Vector3d column =
+        WrenchMatrix(std::vector<Contact>{at}, X_WO.translation()).col(0);
     const double step = 1e-6;
     for (int i = 0; i < 3; ++i) {
       auto gap_at = [&](double delta) {
@@ -277,7 +287,9 @@ TEST(SolvePoseIpoptTest, SquareSettlesFlatOnPalm) {
   // The fingers stay clear of the object.
   const std::vector<Pose2> X_WH = hand.PolygonPoses(joints);
   for (int h : {1, 2})
-    EXPECT_GT(geometry::PolygonDistance(square.Transformed(r.X_WO), hand.polygon(h).Transformed(X_WH[h])), 5.0);
+    EXPECT_GT(
+        geometry::PolygonDistance(square.Transformed(r.X_WO), hand.polygon(h).Transformed(X_WH[h])),
+        5.0);
   // Exactly the two bottom vertices on the palm's top face, sorted, with refreshed geometry.
   ASSERT_EQ(r.active.size(), 2u);
   ASSERT_EQ(r.forces.size(), 2u);
@@ -296,7 +308,8 @@ TEST(SolvePoseIpoptTest, SquareSettlesFlatOnPalm) {
 TEST(SolvePoseIpoptTest, PrintsNothingToStdout) {
   const Hand hand(geometry::ThesisHand());
   const ConvexPolygon square = Square(10.0);
-  const PoseProblem p = Problem(hand, square, {DegToRad(20.0), DegToRad(160.0)}, Pose2(Vec2{0.0, 10.3}, 0.01));
+  const PoseProblem p =
+      Problem(hand, square, {DegToRad(20.0), DegToRad(160.0)}, Pose2(Vec2{0.0, 10.3}, 0.01));
   const std::string style = GTEST_FLAG_GET(death_test_style);
   GTEST_FLAG_SET(death_test_style, "threadsafe");  // re-executes the binary: a fresh process
   EXPECT_EXIT(
@@ -359,8 +372,8 @@ TEST(SolvePoseIpoptTest, HandVertexOnObjectEdgeCarriesSidewaysLoad) {
 TEST(SolvePoseIpoptTest, SidewaysGravityLosesContact) {
   const Hand hand(geometry::ThesisHand());
   const ConvexPolygon square = Square(10.0);
-  const PoseResult r = SolvePoseIpopt(
-      Problem(hand, square, {DegToRad(20.0), DegToRad(160.0)}, Pose2(Vec2{0.0, 10.5}, 0.0), {}, {1.0, 0.0}));
+  const PoseResult r = SolvePoseIpopt(Problem(hand, square, {DegToRad(20.0), DegToRad(160.0)},
+                                              Pose2(Vec2{0.0, 10.5}, 0.0), {}, {1.0, 0.0}));
   EXPECT_EQ(r.status, PoseStatus::kLostContact);
   EXPECT_EQ(r.solver, PoseSolver::kIpopt);
   EXPECT_NE(r.message.find("not held"), std::string::npos) << r.message;
@@ -410,9 +423,9 @@ TEST(SolvePoseNewtonTest, NoMaintainedContactsFail) {
 TEST(SolvePoseNewtonTest, TwoContactsLeaveTheSlideAlone) {
   const Hand hand(geometry::ThesisHand());
   const ConvexPolygon square = Square(10.0);
-  const PoseResult r = SolvePoseNewton(Problem(
-      hand, square, {DegToRad(20.0), DegToRad(160.0)}, Pose2(Vec2{3.0, 10.2}, 0.01),
-      {Pair(0, ContactKind::kVertexEdge, 0, 2), Pair(0, ContactKind::kVertexEdge, 1, 2)}));
+  const PoseResult r = SolvePoseNewton(
+      Problem(hand, square, {DegToRad(20.0), DegToRad(160.0)}, Pose2(Vec2{3.0, 10.2}, 0.01),
+              {Pair(0, ContactKind::kVertexEdge, 0, 2), Pair(0, ContactKind::kVertexEdge, 1, 2)}));
   ASSERT_EQ(r.status, PoseStatus::kSolved) << r.message;
   EXPECT_LE(r.residual, 1e-10);
   EXPECT_NEAR(r.X_WO.translation().x, 3.0, 1e-12);
@@ -425,10 +438,10 @@ TEST(SolvePoseNewtonTest, TwoContactsLeaveTheSlideAlone) {
 TEST(SolvePoseNewtonTest, ParallelNormalsWithConsistentGapsSolve) {
   const Hand hand = FixedHand(kThesisPalm, {{{-30, 20}, {30, 20}, {30, 26}, {-30, 26}}});
   const ConvexPolygon square = Square(10.0);
-  const PoseResult r = SolvePoseNewton(Problem(
-      hand, square, {0.0}, Pose2(Vec2{1.0, 10.1}, 0.0),
-      {Pair(0, ContactKind::kVertexEdge, 0, 2), Pair(0, ContactKind::kVertexEdge, 1, 2),
-       Pair(1, ContactKind::kVertexEdge, 2, 0)}));
+  const PoseResult r = SolvePoseNewton(
+      Problem(hand, square, {0.0}, Pose2(Vec2{1.0, 10.1}, 0.0),
+              {Pair(0, ContactKind::kVertexEdge, 0, 2), Pair(0, ContactKind::kVertexEdge, 1, 2),
+               Pair(1, ContactKind::kVertexEdge, 2, 0)}));
   ASSERT_EQ(r.status, PoseStatus::kSolved) << r.message;
   EXPECT_LE(r.residual, 1e-10);
   EXPECT_NEAR(r.X_WO.translation().x, 1.0, 1e-12);
@@ -440,10 +453,10 @@ TEST(SolvePoseNewtonTest, ParallelNormalsWithConsistentGapsSolve) {
 TEST(SolvePoseNewtonTest, InconsistentParallelContactsAreIllConditioned) {
   const Hand hand = FixedHand(kThesisPalm, {{{-30, 20.5}, {30, 20.5}, {30, 26}, {-30, 26}}});
   const ConvexPolygon square = Square(10.0);
-  const PoseResult r = SolvePoseNewton(Problem(
-      hand, square, {0.0}, Pose2(Vec2{0.0, 10.1}, 0.0),
-      {Pair(0, ContactKind::kVertexEdge, 0, 2), Pair(0, ContactKind::kVertexEdge, 1, 2),
-       Pair(1, ContactKind::kVertexEdge, 2, 0)}));
+  const PoseResult r = SolvePoseNewton(
+      Problem(hand, square, {0.0}, Pose2(Vec2{0.0, 10.1}, 0.0),
+              {Pair(0, ContactKind::kVertexEdge, 0, 2), Pair(0, ContactKind::kVertexEdge, 1, 2),
+               Pair(1, ContactKind::kVertexEdge, 2, 0)}));
   EXPECT_EQ(r.status, PoseStatus::kIllConditioned);
   EXPECT_NE(r.message.find("near-singular"), std::string::npos) << r.message;
   EXPECT_GT(r.residual, 0.1);
@@ -455,10 +468,10 @@ TEST(SolvePoseNewtonTest, InconsistentIndependentContactsGiveNoConvergence) {
   const Hand hand = FixedHand(kThesisPalm, {{{-19.75, 0}, {-9.75, 0}, {-9.75, 30}, {-19.75, 30}},
                                             {{9.75, 0}, {19.75, 0}, {19.75, 30}, {9.75, 30}}});
   const ConvexPolygon square = Square(10.0);
-  const PoseResult r = SolvePoseNewton(Problem(
-      hand, square, {0.0, 0.0}, Pose2(Vec2{0.0, 10.0}, 0.0),
-      {Pair(0, ContactKind::kVertexEdge, 0, 2), Pair(0, ContactKind::kVertexEdge, 1, 2),
-       Pair(1, ContactKind::kVertexEdge, 0, 1), Pair(2, ContactKind::kVertexEdge, 1, 3)}));
+  const PoseResult r = SolvePoseNewton(
+      Problem(hand, square, {0.0, 0.0}, Pose2(Vec2{0.0, 10.0}, 0.0),
+              {Pair(0, ContactKind::kVertexEdge, 0, 2), Pair(0, ContactKind::kVertexEdge, 1, 2),
+               Pair(1, ContactKind::kVertexEdge, 0, 1), Pair(2, ContactKind::kVertexEdge, 1, 3)}));
   EXPECT_EQ(r.status, PoseStatus::kNoConvergence) << r.message;
   EXPECT_NE(r.message.find("cannot all be kept"), std::string::npos) << r.message;
   EXPECT_GT(r.residual, 0.1);
@@ -480,8 +493,8 @@ TEST(SolvePoseNewtonTest, ConcurrentNormalsAreIllConditioned) {
     maintained.push_back(Pair(e, ContactKind::kEdgeVertex, e, 0));
   }
   const Hand hand = FixedHand(tips[0], {tips[1], tips[2]});
-  const PoseResult r = SolvePoseNewton(
-      Problem(hand, triangle, {0.0, 0.0}, Pose2(Vec2{0.05, 0.1}, 0.0), maintained));
+  const PoseResult r =
+      SolvePoseNewton(Problem(hand, triangle, {0.0, 0.0}, Pose2(Vec2{0.05, 0.1}, 0.0), maintained));
   EXPECT_EQ(r.status, PoseStatus::kIllConditioned) << r.message;
   EXPECT_NE(r.message.find("near-singular"), std::string::npos) << r.message;
 }
@@ -491,9 +504,10 @@ TEST(SolvePoseNewtonTest, ConcurrentNormalsAreIllConditioned) {
 TEST(SolvePoseNewtonTest, IterationLimit) {
   const Hand hand = FixedHand(kThesisPalm, {{{12, 10}, {20, 5}, {20, 15}}});
   const ConvexPolygon square = Square(10.0);
-  PoseProblem p = Problem(hand, square, {0.0}, Pose2(Vec2{1.8, 10.2}, 0.01),
-                          {Pair(0, ContactKind::kVertexEdge, 0, 2), Pair(0, ContactKind::kVertexEdge, 1, 2),
-                           Pair(1, ContactKind::kEdgeVertex, 1, 0)});
+  PoseProblem p =
+      Problem(hand, square, {0.0}, Pose2(Vec2{1.8, 10.2}, 0.01),
+              {Pair(0, ContactKind::kVertexEdge, 0, 2), Pair(0, ContactKind::kVertexEdge, 1, 2),
+               Pair(1, ContactKind::kEdgeVertex, 1, 0)});
   p.max_iterations = 0;
   const PoseResult r = SolvePoseNewton(p);
   EXPECT_EQ(r.status, PoseStatus::kNoConvergence);
@@ -522,7 +536,8 @@ PlacedGrasp Place(ConvexPolygon object, int palm_edge) {
   const PlacementResult placed = PlaceGrasp(hand, object, GraspDef{palm_edge, 0.0}, kEpsilon);
   REGRASP_DEMAND_MSG(placed.ok(), placed.message);
   const contact::ContactFinder finder(object, hand.polygons(), {kEpsilon});
-  std::vector<Contact> contacts = finder.Find(placed.state.X_WO, hand.PolygonPoses(placed.state.joints_rad));
+  std::vector<Contact> contacts =
+      finder.Find(placed.state.X_WO, hand.PolygonPoses(placed.state.joints_rad));
   return PlacedGrasp{std::move(hand), std::move(object), placed.state, std::move(contacts)};
 }
 
@@ -537,12 +552,15 @@ const Vec2 kTilted{std::sin(DegToRad(15.0)), -std::cos(DegToRad(15.0))};
 
 // The reference LP's maintained contacts for joint increment dq at state (joints, X_WO), or
 // nullopt (infeasible / unbounded).
-std::optional<std::vector<Contact>> MaintainedByLp(const Hand& hand, const std::vector<Contact>& contacts,
-                                                   const std::vector<double>& joints, const Pose2& X_WO,
-                                                   const Vec2& g, const std::vector<double>& dq) {
+std::optional<std::vector<Contact>> MaintainedByLp(const Hand& hand,
+                                                   const std::vector<Contact>& contacts,
+                                                   const std::vector<double>& joints,
+                                                   const Pose2& X_WO, const Vec2& g,
+                                                   const std::vector<double>& dq) {
   const Eigen::Matrix3Xd W = WrenchMatrix(contacts, X_WO.translation());
-  const Eigen::VectorXd Jq = NormalJacobian(hand, joints, contacts) *
-                             Eigen::Map<const Eigen::VectorXd>(dq.data(), static_cast<Eigen::Index>(dq.size()));
+  const Eigen::VectorXd Jq =
+      NormalJacobian(hand, joints, contacts) *
+      Eigen::Map<const Eigen::VectorXd>(dq.data(), static_cast<Eigen::Index>(dq.size()));
   const std::optional<std::vector<int>> basis = ReferenceMotionLp(W, g, Jq);
   if (!basis) return std::nullopt;
   std::vector<Contact> kept;
@@ -551,8 +569,8 @@ std::optional<std::vector<Contact>> MaintainedByLp(const Hand& hand, const std::
 }
 
 // Forces -W^-1 g of three contacts refreshed at a pose (nullopt when W is singular).
-std::optional<Eigen::Vector3d> ThreeContactForces(const std::vector<Contact>& features, const PoseProblem& p,
-                                                  const Pose2& X_WO) {
+std::optional<Eigen::Vector3d> ThreeContactForces(const std::vector<Contact>& features,
+                                                  const PoseProblem& p, const Pose2& X_WO) {
   const std::vector<Pose2> X_WH = p.hand->PolygonPoses(p.joints_rad);
   std::vector<Contact> at;
   for (const Contact& c : features) at.push_back(Refreshed(c, *p.object, X_WO, *p.hand, X_WH));
@@ -588,10 +606,12 @@ void ExpectBackendsAgree(const PoseProblem& p) {
 // gaps agree only to ~1e-11 (PlaceGrasp's bisection), so residual_tol is 1e-10 here.
 TEST(PoseSolveGraspTest, NewtonKeepsFourConsistentContacts) {
   const PlacedGrasp& g = Heptagon();
-  ASSERT_EQ(FeatureList(g.contacts),
-            FeatureList({Pair(0, ContactKind::kVertexEdge, 1, 2), Pair(0, ContactKind::kVertexEdge, 2, 2),
-                         Pair(1, ContactKind::kVertexEdge, 4, 2), Pair(2, ContactKind::kVertexEdge, 6, 0)}));
-  const Pose2 guess(g.state.X_WO.translation() + Vec2{0.01, -0.02}, g.state.X_WO.angle_rad() + 0.003);
+  ASSERT_EQ(FeatureList(g.contacts), FeatureList({Pair(0, ContactKind::kVertexEdge, 1, 2),
+                                                  Pair(0, ContactKind::kVertexEdge, 2, 2),
+                                                  Pair(1, ContactKind::kVertexEdge, 4, 2),
+                                                  Pair(2, ContactKind::kVertexEdge, 6, 0)}));
+  const Pose2 guess(g.state.X_WO.translation() + Vec2{0.01, -0.02},
+                    g.state.X_WO.angle_rad() + 0.003);
   PoseProblem p = Problem(g.hand, g.object, g.state.joints_rad, guess, g.contacts);
   p.residual_tol = 1e-10;  // PlaceGrasp leaves the finger gaps at ~1e-11
   const PoseResult r = SolvePoseNewton(p);
@@ -605,14 +625,16 @@ TEST(PoseSolveGraspTest, NewtonKeepsFourConsistentContacts) {
 TEST(PoseSolveGraspTest, HeptagonFollowsARetreatingFinger) {
   const PlacedGrasp& g = Heptagon();
   const std::vector<double> dq{-DegToRad(0.2), 0.0};
-  const auto maintained = MaintainedByLp(g.hand, g.contacts, g.state.joints_rad, g.state.X_WO, kTilted, dq);
+  const auto maintained =
+      MaintainedByLp(g.hand, g.contacts, g.state.joints_rad, g.state.X_WO, kTilted, dq);
   ASSERT_TRUE(maintained.has_value());
-  EXPECT_EQ(FeatureList(*maintained),
-            FeatureList({Pair(0, ContactKind::kVertexEdge, 1, 2), Pair(0, ContactKind::kVertexEdge, 2, 2),
-                         Pair(1, ContactKind::kVertexEdge, 4, 2)}));
+  EXPECT_EQ(FeatureList(*maintained), FeatureList({Pair(0, ContactKind::kVertexEdge, 1, 2),
+                                                   Pair(0, ContactKind::kVertexEdge, 2, 2),
+                                                   Pair(1, ContactKind::kVertexEdge, 4, 2)}));
   const ObjectMotion lp = SolveObjectMotion(
       WrenchMatrix(g.contacts, g.state.X_WO.translation()), kTilted,
-      NormalJacobian(g.hand, g.state.joints_rad, g.contacts) * Eigen::Vector2d(dq[0], dq[1]), LpBackend::kClp, 22.0);
+      NormalJacobian(g.hand, g.state.joints_rad, g.contacts) * Eigen::Vector2d(dq[0], dq[1]),
+      LpBackend::kClp, 22.0);
   ASSERT_EQ(lp.status, MotionStatus::kStable);
   std::vector<Contact> by_motion;
   for (int i : lp.maintained) by_motion.push_back(g.contacts[i]);
@@ -635,9 +657,10 @@ TEST(PoseSolveGraspTest, HeptagonPushedByOneFinger) {
   ASSERT_TRUE(maintained.has_value());
   EXPECT_EQ(FeatureList(*maintained), FeatureList(contacts));
   // The object-motion LP agrees: stable, all three maintained.
-  const ObjectMotion lp = SolveObjectMotion(WrenchMatrix(contacts, g.state.X_WO.translation()), kTilted,
-                                            NormalJacobian(g.hand, opened, contacts) * Eigen::Vector2d(dq[0], dq[1]),
-                                            LpBackend::kClp, g.object.BoundingRadius());
+  const ObjectMotion lp =
+      SolveObjectMotion(WrenchMatrix(contacts, g.state.X_WO.translation()), kTilted,
+                        NormalJacobian(g.hand, opened, contacts) * Eigen::Vector2d(dq[0], dq[1]),
+                        LpBackend::kClp, g.object.BoundingRadius());
   EXPECT_EQ(lp.status, MotionStatus::kStable);
   EXPECT_EQ(lp.maintained, (std::vector<int>{0, 1, 2}));
   const std::vector<double> joints{opened[0] + dq[0], opened[1]};
@@ -651,11 +674,12 @@ TEST(PoseSolveGraspTest, HeptagonPushedByOneFinger) {
 TEST(PoseSolveGraspTest, SqueezingAFormClosureIsInfeasibleForIpopt) {
   const PlacedGrasp& g = Heptagon();
   const std::vector<double> dq{DegToRad(0.2), 0.0};
-  EXPECT_FALSE(MaintainedByLp(g.hand, g.contacts, g.state.joints_rad, g.state.X_WO, kTilted, dq).has_value());
+  EXPECT_FALSE(MaintainedByLp(g.hand, g.contacts, g.state.joints_rad, g.state.X_WO, kTilted, dq)
+                   .has_value());
   const ObjectMotion lp = SolveObjectMotion(
       WrenchMatrix(g.contacts, g.state.X_WO.translation()), kTilted,
-      NormalJacobian(g.hand, g.state.joints_rad, g.contacts) * Eigen::Vector2d(dq[0], dq[1]), LpBackend::kClp,
-      g.object.BoundingRadius());
+      NormalJacobian(g.hand, g.state.joints_rad, g.contacts) * Eigen::Vector2d(dq[0], dq[1]),
+      LpBackend::kClp, g.object.BoundingRadius());
   EXPECT_EQ(lp.status, MotionStatus::kInadmissible);
   const std::vector<double> joints{g.state.joints_rad[0] + dq[0], g.state.joints_rad[1]};
   const PoseProblem p = Problem(g.hand, g.object, joints, g.state.X_WO,
@@ -679,8 +703,11 @@ TEST(PoseSolveGraspTest, SqueezingAFormClosureIsInfeasibleForIpopt) {
 //    whose three forces are strictly positive, Ipopt agrees to 1e-8 with the same active set.
 TEST(PoseSolveGraspTest, RandomIncrementsBackendsAgree) {
   const std::vector<PlacedGrasp> grasps = {
-      Place(Regular(7, 22.0, 0.0), 1),  Place(Regular(5, 22.0, 18.0), 1), Place(Regular(4, 21.0, 45.0), 0),
-      Place(Regular(3, 24.0, 90.0), 0), Place(ConvexPolygon({{-18, -12}, {6, -16}, {20, -4}, {16, 12}, {-2, 18}, {-20, 4}}), 0),
+      Place(Regular(7, 22.0, 0.0), 1),
+      Place(Regular(5, 22.0, 18.0), 1),
+      Place(Regular(4, 21.0, 45.0), 0),
+      Place(Regular(3, 24.0, 90.0), 0),
+      Place(ConvexPolygon({{-18, -12}, {6, -16}, {20, -4}, {16, 12}, {-2, 18}, {-20, 4}}), 0),
       Place(Regular(12, 22.0, 0.0), 0)};
   std::mt19937_64 rng(0x5eed2024);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -692,9 +719,10 @@ TEST(PoseSolveGraspTest, RandomIncrementsBackendsAgree) {
     const std::vector<double> dq{DegToRad(0.3) * u(rng), DegToRad(0.3) * u(rng)};
     const std::vector<double> joints{g.state.joints_rad[0] + dq[0], g.state.joints_rad[1] + dq[1]};
     const std::vector<Pose2> X_WH = g.hand.PolygonPoses(joints);
-    const auto maintained = MaintainedByLp(g.hand, g.contacts, g.state.joints_rad, g.state.X_WO, gravity, dq);
-    const PoseProblem p =
-        Problem(g.hand, g.object, joints, g.state.X_WO, maintained.value_or(std::vector<Contact>{}), gravity);
+    const auto maintained =
+        MaintainedByLp(g.hand, g.contacts, g.state.joints_rad, g.state.X_WO, gravity, dq);
+    const PoseProblem p = Problem(g.hand, g.object, joints, g.state.X_WO,
+                                  maintained.value_or(std::vector<Contact>{}), gravity);
     const PoseResult ipopt = SolvePoseIpopt(p);
     SCOPED_TRACE("trial " + std::to_string(trial) + ": " + ipopt.message);
     if (ipopt.status == PoseStatus::kSolved) {
@@ -704,12 +732,16 @@ TEST(PoseSolveGraspTest, RandomIncrementsBackendsAgree) {
       for (double f : ipopt.forces) EXPECT_GT(f, 0.0);
       EXPECT_LE(Imbalance(ipopt, gravity), 1e-9);
     }
-    const Eigen::VectorXd Jq = NormalJacobian(g.hand, g.state.joints_rad, g.contacts) * Eigen::Vector2d(dq[0], dq[1]);
-    if (!maintained && !ReferenceMotionLp(WrenchMatrix(g.contacts, g.state.X_WO.translation()), gravity, Jq)) {
+    const Eigen::VectorXd Jq =
+        NormalJacobian(g.hand, g.state.joints_rad, g.contacts) * Eigen::Vector2d(dq[0], dq[1]);
+    if (!maintained &&
+        !ReferenceMotionLp(WrenchMatrix(g.contacts, g.state.X_WO.translation()), gravity, Jq)) {
       // Infeasible or unbounded; the start grasps always balance g_ext, so unbounded.
       ++inadmissible;
-      if (ipopt.status == PoseStatus::kFailed) { EXPECT_EQ(ipopt.message.rfind("infeasible: ", 0), 0u); }
-      else EXPECT_EQ(ipopt.status, PoseStatus::kLostContact);
+      if (ipopt.status == PoseStatus::kFailed) {
+        EXPECT_EQ(ipopt.message.rfind("infeasible: ", 0), 0u);
+      } else
+        EXPECT_EQ(ipopt.status, PoseStatus::kLostContact);
       escaped += ipopt.status == PoseStatus::kLostContact;
       continue;
     }
@@ -724,8 +756,9 @@ TEST(PoseSolveGraspTest, RandomIncrementsBackendsAgree) {
     EXPECT_EQ(FeatureList(ipopt.active), FeatureList(p.maintained));
     // The engine's object-motion LP maintains the same contacts: every one that carries force,
     // plus only contacts the object stays on with zero force (tight, c = 0).
-    const ObjectMotion om = SolveObjectMotion(WrenchMatrix(g.contacts, g.state.X_WO.translation()), gravity, Jq,
-                                              LpBackend::kClp, g.object.BoundingRadius());
+    const ObjectMotion om =
+        SolveObjectMotion(WrenchMatrix(g.contacts, g.state.X_WO.translation()), gravity, Jq,
+                          LpBackend::kClp, g.object.BoundingRadius());
     ASSERT_EQ(om.status, MotionStatus::kStable);
     std::vector<Contact> kept;
     for (int i : om.maintained) {
@@ -737,8 +770,10 @@ TEST(PoseSolveGraspTest, RandomIncrementsBackendsAgree) {
   EXPECT_GE(ipopt_solved, 80);
   EXPECT_GE(inadmissible, 40);
   EXPECT_GE(compared, 80);
-  std::printf("[ stats    ] of 240: ipopt solved %d; inadmissible %d (%d reported lost); compared with newton %d\n",
-              ipopt_solved, inadmissible, escaped, compared);
+  std::printf(
+      "[ stats    ] of 240: ipopt solved %d; inadmissible %d (%d reported lost); compared with "
+      "newton %d\n",
+      ipopt_solved, inadmissible, escaped, compared);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -748,10 +783,10 @@ TEST(PoseSolveGraspTest, RandomIncrementsBackendsAgree) {
 TEST(SolvePoseTest, UsesNewtonWhenItSolves) {
   const Hand hand = FixedHand(kThesisPalm, {{{12, 10}, {20, 5}, {20, 15}}});
   const ConvexPolygon square = Square(10.0);
-  const PoseResult r = SolvePose(Problem(
-      hand, square, {0.0}, Pose2(Vec2{1.8, 10.2}, 0.01),
-      {Pair(0, ContactKind::kVertexEdge, 0, 2), Pair(0, ContactKind::kVertexEdge, 1, 2),
-       Pair(1, ContactKind::kEdgeVertex, 1, 0)}));
+  const PoseResult r = SolvePose(
+      Problem(hand, square, {0.0}, Pose2(Vec2{1.8, 10.2}, 0.01),
+              {Pair(0, ContactKind::kVertexEdge, 0, 2), Pair(0, ContactKind::kVertexEdge, 1, 2),
+               Pair(1, ContactKind::kEdgeVertex, 1, 0)}));
   EXPECT_EQ(r.status, PoseStatus::kSolved) << r.message;
   EXPECT_EQ(r.solver, PoseSolver::kNewton);
   EXPECT_TRUE(r.message.empty());
@@ -762,10 +797,10 @@ TEST(SolvePoseTest, UsesNewtonWhenItSolves) {
 TEST(SolvePoseTest, FallsBackToIpoptWhenNewtonFails) {
   const Hand hand = FixedHand(kThesisPalm, {{{-30, 20.5}, {30, 20.5}, {30, 26}, {-30, 26}}});
   const ConvexPolygon square = Square(10.0);
-  const PoseProblem p = Problem(
-      hand, square, {0.0}, Pose2(Vec2{0.0, 10.1}, 0.0),
-      {Pair(0, ContactKind::kVertexEdge, 0, 2), Pair(0, ContactKind::kVertexEdge, 1, 2),
-       Pair(1, ContactKind::kVertexEdge, 2, 0)});
+  const PoseProblem p =
+      Problem(hand, square, {0.0}, Pose2(Vec2{0.0, 10.1}, 0.0),
+              {Pair(0, ContactKind::kVertexEdge, 0, 2), Pair(0, ContactKind::kVertexEdge, 1, 2),
+               Pair(1, ContactKind::kVertexEdge, 2, 0)});
   ASSERT_NE(SolvePoseNewton(p).status, PoseStatus::kSolved);
   const PoseResult r = SolvePose(p);
   ASSERT_EQ(r.status, PoseStatus::kSolved) << r.message;
@@ -781,9 +816,10 @@ TEST(SolvePoseTest, FallsBackToIpoptWhenNewtonFails) {
 TEST(SolvePoseTest, FallbackFailureReportsBothReasons) {
   const Hand hand = FixedHand(kThesisPalm, {{{-30, 15}, {30, 15}, {30, 38}, {-30, 38}}});
   const ConvexPolygon square = Square(10.0);
-  PoseProblem p = Problem(hand, square, {0.0}, Pose2(Vec2{0.0, 10.0}, 0.0),
-                          {Pair(0, ContactKind::kVertexEdge, 0, 2), Pair(0, ContactKind::kVertexEdge, 1, 2),
-                           Pair(1, ContactKind::kVertexEdge, 2, 0)});
+  PoseProblem p =
+      Problem(hand, square, {0.0}, Pose2(Vec2{0.0, 10.0}, 0.0),
+              {Pair(0, ContactKind::kVertexEdge, 0, 2), Pair(0, ContactKind::kVertexEdge, 1, 2),
+               Pair(1, ContactKind::kVertexEdge, 2, 0)});
   p.search_radius = 6.0;
   const PoseResult r = SolvePose(p);
   EXPECT_EQ(r.status, PoseStatus::kFailed);
@@ -819,7 +855,6 @@ TEST(PoseSolveTest, ToStringNames) {
   EXPECT_EQ(ToString(PoseStatus::kFailed), "failed");
 }
 
-
 // Four maintained contacts that cannot all be kept: the square flat on the palm (two palm
 // contacts) with both fingers touching, and the left finger then opened by 1 deg. Newton on all
 // four cannot close the left gap without breaking the right contact; SolvePose drops one
@@ -832,7 +867,8 @@ TEST(SolvePoseTest, UnkeepableFourContactsDropTheSeparatingOne) {
   p.hand = &g.hand;
   p.object = &g.object;
   p.joints_rad = g.state.joints_rad;
-  p.joints_rad[1] += DegToRad(1.0);  // the left finger closes by decreasing its angle: this opens it
+  p.joints_rad[1] +=
+      DegToRad(1.0);  // the left finger closes by decreasing its angle: this opens it
   p.X_WO_guess = g.state.X_WO;
   p.maintained = g.contacts;
   p.allow_ipopt = false;

@@ -2,10 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
-
-#include <Eigen/LU>
 
 #include "regrasp/mechanics/wrench.h"
 
@@ -19,7 +18,9 @@ struct Heptagon {
   geometry::Hand hand{geometry::ThesisHand()};
   geometry::ConvexPolygon object{[] {
     std::vector<Vec2> v;
-    for (int k = 0; k < 7; ++k) v.push_back({22 * std::cos(2 * geometry::kPi * k / 7), 22 * std::sin(2 * geometry::kPi * k / 7)});
+    for (int k = 0; k < 7; ++k)
+      v.push_back(
+          {22 * std::cos(2 * geometry::kPi * k / 7), 22 * std::sin(2 * geometry::kPi * k / 7)});
     return v;
   }()};
   contact::ContactFinder finder{object, hand.polygons(), contact::ContactOptions{0.05}};
@@ -119,7 +120,8 @@ TEST(MoveFingersTest, UpwardPullLosesStabilityWhenAFingerOpens) {
 // A target outside the joint limits is refused before moving.
 TEST(MoveFingersTest, TargetOutsideLimits) {
   Heptagon h;
-  const MotionResult r = MoveFingers(h.hand, h.finder, {0, -1}, h.start, std::vector<double>{DegToRad(175.0), 1.0});
+  const MotionResult r =
+      MoveFingers(h.hand, h.finder, {0, -1}, h.start, std::vector<double>{DegToRad(175.0), 1.0});
   EXPECT_EQ(r.outcome, MotionOutcome::kJointLimit);
 }
 
@@ -146,7 +148,6 @@ TEST(MoveFingersTest, OutcomeNames) {
   EXPECT_EQ(ToString(MotionOutcome::kJointLimit), "joint_limit");
 }
 
-
 // Continuity across a balance point. A configuration taken from an earlier heptagon plan: the
 // object pivots on palm vertex 2 with the right finger lying flat on its edge (object vertices 4
 // and 5 on the link's face) and the left finger on vertex 0. The joint change to the next
@@ -162,7 +163,8 @@ TEST(QuasiStaticStepTest, DoesNotJumpAcrossABalancePoint) {
   const std::vector<double> q_next = {2.2961825672480387, 1.761436020735779};
   const StepResult r = QuasiStaticStep(h.hand, h.finder, {0, -1}, from, q_next);
   if (r.outcome == MotionOutcome::kReached) {
-    EXPECT_LE(std::abs(geometry::WrapAngle(r.state.X_WO.angle_rad() - from.X_WO.angle_rad())), DegToRad(1.6));
+    EXPECT_LE(std::abs(geometry::WrapAngle(r.state.X_WO.angle_rad() - from.X_WO.angle_rad())),
+              DegToRad(1.6));
   } else {
     EXPECT_FALSE(r.message.empty());
   }
@@ -172,7 +174,8 @@ TEST(QuasiStaticStepTest, DoesNotJumpAcrossABalancePoint) {
 // accepted and moves the object by the LP's first-order motion (the slide along x) to 1e-6.
 TEST(QuasiStaticStepTest, AcceptsASmallPush) {
   Heptagon h;
-  const MotionResult warm = MoveFingers(h.hand, h.finder, {0, -1}, h.start, std::vector<double>{DegToRad(105.0), DegToRad(64.0)});
+  const MotionResult warm = MoveFingers(h.hand, h.finder, {0, -1}, h.start,
+                                        std::vector<double>{DegToRad(105.0), DegToRad(64.0)});
   ASSERT_EQ(warm.outcome, MotionOutcome::kReached) << warm.message;
   std::vector<double> q = warm.state.joints_rad;
   q[1] -= DegToRad(0.1);
@@ -203,7 +206,8 @@ TEST(MoveFingersTest, ThreeContactsDoNotCrossAFoldAtTheBalanceAngle) {
   auto place = [&](double theta_deg, double x) {
     HandObjectState s;
     const double th = DegToRad(theta_deg);
-    const double y = -(std::sin(th) * v[1].x + std::cos(th) * v[1].y);  // vertex 1 on the palm's top face
+    const double y =
+        -(std::sin(th) * v[1].x + std::cos(th) * v[1].y);  // vertex 1 on the palm's top face
     s.X_WO = geometry::Pose2({x, y}, th);
     s.joints_rad = {DegToRad(20.0), DegToRad(160.0)};  // each finger's open limit
     for (int f = 0; f < 2; ++f) {
@@ -226,7 +230,8 @@ TEST(MoveFingersTest, ThreeContactsDoNotCrossAFoldAtTheBalanceAngle) {
   const HandObjectState a = place(-135.25, 0.5);
   const HandObjectState b = place(-134.75, -0.5);
   ASSERT_LT(det(a) * det(b), 0.0);
-  for (int f = 0; f < 2; ++f) EXPECT_NEAR(b.joints_rad[f] - a.joints_rad[f], DegToRad(1.34), DegToRad(0.05));
+  for (int f = 0; f < 2; ++f)
+    EXPECT_NEAR(b.joints_rad[f] - a.joints_rad[f], DegToRad(1.34), DegToRad(0.05));
   MotionOptions options;
   options.max_increment_rad = DegToRad(0.25);
   const MotionResult r = MoveFingers(hand, finder, {0, -1}, a, b.joints_rad, options);
@@ -251,11 +256,12 @@ TEST(MoveFingersTest, ThreeContactsDoNotCrossAFoldAtTheBalanceAngle) {
 // -2.488241040769887), to 1e-6.
 TEST(QuasiStaticStepTest, AContactGoesOnRoundAFingersCorner) {
   const geometry::Hand hand{geometry::ThesisHand()};
-  const geometry::ConvexPolygon object(std::vector<Vec2>{{11.290379179961993, 23.408165489259858},
-                                                         {-4.100964409197825, 27.12720615844877},
-                                                         {-15.360156803816281, -4.401499186962368},
-                                                         {-4.523589291385206, -27.679083307176718},
-                                                         {11.229266786214156, -19.755897547310234}});
+  const geometry::ConvexPolygon object(
+      std::vector<Vec2>{{11.290379179961993, 23.408165489259858},
+                        {-4.100964409197825, 27.12720615844877},
+                        {-15.360156803816281, -4.401499186962368},
+                        {-4.523589291385206, -27.679083307176718},
+                        {11.229266786214156, -19.755897547310234}});
   const contact::ContactFinder finder(object, hand.polygons(), contact::ContactOptions{0.05});
   HandObjectState from;
   from.joints_rad = {1.7055191417394389, 1.0379673110373646};
@@ -269,20 +275,27 @@ TEST(QuasiStaticStepTest, AContactGoesOnRoundAFingersCorner) {
   const Vec2 corner = X_WF * finger.vertex(1);
   const Vec2 a = r.state.X_WO * object.vertex(3), b = r.state.X_WO * object.vertex(4);
   const Vec2 along = geometry::Normalized(b - a);
-  EXPECT_NEAR(along.x * (corner.y - a.y) - along.y * (corner.x - a.x), 0.0, 1e-9 * R);  // on edge 3's line
+  EXPECT_NEAR(along.x * (corner.y - a.y) - along.y * (corner.x - a.x), 0.0,
+              1e-9 * R);  // on edge 3's line
   const Vec2 f0 = X_WF * finger.vertex(0), f1 = X_WF * finger.vertex(1);
-  EXPECT_GT(geometry::Dot(a - f0, f1 - f0) / geometry::Dot(f1 - f0, f1 - f0), 1.0);  // vertex 3 past the face
-  EXPECT_LE(contact::MaxPenetration(object, r.state.X_WO, hand.polygons(), hand.PolygonPoses(q_next)), 1e-9 * R);
+  EXPECT_GT(geometry::Dot(a - f0, f1 - f0) / geometry::Dot(f1 - f0, f1 - f0),
+            1.0);  // vertex 3 past the face
+  EXPECT_LE(
+      contact::MaxPenetration(object, r.state.X_WO, hand.polygons(), hand.PolygonPoses(q_next)),
+      1e-9 * R);
   EXPECT_NEAR(r.state.X_WO.translation().x, 11.359063757919358, 1e-6);
   EXPECT_NEAR(r.state.X_WO.translation().y, 25.45014691097728, 1e-6);
   EXPECT_NEAR(r.state.X_WO.angle_rad(), -2.488241040769887, 1e-6);
-  const bool listed = std::any_of(r.contacts.begin(), r.contacts.end(), [](const contact::Contact& c) {
-    return c.hand_polygon == 2 && c.kind == contact::ContactKind::kEdgeVertex && c.object_feature == 3 &&
-           c.hand_feature == 1;
-  });
+  const bool listed =
+      std::any_of(r.contacts.begin(), r.contacts.end(), [](const contact::Contact& c) {
+        return c.hand_polygon == 2 && c.kind == contact::ContactKind::kEdgeVertex &&
+               c.object_feature == 3 && c.hand_feature == 1;
+      });
   EXPECT_TRUE(listed);
 }
 
-TEST(MoveFingersTest, DiscontinuousOutcomeName) { EXPECT_EQ(ToString(MotionOutcome::kDiscontinuous), "discontinuous"); }
+TEST(MoveFingersTest, DiscontinuousOutcomeName) {
+  EXPECT_EQ(ToString(MotionOutcome::kDiscontinuous), "discontinuous");
+}
 }  // namespace
 }  // namespace regrasp::mechanics

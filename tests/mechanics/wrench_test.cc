@@ -11,8 +11,8 @@ namespace {
 
 // Columns (n, r x n) about the centre of gravity, worked by hand for the block on the palm.
 TEST(WrenchTest, BlockOnPalmByHand) {
-  const auto contacts = std::vector<contact::Contact>{testing::At(-1, 0, 0, 1), testing::At(1, 0, 0, 1),
-                                                      testing::At(1, 1.5, -1, 0)};
+  const auto contacts = std::vector<contact::Contact>{
+      testing::At(-1, 0, 0, 1), testing::At(1, 0, 0, 1), testing::At(1, 1.5, -1, 0)};
   const Eigen::Matrix3Xd W = WrenchMatrix(contacts, {0, 1});
   Eigen::Matrix3d expected;
   expected << 0, 0, -1,  //
@@ -27,7 +27,9 @@ TEST(WrenchTest, BlockOnPalmByHand) {
 TEST(WrenchTest, NormalJacobianMatchesFiniteDifferences) {
   const geometry::Hand hand(geometry::ThesisHand());
   std::vector<geometry::Vec2> hept;
-  for (int k = 0; k < 7; ++k) hept.push_back({22 * std::cos(2 * geometry::kPi * k / 7), 22 * std::sin(2 * geometry::kPi * k / 7)});
+  for (int k = 0; k < 7; ++k)
+    hept.push_back(
+        {22 * std::cos(2 * geometry::kPi * k / 7), 22 * std::sin(2 * geometry::kPi * k / 7)});
   const geometry::ConvexPolygon object(hept);
   const PlacementResult placed = PlaceGrasp(hand, object, GraspDef{1, 0.0}, 0.05);
   ASSERT_TRUE(placed.ok());
@@ -48,14 +50,20 @@ TEST(WrenchTest, NormalJacobianMatchesFiniteDifferences) {
       auto qp = q, qm = q;
       qp[k] += kH;
       qm[k] -= kH;
-      const geometry::Vec2 vel = (hand.PolygonPoses(qp)[h] * p_H - hand.PolygonPoses(qm)[h] * p_H) / (2 * kH);
-      EXPECT_NEAR(J(i, k), geometry::Dot(contacts[i].n_C_W, vel), 1e-6) << "contact " << i << " joint " << k;
-      if (h == 0 || hand.FingerOfPolygon(h) != k) { EXPECT_EQ(J(i, k), 0.0); }
+      const geometry::Vec2 vel =
+          (hand.PolygonPoses(qp)[h] * p_H - hand.PolygonPoses(qm)[h] * p_H) / (2 * kH);
+      EXPECT_NEAR(J(i, k), geometry::Dot(contacts[i].n_C_W, vel), 1e-6)
+          << "contact " << i << " joint " << k;
+      if (h == 0 || hand.FingerOfPolygon(h) != k) {
+        EXPECT_EQ(J(i, k), 0.0);
+      }
     }
   }
   // Closing the right finger (joint 0, CCW) pushes into the object: positive normal velocity.
   for (std::size_t i = 0; i < contacts.size(); ++i)
-    if (contacts[i].hand_polygon == 1) { EXPECT_GT(J(i, 0), 0.0); }
+    if (contacts[i].hand_polygon == 1) {
+      EXPECT_GT(J(i, 0), 0.0);
+    }
 }
 
 // Two-link finger: the distal contact moves with both joints of its finger.

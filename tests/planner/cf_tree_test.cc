@@ -12,7 +12,8 @@ contact::ContactFormation Cf(int object_vertex) {
   c.hand_polygon = 1;
   c.object_feature = object_vertex;
   c.hand_feature = 2;
-  return contact::ContactFormation::FromContacts(std::vector<contact::Contact>{c}, 7, std::vector<int>{4, 4, 4});
+  return contact::ContactFormation::FromContacts(std::vector<contact::Contact>{c}, 7,
+                                                 std::vector<int>{4, 4, 4});
 }
 
 CfNode Node(int parent, int vertex, double q0, double x = 0.0) {
@@ -49,10 +50,10 @@ TEST(CfTreeTest, Bookkeeping) {
 TEST(CfTreeTest, DuplicateDetection) {
   CfTree tree(Node(-1, 0, 0.0), kTol);
   ASSERT_EQ(tree.Add(Node(0, 1, 0.0)), 1);
-  EXPECT_EQ(tree.Add(Node(1, 0, 0.04)), -1);        // the root again, joints within 0.05
-  EXPECT_EQ(tree.Add(Node(0, 1, 0.01, 0.4)), -1);   // its sibling again, object within 0.5
-  EXPECT_EQ(tree.Add(Node(1, 0, 0.2)), 2);          // the root's CF entered 0.2 rad away
-  EXPECT_EQ(tree.Add(Node(0, 1, 0.0, 0.6)), 3);     // the object 0.6 away
+  EXPECT_EQ(tree.Add(Node(1, 0, 0.04)), -1);       // the root again, joints within 0.05
+  EXPECT_EQ(tree.Add(Node(0, 1, 0.01, 0.4)), -1);  // its sibling again, object within 0.5
+  EXPECT_EQ(tree.Add(Node(1, 0, 0.2)), 2);         // the root's CF entered 0.2 rad away
+  EXPECT_EQ(tree.Add(Node(0, 1, 0.0, 0.6)), 3);    // the object 0.6 away
   CfNode form = Node(0, 1, 0.0);
   form.grasp = mechanics::GraspCondition::kFormClosure;
   EXPECT_EQ(tree.Add(form), 4);

@@ -3,11 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <regex>
-
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <regex>
 
 #include "regrasp/base/check.h"
 #include "regrasp/contact/contact_finder.h"
@@ -65,9 +64,11 @@ TEST(InspectTest, HeptagonGrasps) {
     EXPECT_GE(per_polygon[1], 1);
     EXPECT_GE(per_polygon[2], 1);
   }
-  EXPECT_TRUE(std::regex_match(r.start.cf.ToString(), std::regex(R"(P0:ee\(e1\) \| P1:.* \| P2:.*)")))
+  EXPECT_TRUE(
+      std::regex_match(r.start.cf.ToString(), std::regex(R"(P0:ee\(e1\) \| P1:.* \| P2:.*)")))
       << r.start.cf.ToString();
-  EXPECT_TRUE(std::regex_match(r.goal.cf.ToString(), std::regex(R"(P0:ee\(e2\) \| P1:.* \| P2:.*)")))
+  EXPECT_TRUE(
+      std::regex_match(r.goal.cf.ToString(), std::regex(R"(P0:ee\(e2\) \| P1:.* \| P2:.*)")))
       << r.goal.cf.ToString();
   // The regular heptagon's resting height is its inradius, 22 cos(pi/7).
   EXPECT_NEAR(r.start.state.X_WO.translation().y, 22.0 * std::cos(geometry::kPi / 7), 1e-12);
@@ -78,7 +79,8 @@ TEST(InspectTest, HeptagonGrasps) {
 // every contact's gap within epsilon, and the resting edge on the palm.
 TEST(InspectTest, EveryShippedSceneGraspsTouchWithoutPenetration) {
   int scenes = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(std::string(REGRASP_SOURCE_DIR) + "/scenes")) {
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::string(REGRASP_SOURCE_DIR) + "/scenes")) {
     if (entry.path().extension() != ".yaml") continue;
     std::ifstream in(entry.path());
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -99,13 +101,15 @@ TEST(InspectTest, EveryShippedSceneGraspsTouchWithoutPenetration) {
         double d = 1e300;
         for (std::size_t j = 0; j < scene.hand.fingers[f].links.size(); ++j) {
           const int h = hand.PolygonIndex(f, static_cast<int>(j));
-          d = std::min(d, geometry::PolygonDistance(object_W, hand.polygon(h).Transformed(X_WH[h])));
+          d = std::min(d,
+                       geometry::PolygonDistance(object_W, hand.polygon(h).Transformed(X_WH[h])));
         }
         EXPECT_LE(d, 1e-9) << "finger " << scene.hand.fingers[f].name;
       }
       for (const auto& c : g->contacts) EXPECT_LT(std::abs(c.gap), scene.planner.contact_epsilon);
       const int edge = g == &r.start ? scene.start.palm_edge : scene.goal.palm_edge;
-      EXPECT_EQ(g->cf.ToString().rfind("P0:ee(e" + std::to_string(edge) + ")", 0), 0u) << g->cf.ToString();
+      EXPECT_EQ(g->cf.ToString().rfind("P0:ee(e" + std::to_string(edge) + ")", 0), 0u)
+          << g->cf.ToString();
       EXPECT_TRUE(hand.WithinLimits(g->state.joints_rad));
     }
   }
@@ -120,7 +124,9 @@ TEST(InspectTest, UnreachableGoalNamesGoal) {
     (void)InspectScene(s);
     FAIL() << "expected InputError";
   } catch (const base::InputError& e) {
-    EXPECT_TRUE(std::regex_search(e.what(), std::regex(R"(^goal: object edge 1 would span palm x)"))) << e.what();
+    EXPECT_TRUE(
+        std::regex_search(e.what(), std::regex(R"(^goal: object edge 1 would span palm x)")))
+        << e.what();
   }
 }
 
@@ -139,7 +145,8 @@ TEST(InspectTest, TryInspectSceneReportsWithoutThrowing) {
   bad.goal.x = 48.0;  // pushes the object off the palm's end
   const InspectAttempt attempt = TryInspectScene(bad);
   EXPECT_FALSE(attempt.ok());
-  EXPECT_TRUE(std::regex_search(attempt.problem, std::regex(R"(^goal: object edge 1 would span palm x)")))
+  EXPECT_TRUE(
+      std::regex_search(attempt.problem, std::regex(R"(^goal: object edge 1 would span palm x)")))
       << attempt.problem;
   EXPECT_EQ(attempt.report.start.cf.ToString(), direct.start.cf.ToString());
   try {

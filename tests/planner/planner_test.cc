@@ -2,13 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
 #include <set>
-
-#include <Eigen/LU>
 
 #include "regrasp/contact/contact_finder.h"
 #include "regrasp/formats/scene_file.h"
@@ -19,7 +18,9 @@
 namespace regrasp::planner {
 namespace {
 
-Scene Heptagon() { return formats::LoadSceneFile(std::string(REGRASP_SOURCE_DIR) + "/scenes/heptagon.yaml"); }
+Scene Heptagon() {
+  return formats::LoadSceneFile(std::string(REGRASP_SOURCE_DIR) + "/scenes/heptagon.yaml");
+}
 
 // Start and goal the same grasp: the roots share their CF and the straight line between them is
 // empty, so the plan is found at once, with the start and goal grasps as its two samples, and
@@ -70,7 +71,8 @@ TEST(PlannerTest, UpwardGravityEndsCleanly) {
   PlanOptions options;
   options.use_time_limit = false;
   const Plan plan = PlanScene(scene, options);
-  EXPECT_TRUE(plan.status == PlanStatus::kExhausted || plan.status == PlanStatus::kBudget) << plan.message;
+  EXPECT_TRUE(plan.status == PlanStatus::kExhausted || plan.status == PlanStatus::kBudget)
+      << plan.message;
   EXPECT_FALSE(plan.message.empty());
 }
 
@@ -142,7 +144,8 @@ TEST(PlannerTest, ContactMethodAddsChildrenShortestMoveFirst) {
     for (const auto& state : node.segment) {
       double sq = 0.0;
       for (std::size_t k = 0; k < state.joints_rad.size(); ++k)
-        sq += (state.joints_rad[k] - prev->joints_rad[k]) * (state.joints_rad[k] - prev->joints_rad[k]);
+        sq += (state.joints_rad[k] - prev->joints_rad[k]) *
+              (state.joints_rad[k] - prev->joints_rad[k]);
       length += std::sqrt(sq);
       prev = &state;
     }
@@ -151,7 +154,8 @@ TEST(PlannerTest, ContactMethodAddsChildrenShortestMoveFirst) {
   int spread = 0;
   for (const auto& [parent, ls] : lengths) {
     for (std::size_t i = 1; i < ls.size(); ++i)
-      EXPECT_LE(ls[i - 1], ls[i] * (1.0 + 1e-12)) << "tree " << parent.first << " parent " << parent.second;
+      EXPECT_LE(ls[i - 1], ls[i] * (1.0 + 1e-12))
+          << "tree " << parent.first << " parent " << parent.second;
     if (ls.size() >= 2 && ls.back() > 2.0 * ls.front()) ++spread;
   }
   EXPECT_GE(spread, 1);
@@ -177,12 +181,15 @@ TEST(PlannerTest, ContactMethodExpandsTheNodeNearestTheOtherTree) {
     std::set<std::pair<int, int>> expanded;
     int checked = 0, last_row = 0;
     auto separation = [&](const CfNode& a, const CfNode& b) {
-      const double dtheta = std::remainder(a.state.X_WO.angle_rad() - b.state.X_WO.angle_rad(), 2.0 * geometry::kPi);
+      const double dtheta =
+          std::remainder(a.state.X_WO.angle_rad() - b.state.X_WO.angle_rad(), 2.0 * geometry::kPi);
       const double dp = std::hypot(a.state.X_WO.translation().x - b.state.X_WO.translation().x,
-                                   a.state.X_WO.translation().y - b.state.X_WO.translation().y) / R;
+                                   a.state.X_WO.translation().y - b.state.X_WO.translation().y) /
+                        R;
       double sq = dtheta * dtheta + dp * dp;
       for (std::size_t k = 0; k < a.state.joints_rad.size(); ++k)
-        sq += (a.state.joints_rad[k] - b.state.joints_rad[k]) * (a.state.joints_rad[k] - b.state.joints_rad[k]);
+        sq += (a.state.joints_rad[k] - b.state.joints_rad[k]) *
+              (a.state.joints_rad[k] - b.state.joints_rad[k]);
       return std::sqrt(sq);
     };
     auto to_other = [&](int tree, const CfNode& n) {
@@ -205,7 +212,8 @@ TEST(PlannerTest, ContactMethodExpandsTheNodeNearestTheOtherTree) {
         double least = mine;
         for (const auto& [key, m] : nodes)
           if (!expanded.count(key)) least = std::min(least, to_other(key.first, m));
-        EXPECT_LE(mine, least + 2e-9 * std::max(1.0, least)) << "tree " << tree << " node " << node.id;
+        EXPECT_LE(mine, least + 2e-9 * std::max(1.0, least))
+            << "tree " << tree << " node " << node.id;
       }
       expanded.insert({tree, node.id});
       ++checked;
@@ -242,7 +250,8 @@ TEST(PlannerTest, ContactMethodGrowsOnlyFromNodesWhosePlansCanReplay) {
         const auto reversed = ReversedMove(node, nodes.at({1, node.parent}).state);
         back.insert(back.end(), reversed.begin(), reversed.end());
         const ReplayResult r = ReplayStates(hand, finder, scene.g_ext_W, back);
-        EXPECT_EQ(r.status, ReplayStatus::kReplays) << "goal node " << node.id << " (" << node.move << "): " << r.message;
+        EXPECT_EQ(r.status, ReplayStatus::kReplays)
+            << "goal node " << node.id << " (" << node.move << "): " << r.message;
       } else {
         std::vector<int> up;
         for (int x = node.id; x > 0; x = nodes.at({0, x}).parent) up.push_back(x);
@@ -252,7 +261,8 @@ TEST(PlannerTest, ContactMethodGrowsOnlyFromNodesWhosePlansCanReplay) {
           down.insert(down.end(), seg.begin(), seg.end());
         }
         const ReplayResult r = ReplayStates(hand, finder, scene.g_ext_W, down);
-        EXPECT_EQ(r.status, ReplayStatus::kReplays) << "start node " << node.id << " (" << node.move << "): " << r.message;
+        EXPECT_EQ(r.status, ReplayStatus::kReplays)
+            << "start node " << node.id << " (" << node.move << "): " << r.message;
       }
       ++checked[tree];
     };
@@ -273,14 +283,16 @@ TEST(PlannerTest, ReleasableContactsAreThoseTheOthersCanTakeOver) {
   Scene scene = Heptagon();
   scene.object.clear();
   for (int k = 0; k < 8; ++k)
-    scene.object.push_back({22 * std::cos(2 * geometry::kPi * k / 8), 22 * std::sin(2 * geometry::kPi * k / 8)});
+    scene.object.push_back(
+        {22 * std::cos(2 * geometry::kPi * k / 8), 22 * std::sin(2 * geometry::kPi * k / 8)});
   scene.start = {0, 0.0};
   scene.goal = {1, 0.0};
   scene.planner.method = PlannerMethod::kContact;
   const Collected c = Collect(scene, 300);
   const geometry::Hand hand(scene.hand);
   const geometry::ConvexPolygon object(scene.object);
-  const contact::ContactFinder finder(object, hand.polygons(), contact::ContactOptions{scene.planner.contact_epsilon});
+  const contact::ContactFinder finder(object, hand.polygons(),
+                                      contact::ContactOptions{scene.planner.contact_epsilon});
   int checked = 0, releasable = 0;
   for (const auto& [key, node] : c.nodes) {
     std::vector<contact::Contact> touching;
@@ -298,7 +310,8 @@ TEST(PlannerTest, ReleasableContactsAreThoseTheOthersCanTakeOver) {
       if (std::abs(W.determinant()) < 1e-9 || std::abs(f.minCoeff()) < 1e-6) continue;
       const contact::FeatureKey key_k = contact::Features(touching[k]);
       const bool listed = std::count(node.releasable.begin(), node.releasable.end(), key_k) == 1;
-      EXPECT_EQ(listed, f.minCoeff() > 0.0) << node.move << " contact " << k << ": forces " << f.transpose();
+      EXPECT_EQ(listed, f.minCoeff() > 0.0)
+          << node.move << " contact " << k << ": forces " << f.transpose();
       ++checked;
       releasable += listed ? 1 : 0;
     }
@@ -312,7 +325,8 @@ TEST(PlannerTest, ReleasableContactsAreThoseTheOthersCanTakeOver) {
 // straight line between its ends), keeps its first and last state bit for bit, and replays
 // forward by itself (the replay verifier at ten times finer increments).
 TEST(PlannerTest, ShorteningKeepsTheEndsAndReplays) {
-  Scene scene = formats::LoadSceneFile(std::string(REGRASP_SOURCE_DIR) + "/scenes/hexagon-roll.yaml");
+  Scene scene =
+      formats::LoadSceneFile(std::string(REGRASP_SOURCE_DIR) + "/scenes/hexagon-roll.yaml");
   scene.planner.method = PlannerMethod::kContact;
   PlanOptions options;
   options.use_time_limit = false;
@@ -339,7 +353,8 @@ TEST(PlannerTest, ThesisMethodKeepsTheThesisMoves) {
   const Collected c = Collect(scene, 60);
   ASSERT_GT(c.nodes.size(), 10u);
   for (const auto& [key, node] : c.nodes) {
-    EXPECT_TRUE(node.move == "root" || node.move.rfind("spoke ", 0) == 0 || node.move.rfind("edge ", 0) == 0)
+    EXPECT_TRUE(node.move == "root" || node.move.rfind("spoke ", 0) == 0 ||
+                node.move.rfind("edge ", 0) == 0)
         << node.move;
     if (node.move.rfind("spoke ", 0) == 0) {
       EXPECT_LT(std::stoi(node.move.substr(6)), scene.planner.spokes) << node.move;
@@ -359,7 +374,9 @@ TEST(PlannerTest, ContactMethodMovesEveryJoint) {
     const auto& root = c.nodes.at({0, 0}).state.joints_rad;
     for (const auto& [key, node] : c.nodes)
       for (int j : {1, 3})
-        if (key.first == 0 && std::abs(node.state.joints_rad[j] - root[j]) > 1e-3 * scene.planner.step_rad) return true;
+        if (key.first == 0 &&
+            std::abs(node.state.joints_rad[j] - root[j]) > 1e-3 * scene.planner.step_rad)
+          return true;
     return false;
   };
   EXPECT_TRUE(distal_moved(PlannerMethod::kContact));

@@ -175,7 +175,8 @@ TEST_F(RandomSceneFiles, EveryGeneratedSceneIsValid) {
 // scene k of a seed is the same scene whichever other scenes are generated around it.
 TEST(RandomSceneTest, DeterministicBySeedAndIndex) {
   const RandomSceneOptions options = Sides(3, 16);
-  EXPECT_EQ(formats::SceneYaml(RandomScene(options, 11, 4)), formats::SceneYaml(RandomScene(options, 11, 4)));
+  EXPECT_EQ(formats::SceneYaml(RandomScene(options, 11, 4)),
+            formats::SceneYaml(RandomScene(options, 11, 4)));
   std::set<std::string> texts;
   for (std::uint64_t seed : {11u, 12u, 13u}) {
     for (std::uint64_t k = 0; k < 5; ++k) {

@@ -16,13 +16,15 @@ using geometry::DegToRad;
 // A shipped scene (scenes/<name>.yaml), its hand and contact finder, and its start grasp.
 struct Fixture {
   explicit Fixture(const std::string& name = "heptagon")
-      : scene(formats::LoadSceneFile(std::string(REGRASP_SOURCE_DIR) + "/scenes/" + name + ".yaml")) {}
+      : scene(formats::LoadSceneFile(std::string(REGRASP_SOURCE_DIR) + "/scenes/" + name +
+                                     ".yaml")) {}
   Scene scene;
   geometry::Hand hand{scene.hand};
   contact::ContactFinder finder{geometry::ConvexPolygon(scene.object), hand.polygons(),
                                 contact::ContactOptions{scene.planner.contact_epsilon}};
   mechanics::HandObjectState start = [this] {
-    const auto placed = mechanics::PlaceGrasp(hand, finder.object(), scene.start, scene.planner.contact_epsilon);
+    const auto placed =
+        mechanics::PlaceGrasp(hand, finder.object(), scene.start, scene.planner.contact_epsilon);
     EXPECT_TRUE(placed.ok());
     return placed.state;
   }();
@@ -84,8 +86,10 @@ TEST(ReplayTest, ShiftedPoseDiverges) {
   Fixture f;
   mechanics::HandObjectState opened = f.start;
   opened.joints_rad[0] -= DegToRad(3.0);
-  opened.X_WO = geometry::Pose2(opened.X_WO.translation() + geometry::Vec2{0.5, 0.0}, opened.X_WO.angle_rad());
-  const ReplayResult r = ReplayStates(f.hand, f.finder, f.scene.g_ext_W, {f.start, f.start, opened});
+  opened.X_WO = geometry::Pose2(opened.X_WO.translation() + geometry::Vec2{0.5, 0.0},
+                                opened.X_WO.angle_rad());
+  const ReplayResult r =
+      ReplayStates(f.hand, f.finder, f.scene.g_ext_W, {f.start, f.start, opened});
   EXPECT_EQ(r.status, ReplayStatus::kDiverges);
   EXPECT_EQ(r.sample, 2);
   EXPECT_NEAR(r.max_position_error, 0.5, 1e-9);
@@ -101,7 +105,8 @@ TEST(ReplayTest, PositionToleranceIsRelativeToTheObject) {
   const double tol = kReplayTolerance * f.finder.object().BoundingRadius();
   for (const double shift : {0.5 * tol, 2.0 * tol}) {
     mechanics::HandObjectState moved = f.start;
-    moved.X_WO = geometry::Pose2(moved.X_WO.translation() + geometry::Vec2{shift, 0.0}, moved.X_WO.angle_rad());
+    moved.X_WO = geometry::Pose2(moved.X_WO.translation() + geometry::Vec2{shift, 0.0},
+                                 moved.X_WO.angle_rad());
     const ReplayResult r = ReplayStates(f.hand, f.finder, f.scene.g_ext_W, {f.start, moved});
     EXPECT_EQ(r.status, ReplayStatus::kDiverges) << r.message;
     EXPECT_NEAR(r.max_position_error, shift, 1e-9);
@@ -117,16 +122,19 @@ TEST(ReplayTest, PositionToleranceIsRelativeToTheObject) {
 TEST(ReplayTest, PushReversedIntoARetreatDiverges) {
   Fixture f;
   const std::vector<double> target = {DegToRad(100.0), DegToRad(63.0)};
-  const mechanics::MotionResult pushed = mechanics::MoveFingers(f.hand, f.finder, f.scene.g_ext_W, f.start, target);
+  const mechanics::MotionResult pushed =
+      mechanics::MoveFingers(f.hand, f.finder, f.scene.g_ext_W, f.start, target);
   ASSERT_EQ(pushed.outcome, mechanics::MotionOutcome::kReached) << pushed.message;
   const double slide = pushed.state.X_WO.translation().x - f.start.X_WO.translation().x;
   ASSERT_GT(slide, 10.0 * f.scene.planner.contact_epsilon);
   // The left finger back to its start angle, the right one staying open.
   mechanics::HandObjectState back = f.start;
   back.joints_rad[0] = pushed.state.joints_rad[0];
-  const ReplayResult forward = ReplayStates(f.hand, f.finder, f.scene.g_ext_W, {f.start, pushed.state});
+  const ReplayResult forward =
+      ReplayStates(f.hand, f.finder, f.scene.g_ext_W, {f.start, pushed.state});
   EXPECT_EQ(forward.status, ReplayStatus::kReplays) << forward.message;
-  const ReplayResult reversed = ReplayStates(f.hand, f.finder, f.scene.g_ext_W, {pushed.state, back});
+  const ReplayResult reversed =
+      ReplayStates(f.hand, f.finder, f.scene.g_ext_W, {pushed.state, back});
   EXPECT_EQ(reversed.status, ReplayStatus::kDiverges) << reversed.message;
   EXPECT_EQ(reversed.sample, 1);
   EXPECT_NEAR(reversed.max_position_error, slide, 1e-6);

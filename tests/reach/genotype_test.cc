@@ -51,7 +51,8 @@ TEST(GenotypeTest, Lengths) {
   EXPECT_EQ(GenotypeLength(Def(Variant::kUcb)), 212);
   EXPECT_EQ(GenotypeLength(Def(Variant::kFsb)), 214);
   EXPECT_EQ(GenotypeLength(Def(Variant::kUcu, 4)), 12 + 4 + 4 + 16 + 2);
-  EXPECT_THROW(GenesPerArm(Def(Variant::kUcu, 3)), base::InternalError);  // no room for 2 motor pairs
+  EXPECT_THROW(GenesPerArm(Def(Variant::kUcu, 3)),
+               base::InternalError);  // no room for 2 motor pairs
 }
 
 // Names: one per gene, all distinct, at the header's positions.

@@ -246,8 +246,8 @@ TEST(MicrobialGaTest, WinnerNeverModifiedSameStreamPerTournament) {
   });
   // 12 genes: a loser left unchanged (0.2^12) or turned into a copy of its winner (0.3^12) is
   // too rare to blur the check.
-  const EvolveResult r = RunMicrobialGa(s, 12, rec.Fn(), Plain([](auto g, auto) { return g[0]; }),
-                                        Options(11));
+  const EvolveResult r =
+      RunMicrobialGa(s, 12, rec.Fn(), Plain([](auto g, auto) { return g[0]; }), Options(11));
   const auto& calls = rec.calls();
   ASSERT_EQ(calls.size(), static_cast<std::size_t>(2 * pairs * rounds));
   EXPECT_EQ(r.evaluations, 2 * pairs * rounds);
@@ -278,8 +278,7 @@ TEST(MicrobialGaTest, OffspringGenesComeFromTheirPair) {
   SearchDef s = Ga(population, pairs * rounds);
   s.mutation_probability = 0.0;
   Recorder rec([](std::span<const double> g, std::uint64_t) { return Quadratic(g); });
-  (void)RunMicrobialGa(s, 5, rec.Fn(), Plain([](auto g, auto) { return g[0]; }),
-                       Options(12));
+  (void)RunMicrobialGa(s, 5, rec.Fn(), Plain([](auto g, auto) { return g[0]; }), Options(12));
   const auto& calls = rec.calls();
   for (int round = 0; round + 1 < rounds; ++round) {
     std::vector<std::pair<Genes, Genes>> winner_loser;
@@ -383,8 +382,7 @@ TEST(MicrobialGaTest, DeterministicAcrossJobs) {
     ExpectSameResult(one, RunMicrobialGa(s, 8, f, v, Options(21, jobs)));
   }
   // A different seed gives a different run (the seed is used at all).
-  EXPECT_NE(one.best_genes,
-            RunMicrobialGa(s, 8, f, v, Options(22, 1)).best_genes);
+  EXPECT_NE(one.best_genes, RunMicrobialGa(s, 8, f, v, Options(22, 1)).best_genes);
 }
 
 // The best of the final population on the validation function is returned with its value: the
@@ -395,8 +393,8 @@ TEST(MicrobialGaTest, BestGenesPickedByValidation) {
     EXPECT_EQ(stream, internal::kValidationStream);
     return -std::abs(g[1] - 0.3);
   });
-  const EvolveResult r = RunMicrobialGa(
-      s, 4, Plain([](auto g, auto) { return Quadratic(g); }), val.Fn(), Options(5));
+  const EvolveResult r =
+      RunMicrobialGa(s, 4, Plain([](auto g, auto) { return Quadratic(g); }), val.Fn(), Options(5));
   ASSERT_EQ(val.calls().size(), 8u);  // each individual of the final population once
   double best = -1e300;
   for (const Call& c : val.calls()) best = std::max(best, c.value);
@@ -490,8 +488,8 @@ TEST(CmaEsTest, DefaultParametersN10) {
   const internal::CmaEsParameters p = internal::DefaultCmaEsParameters(10);
   EXPECT_EQ(p.lambda, 10);
   EXPECT_EQ(p.mu, 5);
-  const double w[] = {0.456272646903406, 0.270753097001785, 0.16223111715867,
-                      0.0852335471001645, 0.0255095918359748};
+  const double w[] = {0.456272646903406, 0.270753097001785, 0.16223111715867, 0.0852335471001645,
+                      0.0255095918359748};
   ASSERT_EQ(p.weights.size(), 5u);
   for (int i = 0; i < 5; ++i) EXPECT_NEAR(p.weights[i], w[i], 1e-14);
   EXPECT_NEAR(p.mu_eff, 3.1672992814107, 1e-12);

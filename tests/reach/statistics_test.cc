@@ -36,11 +36,11 @@ TEST(StudentTTest, QuantilesMatchTable) {
     int dof;
     double t;
   };
-  const Row rows[] = {{0.975, 1, 12.7062}, {0.975, 2, 4.3027}, {0.975, 3, 3.1824},
-                      {0.975, 4, 2.7764},  {0.975, 5, 2.5706}, {0.975, 10, 2.2281},
-                      {0.975, 19, 2.0930}, {0.975, 20, 2.0860}, {0.975, 30, 2.0423},
-                      {0.975, 120, 1.9799}, {0.95, 1, 6.3138}, {0.95, 5, 2.0150},
-                      {0.95, 10, 1.8125},  {0.995, 9, 3.2498}, {0.995, 19, 2.8609}};
+  const Row rows[] = {{0.975, 1, 12.7062},  {0.975, 2, 4.3027},  {0.975, 3, 3.1824},
+                      {0.975, 4, 2.7764},   {0.975, 5, 2.5706},  {0.975, 10, 2.2281},
+                      {0.975, 19, 2.0930},  {0.975, 20, 2.0860}, {0.975, 30, 2.0423},
+                      {0.975, 120, 1.9799}, {0.95, 1, 6.3138},   {0.95, 5, 2.0150},
+                      {0.95, 10, 1.8125},   {0.995, 9, 3.2498},  {0.995, 19, 2.8609}};
   for (const Row& r : rows) {
     EXPECT_NEAR(StudentTQuantile(r.p, r.dof), r.t, 6e-5) << "p " << r.p << " dof " << r.dof;
     EXPECT_NEAR(StudentTQuantile(1 - r.p, r.dof), -r.t, 6e-5) << "lower tail, dof " << r.dof;
@@ -259,9 +259,9 @@ TEST(MannWhitneyTest, RejectsBadInput) {
   EXPECT_THROW(MannWhitneyU(std::vector<double>{}, ok), base::InputError);
   EXPECT_THROW(MannWhitneyU(ok, std::vector<double>{}), base::InputError);
   EXPECT_THROW(MannWhitneyU(ok, std::vector<double>{1, std::nan("")}), base::InputError);
-  EXPECT_THROW(MannWhitneyU(std::vector<double>(61, 1.0), std::vector<double>(60, 2.0),
-                            RankMethod::kExact),
-               base::InputError);
+  EXPECT_THROW(
+      MannWhitneyU(std::vector<double>(61, 1.0), std::vector<double>(60, 2.0), RankMethod::kExact),
+      base::InputError);
 }
 
 }  // namespace

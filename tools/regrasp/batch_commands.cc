@@ -28,12 +28,12 @@
 namespace {
 
 namespace fs = std::filesystem;
-using regrasp::base::InputError;
-using regrasp::cli::kExitOk;
-using regrasp::cli::kExitStopped;
 using regrasp::app::BatchEvent;
 using regrasp::app::BatchRow;
 using regrasp::app::BatchStatus;
+using regrasp::base::InputError;
+using regrasp::cli::kExitOk;
+using regrasp::cli::kExitStopped;
 
 std::atomic<bool> g_stop{false};  // set by SIGINT/SIGTERM/SIGHUP only (lock-free: signal-safe)
 extern "C" void OnStopSignal(int) { g_stop.store(true); }
@@ -55,7 +55,8 @@ std::string WorkerProgram() {
 
 int CheckJobs(std::optional<int> jobs) {
   if (!jobs) return regrasp::cli::AvailableCpus();
-  if (*jobs < 1 || *jobs > 1024) throw InputError("--jobs: must be 1..1024, got " + std::to_string(*jobs));
+  if (*jobs < 1 || *jobs > 1024)
+    throw InputError("--jobs: must be 1..1024, got " + std::to_string(*jobs));
   return *jobs;
 }
 
@@ -70,10 +71,12 @@ std::string RowDetail(const BatchRow& r) {
   std::string d(regrasp::app::ToString(r.status));
   if (r.cf_transitions) d += ", " + std::to_string(*r.cf_transitions) + " CF transitions";
   if (r.nodes_start_tree && r.nodes_goal_tree) {
-    d += ", nodes " + std::to_string(*r.nodes_start_tree) + "+" + std::to_string(*r.nodes_goal_tree);
+    d +=
+        ", nodes " + std::to_string(*r.nodes_start_tree) + "+" + std::to_string(*r.nodes_goal_tree);
   }
   if (r.wall_time_s) d += ", " + regrasp::cli::Seconds(*r.wall_time_s);
-  if (r.status != BatchStatus::kFound && r.status != BatchStatus::kExhausted && !r.message.empty()) {
+  if (r.status != BatchStatus::kFound && r.status != BatchStatus::kExhausted &&
+      !r.message.empty()) {
     d += ": " + r.message;
   }
   return d;
@@ -142,7 +145,8 @@ class Progress {
     std::ostringstream bar;
     bar << Counter(e) << " " << (e.total ? 100 * e.done / e.total : 100) << "%";
     for (int k = 0; k < regrasp::app::kBatchStatusCount; ++k) {
-      if (e.counts[k]) bar << " " << regrasp::app::ToString(static_cast<BatchStatus>(k)) << " " << e.counts[k];
+      if (e.counts[k])
+        bar << " " << regrasp::app::ToString(static_cast<BatchStatus>(k)) << " " << e.counts[k];
     }
     if (e.running) bar << " | " << e.running << " running";
     std::cerr << "\r\x1b[K" << bar.str() << std::flush;
@@ -161,15 +165,18 @@ void PrintStatusTable(const std::vector<BatchRow>& rows) {
   for (const BatchRow& r : rows) ++counts[static_cast<int>(r.status)];
   std::printf("%-10s %7s\n", "status", "scenes");
   for (int k = 0; k < regrasp::app::kBatchStatusCount; ++k) {
-    std::printf("%-10s %7d\n", std::string(regrasp::app::ToString(static_cast<BatchStatus>(k))).c_str(), counts[k]);
+    std::printf("%-10s %7d\n",
+                std::string(regrasp::app::ToString(static_cast<BatchStatus>(k))).c_str(),
+                counts[k]);
   }
   std::printf("%-10s %7zu\n", "total", rows.size());
 }
 
 // Runs the batch with progress and the stop signals; prints the interruption notice.
 regrasp::app::BatchResult RunWithProgress(const std::vector<regrasp::app::BatchScene>& scenes,
-                                         const regrasp::app::BatchOptions& options, const std::string& command,
-                                         const std::string& preamble = "") {
+                                          const regrasp::app::BatchOptions& options,
+                                          const std::string& command,
+                                          const std::string& preamble = "") {
   Progress progress(command, preamble);
   InstallStopSignals();
   const regrasp::app::BatchResult result = regrasp::app::RunBatch(
@@ -182,15 +189,17 @@ void PrintPlannedSkipped(const regrasp::app::BatchResult& result) {
   std::printf("%d planned now, %d skipped (planned before; --force plans them again), %d invalid\n",
               result.planned, result.skipped, result.invalid);
   if (result.skipped_other_engine) {
-    std::printf("note: %d skipped row(s) were planned by another engine version (see engine_version)\n",
-                result.skipped_other_engine);
+    std::printf(
+        "note: %d skipped row(s) were planned by another engine version (see engine_version)\n",
+        result.skipped_other_engine);
   }
 }
 
 // The scene files of `inputs` (directories searched for *.yaml) for a command writing into
 // `out_dir`, which must be a directory if it exists; files of another regrasp format go to
 // `not_scenes`. InputError when `out_dir` is a file or no scene file is found.
-std::vector<fs::path> SceneFilesInto(const std::vector<std::string>& inputs, const std::string& out_dir,
+std::vector<fs::path> SceneFilesInto(const std::vector<std::string>& inputs,
+                                     const std::string& out_dir,
                                      std::vector<fs::path>* not_scenes) {
   std::error_code ec;
   if (fs::exists(out_dir, ec) && !fs::is_directory(out_dir, ec)) {
@@ -204,8 +213,8 @@ std::vector<fs::path> SceneFilesInto(const std::vector<std::string>& inputs, con
 }
 
 int RunBatchCommand(const std::vector<std::string>& inputs, const std::string& out_dir,
-                    std::optional<int> jobs, const std::string& shard_text, std::optional<double> timeout_s,
-                    bool force, const std::string& method) {
+                    std::optional<int> jobs, const std::string& shard_text,
+                    std::optional<double> timeout_s, bool force, const std::string& method) {
   regrasp::app::BatchOptions options;
   options.out_dir = out_dir;
   options.jobs = CheckJobs(jobs);
@@ -223,7 +232,8 @@ int RunBatchCommand(const std::vector<std::string>& inputs, const std::string& o
   std::string preamble;
   if (!not_scenes.empty()) {
     preamble += "regrasp batch: left out " + std::to_string(not_scenes.size()) +
-                " file(s) of another regrasp format (not scenes), e.g. " + not_scenes.front().string() + "\n";
+                " file(s) of another regrasp format (not scenes), e.g. " +
+                not_scenes.front().string() + "\n";
   }
   if (options.method) {
     preamble += "regrasp batch: every scene planned with method " +
@@ -236,7 +246,8 @@ int RunBatchCommand(const std::vector<std::string>& inputs, const std::string& o
                 std::to_string(options.shard.count) + " takes " + std::to_string(mine) + " of " +
                 std::to_string(scenes.size()) + " scenes\n";
   }
-  const regrasp::app::BatchResult result = RunWithProgress(scenes, options, "regrasp batch", preamble);
+  const regrasp::app::BatchResult result =
+      RunWithProgress(scenes, options, "regrasp batch", preamble);
   if (result.interrupted) {
     std::cerr << "regrasp batch: interrupted: " << result.rows.size() << " rows kept in "
               << result.summary_path.string() << "; run the same command again to resume\n";
@@ -248,7 +259,8 @@ int RunBatchCommand(const std::vector<std::string>& inputs, const std::string& o
   return kExitOk;
 }
 
-int RunMergeCommand(const std::vector<std::string>& inputs, const std::string& out_dir, bool allow_mixed) {
+int RunMergeCommand(const std::vector<std::string>& inputs, const std::string& out_dir,
+                    bool allow_mixed) {
   std::error_code ec;
   if (fs::exists(out_dir, ec) && !fs::is_directory(out_dir, ec)) {
     throw InputError("--out " + out_dir + ": exists and is not a directory");
@@ -272,7 +284,8 @@ int RunMergeCommand(const std::vector<std::string>& inputs, const std::string& o
     }
   }
   const regrasp::app::MergeResult merged = regrasp::app::MergeSummaries(summaries, allow_mixed);
-  for (const std::string& w : merged.warnings) std::cerr << "regrasp batch-merge: warning: " << w << "\n";
+  for (const std::string& w : merged.warnings)
+    std::cerr << "regrasp batch-merge: warning: " << w << "\n";
   fs::create_directories(out_dir, ec);
   if (ec) throw InputError("--out " + out_dir + ": cannot create directory: " + ec.message());
   regrasp::app::WriteSummaryFile(target, merged.rows);
@@ -282,8 +295,8 @@ int RunMergeCommand(const std::vector<std::string>& inputs, const std::string& o
   return kExitOk;
 }
 
-int RunAtlasCommand(const std::string& scene_path, const std::string& out_dir, std::optional<int> jobs,
-                    std::optional<double> timeout_s, bool force) {
+int RunAtlasCommand(const std::string& scene_path, const std::string& out_dir,
+                    std::optional<int> jobs, std::optional<double> timeout_s, bool force) {
   regrasp::app::BatchOptions options;
   options.out_dir = fs::path(out_dir) / "runs";
   options.jobs = CheckJobs(jobs);
@@ -296,17 +309,19 @@ int RunAtlasCommand(const std::string& scene_path, const std::string& out_dir, s
     throw InputError("--out " + out_dir + ": exists and is not a directory");
   }
   const regrasp::planner::Scene scene = regrasp::formats::LoadSceneFile(scene_path);
-  const std::vector<fs::path> files = regrasp::app::WriteAtlasScenes(scene, fs::path(out_dir) / "scenes");
+  const std::vector<fs::path> files =
+      regrasp::app::WriteAtlasScenes(scene, fs::path(out_dir) / "scenes");
   const std::vector<regrasp::app::BatchScene> scenes = regrasp::app::LoadBatchScenes(files);
   const regrasp::app::BatchResult result = RunWithProgress(scenes, options, "regrasp atlas");
   if (result.interrupted) {
-    std::cerr << "regrasp atlas: interrupted: " << result.rows.size() << " of " << scenes.size()
-              << " plans kept in " << options.out_dir.string()
-              << "; run the same command again to resume (atlas.json is written when all are done)\n";
+    std::cerr
+        << "regrasp atlas: interrupted: " << result.rows.size() << " of " << scenes.size()
+        << " plans kept in " << options.out_dir.string()
+        << "; run the same command again to resume (atlas.json is written when all are done)\n";
     return kExitStopped;
   }
   regrasp::app::Atlas atlas = regrasp::app::MakeAtlas(scene, scene_path, result.rows,
-                                                    std::string(regrasp::base::EngineVersion()));
+                                                      std::string(regrasp::base::EngineVersion()));
   regrasp::app::WriteAtlasFiles(atlas, out_dir);
   std::cout << regrasp::app::AtlasText(atlas);
   PrintPlannedSkipped(result);
@@ -319,12 +334,14 @@ int RunAtlasCommand(const std::string& scene_path, const std::string& out_dir, s
 // stderr, then writes DIR/compare.csv and DIR/compare.md and prints the Markdown table.
 int RunCompareCommand(const std::vector<std::string>& inputs, const std::string& out_dir,
                       const std::string& methods_text) {
-  const std::vector<regrasp::planner::PlannerMethod> methods = regrasp::app::ParseMethodList(methods_text);
+  const std::vector<regrasp::planner::PlannerMethod> methods =
+      regrasp::app::ParseMethodList(methods_text);
   std::vector<fs::path> not_scenes;
   const std::vector<fs::path> files = SceneFilesInto(inputs, out_dir, &not_scenes);
   if (!not_scenes.empty()) {
     std::cerr << "regrasp compare: left out " << not_scenes.size()
-              << " file(s) of another regrasp format (not scenes), e.g. " << not_scenes.front().string() << "\n";
+              << " file(s) of another regrasp format (not scenes), e.g. "
+              << not_scenes.front().string() << "\n";
   }
   const std::size_t total = files.size() * methods.size();
   std::size_t done = 0;
@@ -333,8 +350,10 @@ int RunCompareCommand(const std::vector<std::string>& inputs, const std::string&
         const regrasp::app::CompareCell& c = row.cells[k];
         std::ostringstream line;
         line << "[" << ++done << "/" << total << "] " << row.scene << " "
-             << regrasp::planner::ToString(methods[k]) << ": " << regrasp::planner::ToString(c.status);
-        if (c.status == regrasp::planner::PlanStatus::kFound) line << ", " << c.cf_transitions << " CF transitions";
+             << regrasp::planner::ToString(methods[k]) << ": "
+             << regrasp::planner::ToString(c.status);
+        if (c.status == regrasp::planner::PlanStatus::kFound)
+          line << ", " << c.cf_transitions << " CF transitions";
         line << ", " << c.steps << " steps, " << regrasp::cli::Seconds(c.wall_time_s);
         std::cerr << line.str() << "\n";
       });
@@ -365,54 +384,71 @@ void AddBatchCommands(CLI::App& app, Commands& out) {
   auto o = std::make_shared<Options>();
 
   CLI::App* batch = app.add_subcommand(
-      "batch", "Plan many scenes, each in its own process: DIR/<scene>/ and one row per scene in "
-               "DIR/summary.csv; resumable; exit 0 when the batch ran, 3 when interrupted");
-  batch->add_option("SCENE_OR_DIR", o->inputs, "Scene files, or directories searched for *.yaml")->required();
+      "batch",
+      "Plan many scenes, each in its own process: DIR/<scene>/ and one row per scene in "
+      "DIR/summary.csv; resumable; exit 0 when the batch ran, 3 when interrupted");
+  batch->add_option("SCENE_OR_DIR", o->inputs, "Scene files, or directories searched for *.yaml")
+      ->required();
   batch->add_option("--out", o->out_dir, "Output directory DIR (created if missing)")->required();
-  batch->add_option("--jobs", o->jobs, "Scenes planned at once (default: the CPUs this process may use)");
-  batch->add_option("--shard", o->shard,
-                    "Plan only slice I of N (0-based; scenes whose index mod N is I); the summary is "
-                    "DIR/summary-I-of-N.csv");
-  batch->add_option("--timeout", o->timeout_s, "Seconds a scene may take before it is killed (row: timeout)");
+  batch->add_option("--jobs", o->jobs,
+                    "Scenes planned at once (default: the CPUs this process may use)");
+  batch->add_option(
+      "--shard", o->shard,
+      "Plan only slice I of N (0-based; scenes whose index mod N is I); the summary is "
+      "DIR/summary-I-of-N.csv");
+  batch->add_option("--timeout", o->timeout_s,
+                    "Seconds a scene may take before it is killed (row: timeout)");
   batch->add_flag("--force", o->force, "Plan every scene again, even those already planned");
-  batch->add_option("--method", o->method,
-                    "Planner method for every scene, thesis or contact (overrides each scene's "
-                    "planner.method; recorded per row; a DIR planned with another method is refused)");
+  batch->add_option(
+      "--method", o->method,
+      "Planner method for every scene, thesis or contact (overrides each scene's "
+      "planner.method; recorded per row; a DIR planned with another method is refused)");
 
   CLI::App* merge = app.add_subcommand(
-      "batch-merge", "Merge the summaries of batch shards into DIR/summary.csv (rows in the order "
-                     "of an unsharded run; plan folders are not copied)");
-  merge->add_option("SUMMARY_OR_DIR", o->inputs,
-                    "Shard output directories or summary files (summary.csv, summary-I-of-N.csv)")
+      "batch-merge",
+      "Merge the summaries of batch shards into DIR/summary.csv (rows in the order "
+      "of an unsharded run; plan folders are not copied)");
+  merge
+      ->add_option("SUMMARY_OR_DIR", o->inputs,
+                   "Shard output directories or summary files (summary.csv, summary-I-of-N.csv)")
       ->required();
   merge->add_option("--out", o->out_dir, "Directory for the merged summary.csv")->required();
-  merge->add_flag("--allow-mixed-versions", o->allow_mixed, "Merge rows from different engine versions");
+  merge->add_flag("--allow-mixed-versions", o->allow_mixed,
+                  "Merge rows from different engine versions");
 
   CLI::App* atlas = app.add_subcommand(
-      "atlas", "Plan every ordered pair of resting edges of the scene's object; writes "
-               "DIR/atlas.json, DIR/atlas.csv and prints the edge-to-edge matrix; resumable");
-  atlas->add_option("OBJECT_SCENE", o->scene_path, "Scene file (its object, hand and planner settings)")
+      "atlas",
+      "Plan every ordered pair of resting edges of the scene's object; writes "
+      "DIR/atlas.json, DIR/atlas.csv and prints the edge-to-edge matrix; resumable");
+  atlas
+      ->add_option("OBJECT_SCENE", o->scene_path,
+                   "Scene file (its object, hand and planner settings)")
       ->required();
   atlas->add_option("--out", o->out_dir, "Output directory DIR (created if missing)")->required();
-  atlas->add_option("--jobs", o->jobs, "Plans run at once (default: the CPUs this process may use)");
-  atlas->add_option("--timeout", o->timeout_s, "Seconds a plan may take before it is killed (cell: timeout)");
+  atlas->add_option("--jobs", o->jobs,
+                    "Plans run at once (default: the CPUs this process may use)");
+  atlas->add_option("--timeout", o->timeout_s,
+                    "Seconds a plan may take before it is killed (cell: timeout)");
   atlas->add_flag("--force", o->force, "Plan every cell again");
 
   CLI::App* compare = app.add_subcommand(
-      "compare", "Plan every scene with each planner method (in this process, one after another); "
-                 "writes DIR/compare.csv and DIR/compare.md; exit 0 when it ran");
-  compare->add_option("SCENE_OR_DIR", o->inputs, "Scene files, or directories searched for *.yaml")->required();
+      "compare",
+      "Plan every scene with each planner method (in this process, one after another); "
+      "writes DIR/compare.csv and DIR/compare.md; exit 0 when it ran");
+  compare->add_option("SCENE_OR_DIR", o->inputs, "Scene files, or directories searched for *.yaml")
+      ->required();
   compare->add_option("--out", o->out_dir, "Output directory DIR (created if missing)")->required();
   compare->add_option("--methods", o->methods, "Comma-separated planner methods, in column order")
       ->capture_default_str();
 
   out.push_back({batch, [o] {
-                   return RunBatchCommand(o->inputs, o->out_dir, o->jobs, o->shard, o->timeout_s, o->force,
-                                          o->method);
+                   return RunBatchCommand(o->inputs, o->out_dir, o->jobs, o->shard, o->timeout_s,
+                                          o->force, o->method);
                  }});
   out.push_back({merge, [o] { return RunMergeCommand(o->inputs, o->out_dir, o->allow_mixed); }});
   out.push_back({atlas, [o] {
-                   return RunAtlasCommand(o->scene_path, o->out_dir, o->jobs, o->timeout_s, o->force);
+                   return RunAtlasCommand(o->scene_path, o->out_dir, o->jobs, o->timeout_s,
+                                          o->force);
                  }});
   out.push_back({compare, [o] { return RunCompareCommand(o->inputs, o->out_dir, o->methods); }});
 }

@@ -1,6 +1,4 @@
 // regrasp gen-scenes: seeded random scene corpora (planner/random_scene.h, docs/corpus.md).
-#include "commands.h"
-
 #include <charconv>
 #include <cstdint>
 #include <filesystem>
@@ -11,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "commands.h"
 #include "regrasp/base/check.h"
 #include "regrasp/formats/scene_file.h"
 #include "regrasp/formats/scene_writer.h"
@@ -46,8 +45,8 @@ bool ParseUnsigned(const std::string& text, std::uint64_t& value) {
 std::uint64_t ParseCount(const std::string& text) {
   std::uint64_t count = 0;
   if (!ParseUnsigned(text, count) || count < 1 || count > kMaxCount) {
-    throw regrasp::base::InputError("--count: must be an integer in [1, " + std::to_string(kMaxCount) +
-                              "], got '" + text + "'");
+    throw regrasp::base::InputError("--count: must be an integer in [1, " +
+                                    std::to_string(kMaxCount) + "], got '" + text + "'");
   }
   return count;
 }
@@ -55,8 +54,8 @@ std::uint64_t ParseCount(const std::string& text) {
 std::uint64_t ParseSeed(const std::string& text) {
   std::uint64_t seed = 0;
   if (!ParseUnsigned(text, seed)) {
-    throw regrasp::base::InputError("--seed: must be an integer in [0, 18446744073709551615], got '" +
-                              text + "'");
+    throw regrasp::base::InputError(
+        "--seed: must be an integer in [0, 18446744073709551615], got '" + text + "'");
   }
   return seed;
 }
@@ -65,8 +64,8 @@ std::uint64_t ParseSeed(const std::string& text) {
 std::pair<int, int> ParseSides(const std::string& text) {
   auto fail = [&]() -> std::pair<int, int> {
     throw regrasp::base::InputError("--sides: expected A-B with " + std::to_string(kMinSides) +
-                              " <= A <= B <= " + std::to_string(kMaxSides) +
-                              " (e.g. 3-16, or 7 for 7-7), got '" + text + "'");
+                                    " <= A <= B <= " + std::to_string(kMaxSides) +
+                                    " (e.g. 3-16, or 7 for 7-7), got '" + text + "'");
   };
   const std::size_t dash = text.find('-');
   std::uint64_t a = 0;
@@ -94,14 +93,14 @@ int RunGenerate(const GenerateOptions& o) {
     options.hand = base.hand;
     options.g_ext_W = base.g_ext_W;
     options.planner = base.planner;
-    options.hand_source = "hand, gravity and planner of " +
-                          std::filesystem::path(o.hand_scene).filename().string();
+    options.hand_source =
+        "hand, gravity and planner of " + std::filesystem::path(o.hand_scene).filename().string();
   }
   if (!o.max_nodes.empty()) {
     std::uint64_t n = 0;
     if (!ParseUnsigned(o.max_nodes, n) || n < 1 || n > kMaxNodes) {
       throw regrasp::base::InputError("--max-nodes: must be an integer in [1, " +
-                                std::to_string(kMaxNodes) + "], got '" + o.max_nodes + "'");
+                                      std::to_string(kMaxNodes) + "], got '" + o.max_nodes + "'");
     }
     options.planner.max_nodes = static_cast<int>(n);
   }
@@ -131,16 +130,17 @@ int RunGenerate(const GenerateOptions& o) {
   }
   std::filesystem::create_directories(out, ec);
   if (ec) {
-    throw regrasp::base::InputError("--out " + o.out_dir + ": cannot create directory: " + ec.message());
+    throw regrasp::base::InputError("--out " + o.out_dir +
+                                    ": cannot create directory: " + ec.message());
   }
 
   for (std::uint64_t k = 0; k < count; ++k) {
-    regrasp::formats::WriteSceneFile(regrasp::planner::RandomScene(options, seed, k), paths[k], o.force);
+    regrasp::formats::WriteSceneFile(regrasp::planner::RandomScene(options, seed, k), paths[k],
+                                     o.force);
   }
   std::cout << "wrote " << count << (count == 1 ? " scene" : " scenes") << " to " << o.out_dir
             << " (seed " << seed << ", " << min_sides << " to " << max_sides
-            << " vertices, max_nodes "
-            << options.planner.max_nodes << ", generator version "
+            << " vertices, max_nodes " << options.planner.max_nodes << ", generator version "
             << regrasp::planner::kRandomSceneVersion << ")\n";
   return regrasp::cli::kExitOk;
 }

@@ -1,24 +1,23 @@
 // regrasp inspect | step | plan | replay | serve | request: the single-scene commands
 // (docs/formats.md §2-5, §8).
-#include "commands.h"
-
-#include <cstdio>
 #include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
 #include <fstream>
+#include <iostream>
+#include <memory>
 #include <optional>
 #include <sstream>
-#include <exception>
-#include <memory>
-#include <filesystem>
-#include <iostream>
 #include <string>
 #include <vector>
 
+#include "commands.h"
 #include "regrasp/app/daemon.h"
 #include "regrasp/base/check.h"
 #include "regrasp/bus/bus.h"
@@ -34,7 +33,6 @@
 #include "regrasp/planner/planner.h"
 #include "regrasp/planner/replay.h"
 
-
 namespace {
 
 using regrasp::cli::kExitInputError;
@@ -48,12 +46,13 @@ int RunInspect(const std::string& scene_path, bool json) {
   } catch (const regrasp::base::InputError& e) {
     throw regrasp::base::InputError(scene_path + ": " + e.what());
   }
-  std::cout << (json ? regrasp::formats::InspectJson(report) : regrasp::formats::InspectText(report));
+  std::cout << (json ? regrasp::formats::InspectJson(report)
+                     : regrasp::formats::InspectText(report));
   return 0;
 }
 
-int RunStep(const std::string& scene_path, const std::string& from, const std::vector<double>& joints_deg,
-            double increment_deg, bool json) {
+int RunStep(const std::string& scene_path, const std::string& from,
+            const std::vector<double>& joints_deg, double increment_deg, bool json) {
   const regrasp::planner::Scene scene = regrasp::formats::LoadSceneFile(scene_path);
   std::vector<double> target;
   for (double d : joints_deg) target.push_back(regrasp::geometry::DegToRad(d));
@@ -66,8 +65,11 @@ int RunStep(const std::string& scene_path, const std::string& from, const std::v
 // Publishes to several buses at once (the log file, and LCM when --lcm-url is given).
 class TeeBus : public regrasp::bus::MessagePublisher {
  public:
-  void Add(std::unique_ptr<regrasp::bus::MessagePublisher> bus) { buses_.push_back(std::move(bus)); }
-  void Publish(const std::string& channel, const std::vector<std::uint8_t>& bytes, std::int64_t utime) override {
+  void Add(std::unique_ptr<regrasp::bus::MessagePublisher> bus) {
+    buses_.push_back(std::move(bus));
+  }
+  void Publish(const std::string& channel, const std::vector<std::uint8_t>& bytes,
+               std::int64_t utime) override {
     for (auto& b : buses_) b->Publish(channel, bytes, utime);
   }
 
@@ -78,7 +80,8 @@ class TeeBus : public regrasp::bus::MessagePublisher {
 int RunPlan(const std::string& scene_path, const std::string& out_dir, const std::string& lcm_url,
             const std::string& channel_suffix, const std::string& method, bool json) {
   // --method is checked before the scene, like every other option.
-  const std::optional<regrasp::planner::PlannerMethod> method_override = regrasp::cli::MethodOption(method);
+  const std::optional<regrasp::planner::PlannerMethod> method_override =
+      regrasp::cli::MethodOption(method);
   regrasp::planner::Scene scene = regrasp::formats::LoadSceneFile(scene_path);
   if (method_override) scene.planner.method = *method_override;
   // Refuse an unusable --out before spending the planning time.
@@ -86,14 +89,18 @@ int RunPlan(const std::string& scene_path, const std::string& out_dir, const std
   if (std::filesystem::exists(out_dir, ec) && !std::filesystem::is_directory(out_dir, ec))
     throw regrasp::base::InputError("--out " + out_dir + ": exists and is not a directory");
   std::filesystem::create_directories(out_dir, ec);
-  if (ec) throw regrasp::base::InputError("--out " + out_dir + ": cannot create directory: " + ec.message());
+  if (ec)
+    throw regrasp::base::InputError("--out " + out_dir +
+                                    ": cannot create directory: " + ec.message());
   // The broadcast: OUT/plan.lcmlog always, the LCM bus too when asked for.
   TeeBus bus;
   bus.Add(regrasp::bus::OpenLogFileBus(std::filesystem::path(out_dir) / "plan.lcmlog"));
   if (!lcm_url.empty()) bus.Add(regrasp::bus::OpenLcmBus(lcm_url));
   regrasp::bus::PlanPublisher publisher(bus, regrasp::bus::Channels{channel_suffix}, scene.name);
   regrasp::planner::PlanOptions options;
-  options.on_node = [&publisher](int tree, const regrasp::planner::CfNode& node) { publisher.Node(tree, node); };
+  options.on_node = [&publisher](int tree, const regrasp::planner::CfNode& node) {
+    publisher.Node(tree, node);
+  };
   const regrasp::planner::Plan plan = regrasp::planner::PlanScene(scene, options);
   publisher.Finish(plan);
   regrasp::formats::WritePlanFiles(plan, out_dir);
@@ -101,30 +108,34 @@ int RunPlan(const std::string& scene_path, const std::string& out_dir, const std
     std::cout << regrasp::formats::PlanSummaryJson(plan);
   } else {
     std::cout << "scene " << plan.scene << ": " << plan.message << "\n"
-              << "nodes " << plan.stats.nodes_start_tree << " (start tree) + " << plan.stats.nodes_goal_tree
-              << " (goal tree), " << plan.stats.steps << " steps, " << plan.stats.wall_time_s << " s (method "
-              << plan.stats.method << ")\n";
+              << "nodes " << plan.stats.nodes_start_tree << " (start tree) + "
+              << plan.stats.nodes_goal_tree << " (goal tree), " << plan.stats.steps << " steps, "
+              << plan.stats.wall_time_s << " s (method " << plan.stats.method << ")\n";
     if (plan.status == regrasp::planner::PlanStatus::kFound)
       std::cout << plan.stats.cf_transitions << " CF transitions, " << plan.trajectory.size()
-                << " samples, joint path " << regrasp::geometry::RadToDeg(plan.stats.joint_path_rad) << " deg\n";
-    std::cout << "wrote " << out_dir << "/plan.json, " << out_dir << "/trajectory.csv and " << out_dir
-              << "/plan.lcmlog (" << publisher.nodes_published() << " nodes)\n";
+                << " samples, joint path " << regrasp::geometry::RadToDeg(plan.stats.joint_path_rad)
+                << " deg\n";
+    std::cout << "wrote " << out_dir << "/plan.json, " << out_dir << "/trajectory.csv and "
+              << out_dir << "/plan.lcmlog (" << publisher.nodes_published() << " nodes)\n";
   }
   return plan.status == regrasp::planner::PlanStatus::kFound ? 0 : kExitStopped;
 }
 
 // Replays PLAN.json's trajectory in SCENE (planner::ReplayPlan): exit 0 when every sample
 // reproduces (or there is nothing to replay), 3 when it diverges or stalls.
-int RunReplay(const std::string& scene_path, const std::string& plan_path, int subdivisions, bool json) {
+int RunReplay(const std::string& scene_path, const std::string& plan_path, int subdivisions,
+              bool json) {
   if (subdivisions < 1 || subdivisions > 1000)
-    throw regrasp::base::InputError("--subdivisions: must be 1..1000, got " + std::to_string(subdivisions));
+    throw regrasp::base::InputError("--subdivisions: must be 1..1000, got " +
+                                    std::to_string(subdivisions));
   const regrasp::planner::Scene scene = regrasp::formats::LoadSceneFile(scene_path);
   // Refuses a plan for another scene (by name) or another hand (joint count).
   const regrasp::planner::Plan plan = regrasp::formats::ReadPlanFile(plan_path, scene);
   regrasp::planner::ReplayOptions options;
   options.subdivisions = subdivisions;
   const regrasp::planner::ReplayResult result = regrasp::planner::ReplayPlan(scene, plan, options);
-  std::cout << (json ? regrasp::formats::ReplayJson(plan, result) : regrasp::formats::ReplayText(plan, result));
+  std::cout << (json ? regrasp::formats::ReplayJson(plan, result)
+                     : regrasp::formats::ReplayText(plan, result));
   return result.status == regrasp::planner::ReplayStatus::kReplays ? 0 : kExitStopped;
 }
 
@@ -133,7 +144,8 @@ extern "C" void OnSignal(int) { g_stop.store(true); }
 
 int RunServe(const std::string& lcm_url, const std::string& channel_suffix, int workers,
              const std::string& ready_file) {
-  if (workers < 1 || workers > 64) throw regrasp::base::InputError("--workers: must be 1..64, got " + std::to_string(workers));
+  if (workers < 1 || workers > 64)
+    throw regrasp::base::InputError("--workers: must be 1..64, got " + std::to_string(workers));
   const auto bus = regrasp::bus::OpenLcmBus(lcm_url);
   regrasp::app::DaemonOptions options;
   options.channels.suffix = channel_suffix;
@@ -145,18 +157,20 @@ int RunServe(const std::string& lcm_url, const std::string& channel_suffix, int 
   sigaction(SIGINT, &action, nullptr);
   regrasp::app::PlanDaemon daemon(*bus, options);
   if (!ready_file.empty()) std::ofstream(ready_file) << "ready\n";
-  std::cerr << "regrasp serve: listening on " << options.channels.PlanRequest() << " with " << workers
-            << " worker(s)\n";
+  std::cerr << "regrasp serve: listening on " << options.channels.PlanRequest() << " with "
+            << workers << " worker(s)\n";
   daemon.Run(g_stop);
   daemon.Shutdown();
   const auto c = daemon.counters();
-  std::cerr << "regrasp serve: stopped; " << c.received << " requests, " << c.finished << " planned, "
-            << c.rejected << " refused, " << c.undecodable << " undecodable messages\n";
+  std::cerr << "regrasp serve: stopped; " << c.received << " requests, " << c.finished
+            << " planned, " << c.rejected << " refused, " << c.undecodable
+            << " undecodable messages\n";
   return 0;
 }
 
-int RunRequest(const std::string& scene_path, const std::string& lcm_url, const std::string& channel_suffix,
-               double timeout_s, std::string request_id, bool json) {
+int RunRequest(const std::string& scene_path, const std::string& lcm_url,
+               const std::string& channel_suffix, double timeout_s, std::string request_id,
+               bool json) {
   // Validate locally first: a bad scene is reported here, with its file and line.
   const regrasp::planner::Scene scene = regrasp::formats::LoadSceneFile(scene_path);
   std::ifstream in(scene_path);
@@ -169,10 +183,13 @@ int RunRequest(const std::string& scene_path, const std::string& lcm_url, const 
   int nodes = 0;
   bus->Subscribe(channels.PlanStatus(), [&](const regrasp::bus::BusMessage& m) {
     ::regrasp::plan_status_t st{};
-    if (!regrasp::bus::DecodeLcm(m.bytes, &st)) return;  // never throws: nothing may escape a handler
-    if (st.request_id == request_id && st.state >= ::regrasp::plan_status_t::STATE_FOUND) final_status = st;
+    if (!regrasp::bus::DecodeLcm(m.bytes, &st))
+      return;  // never throws: nothing may escape a handler
+    if (st.request_id == request_id && st.state >= ::regrasp::plan_status_t::STATE_FOUND)
+      final_status = st;
   });
-  bus->Subscribe(channels.PlanNode(), [&](const regrasp::bus::BusMessage&) { ++nodes; }, 100000);
+  bus->Subscribe(
+      channels.PlanNode(), [&](const regrasp::bus::BusMessage&) { ++nodes; }, 100000);
   ::regrasp::plan_request_t req{};
   req.utime = regrasp::bus::NowUtime();
   req.request_id = request_id;
@@ -183,16 +200,20 @@ int RunRequest(const std::string& scene_path, const std::string& lcm_url, const 
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   while (!final_status && std::chrono::steady_clock::now() < deadline) bus->Handle(100);
   if (!final_status)
-    throw regrasp::base::InputError("request " + request_id + ": no answer from a daemon on " + channels.PlanRequest() +
-                              " within " + std::to_string(timeout_s) + " s");
+    throw regrasp::base::InputError("request " + request_id + ": no answer from a daemon on " +
+                                    channels.PlanRequest() + " within " +
+                                    std::to_string(timeout_s) + " s");
   const auto& st = *final_status;
-  static const char* kStates[] = {"queued", "running", "found", "exhausted", "budget", "error", "cancelled"};
+  static const char* kStates[] = {"queued", "running", "found",    "exhausted",
+                                  "budget", "error",   "cancelled"};
   const std::string state = st.state >= 0 && st.state <= 6 ? kStates[st.state] : "unknown";
   if (json) {
     std::cout << "{\"format\": \"regrasp.request-summary/1\", \"request_id\": \"" << request_id
-              << "\", \"status\": \"" << state << "\", \"nodes_start_tree\": " << st.nodes_start_tree
-              << ", \"nodes_goal_tree\": " << st.nodes_goal_tree << ", \"cf_transitions\": " << st.cf_transitions
-              << ", \"node_messages\": " << nodes << "}\n";
+              << "\", \"status\": \"" << state
+              << "\", \"nodes_start_tree\": " << st.nodes_start_tree
+              << ", \"nodes_goal_tree\": " << st.nodes_goal_tree
+              << ", \"cf_transitions\": " << st.cf_transitions << ", \"node_messages\": " << nodes
+              << "}\n";
   } else {
     std::cout << "request " << request_id << ": " << state << ": " << st.message << "\n";
   }
@@ -237,19 +258,23 @@ void AddPlanCommands(CLI::App& app, Commands& out) {
   auto& joints_deg = o->joints_deg;
   auto& increment_deg = o->increment_deg;
   CLI::App* step = app.add_subcommand(
-      "step", "Move the fingers quasi-statically from a grasp to given joint angles; exit 0 when "
-              "reached, 3 when the motion stopped (lost stability, inadmissible, pose failure)");
+      "step",
+      "Move the fingers quasi-statically from a grasp to given joint angles; exit 0 when "
+      "reached, 3 when the motion stopped (lost stability, inadmissible, pose failure)");
   step->add_option("SCENE", scene_path, "Scene file (YAML, format regrasp.scene/1)")->required();
   step->add_option("--grasp", from, "Grasp to start from: start or goal")->capture_default_str();
-  step->add_option("--joints-deg", joints_deg, "Target angle of every joint, degrees")->required()->expected(1, 64);
+  step->add_option("--joints-deg", joints_deg, "Target angle of every joint, degrees")
+      ->required()
+      ->expected(1, 64);
   step->add_option("--increment-deg", increment_deg, "Largest joint increment per step, degrees")
       ->capture_default_str();
   step->add_flag("--json", json, "Print one regrasp.step/1 JSON object");
 
   auto& out_dir = o->out_dir;
   CLI::App* plan = app.add_subcommand(
-      "plan", "Plan the reconfiguration from the start grasp to the goal grasp; writes "
-              "OUT/plan.json and OUT/trajectory.csv; exit 0 found, 3 no plan (exhausted or budget)");
+      "plan",
+      "Plan the reconfiguration from the start grasp to the goal grasp; writes "
+      "OUT/plan.json and OUT/trajectory.csv; exit 0 found, 3 no plan (exhausted or budget)");
   plan->add_option("SCENE", scene_path, "Scene file (YAML, format regrasp.scene/1)")->required();
   plan->add_option("--out", out_dir, "Output directory (created if missing)")->required();
   plan->add_flag("--json", json, "Also print a summary JSON object on stdout");
@@ -257,51 +282,67 @@ void AddPlanCommands(CLI::App& app, Commands& out) {
                    "Planner method, thesis or contact (overrides the scene's planner.method)");
   auto& lcm_url = o->lcm_url;
   auto& channel_suffix = o->channel_suffix;
-  plan->add_option("--lcm-url", lcm_url, "Also publish nodes, trajectory and status on this LCM URL");
+  plan->add_option("--lcm-url", lcm_url,
+                   "Also publish nodes, trajectory and status on this LCM URL");
   plan->add_option("--channel-suffix", channel_suffix, "Append _SUFFIX to every channel name");
 
   auto& plan_path = o->plan_path;
   auto& subdivisions = o->subdivisions;
   CLI::App* replay = app.add_subcommand(
-      "replay", "Replay a plan's trajectory quasi-statically and check that every sample reproduces "
-                "(pose, contacts, grasp condition); exit 0 replays, 3 diverges or stalls");
-  replay->add_option("SCENE", scene_path, "Scene file the plan is for (YAML, format regrasp.scene/1)")->required();
+      "replay",
+      "Replay a plan's trajectory quasi-statically and check that every sample reproduces "
+      "(pose, contacts, grasp condition); exit 0 replays, 3 diverges or stalls");
+  replay
+      ->add_option("SCENE", scene_path, "Scene file the plan is for (YAML, format regrasp.scene/1)")
+      ->required();
   replay->add_option("PLAN", plan_path, "Plan file (plan.json, format regrasp.plan/1)")->required();
-  replay->add_option("--subdivisions", subdivisions, "Quasi-static increments per trajectory interval (1..1000)")
+  replay
+      ->add_option("--subdivisions", subdivisions,
+                   "Quasi-static increments per trajectory interval (1..1000)")
       ->capture_default_str();
   replay->add_flag("--json", json, "Print one regrasp.replay/1 JSON object");
 
   auto& workers = o->workers;
   auto& ready_file = o->ready_file;
   CLI::App* serve = app.add_subcommand(
-      "serve", "The headless daemon: plans requests from LCM, publishes nodes, trajectories, status and "
-               "a heartbeat; runs until SIGTERM/SIGINT");
+      "serve",
+      "The headless daemon: plans requests from LCM, publishes nodes, trajectories, status and "
+      "a heartbeat; runs until SIGTERM/SIGINT");
   serve->add_option("--lcm-url", lcm_url, "LCM URL (default: LCM_DEFAULT_URL, else LCM's default)");
   serve->add_option("--channel-suffix", channel_suffix, "Append _SUFFIX to every channel name");
   serve->add_option("--workers", workers, "Concurrent jobs")->capture_default_str();
-  serve->add_option("--ready-file", ready_file, "Create this file once subscribed (for supervisors and tests)");
+  serve->add_option("--ready-file", ready_file,
+                    "Create this file once subscribed (for supervisors and tests)");
   auto& timeout_s = o->timeout_s;
   auto& request_id = o->request_id;
   CLI::App* request = app.add_subcommand(
-      "request", "Send one plan request to a running daemon and wait for its result (exit codes as plan)");
+      "request",
+      "Send one plan request to a running daemon and wait for its result (exit codes as plan)");
   request->add_option("SCENE", scene_path, "Scene file (YAML, format regrasp.scene/1)")->required();
-  request->add_option("--lcm-url", lcm_url, "LCM URL (default: LCM_DEFAULT_URL, else LCM's default)");
+  request->add_option("--lcm-url", lcm_url,
+                      "LCM URL (default: LCM_DEFAULT_URL, else LCM's default)");
   request->add_option("--channel-suffix", channel_suffix, "Append _SUFFIX to every channel name");
-  request->add_option("--timeout", timeout_s, "Seconds to wait for the final status")->capture_default_str();
-  request->add_option("--request-id", request_id, "Request id (default: scene name and process id)");
+  request->add_option("--timeout", timeout_s, "Seconds to wait for the final status")
+      ->capture_default_str();
+  request->add_option("--request-id", request_id,
+                      "Request id (default: scene name and process id)");
   request->add_flag("--json", json, "Print a summary JSON object");
 
-
   out.push_back({inspect, [o] { return RunInspect(o->scene_path, o->json); }});
-  out.push_back({step, [o] { return RunStep(o->scene_path, o->from, o->joints_deg, o->increment_deg, o->json); }});
-  out.push_back({plan, [o] {
-                   return RunPlan(o->scene_path, o->out_dir, o->lcm_url, o->channel_suffix, o->method, o->json);
+  out.push_back({step, [o] {
+                   return RunStep(o->scene_path, o->from, o->joints_deg, o->increment_deg, o->json);
                  }});
-  out.push_back({replay, [o] { return RunReplay(o->scene_path, o->plan_path, o->subdivisions, o->json); }});
-  out.push_back({serve, [o] { return RunServe(o->lcm_url, o->channel_suffix, o->workers, o->ready_file); }});
+  out.push_back({plan, [o] {
+                   return RunPlan(o->scene_path, o->out_dir, o->lcm_url, o->channel_suffix,
+                                  o->method, o->json);
+                 }});
+  out.push_back(
+      {replay, [o] { return RunReplay(o->scene_path, o->plan_path, o->subdivisions, o->json); }});
+  out.push_back(
+      {serve, [o] { return RunServe(o->lcm_url, o->channel_suffix, o->workers, o->ready_file); }});
   out.push_back({request, [o] {
-                   return RunRequest(o->scene_path, o->lcm_url, o->channel_suffix, o->timeout_s, o->request_id,
-                                     o->json);
+                   return RunRequest(o->scene_path, o->lcm_url, o->channel_suffix, o->timeout_s,
+                                     o->request_id, o->json);
                  }});
 }
 

@@ -60,8 +60,8 @@ constexpr std::uint64_t kRandomGenotypeStream = (std::uint64_t{1} << 62) + 3;
 // best_eval.csv of `evolve` shows the best agent on the first validation targets.
 constexpr int kBestEvalTargets = 5;
 // The files of an evolve DIR; any of them present means the DIR holds results.
-constexpr const char* kRunFiles[] = {"fitness.csv", "best_genotype.json", "best_eval.csv",
-                                     "evolve.lcmlog", "run.json", "experiment.yaml"};
+constexpr const char* kRunFiles[] = {"fitness.csv",   "best_genotype.json", "best_eval.csv",
+                                     "evolve.lcmlog", "run.json",           "experiment.yaml"};
 
 std::atomic<bool> g_stop{false};  // set by SIGINT/SIGTERM only (lock-free: signal-safe)
 extern "C" void OnReachStopSignal(int) { g_stop.store(true); }
@@ -170,16 +170,18 @@ std::optional<std::uint64_t> CheckSeed(const std::optional<std::string>& text) {
 class EpochProgress {
  public:
   EpochProgress(std::string label, std::int64_t total, bool lines_when_not_tty)
-      : label_(std::move(label)), total_(std::max<std::int64_t>(total, 1)),
-        tty_(::isatty(2) == 1), lines_(lines_when_not_tty) {}
+      : label_(std::move(label)),
+        total_(std::max<std::int64_t>(total, 1)),
+        tty_(::isatty(2) == 1),
+        lines_(lines_when_not_tty) {}
   ~EpochProgress() { Done(); }
 
   void operator()(const reach::EpochStats& s) {
     const double fraction = std::min(1.0, static_cast<double>(s.tournaments) / total_);
     std::ostringstream line;
     line << label_ << " epoch " << s.epoch << ": " << s.tournaments << "/" << total_
-         << " tournaments, " << s.evaluations << " evaluations, best " << Fixed(s.best)
-         << " mean " << Fixed(s.mean) << " worst " << Fixed(s.worst);
+         << " tournaments, " << s.evaluations << " evaluations, best " << Fixed(s.best) << " mean "
+         << Fixed(s.mean) << " worst " << Fixed(s.worst);
     if (tty_) {
       const int width = 20;
       const int filled = static_cast<int>(fraction * width);
@@ -208,7 +210,8 @@ struct EvolveSettings {
   int jobs = 1;
   std::optional<std::int64_t> tournaments;
   std::optional<reach::SearchMethod> method;
-  bus::MessagePublisher* live = nullptr;  // also publish here (--lcm-url), besides DIR/evolve.lcmlog
+  bus::MessagePublisher* live =
+      nullptr;  // also publish here (--lcm-url), besides DIR/evolve.lcmlog
   std::string channel_suffix;
   bool progress_lines = true;  // plain epoch lines off a terminal
 };
@@ -254,8 +257,9 @@ std::string RecordTrials(const reach::ExperimentDef& def, std::span<const double
                          std::span<const reach::Target> targets) {
   std::string csv = formats::BestEvalCsvHeader(def);
   reach::ArmWorld world(def);
-  (void)reach::Evaluate(def, reach::Decode(def, genes), targets, world,
-                        [&](const reach::StepRecord& r) { csv += formats::BestEvalCsvRow(def, r); });
+  (void)reach::Evaluate(
+      def, reach::Decode(def, genes), targets, world,
+      [&](const reach::StepRecord& r) { csv += formats::BestEvalCsvRow(def, r); });
   return csv;
 }
 
@@ -300,11 +304,10 @@ RunOutcome EvolveInto(const Experiment& experiment, const EvolveSettings& settin
   if (!r.best_genes.empty()) {
     base::WriteFileAtomically(
         dir / "best_genotype.json",
-        formats::GenotypeJson(formats::MakeGenotypeRecord(def, experiment.sha256, settings.seed,
-                                                std::string(base::EngineVersion()), r.evaluations,
-                                                r.best_fitness, r.best_genes)));
-    regrasp::base::Rng validation =
-        regrasp::base::Rng(settings.seed).Fork(kValidationStream);
+        formats::GenotypeJson(formats::MakeGenotypeRecord(
+            def, experiment.sha256, settings.seed, std::string(base::EngineVersion()),
+            r.evaluations, r.best_fitness, r.best_genes)));
+    regrasp::base::Rng validation = regrasp::base::Rng(settings.seed).Fork(kValidationStream);
     const std::vector<reach::Target> targets =
         reach::SampleTargets(def, validation, kBestEvalTargets);
     base::WriteFileAtomically(dir / "best_eval.csv", RecordTrials(def, r.best_genes, targets));
@@ -324,8 +327,7 @@ RunOutcome EvolveInto(const Experiment& experiment, const EvolveSettings& settin
   rec.epochs = static_cast<int>(r.epochs.size());
   rec.evaluations = r.evaluations;
   rec.validation_fitness = r.best_genes.empty() ? 0.0 : r.best_fitness;
-  rec.wall_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  rec.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   base::WriteFileAtomically(dir / "run.json", formats::RunJson(rec));
   return out;
 }
@@ -355,8 +357,8 @@ int RunEvolve(const std::string& file, const std::string& out_dir,
             << " epochs, " << rec.evaluations << " evaluations, "
             << regrasp::cli::Seconds(rec.wall_time_s) << "\n";
   if (!o.result.best_genes.empty()) {
-    std::cout << "best agent: validation fitness " << Fixed(rec.validation_fitness)
-              << " (mean - " << o.def.fitness.std_penalty << " std over 20 validation targets)\n";
+    std::cout << "best agent: validation fitness " << Fixed(rec.validation_fitness) << " (mean - "
+              << o.def.fitness.std_penalty << " std over 20 validation targets)\n";
   }
   std::cout << "wrote " << out_dir << "/{fitness.csv, best_genotype.json, best_eval.csv, "
             << "evolve.lcmlog, run.json, experiment.yaml}\n";
@@ -377,7 +379,8 @@ int RunEvalAgent(const std::string& file, const std::string& genotype_file, int 
   const int jobs = CheckJobs(jobs_opt);
   const Experiment experiment = LoadExperiment(file);
   const reach::ExperimentDef& def = experiment.def;
-  const formats::LoadedGenotype genotype = formats::LoadGenotypeFile(genotype_file, def, experiment.sha256);
+  const formats::LoadedGenotype genotype =
+      formats::LoadGenotypeFile(genotype_file, def, experiment.sha256);
   for (const std::string& w : genotype.warnings) std::cerr << "regrasp: warning: " << w << "\n";
   if (!out_dir.empty()) {
     std::error_code ec;
@@ -388,7 +391,8 @@ int RunEvalAgent(const std::string& file, const std::string& genotype_file, int 
     if (ec) throw InputError("--out " + out_dir + ": cannot create directory: " + ec.message());
     // An evolve run's DIR holds its own best_eval.csv: never replaced without being asked.
     if (!force && fs::exists(fs::path(out_dir) / "best_eval.csv", ec)) {
-      throw InputError("--out " + out_dir + ": best_eval.csv exists; use --force to overwrite it "
+      throw InputError("--out " + out_dir +
+                       ": best_eval.csv exists; use --force to overwrite it "
                        "or choose another directory");
     }
   }
@@ -433,16 +437,18 @@ int RunEvalAgent(const std::string& file, const std::string& genotype_file, int 
   } else {
     std::cout << "agent " << genotype_file << " on " << targets << " fresh targets (seed " << *seed
               << ") of " << def.name << ":\n  mean per-target fitness "
-              << Fixed(agent.mean_per_target)
-              << ", fitness (mean - " << def.fitness.std_penalty << " std) " << Fixed(agent.fitness)
-              << "\n  a hand within " << kReachedWithinM << " m of the target at the trial's end: "
-              << Fixed(100.0 * reach::FractionReached(agent, kReachedWithinM), 1) << " % of the targets\n";
+              << Fixed(agent.mean_per_target) << ", fitness (mean - " << def.fitness.std_penalty
+              << " std) " << Fixed(agent.fitness) << "\n  a hand within " << kReachedWithinM
+              << " m of the target at the trial's end: "
+              << Fixed(100.0 * reach::FractionReached(agent, kReachedWithinM), 1)
+              << " % of the targets\n";
     if (random_count > 0) {
       std::cout << "random controllers (mean of " << random_count
                 << " random genotypes on the same targets):\n  mean per-target fitness "
                 << Fixed(mean(random_means)) << ", fitness " << Fixed(mean(random_fitness))
-                << "\n  a hand within " << kReachedWithinM << " m of the target at the trial's end: "
-                << Fixed(100.0 * mean(random_reached), 1) << " % of the targets\n";
+                << "\n  a hand within " << kReachedWithinM
+                << " m of the target at the trial's end: " << Fixed(100.0 * mean(random_reached), 1)
+                << " % of the targets\n";
     }
     if (!out_dir.empty()) std::cout << "wrote " << out_dir << "/best_eval.csv\n";
   }
@@ -465,7 +471,7 @@ std::uint64_t RetestSeed(std::uint64_t run_seed) {
 }
 
 std::optional<formats::StudyRow> RecordedRow(const StudyRun& run, std::int64_t tournaments,
-                                        int retest_targets) {
+                                             int retest_targets) {
   std::ifstream in(run.dir / "study-row.json");
   if (!in) return std::nullopt;
   std::ostringstream text;
@@ -529,8 +535,7 @@ int RunStudy(const std::string& study_file, const std::string& out_dir, std::opt
     for (std::size_t i = 0; i + 1 < experiments.size(); ++i) {
       if (experiments[i].def.name == experiments.back().def.name) {
         throw InputError(study_file + ": experiments " + experiments[i].file + " and " +
-                         p.string() +
-                         " have the same name '" + experiments.back().def.name + "'");
+                         p.string() + " have the same name '" + experiments.back().def.name + "'");
       }
     }
   }
@@ -569,7 +574,8 @@ int RunStudy(const std::string& study_file, const std::string& out_dir, std::opt
     char counter[32];
     std::snprintf(counter, sizeof counter, "[%*zu/%zu] ", width, i + 1, runs.size());
     const std::string label = run.run + " seed " + std::to_string(run.seed);
-    if (std::optional<formats::StudyRow> row = RecordedRow(run, tournaments, study.retest_targets)) {
+    if (std::optional<formats::StudyRow> row =
+            RecordedRow(run, tournaments, study.retest_targets)) {
       rows.push_back(*row);
       ++skipped;
       std::cerr << counter << label << ": finished earlier (skipped)\n";
@@ -615,8 +621,8 @@ int RunStudy(const std::string& study_file, const std::string& out_dir, std::opt
     ++ran;
     WriteStudyTables(dir, rows);
     std::cerr << counter << label << ": validation " << Fixed(row.validation_fitness) << ", retest "
-              << Fixed(row.retest_fitness) << " ("
-              << regrasp::cli::Seconds(o.record.wall_time_s) << ")\n";
+              << Fixed(row.retest_fitness) << " (" << regrasp::cli::Seconds(o.record.wall_time_s)
+              << ")\n";
   }
   if (!rows.empty()) WriteStudyTables(dir, rows);
   const bool complete = rows.size() == runs.size();
@@ -654,9 +660,10 @@ void AddReachCommands(CLI::App& app, Commands& out) {
   auto o = std::make_shared<Options>();
 
   CLI::App* evolve = app.add_subcommand(
-      "evolve", "Evolve a reaching controller (docs/reach.md); writes DIR/fitness.csv, "
-                "best_genotype.json, best_eval.csv, evolve.lcmlog, run.json, experiment.yaml; "
-                "exit 0 finished, 3 stopped (SIGINT/SIGTERM)");
+      "evolve",
+      "Evolve a reaching controller (docs/reach.md); writes DIR/fitness.csv, "
+      "best_genotype.json, best_eval.csv, evolve.lcmlog, run.json, experiment.yaml; "
+      "exit 0 finished, 3 stopped (SIGINT/SIGTERM)");
   evolve->add_option("EXPERIMENT", o->experiment, "Experiment file (YAML, regrasp.experiment/1)")
       ->required();
   evolve->add_option("--out", o->out_dir, "Output directory (created if missing)")->required();
@@ -666,8 +673,9 @@ void AddReachCommands(CLI::App& app, Commands& out) {
                      "on it)");
   evolve->add_option("--tournaments", o->tournaments,
                      "Budget in tournaments, overriding the experiment's search.tournaments");
-  evolve->add_option("--method", o->method, "Search method: microbial or cma-es (default: the "
-                                            "experiment's search.method)");
+  evolve->add_option("--method", o->method,
+                     "Search method: microbial or cma-es (default: the "
+                     "experiment's search.method)");
   evolve->add_option("--lcm-url", o->lcm_url, "Also publish the epochs' progress on this LCM URL");
   evolve->add_option("--channel-suffix", o->channel_suffix, "Append _SUFFIX to the channel name");
   evolve->add_flag("--force", o->force, "Overwrite the results of an earlier run in DIR");
@@ -687,10 +695,11 @@ void AddReachCommands(CLI::App& app, Commands& out) {
                    "Also write DIR/best_eval.csv: every step on these targets");
   eval->add_flag("--force", o->force, "Overwrite an existing DIR/best_eval.csv");
 
-  CLI::App* study = app.add_subcommand(
-      "evolve-study", "Evolve every experiment of a study (regrasp.study/1) from many seeds and "
-                      "compare them; resumable; writes DIR/runs/, study.csv, study_summary.csv, "
-                      "study_tests.csv");
+  CLI::App* study =
+      app.add_subcommand("evolve-study",
+                         "Evolve every experiment of a study (regrasp.study/1) from many seeds and "
+                         "compare them; resumable; writes DIR/runs/, study.csv, study_summary.csv, "
+                         "study_tests.csv");
   study->add_option("STUDY", o->study, "Study file (YAML, regrasp.study/1)")->required();
   study->add_option("--out", o->out_dir, "Output directory (created if missing)")->required();
   study->add_option("--jobs", o->jobs, "Evaluation threads (default: the CPUs available)");

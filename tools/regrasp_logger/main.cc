@@ -19,10 +19,10 @@
 // SIGTERM or SIGINT (or --max-messages) ends it: it stops handling, closes the log, prints one
 // summary line on stdout and exits 0. Bad flags and unusable targets: one line on stderr, exit 1.
 // The only LCM use is through bus::OpenLcmBus and bus::OpenLogFileBus.
-#include <CLI/CLI.hpp>
 #include <pthread.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <csignal>
 #include <cstdint>
 #include <cstdio>
@@ -84,8 +84,8 @@ std::string FileNameProblem(const std::string& id) {
   if (id.size() > 255) return "is longer than 255 characters";
   if (id == "." || id == "..") return "is not a plain file name";
   for (const char c : id) {
-    const bool ok = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '.' ||
-                    c == '_' || c == '-';
+    const bool ok = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
+                    c == '.' || c == '_' || c == '-';
     if (!ok) return "is not a plain file name ([A-Za-z0-9._-]+)";
   }
   if (id == kLogName) return "is the log's own name";
@@ -95,7 +95,10 @@ std::string FileNameProblem(const std::string& id) {
 class Logger {
  public:
   Logger(const Options& options, std::unique_ptr<regrasp::bus::MessagePublisher> log)
-      : out_dir_(options.out_dir), channels_{options.channel_suffix}, assembler_(channels_), log_(std::move(log)) {
+      : out_dir_(options.out_dir),
+        channels_{options.channel_suffix},
+        assembler_(channels_),
+        log_(std::move(log)) {
     for (const std::string& c : ChannelNames()) counts_.push_back({c, 0});
   }
 
@@ -127,8 +130,9 @@ class Logger {
     std::string s = "regrasp-logger: " + std::to_string(total_) + " messages (";
     for (std::size_t i = 0; i < counts_.size(); ++i)
       s += (i ? ", " : "") + counts_[i].first + " " + std::to_string(counts_[i].second);
-    s += "), " + std::to_string(written_) + " requests written, " + std::to_string(no_plan_) + " without a plan, " +
-         std::to_string(rejected_) + " ids rejected, " + std::to_string(write_failures_) + " write failures, " +
+    s += "), " + std::to_string(written_) + " requests written, " + std::to_string(no_plan_) +
+         " without a plan, " + std::to_string(rejected_) + " ids rejected, " +
+         std::to_string(write_failures_) + " write failures, " +
          std::to_string(assembler_.RequestIds().size()) + " unfinished, " +
          std::to_string(assembler_.undecodable()) + " undecodable, " + std::to_string(missed_) +
          " dropped (missed messages)";
@@ -145,7 +149,8 @@ class Logger {
     const std::string problem = FileNameProblem(id);
     if (!problem.empty()) {
       ++rejected_;
-      std::cerr << "regrasp-logger: request id '" << Printable(id) << "' " << problem << ": not written\n";
+      std::cerr << "regrasp-logger: request id '" << Printable(id) << "' " << problem
+                << ": not written\n";
     } else if (const auto plan = assembler_.AssembledPlan(id)) {
       try {
         regrasp::formats::WritePlanFiles(*plan, out_dir_ / id);
@@ -158,8 +163,9 @@ class Logger {
       ++no_plan_;
       const std::string state(regrasp::bus::ToString(*progress.state));
       std::cerr << "regrasp-logger: request " << id << " ended " << state
-                << (progress.state == regrasp::bus::RequestState::kFound ? " but its trajectory never arrived"
-                                                                        : ": " + Printable(progress.message))
+                << (progress.state == regrasp::bus::RequestState::kFound
+                        ? " but its trajectory never arrived"
+                        : ": " + Printable(progress.message))
                 << "\n";
     }
     assembler_.Forget(id);  // its trajectory can be large; the files hold it now
@@ -223,12 +229,17 @@ int Run(const Options& options) {
     std::error_code ec;
     const fs::path out_dir(options.out_dir);
     if (fs::exists(out_dir, ec) && !fs::is_directory(out_dir, ec))
-      throw regrasp::base::InputError("--out " + options.out_dir + ": exists and is not a directory");
+      throw regrasp::base::InputError("--out " + options.out_dir +
+                                      ": exists and is not a directory");
     fs::create_directories(out_dir, ec);
-    if (ec) throw regrasp::base::InputError("--out " + options.out_dir + ": cannot create directory: " + ec.message());
+    if (ec)
+      throw regrasp::base::InputError("--out " + options.out_dir +
+                                      ": cannot create directory: " + ec.message());
     logger = std::make_unique<Logger>(options, regrasp::bus::OpenLogFileBus(out_dir / kLogName));
     for (const std::string& channel : logger->ChannelNames())
-      bus->Subscribe(channel, [&l = *logger](const regrasp::bus::BusMessage& m) { l.OnMessage(m); }, options.queue);
+      bus->Subscribe(
+          channel, [&l = *logger](const regrasp::bus::BusMessage& m) { l.OnMessage(m); },
+          options.queue);
   }
   if (!options.ready_file.empty()) WriteReadyFile(options.ready_file);
 
@@ -249,17 +260,23 @@ int Run(const Options& options) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"regrasp-logger: records the regrasp engine's LCM messages to DIR/engine.lcmlog and writes "
-               "DIR/<request id>/plan.json and trajectory.csv for every finished plan"};
+  CLI::App app{
+      "regrasp-logger: records the regrasp engine's LCM messages to DIR/engine.lcmlog and writes "
+      "DIR/<request id>/plan.json and trajectory.csv for every finished plan"};
   Options options;
-  app.add_option("--out", options.out_dir, "Output directory (created if missing; engine.lcmlog there is replaced)")
+  app.add_option("--out", options.out_dir,
+                 "Output directory (created if missing; engine.lcmlog there is replaced)")
       ->required();
-  app.add_option("--lcm-url", options.lcm_url, "LCM URL to listen on (default: LCM_DEFAULT_URL, else LCM's default)");
-  app.add_option("--channel-suffix", options.channel_suffix, "Listen to the channels named with _SUFFIX");
-  app.add_option("--queue", options.queue, "Messages each subscription may hold before LCM drops the newest")
+  app.add_option("--lcm-url", options.lcm_url,
+                 "LCM URL to listen on (default: LCM_DEFAULT_URL, else LCM's default)");
+  app.add_option("--channel-suffix", options.channel_suffix,
+                 "Listen to the channels named with _SUFFIX");
+  app.add_option("--queue", options.queue,
+                 "Messages each subscription may hold before LCM drops the newest")
       ->check(CLI::Range(1, 1 << 30))
       ->capture_default_str();
-  app.add_option("--max-messages", options.max_messages, "Exit after this many messages (0: no limit)")
+  app.add_option("--max-messages", options.max_messages,
+                 "Exit after this many messages (0: no limit)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app.add_option("--ready-file", options.ready_file, "Create this file once subscribed");

@@ -39,7 +39,8 @@ std::string Symbol(const AtlasCell& c) {
 }  // namespace
 
 std::string AtlasCellName(std::string_view scene_name, int start_edge, int goal_edge) {
-  return std::string(scene_name) + "-e" + std::to_string(start_edge) + "-to-e" + std::to_string(goal_edge);
+  return std::string(scene_name) + "-e" + std::to_string(start_edge) + "-to-e" +
+         std::to_string(goal_edge);
 }
 
 std::vector<planner::Scene> AtlasScenes(const planner::Scene& scene) {
@@ -48,9 +49,10 @@ std::vector<planner::Scene> AtlasScenes(const planner::Scene& scene) {
   // The longest name has the two largest edge numbers.
   const std::string longest = AtlasCellName(scene.name, n - 1, n - 2);
   if (longest.size() > kMaxSceneNameLength) {
-    throw base::InputError("name: '" + scene.name + "' is too long for the atlas' cell names ('" + longest + "' has " +
-                     std::to_string(longest.size()) + " characters, at most " +
-                     std::to_string(kMaxSceneNameLength) + "); shorten the scene's name");
+    throw base::InputError("name: '" + scene.name + "' is too long for the atlas' cell names ('" +
+                           longest + "' has " + std::to_string(longest.size()) +
+                           " characters, at most " + std::to_string(kMaxSceneNameLength) +
+                           "); shorten the scene's name");
   }
   std::vector<planner::Scene> out;
   out.reserve(static_cast<std::size_t>(n) * static_cast<std::size_t>(n - 1));
@@ -72,7 +74,8 @@ std::vector<planner::Scene> AtlasScenes(const planner::Scene& scene) {
 std::vector<fs::path> WriteAtlasScenes(const planner::Scene& scene, const fs::path& scenes_dir) {
   std::error_code ec;
   fs::create_directories(scenes_dir, ec);
-  if (ec) throw base::InputError(scenes_dir.string() + ": cannot create directory: " + ec.message());
+  if (ec)
+    throw base::InputError(scenes_dir.string() + ": cannot create directory: " + ec.message());
   std::vector<fs::path> files;
   for (const planner::Scene& cell : AtlasScenes(scene)) {
     const fs::path file = scenes_dir / (cell.name + ".yaml");
@@ -91,16 +94,17 @@ std::vector<fs::path> WriteAtlasScenes(const planner::Scene& scene, const fs::pa
   return files;
 }
 
-Atlas MakeAtlas(const planner::Scene& scene, std::string scene_file, const std::vector<BatchRow>& rows,
-                std::string engine_version) {
+Atlas MakeAtlas(const planner::Scene& scene, std::string scene_file,
+                const std::vector<BatchRow>& rows, std::string engine_version) {
   Atlas atlas;
   atlas.scene = scene.name;
   atlas.scene_file = std::move(scene_file);
   atlas.edges = static_cast<int>(scene.object.size());
   atlas.engine_version = std::move(engine_version);
   const int n = atlas.edges;
-  REGRASP_DEMAND_MSG(rows.size() == static_cast<std::size_t>(n) * static_cast<std::size_t>(n - 1),
-                     "atlas: " + std::to_string(rows.size()) + " rows for " + std::to_string(n) + " edges");
+  REGRASP_DEMAND_MSG(
+      rows.size() == static_cast<std::size_t>(n) * static_cast<std::size_t>(n - 1),
+      "atlas: " + std::to_string(rows.size()) + " rows for " + std::to_string(n) + " edges");
   int k = 0;  // the row of the next off-diagonal cell
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j) {
@@ -152,7 +156,8 @@ std::string AtlasJson(const Atlas& atlas) {
 
 std::string AtlasCsv(const Atlas& atlas) {
   std::string out =
-      "start_edge,goal_edge,scene,status,message,cf_transitions,nodes_start_tree,nodes_goal_tree,steps,"
+      "start_edge,goal_edge,scene,status,message,cf_transitions,nodes_start_tree,nodes_goal_tree,"
+      "steps,"
       "wall_time_s\n";
   for (const AtlasCell& c : atlas.cells) {
     out += std::to_string(c.start_edge);
@@ -182,13 +187,15 @@ std::string AtlasText(const Atlas& atlas) {
   out += "\n";
   for (int i = 0; i < n; ++i) {
     out += "  " + pad("e" + std::to_string(i));
-    for (int j = 0; j < n; ++j) out += pad(Symbol(atlas.cells[static_cast<std::size_t>(i * n + j)]));
+    for (int j = 0; j < n; ++j)
+      out += pad(Symbol(atlas.cells[static_cast<std::size_t>(i * n + j)]));
     out += "\n";
   }
-  out += "number: found, with that many CF transitions; x exhausted, b budget, ! invalid, c crashed, "
-         "t timeout, . same edge\n";
-  constexpr std::array<std::string_view, 6> kStatuses = {"found", "exhausted", "budget",
-                                                         "invalid", "crashed", "timeout"};
+  out +=
+      "number: found, with that many CF transitions; x exhausted, b budget, ! invalid, c crashed, "
+      "t timeout, . same edge\n";
+  constexpr std::array<std::string_view, 6> kStatuses = {"found",   "exhausted", "budget",
+                                                         "invalid", "crashed",   "timeout"};
   std::string counts;
   for (std::string_view status : kStatuses) {
     int count = 0;
@@ -202,7 +209,9 @@ std::string AtlasText(const Atlas& atlas) {
 void WriteAtlasFiles(const Atlas& atlas, const fs::path& out_dir) {
   std::error_code ec;
   fs::create_directories(out_dir, ec);
-  if (ec) throw base::InputError("--out " + out_dir.string() + ": cannot create directory: " + ec.message());
+  if (ec)
+    throw base::InputError("--out " + out_dir.string() +
+                           ": cannot create directory: " + ec.message());
   base::WriteFileAtomically(out_dir / "atlas.json", AtlasJson(atlas));
   base::WriteFileAtomically(out_dir / "atlas.csv", AtlasCsv(atlas));
 }

@@ -6,13 +6,13 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <charconv>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <limits>
-#include <cctype>
-#include <cmath>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -56,12 +56,14 @@ std::string DeclaredRegraspFormat(const fs::path& file) {
   for (int n = 0; n < 1000 && std::getline(in, line); ++n) {
     if (!line.starts_with("format:")) continue;
     std::string_view v = std::string_view(line).substr(7);
-    while (!v.empty() && (v.front() == ' ' || v.front() == '\t' || v.front() == '"' || v.front() == '\'')) {
+    while (!v.empty() &&
+           (v.front() == ' ' || v.front() == '\t' || v.front() == '"' || v.front() == '\'')) {
       v.remove_prefix(1);
     }
     std::size_t end = 0;
     auto in_name = [](char c) {
-      return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '/' || c == '-' || c == '_';
+      return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '/' || c == '-' ||
+             c == '_';
     };
     while (end < v.size() && in_name(v[end])) ++end;
     const std::string_view format = v.substr(0, end);
@@ -134,7 +136,7 @@ std::vector<std::string> ReadCsvRecord(std::string_view text, std::size_t& pos, 
     if (pos == text.size()) {
       if (quoted) {
         throw base::InputError(std::string(source) + ":" + std::to_string(first_line) +
-                         ": unterminated quoted field");
+                               ": unterminated quoted field");
       }
       fields.push_back(std::move(field));
       ++line;
@@ -167,12 +169,12 @@ std::vector<std::string> ReadCsvRecord(std::string_view text, std::size_t& pos, 
       return fields;
     } else if (after_quote) {
       throw base::InputError(std::string(source) + ":" + std::to_string(line) +
-                       ": text after a closing quote");
+                             ": text after a closing quote");
     } else if (c == '"' && field.empty()) {
       quoted = true;
     } else if (c == '"') {
       throw base::InputError(std::string(source) + ":" + std::to_string(line) +
-                       ": a double quote inside an unquoted field");
+                             ": a double quote inside an unquoted field");
     } else {
       field += c;
     }
@@ -235,7 +237,8 @@ void AppendCsvField(std::string& out, std::string_view field) {
 
 // ------------------------------------------------------------------------------------------
 
-std::vector<fs::path> FindSceneFiles(const std::vector<std::string>& args, std::vector<fs::path>* not_scenes) {
+std::vector<fs::path> FindSceneFiles(const std::vector<std::string>& args,
+                                     std::vector<fs::path>* not_scenes) {
   std::vector<fs::path> out;
   std::set<fs::path> seen;  // canonical paths
   for (const std::string& arg : args) {
@@ -293,7 +296,8 @@ Shard ParseShard(std::string_view text) {
   const std::string shown = "--shard " + internal::OneLine(std::string(text));
   const std::size_t slash = text.find('/');
   if (slash == std::string_view::npos) {
-    throw base::InputError(shown + ": expected I/N, e.g. --shard 0/4 (slice I of N, I from 0 to N-1)");
+    throw base::InputError(shown +
+                           ": expected I/N, e.g. --shard 0/4 (slice I of N, I from 0 to N-1)");
   }
   const auto i = ParseInteger<int>(text.substr(0, slash));
   const auto n = ParseInteger<int>(text.substr(slash + 1));
@@ -305,8 +309,8 @@ Shard ParseShard(std::string_view text) {
   }
   if (*i < 0 || *i >= *n) {
     throw base::InputError(shown + ": I must be in 0..N-1 (I is 0-based: --shard 0/" +
-                     std::to_string(*n) + " .. --shard " + std::to_string(*n - 1) + "/" +
-                     std::to_string(*n) + ")");
+                           std::to_string(*n) + " .. --shard " + std::to_string(*n - 1) + "/" +
+                           std::to_string(*n) + ")");
   }
   return {*i, *n};
 }
@@ -326,7 +330,8 @@ std::optional<Shard> ShardOfSummaryFile(std::string_view file_name) {
   if (file_name == "summary.csv") return Shard{0, 1};
   constexpr std::string_view kPrefix = "summary-", kMiddle = "-of-", kSuffix = ".csv";
   if (!file_name.starts_with(kPrefix) || !file_name.ends_with(kSuffix)) return std::nullopt;
-  std::string_view body = file_name.substr(kPrefix.size(), file_name.size() - kPrefix.size() - kSuffix.size());
+  std::string_view body =
+      file_name.substr(kPrefix.size(), file_name.size() - kPrefix.size() - kSuffix.size());
   const std::size_t middle = body.find(kMiddle);
   if (middle == std::string_view::npos) return std::nullopt;
   const auto i = ParseInteger<int>(body.substr(0, middle));
@@ -339,12 +344,18 @@ std::optional<Shard> ShardOfSummaryFile(std::string_view file_name) {
 
 std::string_view ToString(BatchStatus status) {
   switch (status) {
-    case BatchStatus::kFound: return "found";
-    case BatchStatus::kExhausted: return "exhausted";
-    case BatchStatus::kBudget: return "budget";
-    case BatchStatus::kInvalid: return "invalid";
-    case BatchStatus::kCrashed: return "crashed";
-    case BatchStatus::kTimeout: return "timeout";
+    case BatchStatus::kFound:
+      return "found";
+    case BatchStatus::kExhausted:
+      return "exhausted";
+    case BatchStatus::kBudget:
+      return "budget";
+    case BatchStatus::kInvalid:
+      return "invalid";
+    case BatchStatus::kCrashed:
+      return "crashed";
+    case BatchStatus::kTimeout:
+      return "timeout";
   }
   REGRASP_DEMAND_MSG(false, "unknown BatchStatus");
   return "";
@@ -385,25 +396,28 @@ std::vector<BatchRow> ParseSummaryCsv(std::string_view text, std::string_view so
   const std::vector<std::string_view> columns = HeaderColumns();
   std::size_t pos = 0;
   int line = 1;
-  if (text.empty()) throw base::InputError(source + ": empty file (expected the summary.csv header)");
+  if (text.empty())
+    throw base::InputError(source + ": empty file (expected the summary.csv header)");
   const std::vector<std::string> header = ReadCsvRecord(text, pos, line, source);
-  if (header.size() != columns.size() || !std::equal(header.begin(), header.end(), columns.begin())) {
+  if (header.size() != columns.size() ||
+      !std::equal(header.begin(), header.end(), columns.begin())) {
     throw base::InputError(source + ":1: not a regrasp batch summary: the header must be " +
-                     std::string(kSummaryHeader));
+                           std::string(kSummaryHeader));
   }
   std::vector<BatchRow> rows;
   while (pos < text.size()) {
     const int row_line = line;
     const std::vector<std::string> f = ReadCsvRecord(text, pos, line, source);
-    if (f.size() == 1 && f[0].empty() && pos == text.size()) break;  // no newline after the last line
+    if (f.size() == 1 && f[0].empty() && pos == text.size())
+      break;  // no newline after the last line
     const std::string where = source + ":" + std::to_string(row_line) + ": ";
     if (f.size() != columns.size()) {
-      throw base::InputError(where + "expected " + std::to_string(columns.size()) + " fields, got " +
-                       std::to_string(f.size()));
+      throw base::InputError(where + "expected " + std::to_string(columns.size()) +
+                             " fields, got " + std::to_string(f.size()));
     }
     auto bad = [&](std::size_t k, const std::string& what) -> base::InputError {
       return base::InputError(where + std::string(columns[k]) + ": " + what + ", got '" +
-                        internal::OneLine(f[k]) + "'");
+                              internal::OneLine(f[k]) + "'");
     };
     auto int_field = [&](std::size_t k, bool required) -> std::optional<int> {
       if (f[k].empty() && !required) return std::nullopt;
@@ -486,7 +500,8 @@ BatchRow ParseBatchRowJson(std::string_view text, std::string_view source_name) 
   };
   auto int_field = [&](const char* key) -> std::optional<int> {
     const auto v = count_field(key);
-    if (v && *v > std::numeric_limits<int>::max()) throw base::InputError(source + ": " + key + ": too large");
+    if (v && *v > std::numeric_limits<int>::max())
+      throw base::InputError(source + ": " + key + ": too large");
     return v ? std::optional<int>(static_cast<int>(*v)) : std::nullopt;
   };
   BatchRow r;
@@ -525,7 +540,8 @@ BatchRow ParseBatchRowJson(std::string_view text, std::string_view source_name) 
 ResumeDecision DecideResume(const fs::path& scene_dir, std::string_view scene_name,
                             std::string_view sha256, planner::PlannerMethod method, bool force) {
   std::error_code ec;
-  if (!fs::exists(fs::symlink_status(scene_dir, ec))) return {ResumeAction::kPlan, "", std::nullopt};
+  if (!fs::exists(fs::symlink_status(scene_dir, ec)))
+    return {ResumeAction::kPlan, "", std::nullopt};
   const fs::path row_file = scene_dir / internal::kRowFileName;
   if (!fs::is_directory(fs::symlink_status(scene_dir, ec)) ||
       !fs::is_regular_file(fs::symlink_status(row_file, ec))) {
@@ -557,9 +573,10 @@ ResumeDecision DecideResume(const fs::path& scene_dir, std::string_view scene_na
   }
   const std::string_view wanted = planner::ToString(method);
   if (recorded.method != wanted) {
-    return {ResumeAction::kOtherMethod,
-            "planned with method " + recorded.method + ", this run plans with " + std::string(wanted),
-            std::nullopt};
+    return {
+        ResumeAction::kOtherMethod,
+        "planned with method " + recorded.method + ", this run plans with " + std::string(wanted),
+        std::nullopt};
   }
   return {ResumeAction::kSkip, "", std::move(recorded)};
 }
@@ -585,11 +602,13 @@ std::vector<SummaryInput> ReadSummaryInputs(const std::vector<std::string>& args
       }
       if (ec) throw base::InputError(arg + ": cannot read directory: " + ec.message());
       if (has_plain && !shards.empty()) {
-        throw base::InputError(arg + ": holds both summary.csv and shard summaries (summary-I-of-N.csv); "
+        throw base::InputError(arg +
+                               ": holds both summary.csv and shard summaries (summary-I-of-N.csv); "
                                "name the files to merge");
       }
       if (!has_plain && shards.empty()) {
-        throw base::InputError(arg + ": no summary.csv or summary-I-of-N.csv (has the batch run there?)");
+        throw base::InputError(arg +
+                               ": no summary.csv or summary-I-of-N.csv (has the batch run there?)");
       }
       std::sort(shards.begin(), shards.end(), [](const auto& a, const auto& b) {
         return std::pair(a.first.count, a.first.index) < std::pair(b.first.count, b.first.index);
@@ -622,30 +641,34 @@ MergeResult MergeSummaries(const std::vector<SummaryInput>& inputs, bool allow_m
     if (input.shard && input.shard->count > 1) {
       if (shard_count && shard_count->first != input.shard->count) {
         throw base::InputError(input.source + ": a slice of " + std::to_string(input.shard->count) +
-                         " shards, but " + shard_count->second + " is a slice of " +
-                         std::to_string(shard_count->first) + ": merge the shards of one run");
+                               " shards, but " + shard_count->second + " is a slice of " +
+                               std::to_string(shard_count->first) +
+                               ": merge the shards of one run");
       }
       if (!shard_count) shard_count = {input.shard->count, input.source};
       shards_given.insert(input.shard->index);
     }
     for (const BatchRow& r : input.rows) {
       if (input.shard && !InShard(r.index, *input.shard)) {
-        throw base::InputError(input.source + ": index " + std::to_string(r.index) + " (scene " + r.scene +
-                         ") does not belong to shard " + std::to_string(input.shard->index) + "/" +
-                         std::to_string(input.shard->count) + " (index mod N must be I)");
+        throw base::InputError(input.source + ": index " + std::to_string(r.index) + " (scene " +
+                               r.scene + ") does not belong to shard " +
+                               std::to_string(input.shard->index) + "/" +
+                               std::to_string(input.shard->count) + " (index mod N must be I)");
       }
       const auto [it, fresh] = by_index.emplace(r.index, std::pair(&r, &input));
       if (!fresh) {
-        throw base::InputError("index " + std::to_string(r.index) + " appears twice: scene " + r.scene + " in " +
-                         input.source + " and scene " + it->second.first->scene + " in " +
-                         it->second.second->source + " (overlapping summaries)");
+        throw base::InputError("index " + std::to_string(r.index) + " appears twice: scene " +
+                               r.scene + " in " + input.source + " and scene " +
+                               it->second.first->scene + " in " + it->second.second->source +
+                               " (overlapping summaries)");
       }
       if (r.status != BatchStatus::kInvalid) {
         const auto [named, fresh_name] = planned_by_name.emplace(r.scene, std::pair(&r, &input));
         if (!fresh_name) {
-          throw base::InputError("scene " + r.scene + " appears twice: index " + std::to_string(r.index) + " in " +
-                           input.source + " and index " + std::to_string(named->second.first->index) +
-                           " in " + named->second.second->source + " (summaries of different scene lists?)");
+          throw base::InputError(
+              "scene " + r.scene + " appears twice: index " + std::to_string(r.index) + " in " +
+              input.source + " and index " + std::to_string(named->second.first->index) + " in " +
+              named->second.second->source + " (summaries of different scene lists?)");
         }
       }
       if (!r.engine_version.empty()) {
@@ -665,7 +688,7 @@ MergeResult MergeSummaries(const std::vector<SummaryInput>& inputs, bool allow_m
       list += version + " (" + std::to_string(seen.first) + " rows, first in " + seen.second + ")";
     }
     throw base::InputError("the rows come from different engine versions: " + list +
-                     "; re-plan with one engine or pass --allow-mixed-versions");
+                           "; re-plan with one engine or pass --allow-mixed-versions");
   }
   for (const auto& [index, entry] : by_index) result.rows.push_back(*entry.first);
   if (methods.size() > 1) {
@@ -690,8 +713,9 @@ MergeResult MergeSummaries(const std::vector<SummaryInput>& inputs, bool allow_m
         list += (k ? ", " : "") + std::to_string(missing[k]);
       }
       if (missing.size() > 20) list += ", ...";
-      result.warnings.push_back(std::to_string(missing.size()) + " of indices 0.." + std::to_string(last) +
-                                " missing (" + list + "): a shard not yet run, interrupted or not given?");
+      result.warnings.push_back(std::to_string(missing.size()) + " of indices 0.." +
+                                std::to_string(last) + " missing (" + list +
+                                "): a shard not yet run, interrupted or not given?");
     }
   }
   if (shard_count) {

@@ -66,7 +66,8 @@ void CheckWorker(const std::string& worker) {
   };
   if (worker.empty()) throw base::InputError("batch worker: no program given");
   if (worker.find('/') != std::string::npos) {
-    if (!executable(worker)) throw base::InputError("batch worker " + worker + ": not an executable file");
+    if (!executable(worker))
+      throw base::InputError("batch worker " + worker + ": not an executable file");
     return;
   }
   const char* path = std::getenv("PATH");
@@ -154,9 +155,11 @@ void ReadAvailable(int& fd, std::string& into) {
 }
 
 // Starts `WORKER plan SCENE --out PARTIAL --json [--method M]`. Returns the error text on failure.
-std::string Spawn(Worker& w, const std::string& worker, std::optional<planner::PlannerMethod> method) {
+std::string Spawn(Worker& w, const std::string& worker,
+                  std::optional<planner::PlannerMethod> method) {
   int out_pipe[2], err_pipe[2];
-  if (::pipe2(out_pipe, O_CLOEXEC) != 0) return std::string("cannot create a pipe: ") + std::strerror(errno);
+  if (::pipe2(out_pipe, O_CLOEXEC) != 0)
+    return std::string("cannot create a pipe: ") + std::strerror(errno);
   if (::pipe2(err_pipe, O_CLOEXEC) != 0) {
     const int error = errno;
     ::close(out_pipe[0]);
@@ -170,7 +173,8 @@ std::string Spawn(Worker& w, const std::string& worker, std::optional<planner::P
   posix_spawn_file_actions_adddup2(&actions, err_pipe[1], 2);
   posix_spawnattr_t attr;
   posix_spawnattr_init(&attr);
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+  posix_spawnattr_setflags(&attr,
+                           POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
   posix_spawnattr_setpgroup(&attr, 0);
   sigset_t none, defaults;
   sigemptyset(&none);
@@ -241,11 +245,13 @@ BatchRow WorkerRow(const Worker& w, const BatchOptions& options) {
   const int code = WEXITSTATUS(w.wait_status);
   if (code == 1) {
     row.status = BatchStatus::kInvalid;
-    row.message = stderr_line.empty() ? "worker exit 1 (invalid input) without a message" : stderr_line;
+    row.message =
+        stderr_line.empty() ? "worker exit 1 (invalid input) without a message" : stderr_line;
     row.wall_time_s.reset();
     return row;
   }
-  if (code != 0 && code != 3) return crashed("worker exit status " + std::to_string(code) + stderr_note);
+  if (code != 0 && code != 3)
+    return crashed("worker exit status " + std::to_string(code) + stderr_note);
 
   // Exit 0 or 3: the regrasp.plan-summary/1 object on stdout gives the row.
   const nlohmann::json j = nlohmann::json::parse(w.out, nullptr, /*allow_exceptions=*/false);
@@ -261,7 +267,8 @@ BatchRow WorkerRow(const Worker& w, const BatchOptions& options) {
   }
   const nlohmann::json stats = j.value("stats", nlohmann::json::object());
   auto count = [&](const char* key) -> std::optional<long long> {
-    if (!stats.contains(key) || !stats[key].is_number_integer() || stats[key].get<long long>() < 0) {
+    if (!stats.contains(key) || !stats[key].is_number_integer() ||
+        stats[key].get<long long>() < 0) {
       return std::nullopt;
     }
     return stats[key].get<long long>();
@@ -277,7 +284,8 @@ BatchRow WorkerRow(const Worker& w, const BatchOptions& options) {
                                  ? stats["method"].get<std::string>()
                                  : std::string();
   if (method != row.method) {
-    return crashed(exit_text + " but its summary says method '" + method + "', expected '" + row.method + "'");
+    return crashed(exit_text + " but its summary says method '" + method + "', expected '" +
+                   row.method + "'");
   }
   std::error_code ec;
   if (!fs::is_regular_file(w.partial / "plan.json", ec)) {
@@ -307,7 +315,8 @@ class Runner {
     WriteSummary(/*must=*/true);
     Emit(BatchEvent::Kind::kStarted, "", "", nullptr);
     for (const auto& [index, row] : rows_) {
-      if (row.status == BatchStatus::kInvalid) Emit(BatchEvent::Kind::kInvalid, row.scene, row.message, &row);
+      if (row.status == BatchStatus::kInvalid)
+        Emit(BatchEvent::Kind::kInvalid, row.scene, row.message, &row);
     }
     Loop();
     WriteSummary(/*must=*/true);
@@ -319,8 +328,10 @@ class Runner {
 
  private:
   void Prepare(const std::vector<BatchScene>& scenes) {
-    if (options_.jobs < 1) throw base::InputError("--jobs: must be >= 1, got " + std::to_string(options_.jobs));
-    if (options_.timeout_s && !(*options_.timeout_s > 0)) throw base::InputError("--timeout: must be > 0 seconds");
+    if (options_.jobs < 1)
+      throw base::InputError("--jobs: must be >= 1, got " + std::to_string(options_.jobs));
+    if (options_.timeout_s && !(*options_.timeout_s > 0))
+      throw base::InputError("--timeout: must be > 0 seconds");
     CheckWorker(options_.worker);
     const fs::path& dir = options_.out_dir;
     std::error_code ec;
@@ -328,7 +339,9 @@ class Runner {
       throw base::InputError("--out " + dir.string() + ": exists and is not a directory");
     }
     fs::create_directories(dir, ec);
-    if (ec) throw base::InputError("--out " + dir.string() + ": cannot create directory: " + ec.message());
+    if (ec)
+      throw base::InputError("--out " + dir.string() +
+                             ": cannot create directory: " + ec.message());
     result_.summary_path = dir / SummaryFileName(options_.shard);
 
     std::vector<std::string> foreign;
@@ -352,8 +365,9 @@ class Runner {
       }
       // A scene without a problem loaded, so its own method is known.
       REGRASP_DEMAND(options_.method || s.method);
-      ResumeDecision d = DecideResume(dir / s.name, s.name, s.sha256,
-                                      options_.method ? *options_.method : *s.method, options_.force);
+      ResumeDecision d =
+          DecideResume(dir / s.name, s.name, s.sha256,
+                       options_.method ? *options_.method : *s.method, options_.force);
       switch (d.action) {
         case ResumeAction::kForeign:
           foreign.push_back((dir / s.name).string());
@@ -377,19 +391,21 @@ class Runner {
       }
     }
     if (!foreign.empty()) {
-      throw base::InputError(foreign.front() + ": exists and was not written by regrasp batch (no " +
-                       std::string(internal::kRowFileName) + ")" +
-                       (foreign.size() > 1 ? " (and " + std::to_string(foreign.size() - 1) + " more)" : "") +
-                       "; move it away or choose another --out");
+      throw base::InputError(
+          foreign.front() + ": exists and was not written by regrasp batch (no " +
+          std::string(internal::kRowFileName) + ")" +
+          (foreign.size() > 1 ? " (and " + std::to_string(foreign.size() - 1) + " more)" : "") +
+          "; move it away or choose another --out");
     }
     // One batch directory holds one method's plans per scene: replacing them silently would
     // lose the other method's results, keeping them would mix the methods in one summary.
     if (!other_method.empty()) {
-      throw base::InputError(other_method.front() +
-                       (other_method.size() > 1 ? " (and " + std::to_string(other_method.size() - 1) + " more)"
-                                                : "") +
-                       "; plan another method into another --out, or pass --force to plan every scene "
-                       "again with this one");
+      throw base::InputError(
+          other_method.front() +
+          (other_method.size() > 1 ? " (and " + std::to_string(other_method.size() - 1) + " more)"
+                                   : "") +
+          "; plan another method into another --out, or pass --force to plan every scene "
+          "again with this one");
     }
   }
 
@@ -406,7 +422,8 @@ class Runner {
     summary_dirty_ = true;
   }
 
-  void Emit(BatchEvent::Kind kind, const std::string& scene, const std::string& message, const BatchRow* row) {
+  void Emit(BatchEvent::Kind kind, const std::string& scene, const std::string& message,
+            const BatchRow* row) {
     if (!on_event_) return;
     BatchEvent e;
     e.kind = kind;
@@ -500,16 +517,19 @@ class Runner {
         std::error_code ec;
         if (fs::exists(fs::symlink_status(final_dir, ec))) {
           if (!IsBatchFolder(final_dir)) {
-            throw base::InputError(final_dir.string() +
-                             " appeared during the batch and was not written by it; left alone");
+            throw base::InputError(
+                final_dir.string() +
+                " appeared during the batch and was not written by it; left alone");
           }
           fs::remove_all(final_dir, ec);
-          if (ec) throw base::InputError("cannot remove the old " + final_dir.string() + ": " + ec.message());
+          if (ec)
+            throw base::InputError("cannot remove the old " + final_dir.string() + ": " +
+                                   ec.message());
         }
         fs::rename(w.partial, final_dir, ec);
         if (ec) {
-          throw base::InputError("cannot rename " + w.partial.string() + " to " + final_dir.string() + ": " +
-                           ec.message());
+          throw base::InputError("cannot rename " + w.partial.string() + " to " +
+                                 final_dir.string() + ": " + ec.message());
         }
       } catch (const base::InputError& e) {
         row.status = BatchStatus::kCrashed;
@@ -528,7 +548,8 @@ class Runner {
     Record(std::move(row));
     const BatchRow& recorded = rows_.at(w.scene->index);
     Emit(BatchEvent::Kind::kFinished, w.scene->name, "", &recorded);
-    if (running_.empty() || Clock::now() - last_summary_ >= kSummaryPeriod) WriteSummary(/*must=*/false);
+    if (running_.empty() || Clock::now() - last_summary_ >= kSummaryPeriod)
+      WriteSummary(/*must=*/false);
   }
 
   void Loop() {
@@ -586,7 +607,8 @@ class Runner {
           BatchRow row = WorkerRow(*done, options_);
           // Workers ended by the stop leave no row: a rerun plans them. A worker that finished
           // on its own before the stop reached it keeps its row.
-          if ((done->stopped || stopping_) && !IsPlanned(row.status) && row.status != BatchStatus::kInvalid) {
+          if ((done->stopped || stopping_) && !IsPlanned(row.status) &&
+              row.status != BatchStatus::kInvalid) {
             RemoveTree(done->partial);
           } else {
             Finish(*done, std::move(row));
@@ -603,7 +625,8 @@ class Runner {
         }
         ++k;
       }
-      if (summary_dirty_ && Clock::now() - last_summary_ >= kSummaryPeriod) WriteSummary(/*must=*/false);
+      if (summary_dirty_ && Clock::now() - last_summary_ >= kSummaryPeriod)
+        WriteSummary(/*must=*/false);
       StartNext();
     }
   }

@@ -57,13 +57,13 @@ std::vector<planner::PlannerMethod> ParseMethodList(std::string_view text) {
         text.substr(start, comma == std::string_view::npos ? text.npos : comma - start);
     if (word.empty()) {
       throw base::InputError(shown +
-                       ": expected a comma-separated list of methods (thesis, contact), e.g. "
-                       "--methods thesis,contact");
+                             ": expected a comma-separated list of methods (thesis, contact), e.g. "
+                             "--methods thesis,contact");
     }
     const std::optional<planner::PlannerMethod> method = formats::ParsePlannerMethod(word);
     if (!method) {
       throw base::InputError(shown + ": unknown method '" + internal::OneLine(std::string(word)) +
-                       "' (expected thesis or contact)");
+                             "' (expected thesis or contact)");
     }
     if (!seen.insert(*method).second) {
       throw base::InputError(shown + ": method '" + std::string(word) + "' listed twice");
@@ -151,10 +151,12 @@ std::string CompareMarkdown(const Comparison& comparison) {
     return std::string(planner::ToString(comparison.methods[k]));
   };
   std::string names;
-  for (std::size_t k = 0; k < n; ++k) names += (k == 0 ? "" : k + 1 == n ? " and " : ", ") + name(k);
+  for (std::size_t k = 0; k < n; ++k)
+    names += (k == 0 ? "" : k + 1 == n ? " and " : ", ") + name(k);
   const std::size_t scenes = comparison.rows.size();
   std::string out = "# Planner methods compared\n\n";
-  out += std::to_string(scenes) + " scene" + (scenes == 1 ? "" : "s") + ", each planned with " + names +
+  out += std::to_string(scenes) + " scene" + (scenes == 1 ? "" : "s") + ", each planned with " +
+         names +
          " (`regrasp compare`). Per method: the status, the CF transitions and the joint-space "
          "path length of a found plan, the quasi-static steps of the search and its wall-clock "
          "time (which alone differs between runs).\n\n";
@@ -210,7 +212,8 @@ void WriteCompareFiles(const Comparison& comparison, const fs::path& out_dir) {
   }
   fs::create_directories(out_dir, ec);
   if (ec) {
-    throw base::InputError("--out " + out_dir.string() + ": cannot create directory: " + ec.message());
+    throw base::InputError("--out " + out_dir.string() +
+                           ": cannot create directory: " + ec.message());
   }
   base::WriteFileAtomically(out_dir / "compare.csv", csv);
   base::WriteFileAtomically(out_dir / "compare.md", md);

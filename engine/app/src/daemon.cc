@@ -61,14 +61,18 @@ class PlanDaemon::Impl {
   std::vector<std::thread> workers_;
 };
 
-PlanDaemon::Impl::Impl(bus::MessageBus& bus, DaemonOptions options) : bus_(bus), options_(std::move(options)) {
+PlanDaemon::Impl::Impl(bus::MessageBus& bus, DaemonOptions options)
+    : bus_(bus), options_(std::move(options)) {
   REGRASP_DEMAND(options_.workers >= 1);
-  bus_.Subscribe(options_.channels.PlanRequest(), [this](const bus::BusMessage& m) { OnRequest(m); }, 10000);
-  bus_.Subscribe(options_.channels.PlanCancel(), [this](const bus::BusMessage& m) { OnCancel(m); }, 10000);
+  bus_.Subscribe(
+      options_.channels.PlanRequest(), [this](const bus::BusMessage& m) { OnRequest(m); }, 10000);
+  bus_.Subscribe(
+      options_.channels.PlanCancel(), [this](const bus::BusMessage& m) { OnCancel(m); }, 10000);
   for (int i = 0; i < options_.workers; ++i) workers_.emplace_back([this] { WorkerLoop(); });
 }
 
-void PlanDaemon::Impl::PublishStatus(const std::string& request_id, std::int8_t state, const std::string& message) {
+void PlanDaemon::Impl::PublishStatus(const std::string& request_id, std::int8_t state,
+                                     const std::string& message) {
   ::regrasp::plan_status_t st{};
   st.utime = bus::NowUtime();
   st.request_id = request_id;
@@ -94,7 +98,8 @@ void PlanDaemon::Impl::OnRequest(const bus::BusMessage& m) {
     problem = "scene_yaml is " + std::to_string(req.scene_yaml.size()) + " bytes, more than the " +
               std::to_string(options_.max_scene_bytes) + " accepted";
   } else if (req.max_nodes < 0 || req.max_nodes > 10000000) {
-    problem = "max_nodes override must be 0 (the scene's) or 1..10000000, got " + std::to_string(req.max_nodes);
+    problem = "max_nodes override must be 0 (the scene's) or 1..10000000, got " +
+              std::to_string(req.max_nodes);
   } else if (!std::isfinite(req.time_limit_s) || req.time_limit_s < 0 || req.time_limit_s > 1e6) {
     problem = "time_limit_s override must be 0 (the scene's) or in (0, 1e6]";
   }
@@ -103,10 +108,13 @@ void PlanDaemon::Impl::OnRequest(const bus::BusMessage& m) {
   if (problem.empty()) {
     bool duplicate = active_.count(req.request_id) > 0;
     for (const Job& j : queue_) duplicate = duplicate || j.request_id == req.request_id;
-    if (duplicate) problem = "request_id '" + req.request_id + "' is already queued or running";
-    else if (shutting_down_) problem = "the daemon is shutting down";
+    if (duplicate)
+      problem = "request_id '" + req.request_id + "' is already queued or running";
+    else if (shutting_down_)
+      problem = "the daemon is shutting down";
     else if (queue_.size() >= options_.max_queue)
-      problem = "queue full (" + std::to_string(options_.max_queue) + " requests waiting); request dropped";
+      problem = "queue full (" + std::to_string(options_.max_queue) +
+                " requests waiting); request dropped";
   }
   if (!problem.empty()) {
     ++counters_.rejected;
@@ -137,7 +145,8 @@ void PlanDaemon::Impl::OnCancel(const bus::BusMessage& m) {
     if (it->request_id != c.request_id) continue;
     queue_.erase(it);
     lock.unlock();
-    PublishStatus(c.request_id, ::regrasp::plan_status_t::STATE_CANCELLED, "cancelled before it started");
+    PublishStatus(c.request_id, ::regrasp::plan_status_t::STATE_CANCELLED,
+                  "cancelled before it started");
     return;
   }
   const auto running = active_.find(c.request_id);
@@ -173,10 +182,13 @@ void PlanDaemon::Impl::RunJob(const Job& job) {
     bus::PlanPublisher publisher(bus_, options_.channels, job.request_id);
     planner::PlanOptions options;
     options.cancel = job.cancel.get();
-    options.on_node = [&publisher](int tree, const planner::CfNode& node) { publisher.Node(tree, node); };
+    options.on_node = [&publisher](int tree, const planner::CfNode& node) {
+      publisher.Node(tree, node);
+    };
     plan = planner::PlanScene(scene, options);
     if (job.cancel->load() && plan.status != planner::PlanStatus::kFound) {
-      PublishStatus(job.request_id, ::regrasp::plan_status_t::STATE_CANCELLED, "cancelled while running");
+      PublishStatus(job.request_id, ::regrasp::plan_status_t::STATE_CANCELLED,
+                    "cancelled while running");
       return;
     }
     publisher.Finish(plan);
@@ -205,7 +217,8 @@ void PlanDaemon::Impl::Heartbeat() {
 
 void PlanDaemon::Impl::Run(const std::atomic<bool>& stop) {
   using Clock = std::chrono::steady_clock;
-  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.heartbeat_period_s));
+  const auto period = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(options_.heartbeat_period_s));
   auto next = Clock::now();
   while (!stop.load()) {
     if (Clock::now() >= next) {
@@ -227,7 +240,8 @@ void PlanDaemon::Impl::Shutdown() {
     for (auto& [id, flag] : active_) flag->store(true);
   }
   for (const std::string& id : dropped)
-    PublishStatus(id, ::regrasp::plan_status_t::STATE_CANCELLED, "cancelled: the daemon is shutting down");
+    PublishStatus(id, ::regrasp::plan_status_t::STATE_CANCELLED,
+                  "cancelled: the daemon is shutting down");
   wake_.notify_all();
   for (std::thread& t : workers_) t.join();
   workers_.clear();

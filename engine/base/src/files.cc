@@ -71,7 +71,8 @@ std::string ReadFile(const std::filesystem::path& file) {
   errno = 0;
   std::ifstream in(file, std::ios::binary);
   if (!in) {
-    throw InputError(file.string() + ": cannot read: " + (errno != 0 ? std::strerror(errno) : "cannot open"));
+    throw InputError(file.string() +
+                     ": cannot read: " + (errno != 0 ? std::strerror(errno) : "cannot open"));
   }
   std::ostringstream text;
   text << in.rdbuf();

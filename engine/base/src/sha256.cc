@@ -1,6 +1,8 @@
 // SHA-256 (FIPS 180-4 §6.2) for sha256.h: a scene file's identity in summary.csv, so a rerun can
 // tell an unchanged scene from an edited one. Written here to avoid a crypto dependency for one
 // hash of small files; checked against the FIPS 180-2 example vectors in tests/base/sha256_test.cc.
+#include "regrasp/base/sha256.h"
+
 #include <algorithm>
 #include <array>
 #include <cerrno>
@@ -11,7 +13,6 @@
 #include <string_view>
 
 #include "regrasp/base/check.h"
-#include "regrasp/base/sha256.h"
 
 namespace regrasp::base {
 namespace {
@@ -127,8 +128,8 @@ std::string FileSha256Hex(const std::filesystem::path& file) {
   errno = 0;
   std::ifstream in(file, std::ios::binary);
   if (!in) {
-    throw InputError(file.string() + ": cannot read: " +
-                     (errno != 0 ? std::strerror(errno) : "cannot open"));
+    throw InputError(file.string() +
+                     ": cannot read: " + (errno != 0 ? std::strerror(errno) : "cannot open"));
   }
   Sha256 sha;
   std::array<char, 65536> buffer{};
@@ -138,8 +139,8 @@ std::string FileSha256Hex(const std::filesystem::path& file) {
                static_cast<std::size_t>(in.gcount()));
   }
   if (in.bad()) {
-    throw InputError(file.string() + ": cannot read: " +
-                     (errno != 0 ? std::strerror(errno) : "read error"));
+    throw InputError(file.string() +
+                     ": cannot read: " + (errno != 0 ? std::strerror(errno) : "read error"));
   }
   return sha.HexDigest();
 }

@@ -6,7 +6,8 @@
 
 namespace regrasp::bus {
 
-void InMemoryBus::Publish(const std::string& channel, const std::vector<std::uint8_t>& bytes, std::int64_t utime) {
+void InMemoryBus::Publish(const std::string& channel, const std::vector<std::uint8_t>& bytes,
+                          std::int64_t utime) {
   std::vector<Handler> to_call;
   Message message{channel, bytes, utime};
   {
@@ -31,8 +32,9 @@ const std::string& CheckedUrl(const std::string& url) {
   if (url.empty()) return url;  // LCM_DEFAULT_URL, or LCM's default
   for (const char* scheme : {"udpm://", "file://", "memq://", "tcpq://"})
     if (url.rfind(scheme, 0) == 0) return url;
-  throw base::InputError("--lcm-url " + url + ": LCM could not be initialised on this URL (providers: udpm://, "
-                   "file://, memq://, tcpq://)");
+  throw base::InputError("--lcm-url " + url +
+                         ": LCM could not be initialised on this URL (providers: udpm://, "
+                         "file://, memq://, tcpq://)");
 }
 
 class LcmBus : public MessageBus {
@@ -40,12 +42,14 @@ class LcmBus : public MessageBus {
   explicit LcmBus(const std::string& url) : lcm_(CheckedUrl(url)) {
     if (!lcm_.good())
       throw base::InputError("--lcm-url " + (url.empty() ? std::string("(LCM_DEFAULT_URL)") : url) +
-                       ": LCM could not be initialised on this URL");
+                             ": LCM could not be initialised on this URL");
   }
-  void Publish(const std::string& channel, const std::vector<std::uint8_t>& bytes, std::int64_t) override {
+  void Publish(const std::string& channel, const std::vector<std::uint8_t>& bytes,
+               std::int64_t) override {
     const std::lock_guard<std::mutex> lock(publish_mutex_);
-    REGRASP_DEMAND_MSG(lcm_.publish(channel, bytes.data(), static_cast<unsigned>(bytes.size())) == 0,
-                       "lcm publish failed on " + channel);
+    REGRASP_DEMAND_MSG(
+        lcm_.publish(channel, bytes.data(), static_cast<unsigned>(bytes.size())) == 0,
+        "lcm publish failed on " + channel);
   }
   void Subscribe(const std::string& channel, Handler handler, int queue_capacity) override {
     handlers_.push_back(std::make_unique<Handler>(std::move(handler)));
@@ -55,16 +59,19 @@ class LcmBus : public MessageBus {
       if (std::string("\\^$.|?*+()[]{}").find(c) != std::string::npos) pattern += '\\';
       pattern += c;
     }
-    lcm::Subscription* sub = lcm_.subscribeFunction(pattern, &LcmBus::Dispatch, handlers_.back().get());
+    lcm::Subscription* sub =
+        lcm_.subscribeFunction(pattern, &LcmBus::Dispatch, handlers_.back().get());
     REGRASP_DEMAND(sub != nullptr);
     sub->setQueueCapacity(queue_capacity);
   }
   int Handle(int timeout_ms) override { return lcm_.handleTimeout(timeout_ms) > 0 ? 1 : 0; }
 
  private:
-  static void Dispatch(const lcm::ReceiveBuffer* rbuf, const std::string& channel, Handler* handler) {
+  static void Dispatch(const lcm::ReceiveBuffer* rbuf, const std::string& channel,
+                       Handler* handler) {
     const auto* data = static_cast<const std::uint8_t*>(rbuf->data);
-    (*handler)(BusMessage{channel, std::vector<std::uint8_t>(data, data + rbuf->data_size), rbuf->recv_utime});
+    (*handler)(BusMessage{channel, std::vector<std::uint8_t>(data, data + rbuf->data_size),
+                          rbuf->recv_utime});
   }
   lcm::LCM lcm_;
   std::mutex publish_mutex_;
@@ -74,9 +81,11 @@ class LcmBus : public MessageBus {
 class LogFileBus : public MessagePublisher {
  public:
   explicit LogFileBus(const std::filesystem::path& path) : log_(path.string(), "w") {
-    if (!log_.good()) throw base::InputError(path.string() + ": cannot open the LCM log for writing");
+    if (!log_.good())
+      throw base::InputError(path.string() + ": cannot open the LCM log for writing");
   }
-  void Publish(const std::string& channel, const std::vector<std::uint8_t>& bytes, std::int64_t utime) override {
+  void Publish(const std::string& channel, const std::vector<std::uint8_t>& bytes,
+               std::int64_t utime) override {
     const std::lock_guard<std::mutex> lock(mutex_);
     lcm::LogEvent event;
     event.eventnum = next_++;
@@ -95,7 +104,9 @@ class LogFileBus : public MessagePublisher {
 
 }  // namespace
 
-std::unique_ptr<MessageBus> OpenLcmBus(const std::string& url) { return std::make_unique<LcmBus>(url); }
+std::unique_ptr<MessageBus> OpenLcmBus(const std::string& url) {
+  return std::make_unique<LcmBus>(url);
+}
 
 std::unique_ptr<MessagePublisher> OpenLogFileBus(const std::filesystem::path& path) {
   return std::make_unique<LogFileBus>(path);

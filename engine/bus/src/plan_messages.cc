@@ -75,7 +75,8 @@ void PlanPublisher::Finish(const planner::Plan& plan) {
     t.scene = plan.scene;
     for (const planner::PathNode& p : plan.path) {
       ::regrasp::path_node_t n{};
-      n.tree = p.tree == "start" ? ::regrasp::plan_node_t::TREE_START : ::regrasp::plan_node_t::TREE_GOAL;
+      n.tree = p.tree == "start" ? ::regrasp::plan_node_t::TREE_START
+                                 : ::regrasp::plan_node_t::TREE_GOAL;
       n.node_id = p.node;
       n.cf = p.cf;
       n.grasp = Grasp(p.grasp);
@@ -93,8 +94,9 @@ void PlanPublisher::Finish(const planner::Plan& plan) {
         const contact::Contact& c = s.contacts[i];
         ::regrasp::contact_t k{};
         k.hand_polygon = c.hand_polygon;
-        k.kind = c.kind == contact::ContactKind::kVertexEdge ? ::regrasp::contact_t::KIND_VERTEX_EDGE
-                                                            : ::regrasp::contact_t::KIND_EDGE_VERTEX;
+        k.kind = c.kind == contact::ContactKind::kVertexEdge
+                     ? ::regrasp::contact_t::KIND_VERTEX_EDGE
+                     : ::regrasp::contact_t::KIND_EDGE_VERTEX;
         k.object_feature = c.object_feature;
         k.hand_feature = c.hand_feature;
         k.p_WC[0] = c.p_WC.x;
@@ -114,9 +116,15 @@ void PlanPublisher::Finish(const planner::Plan& plan) {
   st.utime = now;
   st.request_id = request_id_;
   switch (plan.status) {
-    case planner::PlanStatus::kFound: st.state = ::regrasp::plan_status_t::STATE_FOUND; break;
-    case planner::PlanStatus::kExhausted: st.state = ::regrasp::plan_status_t::STATE_EXHAUSTED; break;
-    case planner::PlanStatus::kBudget: st.state = ::regrasp::plan_status_t::STATE_BUDGET; break;
+    case planner::PlanStatus::kFound:
+      st.state = ::regrasp::plan_status_t::STATE_FOUND;
+      break;
+    case planner::PlanStatus::kExhausted:
+      st.state = ::regrasp::plan_status_t::STATE_EXHAUSTED;
+      break;
+    case planner::PlanStatus::kBudget:
+      st.state = ::regrasp::plan_status_t::STATE_BUDGET;
+      break;
   }
   st.message = plan.message;
   st.nodes_start_tree = plan.stats.nodes_start_tree;
@@ -139,7 +147,8 @@ namespace {
 // makes every message undecodable, which the round-trip tests catch at once.
 class WireCheck {
  public:
-  explicit WireCheck(const std::vector<std::uint8_t>& bytes) : p_(bytes.data()), left_(bytes.size()) {}
+  explicit WireCheck(const std::vector<std::uint8_t>& bytes)
+      : p_(bytes.data()), left_(bytes.size()) {}
   /// The whole buffer was consumed, exactly, without a failed check.
   bool done() const { return ok_ && left_ == 0; }
   bool ok() const { return ok_; }
@@ -193,8 +202,8 @@ constexpr std::size_t kContact = kInt32 + kInt8 + 2 * kInt32 + 5 * kDouble;
 bool WellFormedNode(const std::vector<std::uint8_t>& b) {
   WireCheck w(b);
   w.Hash(::regrasp::plan_node_t::getHash());
-  w.Skip(kDouble);  // utime
-  w.String();       // request_id
+  w.Skip(kDouble);             // utime
+  w.String();                  // request_id
   w.Skip(kInt8 + 3 * kInt32);  // tree, node_id, parent_id, row
   w.String();                  // cf
   w.Skip(kInt8);               // grasp
@@ -212,16 +221,17 @@ bool WellFormedStatus(const std::vector<std::uint8_t>& b) {
   w.String();       // request_id
   w.Skip(kInt8);    // state
   w.String();       // message
-  w.Skip(3 * kInt32 + 2 * kDouble);  // nodes_start_tree, nodes_goal_tree, cf_transitions, steps, elapsed_s
+  w.Skip(3 * kInt32 +
+         2 * kDouble);  // nodes_start_tree, nodes_goal_tree, cf_transitions, steps, elapsed_s
   return w.done();
 }
 
 bool WellFormedRequest(const std::vector<std::uint8_t>& b) {
   WireCheck w(b);
   w.Hash(::regrasp::plan_request_t::getHash());
-  w.Skip(kDouble);  // utime
-  w.String();       // request_id
-  w.String();       // scene_yaml
+  w.Skip(kDouble);           // utime
+  w.String();                // request_id
+  w.String();                // scene_yaml
   w.Skip(kInt32 + kDouble);  // max_nodes, time_limit_s
   return w.done();
 }
@@ -253,8 +263,10 @@ bool WellFormedTrajectory(const std::vector<std::uint8_t>& b) {
 // Decodes after the walk; the generated decoder can still throw (std::string::assign on a
 // length the walk did not vouch for would), which DecodeLcm catches.
 template <class T>
-std::optional<T> Decode(const std::vector<std::uint8_t>& bytes, bool (*well_formed)(const std::vector<std::uint8_t>&)) {
-  if (bytes.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()) || !well_formed(bytes))
+std::optional<T> Decode(const std::vector<std::uint8_t>& bytes,
+                        bool (*well_formed)(const std::vector<std::uint8_t>&)) {
+  if (bytes.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()) ||
+      !well_formed(bytes))
     return std::nullopt;
   T msg;
   if (!DecodeLcm(bytes, &msg)) return std::nullopt;
@@ -264,10 +276,14 @@ std::optional<T> Decode(const std::vector<std::uint8_t>& bytes, bool (*well_form
 std::optional<std::string> GraspName(std::int8_t grasp) {
   using mechanics::GraspCondition;
   switch (grasp) {
-    case ::regrasp::plan_node_t::GRASP_FORM_CLOSURE: return std::string(ToString(GraspCondition::kFormClosure));
-    case ::regrasp::plan_node_t::GRASP_FORCE_CLOSURE: return std::string(ToString(GraspCondition::kForceClosure));
-    case ::regrasp::plan_node_t::GRASP_UNSTABLE: return std::string(ToString(GraspCondition::kUnstable));
-    default: return std::nullopt;
+    case ::regrasp::plan_node_t::GRASP_FORM_CLOSURE:
+      return std::string(ToString(GraspCondition::kFormClosure));
+    case ::regrasp::plan_node_t::GRASP_FORCE_CLOSURE:
+      return std::string(ToString(GraspCondition::kForceClosure));
+    case ::regrasp::plan_node_t::GRASP_UNSTABLE:
+      return std::string(ToString(GraspCondition::kUnstable));
+    default:
+      return std::nullopt;
   }
 }
 
@@ -278,7 +294,8 @@ std::optional<std::string> TreeName(std::int8_t tree) {
 }
 
 std::optional<RequestState> StateOf(std::int8_t state) {
-  if (state < ::regrasp::plan_status_t::STATE_QUEUED || state > ::regrasp::plan_status_t::STATE_CANCELLED)
+  if (state < ::regrasp::plan_status_t::STATE_QUEUED ||
+      state > ::regrasp::plan_status_t::STATE_CANCELLED)
     return std::nullopt;
   return static_cast<RequestState>(state - ::regrasp::plan_status_t::STATE_QUEUED);
 }
@@ -312,11 +329,13 @@ std::optional<planner::Plan> PlanOf(const ::regrasp::trajectory_t& t) {
     s.state.X_WO = geometry::Pose2(geometry::Vec2{in.X_WO.x, in.X_WO.y}, in.X_WO.theta_rad);
     std::set<std::tuple<int, int, int, int>> seen;
     for (const ::regrasp::contact_t& k : in.contacts) {
-      if (k.kind != ::regrasp::contact_t::KIND_VERTEX_EDGE && k.kind != ::regrasp::contact_t::KIND_EDGE_VERTEX)
+      if (k.kind != ::regrasp::contact_t::KIND_VERTEX_EDGE &&
+          k.kind != ::regrasp::contact_t::KIND_EDGE_VERTEX)
         return std::nullopt;
       for (double v : {k.p_WC[0], k.p_WC[1], k.n_C_W[0], k.n_C_W[1], k.force})
         if (!std::isfinite(v)) return std::nullopt;
-      if (!seen.insert({k.hand_polygon, k.kind, k.object_feature, k.hand_feature}).second) return std::nullopt;
+      if (!seen.insert({k.hand_polygon, k.kind, k.object_feature, k.hand_feature}).second)
+        return std::nullopt;
       contact::Contact c;
       c.hand_polygon = k.hand_polygon;
       c.kind = k.kind == ::regrasp::contact_t::KIND_VERTEX_EDGE ? contact::ContactKind::kVertexEdge
@@ -351,18 +370,27 @@ std::string SceneNameOf(const std::string& yaml_text) {
 
 std::string_view ToString(RequestState state) {
   switch (state) {
-    case RequestState::kQueued: return "queued";
-    case RequestState::kRunning: return "running";
-    case RequestState::kFound: return "found";
-    case RequestState::kExhausted: return "exhausted";
-    case RequestState::kBudget: return "budget";
-    case RequestState::kError: return "error";
-    case RequestState::kCancelled: return "cancelled";
+    case RequestState::kQueued:
+      return "queued";
+    case RequestState::kRunning:
+      return "running";
+    case RequestState::kFound:
+      return "found";
+    case RequestState::kExhausted:
+      return "exhausted";
+    case RequestState::kBudget:
+      return "budget";
+    case RequestState::kError:
+      return "error";
+    case RequestState::kCancelled:
+      return "cancelled";
   }
   return "?";
 }
 
-bool IsFinal(RequestState state) { return state != RequestState::kQueued && state != RequestState::kRunning; }
+bool IsFinal(RequestState state) {
+  return state != RequestState::kQueued && state != RequestState::kRunning;
+}
 
 int RequestProgress::missing() const {
   if (!finished()) return 0;
@@ -487,7 +515,8 @@ std::optional<planner::Plan> PlanAssembler::AssembledPlan(const std::string& req
       plan.stats.method.clear();
       return plan;
     }
-    default: return std::nullopt;  // error, cancelled
+    default:
+      return std::nullopt;  // error, cancelled
   }
 }
 

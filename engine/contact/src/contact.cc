@@ -4,8 +4,10 @@ namespace regrasp::contact {
 
 std::string_view ToString(ContactKind kind) {
   switch (kind) {
-    case ContactKind::kVertexEdge: return "vertex_edge";
-    case ContactKind::kEdgeVertex: return "edge_vertex";
+    case ContactKind::kVertexEdge:
+      return "vertex_edge";
+    case ContactKind::kEdgeVertex:
+      return "edge_vertex";
   }
   return "?";
 }

@@ -38,9 +38,11 @@ Pieces SplitForBox2D(const ConvexPolygon& polygon) {
   for (int start = 1; start < n - 1; start += kRun - 1) {
     const int end = std::min(start + kRun - 1, n - 1);
     std::vector<b2Vec2> piece;
-    piece.emplace_back(static_cast<float>(polygon.vertex(0).x), static_cast<float>(polygon.vertex(0).y));
+    piece.emplace_back(static_cast<float>(polygon.vertex(0).x),
+                       static_cast<float>(polygon.vertex(0).y));
     for (int i = start; i <= end; ++i)
-      piece.emplace_back(static_cast<float>(polygon.vertex(i).x), static_cast<float>(polygon.vertex(i).y));
+      piece.emplace_back(static_cast<float>(polygon.vertex(i).x),
+                         static_cast<float>(polygon.vertex(i).y));
     pieces.push_back(std::move(piece));
     if (end == n - 1) break;
   }
@@ -58,7 +60,8 @@ b2Transform ToB2(const Pose2& X_WA, const Vec2& origin_W) {
 }
 
 // Distance between core shapes (no skin radius), Box2D GJK in float.
-double PiecesDistance(const Pieces& a, const b2Transform& xa, const Pieces& b, const b2Transform& xb) {
+double PiecesDistance(const Pieces& a, const b2Transform& xa, const Pieces& b,
+                      const b2Transform& xb) {
   double best = std::numeric_limits<double>::infinity();
   for (const auto& pa : a) {
     for (const auto& pb : b) {
@@ -121,8 +124,9 @@ void FeatureContacts(int hand_polygon, std::span<const Vec2> obj, std::span<cons
       Key best = order[0];
       for (const Key& c : order) {
         const auto [kind, of, hf] = c;
-        const double sep = kind == ContactKind::kVertexEdge ? geometry::EdgeSeparation(hand, hf, obj)
-                                                            : geometry::EdgeSeparation(obj, of, hand);
+        const double sep = kind == ContactKind::kVertexEdge
+                               ? geometry::EdgeSeparation(hand, hf, obj)
+                               : geometry::EdgeSeparation(obj, of, hand);
         if (sep > best_sep) {
           best_sep = sep;
           best = c;
@@ -168,10 +172,12 @@ struct ContactFinder::Impl {
 
 ContactFinder::ContactFinder(ConvexPolygon object, std::vector<ConvexPolygon> hand_polygons,
                              ContactOptions options)
-    : impl_(std::make_unique<Impl>(Impl{std::move(object), std::move(hand_polygons), options, {}, {}})) {
+    : impl_(std::make_unique<Impl>(
+          Impl{std::move(object), std::move(hand_polygons), options, {}, {}})) {
   REGRASP_DEMAND(options.epsilon > 0.0 && std::isfinite(options.epsilon));
   impl_->object_pieces = SplitForBox2D(impl_->object);
-  for (const ConvexPolygon& h : impl_->hand_polygons) impl_->hand_pieces.push_back(SplitForBox2D(h));
+  for (const ConvexPolygon& h : impl_->hand_polygons)
+    impl_->hand_pieces.push_back(SplitForBox2D(h));
 }
 
 ContactFinder::~ContactFinder() = default;
@@ -180,7 +186,9 @@ ContactFinder& ContactFinder::operator=(ContactFinder&&) noexcept = default;
 
 const ContactOptions& ContactFinder::options() const { return impl_->options; }
 const ConvexPolygon& ContactFinder::object() const { return impl_->object; }
-const std::vector<ConvexPolygon>& ContactFinder::hand_polygons() const { return impl_->hand_polygons; }
+const std::vector<ConvexPolygon>& ContactFinder::hand_polygons() const {
+  return impl_->hand_polygons;
+}
 
 std::vector<Contact> ContactFinder::Find(const Pose2& X_WO, std::span<const Pose2> X_WH) const {
   const Impl& m = *impl_;
@@ -195,7 +203,8 @@ std::vector<Contact> ContactFinder::Find(const Pose2& X_WO, std::span<const Pose
     const ConvexPolygon& hand = m.hand_polygons[h];
     // Box2D prunes pairs clearly farther apart than epsilon. Its float GJK is accurate to a few
     // ulps of the coordinates involved, so the margin scales with them.
-    const double scale = r_obj + hand.BoundingRadius() + geometry::Norm(X_WH[h].translation() - origin);
+    const double scale =
+        r_obj + hand.BoundingRadius() + geometry::Norm(X_WH[h].translation() - origin);
     const double margin = 1e-4 * scale;
     if (PiecesDistance(m.object_pieces, xo, m.hand_pieces[h], ToB2(X_WH[h], origin)) > eps + margin)
       continue;

@@ -50,9 +50,8 @@ ContactFormation ContactFormation::FromContacts(std::span<const Contact> contact
                                                 std::span<const int> hand_polygon_sizes) {
   REGRASP_DEMAND(object_size >= 3);
   std::vector<Contact> sorted(contacts.begin(), contacts.end());
-  std::sort(sorted.begin(), sorted.end(), [](const Contact& a, const Contact& b) {
-    return Features(a) < Features(b);
-  });
+  std::sort(sorted.begin(), sorted.end(),
+            [](const Contact& a, const Contact& b) { return Features(a) < Features(b); });
   ContactFormation cf;
   std::size_t begin = 0;
   while (begin < sorted.size()) {
@@ -62,7 +61,8 @@ ContactFormation ContactFormation::FromContacts(std::span<const Contact> contact
     while (end < sorted.size() && sorted[end].hand_polygon == h) ++end;
     const int hand_size = hand_polygon_sizes[h];
     std::vector<Incidence> inc;
-    for (std::size_t i = begin; i < end; ++i) inc.push_back(IncidenceOf(sorted[i], object_size, hand_size));
+    for (std::size_t i = begin; i < end; ++i)
+      inc.push_back(IncidenceOf(sorted[i], object_size, hand_size));
     std::vector<bool> used(end - begin, false);
     for (std::size_t a = 0; a < inc.size(); ++a) {
       for (std::size_t b = a + 1; b < inc.size() && !used[a]; ++b) {
@@ -77,8 +77,9 @@ ContactFormation ContactFormation::FromContacts(std::span<const Contact> contact
     for (std::size_t i = 0; i < inc.size(); ++i) {
       if (used[i]) continue;
       const Contact& c = sorted[begin + i];
-      cf.elements_.push_back({h, c.kind == ContactKind::kVertexEdge ? ElementalKind::kVe : ElementalKind::kEv,
-                              c.object_feature, c.hand_feature});
+      cf.elements_.push_back(
+          {h, c.kind == ContactKind::kVertexEdge ? ElementalKind::kVe : ElementalKind::kEv,
+           c.object_feature, c.hand_feature});
     }
     begin = end;
   }
@@ -106,12 +107,16 @@ std::string ContactFormation::ToString() const {
       out += ",";
     }
     switch (e.kind) {
-      case ElementalKind::kEe: out += "ee(e" + std::to_string(e.object_feature) + ")"; break;
+      case ElementalKind::kEe:
+        out += "ee(e" + std::to_string(e.object_feature) + ")";
+        break;
       case ElementalKind::kEv:
-        out += "ev(e" + std::to_string(e.object_feature) + ",v" + std::to_string(e.hand_feature) + ")";
+        out +=
+            "ev(e" + std::to_string(e.object_feature) + ",v" + std::to_string(e.hand_feature) + ")";
         break;
       case ElementalKind::kVe:
-        out += "ve(v" + std::to_string(e.object_feature) + ",e" + std::to_string(e.hand_feature) + ")";
+        out +=
+            "ve(v" + std::to_string(e.object_feature) + ",e" + std::to_string(e.hand_feature) + ")";
         break;
     }
   }

@@ -74,8 +74,8 @@ struct Group {
 std::vector<Group> Groups(std::span<const StudyRow> rows) {
   std::vector<Group> groups;
   for (const StudyRow& r : rows) {
-    auto it = std::find_if(groups.begin(), groups.end(),
-                           [&](const Group& g) { return g.run == r.run; });
+    auto it =
+        std::find_if(groups.begin(), groups.end(), [&](const Group& g) { return g.run == r.run; });
     if (it == groups.end()) {
       groups.push_back({r.run, r.experiment, r.variant, r.method, {}, {}});
       it = groups.end() - 1;
@@ -120,9 +120,7 @@ class JsonReader {
     }
     return v.get<std::uint64_t>();
   }
-  static std::string Show(const nlohmann::json& v) {
-    return internal::Printable(v.dump(), 40);
-  }
+  static std::string Show(const nlohmann::json& v) { return internal::Printable(v.dump(), 40); }
 
  private:
   std::string source_;
@@ -224,9 +222,8 @@ std::string GenotypeJson(const GenotypeRecord& record) {
   ordered_json genes = ordered_json::array();
   for (std::size_t i = 0; i < record.genes.size(); ++i) {
     REGRASP_DEMAND(std::isfinite(record.genes[i]) && std::isfinite(record.values[i]));
-    genes.push_back({{"name", record.gene_names[i]},
-                     {"gene", record.genes[i]},
-                     {"value", record.values[i]}});
+    genes.push_back(
+        {{"name", record.gene_names[i]}, {"gene", record.genes[i]}, {"value", record.values[i]}});
   }
   j["genes"] = genes;
   return j.dump(2) + "\n";
@@ -347,8 +344,8 @@ std::string BestEvalCsvRow(const reach::ExperimentDef& def, const reach::StepRec
     }
   }
   for (std::size_t k = 0; k < arms; ++k) {
-    for (double v : {r.joint_rad[2 * k], r.joint_rad[2 * k + 1], r.torque_nm[2 * k],
-                     r.torque_nm[2 * k + 1]}) {
+    for (double v :
+         {r.joint_rad[2 * k], r.joint_rad[2 * k + 1], r.torque_nm[2 * k], r.torque_nm[2 * k + 1]}) {
       out += ",";
       AppendNumber(out, v);
     }

@@ -33,14 +33,14 @@ constexpr std::array<std::string_view, 11> kTopKeys = {
     "arm",    "controller", "search",      "trials",  "fitness"};
 constexpr std::array<std::string_view, 2> kBodyKeys = {"shoulder_x_m", "half_depth_m"};
 constexpr std::array<std::string_view, 11> kArmKeys = {
-    "upper_length_m",      "lower_length_m",   "radius_m",      "upper_mass_kg",
-    "lower_mass_kg",       "hand_size_m",      "hand_mass_kg",  "shoulder_limits_deg",
-    "elbow_limits_deg",    "max_torque_nm",    "joint_damping_nms_rad"};
+    "upper_length_m", "lower_length_m",       "radius_m",
+    "upper_mass_kg",  "lower_mass_kg",        "hand_size_m",
+    "hand_mass_kg",   "shoulder_limits_deg",  "elbow_limits_deg",
+    "max_torque_nm",  "joint_damping_nms_rad"};
 constexpr std::array<std::string_view, 8> kControllerKeys = {
     "neurons", "tau_s", "weight", "bias", "input_gain", "motor_gain", "synergy", "settle_steps"};
 constexpr std::array<std::string_view, 6> kSearchKeys = {
-    "method", "population", "recombination", "mutation_probability", "mutation_sd",
-    "tournaments"};
+    "method", "population", "recombination", "mutation_probability", "mutation_sd", "tournaments"};
 constexpr std::array<std::string_view, 6> kTrialsKeys = {
     "targets", "min_steps", "max_steps", "dt_s", "target_angle_deg", "target_distance_fraction"};
 constexpr std::array<std::string_view, 1> kFitnessKeys = {"std_penalty"};
@@ -103,8 +103,8 @@ class ExperimentParser {
       }
     }
     if (lo > 0.0 || hi < 0.0) {
-      r_.Fail(*v, "must contain 0 (the neutral pose, arm straight out), got [" +
-                      r_.Text(items[0]) + ", " + r_.Text(items[1]) + "]");
+      r_.Fail(*v, "must contain 0 (the neutral pose, arm straight out), got [" + r_.Text(items[0]) +
+                      ", " + r_.Text(items[1]) + "]");
     }
     lo_rad = geometry::DegToRad(lo);
     hi_rad = geometry::DegToRad(hi);
@@ -126,9 +126,9 @@ class ExperimentParser {
       def.joint_damping_nms_rad = r_.NumberIn(*d, 0.0, L::kMaxDampingNmsRad);
     }
     // A capsule is a core box plus two caps: its end-to-end length must exceed its diameter.
-    for (const auto& [key, length] : {std::pair<std::string_view, double>{"upper_length_m",
-                                                                          def.upper_length_m},
-                                      {"lower_length_m", def.lower_length_m}}) {
+    for (const auto& [key, length] :
+         {std::pair<std::string_view, double>{"upper_length_m", def.upper_length_m},
+          {"lower_length_m", def.lower_length_m}}) {
       if (!(2.0 * def.radius_m < length)) {
         const bool radius_given = m.Has("radius_m");
         const std::string what = std::string(key) + " " + FormatNumber(length) +

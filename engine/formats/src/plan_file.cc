@@ -7,9 +7,6 @@
 #include <cstring>
 #include <map>
 #include <nlohmann/json.hpp>
-
-#include "json_fields.h"
-#include "regrasp/base/files.h"
 #include <set>
 #include <string_view>
 #include <system_error>
@@ -17,7 +14,9 @@
 #include <utility>
 #include <vector>
 
+#include "json_fields.h"
 #include "regrasp/base/check.h"
+#include "regrasp/base/files.h"
 #include "regrasp/formats/scene_file.h"
 #include "regrasp/geometry/pose2.h"
 
@@ -27,8 +26,8 @@ namespace {
 using nlohmann::ordered_json;
 
 void DemandFinite(double v, const char* what, std::size_t sample) {
-  REGRASP_DEMAND_MSG(std::isfinite(v), std::string("plan trajectory sample ") + std::to_string(sample) + ": " +
-                                           what + " is not finite");
+  REGRASP_DEMAND_MSG(std::isfinite(v), std::string("plan trajectory sample ") +
+                                           std::to_string(sample) + ": " + what + " is not finite");
 }
 
 // A contact's identity in the CSV: (hand polygon, kind, object feature, hand feature).
@@ -45,10 +44,12 @@ void ValidatePlan(const planner::Plan& plan) {
   for (std::size_t i = 0; i < plan.trajectory.size(); ++i) {
     const planner::TrajectorySample& s = plan.trajectory[i];
     REGRASP_DEMAND_MSG(s.contacts.size() == s.forces.size(),
-                       "plan trajectory sample " + std::to_string(i) + ": " + std::to_string(s.contacts.size()) +
-                           " contacts but " + std::to_string(s.forces.size()) + " forces");
-    REGRASP_DEMAND_MSG(s.state.joints_rad.size() == plan.trajectory.front().state.joints_rad.size(),
-                       "plan trajectory sample " + std::to_string(i) + ": joint count differs from sample 0");
+                       "plan trajectory sample " + std::to_string(i) + ": " +
+                           std::to_string(s.contacts.size()) + " contacts but " +
+                           std::to_string(s.forces.size()) + " forces");
+    REGRASP_DEMAND_MSG(
+        s.state.joints_rad.size() == plan.trajectory.front().state.joints_rad.size(),
+        "plan trajectory sample " + std::to_string(i) + ": joint count differs from sample 0");
     DemandFinite(s.t_s, "t", i);
     for (double q : s.state.joints_rad) DemandFinite(q, "a joint angle", i);
     DemandFinite(s.state.X_WO.translation().x, "object x", i);
@@ -58,8 +59,8 @@ void ValidatePlan(const planner::Plan& plan) {
     for (std::size_t k = 0; k < s.contacts.size(); ++k) {
       const contact::Contact& c = s.contacts[k];
       REGRASP_DEMAND_MSG(seen.insert(contact::Features(c)).second,
-                         "plan trajectory sample " + std::to_string(i) + ": contact " + std::to_string(k) +
-                             " listed twice");
+                         "plan trajectory sample " + std::to_string(i) + ": contact " +
+                             std::to_string(k) + " listed twice");
       DemandFinite(c.p_WC.x, "a contact point", i);
       DemandFinite(c.p_WC.y, "a contact point", i);
       DemandFinite(c.n_C_W.x, "a contact normal", i);
@@ -88,7 +89,8 @@ ordered_json SampleJson(const planner::TrajectorySample& s) {
   j["object"] = internal::PoseJson(s.state.X_WO);
   j["grasp"] = s.grasp;
   ordered_json contacts = ordered_json::array();
-  for (std::size_t i = 0; i < s.contacts.size(); ++i) contacts.push_back(internal::ContactJson(s.contacts[i], s.forces[i]));
+  for (std::size_t i = 0; i < s.contacts.size(); ++i)
+    contacts.push_back(internal::ContactJson(s.contacts[i], s.forces[i]));
   j["contacts"] = contacts;
   return j;
 }
@@ -114,8 +116,8 @@ void AppendNumber(std::string& out, double v) {
 std::string ColumnName(const ContactKey& key) {
   const auto [polygon, kind, object_feature, hand_feature] = key;
   const bool ve = kind == static_cast<int>(contact::ContactKind::kVertexEdge);
-  return "f_P" + std::to_string(polygon) + (ve ? "_ve_v" : "_ev_e") + std::to_string(object_feature) +
-         (ve ? "_e" : "_v") + std::to_string(hand_feature);
+  return "f_P" + std::to_string(polygon) + (ve ? "_ve_v" : "_ev_e") +
+         std::to_string(object_feature) + (ve ? "_e" : "_v") + std::to_string(hand_feature);
 }
 
 [[noreturn]] void FailOut(const std::filesystem::path& dir, const std::string& what) {
@@ -123,7 +125,8 @@ std::string ColumnName(const ContactKey& key) {
 }
 
 // Writes `text` to a new synced temporary file next to dir/name and returns its path.
-std::filesystem::path WriteTemp(const std::filesystem::path& dir, const std::string& name, const std::string& text) {
+std::filesystem::path WriteTemp(const std::filesystem::path& dir, const std::string& name,
+                                const std::string& text) {
   const base::TempFile tmp = base::WriteTempFile(dir, name, text, /*sync=*/true);
   if (tmp.error != 0) FailOut(dir, "cannot write " + name + ": " + std::strerror(tmp.error));
   return tmp.path;
@@ -169,7 +172,8 @@ std::string TrajectoryCsv(const planner::Plan& plan) {
   std::size_t next = 0;
   for (auto& [key, column] : columns) column = next++;
 
-  const std::size_t joints = plan.trajectory.empty() ? 0 : plan.trajectory.front().state.joints_rad.size();
+  const std::size_t joints =
+      plan.trajectory.empty() ? 0 : plan.trajectory.front().state.joints_rad.size();
   std::string out = "t";
   for (std::size_t k = 0; k < joints; ++k) {
     out += ",q";  // appended piecewise: GCC 12 flags `",q" + to_string(k)` with a false -Wrestrict
@@ -191,12 +195,14 @@ std::string TrajectoryCsv(const planner::Plan& plan) {
       AppendNumber(out, q);
     }
     const geometry::Pose2& X_WO = s.state.X_WO;
-    for (double v : {X_WO.translation().x, X_WO.translation().y, geometry::WrapAngle(X_WO.angle_rad())}) {
+    for (double v :
+         {X_WO.translation().x, X_WO.translation().y, geometry::WrapAngle(X_WO.angle_rad())}) {
       out += ",";
       AppendNumber(out, v);
     }
     std::fill(forces.begin(), forces.end(), 0.0);
-    for (std::size_t i = 0; i < s.contacts.size(); ++i) forces[columns.at(contact::Features(s.contacts[i]))] = s.forces[i];
+    for (std::size_t i = 0; i < s.contacts.size(); ++i)
+      forces[columns.at(contact::Features(s.contacts[i]))] = s.forces[i];
     for (double f : forces) {
       out += ",";
       AppendNumber(out, f);
@@ -230,8 +236,8 @@ void WritePlanFiles(const planner::Plan& plan, const std::filesystem::path& out_
     std::filesystem::remove(json_tmp, ec);
     throw;
   }
-  const std::pair<const std::filesystem::path*, const char*> renames[] = {{&csv_tmp, "trajectory.csv"},
-                                                                         {&json_tmp, "plan.json"}};
+  const std::pair<const std::filesystem::path*, const char*> renames[] = {
+      {&csv_tmp, "trajectory.csv"}, {&json_tmp, "plan.json"}};
   for (std::size_t i = 0; i < 2; ++i) {
     const auto& [tmp, name] = renames[i];
     std::filesystem::rename(*tmp, out_dir / name, ec);

@@ -70,17 +70,13 @@ class PlanReader {
     }
     return items;
   }
-  std::vector<At> List(const At& object, const char* key) const {
-    return Items(Key(object, key));
-  }
+  std::vector<At> List(const At& object, const char* key) const { return Items(Key(object, key)); }
 
   std::string String(const At& v) const {
     if (!v.j->is_string()) Expected(v, "a string");
     return v.j->get<std::string>();
   }
-  std::string String(const At& object, const char* key) const {
-    return String(Key(object, key));
-  }
+  std::string String(const At& object, const char* key) const { return String(Key(object, key)); }
 
   // Any JSON number (PlanJson writes whole doubles as "1.0", a hand-written file may say "1").
   double Number(const At& v) const {
@@ -89,9 +85,7 @@ class PlanReader {
     if (!std::isfinite(x)) Expected(v, "a finite number");  // "1e999" parses to inf
     return x;
   }
-  double Number(const At& object, const char* key) const {
-    return Number(Key(object, key));
-  }
+  double Number(const At& object, const char* key) const { return Number(Key(object, key)); }
 
   // A JSON integer in [lo, hi].
   std::int64_t Integer(const At& v, std::int64_t lo, std::int64_t hi) const {
@@ -118,7 +112,8 @@ planner::PlanStatus ReadStatus(const PlanReader& r, const At& top) {
   const At v = r.Key(top, "status");
   const std::string s = r.String(v);
   using planner::PlanStatus;
-  for (const PlanStatus status : {PlanStatus::kFound, PlanStatus::kExhausted, PlanStatus::kBudget}) {
+  for (const PlanStatus status :
+       {PlanStatus::kFound, PlanStatus::kExhausted, PlanStatus::kBudget}) {
     if (s == planner::ToString(status)) return status;
   }
   r.Expected(v, "found, exhausted or budget");

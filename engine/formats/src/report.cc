@@ -2,10 +2,9 @@
 
 #include <cstdio>
 #include <nlohmann/json.hpp>
-
-#include "json_fields.h"
 #include <sstream>
 
+#include "json_fields.h"
 #include "regrasp/geometry/pose2.h"
 
 namespace regrasp::formats {
@@ -18,7 +17,8 @@ ordered_json GraspJson(const planner::GraspReport& g) {
   j["joints_rad"] = g.state.joints_rad;
   j["object"] = internal::PoseJson(g.state.X_WO);
   ordered_json contacts = ordered_json::array();
-  for (std::size_t i = 0; i < g.contacts.size(); ++i) contacts.push_back(internal::ContactJson(g.contacts[i], g.forces[i]));
+  for (std::size_t i = 0; i < g.contacts.size(); ++i)
+    contacts.push_back(internal::ContactJson(g.contacts[i], g.forces[i]));
   j["contacts"] = contacts;
   j["cf"] = g.cf.ToString();
   j["grasp"] = g.grasp;
@@ -58,8 +58,9 @@ void TextGrasp(std::ostringstream& out, const char* which, const planner::GraspR
     out << (k ? ", " : "") << Fixed(geometry::RadToDeg(g.state.joints_rad[k]), 4);
   out << "\n";
   const geometry::Pose2& X_WO = g.state.X_WO;
-  out << "  object:      x " << Fixed(X_WO.translation().x, 4) << "  y " << Fixed(X_WO.translation().y, 4)
-      << "  theta_deg " << Fixed(geometry::RadToDeg(geometry::WrapAngle(X_WO.angle_rad())), 4) << "\n";
+  out << "  object:      x " << Fixed(X_WO.translation().x, 4) << "  y "
+      << Fixed(X_WO.translation().y, 4) << "  theta_deg "
+      << Fixed(geometry::RadToDeg(geometry::WrapAngle(X_WO.angle_rad())), 4) << "\n";
   out << "  cf:          " << g.cf.ToString() << "\n";
   out << "  grasp:       " << g.grasp << "\n";
   out << "  penetration: " << Fixed(g.max_penetration, 6) << "\n";
@@ -107,8 +108,9 @@ std::string StepText(const planner::StepReport& report) {
   for (std::size_t k = 0; k < report.target_joints_rad.size(); ++k)
     out << (k ? ", " : "") << Fixed(geometry::RadToDeg(report.target_joints_rad[k]), 4);
   out << "\n";
-  out << "outcome " << report.outcome << " after " << report.steps << " steps (newton " << report.newton_solves
-      << ", ipopt " << report.ipopt_solves << ", max residual " << report.max_residual << ")\n";
+  out << "outcome " << report.outcome << " after " << report.steps << " steps (newton "
+      << report.newton_solves << ", ipopt " << report.ipopt_solves << ", max residual "
+      << report.max_residual << ")\n";
   if (!report.message.empty()) out << "why: " << report.message << "\n";
   out << "\n";
   TextGrasp(out, "final", report.final);
@@ -146,8 +148,7 @@ std::string ReplayText(const planner::Plan& plan, const planner::ReplayResult& r
     const std::size_t n = plan.trajectory.size();
     return "replays: " + std::to_string(n) + (n == 1 ? " sample, " : " samples, ") +
            std::to_string(result.steps) + (result.steps == 1 ? " increment" : " increments") +
-           ", largest position error " +
-           Significant(result.max_position_error) + ", angle error " +
+           ", largest position error " + Significant(result.max_position_error) + ", angle error " +
            Significant(geometry::RadToDeg(result.max_angle_error_rad)) + " deg\n";
   }
   return std::string(planner::ToString(result.status)) + " at sample " +

@@ -29,9 +29,9 @@
 namespace regrasp::formats {
 namespace {
 
+using base::FormatNumber;
 using geometry::Vec2;
 using internal::Describe;
-using base::FormatNumber;
 using internal::YamlMap;
 using internal::YamlReader;
 using internal::YamlValue;
@@ -76,8 +76,8 @@ class SceneParser {
   std::pair<double, double> DegRange(const YamlValue& v) const {
     const std::vector<YamlValue> items = [&] {
       if (!v.node.IsSequence() || v.node.size() != 2) {
-        r_.Fail(v, "expected [lower, upper] in degrees (a list of 2 numbers), got " +
-                       Describe(v.node));
+        r_.Fail(
+            v, "expected [lower, upper] in degrees (a list of 2 numbers), got " + Describe(v.node));
       }
       return r_.Items(v, "[lower, upper]", 2);
     }();
@@ -279,7 +279,8 @@ mechanics::GraspDef SceneParser::Grasp(const YamlValue& v, std::size_t object_ve
 planner::PlannerOptions SceneParser::Planner(const YamlValue& v) const {
   const YamlMap planner(r_, v, kPlannerKeys);
   planner::PlannerOptions options;
-  if (auto m = planner.Get("method")) options.method = *ParsePlannerMethod(r_.Choice(*m, kMethodWords));
+  if (auto m = planner.Get("method"))
+    options.method = *ParsePlannerMethod(r_.Choice(*m, kMethodWords));
   if (auto s = planner.Get("spokes")) options.spokes = static_cast<int>(r_.Integer(*s, 1, 360));
   if (auto e = planner.Get("contact_epsilon")) options.contact_epsilon = Positive(*e, 10.0);
   std::optional<YamlValue> step = planner.Get("step_deg");
@@ -359,7 +360,6 @@ planner::Scene SceneParser::Parse(const YAML::Node& document) const {
   }
   return scene;
 }
-
 
 }  // namespace
 

@@ -100,12 +100,11 @@ std::string DegRange(double lower_rad, double upper_rad, std::string_view path) 
 // A plain name as the reader accepts it. The YAML null words are plain names too, but unquoted
 // they would read back as an empty value, so those are quoted.
 std::string Name(const std::string& name, std::string_view path) {
-  const bool plain =
-      !name.empty() && name.size() <= kMaxNameLength && name != "." && name != ".." &&
-      std::all_of(name.begin(), name.end(), [](char ch) {
-        return (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') ||
-               ch == '.' || ch == '_' || ch == '-';
-      });
+  const bool plain = !name.empty() && name.size() <= kMaxNameLength && name != "." &&
+                     name != ".." && std::all_of(name.begin(), name.end(), [](char ch) {
+                       return (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') ||
+                              (ch >= '0' && ch <= '9') || ch == '.' || ch == '_' || ch == '-';
+                     });
   if (!plain) {
     FailField(path,
               "not a plain name (1 to 100 of the characters A-Z a-z 0-9 . _ -, not '.' or '..')");
@@ -147,7 +146,8 @@ std::string Quoted(std::string_view text, std::string_view path) {
     }
     using Problem = base::Utf8Char::Problem;
     const base::Utf8Char ch = base::DecodeUtf8(text, i);
-    if (ch.problem == Problem::kTruncated) FailField(path, "not valid UTF-8 (truncated at the end)");
+    if (ch.problem == Problem::kTruncated)
+      FailField(path, "not valid UTF-8 (truncated at the end)");
     if (ch.problem != Problem::kNone) {
       const std::size_t bad = ch.problem == Problem::kBadContinuation ? ch.bad_at : i;
       FailField(path, "not valid UTF-8 (byte " + std::to_string(bad) + ")");

@@ -115,9 +115,9 @@ void CheckText(const YamlReader& reader, std::string_view text, std::string_view
     mark.pos = static_cast<int>(i);
     mark.line = line;
     mark.column = column;
-    reader.Fail(mark, "",
-                "not a text file: " + std::string(what) + " (" + Article(kind) +
-                    " file is UTF-8 YAML)");
+    reader.Fail(
+        mark, "",
+        "not a text file: " + std::string(what) + " (" + Article(kind) + " file is UTF-8 YAML)");
   };
   auto hex = [](unsigned char c) {
     static constexpr char kHex[] = "0123456789abcdef";
@@ -412,7 +412,8 @@ double YamlReader::Number(const YamlValue& v, double max_abs) const {
 double YamlReader::NumberIn(const YamlValue& v, double lo, double hi) const {
   const double d = Number(v, std::numeric_limits<double>::max());
   if (d < lo || d > hi) {
-    Fail(v, "must be in [" + base::FormatNumber(lo) + ", " + base::FormatNumber(hi) + "], got " + Text(v));
+    Fail(v, "must be in [" + base::FormatNumber(lo) + ", " + base::FormatNumber(hi) + "], got " +
+                Text(v));
   }
   return d;
 }
@@ -428,8 +429,8 @@ std::int64_t YamlReader::Integer(const YamlValue& v, std::int64_t lo, std::int64
   const double d = Number(v, std::numeric_limits<double>::max());
   if (d != std::floor(d)) Fail(v, "must be an integer, got " + Text(v));
   if (d < static_cast<double>(lo) || d > static_cast<double>(hi)) {
-    Fail(v, "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                "], got " + Text(v));
+    Fail(v, "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                Text(v));
   }
   return static_cast<std::int64_t>(d);
 }
@@ -490,8 +491,8 @@ std::vector<YamlValue> YamlReader::Items(const YamlValue& v, std::string_view ex
   std::size_t i = 0;
   for (auto it = v.node.begin(); it != v.node.end(); ++it, ++i) {
     const YAML::Node item = *it;
-    items.push_back({item, item.IsNull() ? v.mark : item.Mark(),
-                     v.path + "[" + std::to_string(i) + "]"});
+    items.push_back(
+        {item, item.IsNull() ? v.mark : item.Mark(), v.path + "[" + std::to_string(i) + "]"});
   }
   return items;
 }
@@ -499,15 +500,14 @@ std::vector<YamlValue> YamlReader::Items(const YamlValue& v, std::string_view ex
 std::pair<double, double> YamlReader::Pair(const YamlValue& v, std::string_view expected,
                                            double max_abs) const {
   if (!v.node.IsSequence() || v.node.size() != 2) {
-    Fail(v, "expected " + std::string(expected) + " (a list of 2 numbers), got " +
-                Describe(v.node));
+    Fail(v,
+         "expected " + std::string(expected) + " (a list of 2 numbers), got " + Describe(v.node));
   }
   const std::vector<YamlValue> items = Items(v, expected, 2);
   return {Number(items[0], max_abs), Number(items[1], max_abs)};
 }
 
-std::pair<double, double> YamlReader::Range(const YamlValue& v, double max_abs,
-                                            bool strict) const {
+std::pair<double, double> YamlReader::Range(const YamlValue& v, double max_abs, bool strict) const {
   const auto [lo, hi] = Pair(v, "[lo, hi]", max_abs);
   const std::vector<YamlValue> items = Items(v, "[lo, hi]", 2);
   if (strict ? !(lo < hi) : !(lo <= hi)) {
@@ -536,14 +536,14 @@ YAML::Node LoadDocument(const YamlReader& reader, std::string_view text, std::st
   }
   if (count > 1) {
     reader.Fail(counter.second_start(), "",
-                Article(kind) + " file holds one YAML document, found " +
-                    std::to_string(count) + " (remove the extra '---' separators)");
+                Article(kind) + " file holds one YAML document, found " + std::to_string(count) +
+                    " (remove the extra '---' separators)");
   }
   const YamlValue root{document, document.Mark(), ""};
   if (!document.IsMap()) {
     reader.Fail(root, "not a regrasp " + what_kind + ": the YAML document is " +
-                          Describe(document) + ", expected a mapping that starts with 'format: " +
-                          fmt + "'");
+                          Describe(document) +
+                          ", expected a mapping that starts with 'format: " + fmt + "'");
   }
   // The format first, so that some other YAML file is called what it is rather than a file full
   // of unknown keys.
@@ -561,8 +561,7 @@ YAML::Node LoadDocument(const YamlReader& reader, std::string_view text, std::st
                     std::string(opener) + " starts with 'format: " + fmt + "')");
   }
   if (!found->node.IsScalar() || found->node.Scalar() != fmt) {
-    const bool other_version =
-        found->node.IsScalar() && found->node.Scalar().rfind(family, 0) == 0;
+    const bool other_version = found->node.IsScalar() && found->node.Scalar().rfind(family, 0) == 0;
     reader.Fail(*found, std::string(other_version ? "unsupported " + what_kind + " format version"
                                                   : "not a regrasp " + what_kind) +
                             ": expected '" + fmt + "', got " + Describe(found->node));
@@ -597,8 +596,8 @@ std::string ReadSmallFile(const std::filesystem::path& path, std::string_view ki
   errno = 0;
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    fail("cannot read " + k + " file: " +
-         std::string(errno != 0 ? std::strerror(errno) : "cannot open"));
+    fail("cannot read " + k +
+         " file: " + std::string(errno != 0 ? std::strerror(errno) : "cannot open"));
   }
   std::string text;
   std::array<char, 65536> buffer{};
@@ -610,8 +609,8 @@ std::string ReadSmallFile(const std::filesystem::path& path, std::string_view ki
     }
   }
   if (in.bad()) {
-    fail("cannot read " + k + " file: " +
-         std::string(errno != 0 ? std::strerror(errno) : "read error"));
+    fail("cannot read " + k +
+         " file: " + std::string(errno != 0 ? std::strerror(errno) : "read error"));
   }
   return text;
 }

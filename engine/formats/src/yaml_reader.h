@@ -1,9 +1,9 @@
 // A strict reader for the project's hand-written YAML files (scene, experiment and study files),
 // private to the formats libraries. It holds the rules of docs/formats.md §1: yaml-cpp builds
 // the node tree, and everything else is done here by hand, because yaml-cpp 0.7 accepts
-// duplicate keys, converts numbers loosely and reports problems without a key path. Each file's reader
-// (scene_file.cc, experiment_file.cc) knows only its schema and its domains.
-// Every problem leaves as one InputError line "<file>:<line>:<column>: <key.path>: <what>".
+// duplicate keys, converts numbers loosely and reports problems without a key path. Each file's
+// reader (scene_file.cc, experiment_file.cc) knows only its schema and its domains. Every problem
+// leaves as one InputError line "<file>:<line>:<column>: <key.path>: <what>".
 //
 // Numbers accept exactly the YAML 1.2 core-schema decimal forms (no quotes, hex or locale);
 // keys must be known (an unknown key gets a "did you mean" suggestion) and given once.

@@ -72,7 +72,9 @@ Vec2 ConvexPolygon::OutwardNormal(int edge) const {
   return Normalized(Vec2{d.y, -d.x});
 }
 
-double ConvexPolygon::EdgeLength(int edge) const { return Distance(vertex(edge + 1), vertex(edge)); }
+double ConvexPolygon::EdgeLength(int edge) const {
+  return Distance(vertex(edge + 1), vertex(edge));
+}
 
 double ConvexPolygon::BoundingRadius() const {
   double r = 0.0;
@@ -113,8 +115,10 @@ double EdgeSeparation(std::span<const Vec2> a, int edge_a, std::span<const Vec2>
 
 double Separation(std::span<const Vec2> a, std::span<const Vec2> b) {
   double best = -std::numeric_limits<double>::infinity();
-  for (int i = 0; i < static_cast<int>(a.size()); ++i) best = std::max(best, EdgeSeparation(a, i, b));
-  for (int i = 0; i < static_cast<int>(b.size()); ++i) best = std::max(best, EdgeSeparation(b, i, a));
+  for (int i = 0; i < static_cast<int>(a.size()); ++i)
+    best = std::max(best, EdgeSeparation(a, i, b));
+  for (int i = 0; i < static_cast<int>(b.size()); ++i)
+    best = std::max(best, EdgeSeparation(b, i, a));
   return best;
 }
 
@@ -125,9 +129,11 @@ double PolygonDistance(std::span<const Vec2> a, std::span<const Vec2> b) {
   const int na = static_cast<int>(a.size());
   const int nb = static_cast<int>(b.size());
   for (int i = 0; i < na; ++i)
-    for (int j = 0; j < nb; ++j) best = std::min(best, PointSegmentDistance(a[i], b[j], b[(j + 1) % nb]));
+    for (int j = 0; j < nb; ++j)
+      best = std::min(best, PointSegmentDistance(a[i], b[j], b[(j + 1) % nb]));
   for (int j = 0; j < nb; ++j)
-    for (int i = 0; i < na; ++i) best = std::min(best, PointSegmentDistance(b[j], a[i], a[(i + 1) % na]));
+    for (int i = 0; i < na; ++i)
+      best = std::min(best, PointSegmentDistance(b[j], a[i], a[(i + 1) % na]));
   return best;
 }
 

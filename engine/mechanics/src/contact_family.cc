@@ -17,8 +17,12 @@ constexpr int kMaxNewton = 30;
 
 }  // namespace
 
-ContactFamily::ContactFamily(const geometry::Hand& hand, const geometry::ConvexPolygon& object, FamilyDef def)
-    : hand_(&hand), object_(&object), def_(std::move(def)), scale_(std::max(1.0, object.BoundingRadius())) {
+ContactFamily::ContactFamily(const geometry::Hand& hand, const geometry::ConvexPolygon& object,
+                             FamilyDef def)
+    : hand_(&hand),
+      object_(&object),
+      def_(std::move(def)),
+      scale_(std::max(1.0, object.BoundingRadius())) {
   for (const Pin& p : def_.pins) {
     if (p.kind == PinKind::kJoint) REGRASP_DEMAND(p.index >= 0 && p.index < hand.num_joints());
     if (p.kind == PinKind::kVertexPalmX) REGRASP_DEMAND(p.index >= 0 && p.index < object.size());
@@ -54,13 +58,21 @@ Eigen::VectorXd ContactFamily::Residual(const Eigen::VectorXd& z) const {
   Eigen::VectorXd r(static_cast<Eigen::Index>(def_.kept.size() + def_.pins.size()));
   Eigen::Index i = 0;
   for (const contact::Contact& c : def_.kept)
-    r(i++) = EvaluateGap(c, *object_, s.X_WO, hand_->polygon(c.hand_polygon), X_WH[c.hand_polygon]).gap / scale_;
+    r(i++) =
+        EvaluateGap(c, *object_, s.X_WO, hand_->polygon(c.hand_polygon), X_WH[c.hand_polygon]).gap /
+        scale_;
   const geometry::Pose2 X_PW = hand_->def().palm.X_WP.Inverse();
   for (const Pin& p : def_.pins) {
     switch (p.kind) {
-      case PinKind::kJoint: r(i++) = z(3 + p.index) - p.value; break;
-      case PinKind::kObjectAngle: r(i++) = geometry::WrapAngle(z(2) - p.value); break;
-      case PinKind::kVertexPalmX: r(i++) = ((X_PW * (s.X_WO * object_->vertex(p.index))).x - p.value) / scale_; break;
+      case PinKind::kJoint:
+        r(i++) = z(3 + p.index) - p.value;
+        break;
+      case PinKind::kObjectAngle:
+        r(i++) = geometry::WrapAngle(z(2) - p.value);
+        break;
+      case PinKind::kVertexPalmX:
+        r(i++) = ((X_PW * (s.X_WO * object_->vertex(p.index))).x - p.value) / scale_;
+        break;
     }
   }
   return r;
@@ -74,7 +86,8 @@ Eigen::MatrixXd ContactFamily::Jacobian(const Eigen::VectorXd& z) const {
   const std::vector<geometry::Pose2> X_WH = hand_->PolygonPoses(s.joints_rad);
   std::vector<contact::Contact> at = def_.kept;
   for (contact::Contact& c : at) {
-    const ContactGap g = EvaluateGap(c, *object_, s.X_WO, hand_->polygon(c.hand_polygon), X_WH[c.hand_polygon]);
+    const ContactGap g =
+        EvaluateGap(c, *object_, s.X_WO, hand_->polygon(c.hand_polygon), X_WH[c.hand_polygon]);
     c.p_WC = g.p_WC;
     c.n_C_W = g.n_C_W;
     c.gap = g.gap;
@@ -95,13 +108,18 @@ Eigen::MatrixXd ContactFamily::Jacobian(const Eigen::VectorXd& z) const {
   Eigen::Index i = static_cast<Eigen::Index>(at.size());
   for (const Pin& p : def_.pins) {
     switch (p.kind) {
-      case PinKind::kJoint: J(i, 3 + p.index) = 1.0; break;
-      case PinKind::kObjectAngle: J(i, 2) = 1.0; break;
+      case PinKind::kJoint:
+        J(i, 3 + p.index) = 1.0;
+        break;
+      case PinKind::kObjectAngle:
+        J(i, 2) = 1.0;
+        break;
       case PinKind::kVertexPalmX: {
         // palm x = ((X_PW * (t + R(theta) v)).x: d/dt = first row of R_PW, d/dtheta = that row
         // applied to perp(R v).
         const geometry::Vec2 rv = s.X_WO.RotateVector(object_->vertex(p.index));
-        const geometry::Vec2 dx_dt = {X_PW.RotateVector({1.0, 0.0}).x, X_PW.RotateVector({0.0, 1.0}).x};
+        const geometry::Vec2 dx_dt = {X_PW.RotateVector({1.0, 0.0}).x,
+                                      X_PW.RotateVector({0.0, 1.0}).x};
         J(i, 0) = dx_dt.x;
         J(i, 1) = dx_dt.y;
         J(i, 2) = (dx_dt.x * -rv.y + dx_dt.y * rv.x) / scale_;
@@ -136,7 +154,8 @@ int ContactFamily::Dimension(const Eigen::VectorXd& z) const {
   return size() - rank;
 }
 
-std::optional<Eigen::VectorXd> ContactFamily::Tangent(const Eigen::VectorXd& z, const Eigen::VectorXd* previous,
+std::optional<Eigen::VectorXd> ContactFamily::Tangent(const Eigen::VectorXd& z,
+                                                      const Eigen::VectorXd* previous,
                                                       double sign) const {
   const Eigen::MatrixXd J = Jacobian(z);
   if (J.rows() < size() - 1) return std::nullopt;
@@ -165,7 +184,8 @@ std::optional<Eigen::VectorXd> ContactFamily::Tangent(const Eigen::VectorXd& z, 
   return sign * t;
 }
 
-std::optional<Eigen::VectorXd> ContactFamily::Correct(Eigen::VectorXd z, const Eigen::VectorXd* plane_normal,
+std::optional<Eigen::VectorXd> ContactFamily::Correct(Eigen::VectorXd z,
+                                                      const Eigen::VectorXd* plane_normal,
                                                       const Eigen::VectorXd* plane_point,
                                                       const contact::Contact* extra) const {
   for (int it = 0; it <= kMaxNewton; ++it) {
@@ -199,13 +219,14 @@ std::optional<Eigen::VectorXd> ContactFamily::Correct(Eigen::VectorXd z, const E
   return std::nullopt;
 }
 
-std::optional<Eigen::VectorXd> ContactFamily::Step(const Eigen::VectorXd& z, const Eigen::VectorXd& t,
-                                                   double h) const {
+std::optional<Eigen::VectorXd> ContactFamily::Step(const Eigen::VectorXd& z,
+                                                   const Eigen::VectorXd& t, double h) const {
   const Eigen::VectorXd predicted = z + h * t;
   return Correct(predicted, &t, &predicted, nullptr);
 }
 
-std::optional<Eigen::VectorXd> ContactFamily::Land(const Eigen::VectorXd& guess, const contact::Contact& extra) const {
+std::optional<Eigen::VectorXd> ContactFamily::Land(const Eigen::VectorXd& guess,
+                                                   const contact::Contact& extra) const {
   return Correct(guess, nullptr, nullptr, &extra);
 }
 

@@ -25,7 +25,8 @@ std::optional<BalancingForces> MinNormBalancingForces(const Eigen::Matrix3Xd& W,
     for (int i = 0; i < n; ++i)
       if (mask & (1u << i)) support.push_back(i);
     Eigen::Matrix3Xd Ws(3, static_cast<Eigen::Index>(support.size()));
-    for (std::size_t k = 0; k < support.size(); ++k) Ws.col(static_cast<Eigen::Index>(k)) = W.col(support[k]);
+    for (std::size_t k = 0; k < support.size(); ++k)
+      Ws.col(static_cast<Eigen::Index>(k)) = W.col(support[k]);
     const Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(Ws);
     const Eigen::VectorXd cs = cod.solve(b);
     if ((Ws * cs - b).norm() > kRelTol * b_norm) continue;  // b not in the span of S
@@ -35,7 +36,8 @@ std::optional<BalancingForces> MinNormBalancingForces(const Eigen::Matrix3Xd& W,
       best_norm = norm;
       BalancingForces f;
       f.c = Eigen::VectorXd::Zero(n);
-      for (std::size_t k = 0; k < support.size(); ++k) f.c(support[k]) = std::max(0.0, cs(static_cast<Eigen::Index>(k)));
+      for (std::size_t k = 0; k < support.size(); ++k)
+        f.c(support[k]) = std::max(0.0, cs(static_cast<Eigen::Index>(k)));
       f.relative_residual = (W * f.c - b).norm() / b_norm;
       best = f;
     }

@@ -134,8 +134,10 @@ CloseResult CloseFinger(const geometry::Hand& hand, const ConvexPolygon& object,
   for (int it = 0; it < 200; ++it) {
     const double mid = 0.5 * (lo + hi);
     if (mid == lo || mid == hi) break;
-    if (separation_at(mid) > 0.0) lo = mid;
-    else hi = mid;
+    if (separation_at(mid) > 0.0)
+      lo = mid;
+    else
+      hi = mid;
   }
   result.status = CloseStatus::kTouched;
   result.angle_rad = lo;
@@ -193,7 +195,8 @@ PlacementResult PlaceGrasp(const geometry::Hand& hand, const ConvexPolygon& obje
   joints.assign(hand.num_joints(), 0.0);
   for (int f = 0; f < hand.num_fingers(); ++f) {
     const auto& links = hand.def().fingers[f].links;
-    for (std::size_t j = 1; j < links.size(); ++j) joints[hand.FirstJoint(f) + j] = links[j].rest_rad;
+    for (std::size_t j = 1; j < links.size(); ++j)
+      joints[hand.FirstJoint(f) + j] = links[j].rest_rad;
   }
   for (int f = 0; f < hand.num_fingers(); ++f) {
     const geometry::FingerDef& finger = hand.def().fingers[f];
@@ -211,8 +214,10 @@ PlacementResult PlaceGrasp(const geometry::Hand& hand, const ConvexPolygon& obje
     if (closed_on.status == CloseStatus::kOverlapsAtOpen) {
       result.status = PlacementStatus::kFingerOverlapsAtOpen;
       result.finger = f;
-      result.message = "finger '" + finger.name + "' already overlaps the object at the limit it "
-                       "closes from (" + Deg(open) + " deg)";
+      result.message = "finger '" + finger.name +
+                       "' already overlaps the object at the limit it "
+                       "closes from (" +
+                       Deg(open) + " deg)";
       return result;
     }
     if (closed_on.status == CloseStatus::kNoTouch) {

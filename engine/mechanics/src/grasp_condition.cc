@@ -12,7 +12,8 @@ namespace {
 
 // The residual LP: W c + u - v = -g, all >= 0, minimise sum(u + v); its optimum relative to
 // |g|_1 (1 when the LP gives no answer).
-double BalanceResidual(const Eigen::Matrix3Xd& Ws, const geometry::Vec2& g_ext_W, double g_norm, LpBackend backend) {
+double BalanceResidual(const Eigen::Matrix3Xd& Ws, const geometry::Vec2& g_ext_W, double g_norm,
+                       LpBackend backend) {
   const Eigen::Index n = Ws.cols();
   LinearProgram lp;
   lp.A_eq = Eigen::MatrixXd::Zero(3, n + 6);
@@ -32,7 +33,8 @@ double BalanceResidual(const Eigen::Matrix3Xd& Ws, const geometry::Vec2& g_ext_W
 double RankRatio(const Eigen::Matrix3Xd& Ws) {
   if (Ws.cols() < 3) return 0.0;
   if (Ws.cols() == 3) {
-    const Eigen::Vector3d s = Eigen::JacobiSVD<Eigen::Matrix3d>(Eigen::Matrix3d(Ws)).singularValues();
+    const Eigen::Vector3d s =
+        Eigen::JacobiSVD<Eigen::Matrix3d>(Eigen::Matrix3d(Ws)).singularValues();
     return s(0) > 0.0 ? s(2) / s(0) : 0.0;
   }
   const Eigen::VectorXd s = Eigen::JacobiSVD<Eigen::MatrixXd>(Ws).singularValues();
@@ -43,8 +45,8 @@ double RankRatio(const Eigen::Matrix3Xd& Ws) {
 // c +- m Ws^-1 e_theta (m = kTorqueMargin |g|_1): all three non-negative iff c_i >= m
 // |(Ws^-1 e_theta)_i| for every i — which also makes c itself feasible, so no LP is needed.
 // Otherwise the residual LP says how far from balanced the grasp is.
-void ClassifyThree(const Eigen::Matrix3Xd& Ws, const geometry::Vec2& g_ext_W, double g_norm, LpBackend backend,
-                   GraspClassification* out) {
+void ClassifyThree(const Eigen::Matrix3Xd& Ws, const geometry::Vec2& g_ext_W, double g_norm,
+                   LpBackend backend, GraspClassification* out) {
   const Eigen::FullPivLU<Eigen::Matrix3d> lu{Eigen::Matrix3d(Ws)};
   const Eigen::Vector3d c = lu.solve(-ExternalWrench(g_ext_W));
   const Eigen::Vector3d t = lu.solve(Eigen::Vector3d(0.0, 0.0, kTorqueMargin * g_norm));
@@ -53,7 +55,7 @@ void ClassifyThree(const Eigen::Matrix3Xd& Ws, const geometry::Vec2& g_ext_W, do
   if (robust) {
     out->balance_residual = (Ws * c + ExternalWrench(g_ext_W)).cwiseAbs().sum() / g_norm;
     out->condition = out->balance_residual < kBalanceTolerance ? GraspCondition::kForceClosure
-                                                                : GraspCondition::kUnstable;
+                                                               : GraspCondition::kUnstable;
     return;
   }
   if (c.minCoeff() >= 0.0) return;  // balanced, but only on the boundary: residual 0
@@ -83,15 +85,15 @@ double FormClosureMargin(const Eigen::Matrix3Xd& Ws, LpBackend backend) {
 // minimise sum(u + v), to say by how much. Robustness in the moment: a balance that only
 // exists on the boundary (gravity exactly through a pivot, the fingers idle) tips over under
 // the smallest torque, so both signs of a torque of kTorqueMargin |g| R must be balanced too.
-void ClassifyBalance(const Eigen::Matrix3Xd& Ws, const geometry::Vec2& g_ext_W, double g_norm, LpBackend backend,
-                     GraspClassification* out) {
+void ClassifyBalance(const Eigen::Matrix3Xd& Ws, const geometry::Vec2& g_ext_W, double g_norm,
+                     LpBackend backend, GraspClassification* out) {
   const Eigen::Index n = Ws.cols();
   const LinearProgram feasibility{Eigen::VectorXd::Zero(n), Ws, -ExternalWrench(g_ext_W)};
   const LpResult r = SolveLp(feasibility, backend);
   if (r.status == LpStatus::kOptimal) {
     out->balance_residual = (Ws * r.x + ExternalWrench(g_ext_W)).cwiseAbs().sum() / g_norm;
     out->condition = out->balance_residual < kBalanceTolerance ? GraspCondition::kForceClosure
-                                                                : GraspCondition::kUnstable;
+                                                               : GraspCondition::kUnstable;
     for (double sign : {1.0, -1.0}) {
       if (out->condition != GraspCondition::kForceClosure) break;
       Eigen::Vector3d b = -ExternalWrench(g_ext_W);
@@ -103,16 +105,19 @@ void ClassifyBalance(const Eigen::Matrix3Xd& Ws, const geometry::Vec2& g_ext_W, 
   }
   out->balance_residual = BalanceResidual(Ws, g_ext_W, g_norm, backend);
   out->condition = out->balance_residual < kBalanceTolerance ? GraspCondition::kForceClosure
-                                                              : GraspCondition::kUnstable;
+                                                             : GraspCondition::kUnstable;
 }
 
 }  // namespace
 
 std::string_view ToString(GraspCondition condition) {
   switch (condition) {
-    case GraspCondition::kFormClosure: return "form_closure";
-    case GraspCondition::kForceClosure: return "force_closure";
-    case GraspCondition::kUnstable: return "unstable";
+    case GraspCondition::kFormClosure:
+      return "form_closure";
+    case GraspCondition::kForceClosure:
+      return "force_closure";
+    case GraspCondition::kUnstable:
+      return "unstable";
   }
   return "?";
 }
@@ -131,7 +136,8 @@ GraspClassification ClassifyGrasp(const Eigen::Matrix3Xd& W, const geometry::Vec
   Eigen::Matrix3Xd Ws = W;
   Ws.row(2) /= length_scale;
   out.rank_ratio = RankRatio(Ws);
-  if (!(out.rank_ratio > kRankTolerance)) {  // a direction no contact resists: unstable whatever the LPs would say
+  if (!(out.rank_ratio >
+        kRankTolerance)) {  // a direction no contact resists: unstable whatever the LPs would say
     out.balance_residual = 1.0;
     return out;
   }

@@ -122,19 +122,26 @@ void Validate(const LinearProgram& lp, const LpOptions& options) {
 
 std::string_view ToString(LpStatus status) {
   switch (status) {
-    case LpStatus::kOptimal: return "optimal";
-    case LpStatus::kInfeasible: return "infeasible";
-    case LpStatus::kUnbounded: return "unbounded";
-    case LpStatus::kFailed: return "failed";
+    case LpStatus::kOptimal:
+      return "optimal";
+    case LpStatus::kInfeasible:
+      return "infeasible";
+    case LpStatus::kUnbounded:
+      return "unbounded";
+    case LpStatus::kFailed:
+      return "failed";
   }
   return "unknown";
 }
 
 std::string_view ToString(LpBackend backend) {
   switch (backend) {
-    case LpBackend::kClp: return "clp";
-    case LpBackend::kEnumeration: return "enumeration";
-    case LpBackend::kAuto: return "auto";
+    case LpBackend::kClp:
+      return "clp";
+    case LpBackend::kEnumeration:
+      return "enumeration";
+    case LpBackend::kAuto:
+      return "auto";
   }
   return "unknown";
 }
@@ -155,9 +162,12 @@ LpResult SolveLp(const LinearProgram& lp, LpBackend backend, const LpOptions& op
   const ScaledLp s = Scale(lp);
   if (s.zero_row_infeasible) return WithStatus(backend, LpStatus::kInfeasible);
   switch (backend) {
-    case LpBackend::kClp: return SolveByClp(lp, s, options);
-    case LpBackend::kEnumeration: return SolveByEnumeration(lp, s, options);
-    case LpBackend::kAuto: break;
+    case LpBackend::kClp:
+      return SolveByClp(lp, s, options);
+    case LpBackend::kEnumeration:
+      return SolveByEnumeration(lp, s, options);
+    case LpBackend::kAuto:
+      break;
   }
   REGRASP_DEMAND_MSG(false, "unknown LpBackend " + std::to_string(static_cast<int>(backend)));
   return {};

@@ -1,13 +1,12 @@
 // kClp (lp.h): Clp's primal simplex on the scaled problem. Every verdict is either checked here
 // (x feasible with reduced costs >= 0; an improving ray) or confirmed by a second run (a phase-1
 // feasibility solve; the dual simplex), because primal() alone is wrong on rare inputs.
-#include <coin/ClpSimplex.hpp>
-#include <coin/CoinFinite.hpp>
-#include <coin/CoinMessageHandler.hpp>
-
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <coin/ClpSimplex.hpp>
+#include <coin/CoinFinite.hpp>
+#include <coin/CoinMessageHandler.hpp>
 #include <limits>
 #include <string>
 #include <vector>
@@ -20,7 +19,6 @@ namespace {
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
-
 
 // Clp writes through its message handler; this one never prints, whatever the log level.
 class SilentMessageHandler final : public CoinMessageHandler {
@@ -35,10 +33,10 @@ enum class ClpAlgorithm { kPrimal, kDual };
 struct ClpOutcome {
   int status = -1;  // ClpModel::status(): 0 optimal, 1 infeasible, 2 dual infeasible, ...
   int secondary_status = 0;
-  VectorXd x;                // status 0
-  VectorXd row_duals;        // status 0
-  std::vector<int> basis;    // status 0
-  VectorXd ray;              // status 2, when Clp offers one
+  VectorXd x;              // status 0
+  VectorXd row_duals;      // status 0
+  std::vector<int> basis;  // status 0
+  VectorXd ray;            // status 2, when Clp offers one
 };
 
 // The basic solution of `basis` (x_B solving B x_B = b, the rest 0) if it is feasible to
@@ -142,15 +140,18 @@ ClpVerdict Classify(const ScaledLp& s, const VectorXd& cost, const ClpOutcome& o
       const VectorXd reduced_costs = cost - s.A.transpose() * o.row_duals;
       const VectorXd magnitude =
           cost.cwiseAbs() + s.A.cwiseAbs().transpose() * o.row_duals.cwiseAbs();
-      const bool dual_ok = o.row_duals.allFinite() &&
-                           (reduced_costs.array() >=
-                            -options.optimality_tol - kRoundingUlps * magnitude.array())
-                               .all();
+      const bool dual_ok =
+          o.row_duals.allFinite() &&
+          (reduced_costs.array() >= -options.optimality_tol - kRoundingUlps * magnitude.array())
+              .all();
       return primal_ok && dual_ok ? ClpVerdict::kOptimal : ClpVerdict::kInconclusive;
     }
-    case 1: return ClpVerdict::kInfeasible;
-    case 2: return ClpVerdict::kDualInfeasible;
-    default: return ClpVerdict::kInconclusive;
+    case 1:
+      return ClpVerdict::kInfeasible;
+    case 2:
+      return ClpVerdict::kDualInfeasible;
+    default:
+      return ClpVerdict::kInconclusive;
   }
 }
 

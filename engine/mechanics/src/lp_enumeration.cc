@@ -90,7 +90,8 @@ Vertex CheapestVertex(const MatrixXd& A, const VectorXd& b, const VectorXd& cost
   // The basis loop runs C(n, r) times: keep it free of heap allocation (fixed-capacity
   // matrices for up to kMaxSmallRows rows) and check the rows on the basis columns only.
   constexpr int kMaxSmallRows = 8;
-  using SmallMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxSmallRows, kMaxSmallRows>;
+  using SmallMat =
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxSmallRows, kMaxSmallRows>;
   using SmallVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxSmallRows, 1>;
   const int n = static_cast<int>(A.cols());
   const int m = static_cast<int>(A.rows());
@@ -170,7 +171,9 @@ bool NoImprovingRay(const ScaledLp& s) {
   for (Eigen::Index i = 0; i < s.A.rows(); ++i) {
     const double a_max = s.A.row(i).cwiseAbs().maxCoeff();
     if (a_max == 0.0) continue;
-    if (s.A.row(i).minCoeff() >= kBoundingRow * a_max || s.A.row(i).maxCoeff() <= -kBoundingRow * a_max) return true;
+    if (s.A.row(i).minCoeff() >= kBoundingRow * a_max ||
+        s.A.row(i).maxCoeff() <= -kBoundingRow * a_max)
+      return true;
   }
   return false;
 }

@@ -32,16 +32,19 @@ LpResult WithStatus(LpBackend backend, LpStatus status);
 // x >= -tol is accepted as feasible; report it as x >= 0 exactly.
 void ClampTinyNegatives(Eigen::VectorXd& x);
 // kOptimal at x (clamped to x >= 0) with its basis (sorted) and lp's objective.
-LpResult Optimal(LpBackend backend, const LinearProgram& lp, Eigen::VectorXd x, std::vector<int> basis);
+LpResult Optimal(LpBackend backend, const LinearProgram& lp, Eigen::VectorXd x,
+                 std::vector<int> basis);
 
 // Rounding allowance of a computed dot product: a few ulps of the sum of |terms|.
 inline constexpr double kRoundingUlps = 64.0 * std::numeric_limits<double>::epsilon();
 
 // |A_i x - b_i| <= tol for every row, up to the rounding of computing A_i x - b_i (which
 // matters only when x or the duals are huge).
-bool SatisfiesRows(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const Eigen::VectorXd& x, double tol);
+bool SatisfiesRows(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const Eigen::VectorXd& x,
+                   double tol);
 // x >= 0 and A x = b, both to tol.
-bool IsFeasible(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const Eigen::VectorXd& x, double tol);
+bool IsFeasible(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const Eigen::VectorXd& x,
+                double tol);
 
 // The backends, on the scaled problem s of lp (lp itself for the objective in its own units).
 LpResult SolveByEnumeration(const LinearProgram& lp, const ScaledLp& s, const LpOptions& options);

@@ -1,8 +1,8 @@
 #include "regrasp/mechanics/object_motion.h"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-#include <Eigen/Dense>
 #include <optional>
 #include <vector>
 
@@ -13,10 +13,14 @@ namespace regrasp::mechanics {
 
 std::string_view ToString(MotionStatus status) {
   switch (status) {
-    case MotionStatus::kStable: return "stable";
-    case MotionStatus::kLosesStability: return "loses_stability";
-    case MotionStatus::kInadmissible: return "inadmissible";
-    case MotionStatus::kFailed: return "failed";
+    case MotionStatus::kStable:
+      return "stable";
+    case MotionStatus::kLosesStability:
+      return "loses_stability";
+    case MotionStatus::kInadmissible:
+      return "inadmissible";
+    case MotionStatus::kFailed:
+      return "failed";
   }
   return "?";
 }
@@ -36,7 +40,8 @@ constexpr double kLazyAllowance = 1e-9;
 // enumerating the active sets (exact up to the 3x3 solves, and fast for the handful of
 // contacts a grasp has).
 std::optional<Eigen::Vector3d> LaziestMotion(const Eigen::Matrix3Xd& W, const Eigen::Vector3d& g,
-                                             const Eigen::VectorXd& v, double best, double length_scale) {
+                                             const Eigen::VectorXd& v, double best,
+                                             double length_scale) {
   const int n = static_cast<int>(W.cols());
   const int m = n + 1;
   // Constraints a_i^T u >= b_i in the scaled variable u = D nu (rows of W^T, theta divided by L).
@@ -49,7 +54,9 @@ std::optional<Eigen::Vector3d> LaziestMotion(const Eigen::Matrix3Xd& W, const Ei
   A.row(2) /= length_scale;
   const double scale = 1.0 + b.cwiseAbs().maxCoeff();
   const double tol = 1e-10 * scale;
-  auto feasible = [&](const Eigen::Vector3d& u) { return ((A.transpose() * u - b).array() >= -tol).all(); };
+  auto feasible = [&](const Eigen::Vector3d& u) {
+    return ((A.transpose() * u - b).array() >= -tol).all();
+  };
   if (feasible(Eigen::Vector3d::Zero())) return Eigen::Vector3d::Zero();
   std::vector<int> S;
   std::optional<Eigen::Vector3d> found;
@@ -98,7 +105,8 @@ std::optional<Eigen::Vector3d> LaziestMotion(const Eigen::Matrix3Xd& W, const Ei
 }  // namespace
 
 ObjectMotion SolveObjectMotion(const Eigen::Matrix3Xd& W, const geometry::Vec2& g_ext_W,
-                               const Eigen::VectorXd& normal_velocity, LpBackend backend, double length_scale) {
+                               const Eigen::VectorXd& normal_velocity, LpBackend backend,
+                               double length_scale) {
   REGRASP_DEMAND(W.cols() == normal_velocity.size());
   REGRASP_DEMAND(length_scale > 0.0);
   ObjectMotion motion;
@@ -118,10 +126,12 @@ ObjectMotion SolveObjectMotion(const Eigen::Matrix3Xd& W, const geometry::Vec2& 
       motion.c = motion.lp.x;
       // Strong duality: the least potential-energy rate -g^T nu equals the primal optimum.
       const double best = -motion.lp.objective;
-      const auto nu = LaziestMotion(W, ExternalWrench(g_ext_W), normal_velocity, best, length_scale);
+      const auto nu =
+          LaziestMotion(W, ExternalWrench(g_ext_W), normal_velocity, best, length_scale);
       if (!nu) {
         motion.status = MotionStatus::kFailed;
-        motion.lp.message = "no object motion attains the optimal rate (least-motion projection failed)";
+        motion.lp.message =
+            "no object motion attains the optimal rate (least-motion projection failed)";
         break;
       }
       motion.status = MotionStatus::kStable;
@@ -131,12 +141,19 @@ ObjectMotion SolveObjectMotion(const Eigen::Matrix3Xd& W, const geometry::Vec2& 
       const double tol = 1e-8 * (1.0 + normal_velocity.cwiseAbs().maxCoeff() + motion.nu.norm());
       const double force_tol = 1e-9 * (1.0 + motion.c.cwiseAbs().maxCoeff());
       for (int i = 0; i < W.cols(); ++i)
-        (slack(i) <= tol || motion.c(i) > force_tol ? motion.maintained : motion.broken).push_back(i);
+        (slack(i) <= tol || motion.c(i) > force_tol ? motion.maintained : motion.broken)
+            .push_back(i);
       break;
     }
-    case LpStatus::kInfeasible: motion.status = MotionStatus::kLosesStability; break;
-    case LpStatus::kUnbounded: motion.status = MotionStatus::kInadmissible; break;
-    case LpStatus::kFailed: motion.status = MotionStatus::kFailed; break;
+    case LpStatus::kInfeasible:
+      motion.status = MotionStatus::kLosesStability;
+      break;
+    case LpStatus::kUnbounded:
+      motion.status = MotionStatus::kInadmissible;
+      break;
+    case LpStatus::kFailed:
+      motion.status = MotionStatus::kFailed;
+      break;
   }
   return motion;
 }

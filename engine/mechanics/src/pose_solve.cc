@@ -16,19 +16,26 @@ using geometry::Vec2;
 
 std::string_view ToString(PoseSolver solver) {
   switch (solver) {
-    case PoseSolver::kNewton: return "newton";
-    case PoseSolver::kIpopt: return "ipopt";
+    case PoseSolver::kNewton:
+      return "newton";
+    case PoseSolver::kIpopt:
+      return "ipopt";
   }
   return "?";
 }
 
 std::string_view ToString(PoseStatus status) {
   switch (status) {
-    case PoseStatus::kSolved: return "solved";
-    case PoseStatus::kIllConditioned: return "ill_conditioned";
-    case PoseStatus::kNoConvergence: return "no_convergence";
-    case PoseStatus::kLostContact: return "lost_contact";
-    case PoseStatus::kFailed: return "failed";
+    case PoseStatus::kSolved:
+      return "solved";
+    case PoseStatus::kIllConditioned:
+      return "ill_conditioned";
+    case PoseStatus::kNoConvergence:
+      return "no_convergence";
+    case PoseStatus::kLostContact:
+      return "lost_contact";
+    case PoseStatus::kFailed:
+      return "failed";
   }
   return "?";
 }
@@ -64,7 +71,8 @@ Eigen::VectorXd Gaps(const PoseProblem& p, const std::vector<Pose2>& X_WH, const
   refreshed->resize(m);
   for (std::size_t i = 0; i < m; ++i) {
     contact::Contact c = p.maintained[i];
-    const ContactGap g = EvaluateGap(c, *p.object, X_WO, p.hand->polygon(c.hand_polygon), X_WH[c.hand_polygon]);
+    const ContactGap g =
+        EvaluateGap(c, *p.object, X_WO, p.hand->polygon(c.hand_polygon), X_WH[c.hand_polygon]);
     c.p_WC = g.p_WC;
     c.n_C_W = g.n_C_W;
     c.gap = g.gap;
@@ -180,17 +188,21 @@ PoseResult SolveOnSubset(const PoseProblem& p) {
     PoseResult r = SolvePoseNewton(sub);
     if (r.status != PoseStatus::kSolved) continue;
     const contact::Contact& d = p.maintained[drop];
-    if (EvaluateGap(d, *p.object, r.X_WO, p.hand->polygon(d.hand_polygon), X_WH[d.hand_polygon]).gap < -tol) continue;
+    if (EvaluateGap(d, *p.object, r.X_WO, p.hand->polygon(d.hand_polygon), X_WH[d.hand_polygon])
+            .gap < -tol)
+      continue;
     if (contact::MaxPenetration(*p.object, r.X_WO, p.hand->polygons(), X_WH) > tol) continue;
-    const double off = geometry::Distance(r.X_WO.translation(), p.X_WO_guess.translation()) +
-                       std::max(1.0, p.object->BoundingRadius()) *
-                           std::abs(geometry::WrapAngle(r.X_WO.angle_rad() - p.X_WO_guess.angle_rad()));
+    const double off =
+        geometry::Distance(r.X_WO.translation(), p.X_WO_guess.translation()) +
+        std::max(1.0, p.object->BoundingRadius()) *
+            std::abs(geometry::WrapAngle(r.X_WO.angle_rad() - p.X_WO_guess.angle_rad()));
     if (best.status != PoseStatus::kSolved || off < best_off) {
       best = r;
       best_off = off;
     }
   }
-  if (best.status != PoseStatus::kSolved) best.message = "no subset of the maintained contacts less one can be kept";
+  if (best.status != PoseStatus::kSolved)
+    best.message = "no subset of the maintained contacts less one can be kept";
   return best;
 }
 
@@ -209,7 +221,8 @@ PoseResult SolvePose(const PoseProblem& p) {
     if (r.status == PoseStatus::kSolved) {
       // Newton keeps only the maintained contacts; anything else it pushes into hands it over.
       const std::vector<Pose2> X_WH = p.hand->PolygonPoses(p.joints_rad);
-      const double penetration = contact::MaxPenetration(*p.object, r.X_WO, p.hand->polygons(), X_WH);
+      const double penetration =
+          contact::MaxPenetration(*p.object, r.X_WO, p.hand->polygons(), X_WH);
       if (penetration <= kPenetrationTol * std::max(1.0, p.object->BoundingRadius())) return r;
       std::ostringstream out;
       out << "newton's pose penetrates a feature it does not keep by " << penetration;
@@ -229,8 +242,7 @@ PoseResult SolvePose(const PoseProblem& p) {
     }
   }
   PoseResult r = SolvePoseIpopt(p);
-  if (r.status != PoseStatus::kSolved)
-    r.message = newton_reason + "; ipopt: " + r.message;
+  if (r.status != PoseStatus::kSolved) r.message = newton_reason + "; ipopt: " + r.message;
   return r;
 }
 

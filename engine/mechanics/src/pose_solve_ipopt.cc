@@ -34,13 +34,11 @@
 // After Ipopt: an answer that moved farther than search_radius (where the pair set stops being
 // complete) is kLostContact; the active gaps are refined by Gauss-Newton (Refine); an answer that
 // still penetrates the true polygons is kFailed.
-#include <coin/IpIpoptApplication.hpp>
-#include <coin/IpTNLP.hpp>
-
 #include <Eigen/Dense>
-
 #include <algorithm>
 #include <cmath>
+#include <coin/IpIpoptApplication.hpp>
+#include <coin/IpTNLP.hpp>
 #include <limits>
 #include <span>
 #include <sstream>
@@ -97,7 +95,8 @@ bool UsablePair(const Vec2& v, std::span<const Vec2> polygon_W, int edge, double
   if (t < kProjectionMin || t > kProjectionMax) return false;
   double outside = -std::numeric_limits<double>::infinity();
   for (int e = 0; e < n; ++e)
-    outside = std::max(outside, geometry::SignedDistanceToLine(v, polygon_W[e], polygon_W[(e + 1) % n]));
+    outside =
+        std::max(outside, geometry::SignedDistanceToLine(v, polygon_W[e], polygon_W[(e + 1) % n]));
   return geometry::SignedDistanceToLine(v, a, b) >= std::min(outside, 0.0) - tie;
 }
 
@@ -125,9 +124,13 @@ std::vector<Contact> CandidatePairs(const PoseProblem& p, const std::vector<Pose
     REGRASP_DEMAND(0 <= m.hand_feature && m.hand_feature < hand_size);
     pairs.push_back(Pair(m.hand_polygon, m.kind, m.object_feature, m.hand_feature));
   }
-  std::sort(pairs.begin(), pairs.end(), [](const Contact& a, const Contact& b) { return contact::Features(a) < contact::Features(b); });
+  std::sort(pairs.begin(), pairs.end(), [](const Contact& a, const Contact& b) {
+    return contact::Features(a) < contact::Features(b);
+  });
   pairs.erase(std::unique(pairs.begin(), pairs.end(),
-                          [](const Contact& a, const Contact& b) { return contact::Features(a) == contact::Features(b); }),
+                          [](const Contact& a, const Contact& b) {
+                            return contact::Features(a) == contact::Features(b);
+                          }),
               pairs.end());
   return pairs;
 }
@@ -142,13 +145,13 @@ class PoseNlp final : public Ipopt::TNLP {
   Pose2 PoseOf(const Ipopt::Number* z) const { return Pose2(Vec2{z[0], z[1]}, z[2] / scale_); }
   double half_box(int i) const { return i < 2 ? half_box_xy_ : scale_ * geometry::kPi / 2.0; }
   double start(int i) const {
-    return i == 0 ? p_.X_WO_guess.translation().x
-         : i == 1 ? p_.X_WO_guess.translation().y
-                  : scale_ * p_.X_WO_guess.angle_rad();
+    return i == 0   ? p_.X_WO_guess.translation().x
+           : i == 1 ? p_.X_WO_guess.translation().y
+                    : scale_ * p_.X_WO_guess.angle_rad();
   }
 
-  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g, Ipopt::Index& nnz_h_lag,
-                    IndexStyleEnum& index_style) override {
+  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g,
+                    Ipopt::Index& nnz_h_lag, IndexStyleEnum& index_style) override {
     n = 3;
     m = static_cast<Ipopt::Index>(pairs_.size());
     nnz_jac_g = 3 * m;
@@ -190,7 +193,8 @@ class PoseNlp final : public Ipopt::TNLP {
     return true;
   }
 
-  bool eval_g(Ipopt::Index, const Ipopt::Number* z, bool, Ipopt::Index m, Ipopt::Number* g) override {
+  bool eval_g(Ipopt::Index, const Ipopt::Number* z, bool, Ipopt::Index m,
+              Ipopt::Number* g) override {
     const Pose2 X_WO = PoseOf(z);
     for (int j = 0; j < m; ++j) g[j] = Gap(j, X_WO).gap;
     return true;
@@ -218,8 +222,8 @@ class PoseNlp final : public Ipopt::TNLP {
   }
 
   bool eval_h(Ipopt::Index, const Ipopt::Number* z, bool, Ipopt::Number, Ipopt::Index m,
-              const Ipopt::Number* lambda, bool, Ipopt::Index, Ipopt::Index* rows, Ipopt::Index* cols,
-              Ipopt::Number* values) override {
+              const Ipopt::Number* lambda, bool, Ipopt::Index, Ipopt::Index* rows,
+              Ipopt::Index* cols, Ipopt::Number* values) override {
     if (values == nullptr) {
       rows[0] = 2, cols[0] = 0;
       rows[1] = 2, cols[1] = 1;
@@ -265,7 +269,8 @@ class PoseNlp final : public Ipopt::TNLP {
 
   ContactGap Gap(int j, const Pose2& X_WO) const {
     const Contact& c = pairs_[j];
-    return EvaluateGap(c, *p_.object, X_WO, p_.hand->polygon(c.hand_polygon), X_WH_[c.hand_polygon]);
+    return EvaluateGap(c, *p_.object, X_WO, p_.hand->polygon(c.hand_polygon),
+                       X_WH_[c.hand_polygon]);
   }
 
   // Filled by the callbacks.
@@ -283,25 +288,44 @@ class PoseNlp final : public Ipopt::TNLP {
 
 std::string_view StatusName(Ipopt::ApplicationReturnStatus s) {
   switch (s) {
-    case Ipopt::Solve_Succeeded: return "Solve_Succeeded";
-    case Ipopt::Solved_To_Acceptable_Level: return "Solved_To_Acceptable_Level";
-    case Ipopt::Infeasible_Problem_Detected: return "Infeasible_Problem_Detected";
-    case Ipopt::Search_Direction_Becomes_Too_Small: return "Search_Direction_Becomes_Too_Small";
-    case Ipopt::Diverging_Iterates: return "Diverging_Iterates";
-    case Ipopt::User_Requested_Stop: return "User_Requested_Stop";
-    case Ipopt::Feasible_Point_Found: return "Feasible_Point_Found";
-    case Ipopt::Maximum_Iterations_Exceeded: return "Maximum_Iterations_Exceeded";
-    case Ipopt::Restoration_Failed: return "Restoration_Failed";
-    case Ipopt::Error_In_Step_Computation: return "Error_In_Step_Computation";
-    case Ipopt::Maximum_CpuTime_Exceeded: return "Maximum_CpuTime_Exceeded";
-    case Ipopt::Not_Enough_Degrees_Of_Freedom: return "Not_Enough_Degrees_Of_Freedom";
-    case Ipopt::Invalid_Problem_Definition: return "Invalid_Problem_Definition";
-    case Ipopt::Invalid_Option: return "Invalid_Option";
-    case Ipopt::Invalid_Number_Detected: return "Invalid_Number_Detected";
-    case Ipopt::Unrecoverable_Exception: return "Unrecoverable_Exception";
-    case Ipopt::NonIpopt_Exception_Thrown: return "NonIpopt_Exception_Thrown";
-    case Ipopt::Insufficient_Memory: return "Insufficient_Memory";
-    case Ipopt::Internal_Error: return "Internal_Error";
+    case Ipopt::Solve_Succeeded:
+      return "Solve_Succeeded";
+    case Ipopt::Solved_To_Acceptable_Level:
+      return "Solved_To_Acceptable_Level";
+    case Ipopt::Infeasible_Problem_Detected:
+      return "Infeasible_Problem_Detected";
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+      return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::Diverging_Iterates:
+      return "Diverging_Iterates";
+    case Ipopt::User_Requested_Stop:
+      return "User_Requested_Stop";
+    case Ipopt::Feasible_Point_Found:
+      return "Feasible_Point_Found";
+    case Ipopt::Maximum_Iterations_Exceeded:
+      return "Maximum_Iterations_Exceeded";
+    case Ipopt::Restoration_Failed:
+      return "Restoration_Failed";
+    case Ipopt::Error_In_Step_Computation:
+      return "Error_In_Step_Computation";
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      return "Maximum_CpuTime_Exceeded";
+    case Ipopt::Not_Enough_Degrees_Of_Freedom:
+      return "Not_Enough_Degrees_Of_Freedom";
+    case Ipopt::Invalid_Problem_Definition:
+      return "Invalid_Problem_Definition";
+    case Ipopt::Invalid_Option:
+      return "Invalid_Option";
+    case Ipopt::Invalid_Number_Detected:
+      return "Invalid_Number_Detected";
+    case Ipopt::Unrecoverable_Exception:
+      return "Unrecoverable_Exception";
+    case Ipopt::NonIpopt_Exception_Thrown:
+      return "NonIpopt_Exception_Thrown";
+    case Ipopt::Insufficient_Memory:
+      return "Insufficient_Memory";
+    case Ipopt::Internal_Error:
+      return "Internal_Error";
   }
   return "unknown Ipopt status";
 }
@@ -322,7 +346,8 @@ std::string PoseText(const Pose2& X) {
 // gaps, stays tiny, violates no other pair beyond Ipopt's own residual and keeps every force
 // positive.
 void Refine(const PoseNlp& nlp, const std::vector<Contact>& pairs, const std::vector<int>& active,
-            const Vec2& g_ext, double scale, Pose2* X_WO, std::vector<double>* forces, double* residual) {
+            const Vec2& g_ext, double scale, Pose2* X_WO, std::vector<double>* forces,
+            double* residual) {
   if (active.empty()) return;
   const Eigen::Index k = static_cast<Eigen::Index>(active.size());
   auto evaluate = [&](const Eigen::Vector3d& z, Eigen::VectorXd* gaps, Eigen::MatrixXd* jacobian) {
@@ -371,7 +396,8 @@ void Refine(const PoseNlp& nlp, const std::vector<Contact>& pairs, const std::ve
   }
   const Eigen::VectorXd c0 = Eigen::Map<const Eigen::VectorXd>(forces->data(), k);
   const Eigen::Vector3d imbalance = -Eigen::Vector3d(g_ext.x, g_ext.y, 0.0) - W * c0;
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(Eigen::MatrixXd(W), Eigen::ComputeThinU | Eigen::ComputeThinV);
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(Eigen::MatrixXd(W),
+                                        Eigen::ComputeThinU | Eigen::ComputeThinV);
   svd.setThreshold(1e-9);
   const Eigen::VectorXd c = c0 + svd.solve(imbalance);
   if (!(c.minCoeff() > 0.0)) return;
@@ -413,26 +439,29 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> PoseApplication() {
 // there, and no object point moves farther than its farthest vertex (the displacement of a
 // rigid motion is affine). An object that moves farther is not held where it was (it tips,
 // falls or escapes a squeeze), and the answer could not be trusted anyway.
-std::string NotHeld(const PoseProblem& p, const PoseNlp& nlp, const std::vector<double>& z, const Pose2& X_WO,
-                    Ipopt::ApplicationReturnStatus status) {
+std::string NotHeld(const PoseProblem& p, const PoseNlp& nlp, const std::vector<double>& z,
+                    const Pose2& X_WO, Ipopt::ApplicationReturnStatus status) {
   bool on_box = false;
   for (int i = 0; i < 3; ++i)
-    on_box = on_box || std::abs(std::abs(z[i] - nlp.start(i)) - nlp.half_box(i)) <= kOnBox * nlp.half_box(i);
+    on_box = on_box ||
+             std::abs(std::abs(z[i] - nlp.start(i)) - nlp.half_box(i)) <= kOnBox * nlp.half_box(i);
   if (on_box || status == Ipopt::Diverging_Iterates)
-    return "object not held: under g_ext it moves to the edge of the search box around the guess, " +
+    return "object not held: under g_ext it moves to the edge of the search box around the "
+           "guess, " +
            PoseText(X_WO) + " (ipopt: " + std::string(StatusName(status)) + ")";
   double moved = 0.0;
-  for (const Vec2& v : p.object->vertices()) moved = std::max(moved, geometry::Distance(X_WO * v, p.X_WO_guess * v));
+  for (const Vec2& v : p.object->vertices())
+    moved = std::max(moved, geometry::Distance(X_WO * v, p.X_WO_guess * v));
   if (moved < p.search_radius) return {};
   std::ostringstream out;
-  out << "object not held: under g_ext it moves " << moved << ", beyond the search radius " << p.search_radius
-      << ", to " << PoseText(X_WO);
+  out << "object not held: under g_ext it moves " << moved << ", beyond the search radius "
+      << p.search_radius << ", to " << PoseText(X_WO);
   return out.str();
 }
 
 // The pairs carrying more than kActiveForce |g| (indices into the pair set) and their forces.
-void ActivePairs(const PoseNlp& nlp, std::size_t num_pairs, const Vec2& g_ext_W, std::vector<int>* active,
-                 std::vector<double>* forces) {
+void ActivePairs(const PoseNlp& nlp, std::size_t num_pairs, const Vec2& g_ext_W,
+                 std::vector<int>* active, std::vector<double>* forces) {
   const double g_norm = geometry::Norm(g_ext_W);
   const double threshold = kActiveForce * (g_norm > 0.0 ? g_norm : 1.0);
   for (std::size_t j = 0; j < num_pairs; ++j) {
@@ -473,15 +502,15 @@ PoseResult SolvePoseIpopt(const PoseProblem& p) {
   const std::vector<double>& z = nlp->solution;
   r.X_WO = nlp->PoseOf(z.data());
   for (const Contact& c : pairs) {
-    const ContactGap g = EvaluateGap(c, *p.object, r.X_WO, p.hand->polygon(c.hand_polygon), X_WH[c.hand_polygon]);
+    const ContactGap g =
+        EvaluateGap(c, *p.object, r.X_WO, p.hand->polygon(c.hand_polygon), X_WH[c.hand_polygon]);
     r.residual = std::max(r.residual, -g.gap);
   }
 
   if (status == Ipopt::Infeasible_Problem_Detected) {
     std::ostringstream out;
-    out << "infeasible: the hand overlaps the object at every pose near the guess ("
-        << pairs.size() << " feature pairs, violation " << r.residual << " left at "
-        << PoseText(r.X_WO) << ")";
+    out << "infeasible: the hand overlaps the object at every pose near the guess (" << pairs.size()
+        << " feature pairs, violation " << r.residual << " left at " << PoseText(r.X_WO) << ")";
     r.message = out.str();
     return r;
   }

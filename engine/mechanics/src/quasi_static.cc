@@ -1,13 +1,12 @@
 #include "regrasp/mechanics/quasi_static.h"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Dense>
 
 #include "regrasp/base/check.h"
 #include "regrasp/mechanics/object_motion.h"
@@ -17,12 +16,18 @@ namespace regrasp::mechanics {
 
 std::string_view ToString(MotionOutcome outcome) {
   switch (outcome) {
-    case MotionOutcome::kReached: return "reached";
-    case MotionOutcome::kLostStability: return "lost_stability";
-    case MotionOutcome::kInadmissible: return "inadmissible";
-    case MotionOutcome::kPoseFailed: return "pose_failed";
-    case MotionOutcome::kDiscontinuous: return "discontinuous";
-    case MotionOutcome::kJointLimit: return "joint_limit";
+    case MotionOutcome::kReached:
+      return "reached";
+    case MotionOutcome::kLostStability:
+      return "lost_stability";
+    case MotionOutcome::kInadmissible:
+      return "inadmissible";
+    case MotionOutcome::kPoseFailed:
+      return "pose_failed";
+    case MotionOutcome::kDiscontinuous:
+      return "discontinuous";
+    case MotionOutcome::kJointLimit:
+      return "joint_limit";
   }
   return "?";
 }
@@ -50,7 +55,8 @@ StepResult Ended(StepResult result, MotionOutcome outcome, std::string message) 
 // pushed out by its depth). *largest: the largest joint change (rad).
 ObjectMotion FirstOrderMotion(const geometry::Hand& hand, const contact::ContactFinder& finder,
                               const geometry::Vec2& g_ext_W, const HandObjectState& from,
-                              const std::vector<double>& q_next, const std::vector<contact::Contact>& contacts,
+                              const std::vector<double>& q_next,
+                              const std::vector<contact::Contact>& contacts,
                               const StepOptions& options, double* largest) {
   const int n = hand.num_joints();
   const Eigen::Matrix3Xd W = WrenchMatrix(contacts, from.X_WO.translation());
@@ -61,8 +67,10 @@ ObjectMotion FirstOrderMotion(const geometry::Hand& hand, const contact::Contact
     *largest = std::max(*largest, std::abs(dq(k)));
   }
   Eigen::VectorXd normal_velocity = NormalJacobian(hand, from.joints_rad, contacts) * dq;
-  for (std::size_t i = 0; i < contacts.size(); ++i) normal_velocity(static_cast<Eigen::Index>(i)) -= contacts[i].gap;
-  return SolveObjectMotion(W, g_ext_W, normal_velocity, options.lp_backend, finder.object().BoundingRadius());
+  for (std::size_t i = 0; i < contacts.size(); ++i)
+    normal_velocity(static_cast<Eigen::Index>(i)) -= contacts[i].gap;
+  return SolveObjectMotion(W, g_ext_W, normal_velocity, options.lp_backend,
+                           finder.object().BoundingRadius());
 }
 
 // Step 3: the pose at q_next holding the LP's maintained contacts (predicted by its first-order
@@ -72,15 +80,16 @@ ObjectMotion FirstOrderMotion(const geometry::Hand& hand, const contact::Contact
 // well (*problem becomes that problem when the retry solves).
 PoseResult SolveNextPose(const geometry::Hand& hand, const contact::ContactFinder& finder,
                          const geometry::Vec2& g_ext_W, const HandObjectState& from,
-                         const std::vector<double>& q_next, const std::vector<contact::Contact>& contacts,
-                         const ObjectMotion& motion, double largest, const StepOptions& options,
-                         PoseProblem* problem) {
+                         const std::vector<double>& q_next,
+                         const std::vector<contact::Contact>& contacts, const ObjectMotion& motion,
+                         double largest, const StepOptions& options, PoseProblem* problem) {
   const double eps = finder.options().epsilon;
   problem->hand = &hand;
   problem->object = &finder.object();
   problem->joints_rad = q_next;
-  problem->X_WO_guess = geometry::Pose2(from.X_WO.translation() + geometry::Vec2{motion.nu(0), motion.nu(1)},
-                                        from.X_WO.angle_rad() + motion.nu(2));
+  problem->X_WO_guess =
+      geometry::Pose2(from.X_WO.translation() + geometry::Vec2{motion.nu(0), motion.nu(1)},
+                      from.X_WO.angle_rad() + motion.nu(2));
   problem->g_ext_W = g_ext_W;
   problem->fallback_on_penetration = options.fallback_on_penetration;
   problem->allow_ipopt = options.allow_ipopt;
@@ -91,7 +100,8 @@ PoseResult SolveNextPose(const geometry::Hand& hand, const contact::ContactFinde
     PoseProblem also = *problem;
     for (std::size_t i = 0; i < contacts.size(); ++i)
       if (contact::Touching(contacts[i], finder.object().BoundingRadius()) &&
-          std::find(motion.maintained.begin(), motion.maintained.end(), static_cast<int>(i)) == motion.maintained.end())
+          std::find(motion.maintained.begin(), motion.maintained.end(), static_cast<int>(i)) ==
+              motion.maintained.end())
         also.maintained.push_back(contacts[i]);
     if (also.maintained.size() > problem->maintained.size()) {
       const PoseResult retry = SolvePose(also);
@@ -107,11 +117,13 @@ PoseResult SolveNextPose(const geometry::Hand& hand, const contact::ContactFinde
 // Step 4, continuity: the pose must be the one the object reaches along its motion, not another
 // root of the contact equations (e.g. across a balance point the LP did not see). Empty when
 // `solved` passes, else why not. length: the object's size (at least 1).
-std::string Jump(const HandObjectState& from, const ObjectMotion& motion, const PoseResult& solved, double length) {
+std::string Jump(const HandObjectState& from, const ObjectMotion& motion, const PoseResult& solved,
+                 double length) {
   const Eigen::Vector3d& predicted = motion.nu;
   const geometry::Vec2 dp = solved.X_WO.translation() - from.X_WO.translation();
   const double dtheta = geometry::WrapAngle(solved.X_WO.angle_rad() - from.X_WO.angle_rad());
-  const double off = std::hypot(dp.x - predicted(0), dp.y - predicted(1)) + length * std::abs(dtheta - predicted(2));
+  const double off = std::hypot(dp.x - predicted(0), dp.y - predicted(1)) +
+                     length * std::abs(dtheta - predicted(2));
   const double size = std::hypot(predicted(0), predicted(1)) + length * std::abs(predicted(2));
   if (off <= kContinuityRel * size + kContinuityAbs * length) return {};
   std::ostringstream out;
@@ -121,11 +133,13 @@ std::string Jump(const HandObjectState& from, const ObjectMotion& motion, const 
 }
 
 // The maintained contacts (indices into p.maintained) that `at` does not list.
-std::vector<std::size_t> LostMaintained(const PoseProblem& p, const std::vector<contact::Contact>& at) {
+std::vector<std::size_t> LostMaintained(const PoseProblem& p,
+                                        const std::vector<contact::Contact>& at) {
   std::vector<std::size_t> out;
   for (std::size_t i = 0; i < p.maintained.size(); ++i)
-    if (std::none_of(at.begin(), at.end(),
-                     [&](const auto& c) { return contact::Features(c) == contact::Features(p.maintained[i]); }))
+    if (std::none_of(at.begin(), at.end(), [&](const auto& c) {
+          return contact::Features(c) == contact::Features(p.maintained[i]);
+        }))
       out.push_back(i);
   return out;
 }
@@ -138,8 +152,9 @@ std::vector<std::size_t> LostMaintained(const PoseProblem& p, const std::vector<
 // two about equally near are a degenerate corner: no switch. The switched problem is solved
 // again and must pass continuity, keep its contacts and not penetrate. On success *pose and
 // *after are replaced and true is returned.
-bool SwitchCorners(const contact::ContactFinder& finder, const HandObjectState& from, const ObjectMotion& motion,
-                   const PoseProblem& problem, const std::vector<std::size_t>& gone,
+bool SwitchCorners(const contact::ContactFinder& finder, const HandObjectState& from,
+                   const ObjectMotion& motion, const PoseProblem& problem,
+                   const std::vector<std::size_t>& gone,
                    const std::vector<geometry::Pose2>& X_WH_next, double length, PoseResult* pose,
                    std::vector<contact::Contact>* after) {
   const double eps = finder.options().epsilon;
@@ -149,7 +164,9 @@ bool SwitchCorners(const contact::ContactFinder& finder, const HandObjectState& 
     const contact::Contact* best = nullptr;
     double align_best = -2.0, align_second = -2.0;
     for (const auto& c : *after) {
-      if (c.hand_polygon != m.hand_polygon || c.kind == m.kind || geometry::Distance(c.p_WC, m.p_WC) > eps) continue;
+      if (c.hand_polygon != m.hand_polygon || c.kind == m.kind ||
+          geometry::Distance(c.p_WC, m.p_WC) > eps)
+        continue;
       const double align = geometry::Dot(c.n_C_W, m.n_C_W);
       if (align > align_best) {
         align_second = align_best;
@@ -163,7 +180,8 @@ bool SwitchCorners(const contact::ContactFinder& finder, const HandObjectState& 
     switched.maintained[i] = *best;
   }
   const PoseResult again = SolvePose(switched);
-  if (again.status != PoseStatus::kSolved || !Jump(from, motion, again, length).empty()) return false;
+  if (again.status != PoseStatus::kSolved || !Jump(from, motion, again, length).empty())
+    return false;
   std::vector<contact::Contact> at = finder.Find(again.X_WO, X_WH_next);
   if (!LostMaintained(switched, at).empty() ||
       contact::MaxPenetration(finder.object(), again.X_WO, finder.hand_polygons(), X_WH_next) > eps)
@@ -184,13 +202,16 @@ StepResult QuasiStaticStep(const geometry::Hand& hand, const contact::ContactFin
   StepResult result;
   result.state = from;
   if (!hand.WithinLimits(q_next))
-    return Ended(std::move(result), MotionOutcome::kJointLimit, "the joint angles leave the joint limits");
+    return Ended(std::move(result), MotionOutcome::kJointLimit,
+                 "the joint angles leave the joint limits");
   const double eps = finder.options().epsilon;
   std::vector<contact::Contact> found;
   if (!options.contacts_at_from) found = finder.Find(from.X_WO, hand.PolygonPoses(from.joints_rad));
-  const std::vector<contact::Contact>& contacts = options.contacts_at_from ? *options.contacts_at_from : found;
+  const std::vector<contact::Contact>& contacts =
+      options.contacts_at_from ? *options.contacts_at_from : found;
   double largest = 0.0;
-  const ObjectMotion motion = FirstOrderMotion(hand, finder, g_ext_W, from, q_next, contacts, options, &largest);
+  const ObjectMotion motion =
+      FirstOrderMotion(hand, finder, g_ext_W, from, q_next, contacts, options, &largest);
   if (motion.status == MotionStatus::kLosesStability)
     return Ended(std::move(result), MotionOutcome::kLostStability,
                  "no non-negative contact forces balance g_ext (the object would fall)");
@@ -198,15 +219,19 @@ StepResult QuasiStaticStep(const geometry::Hand& hand, const contact::ContactFin
     return Ended(std::move(result), MotionOutcome::kInadmissible,
                  "the fingers would have to penetrate the object (form closure)");
   if (motion.status == MotionStatus::kFailed)
-    return Ended(std::move(result), MotionOutcome::kPoseFailed, "object motion LP failed: " + motion.lp.message);
+    return Ended(std::move(result), MotionOutcome::kPoseFailed,
+                 "object motion LP failed: " + motion.lp.message);
   PoseProblem problem;
-  PoseResult pose = SolveNextPose(hand, finder, g_ext_W, from, q_next, contacts, motion, largest, options, &problem);
+  PoseResult pose = SolveNextPose(hand, finder, g_ext_W, from, q_next, contacts, motion, largest,
+                                  options, &problem);
   result.solver = pose.solver;
   result.residual = pose.residual;
   if (pose.status == PoseStatus::kLostContact)
-    return Ended(std::move(result), MotionOutcome::kPoseFailed, "the object is no longer held: " + pose.message);
+    return Ended(std::move(result), MotionOutcome::kPoseFailed,
+                 "the object is no longer held: " + pose.message);
   if (pose.status != PoseStatus::kSolved)
-    return Ended(std::move(result), MotionOutcome::kPoseFailed, "pose solve failed: " + pose.message);
+    return Ended(std::move(result), MotionOutcome::kPoseFailed,
+                 "pose solve failed: " + pose.message);
   const double length = std::max(1.0, finder.object().BoundingRadius());
   if (std::string why = Jump(from, motion, pose, length); !why.empty())
     return Ended(std::move(result), MotionOutcome::kDiscontinuous, std::move(why));
@@ -214,12 +239,14 @@ StepResult QuasiStaticStep(const geometry::Hand& hand, const contact::ContactFin
   const std::vector<geometry::Pose2> X_WH_next = hand.PolygonPoses(q_next);
   std::vector<contact::Contact> after = finder.Find(pose.X_WO, X_WH_next);
   std::vector<std::size_t> gone = LostMaintained(problem, after);
-  if (!gone.empty() && SwitchCorners(finder, from, motion, problem, gone, X_WH_next, length, &pose, &after)) {
+  if (!gone.empty() &&
+      SwitchCorners(finder, from, motion, problem, gone, X_WH_next, length, &pose, &after)) {
     result.solver = pose.solver;
     result.residual = pose.residual;
     gone.clear();
   }
-  const double penetration = contact::MaxPenetration(finder.object(), pose.X_WO, finder.hand_polygons(), X_WH_next);
+  const double penetration =
+      contact::MaxPenetration(finder.object(), pose.X_WO, finder.hand_polygons(), X_WH_next);
   const bool kept = gone.empty();
   if (penetration > eps || !kept) {
     std::ostringstream out;
@@ -243,7 +270,8 @@ StepResult SubdividedStep(const geometry::Hand& hand, const contact::ContactFind
                           const std::vector<double>& q_next, const StepOptions& options, int depth,
                           MotionResult* totals) {
   StepResult r = QuasiStaticStep(hand, finder, g_ext_W, from, q_next, options);
-  const bool retry = r.outcome == MotionOutcome::kPoseFailed || r.outcome == MotionOutcome::kDiscontinuous;
+  const bool retry =
+      r.outcome == MotionOutcome::kPoseFailed || r.outcome == MotionOutcome::kDiscontinuous;
   if (r.outcome == MotionOutcome::kReached || !retry || depth == 0) {
     if (r.outcome == MotionOutcome::kReached) {
       (r.solver == PoseSolver::kNewton ? totals->newton_solves : totals->ipopt_solves)++;
@@ -287,15 +315,18 @@ MotionResult MoveFingers(const geometry::Hand& hand, const contact::ContactFinde
     // Joint angles on the straight line, computed from the start (no drift).
     std::vector<double> q_next(n);
     const double t = static_cast<double>(step) / increments;
-    for (int k = 0; k < n; ++k) q_next[k] = start.joints_rad[k] + t * (target[k] - start.joints_rad[k]);
+    for (int k = 0; k < n; ++k)
+      q_next[k] = start.joints_rad[k] + t * (target[k] - start.joints_rad[k]);
     StepOptions step_options;
     step_options.lp_backend = options.lp_backend;
     step_options.allow_ipopt = options.allow_ipopt;
     step_options.contacts_at_from = step > 1 ? &contacts : nullptr;
-    StepResult r = SubdividedStep(hand, finder, g_ext_W, result.state, q_next, step_options, kMaxSubdivisions, &result);
+    StepResult r = SubdividedStep(hand, finder, g_ext_W, result.state, q_next, step_options,
+                                  kMaxSubdivisions, &result);
     if (r.outcome != MotionOutcome::kReached) {
       result.outcome = r.outcome;
-      result.message = "at step " + std::to_string(step) + " of " + std::to_string(increments) + ": " + r.message;
+      result.message = "at step " + std::to_string(step) + " of " + std::to_string(increments) +
+                       ": " + r.message;
       return result;
     }
     result.state = r.state;

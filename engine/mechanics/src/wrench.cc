@@ -22,7 +22,8 @@ Eigen::MatrixXd NormalJacobian(const geometry::Hand& hand, std::span<const doubl
                                std::span<const contact::Contact> contacts) {
   REGRASP_DEMAND(static_cast<int>(joints_rad.size()) == hand.num_joints());
   const std::vector<geometry::Pose2> X_WH = hand.PolygonPoses(joints_rad);
-  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(contacts.size()), hand.num_joints());
+  Eigen::MatrixXd J =
+      Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(contacts.size()), hand.num_joints());
   for (std::size_t i = 0; i < contacts.size(); ++i) {
     const int h = contacts[i].hand_polygon;
     REGRASP_DEMAND(0 <= h && h < hand.num_polygons());

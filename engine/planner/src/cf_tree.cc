@@ -20,7 +20,8 @@ CfTree::CfTree(CfNode root, Tolerance tolerance) : tolerance_(tolerance) {
   nodes_.push_back(std::move(root));
 }
 
-const std::vector<int>& CfTree::Find(const contact::ContactFormation& cf, mechanics::GraspCondition grasp) const {
+const std::vector<int>& CfTree::Find(const contact::ContactFormation& cf,
+                                     mechanics::GraspCondition grasp) const {
   static const std::vector<int> kNone;
   const auto it = index_.find(Key(cf, grasp));
   return it == index_.end() ? kNone : it->second;
@@ -31,8 +32,10 @@ bool CfTree::IsDuplicate(const CfNode& node) const {
     const CfNode& other = nodes_[static_cast<std::size_t>(id)];
     if (other.touching != node.touching || other.releasable != node.releasable) continue;
     const mechanics::HandObjectState& s = other.state;
-    bool near = geometry::Distance(s.X_WO.translation(), node.state.X_WO.translation()) <= tolerance_.position_tol &&
-                std::abs(geometry::WrapAngle(s.X_WO.angle_rad() - node.state.X_WO.angle_rad())) <= tolerance_.joint_tol_rad;
+    bool near = geometry::Distance(s.X_WO.translation(), node.state.X_WO.translation()) <=
+                    tolerance_.position_tol &&
+                std::abs(geometry::WrapAngle(s.X_WO.angle_rad() - node.state.X_WO.angle_rad())) <=
+                    tolerance_.joint_tol_rad;
     for (std::size_t k = 0; near && k < s.joints_rad.size(); ++k)
       near = std::abs(s.joints_rad[k] - node.state.joints_rad[k]) <= tolerance_.joint_tol_rad;
     if (near) return true;
@@ -74,8 +77,8 @@ std::vector<mechanics::HandObjectState> StatesFromRoot(const CfTree& tree, int i
   return states;
 }
 
-std::vector<mechanics::HandObjectState> ReversedMove(const CfNode& child,
-                                                     const mechanics::HandObjectState& parent_state) {
+std::vector<mechanics::HandObjectState> ReversedMove(
+    const CfNode& child, const mechanics::HandObjectState& parent_state) {
   REGRASP_DEMAND(!child.segment.empty());
   std::vector<mechanics::HandObjectState> states(child.segment.rbegin() + 1, child.segment.rend());
   states.push_back(parent_state);

@@ -4,12 +4,15 @@
 
 namespace regrasp::planner::detail {
 
-Search::Description Search::Describe(const HandObjectState& s, const std::vector<contact::Contact>& contacts) const {
+Search::Description Search::Describe(const HandObjectState& s,
+                                     const std::vector<contact::Contact>& contacts) const {
   Description d;
   d.cf = contact::ContactFormation::FromContacts(contacts, finder_.object().size(), sizes_);
   // Only touching contacts carry force (contact.h); the CF lists every contact within epsilon.
   const Eigen::Matrix3Xd W = mechanics::WrenchMatrix(TouchingOnly(contacts), s.X_WO.translation());
-  d.grasp = mechanics::ClassifyGrasp(W, scene_.g_ext_W, finder_.object().BoundingRadius(), options_.lp_backend).condition;
+  d.grasp = mechanics::ClassifyGrasp(W, scene_.g_ext_W, finder_.object().BoundingRadius(),
+                                     options_.lp_backend)
+                .condition;
   // The thesis program's rejections.
   bool palm = false;
   for (const auto& c : contacts) palm = palm || c.hand_polygon == 0;
@@ -17,7 +20,8 @@ Search::Description Search::Describe(const HandObjectState& s, const std::vector
   for (const auto& f : contacts) {
     if (f.hand_polygon == 0) continue;
     for (const auto& p : contacts)
-      if (p.hand_polygon == 0 && geometry::Distance(f.p_WC, p.p_WC) < finder_.options().epsilon) coincides = true;
+      if (p.hand_polygon == 0 && geometry::Distance(f.p_WC, p.p_WC) < finder_.options().epsilon)
+        coincides = true;
   }
   d.legal = contacts.size() >= 3 && palm && !coincides && d.grasp != GraspCondition::kUnstable;
   return d;
@@ -55,12 +59,14 @@ std::optional<mechanics::StepResult> Search::Advance(const HandObjectState& s,
       ++steps_;
       // Newton alone while a smaller step can still help; Ipopt (optionally) as the last resort.
       mechanics::StepOptions step_options = StepOptions(contacts);
-      step_options.allow_ipopt = options_.ipopt_last_resort && 0.5 * *step < scene_.planner.min_step_rad;
+      step_options.allow_ipopt =
+          options_.ipopt_last_resort && 0.5 * *step < scene_.planner.min_step_rad;
       r = mechanics::QuasiStaticStep(hand_, finder_, scene_.g_ext_W, s, q, step_options);
     }
     if (r.outcome == MotionOutcome::kReached) return r;
     // The LP's verdicts are first-order: no smaller step changes them.
-    if (r.outcome == MotionOutcome::kLostStability || r.outcome == MotionOutcome::kInadmissible) return std::nullopt;
+    if (r.outcome == MotionOutcome::kLostStability || r.outcome == MotionOutcome::kInadmissible)
+      return std::nullopt;
     *step *= 0.5;  // illegal (pose failure, penetration, joint limit): halve
     if (*step < scene_.planner.min_step_rad) return std::nullopt;
   }
@@ -112,7 +118,8 @@ std::optional<CfNode> Search::Spoke(const CfNode& node, int k, const std::vector
   std::vector<HandObjectState> segment;
   double step = scene_.planner.step_rad;
   for (int accepted = 0; accepted < kMaxIncrementsPerMove && !OutOfTime(); ++accepted) {
-    const std::optional<mechanics::StepResult> advanced = Advance(s, accepted > 0 ? &contacts : nullptr, dir, &step);
+    const std::optional<mechanics::StepResult> advanced =
+        Advance(s, accepted > 0 ? &contacts : nullptr, dir, &step);
     if (!advanced) return std::nullopt;
     s = advanced->state;
     contacts = advanced->contacts;
@@ -146,7 +153,8 @@ std::optional<CfNode> Search::EdgeSearch(const CfNode& node, int f, double sign)
       if (!hand_.WithinLimits(q)) return std::nullopt;
       ++steps_;
       r = mechanics::QuasiStaticStep(hand_, finder_, scene_.g_ext_W, s, q, StepOptions(nullptr));
-      if (r.outcome != MotionOutcome::kReached || !Describe(r.state, r.contacts).legal) return std::nullopt;
+      if (r.outcome != MotionOutcome::kReached || !Describe(r.state, r.contacts).legal)
+        return std::nullopt;
       part.push_back(r.state);
     }
     // 2. The searching finger moves by one step (halving an illegal step).
@@ -164,25 +172,31 @@ std::optional<CfNode> Search::EdgeSearch(const CfNode& node, int f, double sign)
     const geometry::JointRange range = hand_.limits(static_cast<int>(jg));
     const double limit = close_g > 0 ? range.upper_rad : range.lower_rad;
     const mechanics::CloseResult closed =
-        mechanics::CloseFinger(hand_, finder_.object(), r.state.X_WO, r.state.joints_rad, g, r.state.joints_rad[jg], limit);
+        mechanics::CloseFinger(hand_, finder_.object(), r.state.X_WO, r.state.joints_rad, g,
+                               r.state.joints_rad[jg], limit);
     if (closed.status != mechanics::CloseStatus::kTouched) return std::nullopt;
     const double from = r.state.joints_rad[jg];
-    const int pieces = std::max(1, static_cast<int>(std::ceil(std::abs(closed.angle_rad - from) / step)));
+    const int pieces =
+        std::max(1, static_cast<int>(std::ceil(std::abs(closed.angle_rad - from) / step)));
     for (int i = 1; i <= pieces; ++i) {
       HandObjectState t = r.state;
-      t.joints_rad[jg] = i == pieces ? closed.angle_rad : from + (closed.angle_rad - from) * i / pieces;
+      t.joints_rad[jg] =
+          i == pieces ? closed.angle_rad : from + (closed.angle_rad - from) * i / pieces;
       // The object does not move while the finger closes in free space; each piece is a
       // trajectory sample and must hold the object by itself.
-      if (i < pieces && !Describe(t, finder_.Find(t.X_WO, hand_.PolygonPoses(t.joints_rad))).legal) return std::nullopt;
+      if (i < pieces && !Describe(t, finder_.Find(t.X_WO, hand_.PolygonPoses(t.joints_rad))).legal)
+        return std::nullopt;
       part.push_back(t);
     }
     s = part.back();
     segment.insert(segment.end(), part.begin(), part.end());
-    const std::vector<contact::Contact> contacts = finder_.Find(s.X_WO, hand_.PolygonPoses(s.joints_rad));
+    const std::vector<contact::Contact> contacts =
+        finder_.Find(s.X_WO, hand_.PolygonPoses(s.joints_rad));
     const Description d = Describe(s, contacts);
     if (d.cf == node.cf && d.grasp == node.grasp) continue;
     if (!d.legal) return std::nullopt;
-    return Child(node, d, s, "edge " + std::to_string(f) + (sign > 0 ? "+" : "-"), std::move(segment));
+    return Child(node, d, s, "edge " + std::to_string(f) + (sign > 0 ? "+" : "-"),
+                 std::move(segment));
   }
   return std::nullopt;
 }
@@ -200,7 +214,8 @@ std::vector<CfNode> Search::Expand(const CfNode& node) {
   }
   if (scene_.planner.method == PlannerMethod::kThesis) return children;
   // Contact-constrained moves, in force and form closure alike.
-  const std::vector<contact::Contact> contacts = finder_.Find(node.state.X_WO, hand_.PolygonPoses(node.state.joints_rad));
+  const std::vector<contact::Contact> contacts =
+      finder_.Find(node.state.X_WO, hand_.PolygonPoses(node.state.joints_rad));
   for (const FamilyMove& move : FamilyMoves(node, contacts))
     for (double sign : {1.0, -1.0}) {
       if (OutOfTime()) return children;
@@ -220,8 +235,8 @@ void Search::SetTouching(CfNode* node) const {
   node->releasable = Releasable(node->state, touching);
 }
 
-std::vector<contact::FeatureKey> Search::Releasable(const HandObjectState& s,
-                                                      const std::vector<contact::Contact>& contacts) const {
+std::vector<contact::FeatureKey> Search::Releasable(
+    const HandObjectState& s, const std::vector<contact::Contact>& contacts) const {
   const double R = finder_.object().BoundingRadius();
   const std::vector<contact::Contact> touching = TouchingOnly(contacts);
   std::vector<contact::FeatureKey> keys;
@@ -230,7 +245,8 @@ std::vector<contact::FeatureKey> Search::Releasable(const HandObjectState& s,
     std::vector<contact::Contact> rest = touching;
     rest.erase(rest.begin() + static_cast<std::ptrdiff_t>(i));
     const Eigen::Matrix3Xd W = mechanics::WrenchMatrix(rest, s.X_WO.translation());
-    if (mechanics::ClassifyGrasp(W, scene_.g_ext_W, R, options_.lp_backend).condition != GraspCondition::kUnstable)
+    if (mechanics::ClassifyGrasp(W, scene_.g_ext_W, R, options_.lp_backend).condition !=
+        GraspCondition::kUnstable)
       keys.push_back(contact::Features(touching[i]));
   }
   std::sort(keys.begin(), keys.end());
@@ -243,8 +259,8 @@ std::vector<contact::FeatureKey> Search::Releasable(const HandObjectState& s,
 // one object pin (roll about a palm vertex, or slide at fixed angle) and joint pins (one finger
 // moves while the others hold) — every combination, kept when it leaves exactly one free
 // direction.
-std::vector<Search::FamilyMove> Search::FamilyMoves(const CfNode& node,
-                                                    const std::vector<contact::Contact>& contacts) const {
+std::vector<Search::FamilyMove> Search::FamilyMoves(
+    const CfNode& node, const std::vector<contact::Contact>& contacts) const {
   const std::vector<contact::Contact> touching = TouchingOnly(contacts);
   std::vector<std::vector<contact::Contact>> sets = {touching};
   if (touching.size() >= 4)
@@ -265,10 +281,13 @@ std::vector<Search::FamilyMove> Search::FamilyMoves(const CfNode& node,
     for (int j = 0; j < n; ++j) {
       bool moves_contact = false;
       for (const auto& c : kept)
-        moves_contact = moves_contact || (c.hand_polygon >= j + 1 && hand_.FingerOfPolygon(c.hand_polygon) ==
-                                                                          hand_.FingerOfPolygon(j + 1));
-      if (moves_contact) moving.push_back(j);
-      else base.pins.push_back({mechanics::PinKind::kJoint, j, node.state.joints_rad[j]});
+        moves_contact = moves_contact ||
+                        (c.hand_polygon >= j + 1 &&
+                         hand_.FingerOfPolygon(c.hand_polygon) == hand_.FingerOfPolygon(j + 1));
+      if (moves_contact)
+        moving.push_back(j);
+      else
+        base.pins.push_back({mechanics::PinKind::kJoint, j, node.state.joints_rad[j]});
     }
     const std::string name = set == 0 ? "keep" : "release " + std::to_string(set - 1);
     const mechanics::ContactFamily family(hand_, finder_.object(), base);
@@ -285,10 +304,12 @@ std::vector<Search::FamilyMove> Search::FamilyMoves(const CfNode& node,
     std::vector<std::pair<mechanics::Pin, std::string>> object_pins = {{{}, ""}};
     for (const auto& c : kept)
       if (c.hand_polygon == 0 && c.kind == contact::ContactKind::kVertexEdge)
-        object_pins.push_back({{mechanics::PinKind::kVertexPalmX, c.object_feature,
-                                (X_PW * (node.state.X_WO * finder_.object().vertex(c.object_feature))).x},
-                               " roll " + std::to_string(c.object_feature)});
-    object_pins.push_back({{mechanics::PinKind::kObjectAngle, 0, node.state.X_WO.angle_rad()}, " slide"});
+        object_pins.push_back(
+            {{mechanics::PinKind::kVertexPalmX, c.object_feature,
+              (X_PW * (node.state.X_WO * finder_.object().vertex(c.object_feature))).x},
+             " roll " + std::to_string(c.object_feature)});
+    object_pins.push_back(
+        {{mechanics::PinKind::kObjectAngle, 0, node.state.X_WO.angle_rad()}, " slide"});
     for (std::size_t o = 0; o < object_pins.size(); ++o) {
       const int joint_pins = d - 1 - (o == 0 ? 0 : 1);
       if (joint_pins < 0 || joint_pins > static_cast<int>(moving.size())) continue;
@@ -333,7 +354,8 @@ std::vector<Search::FamilyMove> Search::FamilyMoves(const CfNode& node,
 // where the mechanics leave the curve — a kept contact's force would turn negative and the
 // object releases it: the child is the state the mechanics reached, with one contact fewer
 // touching.
-std::optional<CfNode> Search::FollowFamily(const CfNode& node, const std::vector<contact::Contact>& contacts_at_node,
+std::optional<CfNode> Search::FollowFamily(const CfNode& node,
+                                           const std::vector<contact::Contact>& contacts_at_node,
                                            const FamilyMove& move, double sign) {
   const mechanics::ContactFamily family(hand_, finder_.object(), move.def);
   const double largest = kFamilyIncrement * scene_.planner.step_rad;
@@ -368,8 +390,8 @@ std::optional<CfNode> Search::FollowFamily(const CfNode& node, const std::vector
     const HandObjectState target = family.FromZ(*next);
     if (!hand_.WithinLimits(target.joints_rad)) return std::nullopt;
     ++steps_;
-    const mechanics::StepResult r =
-        mechanics::QuasiStaticStep(hand_, finder_, scene_.g_ext_W, s, target.joints_rad, StepOptions(&contacts));
+    const mechanics::StepResult r = mechanics::QuasiStaticStep(
+        hand_, finder_, scene_.g_ext_W, s, target.joints_rad, StepOptions(&contacts));
     if (r.outcome == MotionOutcome::kPoseFailed || r.outcome == MotionOutcome::kDiscontinuous) {
       increment *= 0.5;
       continue;
@@ -384,10 +406,12 @@ std::optional<CfNode> Search::FollowFamily(const CfNode& node, const std::vector
     segment.push_back(s);
     ++accepted;
     // Off the curve: the object released a kept contact; the next moves start here.
-    if (!follows || !(d.cf == node.cf) || d.grasp != node.grasp || landed) return Child(node, d, s, name, std::move(segment));
+    if (!follows || !(d.cf == node.cf) || d.grasp != node.grasp || landed)
+      return Child(node, d, s, name, std::move(segment));
     if (watch_release) {
       std::vector<contact::FeatureKey> now = Releasable(s, contacts);
-      const bool gained = !std::includes(releasable.begin(), releasable.end(), now.begin(), now.end());
+      const bool gained =
+          !std::includes(releasable.begin(), releasable.end(), now.begin(), now.end());
       if (gained) return Child(node, d, s, name, std::move(segment));
       releasable = std::move(now);
     }
@@ -406,14 +430,16 @@ std::optional<CfNode> Search::FollowFamily(const CfNode& node, const std::vector
 // that point cannot be solved or lies behind): landing well inside the touching tolerance, so
 // that the pose solve (which lets a feature it does not keep penetrate by 1e-9 R at most)
 // never meets a contact the curve crossed.
-Search::FamilyPoint Search::NextOnFamily(const mechanics::ContactFamily& family, const FamilyMove& move,
-                                         const Eigen::VectorXd& z, const Eigen::VectorXd& t, double increment,
+Search::FamilyPoint Search::NextOnFamily(const mechanics::ContactFamily& family,
+                                         const FamilyMove& move, const Eigen::VectorXd& z,
+                                         const Eigen::VectorXd& t, double increment,
                                          const std::vector<contact::Contact>& contacts) const {
   const double R = finder_.object().BoundingRadius();
   FamilyPoint point;
   std::optional<Eigen::VectorXd> next = family.Step(z, t, increment / t.cwiseAbs().maxCoeff());
   const double ahead = 1e-3 * increment;
-  if (!next || (*next - z).cwiseAbs().maxCoeff() > 2.0 * increment || (*next - z).dot(t) <= ahead) return point;
+  if (!next || (*next - z).cwiseAbs().maxCoeff() > 2.0 * increment || (*next - z).dot(t) <= ahead)
+    return point;
   auto is_kept = [&](const contact::Contact& c) {
     for (const auto& k : move.def.kept)
       if (contact::Features(k) == contact::Features(c)) return true;
@@ -431,7 +457,8 @@ Search::FamilyPoint Search::NextOnFamily(const mechanics::ContactFamily& family,
   }
   if (deepest != nullptr) {
     const std::optional<Eigen::VectorXd> land = family.Land(*next, *deepest);
-    if (!land || (*land - z).cwiseAbs().maxCoeff() > 2.0 * increment || (*land - z).dot(t) <= ahead) {
+    if (!land || (*land - z).cwiseAbs().maxCoeff() > 2.0 * increment ||
+        (*land - z).dot(t) <= ahead) {
       point.kind = FamilyPoint::kStop;
       return point;
     }
@@ -446,14 +473,16 @@ Search::FamilyPoint Search::NextOnFamily(const mechanics::ContactFamily& family,
 // Whether the mechanics followed the curve to `reached` (family coordinates z_done): the
 // object's pose within 1e-6 (scaled length) of the family's point `next` and every kept contact
 // still touching.
-bool Search::OnFamily(const FamilyMove& move, const Eigen::VectorXd& next, const Eigen::VectorXd& z_done,
-                      const HandObjectState& reached) const {
+bool Search::OnFamily(const FamilyMove& move, const Eigen::VectorXd& next,
+                      const Eigen::VectorXd& z_done, const HandObjectState& reached) const {
   const double R = finder_.object().BoundingRadius();
   bool follows = (z_done.head<3>() - next.head<3>()).cwiseAbs().maxCoeff() <= 1e-6;
   const std::vector<geometry::Pose2> X_WH = hand_.PolygonPoses(reached.joints_rad);
   for (const auto& k : move.def.kept) {
     contact::Contact c = k;
-    c.gap = mechanics::EvaluateGap(k, finder_.object(), reached.X_WO, hand_.polygon(k.hand_polygon), X_WH[k.hand_polygon]).gap;
+    c.gap = mechanics::EvaluateGap(k, finder_.object(), reached.X_WO, hand_.polygon(k.hand_polygon),
+                                   X_WH[k.hand_polygon])
+                .gap;
     follows = follows && contact::Touching(c, R);
   }
   return follows;
@@ -462,24 +491,29 @@ bool Search::OnFamily(const FamilyMove& move, const Eigen::VectorXd& next, const
 // Re-close a finger that touches nothing (thesis §4.4's compliant placement as a move of its
 // own): joint 0 sweeps toward the object until the finger touches; the object does not move, so
 // every piece must hold it without that finger.
-std::optional<CfNode> Search::Reclose(const CfNode& node, const std::vector<contact::Contact>& contacts, int f) {
+std::optional<CfNode> Search::Reclose(const CfNode& node,
+                                      const std::vector<contact::Contact>& contacts, int f) {
   const double R = finder_.object().BoundingRadius();
   for (const auto& c : contacts)
     if (hand_.FingerOfPolygon(c.hand_polygon) == f && contact::Touching(c, R)) return std::nullopt;
   const std::size_t j = static_cast<std::size_t>(hand_.FirstJoint(f));
   const double close = ClosingSign(node.state, f);
   const geometry::JointRange range = hand_.limits(static_cast<int>(j));
-  const mechanics::CloseResult closed = mechanics::CloseFinger(hand_, finder_.object(), node.state.X_WO, node.state.joints_rad,
-                                                               f, node.state.joints_rad[j], close > 0 ? range.upper_rad : range.lower_rad);
+  const mechanics::CloseResult closed = mechanics::CloseFinger(
+      hand_, finder_.object(), node.state.X_WO, node.state.joints_rad, f, node.state.joints_rad[j],
+      close > 0 ? range.upper_rad : range.lower_rad);
   if (closed.status != mechanics::CloseStatus::kTouched) return std::nullopt;
   const double from = node.state.joints_rad[j];
   if (closed.angle_rad == from) return std::nullopt;
-  const int pieces = std::max(1, static_cast<int>(std::ceil(std::abs(closed.angle_rad - from) / scene_.planner.step_rad)));
+  const int pieces = std::max(
+      1, static_cast<int>(std::ceil(std::abs(closed.angle_rad - from) / scene_.planner.step_rad)));
   std::vector<HandObjectState> segment;
   for (int i = 1; i <= pieces; ++i) {
     HandObjectState t = node.state;
-    t.joints_rad[j] = i == pieces ? closed.angle_rad : from + (closed.angle_rad - from) * i / pieces;
-    if (!Describe(t, finder_.Find(t.X_WO, hand_.PolygonPoses(t.joints_rad))).legal) return std::nullopt;
+    t.joints_rad[j] =
+        i == pieces ? closed.angle_rad : from + (closed.angle_rad - from) * i / pieces;
+    if (!Describe(t, finder_.Find(t.X_WO, hand_.PolygonPoses(t.joints_rad))).legal)
+      return std::nullopt;
     segment.push_back(t);
   }
   const HandObjectState& s = segment.back();

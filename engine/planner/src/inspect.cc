@@ -1,24 +1,25 @@
 #include "regrasp/planner/inspect.h"
 
-#include "regrasp/contact/contact_finder.h"
-#include "regrasp/base/check.h"
-#include "regrasp/mechanics/contact_forces.h"
-#include "regrasp/mechanics/grasp_condition.h"
-#include "regrasp/mechanics/quasi_static.h"
-#include "regrasp/mechanics/wrench.h"
-
 #include <cmath>
 #include <sstream>
 #include <string>
 #include <utility>
+
+#include "regrasp/base/check.h"
+#include "regrasp/contact/contact_finder.h"
+#include "regrasp/mechanics/contact_forces.h"
+#include "regrasp/mechanics/grasp_condition.h"
+#include "regrasp/mechanics/quasi_static.h"
+#include "regrasp/mechanics/wrench.h"
 
 namespace regrasp::planner {
 namespace {
 
 // The report of one scene grasp, or false with *problem naming it (`which`) and why it cannot be
 // built.
-bool Place(const geometry::Hand& hand, const contact::ContactFinder& finder, const geometry::Vec2& g_ext_W,
-           const mechanics::GraspDef& grasp, const char* which, GraspReport* report, std::string* problem) {
+bool Place(const geometry::Hand& hand, const contact::ContactFinder& finder,
+           const geometry::Vec2& g_ext_W, const mechanics::GraspDef& grasp, const char* which,
+           GraspReport* report, std::string* problem) {
   const mechanics::PlacementResult placed =
       mechanics::PlaceGrasp(hand, finder.object(), grasp, finder.options().epsilon);
   if (!placed.ok()) {
@@ -57,12 +58,15 @@ GraspReport DescribeState(const geometry::Hand& hand, const contact::ContactFind
       mechanics::ClassifyGrasp(W, g_ext_W, finder.object().BoundingRadius()).condition));
   if (touching.size() <= static_cast<std::size_t>(mechanics::kMaxForceContacts)) {
     if (const auto f = mechanics::MinNormBalancingForces(W, g_ext_W))
-      for (std::size_t i = 0; i < touching.size(); ++i) report.forces[index[i]] = f->c(static_cast<Eigen::Index>(i));
+      for (std::size_t i = 0; i < touching.size(); ++i)
+        report.forces[index[i]] = f->c(static_cast<Eigen::Index>(i));
   }
   std::vector<int> sizes;
   for (const auto& p : hand.polygons()) sizes.push_back(p.size());
-  report.cf = contact::ContactFormation::FromContacts(report.contacts, finder.object().size(), sizes);
-  report.max_penetration = contact::MaxPenetration(finder.object(), report.state.X_WO, hand.polygons(), X_WH);
+  report.cf =
+      contact::ContactFormation::FromContacts(report.contacts, finder.object().size(), sizes);
+  report.max_penetration =
+      contact::MaxPenetration(finder.object(), report.state.X_WO, hand.polygons(), X_WH);
   return report;
 }
 
@@ -75,12 +79,13 @@ StepReport StepScene(const Scene& scene, const std::string& from, const std::vec
   const geometry::Hand hand(scene.hand);
   if (static_cast<int>(target.size()) != hand.num_joints())
     throw base::InputError("--joints-deg: expected " + std::to_string(hand.num_joints()) +
-                     " angles (one per joint), got " + std::to_string(target.size()));
+                           " angles (one per joint), got " + std::to_string(target.size()));
   for (int k = 0; k < hand.num_joints(); ++k) {
     const geometry::JointRange r = hand.limits(k);
     if (!std::isfinite(target[k]) || !r.Contains(target[k]))
       throw base::InputError("--joints-deg: joint " + std::to_string(k) + " = " + Deg(target[k]) +
-                       " deg is outside its limits [" + Deg(r.lower_rad) + ", " + Deg(r.upper_rad) + "]");
+                             " deg is outside its limits [" + Deg(r.lower_rad) + ", " +
+                             Deg(r.upper_rad) + "]");
   }
   const contact::ContactFinder finder(geometry::ConvexPolygon(scene.object), hand.polygons(),
                                       contact::ContactOptions{scene.planner.contact_epsilon});
@@ -112,7 +117,8 @@ InspectAttempt TryInspectScene(const Scene& scene) {
                                       contact::ContactOptions{scene.planner.contact_epsilon});
   InspectAttempt attempt;
   attempt.report.scene = scene.name;
-  if (Place(hand, finder, scene.g_ext_W, scene.start, "start", &attempt.report.start, &attempt.problem))
+  if (Place(hand, finder, scene.g_ext_W, scene.start, "start", &attempt.report.start,
+            &attempt.problem))
     Place(hand, finder, scene.g_ext_W, scene.goal, "goal", &attempt.report.goal, &attempt.problem);
   return attempt;
 }

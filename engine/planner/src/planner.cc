@@ -6,17 +6,22 @@ namespace regrasp::planner {
 
 std::string_view ToString(PlanStatus status) {
   switch (status) {
-    case PlanStatus::kFound: return "found";
-    case PlanStatus::kExhausted: return "exhausted";
-    case PlanStatus::kBudget: return "budget";
+    case PlanStatus::kFound:
+      return "found";
+    case PlanStatus::kExhausted:
+      return "exhausted";
+    case PlanStatus::kBudget:
+      return "budget";
   }
   return "?";
 }
 
 std::string_view ToString(PlannerMethod method) {
   switch (method) {
-    case PlannerMethod::kThesis: return "thesis";
-    case PlannerMethod::kContact: return "contact";
+    case PlannerMethod::kThesis:
+      return "thesis";
+    case PlannerMethod::kContact:
+      return "contact";
   }
   return "?";
 }

@@ -142,12 +142,12 @@ Scene RandomScene(const RandomSceneOptions& options, std::uint64_t seed, std::ui
     return scene;
   }
   throw base::InputError("no valid random scene for seed " + std::to_string(seed) + ", scene " +
-                   std::to_string(index) + " in " + std::to_string(options.max_attempts) +
-                   " draws (" + std::to_string(options.min_sides) + " to " +
-                   std::to_string(options.max_sides) + " vertices, circumradius " +
-                   Format("%g", options.min_circumradius) + " to " +
-                   Format("%g", options.max_circumradius) + ", " + options.hand_source +
-                   "); the last draw failed: " + last_problem);
+                         std::to_string(index) + " in " + std::to_string(options.max_attempts) +
+                         " draws (" + std::to_string(options.min_sides) + " to " +
+                         std::to_string(options.max_sides) + " vertices, circumradius " +
+                         Format("%g", options.min_circumradius) + " to " +
+                         Format("%g", options.max_circumradius) + ", " + options.hand_source +
+                         "); the last draw failed: " + last_problem);
 }
 
 }  // namespace regrasp::planner

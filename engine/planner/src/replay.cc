@@ -16,9 +16,12 @@ namespace regrasp::planner {
 
 std::string_view ToString(ReplayStatus status) {
   switch (status) {
-    case ReplayStatus::kReplays: return "replays";
-    case ReplayStatus::kDiverges: return "diverges";
-    case ReplayStatus::kStalls: return "stalls";
+    case ReplayStatus::kReplays:
+      return "replays";
+    case ReplayStatus::kDiverges:
+      return "diverges";
+    case ReplayStatus::kStalls:
+      return "stalls";
   }
   return "?";
 }
@@ -30,10 +33,13 @@ namespace {
 // vertices against each other's two edges at the corner: contact_finder.h), chosen by which
 // edge separates best, which for nearly parallel edges is a matter of round-off. A vertex-edge
 // contact is at the corners of its vertex and either end of its edge; likewise edge-vertex.
-std::array<std::pair<int, int>, 2> Corners(const contact::Contact& c, int object_vertices, int hand_vertices) {
+std::array<std::pair<int, int>, 2> Corners(const contact::Contact& c, int object_vertices,
+                                           int hand_vertices) {
   if (c.kind == contact::ContactKind::kVertexEdge)
-    return {{{c.object_feature, c.hand_feature}, {c.object_feature, (c.hand_feature + 1) % hand_vertices}}};
-  return {{{c.object_feature, c.hand_feature}, {(c.object_feature + 1) % object_vertices, c.hand_feature}}};
+    return {{{c.object_feature, c.hand_feature},
+             {c.object_feature, (c.hand_feature + 1) % hand_vertices}}};
+  return {{{c.object_feature, c.hand_feature},
+           {(c.object_feature + 1) % object_vertices, c.hand_feature}}};
 }
 
 // The first contact of `a` touching within `limit` that `b` does not have: neither the same
@@ -41,7 +47,8 @@ std::array<std::pair<int, int>, 2> Corners(const contact::Contact& c, int object
 // polygon with its point within epsilon (the finder's distance for one corner).
 std::optional<contact::Contact> FirmContactMissing(const contact::ContactFinder& finder,
                                                    const std::vector<contact::Contact>& a,
-                                                   const std::vector<contact::Contact>& b, double limit) {
+                                                   const std::vector<contact::Contact>& b,
+                                                   double limit) {
   const int no = finder.object().size();
   const double eps = finder.options().epsilon;
   auto same_corner = [&](const contact::Contact& c, const contact::Contact& d) {
@@ -56,7 +63,9 @@ std::optional<contact::Contact> FirmContactMissing(const contact::ContactFinder&
   for (const auto& c : b) in_b.insert(contact::Features(c));
   for (const auto& c : a) {
     if (std::abs(c.gap) > limit || in_b.count(contact::Features(c))) continue;
-    if (std::none_of(b.begin(), b.end(), [&](const contact::Contact& d) { return same_corner(c, d); })) return c;
+    if (std::none_of(b.begin(), b.end(),
+                     [&](const contact::Contact& d) { return same_corner(c, d); }))
+      return c;
   }
   return std::nullopt;
 }
@@ -64,22 +73,24 @@ std::optional<contact::Contact> FirmContactMissing(const contact::ContactFinder&
 std::string Describe(const contact::Contact& c) {
   const bool ve = c.kind == contact::ContactKind::kVertexEdge;
   std::ostringstream out;
-  out << (ve ? "object vertex " : "object edge ") << c.object_feature << " / hand polygon " << c.hand_polygon
-      << (ve ? " edge " : " vertex ") << c.hand_feature;
+  out << (ve ? "object vertex " : "object edge ") << c.object_feature << " / hand polygon "
+      << c.hand_polygon << (ve ? " edge " : " vertex ") << c.hand_feature;
   return out.str();
 }
 
 }  // namespace
 
 ReplayResult ReplayStates(const geometry::Hand& hand, const contact::ContactFinder& finder,
-                          const geometry::Vec2& g_ext_W, const std::vector<mechanics::HandObjectState>& states,
+                          const geometry::Vec2& g_ext_W,
+                          const std::vector<mechanics::HandObjectState>& states,
                           const ReplayOptions& options) {
   REGRASP_DEMAND(options.subdivisions >= 1);
   ReplayResult result;
   if (states.empty()) return result;
   const double eps = finder.options().epsilon;
   const double radius = std::max(1.0, finder.object().BoundingRadius());
-  const double position_tol = options.position_tol > 0.0 ? options.position_tol : kReplayTolerance * radius;
+  const double position_tol =
+      options.position_tol > 0.0 ? options.position_tol : kReplayTolerance * radius;
   const double angle_tol = position_tol / radius;
   mechanics::HandObjectState at = states.front();
   result.final_state = at;
@@ -92,7 +103,8 @@ ReplayResult ReplayStates(const geometry::Hand& hand, const contact::ContactFind
     motion_options.lp_backend = options.lp_backend;
     motion_options.allow_ipopt = options.allow_ipopt;
     // Slightly above span / subdivisions so that rounding cannot add an increment.
-    motion_options.max_increment_rad = span > 0.0 ? span / options.subdivisions * (1.0 + 1e-12) : 1.0;
+    motion_options.max_increment_rad =
+        span > 0.0 ? span / options.subdivisions * (1.0 + 1e-12) : 1.0;
     const mechanics::MotionResult moved =
         mechanics::MoveFingers(hand, finder, g_ext_W, at, want.joints_rad, motion_options);
     result.steps += moved.steps;
@@ -104,8 +116,9 @@ ReplayResult ReplayStates(const geometry::Hand& hand, const contact::ContactFind
       return result;
     };
     if (moved.outcome != mechanics::MotionOutcome::kReached)
-      return stop(ReplayStatus::kStalls, "the motion from sample " + std::to_string(i - 1) + " stops (" +
-                                             std::string(mechanics::ToString(moved.outcome)) + "): " + moved.message);
+      return stop(ReplayStatus::kStalls,
+                  "the motion from sample " + std::to_string(i - 1) + " stops (" +
+                      std::string(mechanics::ToString(moved.outcome)) + "): " + moved.message);
     const mechanics::HandObjectState got = moved.state;
     const double dp = geometry::Distance(got.X_WO.translation(), want.X_WO.translation());
     const double da = std::abs(geometry::WrapAngle(got.X_WO.angle_rad() - want.X_WO.angle_rad()));
@@ -114,16 +127,19 @@ ReplayResult ReplayStates(const geometry::Hand& hand, const contact::ContactFind
     if (dp > position_tol || da > angle_tol) {
       std::ostringstream out;
       out.precision(6);
-      out << "the object reaches (" << got.X_WO.translation().x << ", " << got.X_WO.translation().y << ", "
-          << geometry::RadToDeg(got.X_WO.angle_rad()) << " deg) where the plan has (" << want.X_WO.translation().x
-          << ", " << want.X_WO.translation().y << ", " << geometry::RadToDeg(want.X_WO.angle_rad()) << " deg)";
+      out << "the object reaches (" << got.X_WO.translation().x << ", " << got.X_WO.translation().y
+          << ", " << geometry::RadToDeg(got.X_WO.angle_rad()) << " deg) where the plan has ("
+          << want.X_WO.translation().x << ", " << want.X_WO.translation().y << ", "
+          << geometry::RadToDeg(want.X_WO.angle_rad()) << " deg)";
       return stop(ReplayStatus::kDiverges, out.str());
     }
     const bool classify = options.grasp_at_every_sample || i + 1 == states.size();
     const std::vector<contact::Contact> got_contacts =
-        classify ? std::vector<contact::Contact>{} : finder.Find(got.X_WO, hand.PolygonPoses(got.joints_rad));
+        classify ? std::vector<contact::Contact>{}
+                 : finder.Find(got.X_WO, hand.PolygonPoses(got.joints_rad));
     const std::vector<contact::Contact> want_contacts =
-        classify ? std::vector<contact::Contact>{} : finder.Find(want.X_WO, hand.PolygonPoses(want.joints_rad));
+        classify ? std::vector<contact::Contact>{}
+                 : finder.Find(want.X_WO, hand.PolygonPoses(want.joints_rad));
     GraspReport got_report, want_report;
     if (classify) {
       got_report = DescribeState(hand, finder, g_ext_W, got);
@@ -132,12 +148,14 @@ ReplayResult ReplayStates(const geometry::Hand& hand, const contact::ContactFind
     const std::vector<contact::Contact>& got_c = classify ? got_report.contacts : got_contacts;
     const std::vector<contact::Contact>& want_c = classify ? want_report.contacts : want_contacts;
     if (const auto c = FirmContactMissing(finder, got_c, want_c, 0.5 * eps))
-      return stop(ReplayStatus::kDiverges, "the replay touches at " + Describe(*c) + ", the plan does not");
-    if (const auto c = FirmContactMissing(finder, want_c, got_c, 0.5 * eps))
-      return stop(ReplayStatus::kDiverges, "the plan touches at " + Describe(*c) + ", the replay does not");
-    if (classify && got_report.grasp != want_report.grasp)
       return stop(ReplayStatus::kDiverges,
-                  "the replayed grasp is " + got_report.grasp + ", the plan's " + want_report.grasp);
+                  "the replay touches at " + Describe(*c) + ", the plan does not");
+    if (const auto c = FirmContactMissing(finder, want_c, got_c, 0.5 * eps))
+      return stop(ReplayStatus::kDiverges,
+                  "the plan touches at " + Describe(*c) + ", the replay does not");
+    if (classify && got_report.grasp != want_report.grasp)
+      return stop(ReplayStatus::kDiverges, "the replayed grasp is " + got_report.grasp +
+                                               ", the plan's " + want_report.grasp);
     at = got;
     result.final_state = at;
   }

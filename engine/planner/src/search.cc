@@ -12,13 +12,15 @@ Plan Search::Run() {
   start_root.state = Root(scene_.start, "start");
   goal_root.state = Root(scene_.goal, "goal");
   for (CfNode* root : {&start_root, &goal_root}) {
-    const auto contacts = finder_.Find(root->state.X_WO, hand_.PolygonPoses(root->state.joints_rad));
+    const auto contacts =
+        finder_.Find(root->state.X_WO, hand_.PolygonPoses(root->state.joints_rad));
     const Description d = Describe(root->state, contacts);
     root->cf = d.cf;
     root->grasp = d.grasp;
     if (!d.legal) {
       plan.status = PlanStatus::kExhausted;
-      plan.message = std::string(root == &start_root ? "start" : "goal") + " grasp is not a legal stable grasp (" +
+      plan.message = std::string(root == &start_root ? "start" : "goal") +
+                     " grasp is not a legal stable grasp (" +
                      std::string(mechanics::ToString(d.grasp)) + ", " + d.cf.ToString() + ")";
       return Finish(plan, CfTree(start_root, Tolerance()), CfTree(goal_root, Tolerance()));
     }
@@ -35,7 +37,8 @@ Plan Search::Run() {
   return GrowBestFirst(std::move(plan), trees);
 }
 
-std::optional<Plan> Search::TryConnect(const Plan& plan_so_far, const CfTree (&trees)[2], int a_id, int b_id) {
+std::optional<Plan> Search::TryConnect(const Plan& plan_so_far, const CfTree (&trees)[2], int a_id,
+                                       int b_id) {
   tried_.insert({a_id, b_id});
   const CfNode& a = trees[0].node(a_id);
   const CfNode& b = trees[1].node(b_id);
@@ -44,10 +47,12 @@ std::optional<Plan> Search::TryConnect(const Plan& plan_so_far, const CfTree (&t
     ++failed_connections_;
     return std::nullopt;
   }
-  if (scene_.planner.method != PlannerMethod::kThesis && b.id != 0 && !GoalMoveReversesFinely(trees[1], b.id)) {
+  if (scene_.planner.method != PlannerMethod::kThesis && b.id != 0 &&
+      !GoalMoveReversesFinely(trees[1], b.id)) {
     // Its own move is the first of the goal tree's part a plan plays; it would fail there.
     ++failed_replays_;
-    last_replay_failure_ = "goal-tree node " + std::to_string(b.id) + "'s move does not reverse at the replay's resolution";
+    last_replay_failure_ = "goal-tree node " + std::to_string(b.id) +
+                           "'s move does not reverse at the replay's resolution";
     return std::nullopt;
   }
   const std::vector<HandObjectState> states = Stitch(trees[0], a.id, *line, trees[1], b.id);
@@ -59,7 +64,8 @@ std::optional<Plan> Search::TryConnect(const Plan& plan_so_far, const CfTree (&t
   ReplayResult replay = prefix.result;
   if (replay.status == ReplayStatus::kReplays) {
     std::vector<HandObjectState> rest = {replay.final_state};
-    rest.insert(rest.end(), states.begin() + static_cast<std::ptrdiff_t>(prefix.samples), states.end());
+    rest.insert(rest.end(), states.begin() + static_cast<std::ptrdiff_t>(prefix.samples),
+                states.end());
     replay = ReplayStates(hand_, finder_, scene_.g_ext_W, rest, PlannerReplayOptions());
     steps_ += replay.steps;
   }
@@ -75,25 +81,28 @@ std::optional<Plan> Search::TryConnect(const Plan& plan_so_far, const CfTree (&t
     // line between its ends).
     std::vector<HandObjectState> shorter = Shorten(states);
     if (shorter.size() < states.size()) {
-      const ReplayResult r = ReplayStates(hand_, finder_, scene_.g_ext_W, shorter, PlannerReplayOptions());
+      const ReplayResult r =
+          ReplayStates(hand_, finder_, scene_.g_ext_W, shorter, PlannerReplayOptions());
       steps_ += r.steps;
       if (r.status == ReplayStatus::kReplays) plan_states = std::move(shorter);
     }
   }
   Plan plan = plan_so_far;
   const std::vector<int> up = trees[0].PathFromRoot(a.id);
-  for (int id : up) plan.path.push_back({"start", id, trees[0].node(id).cf.ToString(),
-                                         std::string(mechanics::ToString(trees[0].node(id).grasp))});
+  for (int id : up)
+    plan.path.push_back({"start", id, trees[0].node(id).cf.ToString(),
+                         std::string(mechanics::ToString(trees[0].node(id).grasp))});
   for (int x = b.id; x >= 0; x = trees[1].node(x).parent)
-    plan.path.push_back({"goal", x, trees[1].node(x).cf.ToString(), std::string(mechanics::ToString(trees[1].node(x).grasp))});
+    plan.path.push_back({"goal", x, trees[1].node(x).cf.ToString(),
+                         std::string(mechanics::ToString(trees[1].node(x).grasp))});
   plan.trajectory = Sample(plan_states);
   Verify(plan.trajectory, trees[0].node(0).state, trees[1].node(0).state);
   plan.status = PlanStatus::kFound;
   plan.message = "found: the trees meet in " + a.cf.ToString();
   if (failed_connections_ > 0 || failed_replays_ > 0)
     plan.message += " (before: " + std::to_string(failed_connections_) +
-                    " straight-line connections through shared CFs failed, " + std::to_string(failed_replays_) +
-                    " stitched plans did not replay forward)";
+                    " straight-line connections through shared CFs failed, " +
+                    std::to_string(failed_replays_) + " stitched plans did not replay forward)";
   return Finish(plan, trees[0], trees[1]);
 }
 
@@ -127,7 +136,8 @@ Plan Search::GrowByRows(Plan plan, CfTree (&trees)[2]) {
             added = true;
             if (options_.on_node) options_.on_node(t, trees[t].node(added_id));
           }
-          if (trees[t].size() >= scene_.planner.max_nodes) return NodeBudget(std::move(plan), trees, t);
+          if (trees[t].size() >= scene_.planner.max_nodes)
+            return NodeBudget(std::move(plan), trees, t);
         }
         if (OutOfTime()) return OutOfTimeBudget(plan, trees[0], trees[1]);
       }
@@ -171,7 +181,9 @@ void Search::OrderChildren(const CfNode& parent, std::vector<CfNode>* children) 
     std::stable_sort(lo, hi, [value](const Key& x, const Key& y) { return x.*value < y.*value; });
     for (It run = lo; run != hi;) {
       It end = run + 1;
-      while (end != hi && (*end).*value - (*run).*value <= kMoveLengthTie * std::max(1e-300, (*run).*value)) ++end;
+      while (end != hi &&
+             (*end).*value - (*run).*value <= kMoveLengthTie * std::max(1e-300, (*run).*value))
+        ++end;
       within(run, end);
       run = end;
     }
@@ -268,7 +280,9 @@ bool Search::MayGrowFrom(const CfTree (&trees)[2], int t, int id) {
 // trees has been expanded (or found unable to carry a plan: the gates below).
 Plan Search::GrowBestFirst(Plan plan, CfTree (&trees)[2]) {
   Frontier frontier;
-  auto separation = [this](const HandObjectState& a, const HandObjectState& b) { return Separation(a, b); };
+  auto separation = [this](const HandObjectState& a, const HandObjectState& b) {
+    return Separation(a, b);
+  };
   frontier.nearest[0].push_back(std::numeric_limits<double>::infinity());
   frontier.expanded[0].push_back(false);
   frontier.Enter(trees, 1, 0, separation);
@@ -326,28 +340,32 @@ Plan Search::Exhausted(Plan plan, const CfTree (&trees)[2]) const {
   plan.status = PlanStatus::kExhausted;
   plan.message = "exhausted: neither tree can add a node (no plan at this resolution)";
   if (failed_connections_ > 0)
-    plan.message += "; " + std::to_string(failed_connections_) + " straight-line connections through shared CFs failed";
+    plan.message += "; " + std::to_string(failed_connections_) +
+                    " straight-line connections through shared CFs failed";
   if (failed_replays_ > 0)
-    plan.message += "; " + std::to_string(failed_replays_) + " stitched plans did not replay forward (last: " +
-                    last_replay_failure_ + ")";
+    plan.message += "; " + std::to_string(failed_replays_) +
+                    " stitched plans did not replay forward (last: " + last_replay_failure_ + ")";
   if (irreversible_moves_ > 0)
-    plan.message += "; " + std::to_string(irreversible_moves_) + " goal-tree moves do not replay reversed";
+    plan.message +=
+        "; " + std::to_string(irreversible_moves_) + " goal-tree moves do not replay reversed";
   if (unreplayable_moves_ > 0)
-    plan.message += "; " + std::to_string(unreplayable_moves_) + " start-tree paths do not replay forward";
+    plan.message +=
+        "; " + std::to_string(unreplayable_moves_) + " start-tree paths do not replay forward";
   return Finish(plan, trees[0], trees[1]);
 }
 
 Plan Search::NodeBudget(Plan plan, const CfTree (&trees)[2], int t) const {
   plan.status = PlanStatus::kBudget;
-  plan.message = std::string("budget: max_nodes ") + std::to_string(scene_.planner.max_nodes) + " reached in the " +
-                 (t == 0 ? "start" : "goal") + " tree";
+  plan.message = std::string("budget: max_nodes ") + std::to_string(scene_.planner.max_nodes) +
+                 " reached in the " + (t == 0 ? "start" : "goal") + " tree";
   return Finish(plan, trees[0], trees[1]);
 }
 
 Plan Search::OutOfTimeBudget(Plan plan, const CfTree& start, const CfTree& goal) const {
   plan.status = PlanStatus::kBudget;
   plan.message = Cancelled() ? "cancelled"
-                             : "budget: time_limit_s " + std::to_string(scene_.planner.time_limit_s) + " ran out";
+                             : "budget: time_limit_s " +
+                                   std::to_string(scene_.planner.time_limit_s) + " ran out";
   return Finish(plan, start, goal);
 }
 
@@ -360,7 +378,8 @@ Plan Search::Finish(Plan plan, const CfTree& start, const CfTree& goal) const {
   for (std::size_t i = 1; i < plan.trajectory.size(); ++i)
     plan.stats.joint_path_rad +=
         JointDistance(plan.trajectory[i].state.joints_rad, plan.trajectory[i - 1].state.joints_rad);
-  plan.stats.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+  plan.stats.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
   return plan;
 }
 

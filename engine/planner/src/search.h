@@ -2,9 +2,10 @@
 // its parts, each in a file of its own —
 //   search.cc        the two growth loops (thesis rows, contact best-first), stitching a plan from
 //                    two trees, and the end states (found, exhausted, budget);
-//   expansion.cc     a node's moves: spokes, edge searches, contact-constrained families, re-closing;
-//   connection.cc    joining two entries into one CF (the straight joint line) and shortening a plan;
-//   verification.cc  sampling a path into a trajectory, the self-check, and the replays that gate
+//   expansion.cc     a node's moves: spokes, edge searches, contact-constrained families,
+//   re-closing; connection.cc    joining two entries into one CF (the straight joint line) and
+//   shortening a plan; verification.cc  sampling a path into a trajectory, the self-check, and the
+//   replays that gate
 //                    which moves and paths the search may keep.
 // planner.cc holds the public entry point (PlanScene) and the status names.
 #pragma once
@@ -23,8 +24,8 @@
 #include <utility>
 #include <vector>
 
-#include "regrasp/contact/contact_finder.h"
 #include "regrasp/base/check.h"
+#include "regrasp/contact/contact_finder.h"
 #include "regrasp/mechanics/contact_family.h"
 #include "regrasp/mechanics/contact_forces.h"
 #include "regrasp/mechanics/grasp_condition.h"
@@ -81,9 +82,10 @@ class Search {
     bool legal = false;
   };
 
-  Description Describe(const HandObjectState& s, const std::vector<contact::Contact>& contacts) const;
-  static CfNode Child(const CfNode& parent, const Description& d, const HandObjectState& s, std::string move,
-                      std::vector<HandObjectState> segment) {
+  Description Describe(const HandObjectState& s,
+                       const std::vector<contact::Contact>& contacts) const;
+  static CfNode Child(const CfNode& parent, const Description& d, const HandObjectState& s,
+                      std::string move, std::vector<HandObjectState> segment) {
     CfNode child;
     child.parent = parent.id;
     child.cf = d.cf;
@@ -98,7 +100,8 @@ class Search {
   /// One accepted quasi-static increment from `s` along `dir` (joint change per unit step),
   /// trying `*step` and halving an illegal one down to min_step_rad (`*step` keeps the size
   /// that worked). nullopt when the motion cannot go on.
-  std::optional<mechanics::StepResult> Advance(const HandObjectState& s, const std::vector<contact::Contact>* contacts,
+  std::optional<mechanics::StepResult> Advance(const HandObjectState& s,
+                                               const std::vector<contact::Contact>* contacts,
                                                const std::vector<double>& dir, double* step);
   /// The planner's step: its LP backend, no Ipopt, and a penetrating Newton pose reported (the
   /// caller halves); `contacts` at the step's start when already known.
@@ -126,18 +129,21 @@ class Search {
     mechanics::FamilyDef def;
     std::string name;
   };
-  std::vector<FamilyMove> FamilyMoves(const CfNode& node, const std::vector<contact::Contact>& contacts) const;
-  std::optional<CfNode> FollowFamily(const CfNode& node, const std::vector<contact::Contact>& contacts,
+  std::vector<FamilyMove> FamilyMoves(const CfNode& node,
+                                      const std::vector<contact::Contact>& contacts) const;
+  std::optional<CfNode> FollowFamily(const CfNode& node,
+                                     const std::vector<contact::Contact>& contacts,
                                      const FamilyMove& move, double sign);
-  std::optional<CfNode> Reclose(const CfNode& node, const std::vector<contact::Contact>& contacts, int finger);
+  std::optional<CfNode> Reclose(const CfNode& node, const std::vector<contact::Contact>& contacts,
+                                int finger);
   /// A family's next point ahead (FollowFamily's predictor-corrector, see the definition).
   struct FamilyPoint {
     enum Kind { kHalve, kStop, kNext } kind = kHalve;
     Eigen::VectorXd z;
     bool landed = false;  // stopped where a contact in the band comes to touch
   };
-  FamilyPoint NextOnFamily(const mechanics::ContactFamily& family, const FamilyMove& move, const Eigen::VectorXd& z,
-                           const Eigen::VectorXd& t, double increment,
+  FamilyPoint NextOnFamily(const mechanics::ContactFamily& family, const FamilyMove& move,
+                           const Eigen::VectorXd& z, const Eigen::VectorXd& t, double increment,
                            const std::vector<contact::Contact>& contacts) const;
   bool OnFamily(const FamilyMove& move, const Eigen::VectorXd& next, const Eigen::VectorXd& z_done,
                 const HandObjectState& reached) const;
@@ -147,7 +153,8 @@ class Search {
   /// The straight joint line from `from` to `to` in quasi-static steps of at most step_rad,
   /// every state legal and in `cf`, ending at `to`'s pose (1e-7 R, 1e-7 rad); its states after
   /// `from`, the last one `to` itself.
-  std::optional<std::vector<HandObjectState>> Line(const HandObjectState& from, const HandObjectState& to,
+  std::optional<std::vector<HandObjectState>> Line(const HandObjectState& from,
+                                                   const HandObjectState& to,
                                                    const contact::ContactFormation& cf);
   /// Plan quality (the contact method): shortcuts inside each CF (see the definition).
   std::vector<HandObjectState> Shorten(const std::vector<HandObjectState>& states);
@@ -161,7 +168,8 @@ class Search {
   Plan Finish(Plan plan, const CfTree& start, const CfTree& goal) const;
   Plan GrowByRows(Plan plan, CfTree (&trees)[2]);
   Plan GrowBestFirst(Plan plan, CfTree (&trees)[2]);
-  /// Whether the contact method grows from node id of tree t (the replay gates; see the definition).
+  /// Whether the contact method grows from node id of tree t (the replay gates; see the
+  /// definition).
   bool MayGrowFrom(const CfTree (&trees)[2], int t, int id);
   /// The stitched plan through start node a_id and goal node b_id when the connection, the
   /// forward replay and the self-check hold (found); nullopt otherwise (counted).

@@ -39,33 +39,40 @@ void Search::Verify(const std::vector<TrajectorySample>& trajectory, const HandO
     const std::string at = "trajectory sample " + std::to_string(i);
     REGRASP_DEMAND_MSG(hand_.WithinLimits(s.state.joints_rad), at + " leaves the joint limits");
     const auto X_WH = hand_.PolygonPoses(s.state.joints_rad);
-    const double pen = contact::MaxPenetration(finder_.object(), s.state.X_WO, hand_.polygons(), X_WH);
+    const double pen =
+        contact::MaxPenetration(finder_.object(), s.state.X_WO, hand_.polygons(), X_WH);
     REGRASP_DEMAND_MSG(pen <= eps, at + " penetrates by " + std::to_string(pen));
     REGRASP_DEMAND_MSG(s.contacts.size() >= 3, at + " has fewer than three contacts");
     for (std::size_t k = 0; k < s.contacts.size(); ++k) {
       const contact::Contact& c = s.contacts[k];
       REGRASP_DEMAND_MSG(std::abs(c.gap) < eps, at + " has a contact beyond epsilon");
-      REGRASP_DEMAND_MSG(s.forces[k] == 0.0 || contact::Touching(c, finder_.object().BoundingRadius()),
-                         at + " has force on a contact that does not touch");
+      REGRASP_DEMAND_MSG(
+          s.forces[k] == 0.0 || contact::Touching(c, finder_.object().BoundingRadius()),
+          at + " has force on a contact that does not touch");
     }
-    REGRASP_DEMAND_MSG(s.grasp == "form_closure" || s.grasp == "force_closure", at + " is " + s.grasp);
+    REGRASP_DEMAND_MSG(s.grasp == "form_closure" || s.grasp == "force_closure",
+                       at + " is " + s.grasp);
     const Eigen::Matrix3Xd W = mechanics::WrenchMatrix(s.contacts, s.state.X_WO.translation());
-    const Eigen::VectorXd c = Eigen::Map<const Eigen::VectorXd>(s.forces.data(), static_cast<Eigen::Index>(s.forces.size()));
+    const Eigen::VectorXd c = Eigen::Map<const Eigen::VectorXd>(
+        s.forces.data(), static_cast<Eigen::Index>(s.forces.size()));
     const double imbalance = (W * c + mechanics::ExternalWrench(scene_.g_ext_W)).norm();
-    REGRASP_DEMAND_MSG(imbalance <= 1e-9 * geometry::Norm(scene_.g_ext_W) * std::max(1.0, finder_.object().BoundingRadius()),
+    REGRASP_DEMAND_MSG(imbalance <= 1e-9 * geometry::Norm(scene_.g_ext_W) *
+                                        std::max(1.0, finder_.object().BoundingRadius()),
                        at + " is not in equilibrium (" + std::to_string(imbalance) + ")");
     if (i > 0) {
       for (std::size_t k = 0; k < s.state.joints_rad.size(); ++k)
-        REGRASP_DEMAND_MSG(std::abs(s.state.joints_rad[k] - trajectory[i - 1].state.joints_rad[k]) <=
-                               scene_.planner.step_rad * (1.0 + 1e-9),
-                           at + ": joint " + std::to_string(k) + " jumps more than step_deg");
+        REGRASP_DEMAND_MSG(
+            std::abs(s.state.joints_rad[k] - trajectory[i - 1].state.joints_rad[k]) <=
+                scene_.planner.step_rad * (1.0 + 1e-9),
+            at + ": joint " + std::to_string(k) + " jumps more than step_deg");
     }
   }
 }
 
 const Search::PrefixReplay& Search::PrefixOf(const CfTree& start, int id) {
   std::vector<int> chain;
-  for (int x = id; x >= 0 && !prefix_replays_.count(x); x = start.node(x).parent) chain.push_back(x);
+  for (int x = id; x >= 0 && !prefix_replays_.count(x); x = start.node(x).parent)
+    chain.push_back(x);
   for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
     const CfNode& n = start.node(*it);
     PrefixReplay p;
@@ -85,10 +92,13 @@ const Search::PrefixReplay& Search::PrefixOf(const CfTree& start, int id) {
         steps_ += p.result.steps;
         if (p.result.status != ReplayStatus::kReplays) {
           p.result.sample += static_cast<int>(up.samples) - 1;
-          p.result.message = "start-tree node " + std::to_string(n.id) + "'s move: " + p.result.message;
+          p.result.message =
+              "start-tree node " + std::to_string(n.id) + "'s move: " + p.result.message;
         }
-        p.result.max_position_error = std::max(p.result.max_position_error, up.result.max_position_error);
-        p.result.max_angle_error_rad = std::max(p.result.max_angle_error_rad, up.result.max_angle_error_rad);
+        p.result.max_position_error =
+            std::max(p.result.max_position_error, up.result.max_position_error);
+        p.result.max_angle_error_rad =
+            std::max(p.result.max_angle_error_rad, up.result.max_angle_error_rad);
       }
     }
     prefix_replays_.emplace(*it, std::move(p));

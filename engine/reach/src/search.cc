@@ -36,11 +36,11 @@ class Worlds {
 }  // namespace
 
 EvolveResult Evolve(const ExperimentDef& def, const EvolveOptions& options) {
-  if (options.jobs < 1) throw base::InputError("jobs: must be at least 1, got " +
-                                         std::to_string(options.jobs));
+  if (options.jobs < 1)
+    throw base::InputError("jobs: must be at least 1, got " + std::to_string(options.jobs));
   if (def.trials.targets < 1) {
     throw base::InputError("trials.targets: must be at least 1, got " +
-                     std::to_string(def.trials.targets));
+                           std::to_string(def.trials.targets));
   }
   Worlds worlds(def, options.jobs);
   // options.seed, not def.seed: the caller resolves def.seed against a --seed override.
@@ -70,7 +70,8 @@ EvolveResult Evolve(const ExperimentDef& def, const EvolveOptions& options) {
 
 ReTest EvaluateOnFreshTargets(const ExperimentDef& def, std::span<const double> genes, int count,
                               std::uint64_t seed, int jobs) {
-  if (count < 1) throw base::InputError("targets: must be at least 1, got " + std::to_string(count));
+  if (count < 1)
+    throw base::InputError("targets: must be at least 1, got " + std::to_string(count));
   if (jobs < 1) throw base::InputError("jobs: must be at least 1, got " + std::to_string(jobs));
   base::Rng rng(seed);
   const std::vector<Target> targets = SampleTargets(def, rng, count);
@@ -80,7 +81,8 @@ ReTest EvaluateOnFreshTargets(const ExperimentDef& def, std::span<const double> 
   result.final_distance_m.assign(static_cast<std::size_t>(count), 0.0);
   result.per_target = internal::ParallelMap(jobs, count, [&](int i, int worker) {
     const Evaluation e = Evaluate(def, agent, std::span(&targets[i], 1), worlds[worker]);
-    result.final_distance_m[static_cast<std::size_t>(i)] = e.final_distance_m.at(0);  // one writer per index
+    result.final_distance_m[static_cast<std::size_t>(i)] =
+        e.final_distance_m.at(0);  // one writer per index
     return e.per_target.at(0);
   });
   double sum = 0.0;

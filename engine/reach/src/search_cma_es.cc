@@ -3,14 +3,13 @@
 // updates and the default strategy parameters of its Table 1 (positive weights only), maximising
 // the fitness. The search runs on R^n, unbounded; a candidate x is evaluated at Reflect01(x), so
 // the [0, 1] box of the genes is handled without changing the distribution's update.
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <deque>
 #include <numeric>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Dense>
 
 #include "regrasp/base/check.h"
 #include "regrasp/base/random.h"
@@ -120,8 +119,8 @@ class CmaEs {
       rank_mu.noalias() += p_.weights[i] * (yi * yi.transpose());
     }
     // The weights sum to 1, so the old C keeps the factor 1 - c_1 - c_mu (+ c_1 delta(h_sigma)).
-    c_ = (1.0 + p_.c_1 * delta_h - p_.c_1 - p_.c_mu) * c_ +
-         p_.c_1 * (p_c_ * p_c_.transpose()) + p_.c_mu * rank_mu;
+    c_ = (1.0 + p_.c_1 * delta_h - p_.c_1 - p_.c_mu) * c_ + p_.c_1 * (p_c_ * p_c_.transpose()) +
+         p_.c_mu * rank_mu;
     sigma_ *= std::exp(p_.c_sigma / p_.d_sigma * (p_sigma_norm / p_.chi_n - 1.0));
     REGRASP_DEMAND(std::isfinite(sigma_) && sigma_ > 0.0);
 

@@ -55,10 +55,9 @@ std::vector<double> ParallelMap(int jobs, int count,
 ValidationPick PickByValidation(const std::vector<std::vector<double>>& candidates,
                                 const FitnessFn& validate, int jobs) {
   REGRASP_DEMAND(!candidates.empty());
-  const std::vector<double> fitness =
-      ParallelMap(jobs, static_cast<int>(candidates.size()), [&](int i, int worker) {
-        return validate(candidates[i], kValidationStream, worker);
-      });
+  const std::vector<double> fitness = ParallelMap(
+      jobs, static_cast<int>(candidates.size()),
+      [&](int i, int worker) { return validate(candidates[i], kValidationStream, worker); });
   ValidationPick pick{0, fitness[0]};
   for (int i = 1; i < static_cast<int>(fitness.size()); ++i) {
     if (fitness[i] > pick.fitness) pick = {i, fitness[i]};

@@ -78,8 +78,8 @@ struct CmaEsParameters {
   double d_sigma = 0;           // 1 + 2 max(0, sqrt((mu_eff - 1) / (n + 1)) - 1) + c_sigma
   double c_c = 0;               // (4 + mu_eff / n) / (n + 4 + 2 mu_eff / n)
   double c_1 = 0;               // 2 / ((n + 1.3)^2 + mu_eff)
-  double c_mu = 0;  // min(1 - c_1, 2 (mu_eff - 2 + 1 / mu_eff) / ((n + 2)^2 + mu_eff))
-  double chi_n = 0;  // E||N(0, I)|| ~ sqrt(n) (1 - 1 / (4n) + 1 / (21 n^2))
+  double c_mu = 0;              // min(1 - c_1, 2 (mu_eff - 2 + 1 / mu_eff) / ((n + 2)^2 + mu_eff))
+  double chi_n = 0;             // E||N(0, I)|| ~ sqrt(n) (1 - 1 / (4n) + 1 / (21 n^2))
 };
 CmaEsParameters DefaultCmaEsParameters(int n);
 

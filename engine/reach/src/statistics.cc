@@ -25,8 +25,8 @@ void RequireFinite(std::span<const double> x, const char* what) {
 
 void RequireDof(int dof) {
   if (dof < 1 || dof > kMaxDof) {
-    throw base::InputError("Student t: degrees of freedom must be in [1, " + std::to_string(kMaxDof) +
-                     "], got " + std::to_string(dof));
+    throw base::InputError("Student t: degrees of freedom must be in [1, " +
+                           std::to_string(kMaxDof) + "], got " + std::to_string(dof));
   }
 }
 
@@ -99,15 +99,15 @@ double StudentTQuantile(double p, int dof) {
 MeanInterval MeanConfidenceInterval(std::span<const double> x, double confidence) {
   if (x.size() < 2) {
     throw base::InputError("confidence interval: needs at least 2 values, got " +
-                     std::to_string(x.size()));
+                           std::to_string(x.size()));
   }
   if (x.size() > static_cast<std::size_t>(kMaxDof)) {
-    throw base::InputError("confidence interval: at most " + std::to_string(kMaxDof) + " values, got " +
-                     std::to_string(x.size()));
+    throw base::InputError("confidence interval: at most " + std::to_string(kMaxDof) +
+                           " values, got " + std::to_string(x.size()));
   }
   if (!(confidence > 0.0 && confidence < 1.0)) {
     throw base::InputError("confidence interval: confidence must be in (0, 1), got " +
-                     std::to_string(confidence));
+                           std::to_string(confidence));
   }
   RequireFinite(x, "confidence interval");
   const double n = static_cast<double>(x.size());
@@ -202,7 +202,7 @@ double ExactTwoSidedP(const DoubledRanks& ranks, int n1) {
 RankTest MannWhitneyU(std::span<const double> x, std::span<const double> y, RankMethod method) {
   if (x.empty() || y.empty()) {
     throw base::InputError("Mann-Whitney U: both samples need at least one value, got " +
-                     std::to_string(x.size()) + " and " + std::to_string(y.size()));
+                           std::to_string(x.size()) + " and " + std::to_string(y.size()));
   }
   if (x.size() + y.size() > static_cast<std::size_t>(kMaxDof)) {
     throw base::InputError("Mann-Whitney U: at most " + std::to_string(kMaxDof) + " values in all");
@@ -214,7 +214,7 @@ RankTest MannWhitneyU(std::span<const double> x, std::span<const double> y, Rank
   const int n = n1 + n2;
   if (method == RankMethod::kExact && n > 2 * kExactRankLimit) {
     throw base::InputError("Mann-Whitney U: the exact test is limited to n1 + n2 <= " +
-                     std::to_string(2 * kExactRankLimit) + ", got " + std::to_string(n));
+                           std::to_string(2 * kExactRankLimit) + ", got " + std::to_string(n));
   }
 
   const DoubledRanks ranks = RankPooled(x, y);
@@ -234,11 +234,11 @@ RankTest MannWhitneyU(std::span<const double> x, std::span<const double> y, Rank
   const double corrected = std::max(0.0, std::fabs(d) - 0.5);
   result.z = sigma_u > 0.0 ? std::copysign(corrected / sigma_u, d) : 0.0;
 
-  const bool exact = method == RankMethod::kExact ||
-                     (method == RankMethod::kAuto && n <= kExactRankLimit);
+  const bool exact =
+      method == RankMethod::kExact || (method == RankMethod::kAuto && n <= kExactRankLimit);
   if (!exact) {
-    result.p_two_sided = sigma_u > 0.0 ? std::min(1.0, 2.0 * NormalUpperTail(std::fabs(result.z)))
-                                       : 1.0;
+    result.p_two_sided =
+        sigma_u > 0.0 ? std::min(1.0, 2.0 * NormalUpperTail(std::fabs(result.z))) : 1.0;
     return result;
   }
   result.p_two_sided = ExactTwoSidedP(ranks, n1);

@@ -73,8 +73,8 @@ struct Atlas {
 /// The atlas of `scene` from the batch rows of its cell scenes (the rows RunBatch returns for
 /// the files of WriteAtlasScenes: row k is the k-th off-diagonal cell in row-major order).
 /// Throws InternalError when a row is missing or names another scene.
-Atlas MakeAtlas(const planner::Scene& scene, std::string scene_file, const std::vector<BatchRow>& rows,
-                std::string engine_version);
+Atlas MakeAtlas(const planner::Scene& scene, std::string scene_file,
+                const std::vector<BatchRow>& rows, std::string engine_version);
 
 /// DIR/atlas.json's text (layout above), pretty-printed with 2 spaces, ending in a newline.
 std::string AtlasJson(const Atlas& atlas);

@@ -48,8 +48,8 @@ namespace regrasp::app {
 /// first position only.
 /// Throws InputError "<arg>: no such file or directory" (or the operating system's reason) for
 /// an argument that does not exist or a directory that cannot be read.
-std::vector<std::filesystem::path> FindSceneFiles(const std::vector<std::string>& args,
-                                                  std::vector<std::filesystem::path>* not_scenes = nullptr);
+std::vector<std::filesystem::path> FindSceneFiles(
+    const std::vector<std::string>& args, std::vector<std::filesystem::path>* not_scenes = nullptr);
 
 /// One discovered scene.
 struct BatchScene {
@@ -180,10 +180,10 @@ BatchRow ParseBatchRowJson(std::string_view text, std::string_view source_name);
 // Resume.
 
 enum class ResumeAction {
-  kPlan,     // nothing recorded: plan the scene
-  kSkip,     // DIR/<name>/ records a row for the same file bytes: keep it
-  kReplan,   // DIR/<name>/ is the batch's, but stale (`reason` says why): plan, replace it
-  kForeign,  // DIR/<name>/ exists and was not written by a batch (no batch-row.json)
+  kPlan,         // nothing recorded: plan the scene
+  kSkip,         // DIR/<name>/ records a row for the same file bytes: keep it
+  kReplan,       // DIR/<name>/ is the batch's, but stale (`reason` says why): plan, replace it
+  kForeign,      // DIR/<name>/ exists and was not written by a batch (no batch-row.json)
   kOtherMethod,  // DIR/<name>/ records a row for the same file bytes planned with another
                  // method (`reason` says which): the batch refuses to start
 };
@@ -239,7 +239,8 @@ struct BatchEvent {
   enum class Kind {
     kStarted,   // every decision taken; `total`, `skipped`, `invalid` are set
     kInvalid,   // `row` is an invalid scene's row (one per invalid scene, after kStarted)
-    kReplan,    // `scene` is planned again (`message`: why; not said for --force); its old folder goes
+    kReplan,    // `scene` is planned again (`message`: why; not said for --force); its old folder
+                // goes
     kFinished,  // `row` is final (planned, invalid from the worker, crashed or timeout)
   };
   Kind kind = Kind::kStarted;
@@ -260,9 +261,9 @@ struct BatchResult {
   /// The shard's rows in discovery order: skipped, invalid and planned ones. When interrupted,
   /// only the rows of scenes that ended before the stop.
   std::vector<BatchRow> rows;
-  int planned = 0;   // scenes given to a worker in this run
-  int skipped = 0;   // rows carried over from a previous run
-  int invalid = 0;   // rows of scenes that failed validation before any worker ran
+  int planned = 0;  // scenes given to a worker in this run
+  int skipped = 0;  // rows carried over from a previous run
+  int invalid = 0;  // rows of scenes that failed validation before any worker ran
   /// Skipped rows whose engine_version differs from options.engine_version.
   int skipped_other_engine = 0;
   bool interrupted = false;

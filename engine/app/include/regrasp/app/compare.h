@@ -30,8 +30,8 @@
 namespace regrasp::app {
 
 /// The methods of `--methods LIST`: a comma-separated list of "thesis" and "contact"
-/// (formats::ParsePlannerMethod), each at most once, in the order given. Throws InputError naming the
-/// option and the value, e.g. "--methods thesis,rrt: unknown method 'rrt' (expected thesis or
+/// (formats::ParsePlannerMethod), each at most once, in the order given. Throws InputError naming
+/// the option and the value, e.g. "--methods thesis,rrt: unknown method 'rrt' (expected thesis or
 /// contact)", for an empty list or item, an unknown word or a method listed twice.
 std::vector<planner::PlannerMethod> ParseMethodList(std::string_view text);
 
@@ -68,8 +68,8 @@ struct Comparison {
 /// Called after each plan: the row so far (its cells up to and including `method_index`).
 using CompareProgress = std::function<void(const CompareRow& row, std::size_t method_index)>;
 
-/// Loads every file of `files` (formats::LoadSceneFile), then plans scene by scene, method by method
-/// (the order of `methods`), sequentially. `methods` must be non-empty without repeats
+/// Loads every file of `files` (formats::LoadSceneFile), then plans scene by scene, method by
+/// method (the order of `methods`), sequentially. `methods` must be non-empty without repeats
 /// (ParseMethodList's result). Throws InputError for a file that does not load (naming it, as the
 /// scene reader does), for an empty `files` or `methods`; InternalError from the planner is a bug.
 Comparison CompareScenes(const std::vector<std::filesystem::path>& files,

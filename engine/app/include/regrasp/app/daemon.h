@@ -33,10 +33,10 @@ struct DaemonOptions {
 };
 
 struct DaemonCounters {
-  std::int64_t received = 0;      // plan requests decoded
-  std::int64_t undecodable = 0;   // messages on the request/cancel channels that did not decode
-  std::int64_t rejected = 0;      // requests answered with an error status before running
-  std::int64_t finished = 0;      // jobs that published a final status after running
+  std::int64_t received = 0;     // plan requests decoded
+  std::int64_t undecodable = 0;  // messages on the request/cancel channels that did not decode
+  std::int64_t rejected = 0;     // requests answered with an error status before running
+  std::int64_t finished = 0;     // jobs that published a final status after running
 };
 
 class PlanDaemon {

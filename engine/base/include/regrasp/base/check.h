@@ -2,7 +2,8 @@
 //
 //  1. Internal invariants: REGRASP_DEMAND(condition) is always on. A failure is a bug in regrasp;
 //     it throws regrasp::base::InternalError naming the condition, file and line.
-//  2. Bad input (scene files, CLI flags, requests): regrasp::base::InputError, whose what() is the one
+//  2. Bad input (scene files, CLI flags, requests): regrasp::base::InputError, whose what() is the
+//  one
 //     line shown to the user ("file:line:col: key.path: what is wrong"). The program edge turns
 //     it into a message on stderr and exit status 1.
 //  3. Expected outcomes (unstable grasp, finger cannot reach, no plan) are result values, never
@@ -34,13 +35,14 @@ namespace internal {
 }  // namespace regrasp::base
 
 /// Always-on invariant check. Throws regrasp::base::InternalError when `condition` is false.
-#define REGRASP_DEMAND(condition)                                                  \
-  do {                                                                             \
+#define REGRASP_DEMAND(condition)                                                                \
+  do {                                                                                           \
     if (!(condition)) ::regrasp::base::internal::FailDemand(#condition, __FILE__, __LINE__, ""); \
   } while (0)
 
 /// As REGRASP_DEMAND, with a detail message (a std::string expression).
 #define REGRASP_DEMAND_MSG(condition, detail)                                          \
   do {                                                                                 \
-    if (!(condition)) ::regrasp::base::internal::FailDemand(#condition, __FILE__, __LINE__, (detail)); \
+    if (!(condition))                                                                  \
+      ::regrasp::base::internal::FailDemand(#condition, __FILE__, __LINE__, (detail)); \
   } while (0)

@@ -3,7 +3,8 @@
 // xoshiro256** (Blackman & Vigna) seeded through splitmix64, with its own distributions, so a seed
 // gives the same numbers on every platform and standard library (std::uniform_real_distribution
 // and std::normal_distribution are implementation-defined). There is no global generator: the
-// caller owns every Rng and records its seed. An Rng is a small value; copying it copies the stream.
+// caller owns every Rng and records its seed. An Rng is a small value; copying it copies the
+// stream.
 //
 // Substreams: Fork(k) derives an independent generator from this one's seed and the integer k,
 // without advancing this one. Work split over threads takes Fork(item index), so results do not

@@ -18,9 +18,9 @@ struct Utf8Char {
     kBadSequence,      // overlong, a UTF-16 surrogate, or beyond U+10FFFF
   };
   Problem problem = Problem::kNone;
-  std::uint32_t code = 0;   // the code point (when kNone)
-  std::size_t length = 0;   // its length in bytes (when kNone)
-  std::size_t bad_at = 0;   // index into the text of the bad byte (when kBadContinuation)
+  std::uint32_t code = 0;  // the code point (when kNone)
+  std::size_t length = 0;  // its length in bytes (when kNone)
+  std::size_t bad_at = 0;  // index into the text of the bad byte (when kBadContinuation)
 };
 
 /// Decodes the character that starts at text[at] (at < text.size()), RFC 3629: 1 to 4 bytes, no

@@ -6,12 +6,15 @@
 // MessageBus also subscribes and dispatches (what the daemon and the logger need).
 //
 // Three implementations:
-//  - LCM (OpenLcmBus, a MessageBus): a real lcm::LCM on a URL (udpm://..., file://...); the URL comes from
+//  - LCM (OpenLcmBus, a MessageBus): a real lcm::LCM on a URL (udpm://..., file://...); the URL
+//  comes from
 //    --lcm-url or, if empty, LCM_DEFAULT_URL (LCM's own rule). A bus that is not good() is bad
 //    input and throws InputError naming the URL.
-//  - in-memory (InMemoryBus, a MessageBus): records every message and hands it to subscribers synchronously;
+//  - in-memory (InMemoryBus, a MessageBus): records every message and hands it to subscribers
+//  synchronously;
 //    for unit tests (no network, no threads).
-//  - LCM log file (OpenLogFileBus, a MessagePublisher only): writes a standard LCM event log (lcm-logplayer replays it)
+//  - LCM log file (OpenLogFileBus, a MessagePublisher only): writes a standard LCM event log
+//  (lcm-logplayer replays it)
 //    with the timestamps the engine gives, not the wall clock at write time.
 #pragma once
 
@@ -29,7 +32,9 @@ namespace regrasp::bus {
 /// Channel names, with an optional suffix ("_<suffix>") for several engines on one network.
 struct Channels {
   std::string suffix;
-  std::string Name(const std::string& base) const { return suffix.empty() ? base : base + "_" + suffix; }
+  std::string Name(const std::string& base) const {
+    return suffix.empty() ? base : base + "_" + suffix;
+  }
   std::string PlanRequest() const { return Name("REGRASP_PLAN_REQUEST"); }
   std::string PlanNode() const { return Name("REGRASP_PLAN_NODE"); }
   std::string PlanTrajectory() const { return Name("REGRASP_PLAN_TRAJECTORY"); }
@@ -52,7 +57,8 @@ class MessagePublisher {
   virtual ~MessagePublisher() = default;
   /// Publishes encoded bytes; `utime` (microseconds since the Unix epoch) is the message's own
   /// time stamp, used by the log file bus. Safe to call from several threads.
-  virtual void Publish(const std::string& channel, const std::vector<std::uint8_t>& bytes, std::int64_t utime) = 0;
+  virtual void Publish(const std::string& channel, const std::vector<std::uint8_t>& bytes,
+                       std::int64_t utime) = 0;
 };
 
 /// A publisher that also delivers messages to subscribers.
@@ -62,7 +68,8 @@ class MessageBus : public MessagePublisher {
   /// Calls `handler` for every later message on `channel` (an exact channel name). For LCM,
   /// handlers run inside Handle(); `queue_capacity` messages wait there at most (LCM discards
   /// the newest beyond it).
-  virtual void Subscribe(const std::string& channel, Handler handler, int queue_capacity = 1000) = 0;
+  virtual void Subscribe(const std::string& channel, Handler handler,
+                         int queue_capacity = 1000) = 0;
   /// Dispatches waiting messages for up to `timeout_ms`; returns the number handled (0 on a
   /// timeout). The in-memory bus delivers inside Publish and returns 0 here.
   virtual int Handle(int timeout_ms) = 0;
@@ -72,7 +79,8 @@ class InMemoryBus : public MessageBus {
  public:
   using Message = BusMessage;
 
-  void Publish(const std::string& channel, const std::vector<std::uint8_t>& bytes, std::int64_t utime) override;
+  void Publish(const std::string& channel, const std::vector<std::uint8_t>& bytes,
+               std::int64_t utime) override;
   /// Every later publish on `channel` calls `handler` before Publish returns.
   void Subscribe(const std::string& channel, Handler handler, int queue_capacity = 1000) override;
   int Handle(int) override { return 0; }

@@ -18,7 +18,8 @@ namespace regrasp::bus {
 template <typename T>
 std::vector<std::uint8_t> EncodeLcm(const T& msg) {
   std::vector<std::uint8_t> bytes(static_cast<std::size_t>(msg.getEncodedSize()));
-  REGRASP_DEMAND(msg.encode(bytes.data(), 0, static_cast<int>(bytes.size())) == static_cast<int>(bytes.size()));
+  REGRASP_DEMAND(msg.encode(bytes.data(), 0, static_cast<int>(bytes.size())) ==
+                 static_cast<int>(bytes.size()));
   return bytes;
 }
 
@@ -30,7 +31,8 @@ template <typename T>
 [[nodiscard]] bool DecodeLcm(const std::vector<std::uint8_t>& bytes, T* out) {
   if (bytes.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) return false;
   try {
-    return out->decode(bytes.data(), 0, static_cast<int>(bytes.size())) == static_cast<int>(bytes.size());
+    return out->decode(bytes.data(), 0, static_cast<int>(bytes.size())) ==
+           static_cast<int>(bytes.size());
   } catch (...) {
     return false;
   }

@@ -99,8 +99,8 @@ struct AgentReport {
   std::string genotype_file;
   int targets = 0;
   std::uint64_t seed = 0;
-  reach::ReTest agent;            // the genotype on the fresh targets
-  int random_genotypes = 0;       // random controllers compared with (0: none)
+  reach::ReTest agent;                // the genotype on the fresh targets
+  int random_genotypes = 0;           // random controllers compared with (0: none)
   double random_mean_per_target = 0;  // mean over them of their mean per-target fitness
   double random_fitness = 0;          // mean over them of their fitness
   /// "Reached": a hand is within reached_within_m of the target when the target disappears
@@ -127,12 +127,12 @@ struct RunRecord {
   std::string engine_version;
   std::int64_t tournaments = 0;  // the budget used (the experiment's or --tournaments)
   bool tournaments_overridden = false;
-  int jobs = 1;                  // recorded only: results do not depend on it
-  std::string status;            // "finished" or "cancelled"
+  int jobs = 1;        // recorded only: results do not depend on it
+  std::string status;  // "finished" or "cancelled"
   int epochs = 0;
   std::int64_t evaluations = 0;
   double validation_fitness = 0;
-  double wall_time_s = 0;        // the only value that differs between identical runs
+  double wall_time_s = 0;  // the only value that differs between identical runs
 };
 
 /// run.json (`regrasp.evolve-run/1`), pretty-printed with 2 spaces, keys in RunRecord's order.

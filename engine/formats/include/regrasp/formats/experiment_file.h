@@ -50,16 +50,16 @@ struct ExperimentLimits {
   static constexpr double kMaxDampingNmsRad = 1e3;  // joint_damping_nms_rad, >= 0
   static constexpr int kMinNeurons = 4;             // two antagonist pairs
   static constexpr int kMaxNeurons = 64;
-  static constexpr double kMaxTauS = 1e3;           // tau range in (0, 1e3]
-  static constexpr double kMaxGain = 1e3;           // |weight|, |bias|, |gains|, |synergy|
+  static constexpr double kMaxTauS = 1e3;  // tau range in (0, 1e3]
+  static constexpr double kMaxGain = 1e3;  // |weight|, |bias|, |gains|, |synergy|
   static constexpr int kMaxSettleSteps = 100000;
-  static constexpr int kMaxPopulation = 10000;      // even, >= 2
+  static constexpr int kMaxPopulation = 10000;  // even, >= 2
   static constexpr std::int64_t kMaxTournaments = 1000000000;
   static constexpr int kMaxTargets = 1000;
-  static constexpr int kMaxSteps = 1000000;         // per target, >= 1
-  static constexpr double kMaxDtS = 1.0;            // dt_s in (0, 1]
-  static constexpr double kMaxAngleDeg = 360.0;     // |target angle|
-  static constexpr double kMaxStdPenalty = 10.0;    // std_penalty in [0, 10]
+  static constexpr int kMaxSteps = 1000000;       // per target, >= 1
+  static constexpr double kMaxDtS = 1.0;          // dt_s in (0, 1]
+  static constexpr double kMaxAngleDeg = 360.0;   // |target angle|
+  static constexpr double kMaxStdPenalty = 10.0;  // std_penalty in [0, 10]
 };
 
 /// Reads and validates an experiment file (at most 1 MiB). Throws InputError.

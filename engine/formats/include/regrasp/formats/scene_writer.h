@@ -43,8 +43,8 @@ namespace regrasp::formats {
 
 /// The scene as a complete `regrasp.scene/1` YAML document (layout above), ending in a newline.
 /// The scene is written as it is; whether it is valid (convex polygons, reachable grasps, ranges)
-/// is for formats::ParseScene to say when the text is read. Throws InputError only for what no scene
-/// file can hold: a `name` or finger name that is not a plain name ([A-Za-z0-9._-]+, 1 to 100
+/// is for formats::ParseScene to say when the text is read. Throws InputError only for what no
+/// scene file can hold: a `name` or finger name that is not a plain name ([A-Za-z0-9._-]+, 1 to 100
 /// characters, not "." or ".."), a description that is not valid UTF-8, a non-finite number or a
 /// planner.method outside the enum (the message names the field, e.g. `hand.fingers[0].base`).
 std::string SceneYaml(const planner::Scene& scene);

@@ -46,7 +46,10 @@ class ConvexPolygon {
   bool operator==(const ConvexPolygon&) const = default;
 
  private:
-  int Wrap(int i) const { int n = size(); return ((i % n) + n) % n; }
+  int Wrap(int i) const {
+    int n = size();
+    return ((i % n) + n) % n;
+  }
   std::vector<Vec2> vertices_;
 };
 

@@ -49,9 +49,7 @@ class Pose2 {
   /// p_A = X_AB * p_B.
   Vec2 operator*(const Vec2& p_B) const { return p_ + R_ * p_B; }
   /// X_AC = X_AB * X_BC.
-  Pose2 operator*(const Pose2& X_BC) const {
-    return Pose2(p_ + R_ * X_BC.p_, R_ * X_BC.R_);
-  }
+  Pose2 operator*(const Pose2& X_BC) const { return Pose2(p_ + R_ * X_BC.p_, R_ * X_BC.R_); }
   /// X_BA.
   Pose2 Inverse() const { return Pose2(-R_.InverseRotate(p_), R_.Inverse()); }
   /// Rotates a free vector (a direction) from B to A, ignoring translation.

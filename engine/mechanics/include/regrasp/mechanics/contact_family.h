@@ -14,11 +14,10 @@
 // (x of object vertex v in the palm frame P - value) / R.
 #pragma once
 
+#include <Eigen/Core>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "regrasp/contact/contact.h"
 #include "regrasp/geometry/hand.h"
@@ -93,19 +92,22 @@ class ContactFamily {
   /// A predictor-corrector step: from z (on the family) along the tangent t by scaled length h,
   /// then Newton (least squares) back onto the family within the hyperplane through the
   /// prediction normal to t. nullopt when Newton does not converge in 30 iterations.
-  std::optional<Eigen::VectorXd> Step(const Eigen::VectorXd& z, const Eigen::VectorXd& t, double h) const;
+  std::optional<Eigen::VectorXd> Step(const Eigen::VectorXd& z, const Eigen::VectorXd& t,
+                                      double h) const;
 
   /// Newton from `guess` onto the family with one more equation, `extra`'s gap = 0, instead of
   /// the hyperplane: the point of the curve where that contact touches. nullopt when Newton does
   /// not converge.
-  std::optional<Eigen::VectorXd> Land(const Eigen::VectorXd& guess, const contact::Contact& extra) const;
+  std::optional<Eigen::VectorXd> Land(const Eigen::VectorXd& guess,
+                                      const contact::Contact& extra) const;
 
   /// Signed gap of any contact's features at z (scene length unit).
   double Gap(const Eigen::VectorXd& z, const contact::Contact& c) const;
 
  private:
   std::optional<Eigen::VectorXd> Correct(Eigen::VectorXd z, const Eigen::VectorXd* plane_normal,
-                                         const Eigen::VectorXd* plane_point, const contact::Contact* extra) const;
+                                         const Eigen::VectorXd* plane_point,
+                                         const contact::Contact* extra) const;
 
   const geometry::Hand* hand_;
   const geometry::ConvexPolygon* object_;

@@ -58,8 +58,8 @@ struct PlacementResult {
 ///    base, toward the other limit, and stops where the finger first touches the object. The
 ///    sweep advances conservatively (each step is the finger-object distance divided by the
 ///    finger's reach, so no point of the finger can pass through the object; at least 1/100000
-///    of the range), then bisects on the separating-axis value to adjacent doubles, keeping the side
-///    where finger and object do not overlap.
+///    of the range), then bisects on the separating-axis value to adjacent doubles, keeping the
+///    side where finger and object do not overlap.
 /// `contact_epsilon` (> 0): the finger must end closer than this to the object (checked).
 /// Fingers are placed independently; collisions between hand polygons are not considered (as in
 /// the thesis).
@@ -82,7 +82,8 @@ struct CloseResult {
 /// A finger whose separation from the object at `open_rad` is within 1e-9 x (1 + object radius
 /// + finger reach) of zero, on either side, already touches: kTouched at `open_rad`. Deeper
 /// overlap there is kOverlapsAtOpen.
-[[nodiscard]] CloseResult CloseFinger(const geometry::Hand& hand, const geometry::ConvexPolygon& object,
+[[nodiscard]] CloseResult CloseFinger(const geometry::Hand& hand,
+                                      const geometry::ConvexPolygon& object,
                                       const geometry::Pose2& X_WO, std::vector<double> joints_rad,
                                       int finger, double open_rad, double closed_rad);
 

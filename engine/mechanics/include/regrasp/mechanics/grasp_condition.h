@@ -49,7 +49,8 @@ struct GraspClassification {
 };
 
 /// `length_scale` (> 0, scene length unit, e.g. the object's bounding radius) scales moments.
-[[nodiscard]] GraspClassification ClassifyGrasp(const Eigen::Matrix3Xd& W, const geometry::Vec2& g_ext_W,
-                                                double length_scale, LpBackend backend = LpBackend::kClp);
+[[nodiscard]] GraspClassification ClassifyGrasp(const Eigen::Matrix3Xd& W,
+                                                const geometry::Vec2& g_ext_W, double length_scale,
+                                                LpBackend backend = LpBackend::kClp);
 
 }  // namespace regrasp::mechanics

@@ -12,9 +12,10 @@
 // can hold a contact that in fact separates). A second, small problem picks the object twist
 // nu over the increment: among the motions that attain the optimal potential-energy rate, the
 // one of least norm |(dx, dy, length_scale * dtheta)| — the object does not move where nothing
-// makes it. It is a projection in R^3, solved exactly by enumerating active sets. A contact is maintained where its non-penetration constraint is tight,
-// W_i^T nu = (J_n qdot)_i, or where it carries force (c_i > 0, which by complementary
-// slackness makes it tight), and breaks where it is slack.
+// makes it. It is a projection in R^3, solved exactly by enumerating active sets. A contact is
+// maintained where its non-penetration constraint is tight, W_i^T nu = (J_n qdot)_i, or where it
+// carries force (c_i > 0, which by complementary slackness makes it tight), and breaks where it is
+// slack.
 #pragma once
 
 #include <Eigen/Core>
@@ -47,8 +48,10 @@ struct ObjectMotion {
 
 /// `normal_velocity` = J_n qdot (one entry per column of W) for a joint increment qdot;
 /// `length_scale` (> 0, e.g. the object's bounding radius) weights rotation against translation.
-[[nodiscard]] ObjectMotion SolveObjectMotion(const Eigen::Matrix3Xd& W, const geometry::Vec2& g_ext_W,
+[[nodiscard]] ObjectMotion SolveObjectMotion(const Eigen::Matrix3Xd& W,
+                                             const geometry::Vec2& g_ext_W,
                                              const Eigen::VectorXd& normal_velocity,
-                                             LpBackend backend = LpBackend::kClp, double length_scale = 1.0);
+                                             LpBackend backend = LpBackend::kClp,
+                                             double length_scale = 1.0);
 
 }  // namespace regrasp::mechanics

@@ -111,14 +111,17 @@ struct StepOptions {
 /// kLostStability and kInadmissible come from the LP (first order, whatever the step size);
 /// kPoseFailed — including a pose solve that finds the object no longer held — may succeed with
 /// a smaller step.
-[[nodiscard]] StepResult QuasiStaticStep(const geometry::Hand& hand, const contact::ContactFinder& finder,
+[[nodiscard]] StepResult QuasiStaticStep(const geometry::Hand& hand,
+                                         const contact::ContactFinder& finder,
                                          const geometry::Vec2& g_ext_W, const HandObjectState& from,
-                                         std::span<const double> q_next, const StepOptions& options = {});
+                                         std::span<const double> q_next,
+                                         const StepOptions& options = {});
 
 /// Moves from `start` toward `target_joints_rad` along the straight joint-space line. An
 /// increment whose pose solve fails or leaves the first-order motion (kPoseFailed,
 /// kDiscontinuous) is retried as two halves, recursively down to 1/64 of max_increment_rad.
-[[nodiscard]] MotionResult MoveFingers(const geometry::Hand& hand, const contact::ContactFinder& finder,
+[[nodiscard]] MotionResult MoveFingers(const geometry::Hand& hand,
+                                       const contact::ContactFinder& finder,
                                        const geometry::Vec2& g_ext_W, const HandObjectState& start,
                                        std::span<const double> target_joints_rad,
                                        const MotionOptions& options = {});

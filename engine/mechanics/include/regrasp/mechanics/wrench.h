@@ -24,7 +24,8 @@
 namespace regrasp::mechanics {
 
 /// W (3 x contacts), forces in W and moments about p_WOo.
-Eigen::Matrix3Xd WrenchMatrix(std::span<const contact::Contact> contacts, const geometry::Vec2& p_WOo);
+Eigen::Matrix3Xd WrenchMatrix(std::span<const contact::Contact> contacts,
+                              const geometry::Vec2& p_WOo);
 
 /// The 3-vector (g_ext_W, 0): the external wrench about the centre of gravity.
 Eigen::Vector3d ExternalWrench(const geometry::Vec2& g_ext_W);

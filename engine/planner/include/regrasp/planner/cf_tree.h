@@ -58,7 +58,8 @@ class CfTree {
   const std::vector<CfNode>& nodes() const { return nodes_; }
 
   /// The nodes holding (cf, grasp), in the order they were added.
-  const std::vector<int>& Find(const contact::ContactFormation& cf, mechanics::GraspCondition grasp) const;
+  const std::vector<int>& Find(const contact::ContactFormation& cf,
+                               mechanics::GraspCondition grasp) const;
   /// Whether `node` duplicates one already in the tree (see above).
   bool IsDuplicate(const CfNode& node) const;
   /// Adds `node` under node.parent (id and row are set here) unless it is a duplicate; returns
@@ -82,8 +83,8 @@ std::vector<mechanics::HandObjectState> StatesFromRoot(const CfTree& tree, int i
 
 /// A move played backward: `child`'s segment reversed without its last state (child.state, where
 /// the reversed move starts), then `parent_state`. `child.segment` must not be empty.
-std::vector<mechanics::HandObjectState> ReversedMove(const CfNode& child,
-                                                     const mechanics::HandObjectState& parent_state);
+std::vector<mechanics::HandObjectState> ReversedMove(
+    const CfNode& child, const mechanics::HandObjectState& parent_state);
 
 /// The states of a plan through a shared CF (thesis §4.5): StatesFromRoot(start, a), the
 /// connecting line (its states after a's, ending at b's), then the goal tree's moves from node

@@ -74,7 +74,7 @@ struct StepReport {
 
 /// Throws InputError for a bad `from`, a wrong number of angles or angles outside the limits
 /// (naming `--grasp` / `--joints-deg`), or a grasp that cannot be built.
-StepReport StepScene(const Scene& scene, const std::string& from, const std::vector<double>& target_joints_rad,
-                     double max_increment_rad);
+StepReport StepScene(const Scene& scene, const std::string& from,
+                     const std::vector<double>& target_joints_rad, double max_increment_rad);
 
 }  // namespace regrasp::planner

@@ -82,13 +82,15 @@ struct ReplayResult {
 };
 
 /// Replays `states` (the first is the starting configuration). `g_ext_W` as in the scene.
-[[nodiscard]] ReplayResult ReplayStates(const geometry::Hand& hand, const contact::ContactFinder& finder,
+[[nodiscard]] ReplayResult ReplayStates(const geometry::Hand& hand,
+                                        const contact::ContactFinder& finder,
                                         const geometry::Vec2& g_ext_W,
                                         const std::vector<mechanics::HandObjectState>& states,
                                         const ReplayOptions& options = {});
 
 /// Replays a plan's trajectory for its scene (`regrasp replay`). A plan with no trajectory
 /// replays trivially.
-[[nodiscard]] ReplayResult ReplayPlan(const Scene& scene, const Plan& plan, const ReplayOptions& options = {});
+[[nodiscard]] ReplayResult ReplayPlan(const Scene& scene, const Plan& plan,
+                                      const ReplayOptions& options = {});
 
 }  // namespace regrasp::planner

@@ -53,8 +53,8 @@ struct EpochStats {
 struct EvolveOptions {
   std::uint64_t seed = 1;
   int jobs = 1;
-  std::optional<std::int64_t> tournaments;            // overrides def.search.tournaments
-  std::function<void(const EpochStats&)> on_epoch;    // called in order, on the calling thread
+  std::optional<std::int64_t> tournaments;          // overrides def.search.tournaments
+  std::function<void(const EpochStats&)> on_epoch;  // called in order, on the calling thread
   const std::atomic<bool>* cancel = nullptr;
 };
 
