@@ -70,7 +70,10 @@ regrasp_test_binary(formats_tests
     formats/plan_stats_test.cc
     formats/experiment_file_test.cc
     formats/evolve_files_test.cc
-  DEPS regrasp::formats regrasp::formats_reach nlohmann_json::nlohmann_json)
+    formats/yaml_reader_test.cc
+  DEPS regrasp::formats regrasp::formats_reach nlohmann_json::nlohmann_json yaml-cpp)
+# yaml_reader_test.cc checks the reader's private guard (engine/formats/src/yaml_reader.h).
+target_include_directories(formats_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/formats/src)
 
 regrasp_test_binary(bus_tests
   SOURCES

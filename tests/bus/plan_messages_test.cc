@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "regrasp/formats/plan_file.h"
@@ -320,6 +322,20 @@ TEST(PlanAssemblerTest, ErrorAndCancelledHaveNoPlan) {
   EXPECT_FALSE(assembler.Finished("nobody"));
   EXPECT_FALSE(assembler.Progress("nobody").has_value());
   EXPECT_EQ(ToString(RequestState::kCancelled), "cancelled");
+}
+
+// plan_status_t.state values map to RequestState by the STATE_* constants (checked one by one
+// against the generated type), and values outside them to nothing.
+TEST(RequestStateTest, FromTheLcmStateConstants) {
+  using S = ::regrasp::plan_status_t;
+  const std::pair<std::int8_t, RequestState> expected[] = {
+      {S::STATE_QUEUED, RequestState::kQueued},      {S::STATE_RUNNING, RequestState::kRunning},
+      {S::STATE_FOUND, RequestState::kFound},        {S::STATE_EXHAUSTED, RequestState::kExhausted},
+      {S::STATE_BUDGET, RequestState::kBudget},      {S::STATE_ERROR, RequestState::kError},
+      {S::STATE_CANCELLED, RequestState::kCancelled}};
+  for (const auto& [lcm, state] : expected) EXPECT_EQ(RequestStateOf(lcm), state) << int(lcm);
+  EXPECT_FALSE(RequestStateOf(static_cast<std::int8_t>(S::STATE_QUEUED - 1)).has_value());
+  EXPECT_FALSE(RequestStateOf(static_cast<std::int8_t>(S::STATE_CANCELLED + 1)).has_value());
 }
 
 // Bytes on a plan channel that do not decode (garbage, truncated, another type's bytes, a huge

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
 namespace regrasp::formats {
 namespace {
@@ -147,6 +149,32 @@ TEST(ReportTest, ReplayJson) {
   EXPECT_EQ(nothing["status"], "replays");
   EXPECT_EQ(nothing["samples"], 0);
   EXPECT_EQ(nothing["message"], "nothing to replay: the plan is exhausted (no trajectory)");
+}
+
+// The request summary is JSON whatever the request id holds: quotes, backslashes, a newline
+// and bytes that are not UTF-8 (replaced by U+FFFD) — one line that parses back to the same
+// fields, in the documented key order.
+TEST(ReportTest, RequestSummaryJsonEscapesTheRequestId) {
+  const std::string id = "a\"b\\c\nd";
+  const std::string text = RequestSummaryJson({id, "found", 12, 7, 3, 19});
+  ASSERT_FALSE(text.empty());
+  EXPECT_EQ(text.back(), '\n');
+  EXPECT_EQ(text.find('\n'), text.size() - 1) << text;
+  const nlohmann::ordered_json j = nlohmann::ordered_json::parse(text);
+  EXPECT_EQ(j["format"], "regrasp.request-summary/1");
+  EXPECT_EQ(j["request_id"], id);
+  EXPECT_EQ(j["status"], "found");
+  EXPECT_EQ(j["nodes_start_tree"], 12);
+  EXPECT_EQ(j["nodes_goal_tree"], 7);
+  EXPECT_EQ(j["cf_transitions"], 3);
+  EXPECT_EQ(j["node_messages"], 19);
+  std::vector<std::string> keys;
+  for (const auto& [k, v] : j.items()) keys.push_back(k);
+  EXPECT_EQ(keys, (std::vector<std::string>{"format", "request_id", "status", "nodes_start_tree",
+                                            "nodes_goal_tree", "cf_transitions", "node_messages"}));
+  const nlohmann::json bad =
+      nlohmann::json::parse(RequestSummaryJson({"x\xff", "error", 0, 0, 0, 0}));
+  EXPECT_EQ(bad["request_id"], "x\xef\xbf\xbd");
 }
 
 }  // namespace

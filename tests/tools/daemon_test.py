@@ -119,10 +119,10 @@ def inside(binary, root, build):
                 failures.append(f"plan heptagon-slide: exit {r.returncode}: {r.stdout} {r.stderr}")
             r = subprocess.run([binary, "request", str(slide), "--lcm-url", URL, "--json", "--timeout", "120",
                                 "--request-id", found_id], capture_output=True, text=True, timeout=180)
-            if r.returncode != 0 or '"status": "found"' not in r.stdout:
+            summary = json.loads(r.stdout) if r.returncode == 0 else None
+            if summary is None or summary.get("status") != "found":
                 failures.append(f"request heptagon-slide: exit {r.returncode}: {r.stdout} {r.stderr}")
             else:
-                summary = json.loads(r.stdout)
                 if summary["request_id"] != found_id:
                     failures.append(f"request heptagon-slide: request id {summary['request_id']!r}")
                 if summary["node_messages"] != summary["nodes_start_tree"] + summary["nodes_goal_tree"]:

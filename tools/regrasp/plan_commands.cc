@@ -204,16 +204,11 @@ int RunRequest(const std::string& scene_path, const std::string& lcm_url,
                                     channels.PlanRequest() + " within " +
                                     std::to_string(timeout_s) + " s");
   const auto& st = *final_status;
-  static const char* kStates[] = {"queued", "running", "found",    "exhausted",
-                                  "budget", "error",   "cancelled"};
-  const std::string state = st.state >= 0 && st.state <= 6 ? kStates[st.state] : "unknown";
+  const std::optional<regrasp::bus::RequestState> known = regrasp::bus::RequestStateOf(st.state);
+  const std::string state = known ? std::string(regrasp::bus::ToString(*known)) : "unknown";
   if (json) {
-    std::cout << "{\"format\": \"regrasp.request-summary/1\", \"request_id\": \"" << request_id
-              << "\", \"status\": \"" << state
-              << "\", \"nodes_start_tree\": " << st.nodes_start_tree
-              << ", \"nodes_goal_tree\": " << st.nodes_goal_tree
-              << ", \"cf_transitions\": " << st.cf_transitions << ", \"node_messages\": " << nodes
-              << "}\n";
+    std::cout << regrasp::formats::RequestSummaryJson(
+        {request_id, state, st.nodes_start_tree, st.nodes_goal_tree, st.cf_transitions, nodes});
   } else {
     std::cout << "request " << request_id << ": " << state << ": " << st.message << "\n";
   }

@@ -50,13 +50,11 @@ namespace bus = regrasp::bus;
 namespace formats = regrasp::formats;
 namespace reach = regrasp::reach;
 
-// Random streams of a run with seed s beyond those of the search (search.h, "Best genotype":
-// Rng(s).Fork(2^62 + 1) holds the validation targets):
-//   Rng(s).Fork(2^62 + 2).NextU64()   the seed of a study's fresh-target re-test;
-//   Rng(S).Fork(2^62 + 3 + i)          eval-agent's random genotype i (S = --seed).
-constexpr std::uint64_t kValidationStream = (std::uint64_t{1} << 62) + 1;
-constexpr std::uint64_t kRetestStream = (std::uint64_t{1} << 62) + 2;
-constexpr std::uint64_t kRandomGenotypeStream = (std::uint64_t{1} << 62) + 3;
+// Random streams beyond the search's own: reach::kRetestStream, reach::kRandomGenotypeStream
+// (search.h, with the validation stream).
+using reach::kRandomGenotypeStream;
+using reach::kRetestStream;
+using reach::kValidationStream;
 // best_eval.csv of `evolve` shows the best agent on the first validation targets.
 constexpr int kBestEvalTargets = 5;
 // The files of an evolve DIR; any of them present means the DIR holds results.

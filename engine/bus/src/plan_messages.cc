@@ -293,13 +293,6 @@ std::optional<std::string> TreeName(std::int8_t tree) {
   return std::nullopt;
 }
 
-std::optional<RequestState> StateOf(std::int8_t state) {
-  if (state < ::regrasp::plan_status_t::STATE_QUEUED ||
-      state > ::regrasp::plan_status_t::STATE_CANCELLED)
-    return std::nullopt;
-  return static_cast<RequestState>(state - ::regrasp::plan_status_t::STATE_QUEUED);
-}
-
 bool Finite(const ::regrasp::pose2_t& p) {
   return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta_rad);
 }
@@ -367,6 +360,13 @@ std::string SceneNameOf(const std::string& yaml_text) {
 }
 
 }  // namespace
+
+std::optional<RequestState> RequestStateOf(std::int8_t state) {
+  if (state < ::regrasp::plan_status_t::STATE_QUEUED ||
+      state > ::regrasp::plan_status_t::STATE_CANCELLED)
+    return std::nullopt;
+  return static_cast<RequestState>(state - ::regrasp::plan_status_t::STATE_QUEUED);
+}
 
 std::string_view ToString(RequestState state) {
   switch (state) {
@@ -443,7 +443,7 @@ bool PlanAssembler::Add(const BusMessage& message) {
   if (channel == channels_.PlanStatus()) {
     const auto m = Decode<::regrasp::plan_status_t>(message.bytes, WellFormedStatus);
     if (!m) return bad();
-    const std::optional<RequestState> state = StateOf(m->state);
+    const std::optional<RequestState> state = RequestStateOf(m->state);
     if (!state || !std::isfinite(m->elapsed_s)) return bad();
     if (late(m->request_id)) return true;
     Record& r = RecordFor(m->request_id);

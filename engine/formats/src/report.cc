@@ -155,4 +155,17 @@ std::string ReplayText(const planner::Plan& plan, const planner::ReplayResult& r
          std::to_string(result.sample) + ": " + ReplayMessage(result) + "\n";
 }
 
+std::string RequestSummaryJson(const RequestSummary& summary) {
+  ordered_json j;
+  j["format"] = "regrasp.request-summary/1";
+  j["request_id"] = summary.request_id;
+  j["status"] = summary.status;
+  j["nodes_start_tree"] = summary.nodes_start_tree;
+  j["nodes_goal_tree"] = summary.nodes_goal_tree;
+  j["cf_transitions"] = summary.cf_transitions;
+  j["node_messages"] = summary.node_messages;
+  // A request id is the user's text: bytes that are not UTF-8 are replaced, not a failure.
+  return j.dump(-1, ' ', false, ordered_json::error_handler_t::replace) + "\n";
+}
+
 }  // namespace regrasp::formats

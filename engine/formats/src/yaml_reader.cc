@@ -625,14 +625,14 @@ void RethrowAsInput(const YamlReader& reader, std::string_view kind) {
     reader.Fail(e.mark, "", "not valid YAML: " + e.msg);
   } catch (const YAML::Exception& e) {
     reader.Fail(e.mark, "", "could not read the YAML: " + e.msg);
-  } catch (const base::InternalError& e) {
-    reader.Fail(YAML::Mark::null_mark(), "", e.what());
+  } catch (const base::InternalError&) {
+    throw;  // a bug stays a bug (exit 2), never bad input
   } catch (const std::exception& e) {
-    reader.Fail(YAML::Mark::null_mark(), "",
-                "internal error (a bug in regrasp) while reading the " + k + ": " + e.what());
+    throw base::InternalError("a bug in regrasp while reading the " + k + " file " +
+                              reader.source() + ": " + e.what());
   } catch (...) {
-    reader.Fail(YAML::Mark::null_mark(), "",
-                "internal error (a bug in regrasp) while reading the " + k + ": unknown exception");
+    throw base::InternalError("a bug in regrasp while reading the " + k + " file " +
+                              reader.source() + ": unknown exception");
   }
 }
 

@@ -131,8 +131,10 @@ YAML::Node LoadDocument(const YamlReader& reader, std::string_view text, std::st
 std::string ReadSmallFile(const std::filesystem::path& path, std::string_view kind,
                           std::uintmax_t max_bytes);
 
-/// Runs `parse` and turns anything but InputError escaping from it (yaml-cpp exceptions, bugs)
-/// into one InputError line of `reader`'s file.
+/// Runs `parse`: a yaml-cpp exception escaping from it (input yaml-cpp refused) becomes one
+/// InputError line of `reader`'s file; InputError and InternalError pass unchanged; any other
+/// exception is a bug and becomes an InternalError naming the file (the error tiers: a bug is
+/// never reported as bad input).
 template <class F>
 auto Guarded(const YamlReader& reader, std::string_view kind, F&& parse) -> decltype(parse());
 

@@ -21,8 +21,7 @@
 
 namespace regrasp::reach::internal {
 
-/// The stream of the validation targets (search.h "Best genotype").
-inline constexpr std::uint64_t kValidationStream = (std::uint64_t{1} << 62) + 1;
+using reach::kValidationStream;  // search.h
 /// Validation targets per genotype.
 inline constexpr int kValidationTargets = 20;
 

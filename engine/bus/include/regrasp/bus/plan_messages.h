@@ -41,6 +41,9 @@ enum class RequestState { kQueued, kRunning, kFound, kExhausted, kBudget, kError
 /// "queued", "running", "found", "exhausted", "budget", "error", "cancelled".
 std::string_view ToString(RequestState state);
 
+/// The RequestState of a plan_status_t.state value; nullopt for a value outside STATE_*.
+std::optional<RequestState> RequestStateOf(std::int8_t lcm_state);
+
 /// Found, exhausted, budget, error and cancelled end a request; queued and running do not.
 bool IsFinal(RequestState state);
 

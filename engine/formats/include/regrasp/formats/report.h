@@ -42,4 +42,20 @@ std::string ReplayJson(const planner::Plan& plan, const planner::ReplayResult& r
 /// Errors are printed with 3 significant digits.
 std::string ReplayText(const planner::Plan& plan, const planner::ReplayResult& result);
 
+/// What `regrasp request --json` reports of one request's final status (docs/formats.md §8).
+struct RequestSummary {
+  std::string request_id;
+  /// The request state's name ("found", "exhausted", "budget", "error", "cancelled", ...).
+  std::string status;
+  int nodes_start_tree = 0;
+  int nodes_goal_tree = 0;
+  int cf_transitions = 0;
+  /// plan_node_t messages received on the channel while waiting.
+  int node_messages = 0;
+};
+
+/// The `regrasp.request-summary/1` JSON object on one line, ending in a newline; the strings
+/// JSON-escaped (a request id may hold any text).
+std::string RequestSummaryJson(const RequestSummary& summary);
+
 }  // namespace regrasp::formats

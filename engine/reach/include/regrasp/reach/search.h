@@ -36,6 +36,15 @@
 
 namespace regrasp::reach {
 
+/// Random streams of a run with seed s (base::Rng(s).Fork(stream)); streams 0 <= k < 2^62 are the
+/// fitness targets of GA tournament / CMA-ES generation k.
+/// The validation targets (the best genotype's pick, the evolve run's best_eval.csv).
+inline constexpr std::uint64_t kValidationStream = (std::uint64_t{1} << 62) + 1;
+/// Its NextU64() seeds a study's fresh-target re-test.
+inline constexpr std::uint64_t kRetestStream = (std::uint64_t{1} << 62) + 2;
+/// kRandomGenotypeStream + i: eval-agent's random genotype i (seed --seed).
+inline constexpr std::uint64_t kRandomGenotypeStream = (std::uint64_t{1} << 62) + 3;
+
 /// The generic optimisers see only this: fitness of genes (each in [0, 1]) on the targets of
 /// substream `stream`, evaluated by worker thread `worker` (0 <= worker < jobs; lets the caller
 /// keep one ArmWorld per worker). Called concurrently from different workers.
