@@ -3,6 +3,7 @@ regrasp_layer(app
   SOURCES
     src/daemon.cc
     src/batch.cc
+    src/batch_merge.cc
     src/batch_runner.cc
     src/atlas.cc
     src/compare.cc
