@@ -157,5 +157,23 @@ TEST(InspectTest, TryInspectSceneReportsWithoutThrowing) {
   }
 }
 
+// StepScene's bad arguments are InputErrors that name its own parameters, not a command line's
+// flags (the command line checks its flags itself).
+TEST(InspectTest, StepSceneErrorsNameNoFlags) {
+  const Scene s = RegularScene(4, 21.0, 0, 1);
+  const std::vector<std::pair<std::string, std::vector<double>>> bad_calls = {
+      {"middle", {1.0, 1.0}}, {"start", {1.0}}, {"start", {1.0, 100.0}}};
+  for (const auto& [from, target] : bad_calls) {
+    try {
+      (void)StepScene(s, from, target, 0.01);
+      FAIL() << "expected InputError for " << from;
+    } catch (const base::InputError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("StepScene: ", 0), 0u) << e.what();
+      EXPECT_EQ(std::string(e.what()).find("--"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW((void)StepScene(s, "start", {1.0, 1.0}, 0.0), base::InputError);
+}
+
 }  // namespace
 }  // namespace regrasp::planner

@@ -196,6 +196,10 @@ def main():
             (["step", str(root / "scenes" / "heptagon.yaml"), "--joints-deg", "100"], "expected 2 angles"),
             (["step", str(root / "scenes" / "heptagon.yaml"), "--joints-deg", "100", "300"], "outside its limits"),
             (["step", str(root / "scenes" / "heptagon.yaml"), "--grasp", "middle", "--joints-deg", "1", "2"], "--grasp"),
+            (["step", str(root / "scenes" / "heptagon.yaml"), "--increment-deg", "0", "--joints-deg", "100", "60"],
+             "--increment-deg: must be > 0 and <= 10, got 0"),
+            (["step", str(root / "scenes" / "heptagon.yaml"), "--increment-deg", "11", "--joints-deg", "100", "60"],
+             "--increment-deg: must be > 0 and <= 10, got 11"),
             ([], "subcommand"),
         ]
         for args, needle in cases:

@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <exception>
@@ -26,6 +27,7 @@
 #include "regrasp/formats/plan_file.h"
 #include "regrasp/formats/report.h"
 #include "regrasp/formats/scene_file.h"
+#include "regrasp/geometry/hand.h"
 #include "regrasp/geometry/pose2.h"
 #include "regrasp/plan_request_t.hpp"
 #include "regrasp/plan_status_t.hpp"
@@ -54,8 +56,27 @@ int RunInspect(const std::string& scene_path, bool json) {
 int RunStep(const std::string& scene_path, const std::string& from,
             const std::vector<double>& joints_deg, double increment_deg, bool json) {
   const regrasp::planner::Scene scene = regrasp::formats::LoadSceneFile(scene_path);
+  // The joints depend on the scene's hand: checked here, where the flag is known.
+  const regrasp::geometry::Hand hand(scene.hand);
+  if (static_cast<int>(joints_deg.size()) != hand.num_joints())
+    throw regrasp::base::InputError("--joints-deg: expected " + std::to_string(hand.num_joints()) +
+                                    " angles (one per joint), got " +
+                                    std::to_string(joints_deg.size()));
+  auto deg = [](double v) {
+    std::ostringstream out;
+    out << v;
+    return out.str();
+  };
   std::vector<double> target;
-  for (double d : joints_deg) target.push_back(regrasp::geometry::DegToRad(d));
+  for (std::size_t k = 0; k < joints_deg.size(); ++k) {
+    target.push_back(regrasp::geometry::DegToRad(joints_deg[k]));
+    const regrasp::geometry::JointRange r = hand.limits(static_cast<int>(k));
+    if (!std::isfinite(target.back()) || !r.Contains(target.back()))
+      throw regrasp::base::InputError("--joints-deg: joint " + std::to_string(k) + " = " +
+                                      deg(joints_deg[k]) + " deg is outside its limits [" +
+                                      deg(regrasp::geometry::RadToDeg(r.lower_rad)) + ", " +
+                                      deg(regrasp::geometry::RadToDeg(r.upper_rad)) + "]");
+  }
   const regrasp::planner::StepReport report =
       regrasp::planner::StepScene(scene, from, target, regrasp::geometry::DegToRad(increment_deg));
   std::cout << (json ? regrasp::formats::StepJson(report) : regrasp::formats::StepText(report));
@@ -257,12 +278,25 @@ void AddPlanCommands(CLI::App& app, Commands& out) {
       "Move the fingers quasi-statically from a grasp to given joint angles; exit 0 when "
       "reached, 3 when the motion stopped (lost stability, inadmissible, pose failure)");
   step->add_option("SCENE", scene_path, "Scene file (YAML, format regrasp.scene/1)")->required();
-  step->add_option("--grasp", from, "Grasp to start from: start or goal")->capture_default_str();
+  step->add_option("--grasp", from, "Grasp to start from: start or goal")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"start", "goal"}));
   step->add_option("--joints-deg", joints_deg, "Target angle of every joint, degrees")
       ->required()
       ->expected(1, 64);
   step->add_option("--increment-deg", increment_deg, "Largest joint increment per step, degrees")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            double v = 0.0;
+            try {
+              v = std::stod(text);
+            } catch (const std::exception&) {
+              return "expected a number, got " + text;
+            }
+            return v > 0.0 && v <= 10.0 ? "" : "must be > 0 and <= 10, got " + text;
+          },
+          "(0, 10]"));
   step->add_flag("--json", json, "Print one regrasp.step/1 JSON object");
 
   auto& out_dir = o->out_dir;

@@ -73,19 +73,20 @@ GraspReport DescribeState(const geometry::Hand& hand, const contact::ContactFind
 StepReport StepScene(const Scene& scene, const std::string& from, const std::vector<double>& target,
                      double max_increment_rad) {
   if (from != "start" && from != "goal")
-    throw base::InputError("--grasp: expected 'start' or 'goal', got '" + from + "'");
+    throw base::InputError("StepScene: from must be 'start' or 'goal', got '" + from + "'");
   if (!(max_increment_rad > 0.0 && max_increment_rad <= geometry::DegToRad(10.0)))
-    throw base::InputError("--increment-deg: must be > 0 and <= 10, got " + Deg(max_increment_rad));
+    throw base::InputError("StepScene: the largest increment must be > 0 and <= 10 deg, got " +
+                           Deg(max_increment_rad));
   const geometry::Hand hand(scene.hand);
   if (static_cast<int>(target.size()) != hand.num_joints())
-    throw base::InputError("--joints-deg: expected " + std::to_string(hand.num_joints()) +
+    throw base::InputError("StepScene: expected " + std::to_string(hand.num_joints()) +
                            " angles (one per joint), got " + std::to_string(target.size()));
   for (int k = 0; k < hand.num_joints(); ++k) {
     const geometry::JointRange r = hand.limits(k);
     if (!std::isfinite(target[k]) || !r.Contains(target[k]))
-      throw base::InputError("--joints-deg: joint " + std::to_string(k) + " = " + Deg(target[k]) +
-                             " deg is outside its limits [" + Deg(r.lower_rad) + ", " +
-                             Deg(r.upper_rad) + "]");
+      throw base::InputError("StepScene: target joint " + std::to_string(k) + " = " +
+                             Deg(target[k]) + " deg is outside its limits [" + Deg(r.lower_rad) +
+                             ", " + Deg(r.upper_rad) + "]");
   }
   const contact::ContactFinder finder(geometry::ConvexPolygon(scene.object), hand.polygons(),
                                       contact::ContactOptions{scene.planner.contact_epsilon});
