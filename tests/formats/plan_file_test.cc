@@ -259,10 +259,12 @@ TEST(PlanFileTest, Deterministic) {
   EXPECT_EQ(TrajectoryCsv(HandMadePlan()), TrajectoryCsv(HandMadePlan()));
 }
 
-// Exhausted and budget plans write their status and message with empty path and trajectory.
+// Exhausted, budget and cancelled plans write their status and message with empty path and
+// trajectory.
 TEST(PlanFileTest, NotFoundPlansHaveEmptyArrays) {
   for (const auto& [status, name] : {std::pair{planner::PlanStatus::kExhausted, "exhausted"},
-                                     std::pair{planner::PlanStatus::kBudget, "budget"}}) {
+                                     std::pair{planner::PlanStatus::kBudget, "budget"},
+                                     std::pair{planner::PlanStatus::kCancelled, "cancelled"}}) {
     planner::Plan plan;
     plan.scene = "hand-made";
     plan.status = status;
@@ -512,7 +514,8 @@ TEST_F(PlanFileDirTest, RoundTripThroughTheFile) {
 // Plans that are not found read back with their status, message, stats and nothing else.
 TEST(PlanFileReadTest, NotFoundPlans) {
   for (const planner::PlanStatus status :
-       {planner::PlanStatus::kExhausted, planner::PlanStatus::kBudget}) {
+       {planner::PlanStatus::kExhausted, planner::PlanStatus::kBudget,
+        planner::PlanStatus::kCancelled}) {
     planner::Plan plan;
     plan.scene = "hand-made";
     plan.status = status;
@@ -615,7 +618,7 @@ TEST(PlanFileReadTest, BadInputNamesTheKeyAndValue) {
       {Edited([](J& j) { j["scene"] = "two\nlines"; }),
        R"(^scene: expected "hand-made" \(the scene replayed in\), got "two\\nlines"$)"},
       {Edited([](J& j) { j["status"] = "lost"; }),
-       R"(^status: expected found, exhausted or budget, got "lost"$)"},
+       R"(^status: expected found, exhausted, budget or cancelled, got "lost"$)"},
       {Edited([](J& j) { j["message"] = 5; }), R"(^message: expected a string, got 5$)"},
       {Edited([](J& j) { j["stats"] = J::array(); }), R"(^stats: expected an object, got \[\]$)"},
       {Edited([](J& j) { j["stats"]["steps"] = -1; }),

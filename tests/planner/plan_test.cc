@@ -10,6 +10,7 @@ TEST(PlanTest, StatusNamesAndDefaults) {
   EXPECT_EQ(ToString(PlanStatus::kFound), "found");
   EXPECT_EQ(ToString(PlanStatus::kExhausted), "exhausted");
   EXPECT_EQ(ToString(PlanStatus::kBudget), "budget");
+  EXPECT_EQ(ToString(PlanStatus::kCancelled), "cancelled");
   const Plan plan;
   EXPECT_TRUE(plan.path.empty());
   EXPECT_TRUE(plan.trajectory.empty());

@@ -4,6 +4,7 @@
 
 #include <Eigen/LU>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -41,6 +42,19 @@ TEST(PlannerTest, IdenticalStartAndGoalConnectAtTheRoots) {
   EXPECT_EQ(plan.trajectory.front().state.joints_rad, plan.trajectory.back().state.joints_rad);
   EXPECT_EQ(plan.trajectory.front().t_s, 0.0);
   EXPECT_EQ(plan.trajectory.front().grasp, "form_closure");
+}
+
+// A cancelled search ends as `cancelled` (not `budget`), with no trajectory, at its first check.
+TEST(PlannerTest, CancelledSearchEndsCancelled) {
+  Scene scene = Heptagon();
+  std::atomic<bool> cancel{true};
+  PlanOptions options;
+  options.use_time_limit = false;
+  options.cancel = &cancel;
+  const Plan plan = PlanScene(scene, options);
+  EXPECT_EQ(plan.status, PlanStatus::kCancelled) << plan.message;
+  EXPECT_EQ(plan.message, "cancelled");
+  EXPECT_TRUE(plan.trajectory.empty());
 }
 
 // A node budget ends the search as `budget`, naming the budget, with at most that many nodes in

@@ -187,7 +187,7 @@ def main():
             "format.json": (good.replace('"regrasp.plan/1"', '"regrasp.inspect/1"'),
                             r'format\.json: format: expected "regrasp\.plan/1", got "regrasp\.inspect/1"'),
             "status.json": (good.replace('"found"', '"lost"'),
-                            r'status\.json: status: expected found, exhausted or budget, got "lost"'),
+                            r'status\.json: status: expected found, exhausted, budget or cancelled, got "lost"'),
             "overflow.json": (good.replace('"t": 0.0', '"t": 1e999', 1),
                               r"overflow\.json: not a regrasp plan \(number overflow"),
         }

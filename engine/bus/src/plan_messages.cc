@@ -125,6 +125,9 @@ void PlanPublisher::Finish(const planner::Plan& plan) {
     case planner::PlanStatus::kBudget:
       st.state = ::regrasp::plan_status_t::STATE_BUDGET;
       break;
+    case planner::PlanStatus::kCancelled:
+      st.state = ::regrasp::plan_status_t::STATE_CANCELLED;
+      break;
   }
   st.message = plan.message;
   st.nodes_start_tree = plan.stats.nodes_start_tree;

@@ -113,10 +113,10 @@ planner::PlanStatus ReadStatus(const PlanReader& r, const At& top) {
   const std::string s = r.String(v);
   using planner::PlanStatus;
   for (const PlanStatus status :
-       {PlanStatus::kFound, PlanStatus::kExhausted, PlanStatus::kBudget}) {
+       {PlanStatus::kFound, PlanStatus::kExhausted, PlanStatus::kBudget, PlanStatus::kCancelled}) {
     if (s == planner::ToString(status)) return status;
   }
-  r.Expected(v, "found, exhausted or budget");
+  r.Expected(v, "found, exhausted, budget or cancelled");
 }
 
 planner::PlanStats ReadStats(const PlanReader& r, const At& top) {

@@ -12,6 +12,8 @@ std::string_view ToString(PlanStatus status) {
       return "exhausted";
     case PlanStatus::kBudget:
       return "budget";
+    case PlanStatus::kCancelled:
+      return "cancelled";
   }
   return "?";
 }

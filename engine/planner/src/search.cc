@@ -362,7 +362,7 @@ Plan Search::NodeBudget(Plan plan, const CfTree (&trees)[2], int t) const {
 }
 
 Plan Search::OutOfTimeBudget(Plan plan, const CfTree& start, const CfTree& goal) const {
-  plan.status = PlanStatus::kBudget;
+  plan.status = Cancelled() ? PlanStatus::kCancelled : PlanStatus::kBudget;
   plan.message = Cancelled() ? "cancelled"
                              : "budget: time_limit_s " +
                                    std::to_string(scene_.planner.time_limit_s) + " ran out";

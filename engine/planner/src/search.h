@@ -183,7 +183,7 @@ class Search {
   /// the segment: replayed at the increments it was grown with, or (`fine`) at the written
   /// plan's replay resolution (ten sub-steps per sample, the grasp at each).
   bool ReversalReplays(const CfNode& parent, const CfNode& child, bool fine = false);
-  /// `budget` (or "cancelled"): the time limit ran out or the search was cancelled.
+  /// `budget` when the time limit ran out, `cancelled` when the search was cancelled.
   Plan OutOfTimeBudget(Plan plan, const CfTree& start, const CfTree& goal) const;
   CfTree::Tolerance Tolerance() const {
     // Two entries of one CF are the same node when every joint is within 1.75 steps and the

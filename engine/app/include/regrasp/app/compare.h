@@ -10,7 +10,7 @@
 //                    M_status,M_cf_transitions,M_joint_path_deg,M_steps,M_wall_time_s
 //   DIR/compare.md   the same as a Markdown table, with the found count per method
 //
-// One row per scene file, in the order given. `M_status` is found, exhausted or budget;
+// One row per scene file, in the order given. `M_status` is found, exhausted, budget or cancelled;
 // `M_cf_transitions` and `M_joint_path_deg` (the trajectory's joint-space length,
 // PlanStats::joint_path_rad in degrees) are empty unless found; `M_steps` counts the quasi-static
 // increments of the search; `M_wall_time_s` is seconds. Everything but the wall times is

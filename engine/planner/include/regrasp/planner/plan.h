@@ -19,9 +19,12 @@ enum class PlanStatus {
   kExhausted,
   /// max_nodes or time_limit_s ran out first.
   kBudget,
+  /// The caller cancelled the search (PlanOptions::cancel: the daemon's cancel requests and
+  /// shutdown, SIGINT).
+  kCancelled,
 };
 
-/// "found", "exhausted", "budget".
+/// "found", "exhausted", "budget", "cancelled".
 std::string_view ToString(PlanStatus status);
 
 /// One sample of the trajectory.

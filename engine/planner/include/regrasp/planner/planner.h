@@ -92,8 +92,8 @@ struct PlanOptions {
   /// Called as a node is expanded (its moves tried), before its children enter: the thesis
   /// method row by row, the contact method in the order its growth picks them. Must not throw.
   std::function<void(int tree, const CfNode& node)> on_expand;
-  /// When set and true, the search stops at its next check and ends as `budget` with the
-  /// message "cancelled" (the daemon's cancel requests and shutdown).
+  /// When set and true, the search stops at its next check and ends as `cancelled` (the
+  /// daemon's cancel requests and shutdown).
   const std::atomic<bool>* cancel = nullptr;
 };
 
