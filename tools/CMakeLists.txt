@@ -4,12 +4,13 @@ add_executable(regrasp
   regrasp/plan_commands.cc
   regrasp/batch_commands.cc
   regrasp/generate_commands.cc
-  regrasp/reach_commands.cc)
+  regrasp/reach_commands.cc
+  common/stop_signals.cc)
 target_link_libraries(regrasp PRIVATE regrasp::app regrasp::formats_reach regrasp::bus_reach
                       regrasp::lcmtypes CLI11::CLI11)
 
 # regrasp-logger: records the engine's LCM channels and files every finished plan.
-add_executable(regrasp-logger regrasp_logger/main.cc)
+add_executable(regrasp-logger regrasp_logger/main.cc common/stop_signals.cc)
 target_link_libraries(regrasp-logger PRIVATE regrasp::bus regrasp::formats CLI11::CLI11)
 
 # build/bin/regrasp-plot: the plotting tool (tools/regrasp_plot.py) run by the project venv's Python

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "../common/stop_signals.h"
 #include "commands.h"
 #include "regrasp/app/atlas.h"
 #include "regrasp/app/batch.h"
@@ -35,15 +36,7 @@ using regrasp::base::InputError;
 using regrasp::cli::kExitOk;
 using regrasp::cli::kExitStopped;
 
-std::atomic<bool> g_stop{false};  // set by SIGINT/SIGTERM/SIGHUP only (lock-free: signal-safe)
-extern "C" void OnStopSignal(int) { g_stop.store(true); }
-
-void InstallStopSignals() {
-  struct sigaction action {};
-  action.sa_handler = OnStopSignal;
-  sigemptyset(&action.sa_mask);
-  for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaction(sig, &action, nullptr);
-}
+void InstallStopSignals() { regrasp::cli::InstallStopSignals({SIGINT, SIGTERM, SIGHUP}); }
 
 // The program each scene is planned by: this very executable (/proc/self/exe runs the same
 // file even if it is rebuilt meanwhile, so every row comes from one engine), or the one named
@@ -179,8 +172,9 @@ regrasp::app::BatchResult RunWithProgress(const std::vector<regrasp::app::BatchS
                                           const std::string& preamble = "") {
   Progress progress(command, preamble);
   InstallStopSignals();
-  const regrasp::app::BatchResult result = regrasp::app::RunBatch(
-      scenes, options, g_stop, [&progress](const BatchEvent& e) { progress(e); });
+  const regrasp::app::BatchResult result =
+      regrasp::app::RunBatch(scenes, options, regrasp::cli::StopRequested(),
+                             [&progress](const BatchEvent& e) { progress(e); });
   progress.End();
   return result;
 }

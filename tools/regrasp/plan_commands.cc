@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "../common/stop_signals.h"
 #include "commands.h"
 #include "regrasp/app/daemon.h"
 #include "regrasp/base/check.h"
@@ -160,9 +161,6 @@ int RunReplay(const std::string& scene_path, const std::string& plan_path, int s
   return result.status == regrasp::planner::ReplayStatus::kReplays ? 0 : kExitStopped;
 }
 
-std::atomic<bool> g_stop{false};  // set by SIGTERM/SIGINT only (lock-free atomic: signal-safe)
-extern "C" void OnSignal(int) { g_stop.store(true); }
-
 int RunServe(const std::string& lcm_url, const std::string& channel_suffix, int workers,
              const std::string& ready_file) {
   if (workers < 1 || workers > 64)
@@ -171,16 +169,12 @@ int RunServe(const std::string& lcm_url, const std::string& channel_suffix, int 
   regrasp::app::DaemonOptions options;
   options.channels.suffix = channel_suffix;
   options.workers = workers;
-  struct sigaction action {};
-  action.sa_handler = OnSignal;
-  sigemptyset(&action.sa_mask);
-  sigaction(SIGTERM, &action, nullptr);
-  sigaction(SIGINT, &action, nullptr);
+  regrasp::cli::InstallStopSignals({SIGTERM, SIGINT});
   regrasp::app::PlanDaemon daemon(*bus, options);
   if (!ready_file.empty()) std::ofstream(ready_file) << "ready\n";
   std::cerr << "regrasp serve: listening on " << options.channels.PlanRequest() << " with "
             << workers << " worker(s)\n";
-  daemon.Run(g_stop);
+  daemon.Run(regrasp::cli::StopRequested());
   daemon.Shutdown();
   const auto c = daemon.counters();
   std::cerr << "regrasp serve: stopped; " << c.received << " requests, " << c.finished

@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "../common/stop_signals.h"
 #include "commands.h"
 #include "regrasp/app/batch.h"
 #include "regrasp/base/check.h"
@@ -61,15 +62,7 @@ constexpr int kBestEvalTargets = 5;
 constexpr const char* kRunFiles[] = {"fitness.csv",   "best_genotype.json", "best_eval.csv",
                                      "evolve.lcmlog", "run.json",           "experiment.yaml"};
 
-std::atomic<bool> g_stop{false};  // set by SIGINT/SIGTERM only (lock-free: signal-safe)
-extern "C" void OnReachStopSignal(int) { g_stop.store(true); }
-
-void InstallStopSignals() {
-  struct sigaction action {};
-  action.sa_handler = OnReachStopSignal;
-  sigemptyset(&action.sa_mask);
-  for (int sig : {SIGINT, SIGTERM}) sigaction(sig, &action, nullptr);
-}
+void InstallStopSignals() { regrasp::cli::InstallStopSignals({SIGINT, SIGTERM}); }
 
 int CheckJobs(std::optional<int> jobs) {
   if (!jobs) return regrasp::cli::AvailableCpus();
@@ -288,7 +281,7 @@ RunOutcome EvolveInto(const Experiment& experiment, const EvolveSettings& settin
   options.seed = settings.seed;
   options.jobs = settings.jobs;
   options.tournaments = settings.tournaments;
-  options.cancel = &g_stop;
+  options.cancel = &regrasp::cli::StopRequested();
   options.on_epoch = [&](const reach::EpochStats& s) {
     publisher.Epoch(s);
     progress(s);
@@ -579,7 +572,7 @@ int RunStudy(const std::string& study_file, const std::string& out_dir, std::opt
       std::cerr << counter << label << ": finished earlier (skipped)\n";
       continue;
     }
-    if (g_stop.load()) break;
+    if (regrasp::cli::StopRequested().load()) break;
     // Into <dir>.partial, renamed when complete: a killed study never leaves a run that looks done.
     const fs::path partial = run.dir.string() + ".partial";
     fs::remove_all(partial, ec);

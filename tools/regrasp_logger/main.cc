@@ -34,6 +34,7 @@
 #include <string>
 #include <vector>
 
+#include "../common/stop_signals.h"
 #include "regrasp/base/check.h"
 #include "regrasp/bus/bus.h"
 #include "regrasp/bus/plan_messages.h"
@@ -46,11 +47,6 @@ namespace fs = std::filesystem;
 constexpr int kExitInputError = 1;
 constexpr int kExitInternalError = 2;
 constexpr const char* kLogName = "engine.lcmlog";
-
-// Set by the signal handler, read by the loop between Handle() calls; nothing else happens in
-// the handler (only async-signal-safe work is allowed there).
-volatile std::sig_atomic_t g_stop = 0;
-extern "C" void OnStopSignal(int) { g_stop = 1; }
 
 struct Options {
   std::string out_dir;
@@ -243,7 +239,7 @@ int Run(const Options& options) {
   }
   if (!options.ready_file.empty()) WriteReadyFile(options.ready_file);
 
-  while (g_stop == 0 && logger->fatal().empty() &&
+  while (!regrasp::cli::StopRequested().load() && logger->fatal().empty() &&
          (options.max_messages == 0 || logger->total() < options.max_messages))
     bus->Handle(100);
 
@@ -290,12 +286,8 @@ int main(int argc, char** argv) {
     return kExitInputError;
   }
 
-  struct sigaction action {};
-  action.sa_handler = OnStopSignal;
-  sigemptyset(&action.sa_mask);
-  action.sa_flags = 0;  // no SA_RESTART: the signal interrupts LCM's wait
-  sigaction(SIGTERM, &action, nullptr);
-  sigaction(SIGINT, &action, nullptr);
+  // Read by the loop between Handle() calls; no SA_RESTART, so the signal interrupts LCM's wait.
+  regrasp::cli::InstallStopSignals({SIGTERM, SIGINT});
 
   try {
     return Run(options);
