@@ -18,6 +18,7 @@ regrasp_test_binary(base_tests
     base/number_text_test.cc
     base/files_test.cc
     base/sha256_test.cc
+    base/text_test.cc
     base/version_test.cc
   DEPS regrasp::base)
 

@@ -4,6 +4,7 @@ regrasp_layer(base
     src/random.cc
     src/files.cc
     src/sha256.cc
+    src/text.cc
     src/version.cc)
 
 # The git commit, read at every build (cmake/git_commit.cmake) into a generated header.

@@ -27,6 +27,7 @@
 #include "regrasp/base/check.h"
 #include "regrasp/base/files.h"
 #include "regrasp/base/sha256.h"
+#include "regrasp/base/text.h"
 #include "regrasp/formats/scene_file.h"
 
 namespace regrasp::app {
@@ -213,14 +214,6 @@ std::string ReservedNameProblem(const std::string& name) {
 
 namespace internal {
 
-std::string OneLine(std::string text) {
-  for (char& c : text) {
-    if (c == '\n' || c == '\r') c = ' ';
-  }
-  while (!text.empty() && text.back() == ' ') text.pop_back();
-  return text;
-}
-
 void AppendCsvField(std::string& out, std::string_view field) {
   if (field.find_first_of(",\"\r\n") == std::string_view::npos) {
     out += field;
@@ -281,7 +274,7 @@ std::vector<BatchScene> LoadBatchScenes(const std::vector<fs::path>& files) {
       s.name = scene.name;
       s.method = scene.planner.method;
     } catch (const base::InputError& e) {
-      s.problem = internal::OneLine(e.what());
+      s.problem = base::OneLine(e.what());
     }
     if (s.problem.empty()) s.problem = ReservedNameProblem(s.name);
     if (s.problem.empty()) {
@@ -294,7 +287,7 @@ std::vector<BatchScene> LoadBatchScenes(const std::vector<fs::path>& files) {
 }
 
 Shard ParseShard(std::string_view text) {
-  const std::string shown = "--shard " + internal::OneLine(std::string(text));
+  const std::string shown = "--shard " + base::OneLine(std::string(text));
   const std::size_t slash = text.find('/');
   if (slash == std::string_view::npos) {
     throw base::InputError(shown +
@@ -418,7 +411,7 @@ std::vector<BatchRow> ParseSummaryCsv(std::string_view text, std::string_view so
     }
     auto bad = [&](std::size_t k, const std::string& what) -> base::InputError {
       return base::InputError(where + std::string(columns[k]) + ": " + what + ", got '" +
-                              internal::OneLine(f[k]) + "'");
+                              base::OneLine(f[k]) + "'");
     };
     auto int_field = [&](std::size_t k, bool required) -> std::optional<int> {
       if (f[k].empty() && !required) return std::nullopt;

@@ -15,10 +15,6 @@ namespace regrasp::app::internal {
 /// The row a batch records in each planned scene's folder (DIR/<name>/batch-row.json).
 inline constexpr std::string_view kRowFileName = "batch-row.json";
 
-/// `text` with every CR and LF replaced by a space and trailing spaces removed: a CSV message
-/// or an error line stays one line.
-std::string OneLine(std::string text);
-
 /// An optional count or time as JSON: the value, or null.
 template <typename T>
 nlohmann::ordered_json OptionalJson(const std::optional<T>& v) {

@@ -32,6 +32,7 @@
 #include "regrasp/app/batch.h"
 #include "regrasp/base/check.h"
 #include "regrasp/base/files.h"
+#include "regrasp/base/text.h"
 
 extern char** environ;
 
@@ -99,7 +100,7 @@ std::string FirstLine(const std::string& text) {
   while (start < text.size()) {
     std::size_t end = text.find('\n', start);
     if (end == std::string::npos) end = text.size();
-    std::string line = internal::OneLine(text.substr(start, end - start));
+    std::string line = base::OneLine(text.substr(start, end - start));
     if (!line.empty()) return line;
     start = end + 1;
   }
@@ -230,7 +231,7 @@ BatchRow WorkerRow(const Worker& w, const BatchOptions& options) {
   const std::string stderr_note = stderr_line.empty() ? "" : ": " + stderr_line;
   auto crashed = [&](const std::string& why) {
     row.status = BatchStatus::kCrashed;
-    row.message = internal::OneLine(why);
+    row.message = base::OneLine(why);
     return row;
   };
   if (w.timed_out) {
@@ -292,7 +293,7 @@ BatchRow WorkerRow(const Worker& w, const BatchOptions& options) {
     return crashed(exit_text + " but it wrote no " + (w.partial / "plan.json").string());
   }
   row.status = *status;
-  row.message = internal::OneLine(j.value("message", ""));
+  row.message = base::OneLine(j.value("message", ""));
   if (row.status == BatchStatus::kFound) row.cf_transitions = static_cast<int>(*transitions);
   row.nodes_start_tree = static_cast<int>(*nodes_start);
   row.nodes_goal_tree = static_cast<int>(*nodes_goal);
@@ -533,7 +534,7 @@ class Runner {
         }
       } catch (const base::InputError& e) {
         row.status = BatchStatus::kCrashed;
-        row.message = internal::OneLine(e.what());
+        row.message = base::OneLine(e.what());
         row.cf_transitions.reset();
         row.nodes_start_tree.reset();
         row.nodes_goal_tree.reset();

@@ -12,6 +12,7 @@
 #include "batch_internal.h"
 #include "regrasp/base/check.h"
 #include "regrasp/base/files.h"
+#include "regrasp/base/text.h"
 #include "regrasp/formats/scene_file.h"
 #include "regrasp/geometry/pose2.h"
 #include "regrasp/planner/planner.h"
@@ -47,7 +48,7 @@ std::string MarkdownCell(std::string_view text) {
 }  // namespace
 
 std::vector<planner::PlannerMethod> ParseMethodList(std::string_view text) {
-  const std::string shown = "--methods " + internal::OneLine(std::string(text));
+  const std::string shown = "--methods " + base::OneLine(std::string(text));
   std::vector<planner::PlannerMethod> methods;
   std::set<planner::PlannerMethod> seen;
   std::size_t start = 0;
@@ -62,7 +63,7 @@ std::vector<planner::PlannerMethod> ParseMethodList(std::string_view text) {
     }
     const std::optional<planner::PlannerMethod> method = formats::ParsePlannerMethod(word);
     if (!method) {
-      throw base::InputError(shown + ": unknown method '" + internal::OneLine(std::string(word)) +
+      throw base::InputError(shown + ": unknown method '" + base::OneLine(std::string(word)) +
                              "' (expected thesis or contact)");
     }
     if (!seen.insert(*method).second) {

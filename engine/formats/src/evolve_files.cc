@@ -14,6 +14,7 @@
 #include "regrasp/base/check.h"
 #include "regrasp/base/files.h"
 #include "regrasp/base/number_text.h"
+#include "regrasp/base/text.h"
 #include "regrasp/reach/genotype.h"
 #include "regrasp/reach/statistics.h"
 #include "yaml_reader.h"
@@ -92,7 +93,7 @@ class JsonReader {
  public:
   explicit JsonReader(std::string source) : source_(std::move(source)) {}
   [[noreturn]] void Fail(const std::string& what) const {
-    throw base::InputError(internal::OneLine(internal::Printable(source_, 4096) + ": " + what));
+    throw base::InputError(base::OneLine(internal::Printable(source_, 4096) + ": " + what));
   }
   const nlohmann::json& Key(const nlohmann::json& j, const char* key) const {
     if (!j.contains(key)) Fail(std::string("missing key '") + key + "'");

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "regrasp/base/check.h"
+#include "regrasp/base/text.h"
 #include "regrasp/formats/plan_file.h"
 #include "regrasp/formats/plan_stats.h"
 #include "regrasp/formats/scene_file.h"
@@ -38,7 +39,7 @@ class PlanReader {
 
   [[noreturn]] void Fail(const std::string& path, const std::string& what) const {
     const std::string where = path.empty() ? "" : path + ": ";
-    throw base::InputError(internal::OneLine(source_ + ": " + where + what));
+    throw base::InputError(base::OneLine(source_ + ": " + where + what));
   }
   [[noreturn]] void Expected(const At& v, const std::string& what) const {
     Fail(v.path, "expected " + what + ", got " + Show(*v.j));

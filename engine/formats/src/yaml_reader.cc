@@ -16,6 +16,7 @@
 #include <system_error>
 
 #include "regrasp/base/check.h"
+#include "regrasp/base/text.h"
 #include "regrasp/base/utf8.h"
 
 namespace regrasp::formats::internal {
@@ -226,24 +227,6 @@ std::string Printable(std::string_view s, std::size_t max_chars) {
   return out;
 }
 
-std::string OneLine(std::string_view s) {
-  std::string out;
-  bool pending_space = false;
-  for (char ch : s) {
-    if (ch == '\n' || ch == '\r') {
-      pending_space = !out.empty();
-      continue;
-    }
-    if (pending_space) {
-      if (out.back() != ' ') out += ' ';
-      pending_space = false;
-    }
-    out += ch;
-  }
-  while (!out.empty() && out.back() == ' ') out.pop_back();
-  return out;
-}
-
 std::string Describe(const YAML::Node& node) {
   switch (node.Type()) {
     case YAML::NodeType::Null:
@@ -376,7 +359,7 @@ void YamlReader::Fail(const YAML::Mark& mark, std::string_view path, std::string
   message += ": ";
   if (!path.empty()) message += std::string(path) + ": ";
   message += what;
-  throw base::InputError(OneLine(message));
+  throw base::InputError(base::OneLine(message));
 }
 
 std::string YamlReader::Text(const YamlValue& v) const { return Printable(v.node.Scalar()); }
@@ -574,7 +557,7 @@ std::string ReadSmallFile(const std::filesystem::path& path, std::string_view ki
   const std::string name = path.string();
   const std::string k(kind);
   auto fail = [&](const std::string& what) {
-    throw base::InputError(OneLine(Printable(name, 4096) + ": " + what));
+    throw base::InputError(base::OneLine(Printable(name, 4096) + ": " + what));
   };
   std::error_code ec;
   const std::filesystem::file_status status = std::filesystem::status(path, ec);

@@ -27,8 +27,6 @@ namespace regrasp::formats::internal {
 
 /// `s` with control characters escaped and cut at max_chars, so a message stays one line.
 std::string Printable(std::string_view s, std::size_t max_chars = 60);
-/// Line breaks collapsed into spaces (for text we did not write).
-std::string OneLine(std::string_view s);
 /// [A-Za-z0-9._-]{1,100}, not "." or "..".
 bool IsPlainName(std::string_view s);
 /// What a node is, for "expected X, got Y" messages ("an empty value", "'abc'", "a mapping").
