@@ -264,5 +264,15 @@ TEST(MannWhitneyTest, RejectsBadInput) {
       base::InputError);
 }
 
+// Median by hand: odd and even counts, unsorted input, ties; empty or non-finite is bad input.
+TEST(MedianTest, ByHand) {
+  EXPECT_EQ(Median(std::vector<double>{3.0, 1.0, 2.0}), 2.0);
+  EXPECT_EQ(Median(std::vector<double>{4.0, 1.0, 3.0, 2.0}), 2.5);
+  EXPECT_EQ(Median(std::vector<double>{5.0}), 5.0);
+  EXPECT_EQ(Median(std::vector<double>{1.0, 1.0, 7.0, 7.0}), 4.0);
+  EXPECT_THROW(Median(std::vector<double>{}), base::InputError);
+  EXPECT_THROW(Median(std::vector<double>{1.0, std::nan("")}), base::InputError);
+}
+
 }  // namespace
 }  // namespace regrasp::reach

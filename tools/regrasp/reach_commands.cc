@@ -500,10 +500,7 @@ void PrintStudySummary(const std::vector<formats::StudyRow>& rows) {
     } else {
       std::cout << ", value " << Fixed(x[0]);
     }
-    std::vector<double> s = x;
-    std::sort(s.begin(), s.end());
-    const std::size_t n = s.size();
-    std::cout << ", median " << Fixed(n % 2 ? s[n / 2] : 0.5 * (s[n / 2 - 1] + s[n / 2])) << "\n";
+    std::cout << ", median " << Fixed(reach::Median(x)) << "\n";
   }
   const auto pairs = formats::StudyPairs(rows);
   if (!pairs.empty()) std::cout << "Mann-Whitney U tests (two-sided):\n";

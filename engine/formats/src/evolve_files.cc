@@ -55,13 +55,6 @@ std::string CsvField(std::string_view s) {
 std::string VariantText(reach::Variant v) { return std::string(reach::VariantName(v)); }
 std::string MethodText(reach::SearchMethod m) { return std::string(reach::SearchMethodName(m)); }
 
-double Median(std::vector<double> x) {
-  REGRASP_DEMAND(!x.empty());
-  std::sort(x.begin(), x.end());
-  const std::size_t n = x.size();
-  return n % 2 == 1 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
-}
-
 // A group of study rows (one `run`), in order of first appearance.
 struct Group {
   std::string run;
@@ -370,11 +363,8 @@ std::string AgentReportJson(const AgentReport& report) {
   j["targets"] = report.targets;
   j["seed"] = report.seed;
   j["reached_within_m"] = report.reached_within_m;
-  std::vector<double> final_m = report.agent.final_distance_m;
-  std::sort(final_m.begin(), final_m.end());
-  const std::size_t n = final_m.size();
-  const double median =
-      n == 0 ? 0.0 : (n % 2 == 1 ? final_m[n / 2] : 0.5 * (final_m[n / 2 - 1] + final_m[n / 2]));
+  const std::vector<double>& final_m = report.agent.final_distance_m;
+  const double median = final_m.empty() ? 0.0 : reach::Median(final_m);
   j["agent"] = {{"mean_per_target", report.agent.mean_per_target},
                 {"fitness", report.agent.fitness},
                 {"fraction_reached", reach::FractionReached(report.agent, report.reached_within_m)},
@@ -527,7 +517,7 @@ std::string StudySummaryCsv(std::span<const StudyRow> rows) {
       } else {
         out += Number((*values)[0]) + ",,";
       }
-      out += "," + Number(Median(*values)) + "\n";
+      out += "," + Number(reach::Median(*values)) + "\n";
     }
   }
   return out;
@@ -560,9 +550,9 @@ std::string StudyTestsCsv(std::span<const StudyRow> rows) {
     const Group& y = find(b);
     const reach::RankTest t = reach::MannWhitneyU(x.retest, y.retest);
     out += CsvField(a) + "," + CsvField(b) + ",retest_fitness," + std::to_string(t.n1) + "," +
-           std::to_string(t.n2) + "," + Number(Median(x.retest)) + "," + Number(Median(y.retest)) +
-           "," + Number(t.u) + "," + Number(t.z) + "," + Number(t.p_two_sided) + "," +
-           (t.exact ? "true" : "false") + "\n";
+           std::to_string(t.n2) + "," + Number(reach::Median(x.retest)) + "," +
+           Number(reach::Median(y.retest)) + "," + Number(t.u) + "," + Number(t.z) + "," +
+           Number(t.p_two_sided) + "," + (t.exact ? "true" : "false") + "\n";
   }
   return out;
 }

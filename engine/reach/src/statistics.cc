@@ -121,6 +121,15 @@ MeanInterval MeanConfidenceInterval(std::span<const double> x, double confidence
   return {mean, mean - half, mean + half, static_cast<int>(x.size())};
 }
 
+double Median(std::span<const double> x) {
+  if (x.empty()) throw base::InputError("median: the sample is empty");
+  RequireFinite(x, "median");
+  std::vector<double> s(x.begin(), x.end());
+  std::sort(s.begin(), s.end());
+  const std::size_t n = s.size();
+  return n % 2 == 1 ? s[n / 2] : 0.5 * (s[n / 2 - 1] + s[n / 2]);
+}
+
 namespace {
 
 // The pooled sample's doubled mid-ranks: each value gets twice its mid-rank, so a tie group

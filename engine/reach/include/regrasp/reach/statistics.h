@@ -25,6 +25,10 @@ struct MeanInterval {
 /// finite values and 0 < confidence < 1; otherwise InputError.
 MeanInterval MeanConfidenceInterval(std::span<const double> x, double confidence = 0.95);
 
+/// The median of x (the mean of the two middle values for an even count). Throws InputError for
+/// an empty sample or a non-finite value.
+double Median(std::span<const double> x);
+
 /// The p-quantile of Student's t distribution with `dof` (>= 1) degrees of freedom, 0 < p < 1:
 /// the t with P(T <= t) = p. The CDF is the closed form for integer degrees of freedom
 /// (Abramowitz & Stegun 26.7.3-4, a finite sum of powers of cos(atan(t / sqrt(dof)))), inverted by
