@@ -5,6 +5,7 @@ regrasp_layer(app
     src/batch.cc
     src/batch_merge.cc
     src/batch_runner.cc
+    src/batch_worker.cc
     src/atlas.cc
     src/compare.cc
   PUBLIC_DEPS regrasp::planner regrasp::bus
