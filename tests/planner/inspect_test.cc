@@ -130,16 +130,17 @@ TEST(InspectTest, UnreachableGoalNamesGoal) {
   }
 }
 
-// TryInspectScene: the same grasps as InspectScene, and for a grasp that cannot be built its
-// error text as a value (the start built, the goal named), no exception.
+// TryInspectScene: both grasps built (each resting on its palm edge: the CF begins with that
+// edge's ee contact on the palm), and for a grasp that cannot be built the reader-independent
+// error text as a value — the start still built, the goal named — with no exception; InspectScene
+// throws that same text.
 TEST(InspectTest, TryInspectSceneReportsWithoutThrowing) {
   const Scene good = RegularScene(4, 21.0, 0, 1);
   const InspectAttempt ok = TryInspectScene(good);
   ASSERT_TRUE(ok.ok()) << ok.problem;
-  const InspectReport direct = InspectScene(good);
-  EXPECT_EQ(ok.report.start.cf.ToString(), direct.start.cf.ToString());
-  EXPECT_EQ(ok.report.goal.cf.ToString(), direct.goal.cf.ToString());
-  EXPECT_EQ(ok.report.goal.state.joints_rad, direct.goal.state.joints_rad);
+  EXPECT_EQ(ok.report.start.cf.ToString().rfind("P0:ee(e0)", 0), 0u)
+      << ok.report.start.cf.ToString();
+  EXPECT_EQ(ok.report.goal.cf.ToString().rfind("P0:ee(e1)", 0), 0u) << ok.report.goal.cf.ToString();
 
   Scene bad = good;
   bad.goal.x = 48.0;  // pushes the object off the palm's end
@@ -148,13 +149,30 @@ TEST(InspectTest, TryInspectSceneReportsWithoutThrowing) {
   EXPECT_TRUE(
       std::regex_search(attempt.problem, std::regex(R"(^goal: object edge 1 would span palm x)")))
       << attempt.problem;
-  EXPECT_EQ(attempt.report.start.cf.ToString(), direct.start.cf.ToString());
+  EXPECT_EQ(attempt.report.start.cf.ToString().rfind("P0:ee(e0)", 0), 0u)
+      << attempt.report.start.cf.ToString();
   try {
     (void)InspectScene(bad);
     FAIL() << "expected InputError";
   } catch (const base::InputError& e) {
     EXPECT_EQ(std::string(e.what()), attempt.problem);
   }
+}
+
+// StepTargetProblem on the thesis hand (right finger 20..170 deg, left 10..160 deg, one joint
+// each): the count, then the first joint outside its limits, in degrees; inside (the ends
+// included) and it is empty.
+TEST(InspectTest, StepTargetProblemByHand) {
+  const geometry::Hand hand(geometry::ThesisHand());
+  const double d = geometry::kPi / 180.0;
+  EXPECT_EQ(StepTargetProblem(hand, {100 * d, 60 * d}), "");
+  EXPECT_EQ(StepTargetProblem(hand, {170 * d, 10 * d}), "");
+  EXPECT_EQ(StepTargetProblem(hand, {100 * d}), "expected 2 angles (one per joint), got 1");
+  EXPECT_EQ(StepTargetProblem(hand, {100 * d, 300 * d}),
+            "joint 1 = 300 deg is outside its limits [10, 160]");
+  EXPECT_EQ(StepTargetProblem(hand, {15 * d, 300 * d}),
+            "joint 0 = 15 deg is outside its limits [20, 170]");
+  EXPECT_EQ(StepTargetProblem(hand, {std::nan(""), 60 * d}).rfind("joint 0 = nan deg", 0), 0u);
 }
 
 // StepScene's bad arguments are InputErrors that name its own parameters, not a command line's

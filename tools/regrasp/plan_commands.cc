@@ -5,7 +5,6 @@
 
 #include <atomic>
 #include <chrono>
-#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <exception>
@@ -22,6 +21,7 @@
 #include "commands.h"
 #include "regrasp/app/daemon.h"
 #include "regrasp/base/check.h"
+#include "regrasp/base/number_text.h"
 #include "regrasp/bus/bus.h"
 #include "regrasp/bus/lcm_codec.h"
 #include "regrasp/bus/plan_messages.h"
@@ -57,27 +57,13 @@ int RunInspect(const std::string& scene_path, bool json) {
 int RunStep(const std::string& scene_path, const std::string& from,
             const std::vector<double>& joints_deg, double increment_deg, bool json) {
   const regrasp::planner::Scene scene = regrasp::formats::LoadSceneFile(scene_path);
-  // The joints depend on the scene's hand: checked here, where the flag is known.
-  const regrasp::geometry::Hand hand(scene.hand);
-  if (static_cast<int>(joints_deg.size()) != hand.num_joints())
-    throw regrasp::base::InputError("--joints-deg: expected " + std::to_string(hand.num_joints()) +
-                                    " angles (one per joint), got " +
-                                    std::to_string(joints_deg.size()));
-  auto deg = [](double v) {
-    std::ostringstream out;
-    out << v;
-    return out.str();
-  };
   std::vector<double> target;
-  for (std::size_t k = 0; k < joints_deg.size(); ++k) {
-    target.push_back(regrasp::geometry::DegToRad(joints_deg[k]));
-    const regrasp::geometry::JointRange r = hand.limits(static_cast<int>(k));
-    if (!std::isfinite(target.back()) || !r.Contains(target.back()))
-      throw regrasp::base::InputError("--joints-deg: joint " + std::to_string(k) + " = " +
-                                      deg(joints_deg[k]) + " deg is outside its limits [" +
-                                      deg(regrasp::geometry::RadToDeg(r.lower_rad)) + ", " +
-                                      deg(regrasp::geometry::RadToDeg(r.upper_rad)) + "]");
-  }
+  for (double d : joints_deg) target.push_back(regrasp::geometry::DegToRad(d));
+  // The joints depend on the scene's hand: checked here, where the flag is known.
+  if (const std::string problem =
+          regrasp::planner::StepTargetProblem(regrasp::geometry::Hand(scene.hand), target);
+      !problem.empty())
+    throw regrasp::base::InputError("--joints-deg: " + problem);
   const regrasp::planner::StepReport report =
       regrasp::planner::StepScene(scene, from, target, regrasp::geometry::DegToRad(increment_deg));
   std::cout << (json ? regrasp::formats::StepJson(report) : regrasp::formats::StepText(report));
@@ -282,15 +268,19 @@ void AddPlanCommands(CLI::App& app, Commands& out) {
       ->capture_default_str()
       ->check(CLI::Validator(
           [](std::string& text) -> std::string {
+            const std::string max =
+                regrasp::base::FormatNumber(regrasp::planner::kMaxStepIncrementDeg);
             double v = 0.0;
             try {
               v = std::stod(text);
             } catch (const std::exception&) {
               return "expected a number, got " + text;
             }
-            return v > 0.0 && v <= 10.0 ? "" : "must be > 0 and <= 10, got " + text;
+            return v > 0.0 && v <= regrasp::planner::kMaxStepIncrementDeg
+                       ? ""
+                       : "must be > 0 and <= " + max + ", got " + text;
           },
-          "(0, 10]"));
+          "(0, " + regrasp::base::FormatNumber(regrasp::planner::kMaxStepIncrementDeg) + "]"));
   step->add_flag("--json", json, "Print one regrasp.step/1 JSON object");
 
   auto& out_dir = o->out_dir;

@@ -70,24 +70,30 @@ GraspReport DescribeState(const geometry::Hand& hand, const contact::ContactFind
   return report;
 }
 
+std::string StepTargetProblem(const geometry::Hand& hand, const std::vector<double>& target) {
+  if (static_cast<int>(target.size()) != hand.num_joints())
+    return "expected " + std::to_string(hand.num_joints()) + " angles (one per joint), got " +
+           std::to_string(target.size());
+  for (int k = 0; k < hand.num_joints(); ++k) {
+    const geometry::JointRange r = hand.limits(k);
+    if (!std::isfinite(target[k]) || !r.Contains(target[k]))
+      return "joint " + std::to_string(k) + " = " + Deg(target[k]) +
+             " deg is outside its limits [" + Deg(r.lower_rad) + ", " + Deg(r.upper_rad) + "]";
+  }
+  return {};
+}
+
 StepReport StepScene(const Scene& scene, const std::string& from, const std::vector<double>& target,
                      double max_increment_rad) {
   if (from != "start" && from != "goal")
     throw base::InputError("StepScene: from must be 'start' or 'goal', got '" + from + "'");
-  if (!(max_increment_rad > 0.0 && max_increment_rad <= geometry::DegToRad(10.0)))
-    throw base::InputError("StepScene: the largest increment must be > 0 and <= 10 deg, got " +
+  if (!(max_increment_rad > 0.0 && max_increment_rad <= geometry::DegToRad(kMaxStepIncrementDeg)))
+    throw base::InputError("StepScene: the largest increment must be > 0 and <= " +
+                           Deg(geometry::DegToRad(kMaxStepIncrementDeg)) + " deg, got " +
                            Deg(max_increment_rad));
   const geometry::Hand hand(scene.hand);
-  if (static_cast<int>(target.size()) != hand.num_joints())
-    throw base::InputError("StepScene: expected " + std::to_string(hand.num_joints()) +
-                           " angles (one per joint), got " + std::to_string(target.size()));
-  for (int k = 0; k < hand.num_joints(); ++k) {
-    const geometry::JointRange r = hand.limits(k);
-    if (!std::isfinite(target[k]) || !r.Contains(target[k]))
-      throw base::InputError("StepScene: target joint " + std::to_string(k) + " = " +
-                             Deg(target[k]) + " deg is outside its limits [" + Deg(r.lower_rad) +
-                             ", " + Deg(r.upper_rad) + "]");
-  }
+  if (const std::string problem = StepTargetProblem(hand, target); !problem.empty())
+    throw base::InputError("StepScene: " + problem);
   const contact::ContactFinder finder(geometry::ConvexPolygon(scene.object), hand.polygons(),
                                       contact::ContactOptions{scene.planner.contact_epsilon});
   const mechanics::GraspDef& grasp = from == "start" ? scene.start : scene.goal;

@@ -8,6 +8,7 @@
 #include "regrasp/contact/contact.h"
 #include "regrasp/contact/contact_finder.h"
 #include "regrasp/contact/contact_formation.h"
+#include "regrasp/geometry/hand.h"
 #include "regrasp/mechanics/grasp.h"
 #include "regrasp/planner/scene.h"
 
@@ -72,8 +73,17 @@ struct StepReport {
   GraspReport final;
 };
 
-/// Throws InputError for a bad `from`, a wrong number of angles or angles outside the limits
-/// (naming `--grasp` / `--joints-deg`), or a grasp that cannot be built.
+/// StepScene's largest joint increment: in (0, kMaxStepIncrementDeg] degrees.
+inline constexpr double kMaxStepIncrementDeg = 10.0;
+
+/// Why `target_joints_rad` is not a target for `hand`: "expected N angles (one per joint), got
+/// M" or "joint k = X deg is outside its limits [lo, hi]" (degrees); empty when it is one.
+std::string StepTargetProblem(const geometry::Hand& hand,
+                              const std::vector<double>& target_joints_rad);
+
+/// Throws InputError ("StepScene: ...") for a bad `from`, an increment outside (0,
+/// kMaxStepIncrementDeg] degrees, a target StepTargetProblem refuses, or a grasp that cannot be
+/// built (naming it).
 StepReport StepScene(const Scene& scene, const std::string& from,
                      const std::vector<double>& target_joints_rad, double max_increment_rad);
 
