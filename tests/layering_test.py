@@ -11,8 +11,8 @@
   reach sits beside contact..planner: it may include base and geometry only; only
   formats_reach, bus_reach (and the tools) may include it, so the planner's programs never link
   the Box2D arms;
-* each third-party library stays in the libraries that own it (CGAL: geometry; Box2D: contact
-  and reach; Ipopt, Clp: mechanics; yaml-cpp: formats (and bus, for a request's scene name);
+* each third-party library stays in the libraries that own it (Nettle: base; CGAL: geometry;
+  Box2D: contact and reach; Ipopt, Clp: mechanics; yaml-cpp: formats (and bus, for a request's scene name);
   nlohmann: formats and app; LCM: bus; the generated LCM types: bus and app);
 * no third-party library type appears in a public header (engine/<dir>/include), Eigen aside;
 * each target's CMake deps (PUBLIC_DEPS, PRIVATE_DEPS) name only lower libraries;
@@ -44,6 +44,7 @@ BELOW = {
 }
 LIBRARIES = list(BELOW)
 OWNERS = {  # include prefix -> the libraries allowed to include it (in src/ only)
+    "nettle/": {"base"},
     "CGAL/": {"geometry"},
     "box2d/": {"contact", "reach"},
     "coin/": {"mechanics"},

@@ -10,7 +10,6 @@ drawn and the frames are picked as regrasp-plot does it, by the plotting package
 (tools/plotting/: figures.draw_frame, series.pick_frames).
 """
 import argparse
-import json
 import math
 import pathlib
 import sys
@@ -20,11 +19,12 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-import yaml  # noqa: E402
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
-from geometry_model import object_vertices  # noqa: E402
+from plotting.errors import PlotError  # noqa: E402
 from plotting.figures import draw_frame  # noqa: E402
+from plotting.logs import load_json  # noqa: E402
+from plotting.scene import Scene  # noqa: E402
 from plotting.series import pick_frames  # noqa: E402
 
 
@@ -36,9 +36,11 @@ def main():
     parser.add_argument("--frames", type=int, default=8)
     args = parser.parse_args()
     try:
-        scene = yaml.safe_load(pathlib.Path(args.scene).read_text())
-        plan = json.loads(pathlib.Path(args.plan).read_text())
-    except (OSError, ValueError, yaml.YAMLError) as e:
+        scene = Scene(args.scene)
+        plan = load_json(args.plan, "a regrasp plan")
+        if not isinstance(plan, dict) or plan.get("format") != "regrasp.plan/1":
+            raise PlotError(f"{args.plan}: not a regrasp plan (no \"format\": \"regrasp.plan/1\")")
+    except PlotError as e:
         print(f"plot_plan: error: {e}", file=sys.stderr)
         return 1
     samples = plan.get("trajectory") or []
@@ -46,19 +48,19 @@ def main():
         print(f"plot_plan: error: {args.plan}: no trajectory (status {plan.get('status')})", file=sys.stderr)
         return 1
     picks = pick_frames(len(samples), args.frames)
-    outline = object_vertices(scene["object"])
+    outline = scene.outline
     fig = plt.figure(figsize=(3.0 * len(picks) / 2, 8.5))
     cols = (len(picks) + 1) // 2
     for k, i in enumerate(picks):
         ax = fig.add_subplot(3, cols, k + 1)
         s = samples[i]
         o = s["object"]
-        draw_frame(ax, scene["hand"], outline, s["joints_rad"], (o["x"], o["y"], o["theta_rad"]),
+        draw_frame(ax, scene.hand, outline, s["joints_rad"], (o["x"], o["y"], o["theta_rad"]),
                    [(c["point"], c["normal"], c["force"]) for c in s["contacts"]],
                    f"t = {s['t']:.2f} s\n{s['grasp'].replace('_', ' ')}", (-70, 70), (-12, 70))
     ax = fig.add_subplot(3, 1, 3)
     t = [s["t"] for s in samples]
-    names = [f["name"] for f in scene["hand"]["fingers"]]
+    names = [f["name"] for f in scene.hand["fingers"]]
     for k in range(len(samples[0]["joints_rad"])):
         label = names[k] if k < len(names) and len(names) == len(samples[0]["joints_rad"]) else f"joint {k}"
         ax.plot(t, [math.degrees(s["joints_rad"][k]) for s in samples], label=f"{label} joint (deg)")

@@ -1,3 +1,7 @@
+# SHA-256 comes from Nettle (Debian's nettle-dev), found through pkg-config.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)
+
 regrasp_layer(base
   SOURCES
     src/check.cc
@@ -5,7 +9,9 @@ regrasp_layer(base
     src/files.cc
     src/sha256.cc
     src/text.cc
-    src/version.cc)
+    src/version.cc
+  PRIVATE_DEPS
+    PkgConfig::NETTLE)
 
 # The git commit, read at every build (cmake/git_commit.cmake) into a generated header.
 set(REGRASP_GIT_HEADER ${PROJECT_BINARY_DIR}/generated/regrasp_git_commit.h)

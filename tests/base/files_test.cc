@@ -1,6 +1,8 @@
+// Tests for regrasp/base/files.h: atomic writes, temporary files and whole-file reads.
 #include "regrasp/base/files.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -90,6 +92,41 @@ TEST_F(FilesTest, WritesAndReadsEveryByte) {
   EXPECT_EQ(ReadFile(dir_ / "empty"), "");
 }
 
+// ReadFile's refusals, each with its message: a missing file, a directory, a FIFO (not a regular
+// file), a file over the limit (and one exactly at it, which is read); the kind names the file.
+TEST_F(FilesTest, ReadFileRefusesWhatIsNotASmallRegularFile) {
+  auto message = [](const fs::path& file, const ReadLimits& limits) -> std::string {
+    try {
+      ReadFile(file, limits);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "no error";
+  };
+  const std::string d = dir_.string();
+  EXPECT_EQ(message(dir_ / "missing", {}), d + "/missing: cannot read: no such file");
+  EXPECT_EQ(message(dir_ / "missing", {"scene"}),
+            d + "/missing: cannot read scene file: no such file");
+  EXPECT_EQ(message(dir_, {"plan"}), d + ": cannot read plan file: it is a directory");
+  ASSERT_EQ(::mkfifo((dir_ / "fifo").c_str(), 0600), 0);
+  EXPECT_EQ(message(dir_ / "fifo", {"run"}), d + "/fifo: cannot read run file: not a regular file");
+  std::ofstream(dir_ / "ten", std::ios::binary) << "0123456789";
+  EXPECT_EQ(message(dir_ / "ten", {"scene", 9}),
+            d + "/ten: scene file too large: 10 bytes (at most 9)");
+  EXPECT_EQ(message(dir_ / "ten", {"", 9}), d + "/ten: file too large: 10 bytes (at most 9)");
+  EXPECT_EQ(ReadFile(dir_ / "ten", {"scene", 10}), "0123456789");
+}
+
+// A path with a line break in it is shown escaped, so the message stays on one line.
+TEST_F(FilesTest, ReadFileMessageIsOneLine) {
+  try {
+    ReadFile(dir_ / "a\nb");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), dir_.string() + "/a\\nb: cannot read: no such file");
+  }
+}
+
 // WriteTempFile makes ".<name>.tmp.<pid>.<n>" next to the target, with the text, a new name on
 // every call; it does not touch the target.
 TEST_F(FilesTest, WriteTempFileNamesAHiddenSibling) {
@@ -143,7 +180,7 @@ TEST_F(FilesTest, ReadFileNamesTheFileItCannotRead) {
     ADD_FAILURE() << "no error";
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()),
-              (dir_ / "missing.txt").string() + ": cannot read: No such file or directory");
+              (dir_ / "missing.txt").string() + ": cannot read: no such file");
   }
 }
 

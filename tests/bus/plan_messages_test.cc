@@ -68,7 +68,7 @@ TEST(PlanMessagesTest, FinishFound) {
   plan.stats = {3, 4, 2, 99, 0.5};
   planner::TrajectorySample s;
   s.t_s = 0.75;
-  s.grasp = "form_closure";
+  s.grasp = mechanics::GraspCondition::kFormClosure;
   s.state.joints_rad = {1.0, 2.0};
   contact::Contact c;
   c.hand_polygon = 2;
@@ -81,8 +81,9 @@ TEST(PlanMessagesTest, FinishFound) {
   s.forces = {0.3};
   plan.trajectory = {s, s};
   plan.scene = "sc";
-  plan.path = {{"start", 0, "P0:ee(e1)", "form_closure"},
-               {"goal", 3, "P0:ee(e1)", "force_closure"}};
+  plan.path = {
+      {planner::SceneEnd::kStart, 0, "P0:ee(e1)", mechanics::GraspCondition::kFormClosure},
+      {planner::SceneEnd::kGoal, 3, "P0:ee(e1)", mechanics::GraspCondition::kForceClosure}};
   pub.Finish(plan);
   ASSERT_EQ(bus.messages().size(), 2u);
   EXPECT_EQ(bus.messages()[0].channel, "REGRASP_PLAN_TRAJECTORY");
@@ -156,9 +157,12 @@ planner::Plan FoundPlan(const std::string& scene) {
   plan.status = planner::PlanStatus::kFound;
   plan.message = "found: trees met at start node 3, goal node 2";
   plan.stats = {41, 37, 2, 5321, 0.012345678901234567};
-  plan.path = {{"start", 0, "P0:ee(e1) | P1:ev(e3,v1)", "form_closure"},
-               {"start", 3, "P0:ee(e1) | P2:ve(v5,e0)", "force_closure"},
-               {"goal", 0, "P0:ee(e2) | P1:ev(e3,v1)", "form_closure"}};
+  plan.path = {{planner::SceneEnd::kStart, 0, "P0:ee(e1) | P1:ev(e3,v1)",
+                mechanics::GraspCondition::kFormClosure},
+               {planner::SceneEnd::kStart, 3, "P0:ee(e1) | P2:ve(v5,e0)",
+                mechanics::GraspCondition::kForceClosure},
+               {planner::SceneEnd::kGoal, 0, "P0:ee(e2) | P1:ev(e3,v1)",
+                mechanics::GraspCondition::kFormClosure}};
   const contact::Contact a =
       MakeContact(0, ContactKind::kVertexEdge, 1, 2, {-11.0, 0.0}, {0.0, 1.0}, 1e-9);
   const contact::Contact b =
@@ -168,7 +172,8 @@ planner::Plan FoundPlan(const std::string& scene) {
   for (int i = 0; i < 3; ++i) {
     planner::TrajectorySample s;
     s.t_s = 0.1 * i;
-    s.grasp = i == 1 ? "force_closure" : "form_closure";
+    s.grasp =
+        i == 1 ? mechanics::GraspCondition::kForceClosure : mechanics::GraspCondition::kFormClosure;
     s.state.joints_rad = {2.5 + i / 3.0, 0.75, -1.0 / 7.0};
     s.state.X_WO =
         geometry::Pose2(geometry::Vec2{0.1 * i, 19.75 + 1.0 / 3.0}, 0.5 + 2 * geometry::kPi * i);

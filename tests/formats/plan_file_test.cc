@@ -51,9 +51,12 @@ planner::Plan HandMadePlan() {
   plan.status = planner::PlanStatus::kFound;
   plan.message = "found: trees met at start node 3, goal node 2";
   plan.stats = {41, 37, 2, 5321, 0.012, 2.0 / 3.0, "thesis"};
-  plan.path = {{"start", 0, "P0:ee(e1) | P1:ev(e3,v1)", "form_closure"},
-               {"start", 3, "P0:ee(e1) | P2:ve(v5,e0)", "force_closure"},
-               {"goal", 0, "P0:ee(e2) | P1:ev(e3,v1)", "form_closure"}};
+  plan.path = {{planner::SceneEnd::kStart, 0, "P0:ee(e1) | P1:ev(e3,v1)",
+                mechanics::GraspCondition::kFormClosure},
+               {planner::SceneEnd::kStart, 3, "P0:ee(e1) | P2:ve(v5,e0)",
+                mechanics::GraspCondition::kForceClosure},
+               {planner::SceneEnd::kGoal, 0, "P0:ee(e2) | P1:ev(e3,v1)",
+                mechanics::GraspCondition::kFormClosure}};
 
   const Contact palm_a = MakeContact(0, ContactKind::kVertexEdge, 1, 2, {-11.0, 0.0}, {0.0, 1.0});
   const Contact palm_b =
@@ -65,7 +68,7 @@ planner::Plan HandMadePlan() {
   s0.t_s = 0.0;
   s0.state.joints_rad = {2.5, 0.75};
   s0.state.X_WO = geometry::Pose2(geometry::Vec2{0.0, 19.75}, 0.5);
-  s0.grasp = "form_closure";
+  s0.grasp = mechanics::GraspCondition::kFormClosure;
   s0.contacts = {palm_a, palm_b, right};
   s0.forces = {0.25, 0.5, 0.125};
 
@@ -73,7 +76,7 @@ planner::Plan HandMadePlan() {
   s1.t_s = 1.0 / 3.0;
   s1.state.joints_rad = {2.5 + 1.0 / 3.0, 0.75};
   s1.state.X_WO = geometry::Pose2(geometry::Vec2{0.5, 19.75}, 0.45 + 2 * geometry::kPi);
-  s1.grasp = "force_closure";
+  s1.grasp = mechanics::GraspCondition::kForceClosure;
   s1.contacts = {left, palm_b, palm_a};  // not in column order
   s1.forces = {0.375, 0.0, 1.0 / 3.0};
 
@@ -503,7 +506,8 @@ TEST_F(PlanFileDirTest, RoundTripThroughTheFile) {
     s.contacts = g->contacts;
     s.forces = g->forces;
     plan.trajectory.push_back(s);
-    plan.path.push_back({plan.path.empty() ? "start" : "goal", 0, g->cf.ToString(), g->grasp});
+    plan.path.push_back({plan.path.empty() ? planner::SceneEnd::kStart : planner::SceneEnd::kGoal,
+                         0, g->cf.ToString(), g->grasp});
   }
   WritePlanFiles(plan, root_);
   const planner::Plan back = ReadPlanFile(root_ / "plan.json", scene);
@@ -640,6 +644,12 @@ TEST(PlanFileReadTest, BadInputNamesTheKeyAndValue) {
       {Edited([](J& j) { j["path"][1]["node"] = "3"; }),
        R"(^path\[1\]\.node: expected a whole number .*, got "3"$)"},
       {Edited([](J& j) { j["path"][2].erase("tree"); }), R"(^path\[2\]\.tree: missing$)"},
+      {Edited([](J& j) { j["path"][0]["grasp"] = "unstable"; }),
+       R"(^path\[0\]\.grasp: expected form_closure or force_closure, got "unstable"$)"},
+      {Edited([](J& j) { j["trajectory"][1]["grasp"] = "form"; }),
+       R"(^trajectory\[1\]\.grasp: expected form_closure or force_closure, got "form"$)"},
+      {Edited([](J& j) { j["trajectory"][1]["grasp"] = 0; }),
+       R"(^trajectory\[1\]\.grasp: expected a string, got 0$)"},
       {Edited([](J& j) { j["trajectory"] = J::object(); }),
        R"(^trajectory: expected a list, got \{\}$)"},
       {Edited([](J& j) { j["trajectory"][2] = 7; }),

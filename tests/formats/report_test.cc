@@ -24,11 +24,11 @@ planner::InspectReport HandMadeReport() {
   c.n_C_W = {0.6, -0.8};
   g.contacts = {c};
   g.forces = {0.37};
-  g.grasp = "force_closure";
+  g.grasp = mechanics::GraspCondition::kForceClosure;
   g.cf = contact::ContactFormation::FromContacts(g.contacts, 7, std::vector<int>{4, 4, 4});
   r.start = g;
   r.goal = g;
-  r.goal.grasp = "form_closure";
+  r.goal.grasp = mechanics::GraspCondition::kFormClosure;
   return r;
 }
 

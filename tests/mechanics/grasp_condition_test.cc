@@ -128,5 +128,18 @@ TEST(GraspConditionNames, MatchFormats) {
   EXPECT_EQ(ToString(GraspCondition::kUnstable), "unstable");
 }
 
+// ParseGraspCondition reads back exactly the three names, nothing else (not a prefix, not
+// another case).
+TEST(GraspConditionNames, ParseIsTheInverseOfToString) {
+  for (GraspCondition c :
+       {GraspCondition::kFormClosure, GraspCondition::kForceClosure, GraspCondition::kUnstable}) {
+    EXPECT_EQ(ParseGraspCondition(ToString(c)), c);
+  }
+  EXPECT_EQ(ParseGraspCondition("form"), std::nullopt);
+  EXPECT_EQ(ParseGraspCondition("Form_Closure"), std::nullopt);
+  EXPECT_EQ(ParseGraspCondition(""), std::nullopt);
+  EXPECT_EQ(ParseGraspCondition("unstable "), std::nullopt);
+}
+
 }  // namespace
 }  // namespace regrasp::mechanics

@@ -37,7 +37,7 @@ TEST(InspectTest, HeptagonGrasps) {
   for (const GraspReport* g : {&r.start, &r.goal}) {
     EXPECT_LE(g->max_penetration, 1e-9);
     // Two fingers press the heptagon down onto the palm: form closure (as the thesis' start).
-    EXPECT_EQ(g->grasp, "form_closure");
+    EXPECT_EQ(g->grasp, mechanics::GraspCondition::kFormClosure);
     ASSERT_EQ(g->forces.size(), g->contacts.size());
     // The reported forces balance gravity (0, -1): net force and moment vanish.
     double fx = 0, fy = -1, m = 0;
@@ -179,18 +179,17 @@ TEST(InspectTest, StepTargetProblemByHand) {
 // flags (the command line checks its flags itself).
 TEST(InspectTest, StepSceneErrorsNameNoFlags) {
   const Scene s = RegularScene(4, 21.0, 0, 1);
-  const std::vector<std::pair<std::string, std::vector<double>>> bad_calls = {
-      {"middle", {1.0, 1.0}}, {"start", {1.0}}, {"start", {1.0, 100.0}}};
-  for (const auto& [from, target] : bad_calls) {
+  const std::vector<std::vector<double>> bad_targets = {{1.0}, {1.0, 100.0}};
+  for (const std::vector<double>& target : bad_targets) {
     try {
-      (void)StepScene(s, from, target, 0.01);
-      FAIL() << "expected InputError for " << from;
+      (void)StepScene(s, SceneEnd::kStart, target, 0.01);
+      FAIL() << "expected InputError for " << target.size() << " angles";
     } catch (const base::InputError& e) {
       EXPECT_EQ(std::string(e.what()).rfind("StepScene: ", 0), 0u) << e.what();
       EXPECT_EQ(std::string(e.what()).find("--"), std::string::npos) << e.what();
     }
   }
-  EXPECT_THROW((void)StepScene(s, "start", {1.0, 1.0}, 0.0), base::InputError);
+  EXPECT_THROW((void)StepScene(s, SceneEnd::kStart, {1.0, 1.0}, 0.0), base::InputError);
 }
 
 }  // namespace

@@ -17,5 +17,16 @@ TEST(PlanTest, StatusNamesAndDefaults) {
   EXPECT_EQ(plan.stats.cf_transitions, 0);
 }
 
+// ParsePlanStatus reads back exactly the four names.
+TEST(PlanTest, ParseStatusIsTheInverseOfToString) {
+  for (PlanStatus s :
+       {PlanStatus::kFound, PlanStatus::kExhausted, PlanStatus::kBudget, PlanStatus::kCancelled}) {
+    EXPECT_EQ(ParsePlanStatus(ToString(s)), s);
+  }
+  EXPECT_EQ(ParsePlanStatus("Found"), std::nullopt);
+  EXPECT_EQ(ParsePlanStatus("exhaust"), std::nullopt);
+  EXPECT_EQ(ParsePlanStatus(""), std::nullopt);
+}
+
 }  // namespace
 }  // namespace regrasp::planner

@@ -34,14 +34,14 @@ TEST(PlannerTest, IdenticalStartAndGoalConnectAtTheRoots) {
   const Plan plan = PlanScene(scene, options);
   ASSERT_EQ(plan.status, PlanStatus::kFound) << plan.message;
   ASSERT_EQ(plan.path.size(), 2u);
-  EXPECT_EQ(plan.path[0].tree, "start");
-  EXPECT_EQ(plan.path[1].tree, "goal");
+  EXPECT_EQ(plan.path[0].tree, SceneEnd::kStart);
+  EXPECT_EQ(plan.path[1].tree, SceneEnd::kGoal);
   EXPECT_EQ(plan.path[0].cf, plan.path[1].cf);
   EXPECT_EQ(plan.stats.cf_transitions, 0);
   ASSERT_EQ(plan.trajectory.size(), 2u);
   EXPECT_EQ(plan.trajectory.front().state.joints_rad, plan.trajectory.back().state.joints_rad);
   EXPECT_EQ(plan.trajectory.front().t_s, 0.0);
-  EXPECT_EQ(plan.trajectory.front().grasp, "form_closure");
+  EXPECT_EQ(plan.trajectory.front().grasp, mechanics::GraspCondition::kFormClosure);
 }
 
 // A cancelled search ends as `cancelled` (not `budget`), with no trajectory, at its first check.

@@ -164,8 +164,8 @@ TEST_F(RandomSceneFiles, EveryGeneratedSceneIsValid) {
       ASSERT_EQ(loaded.object.size(), static_cast<std::size_t>(sides)) << path;
       EXPECT_NE(loaded.start.palm_edge, loaded.goal.palm_edge) << path;
       const InspectReport report = InspectScene(loaded);
-      EXPECT_NE(report.start.grasp, "unstable") << path;
-      EXPECT_NE(report.goal.grasp, "unstable") << path;
+      EXPECT_NE(report.start.grasp, mechanics::GraspCondition::kUnstable) << path;
+      EXPECT_NE(report.goal.grasp, mechanics::GraspCondition::kUnstable) << path;
       std::filesystem::remove(path);
     }
   }
@@ -230,8 +230,8 @@ TEST(RandomSceneTest, RetriesUntilADrawHolds) {
     ASSERT_NE(at, std::string::npos) << scene.description;
     retried += std::stoi(scene.description.substr(at + 7)) > 1 ? 1 : 0;
     const InspectReport report = InspectScene(scene);
-    EXPECT_NE(report.start.grasp, "unstable") << scene.name;
-    EXPECT_NE(report.goal.grasp, "unstable") << scene.name;
+    EXPECT_NE(report.start.grasp, mechanics::GraspCondition::kUnstable) << scene.name;
+    EXPECT_NE(report.goal.grasp, mechanics::GraspCondition::kUnstable) << scene.name;
   }
   EXPECT_GE(retried, 1);
 }

@@ -31,5 +31,20 @@ TEST(SceneTest, DefaultSceneIsThesisSetup) {
   EXPECT_EQ(s.goal.palm_edge, 2);
 }
 
+// The two ends: their names (docs/formats.md), read back exactly, and the grasp each one is.
+TEST(SceneTest, SceneEndsNameTheirGrasps) {
+  EXPECT_EQ(ToString(SceneEnd::kStart), "start");
+  EXPECT_EQ(ToString(SceneEnd::kGoal), "goal");
+  EXPECT_EQ(ParseSceneEnd("start"), SceneEnd::kStart);
+  EXPECT_EQ(ParseSceneEnd("goal"), SceneEnd::kGoal);
+  EXPECT_EQ(ParseSceneEnd("Start"), std::nullopt);
+  EXPECT_EQ(ParseSceneEnd("middle"), std::nullopt);
+  Scene s;
+  s.start = {3, 1.5};
+  s.goal = {4, -2.0};
+  EXPECT_EQ(&GraspAt(s, SceneEnd::kStart), &s.start);
+  EXPECT_EQ(&GraspAt(s, SceneEnd::kGoal), &s.goal);
+}
+
 }  // namespace
 }  // namespace regrasp::planner

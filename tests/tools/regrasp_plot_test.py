@@ -351,6 +351,19 @@ def test_plot_plan(tmp, slide_dir):
     r = run([sys.executable, ROOT / "tools" / "plot_plan.py", SLIDE, slide_dir / "plan.json", out])
     check(r.returncode == 0, f"plot_plan.py: exit {r.returncode}: {r.stderr.strip()}")
     check_image(out, "plot_plan.py")
+    # Bad input: one line on stderr, exit 1, read by the same readers regrasp-plot uses.
+    not_plan = tmp / "not_plan.json"
+    not_plan.write_text('{"format": "regrasp.inspect/1"}')
+    for scene, plan, expected in [
+            (SLIDE, tmp / "missing.json", f"plot_plan: error: {tmp / 'missing.json'}: no such file"),
+            (SLIDE, tmp, f"plot_plan: error: {tmp}: is a directory, not a regrasp plan"),
+            (SLIDE, not_plan, f'plot_plan: error: {not_plan}: not a regrasp plan (no "format": "regrasp.plan/1")'),
+            (slide_dir / "plan.json", slide_dir / "plan.json",
+             f"plot_plan: error: {slide_dir / 'plan.json'}: not a regrasp scene (no 'format: regrasp.scene/1')")]:
+        r = run([sys.executable, ROOT / "tools" / "plot_plan.py", scene, plan, tmp / "bad.png"])
+        check(r.returncode == 1 and r.stderr.strip() == expected and len(r.stderr.splitlines()) == 1,
+              f"plot_plan.py {plan}: exit {r.returncode}, stderr {r.stderr!r}, expected {expected!r}")
+        check(not (tmp / "bad.png").exists(), "plot_plan.py wrote a picture for bad input")
 
 
 def test_closed_stdout(tmp, square_log):

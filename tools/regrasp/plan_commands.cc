@@ -64,10 +64,12 @@ int RunStep(const std::string& scene_path, const std::string& from,
           regrasp::planner::StepTargetProblem(regrasp::geometry::Hand(scene.hand), target);
       !problem.empty())
     throw regrasp::base::InputError("--joints-deg: " + problem);
+  const std::optional<regrasp::planner::SceneEnd> end = regrasp::planner::ParseSceneEnd(from);
+  REGRASP_DEMAND(end.has_value());  // --grasp is checked against the two names
   const regrasp::planner::StepReport report =
-      regrasp::planner::StepScene(scene, from, target, regrasp::geometry::DegToRad(increment_deg));
+      regrasp::planner::StepScene(scene, *end, target, regrasp::geometry::DegToRad(increment_deg));
   std::cout << (json ? regrasp::formats::StepJson(report) : regrasp::formats::StepText(report));
-  return report.outcome == "reached" ? 0 : kExitStopped;
+  return report.outcome == regrasp::mechanics::MotionOutcome::kReached ? 0 : kExitStopped;
 }
 
 // Publishes to several buses at once (the log file, and LCM when --lcm-url is given).

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <array>
 #include <atomic>
 #include <cerrno>
 #include <cstdio>
@@ -13,6 +14,7 @@
 #include <system_error>
 
 #include "regrasp/base/check.h"
+#include "regrasp/base/text.h"
 
 namespace regrasp::base {
 
@@ -67,17 +69,41 @@ void WriteFileAtomically(const std::filesystem::path& path, std::string_view tex
   }
 }
 
-std::string ReadFile(const std::filesystem::path& file) {
+std::string ReadFile(const std::filesystem::path& file, const ReadLimits& limits) {
+  const std::string kind(limits.kind);
+  const std::string cannot = kind.empty() ? "cannot read: " : "cannot read " + kind + " file: ";
+  const std::string too_large = (kind.empty() ? "file" : kind + " file") + " too large: ";
+  auto fail = [&](const std::string& what) {
+    throw InputError(OneLine(Printable(file.string(), 4096) + ": " + what));
+  };
+  std::error_code ec;
+  const std::filesystem::file_status status = std::filesystem::status(file, ec);
+  if (ec || !std::filesystem::exists(status)) {
+    if (ec && ec != std::errc::no_such_file_or_directory) fail(cannot + ec.message());
+    fail(cannot + "no such file");
+  }
+  if (std::filesystem::is_directory(status)) fail(cannot + "it is a directory");
+  if (!std::filesystem::is_regular_file(status)) fail(cannot + "not a regular file");
+  const std::uintmax_t size = std::filesystem::file_size(file, ec);
+  if (!ec && size > limits.max_bytes) {
+    fail(too_large + std::to_string(size) + " bytes (at most " + std::to_string(limits.max_bytes) +
+         ")");
+  }
   errno = 0;
   std::ifstream in(file, std::ios::binary);
-  if (!in) {
-    throw InputError(file.string() +
-                     ": cannot read: " + (errno != 0 ? std::strerror(errno) : "cannot open"));
+  if (!in) fail(cannot + std::string(errno != 0 ? std::strerror(errno) : "cannot open"));
+  std::string text;
+  std::array<char, 65536> buffer{};
+  while (in) {
+    in.read(buffer.data(), buffer.size());
+    text.append(buffer.data(), static_cast<std::size_t>(in.gcount()));
+    // The file may grow between the size check and the read.
+    if (text.size() > limits.max_bytes) {
+      fail(too_large + "more than " + std::to_string(limits.max_bytes) + " bytes");
+    }
   }
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError(file.string() + ": cannot read: read error");
-  return text.str();
+  if (in.bad()) fail(cannot + std::string(errno != 0 ? std::strerror(errno) : "read error"));
+  return text;
 }
 
 }  // namespace regrasp::base

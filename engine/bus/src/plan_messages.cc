@@ -31,9 +31,15 @@ namespace {
   return p;
 }
 
-std::int8_t Grasp(const std::string& grasp) {
-  if (grasp == "form_closure") return ::regrasp::plan_node_t::GRASP_FORM_CLOSURE;
-  if (grasp == "force_closure") return ::regrasp::plan_node_t::GRASP_FORCE_CLOSURE;
+std::int8_t Grasp(mechanics::GraspCondition grasp) {
+  switch (grasp) {
+    case mechanics::GraspCondition::kFormClosure:
+      return ::regrasp::plan_node_t::GRASP_FORM_CLOSURE;
+    case mechanics::GraspCondition::kForceClosure:
+      return ::regrasp::plan_node_t::GRASP_FORCE_CLOSURE;
+    case mechanics::GraspCondition::kUnstable:
+      break;
+  }
   return ::regrasp::plan_node_t::GRASP_UNSTABLE;
 }
 
@@ -57,7 +63,7 @@ void PlanPublisher::Node(int tree, const planner::CfNode& node) {
   m.parent_id = node.parent;
   m.row = node.row;
   m.cf = node.cf.ToString();
-  m.grasp = Grasp(std::string(mechanics::ToString(node.grasp)));
+  m.grasp = Grasp(node.grasp);
   m.move = node.move;
   m.joints_rad = node.state.joints_rad;
   m.num_joints = static_cast<std::int32_t>(m.joints_rad.size());
@@ -75,8 +81,8 @@ void PlanPublisher::Finish(const planner::Plan& plan) {
     t.scene = plan.scene;
     for (const planner::PathNode& p : plan.path) {
       ::regrasp::path_node_t n{};
-      n.tree = p.tree == "start" ? ::regrasp::plan_node_t::TREE_START
-                                 : ::regrasp::plan_node_t::TREE_GOAL;
+      n.tree = p.tree == planner::SceneEnd::kStart ? ::regrasp::plan_node_t::TREE_START
+                                                   : ::regrasp::plan_node_t::TREE_GOAL;
       n.node_id = p.node;
       n.cf = p.cf;
       n.grasp = Grasp(p.grasp);
@@ -276,23 +282,23 @@ std::optional<T> Decode(const std::vector<std::uint8_t>& bytes,
   return msg;
 }
 
-std::optional<std::string> GraspName(std::int8_t grasp) {
+std::optional<mechanics::GraspCondition> GraspOf(std::int8_t grasp) {
   using mechanics::GraspCondition;
   switch (grasp) {
     case ::regrasp::plan_node_t::GRASP_FORM_CLOSURE:
-      return std::string(ToString(GraspCondition::kFormClosure));
+      return GraspCondition::kFormClosure;
     case ::regrasp::plan_node_t::GRASP_FORCE_CLOSURE:
-      return std::string(ToString(GraspCondition::kForceClosure));
+      return GraspCondition::kForceClosure;
     case ::regrasp::plan_node_t::GRASP_UNSTABLE:
-      return std::string(ToString(GraspCondition::kUnstable));
+      return GraspCondition::kUnstable;
     default:
       return std::nullopt;
   }
 }
 
-std::optional<std::string> TreeName(std::int8_t tree) {
-  if (tree == ::regrasp::plan_node_t::TREE_START) return std::string("start");
-  if (tree == ::regrasp::plan_node_t::TREE_GOAL) return std::string("goal");
+std::optional<planner::SceneEnd> TreeOf(std::int8_t tree) {
+  if (tree == ::regrasp::plan_node_t::TREE_START) return planner::SceneEnd::kStart;
+  if (tree == ::regrasp::plan_node_t::TREE_GOAL) return planner::SceneEnd::kGoal;
   return std::nullopt;
 }
 
@@ -306,14 +312,14 @@ std::optional<planner::Plan> PlanOf(const ::regrasp::trajectory_t& t) {
   planner::Plan plan;
   plan.scene = t.scene;
   for (const ::regrasp::path_node_t& n : t.path) {
-    const auto tree = TreeName(n.tree);
-    const auto grasp = GraspName(n.grasp);
+    const auto tree = TreeOf(n.tree);
+    const auto grasp = GraspOf(n.grasp);
     if (!tree || !grasp) return std::nullopt;
     plan.path.push_back({*tree, n.node_id, n.cf, *grasp});
   }
   for (const ::regrasp::trajectory_sample_t& in : t.samples) {
     planner::TrajectorySample s;
-    const auto grasp = GraspName(in.grasp);
+    const auto grasp = GraspOf(in.grasp);
     if (!grasp || !std::isfinite(in.t_s) || !Finite(in.X_WO)) return std::nullopt;
     if (!t.samples.empty() && in.num_joints != t.samples.front().num_joints) return std::nullopt;
     for (double q : in.joints_rad)
@@ -426,7 +432,7 @@ bool PlanAssembler::Add(const BusMessage& message) {
 
   if (channel == channels_.PlanNode()) {
     const auto m = Decode<::regrasp::plan_node_t>(message.bytes, WellFormedNode);
-    if (!m || !TreeName(m->tree)) return bad();
+    if (!m || !TreeOf(m->tree)) return bad();
     if (late(m->request_id)) return true;
     RequestProgress& p = RecordFor(m->request_id).progress;
     ++(m->tree == ::regrasp::plan_node_t::TREE_START ? p.nodes_start_tree : p.nodes_goal_tree);

@@ -293,8 +293,8 @@ LoadedGenotype ParseGenotype(std::string_view json_text, std::string_view source
 
 LoadedGenotype LoadGenotypeFile(const std::filesystem::path& path, const reach::ExperimentDef& def,
                                 std::string_view experiment_sha256) {
-  return ParseGenotype(internal::ReadSmallFile(path, "genotype", kMaxGenotypeBytes), path.string(),
-                       def, experiment_sha256);
+  return ParseGenotype(base::ReadFile(path, {"genotype", kMaxGenotypeBytes}), path.string(), def,
+                       experiment_sha256);
 }
 
 std::string BestEvalCsvHeader(const reach::ExperimentDef& def) {
@@ -403,7 +403,7 @@ std::string RunJson(const RunRecord& r) {
 
 std::optional<RunRecord> ReadRunJson(const std::filesystem::path& path) {
   try {
-    const std::string text = internal::ReadSmallFile(path, "run", 1u << 20);
+    const std::string text = base::ReadFile(path, {"run", 1u << 20});
     const JsonReader r{path.string()};
     const nlohmann::json j = ParseJson(r, text, "run record");
     CheckFormat(r, j, kRunFormat, "run record");

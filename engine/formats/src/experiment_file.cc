@@ -10,6 +10,7 @@
 #include <string>
 
 #include "regrasp/base/check.h"
+#include "regrasp/base/files.h"
 #include "regrasp/geometry/pose2.h"
 #include "yaml_reader.h"
 
@@ -307,7 +308,7 @@ reach::ExperimentDef ParseExperiment(std::string_view yaml_text, std::string_vie
 }
 
 reach::ExperimentDef LoadExperimentFile(const std::filesystem::path& path) {
-  return ParseExperiment(internal::ReadSmallFile(path, "experiment", kMaxFileBytes), path.string());
+  return ParseExperiment(base::ReadFile(path, {"experiment", kMaxFileBytes}), path.string());
 }
 
 StudyDef ParseStudy(std::string_view yaml_text, std::string_view source_name,
@@ -320,7 +321,7 @@ StudyDef ParseStudy(std::string_view yaml_text, std::string_view source_name,
 }
 
 StudyDef LoadStudyFile(const std::filesystem::path& path) {
-  return ParseStudy(internal::ReadSmallFile(path, "study", kMaxFileBytes), path.string(),
+  return ParseStudy(base::ReadFile(path, {"study", kMaxFileBytes}), path.string(),
                     path.parent_path());
 }
 

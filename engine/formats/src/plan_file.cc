@@ -87,7 +87,7 @@ ordered_json SampleJson(const planner::TrajectorySample& s) {
   j["t"] = s.t_s;
   j["joints_rad"] = s.state.joints_rad;
   j["object"] = internal::PoseJson(s.state.X_WO);
-  j["grasp"] = s.grasp;
+  j["grasp"] = mechanics::ToString(s.grasp);
   ordered_json contacts = ordered_json::array();
   for (std::size_t i = 0; i < s.contacts.size(); ++i)
     contacts.push_back(internal::ContactJson(s.contacts[i], s.forces[i]));
@@ -140,10 +140,10 @@ std::string PlanJson(const planner::Plan& plan) {
   ordered_json path = ordered_json::array();
   for (const planner::PathNode& n : plan.path) {
     ordered_json e;
-    e["tree"] = n.tree;
+    e["tree"] = planner::ToString(n.tree);
     e["node"] = n.node;
     e["cf"] = n.cf;
-    e["grasp"] = n.grasp;
+    e["grasp"] = mechanics::ToString(n.grasp);
     path.push_back(e);
   }
   j["path"] = path;

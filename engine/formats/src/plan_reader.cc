@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "regrasp/base/check.h"
+#include "regrasp/base/files.h"
 #include "regrasp/base/text.h"
 #include "regrasp/formats/plan_file.h"
 #include "regrasp/formats/plan_stats.h"
@@ -111,13 +112,19 @@ class PlanReader {
 
 planner::PlanStatus ReadStatus(const PlanReader& r, const At& top) {
   const At v = r.Key(top, "status");
-  const std::string s = r.String(v);
-  using planner::PlanStatus;
-  for (const PlanStatus status :
-       {PlanStatus::kFound, PlanStatus::kExhausted, PlanStatus::kBudget, PlanStatus::kCancelled}) {
-    if (s == planner::ToString(status)) return status;
-  }
+  if (const auto status = planner::ParsePlanStatus(r.String(v))) return *status;
   r.Expected(v, "found, exhausted, budget or cancelled");
+}
+
+// A path node's or a sample's grasp: a plan holds stable grasps only.
+mechanics::GraspCondition ReadStableGrasp(const PlanReader& r, const At& parent) {
+  const At v = r.Key(parent, "grasp");
+  const std::optional<mechanics::GraspCondition> grasp =
+      mechanics::ParseGraspCondition(r.String(v));
+  if (!grasp || *grasp == mechanics::GraspCondition::kUnstable) {
+    r.Expected(v, "form_closure or force_closure");
+  }
+  return *grasp;
 }
 
 planner::PlanStats ReadStats(const PlanReader& r, const At& top) {
@@ -185,7 +192,7 @@ planner::TrajectorySample ReadSample(const PlanReader& r, const At& v, int num_j
   const double x = r.Number(object, "x");
   const double y = r.Number(object, "y");
   s.state.X_WO = geometry::Pose2(geometry::Vec2{x, y}, r.Number(object, "theta_rad"));
-  s.grasp = r.String(v, "grasp");
+  s.grasp = ReadStableGrasp(r, v);
 
   std::set<contact::FeatureKey> seen;
   for (const At& c : r.List(v, "contacts")) {
@@ -247,10 +254,13 @@ planner::Plan ParsePlanJson(std::string_view text, std::string_view source,
   for (const At& n : r.List(top, "path")) {
     if (!n.j->is_object()) r.Expected(n, "an object");
     planner::PathNode node;
-    node.tree = r.String(n, "tree");
+    const At tree = r.Key(n, "tree");
+    const std::optional<planner::SceneEnd> end = planner::ParseSceneEnd(r.String(tree));
+    if (!end) r.Expected(tree, "start or goal");
+    node.tree = *end;
     node.node = r.Int(n, "node");
     node.cf = r.String(n, "cf");
-    node.grasp = r.String(n, "grasp");
+    node.grasp = ReadStableGrasp(r, n);
     plan.path.push_back(node);
   }
   for (const At& s : r.List(top, "trajectory")) {
@@ -279,7 +289,7 @@ planner::Plan ParsePlanJson(std::string_view text, std::string_view source,
 }
 
 planner::Plan ReadPlanFile(const std::filesystem::path& path, const planner::Scene& scene) {
-  return ParsePlanJson(internal::ReadSmallFile(path, "plan", kMaxPlanBytes), path.string(), scene);
+  return ParsePlanJson(base::ReadFile(path, {"plan", kMaxPlanBytes}), path.string(), scene);
 }
 
 }  // namespace regrasp::formats

@@ -21,7 +21,7 @@ ordered_json GraspJson(const planner::GraspReport& g) {
     contacts.push_back(internal::ContactJson(g.contacts[i], g.forces[i]));
   j["contacts"] = contacts;
   j["cf"] = g.cf.ToString();
-  j["grasp"] = g.grasp;
+  j["grasp"] = mechanics::ToString(g.grasp);
   return j;
 }
 
@@ -62,7 +62,7 @@ void TextGrasp(std::ostringstream& out, const char* which, const planner::GraspR
       << Fixed(X_WO.translation().y, 4) << "  theta_deg "
       << Fixed(geometry::RadToDeg(geometry::WrapAngle(X_WO.angle_rad())), 4) << "\n";
   out << "  cf:          " << g.cf.ToString() << "\n";
-  out << "  grasp:       " << g.grasp << "\n";
+  out << "  grasp:       " << mechanics::ToString(g.grasp) << "\n";
   out << "  penetration: " << Fixed(g.max_penetration, 6) << "\n";
   out << "  contacts (" << g.contacts.size() << "):\n";
   for (std::size_t i = 0; i < g.contacts.size(); ++i) {
@@ -90,9 +90,9 @@ std::string StepJson(const planner::StepReport& report) {
   ordered_json j;
   j["format"] = "regrasp.step/1";
   j["scene"] = report.scene;
-  j["from"] = report.from;
+  j["from"] = planner::ToString(report.from);
   j["target_joints_rad"] = report.target_joints_rad;
-  j["outcome"] = report.outcome;
+  j["outcome"] = mechanics::ToString(report.outcome);
   j["message"] = report.message;
   j["steps"] = report.steps;
   j["solves"] = {{"newton", report.newton_solves}, {"ipopt", report.ipopt_solves}};
@@ -104,13 +104,13 @@ std::string StepJson(const planner::StepReport& report) {
 std::string StepText(const planner::StepReport& report) {
   std::ostringstream out;
   out << "scene " << report.scene << "\n";
-  out << "from " << report.from << " toward joints_deg ";
+  out << "from " << planner::ToString(report.from) << " toward joints_deg ";
   for (std::size_t k = 0; k < report.target_joints_rad.size(); ++k)
     out << (k ? ", " : "") << Fixed(geometry::RadToDeg(report.target_joints_rad[k]), 4);
   out << "\n";
-  out << "outcome " << report.outcome << " after " << report.steps << " steps (newton "
-      << report.newton_solves << ", ipopt " << report.ipopt_solves << ", max residual "
-      << report.max_residual << ")\n";
+  out << "outcome " << mechanics::ToString(report.outcome) << " after " << report.steps
+      << " steps (newton " << report.newton_solves << ", ipopt " << report.ipopt_solves
+      << ", max residual " << report.max_residual << ")\n";
   if (!report.message.empty()) out << "why: " << report.message << "\n";
   out << "\n";
   TextGrasp(out, "final", report.final);

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "regrasp/base/check.h"
+#include "regrasp/base/files.h"
 #include "regrasp/geometry/hand.h"
 #include "regrasp/geometry/polygon.h"
 #include "regrasp/geometry/pose2.h"
@@ -347,11 +348,10 @@ planner::Scene SceneParser::Parse(const YAML::Node& document) const {
   } catch (const base::InputError& e) {
     r_.Fail(object_value, e.what());
   }
-  for (const auto& [key, grasp] :
-       {std::pair<std::string_view, const mechanics::GraspDef*>{"start", &scene.start},
-        std::pair<std::string_view, const mechanics::GraspDef*>{"goal", &scene.goal}}) {
-    const mechanics::PlacementResult result =
-        mechanics::PlaceGrasp(*hand, *object, *grasp, scene.planner.contact_epsilon);
+  for (const planner::SceneEnd end : {planner::SceneEnd::kStart, planner::SceneEnd::kGoal}) {
+    const std::string_view key = planner::ToString(end);
+    const mechanics::PlacementResult result = mechanics::PlaceGrasp(
+        *hand, *object, planner::GraspAt(scene, end), scene.planner.contact_epsilon);
     if (!result.ok()) {
       const std::string what =
           result.message.empty() ? "the grasp cannot be placed" : result.message;
@@ -381,7 +381,7 @@ planner::Scene ParseScene(std::string_view yaml_text, std::string_view source_na
 }
 
 planner::Scene LoadSceneFile(const std::filesystem::path& path) {
-  return ParseScene(internal::ReadSmallFile(path, "scene", kMaxFileBytes), path.string());
+  return ParseScene(base::ReadFile(path, {"scene", kMaxFileBytes}), path.string());
 }
 
 }  // namespace regrasp::formats

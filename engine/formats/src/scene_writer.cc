@@ -21,6 +21,7 @@
 #include "regrasp/base/check.h"
 #include "regrasp/base/files.h"
 #include "regrasp/base/number_text.h"
+#include "regrasp/base/text.h"
 #include "regrasp/base/utf8.h"
 #include "regrasp/formats/scene_file.h"
 #include "regrasp/geometry/hand.h"
@@ -130,15 +131,7 @@ std::string Quoted(std::string_view text, std::string_view path) {
         out += "\\\"";
       } else if (c == '\\') {
         out += "\\\\";
-      } else if (c == '\n') {
-        out += "\\n";
-      } else if (c == '\t') {
-        out += "\\t";
-      } else if (c == '\r') {
-        out += "\\r";
-      } else if (c < 0x20 || c == 0x7f) {
-        out += hex_escape(c);
-      } else {
+      } else if (!base::AppendControlEscape(c, out)) {
         out += static_cast<char>(c);
       }
       ++i;

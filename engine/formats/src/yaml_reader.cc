@@ -3,14 +3,10 @@
 #include <yaml-cpp/eventhandler.h>
 
 #include <algorithm>
-#include <array>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <exception>
-#include <fstream>
 #include <limits>
 #include <sstream>
 #include <system_error>
@@ -198,34 +194,6 @@ class DocumentCounter : public YAML::EventHandler {
 };
 
 }  // namespace
-
-std::string Printable(std::string_view s, std::size_t max_chars) {
-  std::string out;
-  std::size_t shown = 0;
-  for (char ch : s) {
-    if (shown == max_chars) {
-      out += "...";
-      break;
-    }
-    const auto c = static_cast<unsigned char>(ch);
-    if (c == '\n') {
-      out += "\\n";
-    } else if (c == '\t') {
-      out += "\\t";
-    } else if (c == '\r') {
-      out += "\\r";
-    } else if (c < 0x20 || c == 0x7f) {
-      static constexpr char kHex[] = "0123456789abcdef";
-      out += "\\x";
-      out += kHex[c >> 4];
-      out += kHex[c & 15];
-    } else {
-      out += ch;
-    }
-    ++shown;
-  }
-  return out;
-}
 
 std::string Describe(const YAML::Node& node) {
   switch (node.Type()) {
@@ -550,52 +518,6 @@ YAML::Node LoadDocument(const YamlReader& reader, std::string_view text, std::st
                             ": expected '" + fmt + "', got " + Describe(found->node));
   }
   return document;
-}
-
-std::string ReadSmallFile(const std::filesystem::path& path, std::string_view kind,
-                          std::uintmax_t max_bytes) {
-  const std::string name = path.string();
-  const std::string k(kind);
-  auto fail = [&](const std::string& what) {
-    throw base::InputError(base::OneLine(Printable(name, 4096) + ": " + what));
-  };
-  std::error_code ec;
-  const std::filesystem::file_status status = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::exists(status)) {
-    if (ec && ec != std::errc::no_such_file_or_directory) {
-      fail("cannot read " + k + " file: " + ec.message());
-    }
-    fail("cannot read " + k + " file: no such file");
-  }
-  if (std::filesystem::is_directory(status)) fail("cannot read " + k + " file: it is a directory");
-  if (!std::filesystem::is_regular_file(status)) {
-    fail("cannot read " + k + " file: not a regular file");
-  }
-  const std::uintmax_t size = std::filesystem::file_size(path, ec);
-  if (!ec && size > max_bytes) {
-    fail(k + " file too large: " + std::to_string(size) + " bytes (at most " +
-         std::to_string(max_bytes) + ")");
-  }
-  errno = 0;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    fail("cannot read " + k +
-         " file: " + std::string(errno != 0 ? std::strerror(errno) : "cannot open"));
-  }
-  std::string text;
-  std::array<char, 65536> buffer{};
-  while (in) {
-    in.read(buffer.data(), buffer.size());
-    text.append(buffer.data(), static_cast<std::size_t>(in.gcount()));
-    if (text.size() > max_bytes) {
-      fail(k + " file too large: more than " + std::to_string(max_bytes) + " bytes");
-    }
-  }
-  if (in.bad()) {
-    fail("cannot read " + k +
-         " file: " + std::string(errno != 0 ? std::strerror(errno) : "read error"));
-  }
-  return text;
 }
 
 void RethrowAsInput(const YamlReader& reader, std::string_view kind) {

@@ -12,7 +12,6 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cstdint>
-#include <filesystem>
 #include <limits>
 #include <optional>
 #include <span>
@@ -22,11 +21,11 @@
 #include <vector>
 
 #include "regrasp/base/number_text.h"
+#include "regrasp/base/text.h"
 
 namespace regrasp::formats::internal {
 
-/// `s` with control characters escaped and cut at max_chars, so a message stays one line.
-std::string Printable(std::string_view s, std::size_t max_chars = 60);
+using base::Printable;  // control characters escaped, cut: a message stays one line
 /// [A-Za-z0-9._-]{1,100}, not "." or "..".
 bool IsPlainName(std::string_view s);
 /// What a node is, for "expected X, got Y" messages ("an empty value", "'abc'", "a mapping").
@@ -123,11 +122,6 @@ std::optional<std::string_view> Closest(std::string_view word,
 /// LoadAll is not used: it never returns on some malformed input. Throws InputError.
 YAML::Node LoadDocument(const YamlReader& reader, std::string_view text, std::string_view format,
                         std::string_view kind, std::string_view opener = "it");
-
-/// The bytes of a regular file of at most max_bytes; InputError "<path>: cannot read <kind> file:
-/// <reason>" otherwise.
-std::string ReadSmallFile(const std::filesystem::path& path, std::string_view kind,
-                          std::uintmax_t max_bytes);
 
 /// Runs `parse`: a yaml-cpp exception escaping from it (input yaml-cpp refused) becomes one
 /// InputError line of `reader`'s file; InputError and InternalError pass unchanged; any other

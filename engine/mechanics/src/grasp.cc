@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include "regrasp/base/check.h"
@@ -152,23 +153,23 @@ int PalmTopEdge(const ConvexPolygon& palm) {
   return -1;
 }
 
-PlacementResult PlaceGrasp(const geometry::Hand& hand, const ConvexPolygon& object,
-                           const GraspDef& grasp, double contact_epsilon) {
-  REGRASP_DEMAND(0 <= grasp.palm_edge && grasp.palm_edge < object.size());
-  REGRASP_DEMAND(contact_epsilon > 0.0);
-  PlacementResult result;
-  const ConvexPolygon& palm = hand.polygon(0);
+namespace {
+
+// The object pose in P with edge `palm_edge` flat on the palm's top face (its outward normal
+// along -y), its midpoint at (grasp.x, top); nullopt, with the status and message in `result`,
+// when the palm has no top face or the edge would hang over it.
+std::optional<Pose2> PoseOnPalm(const ConvexPolygon& palm, const ConvexPolygon& object,
+                                const GraspDef& grasp, PlacementResult& result) {
   const int top = PalmTopEdge(palm);
   if (top < 0) {
     result.status = PlacementStatus::kNoPalmTopFace;
     result.message = "the palm polygon has no top face (an edge whose outward normal is +y)";
-    return result;
+    return std::nullopt;
   }
   const double y_top = palm.vertex(top).y;
   const double top_lo = std::min(palm.vertex(top).x, palm.vertex(top + 1).x);
   const double top_hi = std::max(palm.vertex(top).x, palm.vertex(top + 1).x);
 
-  // Object pose in P: edge `palm_edge`'s outward normal along -y, its midpoint at (x, y_top).
   const Vec2 n_O = object.OutwardNormal(grasp.palm_edge);
   const double theta = -geometry::kPi / 2.0 - std::atan2(n_O.y, n_O.x);
   const geometry::Rotation2 R_PO(geometry::WrapAngle(theta));
@@ -184,53 +185,75 @@ PlacementResult PlaceGrasp(const geometry::Hand& hand, const ConvexPolygon& obje
         << std::max(xa, xb) << ", off the palm's top face " << top_lo << ".." << top_hi;
     result.status = PlacementStatus::kEdgeOffPalm;
     result.message = out.str();
-    return result;
+    return std::nullopt;
   }
-  const Pose2& X_WP = hand.def().palm.X_WP;
-  result.state.X_WO = X_WP * X_PO;
-  const std::vector<Vec2> object_W = object.Transformed(result.state.X_WO);
+  return X_PO;
+}
 
-  // Joints: links j >= 1 at rest; joint 0 of each finger found below.
-  std::vector<double>& joints = result.state.joints_rad;
-  joints.assign(hand.num_joints(), 0.0);
+// The joints before the fingers close: links j >= 1 at rest, each finger's joint 0 at 0.
+std::vector<double> RestJoints(const geometry::Hand& hand) {
+  std::vector<double> joints(hand.num_joints(), 0.0);
   for (int f = 0; f < hand.num_fingers(); ++f) {
     const auto& links = hand.def().fingers[f].links;
     for (std::size_t j = 1; j < links.size(); ++j)
       joints[hand.FirstJoint(f) + j] = links[j].rest_rad;
   }
-  for (int f = 0; f < hand.num_fingers(); ++f) {
-    const geometry::FingerDef& finger = hand.def().fingers[f];
-    const int j0 = hand.FirstJoint(f);
-    const Vec2 d = X_PO.translation() - finger.p_PoJ_P;
-    const double phi = std::atan2(d.y, d.x);
-    const double to_lower = std::abs(geometry::WrapAngle(phi - finger.lower_rad));
-    const double to_upper = std::abs(geometry::WrapAngle(phi - finger.upper_rad));
-    const bool from_lower = to_lower >= to_upper;
-    const double open = from_lower ? finger.lower_rad : finger.upper_rad;
-    const double closed = from_lower ? finger.upper_rad : finger.lower_rad;
+  return joints;
+}
 
-    const CloseResult closed_on =
-        CloseFinger(hand, object, result.state.X_WO, joints, f, open, closed);
-    if (closed_on.status == CloseStatus::kOverlapsAtOpen) {
-      result.status = PlacementStatus::kFingerOverlapsAtOpen;
-      result.finger = f;
-      result.message = "finger '" + finger.name +
-                       "' already overlaps the object at the limit it "
-                       "closes from (" +
-                       Deg(open) + " deg)";
-      return result;
-    }
-    if (closed_on.status == CloseStatus::kNoTouch) {
-      result.status = PlacementStatus::kFingerCannotReach;
-      result.finger = f;
-      result.message = "finger '" + finger.name + "' cannot reach the object: joint 0 swept " +
-                       Deg(open) + " to " + Deg(closed) + " deg without touching it";
-      return result;
-    }
-    const double lo = closed_on.angle_rad;
-    joints[j0] = lo;
-    REGRASP_DEMAND_MSG(FingerDistance(hand, f, joints, object_W) < contact_epsilon,
-                       "finger '" + finger.name + "' placed but not within contact epsilon");
+// Closes finger f's joint 0 (in result.state.joints_rad) onto the object from the limit its
+// base sweeps away from the object; false, with the status and message in `result`, when the
+// finger overlaps the object there or never touches it.
+bool CloseOnto(const geometry::Hand& hand, const ConvexPolygon& object, const Pose2& X_PO, int f,
+               const std::vector<Vec2>& object_W, double contact_epsilon, PlacementResult& result) {
+  std::vector<double>& joints = result.state.joints_rad;
+  const geometry::FingerDef& finger = hand.def().fingers[f];
+  const int j0 = hand.FirstJoint(f);
+  const Vec2 d = X_PO.translation() - finger.p_PoJ_P;
+  const double phi = std::atan2(d.y, d.x);
+  const double to_lower = std::abs(geometry::WrapAngle(phi - finger.lower_rad));
+  const double to_upper = std::abs(geometry::WrapAngle(phi - finger.upper_rad));
+  const bool from_lower = to_lower >= to_upper;
+  const double open = from_lower ? finger.lower_rad : finger.upper_rad;
+  const double closed = from_lower ? finger.upper_rad : finger.lower_rad;
+
+  const CloseResult closed_on =
+      CloseFinger(hand, object, result.state.X_WO, joints, f, open, closed);
+  if (closed_on.status == CloseStatus::kOverlapsAtOpen) {
+    result.status = PlacementStatus::kFingerOverlapsAtOpen;
+    result.finger = f;
+    result.message = "finger '" + finger.name +
+                     "' already overlaps the object at the limit it closes from (" + Deg(open) +
+                     " deg)";
+    return false;
+  }
+  if (closed_on.status == CloseStatus::kNoTouch) {
+    result.status = PlacementStatus::kFingerCannotReach;
+    result.finger = f;
+    result.message = "finger '" + finger.name + "' cannot reach the object: joint 0 swept " +
+                     Deg(open) + " to " + Deg(closed) + " deg without touching it";
+    return false;
+  }
+  joints[j0] = closed_on.angle_rad;
+  REGRASP_DEMAND_MSG(FingerDistance(hand, f, joints, object_W) < contact_epsilon,
+                     "finger '" + finger.name + "' placed but not within contact epsilon");
+  return true;
+}
+
+}  // namespace
+
+PlacementResult PlaceGrasp(const geometry::Hand& hand, const ConvexPolygon& object,
+                           const GraspDef& grasp, double contact_epsilon) {
+  REGRASP_DEMAND(0 <= grasp.palm_edge && grasp.palm_edge < object.size());
+  REGRASP_DEMAND(contact_epsilon > 0.0);
+  PlacementResult result;
+  const std::optional<Pose2> X_PO = PoseOnPalm(hand.polygon(0), object, grasp, result);
+  if (!X_PO) return result;
+  result.state.X_WO = hand.def().palm.X_WP * *X_PO;
+  const std::vector<Vec2> object_W = object.Transformed(result.state.X_WO);
+  result.state.joints_rad = RestJoints(hand);
+  for (int f = 0; f < hand.num_fingers(); ++f) {
+    if (!CloseOnto(hand, object, *X_PO, f, object_W, contact_epsilon, result)) return result;
   }
   return result;
 }

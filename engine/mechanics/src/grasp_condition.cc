@@ -122,6 +122,14 @@ std::string_view ToString(GraspCondition condition) {
   return "?";
 }
 
+std::optional<GraspCondition> ParseGraspCondition(std::string_view name) {
+  for (GraspCondition c :
+       {GraspCondition::kFormClosure, GraspCondition::kForceClosure, GraspCondition::kUnstable}) {
+    if (ToString(c) == name) return c;
+  }
+  return std::nullopt;
+}
+
 GraspClassification ClassifyGrasp(const Eigen::Matrix3Xd& W, const geometry::Vec2& g_ext_W,
                                   double length_scale, LpBackend backend) {
   REGRASP_DEMAND(length_scale > 0.0 && std::isfinite(length_scale));

@@ -89,6 +89,57 @@ constexpr double kPenetrationTol = 1e-9;
 // Singular values below this fraction of the largest are neutral directions (no correction).
 constexpr double kNeutralRatio = 1e-9;
 
+// One Newton iterate: the object pose (x, y, theta) and its contacts' gaps.
+struct Iterate {
+  Vec2 xy;
+  double theta = 0.0;
+  Eigen::VectorXd gaps;
+  std::vector<contact::Contact> contacts;
+};
+
+// The least-squares Newton step of smallest norm that closes at.gaps: d gap / d (x, y, theta)
+// = W^T (one row per contact), theta scaled by `scale` so the system is unit-free. Directions
+// whose singular value is below kNeutralRatio of the largest are neutral and stay put; with three
+// or more maintained contacts they make the system `degenerate`. `worst_ratio` keeps the
+// smallest singular value ratio seen.
+Eigen::Vector3d SmallestNormStep(const Iterate& at, double scale, bool three_or_more,
+                                 bool& degenerate, double& worst_ratio) {
+  Eigen::MatrixXd J = WrenchMatrix(at.contacts, at.xy).transpose();
+  J.col(2) /= scale;
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const Eigen::VectorXd sv = svd.singularValues();
+  Eigen::Vector3d step = Eigen::Vector3d::Zero();
+  const Eigen::VectorXd rhs = svd.matrixU().transpose() * (-at.gaps);
+  for (Eigen::Index k = 0; k < sv.size(); ++k) {
+    const double ratio = sv(0) > 0.0 ? sv(k) / sv(0) : 0.0;
+    worst_ratio = std::min(worst_ratio, ratio);
+    if (ratio < kNeutralRatio) {
+      degenerate = degenerate || three_or_more;
+      continue;
+    }
+    step += svd.matrixV().col(k) * (rhs(k) / sv(k));
+  }
+  return step;
+}
+
+// Backtracking on the residual (halving the step up to 30 times) keeps Newton from jumping to
+// another root: moves `at` to the first trial with a smaller residual; false when none has.
+bool Backtrack(const PoseProblem& p, const std::vector<Pose2>& X_WH, double scale,
+               const Eigen::Vector3d& step, Iterate& at) {
+  double alpha = 1.0;
+  for (int k = 0; k < 30; ++k, alpha *= 0.5) {
+    const Vec2 xy_try = at.xy + alpha * Vec2{step[0], step[1]};
+    const double theta_try = at.theta + alpha * step[2] / scale;
+    std::vector<contact::Contact> tried;
+    const Eigen::VectorXd g_try = Gaps(p, X_WH, Pose2(xy_try, theta_try), &tried);
+    if (g_try.cwiseAbs().maxCoeff() < at.gaps.cwiseAbs().maxCoeff()) {
+      at = {xy_try, theta_try, g_try, std::move(tried)};
+      return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 PoseResult SolvePoseNewton(const PoseProblem& p) {
@@ -103,59 +154,26 @@ PoseResult SolvePoseNewton(const PoseProblem& p) {
   }
   const std::vector<Pose2> X_WH = p.hand->PolygonPoses(p.joints_rad);
   const double scale = std::max(1.0, p.object->BoundingRadius());
-  Vec2 xy = p.X_WO_guess.translation();
-  double theta = p.X_WO_guess.angle_rad();
-  std::vector<contact::Contact> contacts;
-  Eigen::VectorXd gaps = Gaps(p, X_WH, Pose2(xy, theta), &contacts);
+  Iterate at{p.X_WO_guess.translation(), p.X_WO_guess.angle_rad(), {}, {}};
+  at.gaps = Gaps(p, X_WH, Pose2(at.xy, at.theta), &at.contacts);
   bool degenerate = false;
   double worst_ratio = 1.0;
   for (int it = 0; it <= p.max_iterations; ++it) {
     degenerate = false;  // judged on the last iteration's Jacobian
     r.iterations = it;
-    r.residual = gaps.cwiseAbs().maxCoeff();
+    r.residual = at.gaps.cwiseAbs().maxCoeff();
     if (r.residual <= p.residual_tol) {
       r.status = PoseStatus::kSolved;
-      r.X_WO = Pose2(xy, theta);
+      r.X_WO = Pose2(at.xy, at.theta);
       return r;
     }
     if (it == p.max_iterations) break;
-    // d gap / d (x, y, theta) = W^T (one row per contact); theta scaled so the system is
-    // unit-free. Least-squares step with the smallest norm: neutral directions stay put.
-    Eigen::MatrixXd J = WrenchMatrix(contacts, xy).transpose();
-    J.col(2) /= scale;
-    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeThinU | Eigen::ComputeThinV);
-    const Eigen::VectorXd sv = svd.singularValues();
-    Eigen::Vector3d step = Eigen::Vector3d::Zero();
-    const Eigen::VectorXd rhs = svd.matrixU().transpose() * (-gaps);
-    for (Eigen::Index k = 0; k < sv.size(); ++k) {
-      const double ratio = sv(0) > 0.0 ? sv(k) / sv(0) : 0.0;
-      worst_ratio = std::min(worst_ratio, ratio);
-      if (ratio < kNeutralRatio) {
-        degenerate = degenerate || p.maintained.size() >= 3;
-        continue;
-      }
-      step += svd.matrixV().col(k) * (rhs(k) / sv(k));
-    }
-    // Backtracking on the residual keeps Newton from jumping to another root.
-    double alpha = 1.0;
-    bool improved = false;
-    for (int k = 0; k < 30 && !improved; ++k, alpha *= 0.5) {
-      const Vec2 xy_try = xy + alpha * Vec2{step[0], step[1]};
-      const double theta_try = theta + alpha * step[2] / scale;
-      std::vector<contact::Contact> tried;
-      const Eigen::VectorXd g_try = Gaps(p, X_WH, Pose2(xy_try, theta_try), &tried);
-      if (g_try.cwiseAbs().maxCoeff() < gaps.cwiseAbs().maxCoeff()) {
-        xy = xy_try;
-        theta = theta_try;
-        gaps = g_try;
-        contacts = tried;
-        improved = true;
-      }
-    }
-    if (!improved) break;  // the maintained gaps cannot all close (inconsistent contacts)
+    const Eigen::Vector3d step =
+        SmallestNormStep(at, scale, p.maintained.size() >= 3, degenerate, worst_ratio);
+    if (!Backtrack(p, X_WH, scale, step, at)) break;  // the maintained gaps cannot all close
   }
-  r.residual = gaps.cwiseAbs().maxCoeff();
-  r.X_WO = Pose2(xy, theta);
+  r.residual = at.gaps.cwiseAbs().maxCoeff();
+  r.X_WO = Pose2(at.xy, at.theta);
   std::ostringstream out;
   if (degenerate) {
     r.status = PoseStatus::kIllConditioned;

@@ -253,15 +253,30 @@ std::vector<contact::FeatureKey> Search::Releasable(
   return keys;
 }
 
-// The contacts a node's families keep: every touching contact, and (with four or more) every
-// set less one (the released contact lifts off or the move stops). Joints that move no kept
-// contact are pinned; a family with more than one free direction is cut to a curve by at most
-// one object pin (roll about a palm vertex, or slide at fixed angle) and joint pins (one finger
-// moves while the others hold) — every combination, kept when it leaves exactly one free
-// direction.
-std::vector<Search::FamilyMove> Search::FamilyMoves(
-    const CfNode& node, const std::vector<contact::Contact>& contacts) const {
-  const std::vector<contact::Contact> touching = TouchingOnly(contacts);
+namespace {
+
+// Every `k`-element subset of `items`, in lexicographic order of positions.
+std::vector<std::vector<int>> Combinations(const std::vector<int>& items, int k) {
+  std::vector<std::vector<int>> combos;
+  std::vector<int> pick;
+  std::function<void(std::size_t)> choose = [&](std::size_t from) {
+    if (static_cast<int>(pick.size()) == k) {
+      combos.push_back(pick);
+      return;
+    }
+    for (std::size_t i = from; i < items.size(); ++i) {
+      pick.push_back(items[i]);
+      choose(i + 1);
+      pick.pop_back();
+    }
+  };
+  choose(0);
+  return combos;
+}
+
+// The contact sets a node's families keep: every touching contact, and (with four or more)
+// every set less one (the released contact lifts off or the move stops).
+std::vector<std::vector<contact::Contact>> KeptSets(const std::vector<contact::Contact>& touching) {
   std::vector<std::vector<contact::Contact>> sets = {touching};
   if (touching.size() >= 4)
     for (std::size_t i = 0; i < touching.size(); ++i) {
@@ -269,8 +284,33 @@ std::vector<Search::FamilyMove> Search::FamilyMoves(
       less.erase(less.begin() + static_cast<std::ptrdiff_t>(i));
       sets.push_back(std::move(less));
     }
-  const int n = hand_.num_joints();
+  return sets;
+}
+
+}  // namespace
+
+// The pins that cut a family to a curve, with their label: none, a roll about each palm
+// vertex contact (its palm x held), and a slide (the object angle held).
+std::vector<std::pair<mechanics::Pin, std::string>> Search::ObjectPins(
+    const CfNode& node, const std::vector<contact::Contact>& kept) const {
   const geometry::Pose2 X_PW = hand_.def().palm.X_WP.Inverse();
+  std::vector<std::pair<mechanics::Pin, std::string>> pins = {{{}, ""}};
+  for (const auto& c : kept)
+    if (c.hand_polygon == 0 && c.kind == contact::ContactKind::kVertexEdge)
+      pins.push_back({{mechanics::PinKind::kVertexPalmX, c.object_feature,
+                       (X_PW * (node.state.X_WO * finder_.object().vertex(c.object_feature))).x},
+                      " roll " + std::to_string(c.object_feature)});
+  pins.push_back({{mechanics::PinKind::kObjectAngle, 0, node.state.X_WO.angle_rad()}, " slide"});
+  return pins;
+}
+
+// The contacts a node's families keep (KeptSets). Joints that move no kept contact are pinned;
+// a family with more than one free direction is cut to a curve by at most one object pin (roll
+// about a palm vertex, or slide at fixed angle) and joint pins (one finger moves while the others
+// hold) — every combination, kept when it leaves exactly one free direction.
+std::vector<Search::FamilyMove> Search::FamilyMoves(
+    const CfNode& node, const std::vector<contact::Contact>& contacts) const {
+  const std::vector<std::vector<contact::Contact>> sets = KeptSets(TouchingOnly(contacts));
   std::vector<FamilyMove> moves;
   for (std::size_t set = 0; set < sets.size(); ++set) {
     const std::vector<contact::Contact>& kept = sets[set];
@@ -278,7 +318,7 @@ std::vector<Search::FamilyMove> Search::FamilyMoves(
     mechanics::FamilyDef base;
     base.kept = kept;
     std::vector<int> moving;  // joints that move some kept contact
-    for (int j = 0; j < n; ++j) {
+    for (int j = 0; j < hand_.num_joints(); ++j) {
       bool moves_contact = false;
       for (const auto& c : kept)
         moves_contact = moves_contact ||
@@ -298,36 +338,12 @@ std::vector<Search::FamilyMove> Search::FamilyMoves(
       moves.push_back({base, name});
       continue;
     }
-    // Cut to a curve by d - 1 pins: at most one object pin (roll about a palm vertex, or
-    // slide at a fixed angle) and the rest moving joints held still (one finger moves while
-    // the others hold) — every combination that leaves exactly one free direction.
-    std::vector<std::pair<mechanics::Pin, std::string>> object_pins = {{{}, ""}};
-    for (const auto& c : kept)
-      if (c.hand_polygon == 0 && c.kind == contact::ContactKind::kVertexEdge)
-        object_pins.push_back(
-            {{mechanics::PinKind::kVertexPalmX, c.object_feature,
-              (X_PW * (node.state.X_WO * finder_.object().vertex(c.object_feature))).x},
-             " roll " + std::to_string(c.object_feature)});
-    object_pins.push_back(
-        {{mechanics::PinKind::kObjectAngle, 0, node.state.X_WO.angle_rad()}, " slide"});
+    // Cut to a curve by d - 1 pins: at most one object pin and the rest moving joints held.
+    const auto object_pins = ObjectPins(node, kept);
     for (std::size_t o = 0; o < object_pins.size(); ++o) {
       const int joint_pins = d - 1 - (o == 0 ? 0 : 1);
       if (joint_pins < 0 || joint_pins > static_cast<int>(moving.size())) continue;
-      std::vector<std::vector<int>> combos;
-      std::vector<int> pick;
-      std::function<void(std::size_t)> choose = [&](std::size_t from) {
-        if (static_cast<int>(pick.size()) == joint_pins) {
-          combos.push_back(pick);
-          return;
-        }
-        for (std::size_t i = from; i < moving.size(); ++i) {
-          pick.push_back(moving[i]);
-          choose(i + 1);
-          pick.pop_back();
-        }
-      };
-      choose(0);
-      for (const auto& combo : combos) {
+      for (const auto& combo : Combinations(moving, joint_pins)) {
         mechanics::FamilyDef def = base;
         std::string label = name + object_pins[o].second;
         if (o > 0) def.pins.push_back(object_pins[o].first);

@@ -54,8 +54,7 @@ GraspReport DescribeState(const geometry::Hand& hand, const contact::ContactFind
       index.push_back(i);
     }
   const Eigen::Matrix3Xd W = mechanics::WrenchMatrix(touching, report.state.X_WO.translation());
-  report.grasp = std::string(mechanics::ToString(
-      mechanics::ClassifyGrasp(W, g_ext_W, finder.object().BoundingRadius()).condition));
+  report.grasp = mechanics::ClassifyGrasp(W, g_ext_W, finder.object().BoundingRadius()).condition;
   if (touching.size() <= static_cast<std::size_t>(mechanics::kMaxForceContacts)) {
     if (const auto f = mechanics::MinNormBalancingForces(W, g_ext_W))
       for (std::size_t i = 0; i < touching.size(); ++i)
@@ -83,10 +82,8 @@ std::string StepTargetProblem(const geometry::Hand& hand, const std::vector<doub
   return {};
 }
 
-StepReport StepScene(const Scene& scene, const std::string& from, const std::vector<double>& target,
+StepReport StepScene(const Scene& scene, SceneEnd from, const std::vector<double>& target,
                      double max_increment_rad) {
-  if (from != "start" && from != "goal")
-    throw base::InputError("StepScene: from must be 'start' or 'goal', got '" + from + "'");
   if (!(max_increment_rad > 0.0 && max_increment_rad <= geometry::DegToRad(kMaxStepIncrementDeg)))
     throw base::InputError("StepScene: the largest increment must be > 0 and <= " +
                            Deg(geometry::DegToRad(kMaxStepIncrementDeg)) + " deg, got " +
@@ -96,10 +93,10 @@ StepReport StepScene(const Scene& scene, const std::string& from, const std::vec
     throw base::InputError("StepScene: " + problem);
   const contact::ContactFinder finder(geometry::ConvexPolygon(scene.object), hand.polygons(),
                                       contact::ContactOptions{scene.planner.contact_epsilon});
-  const mechanics::GraspDef& grasp = from == "start" ? scene.start : scene.goal;
+  const mechanics::GraspDef& grasp = GraspAt(scene, from);
   const mechanics::PlacementResult placed =
       mechanics::PlaceGrasp(hand, finder.object(), grasp, finder.options().epsilon);
-  if (!placed.ok()) throw base::InputError(from + ": " + placed.message);
+  if (!placed.ok()) throw base::InputError(std::string(ToString(from)) + ": " + placed.message);
   mechanics::MotionOptions options;
   options.max_increment_rad = max_increment_rad;
   const mechanics::MotionResult motion =
@@ -108,7 +105,7 @@ StepReport StepScene(const Scene& scene, const std::string& from, const std::vec
   report.scene = scene.name;
   report.from = from;
   report.target_joints_rad = target;
-  report.outcome = std::string(mechanics::ToString(motion.outcome));
+  report.outcome = motion.outcome;
   report.message = motion.message;
   report.steps = motion.steps;
   report.newton_solves = motion.newton_solves;

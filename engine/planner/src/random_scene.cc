@@ -126,9 +126,12 @@ Scene RandomScene(const RandomSceneOptions& options, std::uint64_t seed, std::ui
       continue;
     }
     const InspectReport* report = &inspected.report;
-    if (report->start.grasp == "unstable" || report->goal.grasp == "unstable") {
-      last_problem = std::string("the ") + (report->start.grasp == "unstable" ? "start" : "goal") +
-                     " grasp is unstable";
+    if (report->start.grasp == mechanics::GraspCondition::kUnstable ||
+        report->goal.grasp == mechanics::GraspCondition::kUnstable) {
+      last_problem =
+          std::string("the ") +
+          (report->start.grasp == mechanics::GraspCondition::kUnstable ? "start" : "goal") +
+          " grasp is unstable";
       continue;
     }
     scene.description = "Random scene of regrasp gen-scenes (generator version " +

@@ -78,6 +78,64 @@ std::string Describe(const contact::Contact& c) {
   return out.str();
 }
 
+// The quasi-static motion from `at` to `want`'s joint angles in options.subdivisions equal
+// increments.
+mechanics::MotionResult MoveToSample(const geometry::Hand& hand,
+                                     const contact::ContactFinder& finder,
+                                     const geometry::Vec2& g_ext_W,
+                                     const mechanics::HandObjectState& at,
+                                     const mechanics::HandObjectState& want,
+                                     const ReplayOptions& options) {
+  double span = 0.0;
+  for (std::size_t k = 0; k < want.joints_rad.size(); ++k)
+    span = std::max(span, std::abs(want.joints_rad[k] - at.joints_rad[k]));
+  mechanics::MotionOptions motion_options;
+  motion_options.lp_backend = options.lp_backend;
+  motion_options.allow_ipopt = options.allow_ipopt;
+  // Slightly above span / subdivisions so that rounding cannot add an increment.
+  motion_options.max_increment_rad = span > 0.0 ? span / options.subdivisions * (1.0 + 1e-12) : 1.0;
+  return mechanics::MoveFingers(hand, finder, g_ext_W, at, want.joints_rad, motion_options);
+}
+
+// Where the replayed object is and where the plan has it, in words.
+std::string PoseMismatch(const geometry::Pose2& got, const geometry::Pose2& want) {
+  std::ostringstream out;
+  out.precision(6);
+  out << "the object reaches (" << got.translation().x << ", " << got.translation().y << ", "
+      << geometry::RadToDeg(got.angle_rad()) << " deg) where the plan has (" << want.translation().x
+      << ", " << want.translation().y << ", " << geometry::RadToDeg(want.angle_rad()) << " deg)";
+  return out.str();
+}
+
+// Why the replayed state `got` does not touch where the plan's `want` does (a firm contact
+// of one missing from the other) or, with `classify`, is not in the plan's grasp condition;
+// nothing when they agree.
+std::optional<std::string> ContactMismatch(const geometry::Hand& hand,
+                                           const contact::ContactFinder& finder,
+                                           const geometry::Vec2& g_ext_W,
+                                           const mechanics::HandObjectState& got,
+                                           const mechanics::HandObjectState& want, bool classify) {
+  const double eps = finder.options().epsilon;
+  GraspReport got_report, want_report;
+  if (classify) {
+    got_report = DescribeState(hand, finder, g_ext_W, got);
+    want_report = DescribeState(hand, finder, g_ext_W, want);
+  } else {
+    got_report.contacts = finder.Find(got.X_WO, hand.PolygonPoses(got.joints_rad));
+    want_report.contacts = finder.Find(want.X_WO, hand.PolygonPoses(want.joints_rad));
+  }
+  if (const auto c =
+          FirmContactMissing(finder, got_report.contacts, want_report.contacts, 0.5 * eps))
+    return "the replay touches at " + Describe(*c) + ", the plan does not";
+  if (const auto c =
+          FirmContactMissing(finder, want_report.contacts, got_report.contacts, 0.5 * eps))
+    return "the plan touches at " + Describe(*c) + ", the replay does not";
+  if (classify && got_report.grasp != want_report.grasp)
+    return "the replayed grasp is " + std::string(mechanics::ToString(got_report.grasp)) +
+           ", the plan's " + std::string(mechanics::ToString(want_report.grasp));
+  return std::nullopt;
+}
+
 }  // namespace
 
 ReplayResult ReplayStates(const geometry::Hand& hand, const contact::ContactFinder& finder,
@@ -87,7 +145,6 @@ ReplayResult ReplayStates(const geometry::Hand& hand, const contact::ContactFind
   REGRASP_DEMAND(options.subdivisions >= 1);
   ReplayResult result;
   if (states.empty()) return result;
-  const double eps = finder.options().epsilon;
   const double radius = std::max(1.0, finder.object().BoundingRadius());
   const double position_tol =
       options.position_tol > 0.0 ? options.position_tol : kReplayTolerance * radius;
@@ -96,17 +153,7 @@ ReplayResult ReplayStates(const geometry::Hand& hand, const contact::ContactFind
   result.final_state = at;
   for (std::size_t i = 1; i < states.size(); ++i) {
     const mechanics::HandObjectState& want = states[i];
-    double span = 0.0;
-    for (std::size_t k = 0; k < want.joints_rad.size(); ++k)
-      span = std::max(span, std::abs(want.joints_rad[k] - at.joints_rad[k]));
-    mechanics::MotionOptions motion_options;
-    motion_options.lp_backend = options.lp_backend;
-    motion_options.allow_ipopt = options.allow_ipopt;
-    // Slightly above span / subdivisions so that rounding cannot add an increment.
-    motion_options.max_increment_rad =
-        span > 0.0 ? span / options.subdivisions * (1.0 + 1e-12) : 1.0;
-    const mechanics::MotionResult moved =
-        mechanics::MoveFingers(hand, finder, g_ext_W, at, want.joints_rad, motion_options);
+    const mechanics::MotionResult moved = MoveToSample(hand, finder, g_ext_W, at, want, options);
     result.steps += moved.steps;
     // Ends the replay at sample i with `status` and the reason.
     auto stop = [&](ReplayStatus status, const std::string& why) {
@@ -124,38 +171,11 @@ ReplayResult ReplayStates(const geometry::Hand& hand, const contact::ContactFind
     const double da = std::abs(geometry::WrapAngle(got.X_WO.angle_rad() - want.X_WO.angle_rad()));
     result.max_position_error = std::max(result.max_position_error, dp);
     result.max_angle_error_rad = std::max(result.max_angle_error_rad, da);
-    if (dp > position_tol || da > angle_tol) {
-      std::ostringstream out;
-      out.precision(6);
-      out << "the object reaches (" << got.X_WO.translation().x << ", " << got.X_WO.translation().y
-          << ", " << geometry::RadToDeg(got.X_WO.angle_rad()) << " deg) where the plan has ("
-          << want.X_WO.translation().x << ", " << want.X_WO.translation().y << ", "
-          << geometry::RadToDeg(want.X_WO.angle_rad()) << " deg)";
-      return stop(ReplayStatus::kDiverges, out.str());
-    }
+    if (dp > position_tol || da > angle_tol)
+      return stop(ReplayStatus::kDiverges, PoseMismatch(got.X_WO, want.X_WO));
     const bool classify = options.grasp_at_every_sample || i + 1 == states.size();
-    const std::vector<contact::Contact> got_contacts =
-        classify ? std::vector<contact::Contact>{}
-                 : finder.Find(got.X_WO, hand.PolygonPoses(got.joints_rad));
-    const std::vector<contact::Contact> want_contacts =
-        classify ? std::vector<contact::Contact>{}
-                 : finder.Find(want.X_WO, hand.PolygonPoses(want.joints_rad));
-    GraspReport got_report, want_report;
-    if (classify) {
-      got_report = DescribeState(hand, finder, g_ext_W, got);
-      want_report = DescribeState(hand, finder, g_ext_W, want);
-    }
-    const std::vector<contact::Contact>& got_c = classify ? got_report.contacts : got_contacts;
-    const std::vector<contact::Contact>& want_c = classify ? want_report.contacts : want_contacts;
-    if (const auto c = FirmContactMissing(finder, got_c, want_c, 0.5 * eps))
-      return stop(ReplayStatus::kDiverges,
-                  "the replay touches at " + Describe(*c) + ", the plan does not");
-    if (const auto c = FirmContactMissing(finder, want_c, got_c, 0.5 * eps))
-      return stop(ReplayStatus::kDiverges,
-                  "the plan touches at " + Describe(*c) + ", the replay does not");
-    if (classify && got_report.grasp != want_report.grasp)
-      return stop(ReplayStatus::kDiverges, "the replayed grasp is " + got_report.grasp +
-                                               ", the plan's " + want_report.grasp);
+    if (const auto why = ContactMismatch(hand, finder, g_ext_W, got, want, classify))
+      return stop(ReplayStatus::kDiverges, *why);
     at = got;
     result.final_state = at;
   }

@@ -90,11 +90,11 @@ std::optional<Plan> Search::TryConnect(const Plan& plan_so_far, const CfTree (&t
   Plan plan = plan_so_far;
   const std::vector<int> up = trees[0].PathFromRoot(a.id);
   for (int id : up)
-    plan.path.push_back({"start", id, trees[0].node(id).cf.ToString(),
-                         std::string(mechanics::ToString(trees[0].node(id).grasp))});
+    plan.path.push_back(
+        {SceneEnd::kStart, id, trees[0].node(id).cf.ToString(), trees[0].node(id).grasp});
   for (int x = b.id; x >= 0; x = trees[1].node(x).parent)
-    plan.path.push_back({"goal", x, trees[1].node(x).cf.ToString(),
-                         std::string(mechanics::ToString(trees[1].node(x).grasp))});
+    plan.path.push_back(
+        {SceneEnd::kGoal, x, trees[1].node(x).cf.ToString(), trees[1].node(x).grasp});
   plan.trajectory = Sample(plan_states);
   Verify(plan.trajectory, trees[0].node(0).state, trees[1].node(0).state);
   plan.status = PlanStatus::kFound;

@@ -131,6 +131,8 @@ class Search {
   };
   std::vector<FamilyMove> FamilyMoves(const CfNode& node,
                                       const std::vector<contact::Contact>& contacts) const;
+  std::vector<std::pair<mechanics::Pin, std::string>> ObjectPins(
+      const CfNode& node, const std::vector<contact::Contact>& kept) const;
   std::optional<CfNode> FollowFamily(const CfNode& node,
                                      const std::vector<contact::Contact>& contacts,
                                      const FamilyMove& move, double sign);

@@ -50,8 +50,8 @@ void Search::Verify(const std::vector<TrajectorySample>& trajectory, const HandO
           s.forces[k] == 0.0 || contact::Touching(c, finder_.object().BoundingRadius()),
           at + " has force on a contact that does not touch");
     }
-    REGRASP_DEMAND_MSG(s.grasp == "form_closure" || s.grasp == "force_closure",
-                       at + " is " + s.grasp);
+    REGRASP_DEMAND_MSG(s.grasp != mechanics::GraspCondition::kUnstable,
+                       at + " is " + std::string(mechanics::ToString(s.grasp)));
     const Eigen::Matrix3Xd W = mechanics::WrenchMatrix(s.contacts, s.state.X_WO.translation());
     const Eigen::VectorXd c = Eigen::Map<const Eigen::VectorXd>(
         s.forces.data(), static_cast<Eigen::Index>(s.forces.size()));

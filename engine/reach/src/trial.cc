@@ -93,12 +93,10 @@ double CombineFitness(const FitnessDef& def, std::span<const double> per_target)
   return mean - def.std_penalty * PopulationStd(per_target);
 }
 
-Evaluation Evaluate(const ExperimentDef& def, const Agent& agent, std::span<const Target> targets,
-                    ArmWorld& world, const std::function<void(const StepRecord&)>& record) {
-  const int arms = ArmCount(def.variant);
-  REGRASP_DEMAND(static_cast<int>(agent.arms.size()) == arms && world.arms() == arms);
-  REGRASP_DEMAND(!targets.empty());
-  const double dt = def.trials.dt_s;
+namespace {
+
+// One network per arm, from the agent's controllers (checked against the variant).
+std::vector<Ctrnn> MakeNets(const ExperimentDef& def, const Agent& agent) {
   std::vector<Ctrnn> nets;
   nets.reserve(agent.arms.size());
   for (const ArmController& a : agent.arms) {
@@ -106,6 +104,49 @@ Evaluation Evaluate(const ExperimentDef& def, const Agent& agent, std::span<cons
     REGRASP_DEMAND(a.synergy.has_value() == HasForcedSynergy(def.variant));
     nets.emplace_back(a.ctrnn);
   }
+  return nets;
+}
+
+// The record of one step (`step` counted from 1) of target `target`: per arm the hand position,
+// the distance (`distances`, one per arm), both torques (clipped as the world clips), both joint
+// angles, the controller inputs and every neuron's output.
+void FillStepRecord(const ExperimentDef& def, int target, int step, const Vec2& p_T,
+                    const std::vector<ArmState>& states, const double* distances,
+                    const std::vector<double>& torques,
+                    const std::vector<std::array<double, 3>>& inputs,
+                    const std::vector<Ctrnn>& nets, StepRecord& rec) {
+  rec.target = target;
+  rec.step = step;
+  rec.p_T = p_T;
+  rec.p_TH.clear();
+  rec.distance_m.clear();
+  rec.torque_nm.clear();
+  rec.joint_rad.clear();
+  rec.inputs.clear();
+  rec.outputs.clear();
+  const double max = def.arm.max_torque_nm;
+  for (std::size_t a = 0; a < states.size(); ++a) {
+    rec.p_TH.push_back(states[a].p_TH);
+    rec.distance_m.push_back(distances[a]);
+    // The world clips too; ArmTorques' results are already within the limit.
+    rec.torque_nm.push_back(std::clamp(torques[2 * a], -max, max));
+    rec.torque_nm.push_back(std::clamp(torques[2 * a + 1], -max, max));
+    rec.joint_rad.push_back(states[a].shoulder_rad);
+    rec.joint_rad.push_back(states[a].elbow_rad);
+    rec.inputs.insert(rec.inputs.end(), inputs[a].begin(), inputs[a].end());
+    for (int i = 0; i < nets[a].params().neurons; ++i) rec.outputs.push_back(nets[a].Output(i));
+  }
+}
+
+}  // namespace
+
+Evaluation Evaluate(const ExperimentDef& def, const Agent& agent, std::span<const Target> targets,
+                    ArmWorld& world, const std::function<void(const StepRecord&)>& record) {
+  const int arms = ArmCount(def.variant);
+  REGRASP_DEMAND(static_cast<int>(agent.arms.size()) == arms && world.arms() == arms);
+  REGRASP_DEMAND(!targets.empty());
+  const double dt = def.trials.dt_s;
+  std::vector<Ctrnn> nets = MakeNets(def, agent);
   const std::array<double, kControllerInputs> zero{};
   std::vector<double> torques(static_cast<std::size_t>(2 * arms));
   std::vector<double> initial(static_cast<std::size_t>(arms));
@@ -142,28 +183,8 @@ Evaluation Evaluate(const ExperimentDef& def, const Agent& agent, std::span<cons
         distances[static_cast<std::size_t>(t) * arms + a] = world.HandDistance(a, target.p_T);
       }
       if (record) {
-        rec.target = static_cast<int>(ti);
-        rec.step = t + 1;
-        rec.p_T = target.p_T;
-        rec.p_TH.clear();
-        rec.distance_m.clear();
-        rec.torque_nm.clear();
-        rec.joint_rad.clear();
-        rec.inputs.clear();
-        rec.outputs.clear();
-        for (int a = 0; a < arms; ++a) {
-          rec.p_TH.push_back(states[a].p_TH);
-          rec.distance_m.push_back(distances[static_cast<std::size_t>(t) * arms + a]);
-          // The world clips too; ArmTorques' results are already within the limit.
-          const double max = def.arm.max_torque_nm;
-          rec.torque_nm.push_back(std::clamp(torques[2 * a], -max, max));
-          rec.torque_nm.push_back(std::clamp(torques[2 * a + 1], -max, max));
-          rec.joint_rad.push_back(states[a].shoulder_rad);
-          rec.joint_rad.push_back(states[a].elbow_rad);
-          rec.inputs.insert(rec.inputs.end(), inputs[a].begin(), inputs[a].end());
-          for (int i = 0; i < nets[a].params().neurons; ++i)
-            rec.outputs.push_back(nets[a].Output(i));
-        }
+        FillStepRecord(def, static_cast<int>(ti), t + 1, target.p_T, states,
+                       &distances[static_cast<std::size_t>(t) * arms], torques, inputs, nets, rec);
         record(rec);
       }
     }

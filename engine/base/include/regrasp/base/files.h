@@ -8,7 +8,9 @@
 // regrasp::base::InputError naming the path.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <string_view>
 
@@ -32,7 +34,17 @@ TempFile WriteTempFile(const std::filesystem::path& dir, std::string_view name,
 /// half a file. InputError "<path>: cannot write: <reason>".
 void WriteFileAtomically(const std::filesystem::path& path, std::string_view text);
 
-/// The whole file, byte for byte. InputError "<file>: cannot read: <reason>".
-std::string ReadFile(const std::filesystem::path& file);
+/// What ReadFile calls a file in its messages, and the most bytes it takes from it.
+struct ReadLimits {
+  std::string_view kind;  // "scene", "plan", ...: "cannot read scene file"; empty: "cannot read"
+  std::uintmax_t max_bytes = std::numeric_limits<std::uintmax_t>::max();
+};
+
+/// The whole of a regular file, byte for byte, if it holds at most `limits.max_bytes`.
+/// InputError, on one line, the path's control characters escaped:
+/// "<file>: cannot read <kind> file: <reason>" (no such file, it is a directory, not a regular
+/// file, the system's reason) or "<file>: <kind> file too large: <n> bytes (at most <max>)";
+/// with an empty kind "<file>: cannot read: <reason>" and "<file>: file too large: ...".
+std::string ReadFile(const std::filesystem::path& file, const ReadLimits& limits = {});
 
 }  // namespace regrasp::base

@@ -1,5 +1,6 @@
-// SHA-256 (FIPS 180-4), for the scene_sha256 column of batch summaries and the experiment files:
-// the identity of a file's bytes, so a rerun can tell an unchanged file from an edited one.
+// SHA-256 (FIPS 180-4, computed by Nettle), for the scene_sha256 column of batch summaries and
+// the experiment files: the identity of a file's bytes, so a rerun can tell an unchanged file from
+// an edited one.
 #pragma once
 
 #include <filesystem>

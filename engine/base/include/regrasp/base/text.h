@@ -1,6 +1,7 @@
 // Small text helpers shared by the readers and the orchestration (messages shown on one line).
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <string_view>
 
@@ -10,5 +11,15 @@ namespace regrasp::base {
 /// '\r') becomes one space (none at the start, none doubled after a space), trailing spaces are
 /// dropped. Other bytes are kept as they are.
 std::string OneLine(std::string_view text);
+
+/// Appends the backslash escape of an ASCII control byte to `out` (\n, \t, \r, else \xHH in
+/// lower-case hex for the other C0 bytes and DEL) and returns true; for any other byte appends
+/// nothing and returns false. Shared by the error messages and the scene writer's quoting.
+bool AppendControlEscape(unsigned char c, std::string& out);
+
+/// `text` with its ASCII control bytes escaped (AppendControlEscape) and cut after `max_chars`
+/// bytes with "...", so that a message quoting user input stays on one line. Other bytes, UTF-8
+/// included, are kept.
+std::string Printable(std::string_view text, std::size_t max_chars = 60);
 
 }  // namespace regrasp::base

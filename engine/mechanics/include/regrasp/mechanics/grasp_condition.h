@@ -19,6 +19,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 #include <string_view>
 
 #include "regrasp/geometry/vec2.h"
@@ -30,6 +31,8 @@ enum class GraspCondition { kFormClosure, kForceClosure, kUnstable };
 
 /// "form_closure", "force_closure", "unstable".
 std::string_view ToString(GraspCondition condition);
+/// The condition ToString names `name`; nullopt for any other text.
+std::optional<GraspCondition> ParseGraspCondition(std::string_view name);
 
 inline constexpr double kFormClosureMargin = 1e-7;
 inline constexpr double kRankTolerance = 1e-7;

@@ -10,6 +10,8 @@
 #include "regrasp/contact/contact_formation.h"
 #include "regrasp/geometry/hand.h"
 #include "regrasp/mechanics/grasp.h"
+#include "regrasp/mechanics/grasp_condition.h"
+#include "regrasp/mechanics/quasi_static.h"
 #include "regrasp/planner/scene.h"
 
 namespace regrasp::planner {
@@ -23,9 +25,8 @@ struct GraspReport {
   /// apart carries 0) (mechanics/contact_forces.h); all zero when no balance exists.
   std::vector<double> forces;
   contact::ContactFormation cf;
-  /// "form_closure", "force_closure" or "unstable" (mechanics/grasp_condition.h), of the
-  /// touching contacts.
-  std::string grasp = "unstable";
+  /// The grasp condition of the touching contacts (mechanics/grasp_condition.h).
+  mechanics::GraspCondition grasp = mechanics::GraspCondition::kUnstable;
   /// Deepest hand/object overlap, >= 0 (scene length unit).
   double max_penetration = 0.0;
 };
@@ -58,12 +59,11 @@ GraspReport DescribeState(const geometry::Hand& hand, const contact::ContactFind
 /// toward target joint angles (mechanics/quasi_static.h).
 struct StepReport {
   std::string scene;
-  /// "start" or "goal": the grasp the motion began from.
-  std::string from;
+  /// The grasp the motion began from.
+  SceneEnd from = SceneEnd::kStart;
   std::vector<double> target_joints_rad;
-  /// mechanics::MotionOutcome as a string: "reached", "lost_stability", "inadmissible",
-  /// "pose_failed", "joint_limit", "discontinuous".
-  std::string outcome;
+  /// How the motion ended (reached, lost stability, ...: mechanics/quasi_static.h).
+  mechanics::MotionOutcome outcome = mechanics::MotionOutcome::kReached;
   std::string message;
   int steps = 0;
   int newton_solves = 0;
@@ -81,10 +81,10 @@ inline constexpr double kMaxStepIncrementDeg = 10.0;
 std::string StepTargetProblem(const geometry::Hand& hand,
                               const std::vector<double>& target_joints_rad);
 
-/// Throws InputError ("StepScene: ...") for a bad `from`, an increment outside (0,
+/// Throws InputError ("StepScene: ...") for an increment outside (0,
 /// kMaxStepIncrementDeg] degrees, a target StepTargetProblem refuses, or a grasp that cannot be
 /// built (naming it).
-StepReport StepScene(const Scene& scene, const std::string& from,
+StepReport StepScene(const Scene& scene, SceneEnd from,
                      const std::vector<double>& target_joints_rad, double max_increment_rad);
 
 }  // namespace regrasp::planner

@@ -3,12 +3,15 @@
 // actually solved, with its contacts and balancing forces.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "regrasp/contact/contact.h"
 #include "regrasp/mechanics/grasp.h"
+#include "regrasp/mechanics/grasp_condition.h"
+#include "regrasp/planner/scene.h"
 
 namespace regrasp::planner {
 
@@ -26,14 +29,16 @@ enum class PlanStatus {
 
 /// "found", "exhausted", "budget", "cancelled".
 std::string_view ToString(PlanStatus status);
+/// The status ToString names `name`; nullopt for any other text.
+std::optional<PlanStatus> ParsePlanStatus(std::string_view name);
 
 /// One sample of the trajectory.
 struct TrajectorySample {
   /// Seconds from the start at the scene's joint speed: t advances by max_k |dq_k| / speed.
   double t_s = 0.0;
   mechanics::HandObjectState state;
-  /// "form_closure" or "force_closure".
-  std::string grasp;
+  /// Form or force closure (a stable grasp: mechanics/grasp_condition.h).
+  mechanics::GraspCondition grasp = mechanics::GraspCondition::kUnstable;
   std::vector<contact::Contact> contacts;
   /// Force magnitude per contact (units of |g_ext|), balancing g_ext.
   std::vector<double> forces;
@@ -41,13 +46,13 @@ struct TrajectorySample {
 
 /// One CF node on the path.
 struct PathNode {
-  /// "start" or "goal": the tree the node belongs to.
-  std::string tree;
+  /// The tree the node belongs to: the one grown from the start or from the goal grasp.
+  SceneEnd tree = SceneEnd::kStart;
   /// Node id in that tree.
   int node = 0;
   /// ContactFormation::ToString().
   std::string cf;
-  std::string grasp;
+  mechanics::GraspCondition grasp = mechanics::GraspCondition::kUnstable;
 };
 
 struct PlanStats {

@@ -2,6 +2,7 @@
 // defaults; formats/scene_file.h reads them from YAML (degrees there, radians here).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -64,5 +65,16 @@ struct Scene {
   mechanics::GraspDef goal{2, 0.0};
   PlannerOptions planner;
 };
+
+/// The two ends of a reconfiguration: the scene's start grasp (the root of the start tree) and
+/// its goal grasp (the root of the goal tree).
+enum class SceneEnd { kStart, kGoal };
+
+/// "start", "goal".
+std::string_view ToString(SceneEnd end);
+/// The end ToString names `name`; nullopt for any other text.
+std::optional<SceneEnd> ParseSceneEnd(std::string_view name);
+/// The scene's grasp at `end`.
+const mechanics::GraspDef& GraspAt(const Scene& scene, SceneEnd end);
 
 }  // namespace regrasp::planner
