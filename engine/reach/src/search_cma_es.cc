@@ -191,16 +191,12 @@ EvolveResult RunCmaEs(const SearchDef& search, int genes, const FitnessFn& fitne
     stats.best = *std::max_element(values.begin(), values.end());
     stats.worst = *std::min_element(values.begin(), values.end());
     stats.mean = std::accumulate(values.begin(), values.end(), 0.0) / values.size();
-    result.epochs.push_back(stats);
-    if (options.on_epoch) options.on_epoch(stats);
+    internal::RecordEpoch(stats, options, result);
   };
   // Best candidate of each of the last population - 1 generations, for the validation.
   std::deque<std::vector<double>> recent_best;
   for (std::int64_t generation = 0; result.evaluations < budget; ++generation) {
-    if (options.cancel != nullptr && options.cancel->load()) {
-      result.cancelled = true;
-      break;
-    }
+    if (internal::CancelRequested(options, result)) break;
     const int count = static_cast<int>(std::min<std::int64_t>(lambda, budget - result.evaluations));
     std::vector<VectorXd> steps;
     std::vector<std::vector<double>> candidates;
@@ -230,10 +226,7 @@ EvolveResult RunCmaEs(const SearchDef& search, int genes, const FitnessFn& fitne
 
   std::vector<std::vector<double>> finalists{Reflected(es.mean())};
   finalists.insert(finalists.end(), recent_best.begin(), recent_best.end());
-  const internal::ValidationPick pick =
-      internal::PickByValidation(finalists, validate, options.jobs);
-  result.best_genes = finalists[pick.index];
-  result.best_fitness = pick.fitness;
+  internal::KeepBestByValidation(finalists, validate, options.jobs, result);
   return result;
 }
 

@@ -65,6 +65,23 @@ ValidationPick PickByValidation(const std::vector<std::vector<double>>& candidat
   return pick;
 }
 
+void KeepBestByValidation(const std::vector<std::vector<double>>& candidates,
+                          const FitnessFn& validate, int jobs, EvolveResult& result) {
+  const ValidationPick pick = PickByValidation(candidates, validate, jobs);
+  result.best_genes = candidates[pick.index];
+  result.best_fitness = pick.fitness;
+}
+
+bool CancelRequested(const EvolveOptions& options, EvolveResult& result) {
+  if (options.cancel != nullptr && options.cancel->load()) result.cancelled = true;
+  return result.cancelled;
+}
+
+void RecordEpoch(const EpochStats& stats, const EvolveOptions& options, EvolveResult& result) {
+  result.epochs.push_back(stats);
+  if (options.on_epoch) options.on_epoch(stats);
+}
+
 void CheckSearchInputs(const SearchDef& search, int genes, std::int64_t tournaments,
                        const EvolveOptions& options) {
   REGRASP_DEMAND(genes >= 1);

@@ -42,6 +42,18 @@ struct ValidationPick {
 ValidationPick PickByValidation(const std::vector<std::vector<double>>& candidates,
                                 const FitnessFn& validate, int jobs);
 
+/// Validates `candidates` (PickByValidation) and keeps the best as result.best_genes and
+/// result.best_fitness: how both searches end.
+void KeepBestByValidation(const std::vector<std::vector<double>>& candidates,
+                          const FitnessFn& validate, int jobs, EvolveResult& result);
+
+/// True, with result.cancelled set, once options.cancel is raised (checked before each GA round
+/// and each CMA-ES generation).
+bool CancelRequested(const EvolveOptions& options, EvolveResult& result);
+
+/// Appends `stats` to result.epochs and reports them to options.on_epoch.
+void RecordEpoch(const EpochStats& stats, const EvolveOptions& options, EvolveResult& result);
+
 /// Checks the options both searches share; InputError naming the key and value otherwise.
 void CheckSearchInputs(const SearchDef& search, int genes, std::int64_t tournaments,
                        const EvolveOptions& options);
