@@ -9,6 +9,21 @@
 #include "regrasp/evo_progress_t.hpp"
 
 namespace regrasp::bus {
+namespace {
+
+// The epoch's numbers: evo_progress_t carries reach::EpochStats field for field (same names), so
+// one copy serves the encoding and the decoding.
+template <typename From, typename To>
+void CopyEpochStats(const From& from, To& to) {
+  to.epoch = from.epoch;
+  to.tournaments = from.tournaments;
+  to.evaluations = from.evaluations;
+  to.best = from.best;
+  to.mean = from.mean;
+  to.worst = from.worst;
+}
+
+}  // namespace
 
 EvolveProgressPublisher::EvolveProgressPublisher(MessagePublisher& bus, Channels channels,
                                                  EvolveRunInfo info)
@@ -26,13 +41,8 @@ void EvolveProgressPublisher::Epoch(const reach::EpochStats& stats,
   m.method = std::string(reach::SearchMethodName(info_.method));
   // LCM has no unsigned type: the seed travels bit for bit in an int64.
   m.seed = static_cast<std::int64_t>(info_.seed);
-  m.epoch = stats.epoch;
-  m.tournaments = stats.tournaments;
+  CopyEpochStats(stats, m);
   m.tournaments_total = info_.tournaments_total;
-  m.evaluations = stats.evaluations;
-  m.best = stats.best;
-  m.mean = stats.mean;
-  m.worst = stats.worst;
   bus_.Publish(channel_, EncodeLcm(m), m.utime);
   ++published_;
 }
@@ -51,12 +61,7 @@ std::optional<EvolveProgress> DecodeEvolveProgress(const std::vector<std::uint8_
   p.info.method = *method;
   p.info.seed = static_cast<std::uint64_t>(m.seed);
   p.info.tournaments_total = m.tournaments_total;
-  p.stats.epoch = m.epoch;
-  p.stats.tournaments = m.tournaments;
-  p.stats.evaluations = m.evaluations;
-  p.stats.best = m.best;
-  p.stats.mean = m.mean;
-  p.stats.worst = m.worst;
+  CopyEpochStats(m, p.stats);
   return p;
 }
 
