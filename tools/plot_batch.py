@@ -24,7 +24,6 @@ The numbers behind the figures come from atlas_matrix() and scaling_series(), wh
 tests/tools/plot_batch_test.py checks against hand-made inputs. A plain-text summary goes to
 stdout. Bad input gives one line "regrasp-plot: error: ..." on stderr and exit status 1.
 """
-import argparse
 import json
 import math
 import pathlib
@@ -32,7 +31,7 @@ import re
 import sys
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
-from plotting.cli import Parser, add_output_options, family_main  # noqa: E402
+from plotting.cli import family_main, family_parser  # noqa: E402
 from plotting.errors import PROG, PlotError, one_line  # noqa: E402
 from plotting.figures import make_out_dir, parse_formats, plt, save  # noqa: E402
 from plotting.logs import load_json  # noqa: E402
@@ -324,15 +323,11 @@ def run_scaling(args):
 
 
 def build_parser(family):
-    doc = __doc__.split("\n\n")
-    p = Parser(prog=f"{PROG} {family}", description=doc[0].split(": ", 1)[1],
-               epilog="\n\n".join(doc[2:-1]), formatter_class=argparse.RawDescriptionHelpFormatter)
     if family == "atlas":
-        p.add_argument("input", metavar="DIR", help="directory holding atlas.json (written by regrasp atlas)")
-    else:
-        p.add_argument("input", metavar="BENCH.json", help="Google Benchmark JSON (regrasp-bench --benchmark_out)")
-    add_output_options(p)
-    return p
+        return family_parser(family, __doc__, "input", "DIR",
+                             "directory holding atlas.json (written by regrasp atlas)", epilog=True)
+    return family_parser(family, __doc__, "input", "BENCH.json",
+                         "Google Benchmark JSON (regrasp-bench --benchmark_out)", epilog=True)
 
 
 def main(argv=None):

@@ -27,15 +27,14 @@ study_series(), which tests/tools/plot_reach_test.py checks against the CSV inpu
 summary goes to stdout. Bad input gives one line "regrasp-plot: error: ..." on stderr and exit
 status 1.
 """
-import argparse
 import csv
 import math
 import pathlib
 import sys
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
-from plotting.cli import Parser, add_output_options, family_main  # noqa: E402
-from plotting.errors import PROG, PlotError, one_line  # noqa: E402
+from plotting.cli import family_main, family_parser  # noqa: E402
+from plotting.errors import PlotError, one_line  # noqa: E402
 from plotting.figures import make_out_dir, parse_formats, plt, save  # noqa: E402
 from plotting.logs import load_json  # noqa: E402
 import numpy as np  # noqa: E402
@@ -415,12 +414,8 @@ def run_study(args):
 
 
 def build_parser(family):
-    p = Parser(prog=f"{PROG} {family}", description=__doc__.split("\n\n")[0].split(": ", 1)[1],
-               formatter_class=argparse.RawDescriptionHelpFormatter)
     what = "a regrasp evolve output directory" if family == "evolve" else "a regrasp evolve-study output directory"
-    p.add_argument("dir", metavar="DIR", help=what)
-    add_output_options(p)
-    return p
+    return family_parser(family, __doc__, "dir", "DIR", what)
 
 
 def main(argv=None):

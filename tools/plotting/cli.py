@@ -85,6 +85,20 @@ def run_main(body):
         return 1
 
 
+def family_parser(family, module_doc, dest, metavar, help, epilog=False):
+    """The parser of one figure family of a module of families (plot_batch.py, plot_reach.py):
+    prog "regrasp-plot FAMILY", the description from the first paragraph of module_doc (after its
+    "name: "), with epilog its middle paragraphs (the usage and the last one left out); then the
+    family's one input argument and the output options."""
+    doc = module_doc.split("\n\n")
+    p = Parser(prog=f"{PROG} {family}", description=doc[0].split(": ", 1)[1],
+               epilog="\n\n".join(doc[2:-1]) if epilog else None,
+               formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument(dest, metavar=metavar, help=help)
+    add_output_options(p)
+    return p
+
+
 def family_main(argv, runners, build_parser):
     """main() of a module of figure families (plot_batch.py, plot_reach.py): argv (None: the
     command line) starts with a family name, one of the keys of runners; the rest is parsed by
