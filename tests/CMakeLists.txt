@@ -104,6 +104,13 @@ regrasp_test_binary(reach_tests
     reach/statistics_test.cc
   DEPS regrasp::reach)
 
+# The command line's helpers (tools/common).
+regrasp_test_binary(tools_tests
+  SOURCES
+    tools/progress_line_test.cc
+    ${PROJECT_SOURCE_DIR}/tools/common/progress_line.cc)
+target_include_directories(tools_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools)
+
 # Python checks run with the project virtualenv.
 # Every C++ file as .clang-format says (clang-format from tools/apt-packages.txt).
 add_test(NAME clang_format COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/format_test.py ${PROJECT_SOURCE_DIR})

@@ -5,6 +5,7 @@ add_executable(regrasp
   regrasp/batch_commands.cc
   regrasp/generate_commands.cc
   regrasp/reach_commands.cc
+  common/progress_line.cc
   common/stop_signals.cc)
 target_link_libraries(regrasp PRIVATE regrasp::app regrasp::formats_reach regrasp::bus_reach
                       regrasp::lcmtypes CLI11::CLI11)

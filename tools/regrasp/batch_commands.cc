@@ -2,7 +2,6 @@
 // in app/batch.h, app/atlas.h and app/compare.h; this file parses options, installs the stop
 // signals, draws the progress and prints the final tables.
 #include <signal.h>
-#include <unistd.h>
 
 #include <array>
 #include <atomic>
@@ -17,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "../common/progress_line.h"
 #include "../common/stop_signals.h"
 #include "commands.h"
 #include "regrasp/app/atlas.h"
@@ -75,11 +75,12 @@ std::string RowDetail(const BatchRow& r) {
   return d;
 }
 
-// Progress on stderr: one line rewritten in place on a terminal, else one line per scene.
+// Progress on stderr (ProgressLine): a bar rewritten in place on a terminal, else one line per
+// scene.
 class Progress {
  public:
   Progress(std::string command, std::string preamble)
-      : command_(std::move(command)), preamble_(std::move(preamble)), tty_(::isatty(2) == 1) {}
+      : command_(std::move(command)), preamble_(std::move(preamble)) {}
 
   void operator()(const BatchEvent& e) {
     switch (e.kind) {
@@ -90,36 +91,33 @@ class Progress {
         if (e.skipped) line << ", " << e.skipped << " already planned (skipped)";
         if (e.invalid) line << ", " << e.invalid << " invalid";
         line << ", " << (e.total - e.skipped - e.invalid) << " to plan";
-        Line(line.str());
+        line_.Line(line.str());
         break;
       }
       case BatchEvent::Kind::kInvalid:
-        Line(e.row->file + ": invalid: " + e.row->message);
+        line_.Line(e.row->file + ": invalid: " + e.row->message);
         break;
       case BatchEvent::Kind::kReplan:
-        Line(e.scene + ": " + e.message + ": planning it again");
+        line_.Line(e.scene + ": " + e.message + ": planning it again");
         break;
       case BatchEvent::Kind::kFinished: {
-        if (tty_) {
+        if (line_.tty()) {
           // On a terminal only the scenes that did not plan get a line of their own.
           if (e.row->status == BatchStatus::kInvalid || e.row->status == BatchStatus::kCrashed ||
               e.row->status == BatchStatus::kTimeout) {
-            Line(e.scene + ": " + RowDetail(*e.row));
+            line_.Line(e.scene + ": " + RowDetail(*e.row));
           }
         } else {
-          Line(Counter(e) + " " + e.scene + ": " + RowDetail(*e.row));
+          line_.Line(Counter(e) + " " + e.scene + ": " + RowDetail(*e.row));
         }
         break;
       }
     }
-    if (tty_) Bar(e);
+    if (line_.tty()) Bar(e);
   }
 
   /// Clears the bar before the final output.
-  void End() {
-    if (tty_ && bar_shown_) std::cerr << "\r\x1b[K" << std::flush;
-    bar_shown_ = false;
-  }
+  void End() { line_.End(); }
 
  private:
   static std::string Counter(const BatchEvent& e) {
@@ -127,11 +125,6 @@ class Progress {
     char buf[64];
     std::snprintf(buf, sizeof buf, "[%*d/%d]", width, e.done, e.total);
     return buf;
-  }
-
-  void Line(const std::string& text) {
-    End();
-    std::cerr << text << "\n";
   }
 
   void Bar(const BatchEvent& e) {
@@ -142,14 +135,12 @@ class Progress {
         bar << " " << regrasp::app::ToString(static_cast<BatchStatus>(k)) << " " << e.counts[k];
     }
     if (e.running) bar << " | " << e.running << " running";
-    std::cerr << "\r\x1b[K" << bar.str() << std::flush;
-    bar_shown_ = true;
+    line_.Bar(bar.str());
   }
 
   std::string command_;
   std::string preamble_;
-  bool tty_;
-  bool bar_shown_ = false;
+  regrasp::cli::ProgressLine line_;
 };
 
 // The final table of rows per status, on stdout.
