@@ -104,11 +104,14 @@ regrasp_test_binary(reach_tests
     reach/statistics_test.cc
   DEPS regrasp::reach)
 
-# The command line's helpers (tools/common).
+# The command line's helpers (tools/common, tools/regrasp/commands.h).
 regrasp_test_binary(tools_tests
   SOURCES
     tools/progress_line_test.cc
-    ${PROJECT_SOURCE_DIR}/tools/common/progress_line.cc)
+    tools/commands_test.cc
+    ${PROJECT_SOURCE_DIR}/tools/common/progress_line.cc
+    ${PROJECT_SOURCE_DIR}/tools/regrasp/commands.cc
+  DEPS regrasp::formats CLI11::CLI11)
 target_include_directories(tools_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools)
 
 # Python checks run with the project virtualenv.

@@ -46,18 +46,13 @@ std::string WorkerProgram() {
   return env && *env ? env : "/proc/self/exe";
 }
 
-int CheckJobs(std::optional<int> jobs) {
-  if (!jobs) return regrasp::cli::AvailableCpus();
-  if (*jobs < 1 || *jobs > 1024)
-    throw InputError("--jobs: must be 1..1024, got " + std::to_string(*jobs));
-  return *jobs;
-}
+// --jobs: 1..1024 (checked by its option), default the CPUs this process may use.
+int Jobs(std::optional<int> jobs) { return jobs.value_or(regrasp::cli::AvailableCpus()); }
 
-std::optional<double> CheckTimeout(std::optional<double> timeout_s) {
-  if (timeout_s && !(*timeout_s > 0 && *timeout_s < 1e9)) {
-    throw InputError("--timeout: must be a number of seconds > 0");
-  }
-  return timeout_s;
+// The checks of --jobs and --timeout (batch and atlas).
+CLI::Validator JobsCheck() { return regrasp::cli::IntegerRange(1, 1024); }
+CLI::Validator TimeoutCheck() {
+  return regrasp::cli::PositiveNumber(1e9, "must be a number of seconds > 0");
 }
 
 std::string RowDetail(const BatchRow& r) {
@@ -202,8 +197,8 @@ int RunBatchCommand(const std::vector<std::string>& inputs, const std::string& o
                     std::optional<double> timeout_s, bool force, const std::string& method) {
   regrasp::app::BatchOptions options;
   options.out_dir = out_dir;
-  options.jobs = CheckJobs(jobs);
-  options.timeout_s = CheckTimeout(timeout_s);
+  options.jobs = Jobs(jobs);
+  options.timeout_s = timeout_s;
   options.force = force;
   options.method = regrasp::cli::MethodOption(method);
   if (!shard_text.empty()) options.shard = regrasp::app::ParseShard(shard_text);
@@ -284,8 +279,8 @@ int RunAtlasCommand(const std::string& scene_path, const std::string& out_dir,
                     std::optional<int> jobs, std::optional<double> timeout_s, bool force) {
   regrasp::app::BatchOptions options;
   options.out_dir = fs::path(out_dir) / "runs";
-  options.jobs = CheckJobs(jobs);
-  options.timeout_s = CheckTimeout(timeout_s);
+  options.jobs = Jobs(jobs);
+  options.timeout_s = timeout_s;
   options.force = force;
   options.worker = WorkerProgram();
   options.engine_version = std::string(regrasp::base::EngineVersion());
@@ -375,14 +370,18 @@ void AddBatchCommands(CLI::App& app, Commands& out) {
   batch->add_option("SCENE_OR_DIR", o->inputs, "Scene files, or directories searched for *.yaml")
       ->required();
   batch->add_option("--out", o->out_dir, "Output directory DIR (created if missing)")->required();
-  batch->add_option("--jobs", o->jobs,
-                    "Scenes planned at once (default: the CPUs this process may use)");
+  batch
+      ->add_option("--jobs", o->jobs,
+                   "Scenes planned at once (default: the CPUs this process may use)")
+      ->check(JobsCheck());
   batch->add_option(
       "--shard", o->shard,
       "Plan only slice I of N (0-based; scenes whose index mod N is I); the summary is "
       "DIR/summary-I-of-N.csv");
-  batch->add_option("--timeout", o->timeout_s,
-                    "Seconds a scene may take before it is killed (row: timeout)");
+  batch
+      ->add_option("--timeout", o->timeout_s,
+                   "Seconds a scene may take before it is killed (row: timeout)")
+      ->check(TimeoutCheck());
   batch->add_flag("--force", o->force, "Plan every scene again, even those already planned");
   batch->add_option(
       "--method", o->method,
@@ -410,10 +409,12 @@ void AddBatchCommands(CLI::App& app, Commands& out) {
                    "Scene file (its object, hand and planner settings)")
       ->required();
   atlas->add_option("--out", o->out_dir, "Output directory DIR (created if missing)")->required();
-  atlas->add_option("--jobs", o->jobs,
-                    "Plans run at once (default: the CPUs this process may use)");
-  atlas->add_option("--timeout", o->timeout_s,
-                    "Seconds a plan may take before it is killed (cell: timeout)");
+  atlas->add_option("--jobs", o->jobs, "Plans run at once (default: the CPUs this process may use)")
+      ->check(JobsCheck());
+  atlas
+      ->add_option("--timeout", o->timeout_s,
+                   "Seconds a plan may take before it is killed (cell: timeout)")
+      ->check(TimeoutCheck());
   atlas->add_flag("--force", o->force, "Plan every cell again");
 
   CLI::App* compare = app.add_subcommand(

@@ -7,7 +7,9 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -46,5 +48,35 @@ std::string Seconds(double s);
 /// The value of a `--method` option: nullopt when not given (empty), else the method it names.
 /// Throws InputError "--method X: unknown method (expected thesis or contact)".
 std::optional<planner::PlannerMethod> MethodOption(const std::string& text);
+
+// Option checks (CLI11 validators). A failing check's message is what follows the option's name:
+// CLI11 throws ValidationError "--name: <message>", which main() prints as one line and exit 1,
+// like any other bad input. Text CLI11 cannot convert to the option's type is left to CLI11's
+// own conversion error.
+
+/// An integer option of type T in [lo, hi]: else "must be LO..HI, got V" (V as converted).
+template <typename T>
+CLI::Validator IntegerRange(T lo, T hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& text) -> std::string {
+        T value{};
+        if (!CLI::detail::lexical_cast(text, value) || (value >= lo && value <= hi)) return "";
+        return "must be " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " +
+               std::to_string(value);
+      },
+      "");
+}
+
+/// A number x with 0 < x < below: else `message`.
+CLI::Validator PositiveNumber(double below, const std::string& message);
+
+/// A whole decimal number (digits only: no sign, spaces or exponent) that fits a uint64.
+bool ParseDecimalU64(const std::string& text, std::uint64_t& value);
+/// Text ParseDecimalU64 accepts with a value in [lo, hi]: else
+/// "must be an integer in [LO, HI], got 'TEXT'".
+CLI::Validator DecimalU64(std::uint64_t lo = 0,
+                          std::uint64_t hi = std::numeric_limits<std::uint64_t>::max());
+/// The value of an option DecimalU64 has checked (InternalError if it does not parse).
+std::uint64_t DecimalU64Value(const std::string& text);
 
 }  // namespace regrasp::cli

@@ -1,5 +1,4 @@
 // regrasp gen-scenes: seeded random scene corpora (planner/random_scene.h, docs/corpus.md).
-#include <charconv>
 #include <cstdint>
 #include <filesystem>
 #include <iostream>
@@ -32,34 +31,6 @@ struct GenerateOptions {
   bool force = false;
 };
 
-// A whole decimal number (digits only, no sign or spaces) that fits a uint64.
-bool ParseUnsigned(const std::string& text, std::uint64_t& value) {
-  if (text.empty() || text.size() > 20) return false;
-  for (char c : text) {
-    if (c < '0' || c > '9') return false;
-  }
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  return ec == std::errc() && end == text.data() + text.size();
-}
-
-std::uint64_t ParseCount(const std::string& text) {
-  std::uint64_t count = 0;
-  if (!ParseUnsigned(text, count) || count < 1 || count > kMaxCount) {
-    throw regrasp::base::InputError("--count: must be an integer in [1, " +
-                                    std::to_string(kMaxCount) + "], got '" + text + "'");
-  }
-  return count;
-}
-
-std::uint64_t ParseSeed(const std::string& text) {
-  std::uint64_t seed = 0;
-  if (!ParseUnsigned(text, seed)) {
-    throw regrasp::base::InputError(
-        "--seed: must be an integer in [0, 18446744073709551615], got '" + text + "'");
-  }
-  return seed;
-}
-
 // "A-B" or "A", 3 <= A <= B <= 64.
 std::pair<int, int> ParseSides(const std::string& text) {
   auto fail = [&]() -> std::pair<int, int> {
@@ -71,9 +42,10 @@ std::pair<int, int> ParseSides(const std::string& text) {
   std::uint64_t a = 0;
   std::uint64_t b = 0;
   if (dash == std::string::npos) {
-    if (!ParseUnsigned(text, a)) return fail();
+    if (!regrasp::cli::ParseDecimalU64(text, a)) return fail();
     b = a;
-  } else if (!ParseUnsigned(text.substr(0, dash), a) || !ParseUnsigned(text.substr(dash + 1), b)) {
+  } else if (!regrasp::cli::ParseDecimalU64(text.substr(0, dash), a) ||
+             !regrasp::cli::ParseDecimalU64(text.substr(dash + 1), b)) {
     return fail();
   }
   if (a < kMinSides || a > b || b > kMaxSides) return fail();
@@ -81,8 +53,8 @@ std::pair<int, int> ParseSides(const std::string& text) {
 }
 
 int RunGenerate(const GenerateOptions& o) {
-  const std::uint64_t count = ParseCount(o.count);
-  const std::uint64_t seed = ParseSeed(o.seed);
+  const std::uint64_t count = regrasp::cli::DecimalU64Value(o.count);
+  const std::uint64_t seed = regrasp::cli::DecimalU64Value(o.seed);
   const auto [min_sides, max_sides] = ParseSides(o.sides);
   regrasp::planner::RandomSceneOptions options;
   options.min_sides = min_sides;
@@ -97,12 +69,7 @@ int RunGenerate(const GenerateOptions& o) {
         "hand, gravity and planner of " + std::filesystem::path(o.hand_scene).filename().string();
   }
   if (!o.max_nodes.empty()) {
-    std::uint64_t n = 0;
-    if (!ParseUnsigned(o.max_nodes, n) || n < 1 || n > kMaxNodes) {
-      throw regrasp::base::InputError("--max-nodes: must be an integer in [1, " +
-                                      std::to_string(kMaxNodes) + "], got '" + o.max_nodes + "'");
-    }
-    options.planner.max_nodes = static_cast<int>(n);
+    options.planner.max_nodes = static_cast<int>(regrasp::cli::DecimalU64Value(o.max_nodes));
   }
 
   const std::filesystem::path out(o.out_dir);
@@ -156,8 +123,12 @@ void AddGenerateCommands(CLI::App& app, Commands& out) {
       "Write a seeded corpus of random convex objects in the thesis hand as scene files "
       "OUT/gen-<seed>-<k>.yaml (docs/corpus.md); scene k depends only on the seed, k, --sides "
       "and the hand");
-  gen->add_option("--count", o->count, "Number of scenes, 1 to 100000")->required();
-  gen->add_option("--seed", o->seed, "Seed of the corpus (an unsigned 64-bit integer)")->required();
+  gen->add_option("--count", o->count, "Number of scenes, 1 to 100000")
+      ->required()
+      ->check(regrasp::cli::DecimalU64(1, kMaxCount));
+  gen->add_option("--seed", o->seed, "Seed of the corpus (an unsigned 64-bit integer)")
+      ->required()
+      ->check(regrasp::cli::DecimalU64());
   gen->add_option("--out", o->out_dir, "Output directory (created if missing)")->required();
   gen->add_option("--sides", o->sides, "Vertex count range A-B, 3 <= A <= B <= 64 (or one count)")
       ->capture_default_str();
@@ -167,7 +138,10 @@ void AddGenerateCommands(CLI::App& app, Commands& out) {
   gen->add_option("--max-nodes", o->max_nodes,
                   "Planner node budget per tree written into every scene (default " +
                       std::to_string(regrasp::planner::kRandomSceneMaxNodes) +
-                      "; with --hand, that scene's)");
+                      "; with --hand, that scene's)")
+      ->check([check = regrasp::cli::DecimalU64(1, kMaxNodes)](const std::string& text) {
+        return text.empty() ? std::string() : check(text);  // --max-nodes '': the default
+      });
   gen->add_flag("--force", o->force, "Overwrite existing scene files of the same names");
   out.push_back({gen, [o] { return RunGenerate(*o); }});
 }

@@ -37,6 +37,11 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
+  } catch (const CLI::ValidationError& e) {
+    // An option's value failed its check ("--jobs: must be 1..256, got 0"): bad input, one line
+    // like the commands' own InputErrors.
+    std::cerr << "regrasp: error: " << e.what() << "\n";
+    return kExitInputError;
   } catch (const CLI::ParseError& e) {
     std::cerr << "regrasp: error: " << e.what() << " (see regrasp --help)\n";
     return kExitInputError;

@@ -133,9 +133,6 @@ int RunPlan(const std::string& scene_path, const std::string& out_dir, const std
 // reproduces (or there is nothing to replay), 3 when it diverges or stalls.
 int RunReplay(const std::string& scene_path, const std::string& plan_path, int subdivisions,
               bool json) {
-  if (subdivisions < 1 || subdivisions > 1000)
-    throw regrasp::base::InputError("--subdivisions: must be 1..1000, got " +
-                                    std::to_string(subdivisions));
   const regrasp::planner::Scene scene = regrasp::formats::LoadSceneFile(scene_path);
   // Refuses a plan for another scene (by name) or another hand (joint count).
   const regrasp::planner::Plan plan = regrasp::formats::ReadPlanFile(plan_path, scene);
@@ -149,8 +146,6 @@ int RunReplay(const std::string& scene_path, const std::string& plan_path, int s
 
 int RunServe(const std::string& lcm_url, const std::string& channel_suffix, int workers,
              const std::string& ready_file) {
-  if (workers < 1 || workers > 64)
-    throw regrasp::base::InputError("--workers: must be 1..64, got " + std::to_string(workers));
   const auto bus = regrasp::bus::OpenLcmBus(lcm_url);
   regrasp::app::DaemonOptions options;
   options.channels.suffix = channel_suffix;
@@ -312,7 +307,8 @@ void AddPlanCommands(CLI::App& app, Commands& out) {
   replay
       ->add_option("--subdivisions", subdivisions,
                    "Quasi-static increments per trajectory interval (1..1000)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(regrasp::cli::IntegerRange(1, 1000));
   replay->add_flag("--json", json, "Print one regrasp.replay/1 JSON object");
 
   auto& workers = o->workers;
@@ -323,7 +319,9 @@ void AddPlanCommands(CLI::App& app, Commands& out) {
       "a heartbeat; runs until SIGTERM/SIGINT");
   serve->add_option("--lcm-url", lcm_url, "LCM URL (default: LCM_DEFAULT_URL, else LCM's default)");
   serve->add_option("--channel-suffix", channel_suffix, "Append _SUFFIX to every channel name");
-  serve->add_option("--workers", workers, "Concurrent jobs")->capture_default_str();
+  serve->add_option("--workers", workers, "Concurrent jobs")
+      ->capture_default_str()
+      ->check(regrasp::cli::IntegerRange(1, 64));
   serve->add_option("--ready-file", ready_file,
                     "Create this file once subscribed (for supervisors and tests)");
   auto& timeout_s = o->timeout_s;
