@@ -93,6 +93,12 @@ regrasp_test_binary(app_tests
     app/compare_test.cc
   DEPS regrasp::app regrasp::formats nlohmann_json::nlohmann_json regrasp::lcmtypes lcm)
 
+regrasp_test_binary(app_reach_tests
+  SOURCES
+    app/evolve_run_test.cc
+    app/evolve_study_test.cc
+  DEPS regrasp::app_reach)
+
 regrasp_test_binary(reach_tests
   SOURCES
     reach/experiment_test.cc

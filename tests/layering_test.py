@@ -2,15 +2,17 @@
 """Checks the dependency rule written in the README's codemap:
 
     base <- geometry <- contact <- mechanics <- planner <- formats <- bus <- app <- tools
-    base <- geometry <- reach;  formats + reach <- formats_reach;  bus + reach <- bus_reach
+    base <- geometry <- reach;  formats + reach <- formats_reach;  bus + reach <- bus_reach;
+    app + formats_reach + bus_reach <- app_reach
 
 * a library's files include regrasp headers of its own library or of libraries below it only.
   A library is a CMake target; engine/<dir>/CMakeLists.txt says which files make it up
-  (formats_reach and bus_reach live in engine/formats and engine/bus beside formats and bus; a
-  header belongs to the target that compiles its .cc, else to the directory's own target).
+  (formats_reach, bus_reach and app_reach live in engine/formats, engine/bus and engine/app
+  beside formats, bus and app; a header belongs to the target that compiles its .cc, else to the
+  directory's own target).
   reach sits beside contact..planner: it may include base and geometry only; only
-  formats_reach, bus_reach (and the tools) may include it, so the planner's programs never link
-  the Box2D arms;
+  formats_reach, bus_reach, app_reach (and the tools) may include it, so the planner's programs
+  never link the Box2D arms;
 * each third-party library stays in the libraries that own it (CGAL: geometry; Box2D: contact
   and reach; Ipopt, Clp: mechanics; yaml-cpp: formats (and bus, for a request's scene name);
   nlohmann: formats and app; LCM: bus; the generated LCM types: bus and app);
@@ -41,6 +43,7 @@ BELOW = {
     "bus": PLANNER_STACK | {"formats"},
     "bus_reach": PLANNER_STACK | {"formats", "bus", "reach"},
     "app": PLANNER_STACK | {"formats", "bus"},
+    "app_reach": PLANNER_STACK | {"formats", "bus", "app", "reach", "formats_reach", "bus_reach"},
 }
 LIBRARIES = list(BELOW)
 OWNERS = {  # include prefix -> the libraries allowed to include it (in src/ only)
@@ -183,6 +186,17 @@ def self_test():
             ("engine/formats/src/bad_lcm.cc", "#include <lcm/lcm-cpp.hpp>\n", "'lcm/lcm-cpp.hpp' belongs to the bus libraries, not formats"),
             ("engine/bus/src/evolve_messages.cc", '#include "regrasp/reach/search.h"\n#include "regrasp/evo_progress_t.hpp"\n', None),
             ("engine/base/include/regrasp/base/files.h", "#include <string>\n", None),
+            # app_reach (beside app) may use the reach libraries; app itself and bus_reach may not
+            # use it, and it may not use the generated LCM types.
+            ("engine/app/src/evolve_run.cc",
+             '#include "regrasp/reach/search.h"\n#include "regrasp/formats/evolve_files.h"\n'
+             '#include "regrasp/bus/evolve_messages.h"\n#include "regrasp/app/daemon.h"\n', None),
+            ("engine/app/src/bad_app_reach.cc", '#include "regrasp/app/evolve_run.h"\n',
+             "app must not include app_reach"),
+            ("engine/bus/src/bad_app_reach.cc", '#include "regrasp/app/evolve_run.h"\n',
+             "bus must not include app_reach"),
+            ("engine/app/src/evolve_study.cc", '#include "regrasp/evo_progress_t.hpp"\n',
+             "belongs to the app and bus and bus_reach libraries, not app_reach"),
         ]
         for rel, text, _ in expected:
             plant(rel, text)
@@ -197,7 +211,9 @@ def self_test():
         plant("engine/bus/CMakeLists.txt",
               "regrasp_layer(bus SOURCES src/bus.cc PUBLIC_DEPS regrasp::planner regrasp::formats)\n"
               "regrasp_layer(bus_reach SOURCES src/evolve_messages.cc PUBLIC_DEPS regrasp::bus regrasp::reach)\n")
-        plant("engine/app/CMakeLists.txt", "regrasp_layer(app PUBLIC_DEPS regrasp::bus regrasp::reach)\n")
+        plant("engine/app/CMakeLists.txt", "regrasp_layer(app PUBLIC_DEPS regrasp::bus regrasp::reach)\n"
+              "regrasp_layer(app_reach SOURCES src/evolve_run.cc src/evolve_study.cc\n"
+              "  PUBLIC_DEPS regrasp::formats_reach regrasp::bus_reach regrasp::app)\n")
         cmake_expected = ["contact must not depend on planner", "reach must not depend on mechanics",
                           "base must not depend on geometry", "formats must not depend on app",
                           "app must not depend on reach"]

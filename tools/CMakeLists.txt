@@ -7,7 +7,7 @@ add_executable(regrasp
   regrasp/reach_commands.cc
   common/progress_line.cc
   common/stop_signals.cc)
-target_link_libraries(regrasp PRIVATE regrasp::app regrasp::formats_reach regrasp::bus_reach
+target_link_libraries(regrasp PRIVATE regrasp::app regrasp::app_reach
                       regrasp::lcmtypes CLI11::CLI11)
 
 # regrasp-logger: records the engine's LCM channels and files every finished plan.
