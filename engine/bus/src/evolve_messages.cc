@@ -1,6 +1,7 @@
 #include "regrasp/bus/evolve_messages.h"
 
 #include <cmath>
+#include <tuple>
 #include <utility>
 
 #include "regrasp/base/check.h"
@@ -15,12 +16,8 @@ namespace {
 // one copy serves the encoding and the decoding.
 template <typename From, typename To>
 void CopyEpochStats(const From& from, To& to) {
-  to.epoch = from.epoch;
-  to.tournaments = from.tournaments;
-  to.evaluations = from.evaluations;
-  to.best = from.best;
-  to.mean = from.mean;
-  to.worst = from.worst;
+  std::tie(to.epoch, to.tournaments, to.evaluations, to.best, to.mean, to.worst) =
+      std::tuple(from.epoch, from.tournaments, from.evaluations, from.best, from.mean, from.worst);
 }
 
 }  // namespace
