@@ -121,7 +121,8 @@ TEST_F(EvolveRunTest, PrepareRunDirRefusesResultsUnlessForced) {
 }
 
 // A run stopped before its first round records status "cancelled" with no epoch and no
-// evaluation in run.json and fitness.csv (its header only).
+// evaluation in run.json and fitness.csv (its header only); its best agent is still the best of
+// the (initial) population on the validation targets, so best_genotype.json is written.
 TEST_F(EvolveRunTest, CancelledRunRecordsCancelled) {
   const Experiment e = LoadExperiment(WriteTiny("tiny.yaml"));
   const fs::path dir = scratch_ / "run";
@@ -138,6 +139,8 @@ TEST_F(EvolveRunTest, CancelledRunRecordsCancelled) {
   EXPECT_EQ(rec->evaluations, 0);
   EXPECT_EQ(rec->epochs, 0);
   EXPECT_EQ(Lines(base::ReadFile(dir / "fitness.csv")), 1);
+  EXPECT_FALSE(run.result.best_genes.empty());
+  EXPECT_TRUE(fs::is_regular_file(dir / "best_genotype.json"));
 }
 
 // The method override and the seed reach the run's definition; the experiment keeps its own.

@@ -91,8 +91,7 @@ void PrepareRunDir(const fs::path& dir, bool force) {
   }
   fs::create_directories(dir, ec);
   if (ec) throw InputError(dir.string() + ": cannot create directory: " + ec.message());
-  // The earlier run's files go first, so none of them can outlive this run (a stopped run
-  // writes no best_genotype.json).
+  // The earlier run's files go first, so none of them can outlive this run.
   for (const char* name : kRunFiles) {
     fs::remove(dir / name, ec);
     if (ec) throw InputError(dir.string() + ": cannot remove " + name + ": " + ec.message());

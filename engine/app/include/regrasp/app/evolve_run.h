@@ -7,8 +7,8 @@
 //   experiment.yaml     the experiment file's bytes, as they were read (first written);
 //   evolve.lcmlog       one regrasp.evo_progress_t per epoch (bus/evolve_messages.h);
 //   fitness.csv         one row per epoch (formats::FitnessCsv);
-//   best_genotype.json  the best agent (formats::GenotypeJson); not written when the search
-//                       was stopped before it had one;
+//   best_genotype.json  the best agent by validation fitness (formats::GenotypeJson); a
+//                       stopped run's too: the best of the population it had reached;
 //   best_eval.csv       that agent's every step on kBestEvalTargets validation targets;
 //   run.json            what the run ran with and how it ended (formats::RunJson), written
 //                       last: a DIR with run.json holds a whole run.
