@@ -82,6 +82,7 @@ regrasp_test_binary(bus_tests
     bus/plan_messages_test.cc
     bus/lcm_codec_test.cc
     bus/evolve_messages_test.cc
+    bus/tee_publisher_test.cc
   DEPS regrasp::bus regrasp::bus_reach regrasp::formats regrasp::lcmtypes lcm)
 
 regrasp_test_binary(app_tests
@@ -91,6 +92,12 @@ regrasp_test_binary(app_tests
     app/atlas_test.cc
     app/compare_test.cc
   DEPS regrasp::app regrasp::formats nlohmann_json::nlohmann_json regrasp::lcmtypes lcm)
+
+regrasp_test_binary(app_reach_tests
+  SOURCES
+    app/evolve_run_test.cc
+    app/evolve_study_test.cc
+  DEPS regrasp::app_reach)
 
 regrasp_test_binary(reach_tests
   SOURCES
@@ -102,6 +109,16 @@ regrasp_test_binary(reach_tests
     reach/search_test.cc
     reach/statistics_test.cc
   DEPS regrasp::reach)
+
+# The command line's helpers (tools/common, tools/regrasp/commands.h).
+regrasp_test_binary(tools_tests
+  SOURCES
+    tools/progress_line_test.cc
+    tools/commands_test.cc
+    ${PROJECT_SOURCE_DIR}/tools/common/progress_line.cc
+    ${PROJECT_SOURCE_DIR}/tools/regrasp/commands.cc
+  DEPS regrasp::formats CLI11::CLI11)
+target_include_directories(tools_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools)
 
 # Python checks run with the project virtualenv.
 # Every C++ file as .clang-format says (clang-format from tools/apt-packages.txt).

@@ -2,7 +2,6 @@
 // in app/batch.h, app/atlas.h and app/compare.h; this file parses options, installs the stop
 // signals, draws the progress and prints the final tables.
 #include <signal.h>
-#include <unistd.h>
 
 #include <array>
 #include <atomic>
@@ -17,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "../common/progress_line.h"
 #include "../common/stop_signals.h"
 #include "commands.h"
 #include "regrasp/app/atlas.h"
@@ -46,18 +46,13 @@ std::string WorkerProgram() {
   return env && *env ? env : "/proc/self/exe";
 }
 
-int CheckJobs(std::optional<int> jobs) {
-  if (!jobs) return regrasp::cli::AvailableCpus();
-  if (*jobs < 1 || *jobs > 1024)
-    throw InputError("--jobs: must be 1..1024, got " + std::to_string(*jobs));
-  return *jobs;
-}
+// --jobs: 1..1024 (checked by its option), default the CPUs this process may use.
+int Jobs(std::optional<int> jobs) { return jobs.value_or(regrasp::cli::AvailableCpus()); }
 
-std::optional<double> CheckTimeout(std::optional<double> timeout_s) {
-  if (timeout_s && !(*timeout_s > 0 && *timeout_s < 1e9)) {
-    throw InputError("--timeout: must be a number of seconds > 0");
-  }
-  return timeout_s;
+// The checks of --jobs and --timeout (batch and atlas).
+CLI::Validator JobsCheck() { return regrasp::cli::IntegerRange(1, 1024); }
+CLI::Validator TimeoutCheck() {
+  return regrasp::cli::PositiveNumber(1e9, "must be a number of seconds > 0");
 }
 
 std::string RowDetail(const BatchRow& r) {
@@ -75,11 +70,12 @@ std::string RowDetail(const BatchRow& r) {
   return d;
 }
 
-// Progress on stderr: one line rewritten in place on a terminal, else one line per scene.
+// Progress on stderr (ProgressLine): a bar rewritten in place on a terminal, else one line per
+// scene.
 class Progress {
  public:
   Progress(std::string command, std::string preamble)
-      : command_(std::move(command)), preamble_(std::move(preamble)), tty_(::isatty(2) == 1) {}
+      : command_(std::move(command)), preamble_(std::move(preamble)) {}
 
   void operator()(const BatchEvent& e) {
     switch (e.kind) {
@@ -90,36 +86,33 @@ class Progress {
         if (e.skipped) line << ", " << e.skipped << " already planned (skipped)";
         if (e.invalid) line << ", " << e.invalid << " invalid";
         line << ", " << (e.total - e.skipped - e.invalid) << " to plan";
-        Line(line.str());
+        line_.Line(line.str());
         break;
       }
       case BatchEvent::Kind::kInvalid:
-        Line(e.row->file + ": invalid: " + e.row->message);
+        line_.Line(e.row->file + ": invalid: " + e.row->message);
         break;
       case BatchEvent::Kind::kReplan:
-        Line(e.scene + ": " + e.message + ": planning it again");
+        line_.Line(e.scene + ": " + e.message + ": planning it again");
         break;
       case BatchEvent::Kind::kFinished: {
-        if (tty_) {
+        if (line_.tty()) {
           // On a terminal only the scenes that did not plan get a line of their own.
           if (e.row->status == BatchStatus::kInvalid || e.row->status == BatchStatus::kCrashed ||
               e.row->status == BatchStatus::kTimeout) {
-            Line(e.scene + ": " + RowDetail(*e.row));
+            line_.Line(e.scene + ": " + RowDetail(*e.row));
           }
         } else {
-          Line(Counter(e) + " " + e.scene + ": " + RowDetail(*e.row));
+          line_.Line(Counter(e) + " " + e.scene + ": " + RowDetail(*e.row));
         }
         break;
       }
     }
-    if (tty_) Bar(e);
+    if (line_.tty()) Bar(e);
   }
 
   /// Clears the bar before the final output.
-  void End() {
-    if (tty_ && bar_shown_) std::cerr << "\r\x1b[K" << std::flush;
-    bar_shown_ = false;
-  }
+  void End() { line_.End(); }
 
  private:
   static std::string Counter(const BatchEvent& e) {
@@ -127,11 +120,6 @@ class Progress {
     char buf[64];
     std::snprintf(buf, sizeof buf, "[%*d/%d]", width, e.done, e.total);
     return buf;
-  }
-
-  void Line(const std::string& text) {
-    End();
-    std::cerr << text << "\n";
   }
 
   void Bar(const BatchEvent& e) {
@@ -142,14 +130,12 @@ class Progress {
         bar << " " << regrasp::app::ToString(static_cast<BatchStatus>(k)) << " " << e.counts[k];
     }
     if (e.running) bar << " | " << e.running << " running";
-    std::cerr << "\r\x1b[K" << bar.str() << std::flush;
-    bar_shown_ = true;
+    line_.Bar(bar.str());
   }
 
   std::string command_;
   std::string preamble_;
-  bool tty_;
-  bool bar_shown_ = false;
+  regrasp::cli::ProgressLine line_;
 };
 
 // The final table of rows per status, on stdout.
@@ -211,8 +197,8 @@ int RunBatchCommand(const std::vector<std::string>& inputs, const std::string& o
                     std::optional<double> timeout_s, bool force, const std::string& method) {
   regrasp::app::BatchOptions options;
   options.out_dir = out_dir;
-  options.jobs = CheckJobs(jobs);
-  options.timeout_s = CheckTimeout(timeout_s);
+  options.jobs = Jobs(jobs);
+  options.timeout_s = timeout_s;
   options.force = force;
   options.method = regrasp::cli::MethodOption(method);
   if (!shard_text.empty()) options.shard = regrasp::app::ParseShard(shard_text);
@@ -293,8 +279,8 @@ int RunAtlasCommand(const std::string& scene_path, const std::string& out_dir,
                     std::optional<int> jobs, std::optional<double> timeout_s, bool force) {
   regrasp::app::BatchOptions options;
   options.out_dir = fs::path(out_dir) / "runs";
-  options.jobs = CheckJobs(jobs);
-  options.timeout_s = CheckTimeout(timeout_s);
+  options.jobs = Jobs(jobs);
+  options.timeout_s = timeout_s;
   options.force = force;
   options.worker = WorkerProgram();
   options.engine_version = std::string(regrasp::base::EngineVersion());
@@ -384,14 +370,18 @@ void AddBatchCommands(CLI::App& app, Commands& out) {
   batch->add_option("SCENE_OR_DIR", o->inputs, "Scene files, or directories searched for *.yaml")
       ->required();
   batch->add_option("--out", o->out_dir, "Output directory DIR (created if missing)")->required();
-  batch->add_option("--jobs", o->jobs,
-                    "Scenes planned at once (default: the CPUs this process may use)");
+  batch
+      ->add_option("--jobs", o->jobs,
+                   "Scenes planned at once (default: the CPUs this process may use)")
+      ->check(JobsCheck());
   batch->add_option(
       "--shard", o->shard,
       "Plan only slice I of N (0-based; scenes whose index mod N is I); the summary is "
       "DIR/summary-I-of-N.csv");
-  batch->add_option("--timeout", o->timeout_s,
-                    "Seconds a scene may take before it is killed (row: timeout)");
+  batch
+      ->add_option("--timeout", o->timeout_s,
+                   "Seconds a scene may take before it is killed (row: timeout)")
+      ->check(TimeoutCheck());
   batch->add_flag("--force", o->force, "Plan every scene again, even those already planned");
   batch->add_option(
       "--method", o->method,
@@ -419,10 +409,12 @@ void AddBatchCommands(CLI::App& app, Commands& out) {
                    "Scene file (its object, hand and planner settings)")
       ->required();
   atlas->add_option("--out", o->out_dir, "Output directory DIR (created if missing)")->required();
-  atlas->add_option("--jobs", o->jobs,
-                    "Plans run at once (default: the CPUs this process may use)");
-  atlas->add_option("--timeout", o->timeout_s,
-                    "Seconds a plan may take before it is killed (cell: timeout)");
+  atlas->add_option("--jobs", o->jobs, "Plans run at once (default: the CPUs this process may use)")
+      ->check(JobsCheck());
+  atlas
+      ->add_option("--timeout", o->timeout_s,
+                   "Seconds a plan may take before it is killed (cell: timeout)")
+      ->check(TimeoutCheck());
   atlas->add_flag("--force", o->force, "Plan every cell again");
 
   CLI::App* compare = app.add_subcommand(
