@@ -69,6 +69,7 @@ regrasp_test_binary(formats_tests
     formats/report_test.cc
     formats/plan_file_test.cc
     formats/plan_stats_test.cc
+    formats/csv_test.cc
     formats/experiment_file_test.cc
     formats/evolve_files_test.cc
     formats/yaml_reader_test.cc

@@ -1,5 +1,5 @@
 # The planner's files: scene files (yaml-cpp) and the scene writer, reports, plan files (JSON, CSV;
-# plan.json read back).
+# plan.json read back), the CSV field quoting every CSV file uses.
 regrasp_layer(formats
   SOURCES
     src/yaml_reader.cc
@@ -8,6 +8,7 @@ regrasp_layer(formats
     src/report.cc
     src/plan_file.cc
     src/plan_reader.cc
+    src/csv.cc
   PUBLIC_DEPS regrasp::planner
   PRIVATE_DEPS yaml-cpp nlohmann_json::nlohmann_json)
 

@@ -345,6 +345,31 @@ TEST(BatchRowJsonTest, RoundTrips) {
   EXPECT_THROW(ParseBatchRowJson("not json", "r.json"), base::InputError);
 }
 
+// batch-row.json's exact text, by hand: the format, then the columns of summary.csv by name.
+TEST(BatchRowJsonTest, ExactText) {
+  BatchRow r = PlannedRow(2, "sq");
+  r.status = BatchStatus::kFound;
+  r.cf_transitions = 4;
+  r.scene_sha256 = "ab";
+  EXPECT_EQ(BatchRowJson(r),
+            "{\n"
+            "  \"format\": \"regrasp.batch-row/1\",\n"
+            "  \"index\": 2,\n"
+            "  \"scene\": \"sq\",\n"
+            "  \"file\": \"scenes/sq.yaml\",\n"
+            "  \"scene_sha256\": \"ab\",\n"
+            "  \"status\": \"found\",\n"
+            "  \"message\": \"exhausted: neither tree can add a node\",\n"
+            "  \"cf_transitions\": 4,\n"
+            "  \"nodes_start_tree\": 10,\n"
+            "  \"nodes_goal_tree\": 9,\n"
+            "  \"steps\": 1647,\n"
+            "  \"wall_time_s\": 0.5,\n"
+            "  \"method\": \"contact\",\n"
+            "  \"engine_version\": \"0.2.0+abc\"\n"
+            "}\n");
+}
+
 // A row recorded before the method was reads with method ""; a method that is not one is refused.
 TEST(BatchRowJsonTest, MethodKey) {
   const BatchRow r = PlannedRow(4, "sq");

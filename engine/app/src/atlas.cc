@@ -17,7 +17,6 @@ namespace regrasp::app {
 namespace {
 
 namespace fs = std::filesystem;
-using internal::OptionalText;
 using nlohmann::ordered_json;
 
 constexpr std::size_t kMaxSceneNameLength = 100;  // scene_file.cc's limit for `name`
@@ -34,6 +33,16 @@ std::string Symbol(const AtlasCell& c) {
   if (c.status == "crashed") return "c";
   if (c.status == "timeout") return "t";
   return "?";
+}
+
+// A cell's columns, in the order of atlas.csv and of its object in atlas.json.
+internal::Columns CellColumns(const AtlasCell& c) {
+  internal::Columns columns = {{"start_edge", c.start_edge},
+                               {"goal_edge", c.goal_edge},
+                               {"scene", c.scene},
+                               {"status", c.status}};
+  internal::AddOutcomeColumns(columns, c);
+  return columns;
 }
 
 }  // namespace
@@ -120,12 +129,7 @@ Atlas MakeAtlas(const planner::Scene& scene, std::string scene_file,
         ++k;
         cell.scene = r.scene;
         cell.status = std::string(ToString(r.status));
-        cell.message = r.message;
-        cell.cf_transitions = r.cf_transitions;
-        cell.nodes_start_tree = r.nodes_start_tree;
-        cell.nodes_goal_tree = r.nodes_goal_tree;
-        cell.steps = r.steps;
-        cell.wall_time_s = r.wall_time_s;
+        static_cast<BatchOutcome&>(cell) = r;
       }
       atlas.cells.push_back(std::move(cell));
     }
@@ -134,42 +138,22 @@ Atlas MakeAtlas(const planner::Scene& scene, std::string scene_file,
 }
 
 std::string AtlasJson(const Atlas& atlas) {
-  ordered_json j;
-  j["format"] = kAtlasFormat;
-  j["scene"] = atlas.scene;
-  j["scene_file"] = atlas.scene_file;
-  j["edges"] = atlas.edges;
-  j["engine_version"] = atlas.engine_version;
   ordered_json cells = ordered_json::array();
-  for (const AtlasCell& c : atlas.cells) {
-    ordered_json cell;
-    cell["start_edge"] = c.start_edge;
-    cell["goal_edge"] = c.goal_edge;
-    cell["scene"] = c.scene;
-    cell["status"] = c.status;
-    internal::AddOutcomeJson(cell, c);
-    cells.push_back(std::move(cell));
-  }
-  j["cells"] = std::move(cells);
-  return j.dump(2) + "\n";
+  for (const AtlasCell& c : atlas.cells) cells.push_back(internal::JsonObject(CellColumns(c)));
+  return internal::JsonRecord(kAtlasFormat, {{"scene", atlas.scene},
+                                             {"scene_file", atlas.scene_file},
+                                             {"edges", atlas.edges},
+                                             {"engine_version", atlas.engine_version},
+                                             {"cells", std::move(cells)}})
+             .dump(2) +
+         "\n";
 }
 
 std::string AtlasCsv(const Atlas& atlas) {
   std::string out =
       "start_edge,goal_edge,scene,status,message,cf_transitions,nodes_start_tree,nodes_goal_tree,"
-      "steps,"
-      "wall_time_s\n";
-  for (const AtlasCell& c : atlas.cells) {
-    out += std::to_string(c.start_edge);
-    for (const std::string& field :
-         {std::to_string(c.goal_edge), c.scene, c.status, c.message, OptionalText(c.cf_transitions),
-          OptionalText(c.nodes_start_tree), OptionalText(c.nodes_goal_tree), OptionalText(c.steps),
-          OptionalText(c.wall_time_s)}) {
-      out += ",";
-      internal::AppendCsvField(out, field);
-    }
-    out += "\n";
-  }
+      "steps,wall_time_s\n";
+  for (const AtlasCell& c : atlas.cells) out += internal::CsvLineOf(CellColumns(c));
   return out;
 }
 

@@ -26,15 +26,16 @@
 #include "batch_internal.h"
 #include "regrasp/base/check.h"
 #include "regrasp/base/files.h"
+#include "regrasp/base/number_text.h"
 #include "regrasp/base/sha256.h"
 #include "regrasp/base/text.h"
+#include "regrasp/formats/csv.h"
 #include "regrasp/formats/scene_file.h"
 
 namespace regrasp::app {
 namespace {
 
 namespace fs = std::filesystem;
-using internal::OptionalText;
 using nlohmann::ordered_json;
 
 constexpr std::string_view kRowFormat = "regrasp.batch-row/1";
@@ -210,21 +211,129 @@ std::string ReservedNameProblem(const std::string& name) {
   return "";
 }
 
+// The row's columns, in the order of summary.csv and batch-row.json.
+internal::Columns RowColumns(const BatchRow& r) {
+  internal::Columns columns = {{"index", r.index},
+                               {"scene", r.scene},
+                               {"file", r.file},
+                               {"scene_sha256", r.scene_sha256},
+                               {"status", std::string(ToString(r.status))}};
+  internal::AddOutcomeColumns(columns, r);
+  columns.push_back({"method", r.method});
+  columns.push_back({"engine_version", r.engine_version});
+  return columns;
+}
+
 }  // namespace
 
 namespace internal {
 
-void AppendCsvField(std::string& out, std::string_view field) {
-  if (field.find_first_of(",\"\r\n") == std::string_view::npos) {
-    out += field;
-    return;
+void AddOutcomeColumns(Columns& columns, const BatchOutcome& o) {
+  columns.push_back({"message", o.message});
+  columns.push_back({"cf_transitions", OptionalJson(o.cf_transitions)});
+  columns.push_back({"nodes_start_tree", OptionalJson(o.nodes_start_tree)});
+  columns.push_back({"nodes_goal_tree", OptionalJson(o.nodes_goal_tree)});
+  columns.push_back({"steps", OptionalJson(o.steps)});
+  columns.push_back({"wall_time_s", OptionalJson(o.wall_time_s)});
+}
+
+ordered_json JsonObject(const Columns& columns) {
+  ordered_json j = ordered_json::object();
+  for (const Column& c : columns) j[std::string(c.name)] = c.value;
+  return j;
+}
+
+ordered_json JsonRecord(std::string_view format, const Columns& columns) {
+  ordered_json j;
+  j["format"] = format;
+  for (const Column& c : columns) j[std::string(c.name)] = c.value;
+  return j;
+}
+
+std::string CsvLineOf(const Columns& columns) {
+  std::vector<std::string> fields;
+  fields.reserve(columns.size());
+  for (const Column& c : columns) {
+    const ordered_json& v = c.value;
+    if (v.is_string()) {
+      fields.push_back(v.get<std::string>());
+    } else if (v.is_number_unsigned()) {
+      fields.push_back(std::to_string(v.get<unsigned long long>()));
+    } else if (v.is_number_integer()) {
+      fields.push_back(std::to_string(v.get<long long>()));
+    } else if (v.is_number_float()) {
+      fields.push_back(base::ShortestDouble(v.get<double>()));
+    } else {
+      REGRASP_DEMAND_MSG(v.is_null(), "column " + std::string(c.name) + " is not a CSV value");
+      fields.emplace_back();
+    }
   }
-  out += '"';
-  for (char c : field) {
-    if (c == '"') out += '"';
-    out += c;
+  return formats::CsvLine(fields);
+}
+
+RecordReader::RecordReader(std::string_view text, std::string_view source, std::string_view format)
+    : source_(source), j_(nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false)) {
+  if (j_.is_discarded() || !j_.is_object()) throw base::InputError(source_ + ": not a JSON object");
+  if (!j_.contains("format") || j_["format"] != format) {
+    throw base::InputError(source_ + ": format: expected " + std::string(format));
   }
-  out += '"';
+}
+
+void RecordReader::Fail(const std::string& key_and_problem) const {
+  throw base::InputError(source_ + ": " + key_and_problem);
+}
+
+const nlohmann::json& RecordReader::Field(const char* key) const {
+  if (!j_.contains(key)) Fail(std::string(key) + ": missing");
+  return j_[key];
+}
+
+std::string RecordReader::Text(const char* key) const {
+  const nlohmann::json& v = Field(key);
+  if (!v.is_string()) Fail(std::string(key) + ": expected a string");
+  return v.get<std::string>();
+}
+
+std::optional<long long> RecordReader::Count(const char* key) const {
+  const nlohmann::json& v = Field(key);
+  if (v.is_null()) return std::nullopt;
+  if (!v.is_number_integer() || v.get<long long>() < 0)
+    Fail(std::string(key) + ": expected a whole number >= 0 or null");
+  return v.get<long long>();
+}
+
+std::optional<int> RecordReader::IntCount(const char* key) const {
+  const auto v = Count(key);
+  if (v && *v > std::numeric_limits<int>::max()) Fail(std::string(key) + ": too large");
+  return v ? std::optional<int>(static_cast<int>(*v)) : std::nullopt;
+}
+
+BatchOutcome RecordReader::Outcome() const {
+  BatchOutcome o;
+  o.message = Text("message");
+  o.cf_transitions = IntCount("cf_transitions");
+  o.nodes_start_tree = IntCount("nodes_start_tree");
+  o.nodes_goal_tree = IntCount("nodes_goal_tree");
+  o.steps = Count("steps");
+  const nlohmann::json& t = Field("wall_time_s");
+  if (!t.is_null()) {
+    if (!t.is_number() || t.get<double>() < 0) Fail("wall_time_s: expected a number >= 0 or null");
+    o.wall_time_s = t.get<double>();
+  }
+  return o;
+}
+
+BatchStatus RecordReader::Status(const char* key) const {
+  const auto status = ParseBatchStatus(Text(key));
+  if (!status) Fail(std::string(key) + ": not a batch status");
+  return *status;
+}
+
+std::string RecordReader::Method(const char* key) const {
+  std::string method = Text(key);
+  if (!method.empty() && !formats::ParsePlannerMethod(method))
+    Fail(std::string(key) + ": expected thesis, contact or empty");
+  return method;
 }
 
 }  // namespace internal
@@ -366,18 +475,7 @@ std::optional<BatchStatus> ParseBatchStatus(std::string_view text) {
 std::string SummaryCsv(const std::vector<BatchRow>& rows) {
   std::string out(kSummaryHeader);
   out += "\n";
-  for (const BatchRow& r : rows) {
-    out += std::to_string(r.index);
-    for (const std::string& field :
-         {r.scene, r.file, r.scene_sha256, std::string(ToString(r.status)), r.message,
-          OptionalText(r.cf_transitions), OptionalText(r.nodes_start_tree),
-          OptionalText(r.nodes_goal_tree), OptionalText(r.steps), OptionalText(r.wall_time_s),
-          r.method, r.engine_version}) {
-      out += ",";
-      internal::AppendCsvField(out, field);
-    }
-    out += "\n";
-  }
+  for (const BatchRow& r : rows) out += internal::CsvLineOf(RowColumns(r));
   return out;
 }
 
@@ -455,79 +553,23 @@ std::vector<BatchRow> ParseSummaryCsv(std::string_view text, std::string_view so
 }
 
 std::string BatchRowJson(const BatchRow& r) {
-  ordered_json j;
-  j["format"] = kRowFormat;
-  j["index"] = r.index;
-  j["scene"] = r.scene;
-  j["file"] = r.file;
-  j["scene_sha256"] = r.scene_sha256;
-  j["status"] = std::string(ToString(r.status));
-  internal::AddOutcomeJson(j, r);
-  j["method"] = r.method;
-  j["engine_version"] = r.engine_version;
-  return j.dump(2) + "\n";
+  return internal::JsonRecord(kRowFormat, RowColumns(r)).dump(2) + "\n";
 }
 
 BatchRow ParseBatchRowJson(std::string_view text, std::string_view source_name) {
-  const std::string source(source_name);
-  const nlohmann::json j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
-  if (j.is_discarded() || !j.is_object()) throw base::InputError(source + ": not a JSON object");
-  if (!j.contains("format") || j["format"] != kRowFormat) {
-    throw base::InputError(source + ": format: expected " + std::string(kRowFormat));
-  }
-  auto field = [&](const char* key) -> const nlohmann::json& {
-    if (!j.contains(key)) throw base::InputError(source + ": " + key + ": missing");
-    return j[key];
-  };
-  auto text_field = [&](const char* key) {
-    const nlohmann::json& v = field(key);
-    if (!v.is_string()) throw base::InputError(source + ": " + key + ": expected a string");
-    return v.get<std::string>();
-  };
-  auto count_field = [&](const char* key) -> std::optional<long long> {
-    const nlohmann::json& v = field(key);
-    if (v.is_null()) return std::nullopt;
-    if (!v.is_number_integer() || v.get<long long>() < 0) {
-      throw base::InputError(source + ": " + key + ": expected a whole number >= 0 or null");
-    }
-    return v.get<long long>();
-  };
-  auto int_field = [&](const char* key) -> std::optional<int> {
-    const auto v = count_field(key);
-    if (v && *v > std::numeric_limits<int>::max())
-      throw base::InputError(source + ": " + key + ": too large");
-    return v ? std::optional<int>(static_cast<int>(*v)) : std::nullopt;
-  };
+  const internal::RecordReader reader(text, source_name, kRowFormat);
   BatchRow r;
-  const auto index = int_field("index");
-  if (!index) throw base::InputError(source + ": index: expected a whole number >= 0");
+  const auto index = reader.IntCount("index");
+  if (!index) reader.Fail("index: expected a whole number >= 0");
   r.index = *index;
-  r.scene = text_field("scene");
-  r.file = text_field("file");
-  r.scene_sha256 = text_field("scene_sha256");
-  const auto status = ParseBatchStatus(text_field("status"));
-  if (!status) throw base::InputError(source + ": status: not a batch status");
-  r.status = *status;
-  r.message = text_field("message");
-  r.cf_transitions = int_field("cf_transitions");
-  r.nodes_start_tree = int_field("nodes_start_tree");
-  r.nodes_goal_tree = int_field("nodes_goal_tree");
-  r.steps = count_field("steps");
-  const nlohmann::json& t = field("wall_time_s");
-  if (!t.is_null()) {
-    if (!t.is_number() || t.get<double>() < 0) {
-      throw base::InputError(source + ": wall_time_s: expected a number >= 0 or null");
-    }
-    r.wall_time_s = t.get<double>();
-  }
+  r.scene = reader.Text("scene");
+  r.file = reader.Text("file");
+  r.scene_sha256 = reader.Text("scene_sha256");
+  r.status = reader.Status("status");
+  static_cast<BatchOutcome&>(r) = reader.Outcome();
   // Rows recorded before the method was have no "method": not known.
-  if (j.contains("method")) {
-    r.method = text_field("method");
-    if (!r.method.empty() && !formats::ParsePlannerMethod(r.method)) {
-      throw base::InputError(source + ": method: expected thesis, contact or empty");
-    }
-  }
-  r.engine_version = text_field("engine_version");
+  if (reader.json().contains("method")) r.method = reader.Method("method");
+  r.engine_version = reader.Text("engine_version");
   return r;
 }
 

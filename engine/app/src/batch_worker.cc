@@ -29,6 +29,7 @@
 #include "regrasp/app/batch.h"
 #include "regrasp/base/check.h"
 #include "regrasp/base/files.h"
+#include "regrasp/base/number_text.h"
 #include "regrasp/base/text.h"
 
 extern char** environ;

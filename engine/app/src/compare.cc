@@ -9,10 +9,11 @@
 #include <system_error>
 #include <utility>
 
-#include "batch_internal.h"
 #include "regrasp/base/check.h"
 #include "regrasp/base/files.h"
+#include "regrasp/base/number_text.h"
 #include "regrasp/base/text.h"
+#include "regrasp/formats/csv.h"
 #include "regrasp/formats/scene_file.h"
 #include "regrasp/geometry/pose2.h"
 #include "regrasp/planner/planner.h"
@@ -126,9 +127,7 @@ std::string CompareCsv(const Comparison& comparison) {
   out += "\n";
   for (const CompareRow& row : comparison.rows) {
     REGRASP_DEMAND(row.cells.size() == comparison.methods.size());
-    internal::AppendCsvField(out, row.scene);
-    out += ",";
-    internal::AppendCsvField(out, row.file);
+    out += formats::CsvField(row.scene) + "," + formats::CsvField(row.file);
     for (const CompareCell& c : row.cells) {
       out += ",";
       out += planner::ToString(c.status);

@@ -15,6 +15,7 @@
 #include "regrasp/base/files.h"
 #include "regrasp/base/number_text.h"
 #include "regrasp/base/text.h"
+#include "regrasp/formats/csv.h"
 #include "regrasp/reach/genotype.h"
 #include "regrasp/reach/statistics.h"
 #include "yaml_reader.h"
@@ -41,15 +42,17 @@ std::string Number(double v) {
   return s;
 }
 
-// RFC 4180: quote a field holding a comma, quote or line break.
-std::string CsvField(std::string_view s) {
-  if (s.find_first_of(",\"\r\n") == std::string_view::npos) return std::string(s);
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"') out += '"';
-    out += c;
+// The record `read` returns, or nullopt when the text is not one (bad JSON, a missing or mistyped
+// key): the callers treat an unreadable record as absent.
+template <typename Read>
+auto OrNothing(Read read) -> decltype(read()) {
+  try {
+    return read();
+  } catch (const base::InputError&) {
+    return std::nullopt;
+  } catch (const nlohmann::json::exception&) {
+    return std::nullopt;
   }
-  return out + "\"";
 }
 
 std::string VariantText(reach::Variant v) { return std::string(reach::VariantName(v)); }
@@ -402,7 +405,7 @@ std::string RunJson(const RunRecord& r) {
 }
 
 std::optional<RunRecord> ReadRunJson(const std::filesystem::path& path) {
-  try {
+  return OrNothing([&]() -> std::optional<RunRecord> {
     const std::string text = base::ReadFile(path, {"run", 1u << 20});
     const JsonReader r{path.string()};
     const nlohmann::json j = ParseJson(r, text, "run record");
@@ -430,11 +433,7 @@ std::optional<RunRecord> ReadRunJson(const std::filesystem::path& path) {
     out.validation_fitness = r.Double(j, "validation_fitness");
     out.wall_time_s = r.Double(j, "wall_time_s");
     return out;
-  } catch (const base::InputError&) {
-    return std::nullopt;
-  } catch (const nlohmann::json::exception&) {
-    return std::nullopt;
-  }
+  });
 }
 
 std::string StudyCsv(std::span<const StudyRow> rows) {
@@ -442,13 +441,12 @@ std::string StudyCsv(std::span<const StudyRow> rows) {
       "run,experiment,variant,arms,method,seed,tournaments,evaluations,validation_fitness,"
       "retest_targets,retest_mean_per_target,retest_fitness,experiment_sha256,engine_version\n";
   for (const StudyRow& r : rows) {
-    out += CsvField(r.run) + "," + CsvField(r.experiment) + "," + VariantText(r.variant) + "," +
-           std::to_string(reach::ArmCount(r.variant)) + "," + MethodText(r.method) + "," +
-           std::to_string(r.seed) + "," + std::to_string(r.tournaments) + "," +
-           std::to_string(r.evaluations) + "," + Number(r.validation_fitness) + "," +
-           std::to_string(r.retest_targets) + "," + Number(r.retest_mean_per_target) + "," +
-           Number(r.retest_fitness) + "," + CsvField(r.experiment_sha256) + "," +
-           CsvField(r.engine_version) + "\n";
+    out += CsvLine({r.run, r.experiment, VariantText(r.variant),
+                    std::to_string(reach::ArmCount(r.variant)), MethodText(r.method),
+                    std::to_string(r.seed), std::to_string(r.tournaments),
+                    std::to_string(r.evaluations), Number(r.validation_fitness),
+                    std::to_string(r.retest_targets), Number(r.retest_mean_per_target),
+                    Number(r.retest_fitness), r.experiment_sha256, r.engine_version});
   }
   return out;
 }
@@ -473,7 +471,7 @@ std::string StudyRowJson(const StudyRow& r) {
 }
 
 std::optional<StudyRow> ParseStudyRowJson(std::string_view text) {
-  try {
+  return OrNothing([&]() -> std::optional<StudyRow> {
     const JsonReader r{"study-row.json"};
     const nlohmann::json j = ParseJson(r, text, "study row");
     CheckFormat(r, j, kStudyRowFormat, "study row");
@@ -495,11 +493,7 @@ std::optional<StudyRow> ParseStudyRowJson(std::string_view text) {
     row.experiment_sha256 = r.String(j, "experiment_sha256");
     row.engine_version = r.String(j, "engine_version");
     return row;
-  } catch (const base::InputError&) {
-    return std::nullopt;
-  } catch (const nlohmann::json::exception&) {
-    return std::nullopt;
-  }
+  });
 }
 
 std::string StudySummaryCsv(std::span<const StudyRow> rows) {
@@ -508,16 +502,20 @@ std::string StudySummaryCsv(std::span<const StudyRow> rows) {
     for (const auto& [measure, values] :
          {std::pair<const char*, const std::vector<double>*>{"validation_fitness", &g.validation},
           {"retest_fitness", &g.retest}}) {
-      out += CsvField(g.run) + "," + VariantText(g.variant) + "," +
-             std::to_string(reach::ArmCount(g.variant)) + "," + MethodText(g.method) + "," +
-             measure + "," + std::to_string(values->size()) + ",";
+      std::vector<std::string> fields = {g.run,
+                                         VariantText(g.variant),
+                                         std::to_string(reach::ArmCount(g.variant)),
+                                         MethodText(g.method),
+                                         measure,
+                                         std::to_string(values->size())};
       if (values->size() >= 2) {
         const reach::MeanInterval m = reach::MeanConfidenceInterval(*values, 0.95);
-        out += Number(m.mean) + "," + Number(m.lo) + "," + Number(m.hi);
+        fields.insert(fields.end(), {Number(m.mean), Number(m.lo), Number(m.hi)});
       } else {
-        out += Number((*values)[0]) + ",,";
+        fields.insert(fields.end(), {Number((*values)[0]), "", ""});
       }
-      out += "," + Number(reach::Median(*values)) + "\n";
+      fields.push_back(Number(reach::Median(*values)));
+      out += CsvLine(fields);
     }
   }
   return out;
@@ -549,10 +547,9 @@ std::string StudyTestsCsv(std::span<const StudyRow> rows) {
     const Group& x = find(a);
     const Group& y = find(b);
     const reach::RankTest t = reach::MannWhitneyU(x.retest, y.retest);
-    out += CsvField(a) + "," + CsvField(b) + ",retest_fitness," + std::to_string(t.n1) + "," +
-           std::to_string(t.n2) + "," + Number(reach::Median(x.retest)) + "," +
-           Number(reach::Median(y.retest)) + "," + Number(t.u) + "," + Number(t.z) + "," +
-           Number(t.p_two_sided) + "," + (t.exact ? "true" : "false") + "\n";
+    out += CsvLine({a, b, "retest_fitness", std::to_string(t.n1), std::to_string(t.n2),
+                    Number(reach::Median(x.retest)), Number(reach::Median(y.retest)), Number(t.u),
+                    Number(t.z), Number(t.p_two_sided), t.exact ? "true" : "false"});
   }
   return out;
 }

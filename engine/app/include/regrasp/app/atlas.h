@@ -44,21 +44,14 @@ std::vector<planner::Scene> AtlasScenes(const planner::Scene& scene);
 std::vector<std::filesystem::path> WriteAtlasScenes(const planner::Scene& scene,
                                                     const std::filesystem::path& scenes_dir);
 
-/// One matrix cell.
-struct AtlasCell {
+/// One matrix cell: the pair, and the outcome its batch row records (empty on the diagonal).
+struct AtlasCell : BatchOutcome {
   int start_edge = 0;
   int goal_edge = 0;
   /// The cell scene's name; empty on the diagonal.
   std::string scene;
   /// A batch status name, or "same" on the diagonal.
   std::string status;
-  std::string message;
-  std::optional<int> cf_transitions;
-  std::optional<int> nodes_start_tree;
-  std::optional<int> nodes_goal_tree;
-  std::optional<long long> steps;
-  /// Seconds.
-  std::optional<double> wall_time_s;
 };
 
 struct Atlas {

@@ -120,16 +120,11 @@ std::string_view ToString(BatchStatus status);
 /// The inverse of ToString; nullopt for anything else.
 std::optional<BatchStatus> ParseBatchStatus(std::string_view text);
 
-/// One row of summary.csv. A number a row does not have is nullopt and an empty CSV cell:
-/// cf_transitions only for `found`; nodes and steps for found, exhausted and budget;
-/// wall_time_s for every row that ran a worker (the planner's own time for planned rows, the
-/// worker's run time for crashed and timeout rows).
-struct BatchRow {
-  int index = 0;
-  std::string scene;
-  std::string file;
-  std::string scene_sha256;
-  BatchStatus status = BatchStatus::kInvalid;
+/// What a row (and an atlas cell, atlas.h) records of one scene's plan. A number it does not
+/// have is nullopt (an empty CSV cell, JSON null): cf_transitions only for `found`; nodes and
+/// steps for found, exhausted and budget; wall_time_s for every row that ran a worker (the
+/// planner's own time for planned rows, the worker's run time for crashed and timeout rows).
+struct BatchOutcome {
   /// One line: the planner's message, or why the scene is invalid, crashed or timed out.
   std::string message;
   std::optional<int> cf_transitions;
@@ -138,6 +133,18 @@ struct BatchRow {
   std::optional<long long> steps;
   /// Seconds.
   std::optional<double> wall_time_s;
+
+  friend bool operator==(const BatchOutcome&, const BatchOutcome&) = default;
+};
+
+/// One row of summary.csv: the scene, its status and its outcome (a base, so that a row's
+/// columns are its members: row.message, row.steps).
+struct BatchRow : BatchOutcome {
+  int index = 0;
+  std::string scene;
+  std::string file;
+  std::string scene_sha256;
+  BatchStatus status = BatchStatus::kInvalid;
   /// The planner method the row was planned with (or, for invalid, crashed and timeout rows, was
   /// to be planned with): "thesis" or "contact"; "" when not known (a scene file that does not
   /// load in a batch without --method, a row recorded before methods were).
