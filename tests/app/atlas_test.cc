@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "app/app_test_files.h"
 #include "regrasp/base/check.h"
 #include "regrasp/formats/scene_file.h"
 
@@ -23,12 +24,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-#define EXPECT_CONTAINS(text, part)                          \
-  EXPECT_NE(std::string(text).find(part), std::string::npos) \
-      << "'" << (text) << "' lacks '" << (part) << "'"
-
-planner::Scene Shipped(const std::string& file) {
-  return formats::LoadSceneFile(fs::path(REGRASP_SOURCE_DIR) / "scenes" / file);
+planner::Scene Shipped(const std::string& name) {
+  return formats::LoadSceneFile(testing::ShippedScene(name));
 }
 
 // Rows as a batch of the cell scenes would give them: row k is the k-th cell.

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "app/app_test_files.h"
 #include "regrasp/base/check.h"
 #include "regrasp/base/sha256.h"
 
@@ -24,42 +25,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// `text` holds `part` (messages are tested by pattern).
-#define EXPECT_CONTAINS(text, part)                          \
-  EXPECT_NE(std::string(text).find(part), std::string::npos) \
-      << "'" << (text) << "' lacks '" << (part) << "'"
-
-// A fresh directory under the system temporary directory, removed at the end of the test.
-class TempDir {
- public:
-  TempDir() {
-    path_ = fs::temp_directory_path() /
-            ("regrasp-batch-test-" + std::to_string(::getpid()) + "-" + std::to_string(counter_++));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  static inline int counter_ = 0;
-  fs::path path_;
-};
-
-void Write(const fs::path& p, const std::string& text) {
-  fs::create_directories(p.parent_path());
-  std::ofstream(p, std::ios::binary) << text;
-}
-
-std::string Read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::Read;
+using testing::TempDir;
+using testing::Write;
 
 // The shipped triangle scene with another name.
 std::string TriangleNamed(const std::string& name) {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace regrasp::formats {
@@ -31,22 +32,21 @@ std::vector<std::string> SplitLine(const std::string& line) {
   return fields;
 }
 
-// A field without a comma, quote, CR or LF is written as it is, numbers included.
-TEST(CsvTest, PlainFieldsAreNotQuoted) {
-  EXPECT_EQ(CsvField(""), "");
-  EXPECT_EQ(CsvField("heptagon-1-to-2"), "heptagon-1-to-2");
-  EXPECT_EQ(CsvField("0.125"), "0.125");
-  EXPECT_EQ(CsvField("it's a 'name' with spaces; and: colons"),
-            "it's a 'name' with spaces; and: colons");
-}
-
-// Each of the four special characters makes the field quoted; quotes inside are doubled.
-TEST(CsvTest, SpecialCharactersQuoteTheField) {
-  EXPECT_EQ(CsvField("a,b"), "\"a,b\"");
-  EXPECT_EQ(CsvField("say \"hi\""), "\"say \"\"hi\"\"\"");
-  EXPECT_EQ(CsvField("\""), "\"\"\"\"");
-  EXPECT_EQ(CsvField("two\nlines"), "\"two\nlines\"");
-  EXPECT_EQ(CsvField("cr\rhere"), "\"cr\rhere\"");
+// A field without a comma, quote, CR or LF is written as it is, numbers included; each of those
+// four makes the field quoted, with quotes inside doubled. By hand.
+TEST(CsvTest, FieldsByHand) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"", ""},
+      {"heptagon-1-to-2", "heptagon-1-to-2"},
+      {"0.125", "0.125"},
+      {"it's a 'name' with spaces; and: colons", "it's a 'name' with spaces; and: colons"},
+      {"a,b", "\"a,b\""},
+      {"say \"hi\"", "\"say \"\"hi\"\"\""},
+      {"\"", "\"\"\"\""},
+      {"two\nlines", "\"two\nlines\""},
+      {"cr\rhere", "\"cr\rhere\""},
+  };
+  for (const auto& [field, written] : cases) EXPECT_EQ(CsvField(field), written) << field;
 }
 
 // A line joins its fields with commas and ends in a newline.
