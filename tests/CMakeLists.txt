@@ -92,6 +92,8 @@ regrasp_test_binary(app_tests
     app/batch_test.cc
     app/atlas_test.cc
     app/compare_test.cc
+    app/batch_worker_test.cc
+    app/plan_directory_test.cc
   DEPS regrasp::app regrasp::formats nlohmann_json::nlohmann_json regrasp::lcmtypes lcm)
 
 regrasp_test_binary(app_reach_tests

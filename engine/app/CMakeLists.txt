@@ -1,11 +1,14 @@
-# Orchestration: the serve daemon, batch jobs and their runner, the atlas, the method comparison.
+# Orchestration: the serve daemon, batch jobs, their runner and worker, one scene planned into a
+# directory, the atlas, the method comparison.
 regrasp_layer(app
   SOURCES
     src/daemon.cc
     src/batch.cc
     src/batch_merge.cc
     src/batch_runner.cc
+    src/worker_process.cc
     src/batch_worker.cc
+    src/plan_directory.cc
     src/atlas.cc
     src/compare.cc
   PUBLIC_DEPS regrasp::planner regrasp::bus

@@ -17,6 +17,9 @@
   refused (exit 1, naming the folder) and leaves everything as it was; --force replans with it;
 * --timeout kills a hanging worker (row `timeout`); SIGTERM stops a batch, keeps its finished
   rows and leaves no worker and no partial folder behind; a terminal gets a progress line;
+* workers that break the protocol (app/batch_worker.h: garbage on stdout, exit 1 without a
+  record, a record for another scene) are `crashed` rows and the batch goes on; a planned
+  scene's folder holds the plan.json and trajectory.csv `regrasp plan` writes for its file;
 * bad usage and bad input exit 1 with one line on stderr;
 * an atlas of the triangle: 9 cells in row-major order, the diagonal `same`, each cell equal to
   planning its written scene file directly, and a rerun that plans nothing.
@@ -30,6 +33,7 @@ import json
 import os
 import pathlib
 import pty
+import re
 import shutil
 import signal
 import subprocess
@@ -43,11 +47,16 @@ COLUMNS = ("index,scene,file,scene_sha256,status,message,cf_transitions,nodes_st
            "nodes_goal_tree,steps,wall_time_s,method,engine_version").split(",")
 
 WORKER = """#!/bin/sh
-# A batch worker for tests: crashes on scenes whose file name holds "crash", hangs on those
-# holding "sleep" (after writing its pid to $MARKER), runs regrasp otherwise.
+# A batch worker for tests, started as `worker.sh batch-worker SCENE PARTIAL [--method M]`:
+# crashes on scenes whose file name holds "crash", hangs on those holding "sleep" (after writing
+# its pid to $MARKER), prints garbage and exits 0 on "garbage", exits 1 saying nothing on stdout
+# on "mute", reports the shipped triangle (another scene) on "other", runs regrasp otherwise.
 case "$2" in
   *crash*) echo "worker: crashing on purpose" >&2; kill -SEGV $$ ;;
   *sleep*) echo $$ > "$MARKER.tmp" && mv "$MARKER.tmp" "$MARKER"; exec sleep 600 ;;
+  *garbage*) echo "not a record"; exit 0 ;;
+  *mute*) echo "worker: no record" >&2; exit 1 ;;
+  *other*) exec "{regrasp}" batch-worker "{triangle}" "$3" ;;
 esac
 exec "{regrasp}" "$@"
 """
@@ -98,7 +107,8 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         tmp = pathlib.Path(tmp)
         worker = tmp / "worker.sh"
-        worker.write_text(WORKER.replace("{regrasp}", str(binary)))
+        worker.write_text(WORKER.replace("{regrasp}", str(binary)).replace(
+            "{triangle}", str(root / "scenes" / "triangle.yaml")))
         worker.chmod(0o755)
         env = dict(os.environ, REGRASP_BATCH_WORKER=str(worker), MARKER=str(tmp / "marker"))
         plain_env = {k: v for k, v in os.environ.items() if k != "REGRASP_BATCH_WORKER"}
@@ -324,6 +334,37 @@ def main():
             pass
         if (tmp / "out-i" / "sleep-me.partial").exists() or (tmp / "out-i" / "sleep-me").exists():
             failures.append("SIGTERM: a folder for the stopped scene")
+
+        # --- workers that break the protocol: crashed rows, the batch goes on -------------------
+        liars = tmp / "liars"
+        liars.mkdir()
+        for name in ("a-garbage", "b-mute", "c-other"):
+            (liars / f"{name}.yaml").write_text(scene_with(root, "square.yaml", name=name))
+        (liars / "d-square.yaml").write_text((root / "scenes" / "square.yaml").read_text())
+        r = run(binary, "batch", "liars", "--out", "out-l", "--jobs", "2", env=env, cwd=tmp)
+        _, lrows = read_summary(tmp / "out-l" / "summary.csv")
+        want = [("a-garbage", "crashed", "worker exit status 0 but its stdout is not a result record "
+                                         "(worker result: not a JSON object)"),
+                ("b-mute", "crashed", "worker exit status 1 but its stdout is not a result record "
+                                      "(worker result: not a JSON object): worker: no record"),
+                ("c-other", "crashed", "worker exit status 3 but its result is for scene 'triangle-0-to-1'"),
+                ("square-0-to-1", "exhausted", None)]
+        got = [(row["scene"], row["status"], row["message"] if want[k][2] else None) for k, row in enumerate(lrows)]
+        if r.returncode != 0 or got != want:
+            failures.append(f"protocol breakers: exit {r.returncode}, rows {got}")
+        if sorted(p.name for p in (tmp / "out-l").iterdir()) != ["square-0-to-1", "summary.csv"]:
+            failures.append(f"protocol breakers left {sorted(p.name for p in (tmp / 'out-l').iterdir())}")
+        # The worker's folder holds what `regrasp plan` writes for the same file.
+        direct = run(binary, "plan", liars / "d-square.yaml", "--out", tmp / "direct-square", env=plain_env)
+        for name in ("plan.json", "trajectory.csv"):
+            ours = (tmp / "out-l" / "square-0-to-1" / name).read_text()
+            theirs = (tmp / "direct-square" / name).read_text()
+            if name == "plan.json":  # the same bytes but for the planner's own wall time
+                ours, theirs = (re.sub(r'"wall_time_s": [^,\n}]*', '"wall_time_s": 0', t) for t in (ours, theirs))
+            if direct.returncode != 3 or ours != theirs:
+                failures.append(f"the batch's {name} differs from regrasp plan's")
+        if "batch-worker" in run(binary, "--help").stdout:
+            failures.append("regrasp --help lists the hidden batch-worker command")
 
         # --- progress on a terminal ----------------------------------------------------------
         master, slave = pty.openpty()

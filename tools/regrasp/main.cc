@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   AddBatchCommands(app, commands);
   AddGenerateCommands(app, commands);
   AddReachCommands(app, commands);
+  AddBatchWorkerCommand(app, commands);
 
   if (argc > 1 && argv[1][0] != '-') {
     try {

@@ -20,6 +20,7 @@
 #include "../common/stop_signals.h"
 #include "commands.h"
 #include "regrasp/app/daemon.h"
+#include "regrasp/app/plan_directory.h"
 #include "regrasp/base/check.h"
 #include "regrasp/base/number_text.h"
 #include "regrasp/bus/bus.h"
@@ -72,21 +73,6 @@ int RunStep(const std::string& scene_path, const std::string& from,
   return report.outcome == regrasp::mechanics::MotionOutcome::kReached ? 0 : kExitStopped;
 }
 
-// Publishes to several buses at once (the log file, and LCM when --lcm-url is given).
-class TeeBus : public regrasp::bus::MessagePublisher {
- public:
-  void Add(std::unique_ptr<regrasp::bus::MessagePublisher> bus) {
-    buses_.push_back(std::move(bus));
-  }
-  void Publish(const std::string& channel, const std::vector<std::uint8_t>& bytes,
-               std::int64_t utime) override {
-    for (auto& b : buses_) b->Publish(channel, bytes, utime);
-  }
-
- private:
-  std::vector<std::unique_ptr<regrasp::bus::MessagePublisher>> buses_;
-};
-
 int RunPlan(const std::string& scene_path, const std::string& out_dir, const std::string& lcm_url,
             const std::string& channel_suffix, const std::string& method, bool json) {
   // --method is checked before the scene, like every other option.
@@ -95,25 +81,11 @@ int RunPlan(const std::string& scene_path, const std::string& out_dir, const std
   regrasp::planner::Scene scene = regrasp::formats::LoadSceneFile(scene_path);
   if (method_override) scene.planner.method = *method_override;
   // Refuse an unusable --out before spending the planning time.
-  std::error_code ec;
-  if (std::filesystem::exists(out_dir, ec) && !std::filesystem::is_directory(out_dir, ec))
-    throw regrasp::base::InputError("--out " + out_dir + ": exists and is not a directory");
-  std::filesystem::create_directories(out_dir, ec);
-  if (ec)
-    throw regrasp::base::InputError("--out " + out_dir +
-                                    ": cannot create directory: " + ec.message());
-  // The broadcast: OUT/plan.lcmlog always, the LCM bus too when asked for.
-  TeeBus bus;
-  bus.Add(regrasp::bus::OpenLogFileBus(std::filesystem::path(out_dir) / "plan.lcmlog"));
-  if (!lcm_url.empty()) bus.Add(regrasp::bus::OpenLcmBus(lcm_url));
-  regrasp::bus::PlanPublisher publisher(bus, regrasp::bus::Channels{channel_suffix}, scene.name);
-  regrasp::planner::PlanOptions options;
-  options.on_node = [&publisher](int tree, const regrasp::planner::CfNode& node) {
-    publisher.Node(tree, node);
-  };
-  const regrasp::planner::Plan plan = regrasp::planner::PlanScene(scene, options);
-  publisher.Finish(plan);
-  regrasp::formats::WritePlanFiles(plan, out_dir);
+  if (const std::string problem = regrasp::app::CreateOutputDirectory(out_dir); !problem.empty())
+    throw regrasp::base::InputError("--out " + out_dir + ": " + problem);
+  const regrasp::app::PlannedScene planned = regrasp::app::PlanIntoDirectory(
+      scene, out_dir, lcm_url, regrasp::bus::Channels{channel_suffix});
+  const regrasp::planner::Plan& plan = planned.plan;
   if (json) {
     std::cout << regrasp::formats::PlanSummaryJson(plan);
   } else {
@@ -126,7 +98,7 @@ int RunPlan(const std::string& scene_path, const std::string& out_dir, const std
                 << " samples, joint path " << regrasp::geometry::RadToDeg(plan.stats.joint_path_rad)
                 << " deg\n";
     std::cout << "wrote " << out_dir << "/plan.json, " << out_dir << "/trajectory.csv and "
-              << out_dir << "/plan.lcmlog (" << publisher.nodes_published() << " nodes)\n";
+              << out_dir << "/plan.lcmlog (" << planned.nodes_published << " nodes)\n";
   }
   return plan.status == regrasp::planner::PlanStatus::kFound ? 0 : kExitStopped;
 }

@@ -1,9 +1,9 @@
-// Pieces shared by batch.cc, batch_runner.cc, batch_worker.cc and atlas.cc. Private to the app
-// library.
+// Pieces shared by batch.cc, batch_runner.cc, batch_worker.cc, worker_process.cc and atlas.cc.
+// Private to the app library.
 //
-// A batch row and an atlas cell are each written both as JSON and as a CSV line with the same
-// columns in the same order. Each record lists its columns once (name and value);
-// JsonRecord/JsonObject and CsvLineOf make the two forms of it.
+// A batch row, an atlas cell and a worker's result record (batch_worker.h) are each written as
+// JSON and, the first two, as a CSV line with the same columns in the same order. Each record
+// lists its columns once (name and value); JsonRecord/JsonObject and CsvLineOf make the forms.
 #pragma once
 
 #include <filesystem>

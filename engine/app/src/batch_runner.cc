@@ -29,27 +29,24 @@
 #include <vector>
 
 #include "batch_internal.h"
-#include "batch_worker.h"
 #include "regrasp/app/batch.h"
 #include "regrasp/base/check.h"
 #include "regrasp/base/files.h"
 #include "regrasp/base/text.h"
+#include "worker_process.h"
 
 namespace regrasp::app {
 namespace {
 
 namespace fs = std::filesystem;
-// The worker processes (batch_worker.h).
+// The worker processes (worker_process.h).
 using worker::Clock;
 using worker::CloseFd;
-using worker::FirstLine;
 using worker::IsPlanned;
 using worker::MethodOf;
 using worker::ReadAvailable;
 using worker::SignalGroup;
-using worker::SignalName;
 using worker::Spawn;
-using worker::WithoutErrorPrefix;
 using worker::Worker;
 using worker::WorkerRow;
 

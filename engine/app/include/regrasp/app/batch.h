@@ -10,7 +10,8 @@
 //   InShard          the round-robin slice `--shard I/N` takes of that list
 //   DecideResume     skip a scene whose folder already records a row for the same file bytes
 //                    and planner method (refuse one recorded with another method)
-//   RunBatch         plans the rest, each scene in a child process (crash isolation)
+//   RunBatch         plans the rest, each scene in a worker process (crash isolation;
+//                    batch_worker.h)
 //   SummaryCsv       the rows, written atomically after finished scenes
 //   MergeSummaries   `batch-merge`: the shards' rows in the order an unsharded run gives
 //
@@ -234,8 +235,8 @@ struct BatchOptions {
   /// nullopt: each scene with its own planner.method.
   std::optional<planner::PlannerMethod> method;
   Shard shard;
-  /// The program run for each scene as `WORKER plan SCENE --out DIR/<name>.partial --json`,
-  /// followed by `--method M` when `method` is given (a path, or a name looked up in PATH).
+  /// The program run for each scene as `WORKER batch-worker SCENE DIR/<name>.partial
+  /// [--method M]` (batch_worker.h: the protocol), a path or a name looked up in PATH.
   std::string worker;
   /// The engine_version column of rows planned by this batch.
   std::string engine_version;
@@ -278,15 +279,16 @@ struct BatchResult {
 };
 
 /// Plans the scenes of `scenes` that are in options.shard, up to options.jobs at a time, each
-/// by a child process in its own process group whose JSON summary on stdout gives the row
-/// (exit 0 or 3: planned; 1: invalid, the first stderr line is the message; 2, any other status,
-/// a signal, unreadable output or a summary whose stats.method is not the method asked for:
-/// crashed). A worker writes DIR/<name>.partial/, which becomes
-/// DIR/<name>/ (with batch-row.json) only when its row is final, so a killed batch never leaves
-/// a folder that looks done. Skipped rows keep everything they recorded except index and file,
-/// which are this run's. DIR/<summary> (SummaryFileName) is rewritten atomically (temporary file
-/// + rename) when the run starts, after finished scenes (at most once a second while scenes are
-/// still running: resume relies on the folders, not on it) and at the end.
+/// by a worker process in its own process group whose result record on stdout gives the row
+/// (batch_worker.h: exit 0 or 3, planned; 1, invalid, the record's message; 2, any other
+/// status, a signal, no record, or a record for another scene or method: crashed, with the
+/// first line of the worker's stderr in the message). A worker writes DIR/<name>.partial/,
+/// which becomes DIR/<name>/ (with batch-row.json) only when its row is final, so a killed
+/// batch never leaves a folder that looks done. Skipped rows keep everything they recorded
+/// except index and file, which are this run's. DIR/<summary> (SummaryFileName) is rewritten
+/// atomically (temporary file + rename) when the run starts, after finished scenes (at most
+/// once a second while scenes are still running: resume relies on the folders, not on it) and
+/// at the end.
 ///
 /// When `stop` becomes true (checked at least every 100 ms) the running workers are stopped as
 /// for a timeout, their partial folders removed, and the rows finished so far written; the result

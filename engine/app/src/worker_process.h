@@ -1,6 +1,7 @@
-// The batch's worker processes (batch_runner.cc's RunBatch, private to app): starting one
-// `regrasp plan` child per scene in its own process group, reading its pipes, signalling it, and
-// turning its end (exit status, summary line, plan files) into a summary row.
+// The batch's worker processes (batch_runner.cc's RunBatch, private to app): starting one worker
+// per scene (batch_worker.h: its arguments, result record and exit statuses) in its own process
+// group, reading its pipes, signalling it, and turning its end (exit status, result record, plan
+// files) into a summary row.
 #pragma once
 
 #include <sys/types.h>
@@ -17,7 +18,7 @@ namespace regrasp::app::worker {
 
 using Clock = std::chrono::steady_clock;
 
-/// Output kept per stream; a summary is a few hundred bytes.
+/// Output kept per stream; a result record is a few hundred bytes.
 inline constexpr std::size_t kMaxCapturedBytes = 1 << 20;
 
 /// One running (or ended) worker process and what it has written so far.
@@ -45,15 +46,14 @@ bool IsPlanned(BatchStatus s);
 std::string MethodOf(const BatchScene& s, const BatchOptions& options);
 /// The first non-empty line of `text`, on one line.
 std::string FirstLine(const std::string& text);
-/// `line` without a leading "regrasp: error: ".
-std::string WithoutErrorPrefix(std::string line);
 /// "signal N (name)".
 std::string SignalName(int sig);
 /// Closes fd if open and sets it to -1.
 void CloseFd(int& fd);
 /// Reads what is available; closes the descriptor at end of file or on error.
 void ReadAvailable(int& fd, std::string& into);
-/// Starts `WORKER plan SCENE --out PARTIAL --json [--method M]`. Returns the error text on failure.
+/// Starts `WORKER batch-worker SCENE PARTIAL [--method M]` (BatchWorkerArguments). Returns the
+/// error text on failure.
 std::string Spawn(Worker& w, const std::string& worker,
                   std::optional<planner::PlannerMethod> method);
 /// Sends sig to the worker's process group.

@@ -1,0 +1,43 @@
+// Planning one scene into an output directory: what `regrasp plan SCENE --out DIR` does and what
+// a batch's worker (batch_worker.h) does for each scene, in one place, so that a batch's scene
+// folders hold the very files `regrasp plan` writes (docs/formats.md §3):
+//
+//   DIR/plan.json        regrasp.plan/1 (formats::PlanJson), written atomically
+//   DIR/trajectory.csv   formats::TrajectoryCsv, written atomically
+//   DIR/plan.lcmlog      the plan's broadcast (bus::PlanPublisher) as an LCM log: one
+//                        REGRASP_PLAN_NODE message per CF-tree node as it is created, then the
+//                        trajectory (when found) and the final status
+//
+// Nothing else in DIR is touched.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "regrasp/bus/bus.h"
+#include "regrasp/planner/plan.h"
+#include "regrasp/planner/scene.h"
+
+namespace regrasp::app {
+
+/// Makes `dir` a directory (creating it and its parents when missing). Returns "" when it is
+/// one, else the problem, for the caller to prefix with the directory (or the option that named
+/// it): "exists and is not a directory" or "cannot create directory: <the system's reason>".
+std::string CreateOutputDirectory(const std::filesystem::path& dir);
+
+/// What PlanIntoDirectory planned and broadcast.
+struct PlannedScene {
+  planner::Plan plan;
+  /// REGRASP_PLAN_NODE messages published: one per node of the two trees.
+  int nodes_published = 0;
+};
+
+/// Plans `scene` (planner::PlanScene, default PlanOptions besides the node broadcast) and writes
+/// the three files into `dir`, which must exist (CreateOutputDirectory). The broadcast goes to
+/// DIR/plan.lcmlog and, when `lcm_url` is not empty, is published live on that LCM URL too; both
+/// on `channels`. Throws InputError when a file cannot be written or the URL cannot be opened,
+/// InternalError when the plan fails the planner's self-check.
+PlannedScene PlanIntoDirectory(const planner::Scene& scene, const std::filesystem::path& dir,
+                               const std::string& lcm_url = "", const bus::Channels& channels = {});
+
+}  // namespace regrasp::app

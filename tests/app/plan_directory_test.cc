@@ -1,0 +1,103 @@
+// Tests for regrasp/app/plan_directory.h: the output directory made (or refused), and one scene
+// planned into it: the three files, read back independently (plan.json by the plan reader,
+// trajectory.csv against the CSV writer, plan.lcmlog by LCM's own log reader).
+#include "regrasp/app/plan_directory.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <lcm/lcm-cpp.hpp>
+#include <map>
+#include <sstream>
+#include <string>
+
+#include "app/app_test_files.h"
+#include "regrasp/base/check.h"
+#include "regrasp/formats/plan_file.h"
+#include "regrasp/formats/scene_file.h"
+
+namespace regrasp::app {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::Read;
+using testing::TempDir;
+
+// Missing directories are made, parents included; an existing one is fine; a file is refused.
+TEST(CreateOutputDirectoryTest, MakesOrRefuses) {
+  TempDir tmp;
+  const fs::path nested = tmp.path() / "a" / "b" / "c";
+  EXPECT_EQ(CreateOutputDirectory(nested), "");
+  EXPECT_TRUE(fs::is_directory(nested));
+  EXPECT_EQ(CreateOutputDirectory(nested), "");
+  std::ofstream(tmp.path() / "file") << "x";
+  EXPECT_EQ(CreateOutputDirectory(tmp.path() / "file"), "exists and is not a directory");
+  const std::string below_a_file = CreateOutputDirectory(tmp.path() / "file" / "sub");
+  EXPECT_EQ(below_a_file.rfind("cannot create directory: ", 0), 0u) << below_a_file;
+}
+
+// The triangle (an exhausted search of 5 + 5 nodes) into a directory: plan.json reads back as
+// the returned plan, trajectory.csv is its CSV, and the log holds one node message per node of
+// the two trees and then the status, on the channels asked for.
+TEST(PlanIntoDirectoryTest, WritesThePlansThreeFiles) {
+  TempDir tmp;
+  const planner::Scene scene = formats::LoadSceneFile(testing::ShippedScene("triangle.yaml"));
+  std::ofstream(tmp.path() / "other.txt") << "mine";
+  const PlannedScene planned = PlanIntoDirectory(scene, tmp.path(), "", bus::Channels{"T"});
+  const planner::Plan& plan = planned.plan;
+  EXPECT_EQ(plan.scene, scene.name);
+  EXPECT_EQ(plan.status, planner::PlanStatus::kExhausted);
+
+  const planner::Plan back = formats::ReadPlanFile(tmp.path() / "plan.json", scene);
+  EXPECT_EQ(back.status, plan.status);
+  EXPECT_EQ(back.message, plan.message);
+  EXPECT_EQ(back.stats.nodes_start_tree, plan.stats.nodes_start_tree);
+  EXPECT_EQ(back.stats.nodes_goal_tree, plan.stats.nodes_goal_tree);
+  EXPECT_EQ(back.stats.steps, plan.stats.steps);
+  EXPECT_EQ(back.stats.method, "contact");
+  EXPECT_EQ(Read(tmp.path() / "trajectory.csv"), formats::TrajectoryCsv(plan));
+  EXPECT_EQ(Read(tmp.path() / "other.txt"), "mine");
+
+  lcm::LogFile log((tmp.path() / "plan.lcmlog").string(), "r");
+  ASSERT_TRUE(log.good());
+  std::map<std::string, int> events;
+  std::string last;
+  for (const lcm::LogEvent* e = log.readNextEvent(); e; e = log.readNextEvent()) {
+    ++events[e->channel];
+    last = e->channel;
+  }
+  const int nodes = plan.stats.nodes_start_tree + plan.stats.nodes_goal_tree;
+  EXPECT_EQ(planned.nodes_published, nodes);
+  EXPECT_EQ(events["REGRASP_PLAN_NODE_T"], nodes);
+  EXPECT_EQ(events.count("REGRASP_PLAN_TRAJECTORY_T"), 0u);  // nothing found
+  EXPECT_EQ(last, "REGRASP_PLAN_STATUS_T");
+}
+
+// A found plan (the heptagon slide) also broadcasts its trajectory; its plan.json holds it.
+TEST(PlanIntoDirectoryTest, AFoundPlanBroadcastsItsTrajectory) {
+  TempDir tmp;
+  const planner::Scene scene = formats::LoadSceneFile(testing::ShippedScene("heptagon-slide.yaml"));
+  const PlannedScene planned = PlanIntoDirectory(scene, tmp.path());
+  ASSERT_EQ(planned.plan.status, planner::PlanStatus::kFound);
+  EXPECT_EQ(formats::ReadPlanFile(tmp.path() / "plan.json", scene).trajectory.size(),
+            planned.plan.trajectory.size());
+  lcm::LogFile log((tmp.path() / "plan.lcmlog").string(), "r");
+  int trajectories = 0;
+  for (const lcm::LogEvent* e = log.readNextEvent(); e; e = log.readNextEvent())
+    trajectories += e->channel == "REGRASP_PLAN_TRAJECTORY" ? 1 : 0;
+  EXPECT_EQ(trajectories, 1);
+}
+
+// A directory that does not exist is bad input naming the file that cannot be written.
+TEST(PlanIntoDirectoryTest, AMissingDirectoryIsBadInput) {
+  TempDir tmp;
+  EXPECT_THROW(
+      (void)PlanIntoDirectory(formats::LoadSceneFile(testing::ShippedScene("triangle.yaml")),
+                              tmp.path() / "missing"),
+      base::InputError);
+}
+
+}  // namespace
+}  // namespace regrasp::app
