@@ -4,6 +4,7 @@ regrasp_layer(app
   SOURCES
     src/daemon.cc
     src/batch.cc
+    src/batch_records.cc
     src/batch_merge.cc
     src/batch_runner.cc
     src/worker_process.cc

@@ -137,13 +137,13 @@ TEST(MakeAtlasTest, PlacesRowsAndFillsTheDiagonal) {
       EXPECT_EQ(c.start_edge, i);
       EXPECT_EQ(c.goal_edge, j);
       if (i == j) {
-        EXPECT_EQ(c.status, "same");
+        EXPECT_EQ(c.status, std::nullopt);
         EXPECT_EQ(c.scene, "");
         EXPECT_FALSE(c.nodes_start_tree || c.steps || c.wall_time_s || c.cf_transitions);
         continue;
       }
       EXPECT_EQ(c.scene, AtlasCellName(scene.name, i, j));
-      EXPECT_EQ(c.status, std::string(ToString(rows[k].status)));
+      EXPECT_EQ(c.status, rows[k].status);
       EXPECT_EQ(c.nodes_start_tree, rows[k].nodes_start_tree);
       EXPECT_EQ(c.message, rows[k].message);
       ++k;
@@ -194,9 +194,9 @@ TEST(AtlasTextTest, PrintsTheMatrix) {
     AtlasCell c;
     c.start_edge = k / 3;
     c.goal_edge = k % 3;
-    c.status = statuses[k];
-    if (c.status == "found") c.cf_transitions = 17;
-    if (c.status == "invalid") c.message = "bad, \"very\"";
+    if (std::string(statuses[k]) != "same") c.status = ParseBatchStatus(statuses[k]);
+    if (c.status == BatchStatus::kFound) c.cf_transitions = 17;
+    if (c.status == BatchStatus::kInvalid) c.message = "bad, \"very\"";
     atlas.cells.push_back(c);
   }
   EXPECT_EQ(

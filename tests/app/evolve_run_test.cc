@@ -76,7 +76,7 @@ TEST_F(EvolveRunTest, EvolveIntoWritesEveryFileRunJsonLast) {
   EXPECT_EQ(rec->seed, 5u);
   EXPECT_EQ(rec->tournaments, 4);
   EXPECT_TRUE(rec->tournaments_overridden);
-  EXPECT_EQ(rec->status, "finished");
+  EXPECT_EQ(rec->status, formats::RunStatus::kFinished);
   EXPECT_EQ(rec->epochs, 1);
   EXPECT_EQ(rec->evaluations, 8);
   EXPECT_EQ(rec->method, reach::SearchMethod::kMicrobial);
@@ -135,7 +135,7 @@ TEST_F(EvolveRunTest, CancelledRunRecordsCancelled) {
   EXPECT_TRUE(run.result.cancelled);
   const std::optional<formats::RunRecord> rec = formats::ReadRunJson(dir / "run.json");
   ASSERT_TRUE(rec.has_value());
-  EXPECT_EQ(rec->status, "cancelled");
+  EXPECT_EQ(rec->status, formats::RunStatus::kCancelled);
   EXPECT_EQ(rec->evaluations, 0);
   EXPECT_EQ(rec->epochs, 0);
   EXPECT_EQ(Lines(base::ReadFile(dir / "fitness.csv")), 1);

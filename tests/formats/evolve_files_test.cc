@@ -238,7 +238,7 @@ TEST(EvolveFilesTest, RunJsonRoundTrip) {
   r.tournaments = 4;
   r.tournaments_overridden = true;
   r.jobs = 2;
-  r.status = "finished";
+  r.status = RunStatus::kCancelled;
   r.epochs = 3;
   r.evaluations = 8;
   r.validation_fitness = 0.375;
@@ -251,6 +251,13 @@ TEST(EvolveFilesTest, RunJsonRoundTrip) {
   EXPECT_EQ(RunJson(*back), RunJson(r));
   EXPECT_EQ(back->seed, r.seed);
   EXPECT_EQ(back->method, reach::SearchMethod::kCmaEs);
+  EXPECT_EQ(back->status, RunStatus::kCancelled);
+  EXPECT_NE(RunJson(r).find("\"status\": \"cancelled\""), std::string::npos);
+  // A status other than the two names makes the record unusable (the study reruns the run).
+  std::string other = RunJson(r);
+  other.replace(other.find("\"cancelled\""), 11, "\"stopped\"");
+  base::WriteFileAtomically(dir / "other.json", other);
+  EXPECT_FALSE(ReadRunJson(dir / "other.json").has_value());
   EXPECT_FALSE(ReadRunJson(dir / "missing.json").has_value());
   std::ofstream(dir / "broken.json") << "{\"format\": \"regrasp.evolve-run/1\"}";
   EXPECT_FALSE(ReadRunJson(dir / "broken.json").has_value());

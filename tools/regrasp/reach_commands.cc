@@ -142,8 +142,8 @@ int RunEvolve(const std::string& file, const std::string& out_dir,
   line.End();
   const formats::RunRecord& rec = o.record;
   std::cout << label << " (" << reach::VariantName(rec.variant) << ", "
-            << reach::SearchMethodName(rec.method) << "): " << rec.status << " after " << rec.epochs
-            << " epochs, " << rec.evaluations << " evaluations, "
+            << reach::SearchMethodName(rec.method) << "): " << formats::ToString(rec.status)
+            << " after " << rec.epochs << " epochs, " << rec.evaluations << " evaluations, "
             << regrasp::cli::Seconds(rec.wall_time_s) << "\n";
   if (!o.result.best_genes.empty()) {
     std::cout << "best agent: validation fitness " << Fixed(rec.validation_fitness) << " (mean - "

@@ -25,14 +25,27 @@ constexpr std::string_view kSame = "same";
 
 // The matrix symbol of a cell (AtlasText's legend).
 std::string Symbol(const AtlasCell& c) {
-  if (c.status == kSame) return ".";
-  if (c.status == "found") return c.cf_transitions ? std::to_string(*c.cf_transitions) : "?";
-  if (c.status == "exhausted") return "x";
-  if (c.status == "budget") return "b";
-  if (c.status == "invalid") return "!";
-  if (c.status == "crashed") return "c";
-  if (c.status == "timeout") return "t";
+  if (!c.status) return ".";
+  switch (*c.status) {
+    case BatchStatus::kFound:
+      return c.cf_transitions ? std::to_string(*c.cf_transitions) : "?";
+    case BatchStatus::kExhausted:
+      return "x";
+    case BatchStatus::kBudget:
+      return "b";
+    case BatchStatus::kInvalid:
+      return "!";
+    case BatchStatus::kCrashed:
+      return "c";
+    case BatchStatus::kTimeout:
+      return "t";
+  }
   return "?";
+}
+
+// A cell's status as written: the batch status name, "same" on the diagonal.
+std::string StatusName(const AtlasCell& c) {
+  return c.status ? std::string(ToString(*c.status)) : std::string(kSame);
 }
 
 // A cell's columns, in the order of atlas.csv and of its object in atlas.json.
@@ -40,7 +53,7 @@ internal::Columns CellColumns(const AtlasCell& c) {
   internal::Columns columns = {{"start_edge", c.start_edge},
                                {"goal_edge", c.goal_edge},
                                {"scene", c.scene},
-                               {"status", c.status}};
+                               {"status", StatusName(c)}};
   internal::AddOutcomeColumns(columns, c);
   return columns;
 }
@@ -120,15 +133,13 @@ Atlas MakeAtlas(const planner::Scene& scene, std::string scene_file,
       AtlasCell cell;
       cell.start_edge = i;
       cell.goal_edge = j;
-      if (i == j) {
-        cell.status = std::string(kSame);
-      } else {
+      if (i != j) {
         const BatchRow& r = rows[static_cast<std::size_t>(k)];
         REGRASP_DEMAND_MSG(r.index == k && r.scene == AtlasCellName(scene.name, i, j),
                            "atlas: row " + std::to_string(k) + " is scene " + r.scene);
         ++k;
         cell.scene = r.scene;
-        cell.status = std::string(ToString(r.status));
+        cell.status = r.status;
         static_cast<BatchOutcome&>(cell) = r;
       }
       atlas.cells.push_back(std::move(cell));
@@ -178,13 +189,13 @@ std::string AtlasText(const Atlas& atlas) {
   out +=
       "number: found, with that many CF transitions; x exhausted, b budget, ! invalid, c crashed, "
       "t timeout, . same edge\n";
-  constexpr std::array<std::string_view, 6> kStatuses = {"found",   "exhausted", "budget",
-                                                         "invalid", "crashed",   "timeout"};
   std::string counts;
-  for (std::string_view status : kStatuses) {
+  for (int k = 0; k < kBatchStatusCount; ++k) {
+    const auto status = static_cast<BatchStatus>(k);
     int count = 0;
     for (const AtlasCell& c : atlas.cells) count += c.status == status ? 1 : 0;
-    counts += (counts.empty() ? "" : ", ") + std::string(status) + " " + std::to_string(count);
+    counts +=
+        (counts.empty() ? "" : ", ") + std::string(ToString(status)) + " " + std::to_string(count);
   }
   out += counts + " (of " + std::to_string(n * (n - 1)) + " ordered pairs)\n";
   return out;

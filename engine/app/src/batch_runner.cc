@@ -118,10 +118,11 @@ class Runner {
 
  private:
   void Prepare(const std::vector<BatchScene>& scenes) {
-    if (options_.jobs < 1)
-      throw base::InputError("--jobs: must be >= 1, got " + std::to_string(options_.jobs));
-    if (options_.timeout_s && !(*options_.timeout_s > 0))
-      throw base::InputError("--timeout: must be > 0 seconds");
+    // The command line checks its --jobs and --timeout; other values are a caller's bug.
+    REGRASP_DEMAND_MSG(options_.jobs >= 1,
+                       "BatchOptions::jobs must be >= 1, got " + std::to_string(options_.jobs));
+    REGRASP_DEMAND_MSG(!options_.timeout_s || *options_.timeout_s > 0,
+                       "BatchOptions::timeout_s must be > 0 seconds");
     CheckWorker(options_.worker);
     const fs::path& dir = options_.out_dir;
     std::error_code ec;

@@ -37,7 +37,7 @@ formats::RunRecord MakeRunRecord(const Experiment& experiment, const EvolveRunOp
   rec.tournaments = tournaments;
   rec.tournaments_overridden = options.tournaments.has_value();
   rec.jobs = options.jobs;
-  rec.status = r.cancelled ? "cancelled" : "finished";
+  rec.status = r.cancelled ? formats::RunStatus::kCancelled : formats::RunStatus::kFinished;
   rec.epochs = static_cast<int>(r.epochs.size());
   rec.evaluations = r.evaluations;
   rec.validation_fitness = r.best_genes.empty() ? 0.0 : r.best_fitness;

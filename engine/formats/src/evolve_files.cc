@@ -381,6 +381,17 @@ std::string AgentReportJson(const AgentReport& report) {
   return j.dump(2) + "\n";
 }
 
+std::string_view ToString(RunStatus status) {
+  return status == RunStatus::kCancelled ? "cancelled" : "finished";
+}
+
+std::optional<RunStatus> ParseRunStatus(std::string_view name) {
+  for (const RunStatus status : {RunStatus::kFinished, RunStatus::kCancelled}) {
+    if (ToString(status) == name) return status;
+  }
+  return std::nullopt;
+}
+
 std::string RunJson(const RunRecord& r) {
   ordered_json j;
   j["format"] = kRunFormat;
@@ -395,7 +406,7 @@ std::string RunJson(const RunRecord& r) {
   j["options"] = {{"tournaments", r.tournaments},
                   {"tournaments_overridden", r.tournaments_overridden},
                   {"jobs", r.jobs}};
-  j["status"] = r.status;
+  j["status"] = ToString(r.status);
   j["epochs"] = r.epochs;
   j["evaluations"] = r.evaluations;
   REGRASP_DEMAND(std::isfinite(r.validation_fitness) && std::isfinite(r.wall_time_s));
@@ -427,7 +438,9 @@ std::optional<RunRecord> ReadRunJson(const std::filesystem::path& path) {
     if (!over.is_boolean()) return std::nullopt;
     out.tournaments_overridden = over.get<bool>();
     out.jobs = static_cast<int>(r.Int(options, "jobs"));
-    out.status = r.String(j, "status");
+    const auto status = ParseRunStatus(r.String(j, "status"));
+    if (!status) return std::nullopt;
+    out.status = *status;
     out.epochs = static_cast<int>(r.Int(j, "epochs"));
     out.evaluations = r.Int(j, "evaluations");
     out.validation_fitness = r.Double(j, "validation_fitness");

@@ -50,8 +50,8 @@ struct AtlasCell : BatchOutcome {
   int goal_edge = 0;
   /// The cell scene's name; empty on the diagonal.
   std::string scene;
-  /// A batch status name, or "same" on the diagonal.
-  std::string status;
+  /// The cell's batch status; nullopt on the diagonal (written "same").
+  std::optional<BatchStatus> status;
 };
 
 struct Atlas {

@@ -222,11 +222,11 @@ ResumeDecision DecideResume(const std::filesystem::path& scene_dir, std::string_
 struct BatchOptions {
   /// DIR: created if missing; an existing non-directory is refused.
   std::filesystem::path out_dir;
-  /// Scenes planned at once (child processes), >= 1.
+  /// Scenes planned at once (child processes), >= 1 (a smaller value is a bug: InternalError).
   int jobs = 1;
   /// Seconds a worker may run before it is stopped (SIGTERM to its process group, SIGKILL
   /// kill_grace_s later) and its row becomes `timeout`; nullopt: no limit (the scene's own
-  /// time_limit_s still ends its search).
+  /// time_limit_s still ends its search); when set, > 0 (else InternalError).
   std::optional<double> timeout_s;
   double kill_grace_s = 2.0;
   /// Re-plan scenes even when their folder records a row for the same bytes (or another method).

@@ -116,6 +116,13 @@ struct AgentReport {
 /// "fraction_reached"}}, pretty-printed, ending in "\n".
 std::string AgentReportJson(const AgentReport& report);
 
+/// How an evolve run ended: its whole budget, or stopped by a request.
+enum class RunStatus { kFinished, kCancelled };
+/// "finished", "cancelled" (run.json's `status`).
+std::string_view ToString(RunStatus status);
+/// The status ToString names `name`; nullopt for any other text.
+std::optional<RunStatus> ParseRunStatus(std::string_view name);
+
 /// What `regrasp evolve` ran with, for run.json.
 struct RunRecord {
   std::string experiment;         // ExperimentDef::name
@@ -127,8 +134,8 @@ struct RunRecord {
   std::string engine_version;
   std::int64_t tournaments = 0;  // the budget used (the experiment's or --tournaments)
   bool tournaments_overridden = false;
-  int jobs = 1;        // recorded only: results do not depend on it
-  std::string status;  // "finished" or "cancelled"
+  int jobs = 1;  // recorded only: results do not depend on it
+  RunStatus status = RunStatus::kFinished;
   int epochs = 0;
   std::int64_t evaluations = 0;
   double validation_fitness = 0;
