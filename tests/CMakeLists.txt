@@ -84,6 +84,7 @@ regrasp_test_binary(bus_tests
     bus/lcm_codec_test.cc
     bus/evolve_messages_test.cc
     bus/tee_publisher_test.cc
+    bus/wire_check_test.cc
   DEPS regrasp::bus regrasp::bus_reach regrasp::formats regrasp::lcmtypes lcm)
 
 regrasp_test_binary(app_tests

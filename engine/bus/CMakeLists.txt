@@ -4,6 +4,7 @@ regrasp_layer(bus
     src/bus.cc
     src/plan_messages.cc
     src/tee_publisher.cc
+    src/wire_check.cc
   PUBLIC_DEPS regrasp::planner
   PRIVATE_DEPS regrasp::formats yaml-cpp regrasp::lcmtypes lcm)
 add_dependencies(regrasp_bus regrasp_lcmtypes_gen)

@@ -137,6 +137,46 @@ TEST(DaemonTest, BadInputNeverStopsIt) {
   ASSERT_FALSE(states.empty());
 }
 
+// Hostile messages that crashed or aborted the daemon before their bytes were checked: a 24-byte
+// request whose request_id length is INT32_MIN, a request id with a NUL inside (its status
+// could not be encoded), a cancel with a length past its buffer. Each is counted undecodable,
+// gets no status, and the next good request is served.
+TEST(DaemonTest, HostileMessagesAreCountedNotDecoded) {
+  bus::InMemoryBus bus;
+  StatusLog log(bus);
+  PlanDaemon daemon(bus, DaemonOptions{});
+  std::vector<std::uint8_t> short_request;
+  auto put = [](std::vector<std::uint8_t>& b, std::uint64_t v, int bytes) {
+    for (int i = bytes - 1; i >= 0; --i) b.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+  };
+  put(short_request, static_cast<std::uint64_t>(::regrasp::plan_request_t::getHash()), 8);
+  put(short_request, 0, 8);
+  put(short_request, 0x80000000u, 4);  // INT32_MIN
+  put(short_request, 0, 4);
+  bus.Publish(bus::Channels{}.PlanRequest(), short_request, 0);
+  ::regrasp::plan_request_t r;
+  r.utime = 1;
+  r.request_id = "a-b";
+  r.scene_yaml = SceneText("triangle.yaml");
+  r.max_nodes = 0;
+  r.time_limit_s = 0;
+  std::vector<std::uint8_t> nul_id = Encode(r);
+  ASSERT_EQ(nul_id[21], '-');  // after fingerprint, utime and the id's length
+  nul_id[21] = 0;
+  bus.Publish(bus::Channels{}.PlanRequest(), nul_id, 0);
+  std::vector<std::uint8_t> cancel;
+  put(cancel, static_cast<std::uint64_t>(::regrasp::cancel_t::getHash()), 8);
+  put(cancel, 0, 8);
+  put(cancel, 1000, 4);
+  cancel.push_back(0);
+  bus.Publish(bus::Channels{}.PlanCancel(), cancel, 0);
+  EXPECT_EQ(daemon.counters().undecodable, 3);
+  EXPECT_EQ(daemon.counters().received, 0);
+  Request(bus, "good", SceneText("triangle.yaml"));
+  EXPECT_EQ(log.WaitFinal("good").state, Status::STATE_EXHAUSTED);
+  EXPECT_TRUE(log.States("a").empty());
+}
+
 // Cancelling a queued request and a running one: both end `cancelled`; a worker busy with the
 // first job keeps the second queued until then.
 TEST(DaemonTest, CancelQueuedAndRunning) {

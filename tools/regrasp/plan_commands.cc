@@ -26,6 +26,7 @@
 #include "regrasp/bus/bus.h"
 #include "regrasp/bus/lcm_codec.h"
 #include "regrasp/bus/plan_messages.h"
+#include "regrasp/bus/wire_check.h"
 #include "regrasp/formats/plan_file.h"
 #include "regrasp/formats/report.h"
 #include "regrasp/formats/scene_file.h"
@@ -153,7 +154,7 @@ int RunRequest(const std::string& scene_path, const std::string& lcm_url,
   int nodes = 0;
   bus->Subscribe(channels.PlanStatus(), [&](const regrasp::bus::BusMessage& m) {
     ::regrasp::plan_status_t st{};
-    if (!regrasp::bus::DecodeLcm(m.bytes, &st))
+    if (!regrasp::bus::WellFormedPlanStatus(m.bytes) || !regrasp::bus::DecodeLcm(m.bytes, &st))
       return;  // never throws: nothing may escape a handler
     if (st.request_id == request_id && st.state >= ::regrasp::plan_status_t::STATE_FOUND)
       final_status = st;

@@ -13,6 +13,7 @@
 #include "regrasp/base/check.h"
 #include "regrasp/bus/lcm_codec.h"
 #include "regrasp/bus/plan_messages.h"
+#include "regrasp/bus/wire_check.h"
 #include "regrasp/cancel_t.hpp"
 #include "regrasp/formats/scene_file.h"
 #include "regrasp/heartbeat_t.hpp"
@@ -86,7 +87,7 @@ void PlanDaemon::Impl::PublishStatus(const std::string& request_id, std::int8_t 
 
 void PlanDaemon::Impl::OnRequest(const bus::BusMessage& m) {
   ::regrasp::plan_request_t req{};
-  if (!bus::DecodeLcm(m.bytes, &req)) {
+  if (!bus::WellFormedPlanRequest(m.bytes) || !bus::DecodeLcm(m.bytes, &req)) {
     const std::lock_guard<std::mutex> lock(mutex_);
     ++counters_.undecodable;
     return;
@@ -135,7 +136,7 @@ void PlanDaemon::Impl::OnRequest(const bus::BusMessage& m) {
 
 void PlanDaemon::Impl::OnCancel(const bus::BusMessage& m) {
   ::regrasp::cancel_t c{};
-  if (!bus::DecodeLcm(m.bytes, &c)) {
+  if (!bus::WellFormedCancel(m.bytes) || !bus::DecodeLcm(m.bytes, &c)) {
     const std::lock_guard<std::mutex> lock(mutex_);
     ++counters_.undecodable;
     return;
