@@ -177,6 +177,25 @@ TEST(DaemonTest, HostileMessagesAreCountedNotDecoded) {
   EXPECT_TRUE(log.States("a").empty());
 }
 
+// Request ids are 1 to 128 printable ASCII characters: a tab, a byte over 0x7f or 129
+// characters get one error status echoing the id escaped; 128 characters are served.
+TEST(DaemonTest, RequestIdsArePrintableAscii) {
+  bus::InMemoryBus bus;
+  StatusLog log(bus);
+  PlanDaemon daemon(bus, DaemonOptions{});
+  const std::string tab = "a\tb", high = "caf\xc3\xa9", long_id(129, 'x'), max_id(128, 'y');
+  for (const std::string& id : {tab, high, long_id}) Request(bus, id, SceneText("triangle.yaml"));
+  const Status t = log.WaitFinal(tab);
+  EXPECT_EQ(t.state, Status::STATE_ERROR);
+  EXPECT_EQ(t.message, "request_id must be 1 to 128 printable ASCII characters, got 'a\\x09b'");
+  const Status h = log.WaitFinal(high);
+  EXPECT_EQ(h.state, Status::STATE_ERROR);
+  EXPECT_NE(h.message.find("got 'caf\\xc3\\xa9'"), std::string::npos) << h.message;
+  EXPECT_EQ(log.WaitFinal(long_id).state, Status::STATE_ERROR);
+  Request(bus, max_id, SceneText("triangle.yaml"));
+  EXPECT_EQ(log.WaitFinal(max_id).state, Status::STATE_EXHAUSTED);
+}
+
 // Cancelling a queued request and a running one: both end `cancelled`; a worker busy with the
 // first job keeps the second queued until then.
 TEST(DaemonTest, CancelQueuedAndRunning) {

@@ -1,11 +1,13 @@
 #include "regrasp/app/daemon.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
 #include <deque>
 #include <map>
 #include <mutex>
+#include <string>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -85,6 +87,31 @@ void PlanDaemon::Impl::PublishStatus(const std::string& request_id, std::int8_t 
   bus_.Publish(options_.channels.PlanStatus(), bus::EncodeLcm(st), st.utime);
 }
 
+namespace {
+
+// The longest request id accepted, in bytes (printable ASCII: one byte a character).
+constexpr std::size_t kMaxRequestIdBytes = 128;
+
+// `id` for an error message: control bytes and bytes outside ASCII as \xHH, cut at 140 bytes.
+std::string EscapedId(const std::string& id) {
+  std::string out;
+  for (std::size_t i = 0; i < id.size() && i < kMaxRequestIdBytes + 12; ++i) {
+    const auto c = static_cast<unsigned char>(id[i]);
+    if (c >= 0x20 && c < 0x7f) {
+      out += static_cast<char>(c);
+    } else {
+      static constexpr char kHex[] = "0123456789abcdef";
+      out += "\\x";
+      out += kHex[c >> 4];
+      out += kHex[c & 15];
+    }
+  }
+  if (id.size() > kMaxRequestIdBytes + 12) out += "...";
+  return out;
+}
+
+}  // namespace
+
 void PlanDaemon::Impl::OnRequest(const bus::BusMessage& m) {
   ::regrasp::plan_request_t req{};
   if (!bus::WellFormedPlanRequest(m.bytes) || !bus::DecodeLcm(m.bytes, &req)) {
@@ -93,8 +120,13 @@ void PlanDaemon::Impl::OnRequest(const bus::BusMessage& m) {
     return;
   }
   std::string problem;
-  if (req.request_id.empty() || req.request_id.size() > 128) {
-    problem = "request_id must have 1 to 128 characters";
+  const std::string& id = req.request_id;
+  const bool printable = std::all_of(id.begin(), id.end(), [](char c) {
+    return static_cast<unsigned char>(c) >= 0x20 && static_cast<unsigned char>(c) < 0x7f;
+  });
+  if (id.empty() || id.size() > kMaxRequestIdBytes || !printable) {
+    problem = "request_id must be 1 to " + std::to_string(kMaxRequestIdBytes) +
+              " printable ASCII characters, got '" + EscapedId(id) + "'";
   } else if (req.scene_yaml.size() > options_.max_scene_bytes) {
     problem = "scene_yaml is " + std::to_string(req.scene_yaml.size()) + " bytes, more than the " +
               std::to_string(options_.max_scene_bytes) + " accepted";
