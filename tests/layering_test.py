@@ -186,6 +186,8 @@ def self_test():
             ("engine/app/src/ok.cc", '#include "regrasp/bus/bus.h"\n#include "regrasp/formats/scene_file.h"\n#include <nlohmann/json.hpp>\n', None),
             ("engine/app/src/bad_yaml.cc", "#include <yaml-cpp/yaml.h>\n", "'yaml-cpp/yaml.h' belongs to the bus and formats and formats_reach libraries, not app"),
             ("engine/formats/src/bad_lcm.cc", "#include <lcm/lcm-cpp.hpp>\n", "'lcm/lcm-cpp.hpp' belongs to the bus libraries, not formats"),
+            ("engine/formats/src/bad_nettle.cc", "#include <nettle/sha2.h>\n", "'nettle/sha2.h' belongs to the base libraries, not formats"),
+            ("engine/base/src/ok_nettle.cc", "#include <nettle/sha2.h>\n", None),
             ("engine/bus/src/evolve_messages.cc", '#include "regrasp/reach/search.h"\n#include "regrasp/evo_progress_t.hpp"\n', None),
             ("engine/base/include/regrasp/base/files.h", "#include <string>\n", None),
             # app_reach (beside app) may use the reach libraries; app itself and bus_reach may not
