@@ -5,6 +5,9 @@ project(regrasp VERSION 0.2.0 LANGUAGES CXX)
 option(REGRASP_BUILD_TESTS "Build the tests and benchmarks" ${PROJECT_IS_TOP_LEVEL})
 # The Makefile (the README's `make test`, which CI runs) turns this on: a warning fails the build.
 option(REGRASP_WERROR "Treat compiler warnings as errors" OFF)
+# `make test-sanitize` turns this on in its own build directory: AddressSanitizer and
+# UndefinedBehaviorSanitizer, any report fails the test that produced it.
+option(REGRASP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -21,6 +24,10 @@ add_compile_options(-ffp-contract=off -Wall -Wextra)
 add_compile_options($<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 if(REGRASP_WERROR)
   add_compile_options(-Werror)
+endif()
+if(REGRASP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 
 # The project virtualenv (made by `make setup`) provides Python and, later, LCM.

@@ -3,7 +3,9 @@ BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 SCENE ?= scenes/heptagon.yaml
 
-.PHONY: all setup configure build test demo bench scaling clean
+SANITIZE_DIR ?= build-sanitize
+
+.PHONY: all setup configure build test test-release test-sanitize demo bench scaling clean
 
 all: build
 
@@ -18,8 +20,25 @@ configure: setup $(BUILD_DIR)/build.ninja
 build: configure
 	cmake --build $(BUILD_DIR) -j $(JOBS)
 
-test: build
+# Every test on the Release build, then again under the sanitizers.
+test: test-release test-sanitize
+
+test-release: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)
+
+# The suite under AddressSanitizer and UndefinedBehaviorSanitizer (its own build directory, -O1):
+# any report aborts the process that made it, which fails its test. The two corpus sweeps
+# (label `sweep`: the same code paths as the shipped scenes' tests, over hundreds of scenes)
+# run in the Release pass only.
+$(SANITIZE_DIR)/build.ninja: CMakeLists.txt | setup
+	cmake -S . -B $(SANITIZE_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" -DREGRASP_WERROR=ON -DREGRASP_SANITIZE=ON
+
+test-sanitize: setup $(SANITIZE_DIR)/build.ninja
+	cmake --build $(SANITIZE_DIR) -j $(JOBS)
+	ASAN_OPTIONS=abort_on_error=1:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1 \
+	UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  ctest --test-dir $(SANITIZE_DIR) --output-on-failure -j $(JOBS) -LE sweep
 
 # The heptagon's 1 -> 2 roll (the thesis' demonstration) ends `exhausted` with the thesis' moves
 # under physics that replays forward (exit 3 is an answer, not a failure); its CF trees are drawn.
@@ -53,4 +72,4 @@ scaling: build
 	$(BUILD_DIR)/bin/regrasp-plot scaling out/scaling.json --out out/scaling
 
 clean:
-	rm -rf $(BUILD_DIR)
+	rm -rf $(BUILD_DIR) $(SANITIZE_DIR)

@@ -162,10 +162,16 @@ add_test(NAME feasibility COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/
 add_test(NAME daemon_lcm COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/daemon_test.py
          $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 
-# Benchmarks (run with `make bench`, never as a test).
-add_executable(regrasp-bench benchmarks/contact_finder_bench.cc benchmarks/mechanics_bench.cc
-               benchmarks/planner_bench.cc
-               benchmarks/scaling_bench.cc
-               benchmarks/reach_bench.cc)
-target_link_libraries(regrasp-bench PRIVATE regrasp::formats regrasp::reach benchmark::benchmark)
-target_compile_definitions(regrasp-bench PRIVATE REGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The corpus sweeps: hundreds of scenes through code paths the shipped scenes' tests also run;
+# `make test-sanitize` leaves them to the Release pass.
+set_tests_properties(invariance feasibility PROPERTIES LABELS sweep)
+
+# Benchmarks (run with `make bench`, never as a test; not built under the sanitizers).
+if(NOT REGRASP_SANITIZE)
+  add_executable(regrasp-bench benchmarks/contact_finder_bench.cc benchmarks/mechanics_bench.cc
+                 benchmarks/planner_bench.cc
+                 benchmarks/scaling_bench.cc
+                 benchmarks/reach_bench.cc)
+  target_link_libraries(regrasp-bench PRIVATE regrasp::formats regrasp::reach benchmark::benchmark)
+  target_compile_definitions(regrasp-bench PRIVATE REGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

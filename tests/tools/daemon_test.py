@@ -8,7 +8,11 @@ Multicast must never leave this test's own network namespace: the script re-runs
 * `regrasp request scenes/heptagon-slide.yaml --request-id heptagon-slide` gets a found plan
   (exit 0), and the daemon published one REGRASP_PLAN_NODE per node of both trees (counted by the
   client), as many per tree as `regrasp plan scenes/heptagon-slide.yaml --json` finds;
-* fault tests: random bytes on the request channel, an invalid scene, a request cancelled while
+* fault tests: random bytes on the request channel; hostile messages of both types the daemon
+  decodes (a request and a cancel whose id length field is INT32_MIN, INT32_MAX, -1 or 0, an id
+  or scene with a NUL inside, invalid UTF-8, every truncation of a valid encoding, trailing
+  bytes) — each counted undecodable in the heartbeat, none answered, the daemon serving on; an
+  invalid scene, a request cancelled while
   running (scenes/heptagon.yaml: a long search that ends exhausted), a burst of 100 requests —
   each answered as specified (a final status per request, error ones saying why) — and the next
   good request is still served;
@@ -55,6 +59,34 @@ def wait_for(predicate, timeout, what):
     raise RuntimeError(f"timed out waiting for {what}")
 
 
+def hostile_messages(regrasp):
+    """(channel, bytes) pairs the daemon must count as undecodable and otherwise ignore."""
+    req = regrasp.plan_request_t()
+    req.utime = 1
+    req.request_id = "hostile"
+    req.scene_yaml = "format: regrasp.scene/1\n"
+    good_req = req.encode()
+    cancel = regrasp.cancel_t()
+    cancel.utime = 1
+    cancel.request_id = "hostile"
+    good_cancel = cancel.encode()
+    id_length_at = 8 + 8  # fingerprint, utime
+    out = []
+    for channel, good in (("REGRASP_PLAN_REQUEST", good_req), ("REGRASP_PLAN_CANCEL", good_cancel)):
+        for length in (-2**31, 2**31 - 1, -1, 0):
+            out.append((channel, good[:id_length_at] + length.to_bytes(4, "big", signed=True) + good[id_length_at + 4:]))
+        for n in range(1, len(good)):
+            out.append((channel, good[:n]))
+        out.append((channel, good + b"\0"))
+        for bad_id in (b"host\0ile", b"hostile\xff", b"hostile\xc0\xaf", b"hostile\xed\xa0\x80"):
+            out.append((channel, good[:id_length_at] + (len(bad_id) + 1).to_bytes(4, "big") + bad_id + b"\0"
+                        + good[id_length_at + 4 + len("hostile") + 1:]))
+    scene_at = id_length_at + 4 + len("hostile") + 1
+    out.append(("REGRASP_PLAN_REQUEST", good_req[:scene_at] + (4).to_bytes(4, "big") + b"a\0b\0"
+                + good_req[scene_at + 4 + len(req.scene_yaml) + 1:]))
+    return out
+
+
 def inside(binary, root, build):
     sys.path.insert(0, str(pathlib.Path(build) / "lcmtypes"))
     import lcm
@@ -69,6 +101,8 @@ def inside(binary, root, build):
         statuses.setdefault(st.request_id, []).append(st)
 
     lc.subscribe("REGRASP_PLAN_STATUS", on_status).set_queue_capacity(100000)
+    heartbeats = []
+    lc.subscribe("REGRASP_HEARTBEAT", lambda ch, data: heartbeats.append(regrasp.heartbeat_t.decode(data)))
 
     def pump(seconds):
         end = time.monotonic() + seconds
@@ -136,6 +170,20 @@ def inside(binary, root, build):
             # Faults.
             rng = random.Random(7)
             lc.publish("REGRASP_PLAN_REQUEST", bytes(rng.randrange(256) for _ in range(64)))
+            hostile = hostile_messages(regrasp)
+            for channel, data in hostile:
+                lc.publish(channel, data)
+            want_undecodable = 1 + len(hostile)
+            wait_for(lambda: (heartbeats and heartbeats[-1].messages_undecodable >= want_undecodable) or pump(0.05),
+                     30, f"a heartbeat counting {want_undecodable} undecodable messages")
+            if heartbeats[-1].messages_undecodable != want_undecodable:
+                failures.append(f"hostile messages: heartbeat counts {heartbeats[-1].messages_undecodable} "
+                                f"undecodable, {want_undecodable} sent")
+            if daemon.poll() is not None:
+                failures.append(f"hostile messages: the daemon exited {daemon.returncode}")
+            answered = sorted(rid for rid in statuses if rid.startswith("hostile"))
+            if answered:
+                failures.append(f"hostile messages: statuses published for {answered}")
             request("bad-scene", "format: regrasp.scene/1\nname: broken\n")
             st = final("bad-scene")
             if st is None or st.state != regrasp.plan_status_t.STATE_ERROR or "hand" not in st.message:
