@@ -5,6 +5,9 @@ project(regrasp VERSION 0.2.0 LANGUAGES CXX)
 option(REGRASP_BUILD_TESTS "Build the tests and benchmarks" ${PROJECT_IS_TOP_LEVEL})
 # The Makefile (the README's `make test`, which CI runs) turns this on: a warning fails the build.
 option(REGRASP_WERROR "Treat compiler warnings as errors" OFF)
+# Clang only: the fuzz targets (tests/fuzz) become libFuzzer binaries, and everything is built
+# with ASan, UBSan and coverage instrumentation (use a build directory of its own).
+option(REGRASP_LIBFUZZER "Build the fuzz targets as libFuzzer binaries (clang)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -21,6 +24,14 @@ add_compile_options(-ffp-contract=off -Wall -Wextra)
 add_compile_options($<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 if(REGRASP_WERROR)
   add_compile_options(-Werror)
+endif()
+if(REGRASP_LIBFUZZER)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "REGRASP_LIBFUZZER=ON needs clang (-fsanitize=fuzzer), got "
+                        "${CMAKE_CXX_COMPILER_ID}: configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 
 # The project virtualenv (made by `make setup`) provides Python and, later, LCM.

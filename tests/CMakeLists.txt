@@ -169,3 +169,6 @@ add_executable(regrasp-bench benchmarks/contact_finder_bench.cc benchmarks/mecha
                benchmarks/reach_bench.cc)
 target_link_libraries(regrasp-bench PRIVATE regrasp::formats regrasp::reach benchmark::benchmark)
 target_compile_definitions(regrasp-bench PRIVATE REGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Fuzz targets and their deterministic driver (label fuzz; `make fuzz` for the long run).
+add_subdirectory(fuzz)
