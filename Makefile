@@ -3,7 +3,7 @@ BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 SCENE ?= scenes/heptagon.yaml
 
-.PHONY: all setup configure build test demo bench scaling clean
+.PHONY: all setup configure build test demo bench scaling fuzz clean
 
 all: build
 
@@ -51,6 +51,16 @@ scaling: build
 	$(BUILD_DIR)/bin/regrasp-bench --benchmark_filter='^BM_PlanRandomObject/' \
 	  --benchmark_out=out/scaling.json --benchmark_out_format=json
 	$(BUILD_DIR)/bin/regrasp-plot scaling out/scaling.json --out out/scaling
+
+# The fuzz targets (tests/fuzz, README "Fuzzing"): FUZZ_INPUTS inputs in all (10^6), split evenly,
+# on seed FUZZ_SEED; reports and any finding's input in out/fuzz/. Fails when anything is found.
+FUZZ_TARGETS := scene experiment study plan_json plan_request cancel plan_status plan_node \
+  trajectory evo_progress
+FUZZ_INPUTS ?= 1000000
+FUZZ_SEED ?= 1
+fuzz: configure
+	cmake --build $(BUILD_DIR) -j $(JOBS) --target $(addprefix fuzz_,$(FUZZ_TARGETS))
+	tools/fuzz.sh $(BUILD_DIR) out/fuzz $(FUZZ_INPUTS) $(FUZZ_SEED) $(JOBS) $(FUZZ_TARGETS)
 
 clean:
 	rm -rf $(BUILD_DIR)

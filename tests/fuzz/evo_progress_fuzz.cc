@@ -55,7 +55,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   m.best = p->stats.best;
   m.mean = p->stats.mean;
   m.worst = p->stats.worst;
-  if (bus::EncodeLcm(m) != bytes)
-    fuzz::Finding("a decoded evo_progress_t re-encodes to other bytes");
+  std::vector<std::uint8_t> again;
+  fuzz::MustNotThrow("EncodeLcm of a decoded evo_progress_t", [&] { again = bus::EncodeLcm(m); });
+  if (again != bytes) fuzz::Finding("a decoded evo_progress_t re-encodes to other bytes");
   return 0;
 }
