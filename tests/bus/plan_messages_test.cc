@@ -387,9 +387,15 @@ TEST(PlanAssemblerTest, UndecodableBytesAreCounted) {
   nan.samples[1].contacts[0].force = std::numeric_limits<double>::quiet_NaN();
   ::regrasp::trajectory_t twice = t;
   twice.samples[0].contacts[1] = twice.samples[0].contacts[0];
+  // Finite joints whose path is infinite (a fuzz finding: the assembled plan's joint_path_rad
+  // was inf, and writing its plan.json an internal error).
+  ::regrasp::trajectory_t far = t;
+  far.samples[0].joints_rad[0] = 1e308;
+  far.samples[1].joints_rad[0] = -1e308;
   const long long before = assembler.undecodable();
   EXPECT_FALSE(assembler.Add({ch.PlanTrajectory(), EncodeMessage(nan), 1}));
   EXPECT_FALSE(assembler.Add({ch.PlanTrajectory(), EncodeMessage(twice), 1}));
+  EXPECT_FALSE(assembler.Add({ch.PlanTrajectory(), EncodeMessage(far), 1}));
   const std::vector<std::uint8_t> cut(trajectory.begin(), trajectory.begin() + 40);
   EXPECT_FALSE(assembler.Add({ch.PlanTrajectory(), cut, 1}));
   ::regrasp::plan_status_t st;
@@ -397,7 +403,7 @@ TEST(PlanAssemblerTest, UndecodableBytesAreCounted) {
   st.state = 42;
   EXPECT_FALSE(assembler.Add({ch.PlanStatus(), EncodeMessage(st), 1}));
   EXPECT_FALSE(assembler.Add({ch.PlanRequest(), {0xff, 0xff}, 1}));
-  EXPECT_EQ(assembler.undecodable(), before + 5);
+  EXPECT_EQ(assembler.undecodable(), before + 6);
   EXPECT_TRUE(assembler.RequestIds().empty());
 
   // The good messages still assemble afterwards.

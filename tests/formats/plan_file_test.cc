@@ -555,6 +555,26 @@ TEST(PlanFileReadTest, OlderFileWithoutLengthAndMethod) {
   EXPECT_EQ(ParsePlanJson(k.dump(), "p.json", HandMadeScene()).stats.joint_path_rad, 0.0);
 }
 
+// A file without stats.joint_path_rad whose finite joint angles make an infinite path (1e308 rad,
+// then -1e308: a fuzz finding, read as a plan PlanJson then refused as a bug) is bad input.
+TEST(PlanFileReadTest, InfiniteComputedLengthIsInputError) {
+  auto j = nlohmann::ordered_json::parse(PlanJson(HandMadePlan()));
+  j["stats"].erase("joint_path_rad");
+  j["trajectory"][0]["joints_rad"][0] = 1e308;
+  j["trajectory"][1]["joints_rad"][0] = -1e308;
+  try {
+    (void)ParsePlanJson(j.dump(2), "p.json", HandMadeScene());
+    FAIL() << "expected InputError";
+  } catch (const base::InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "p.json: trajectory: the joint path length (stats.joint_path_rad, missing) is not "
+              "finite");
+  }
+  // With the length given (finite), the same angles read: the file says what the path was.
+  j["stats"]["joint_path_rad"] = 1.0;
+  EXPECT_EQ(ParsePlanJson(j.dump(2), "p.json", HandMadeScene()).stats.joint_path_rad, 1.0);
+}
+
 // Both methods and "" (a plan assembled from LCM, which does not carry the method) round-trip.
 TEST(PlanFileReadTest, MethodRoundTrips) {
   for (const std::string method : {"thesis", "contact", ""}) {

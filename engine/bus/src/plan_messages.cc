@@ -231,6 +231,9 @@ std::optional<planner::Plan> PlanOf(const ::regrasp::trajectory_t& t) {
     }
     plan.trajectory.push_back(std::move(s));
   }
+  // Finite joint angles can still make an infinite joint path (1e308 rad, then -1e308), whose
+  // length AssembledPlan reports and the plan writers refuse as a bug.
+  if (!std::isfinite(formats::JointPathRad(plan.trajectory))) return std::nullopt;
   return plan;
 }
 

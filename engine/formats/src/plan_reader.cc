@@ -268,6 +268,11 @@ planner::Plan ParsePlanJson(std::string_view text, std::string_view source,
   }
   if (!top.j->at("stats").contains("joint_path_rad")) {
     plan.stats.joint_path_rad = JointPathRad(plan.trajectory);
+    // Finite angles can still sum to an infinite path (1e308 rad, then -1e308), which no plan
+    // has and the writers refuse as a bug.
+    if (!std::isfinite(plan.stats.joint_path_rad)) {
+      r.Fail("trajectory", "the joint path length (stats.joint_path_rad, missing) is not finite");
+    }
   }
 
   // Plan's own invariant: path and trajectory are empty unless found, and a found plan starts at
