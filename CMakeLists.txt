@@ -8,6 +8,9 @@ option(REGRASP_WERROR "Treat compiler warnings as errors" OFF)
 # `make test-sanitize` turns this on in its own build directory: AddressSanitizer and
 # UndefinedBehaviorSanitizer, any report fails the test that produced it.
 option(REGRASP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# Clang only: the fuzz targets (tests/fuzz) become libFuzzer binaries, and everything is built
+# with ASan, UBSan and coverage instrumentation (use a build directory of its own).
+option(REGRASP_LIBFUZZER "Build the fuzz targets as libFuzzer binaries (clang)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -27,6 +30,14 @@ if(REGRASP_WERROR)
 endif()
 if(REGRASP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(REGRASP_LIBFUZZER)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "REGRASP_LIBFUZZER=ON needs clang (-fsanitize=fuzzer), got "
+                        "${CMAKE_CXX_COMPILER_ID}: configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

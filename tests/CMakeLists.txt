@@ -175,3 +175,6 @@ if(NOT REGRASP_SANITIZE)
   target_link_libraries(regrasp-bench PRIVATE regrasp::formats regrasp::reach benchmark::benchmark)
   target_compile_definitions(regrasp-bench PRIVATE REGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+# Fuzz targets and their deterministic driver (label fuzz; `make fuzz` for the long run).
+add_subdirectory(fuzz)
