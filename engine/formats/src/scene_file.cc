@@ -68,6 +68,13 @@ class SceneParser {
   double Positive(const YamlValue& v, double hi = kMaxSceneCoordinate) const {
     return r_.Positive(v, hi, kMaxSceneCoordinate);
   }
+  /// A positive number of degrees (at most `hi`), in radians: a subnormal that is 0 once
+  /// converted is refused like 0.
+  double PositiveRadians(const YamlValue& v, double hi) const {
+    const double rad = geometry::DegToRad(Positive(v, hi));
+    if (!(rad > 0)) r_.Fail(v, "must be > 0, got " + r_.Text(v) + " (0 in radians)");
+    return rad;
+  }
   Vec2 Point(const YamlValue& v) const {
     const auto [x, y] = r_.Pair(v, "[x, y]", kMaxSceneCoordinate);
     return {x, y};
@@ -289,11 +296,11 @@ planner::PlannerOptions SceneParser::Planner(const YamlValue& v) const {
   std::string step_text = "the default " + FormatDegrees(options.step_rad);
   std::string min_step_text = "the default " + FormatDegrees(options.min_step_rad);
   if (step) {
-    options.step_rad = geometry::DegToRad(Positive(*step, 45.0));
+    options.step_rad = PositiveRadians(*step, 45.0);
     step_text = r_.Text(*step);
   }
   if (min_step) {
-    options.min_step_rad = geometry::DegToRad(Positive(*min_step, 45.0));
+    options.min_step_rad = PositiveRadians(*min_step, 45.0);
     min_step_text = r_.Text(*min_step);
   }
   // Compared in radians: equal degrees give equal radians, a degree round trip might not.
@@ -308,7 +315,7 @@ planner::PlannerOptions SceneParser::Planner(const YamlValue& v) const {
   }
   if (auto t = planner.Get("time_limit_s")) options.time_limit_s = Positive(*t, 1e6);
   if (auto w = planner.Get("joint_speed_deg_s")) {
-    options.joint_speed_rad_s = geometry::DegToRad(Positive(*w, 1e6));
+    options.joint_speed_rad_s = PositiveRadians(*w, 1e6);
   }
   return options;
 }
