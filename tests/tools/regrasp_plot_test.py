@@ -285,6 +285,41 @@ def test_dropped_nodes(tmp, slide_log):
           f"lossy: children of dropped nodes laid out ({len(orphans)} such children; the check needs one)")
 
 
+def hostile_variants(data, string_at):
+    """Copies of the encoded message `data` that are not well-formed encodings: a trailing byte,
+    and the string whose length field is at byte `string_at` replaced by one with a NUL inside,
+    with invalid UTF-8 (a lone continuation byte, an overlong '/', an encoded surrogate)."""
+    old_len = int.from_bytes(data[string_at:string_at + 4], "big")
+    rest = data[string_at + 4 + old_len:]
+    out = [data + b"\0"]
+    for bad in (b"x\0y", b"x\x80", b"x\xc0\xaf", b"x\xed\xa0\x80"):
+        out.append(data[:string_at] + (len(bad) + 1).to_bytes(4, "big") + bad + b"\0" + rest)
+    return out
+
+
+def test_hostile_messages(tmp, slide_log, planned):
+    """Messages that lcm-gen's Python decoder would accept (it ignores trailing bytes, replaces
+    invalid UTF-8, keeps a NUL) but the engine's decoders refuse are counted undecodable, not
+    filed under a mangled request id; the good messages still give the same plot."""
+    events = raw_events(slide_log)
+    hostile = []
+    request_id_at = 8 + 8  # fingerprint, utime: every plan message starts with its request id
+    for utime, channel, data in events:
+        if channel in ("REGRASP_PLAN_STATUS", "REGRASP_PLAN_TRAJECTORY") or (
+                channel == "REGRASP_PLAN_NODE" and not hostile):
+            hostile += [(utime, channel, bad) for bad in hostile_variants(data, request_id_at)]
+    log = tmp / "hostile.lcmlog"
+    write_log(log, events + hostile)
+    collector = regrasp_plot.read_log(log)
+    undecodable = sum(collector.undecodable.values())
+    check(undecodable == len(hostile), f"hostile log: {undecodable} undecodable, {len(hostile)} planted")
+    want = list(regrasp_plot.read_log(slide_log).requests)
+    check(list(collector.requests) == want, f"hostile log: requests {list(collector.requests)}, want {want}")
+    r = plot(log, "--scene", SLIDE, "--out", tmp / "hostile", "--format", "png")
+    check(r.returncode == 0 and nodes_received(planned) in r.stdout,
+          f"hostile log: exit {r.returncode}: {r.stdout} {r.stderr.strip()}")
+
+
 def test_live(tmp, slide_log):
     """--live follows a request on an LCM URL (here the file:// provider replays the log),
     redraws the trees every --every nodes and writes every figure on the final status; a replay
@@ -422,6 +457,7 @@ def main():
             test_trees_only(tmp, square_log)
             test_request_selection(tmp, slide_log, square_log, planned, square_planned)
             test_dropped_nodes(tmp, slide_log)
+            test_hostile_messages(tmp, slide_log, planned)
             test_live(tmp, slide_log)
             test_errors(tmp, slide_log)
             test_plot_plan(tmp, slide_dir)
