@@ -154,7 +154,7 @@ int RunRequest(const std::string& scene_path, const std::string& lcm_url,
   int nodes = 0;
   bus->Subscribe(channels.PlanStatus(), [&](const regrasp::bus::BusMessage& m) {
     ::regrasp::plan_status_t st{};
-    if (!regrasp::bus::WellFormedPlanStatus(m.bytes) || !regrasp::bus::DecodeLcm(m.bytes, &st))
+    if (!regrasp::bus::DecodeChecked(m.bytes, &st))
       return;  // never throws: nothing may escape a handler
     if (st.request_id == request_id && st.state >= ::regrasp::plan_status_t::STATE_FOUND)
       final_status = st;

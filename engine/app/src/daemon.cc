@@ -114,7 +114,7 @@ std::string EscapedId(const std::string& id) {
 
 void PlanDaemon::Impl::OnRequest(const bus::BusMessage& m) {
   ::regrasp::plan_request_t req{};
-  if (!bus::WellFormedPlanRequest(m.bytes) || !bus::DecodeLcm(m.bytes, &req)) {
+  if (!bus::DecodeChecked(m.bytes, &req)) {
     const std::lock_guard<std::mutex> lock(mutex_);
     ++counters_.undecodable;
     return;
@@ -168,7 +168,7 @@ void PlanDaemon::Impl::OnRequest(const bus::BusMessage& m) {
 
 void PlanDaemon::Impl::OnCancel(const bus::BusMessage& m) {
   ::regrasp::cancel_t c{};
-  if (!bus::WellFormedCancel(m.bytes) || !bus::DecodeLcm(m.bytes, &c)) {
+  if (!bus::DecodeChecked(m.bytes, &c)) {
     const std::lock_guard<std::mutex> lock(mutex_);
     ++counters_.undecodable;
     return;

@@ -7,6 +7,7 @@
 #include "regrasp/base/check.h"
 #include "regrasp/bus/lcm_codec.h"
 #include "regrasp/bus/plan_messages.h"
+#include "regrasp/bus/wire_check.h"
 #include "regrasp/evo_progress_t.hpp"
 
 namespace regrasp::bus {
@@ -46,7 +47,7 @@ void EvolveProgressPublisher::Epoch(const reach::EpochStats& stats,
 
 std::optional<EvolveProgress> DecodeEvolveProgress(const std::vector<std::uint8_t>& bytes) {
   ::regrasp::evo_progress_t m{};
-  if (!DecodeLcm(bytes, &m)) return std::nullopt;
+  if (!DecodeChecked(bytes, &m)) return std::nullopt;
   const auto variant = reach::ParseVariant(m.variant);
   const auto method = reach::ParseSearchMethod(m.method);
   if (!variant || !method) return std::nullopt;

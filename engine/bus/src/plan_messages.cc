@@ -149,16 +149,11 @@ void PlanPublisher::Finish(const planner::Plan& plan) {
 
 namespace {
 
-// Decodes after the walk (wire_check.h); the generated decoder can still throw (std::string::assign
-// on a length the walk did not vouch for would), which DecodeLcm catches.
+// The checked decoder of wire_check.h, as an optional.
 template <class T>
-std::optional<T> Decode(const std::vector<std::uint8_t>& bytes,
-                        bool (*well_formed)(const std::vector<std::uint8_t>&)) {
-  if (bytes.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()) ||
-      !well_formed(bytes))
-    return std::nullopt;
+std::optional<T> Decode(const std::vector<std::uint8_t>& bytes) {
   T msg;
-  if (!DecodeLcm(bytes, &msg)) return std::nullopt;
+  if (!DecodeChecked(bytes, &msg)) return std::nullopt;
   return msg;
 }
 
@@ -311,7 +306,7 @@ bool PlanAssembler::Add(const BusMessage& message) {
   };
 
   if (channel == channels_.PlanNode()) {
-    const auto m = Decode<::regrasp::plan_node_t>(message.bytes, WellFormedPlanNode);
+    const auto m = Decode<::regrasp::plan_node_t>(message.bytes);
     if (!m || !TreeOf(m->tree)) return bad();
     if (late(m->request_id)) return true;
     RequestProgress& p = RecordFor(m->request_id).progress;
@@ -319,7 +314,7 @@ bool PlanAssembler::Add(const BusMessage& message) {
     return true;
   }
   if (channel == channels_.PlanTrajectory()) {
-    const auto m = Decode<::regrasp::trajectory_t>(message.bytes, WellFormedTrajectory);
+    const auto m = Decode<::regrasp::trajectory_t>(message.bytes);
     if (!m) return bad();
     std::optional<planner::Plan> plan = PlanOf(*m);
     if (!plan) return bad();
@@ -330,7 +325,7 @@ bool PlanAssembler::Add(const BusMessage& message) {
     return true;
   }
   if (channel == channels_.PlanStatus()) {
-    const auto m = Decode<::regrasp::plan_status_t>(message.bytes, WellFormedPlanStatus);
+    const auto m = Decode<::regrasp::plan_status_t>(message.bytes);
     if (!m) return bad();
     const std::optional<RequestState> state = RequestStateOf(m->state);
     if (!state || !std::isfinite(m->elapsed_s)) return bad();
@@ -355,7 +350,7 @@ bool PlanAssembler::Add(const BusMessage& message) {
     return true;
   }
   if (channel == channels_.PlanRequest()) {
-    const auto m = Decode<::regrasp::plan_request_t>(message.bytes, WellFormedPlanRequest);
+    const auto m = Decode<::regrasp::plan_request_t>(message.bytes);
     if (!m) return bad();
     if (late(m->request_id)) return true;
     Record& r = RecordFor(m->request_id);

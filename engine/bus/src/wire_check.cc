@@ -4,9 +4,14 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <string_view>
 #include <vector>
 
+#include "regrasp/base/check.h"
+#include "regrasp/base/utf8.h"
 #include "regrasp/cancel_t.hpp"
+#include "regrasp/evo_progress_t.hpp"
+#include "regrasp/heartbeat_t.hpp"
 #include "regrasp/plan_node_t.hpp"
 #include "regrasp/plan_request_t.hpp"
 #include "regrasp/plan_status_t.hpp"
@@ -20,8 +25,9 @@ namespace {
 // gigabytes. WireCheck walks the encoding first, allocating nothing: big-endian integers, a
 // string is an int32 length (NUL included, so >= 1) then that many bytes ending in NUL, with no
 // other NUL (the generated encoder measures a string with strlen: a NUL inside would not
-// round-trip). The
-// walkers below follow lcmtypes/regrasp/*.lcm field by field; a field added there and not here
+// round-trip) and valid UTF-8 before it (the LCM string type is UTF-8: Python subscribers
+// decode it as such and fail on anything else, and a message quoting it must stay readable).
+// The walkers below follow lcmtypes/regrasp/*.lcm field by field; a field added there and not here
 // makes every message undecodable, which the round-trip tests catch at once.
 class WireCheck {
  public:
@@ -61,7 +67,9 @@ class WireCheck {
   void String() {
     const auto n = static_cast<std::int32_t>(static_cast<std::uint32_t>(Uint(4)));
     if (!ok_ || n < 1 || static_cast<std::size_t>(n) > left_ || p_[n - 1] != 0 ||
-        std::find(p_, p_ + (n - 1), std::uint8_t{0}) != p_ + (n - 1)) {
+        std::find(p_, p_ + (n - 1), std::uint8_t{0}) != p_ + (n - 1) ||
+        !Utf8(
+            std::string_view(reinterpret_cast<const char*>(p_), static_cast<std::size_t>(n - 1)))) {
       ok_ = false;
       return;
     }
@@ -69,6 +77,17 @@ class WireCheck {
   }
 
  private:
+  // RFC 3629 UTF-8 throughout (base::DecodeUtf8): no stray continuation byte, no overlong form,
+  // no surrogate, nothing past U+10FFFF, no character cut off by the string's end.
+  static bool Utf8(std::string_view text) {
+    for (std::size_t at = 0; at < text.size();) {
+      const base::Utf8Char c = base::DecodeUtf8(text, at);
+      if (c.problem != base::Utf8Char::Problem::kNone) return false;
+      at += c.length;
+    }
+    return true;
+  }
+
   const std::uint8_t* p_;
   std::size_t left_;
   bool ok_ = true;
@@ -147,6 +166,49 @@ bool WellFormedCancel(const std::vector<std::uint8_t>& b) {
   w.Skip(kDouble);  // utime
   w.String();       // request_id
   return w.done();
+}
+
+bool WellFormedEvoProgress(const std::vector<std::uint8_t>& b) {
+  WireCheck w(b);
+  w.Hash(::regrasp::evo_progress_t::getHash());
+  w.Skip(kDouble);  // utime
+  w.String();       // run_id
+  w.String();       // experiment
+  w.String();       // variant
+  w.String();       // method
+  w.Skip(kDouble + kInt32 + 3 * kDouble +
+         3 * kDouble);  // seed, epoch, tournaments, tournaments_total, evaluations, best..worst
+  return w.done();
+}
+
+bool WellFormedHeartbeat(const std::vector<std::uint8_t>& b) {
+  WireCheck w(b);
+  w.Hash(::regrasp::heartbeat_t::getHash());
+  w.Skip(kDouble);                   // utime
+  w.String();                        // engine_id
+  w.Skip(2 * kInt32 + 2 * kDouble);  // jobs_running, jobs_queued, requests_dropped, undecodable
+  return w.done();
+}
+
+bool WellFormed(std::int64_t fingerprint, const std::vector<std::uint8_t>& bytes) {
+  using Check = bool (*)(const std::vector<std::uint8_t>&);
+  static constexpr struct {
+    std::int64_t (*hash)();
+    Check check;
+  } kChecks[] = {
+      {&::regrasp::plan_node_t::getHash, &WellFormedPlanNode},
+      {&::regrasp::plan_status_t::getHash, &WellFormedPlanStatus},
+      {&::regrasp::plan_request_t::getHash, &WellFormedPlanRequest},
+      {&::regrasp::trajectory_t::getHash, &WellFormedTrajectory},
+      {&::regrasp::cancel_t::getHash, &WellFormedCancel},
+      {&::regrasp::evo_progress_t::getHash, &WellFormedEvoProgress},
+      {&::regrasp::heartbeat_t::getHash, &WellFormedHeartbeat},
+  };
+  for (const auto& c : kChecks)
+    if (c.hash() == fingerprint) return c.check(bytes);
+  REGRASP_DEMAND_MSG(
+      false, "no wire check for the LCM type with fingerprint " + std::to_string(fingerprint));
+  return false;
 }
 
 }  // namespace regrasp::bus
