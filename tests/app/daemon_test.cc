@@ -2,9 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <fstream>
+#include <functional>
+#include <map>
 #include <sstream>
 
 #include "regrasp/bus/plan_messages.h"
@@ -257,6 +260,141 @@ TEST(DaemonTest, ShutdownCancelsRunningAndQueued) {
   daemon->Shutdown();
   EXPECT_EQ(log.WaitFinal("run").state, Status::STATE_CANCELLED);
   EXPECT_EQ(log.WaitFinal("queued").state, Status::STATE_CANCELLED);
+}
+
+// A bus that delivers as LCM does (in Handle) and refuses the publishes `refuse` picks (given
+// the channel and how many messages were published on it before) with bus::BusError, as LCM on
+// a read-only log refuses every publish.
+class RefusingBus : public bus::MessageBus {
+ public:
+  using Rule = std::function<bool(const std::string& channel, int earlier)>;
+  explicit RefusingBus(Rule refuse) : refuse_(std::move(refuse)) {}
+  void Publish(const std::string& channel, const std::vector<std::uint8_t>& bytes,
+               std::int64_t utime) override {
+    int earlier = 0;
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      earlier = published_[channel]++;
+    }
+    if (refuse_(channel, earlier)) throw bus::BusError("refused on " + channel);
+    inner_.Publish(channel, bytes, utime);
+  }
+  void Subscribe(const std::string& channel, Handler handler, int queue_capacity) override {
+    inner_.Subscribe(channel, std::move(handler), queue_capacity);
+  }
+  int Handle(int timeout_ms) override { return inner_.Handle(timeout_ms); }
+  bus::InMemoryBus& inner() { return inner_; }
+
+ private:
+  Rule refuse_;
+  std::mutex mutex_;
+  std::map<std::string, int> published_;
+  bus::InMemoryBus inner_{bus::InMemoryBus::Delivery::kInHandle};
+};
+
+void PublishRequest(bus::MessagePublisher& bus, const std::string& id, const std::string& yaml) {
+  ::regrasp::plan_request_t r;
+  r.utime = bus::NowUtime();
+  r.request_id = id;
+  r.scene_yaml = yaml;
+  r.max_nodes = 0;
+  r.time_limit_s = 0;
+  bus.Publish(bus::Channels{}.PlanRequest(), Encode(r), r.utime);
+}
+
+// A bus that refuses every publish (LCM on a `file://...?mode=r` log): the first heartbeat
+// fails, Run returns kBusFailed with the bus's message, and Shutdown and the destructor, which
+// publish again, do not throw (before, the heartbeat's exception escaped Run and the
+// destructor: std::terminate).
+TEST(DaemonTest, ABusThatRefusesEveryPublishEndsRunWithItsMessage) {
+  RefusingBus bus([](const std::string&, int) { return true; });
+  std::atomic<bool> stop{false};
+  {
+    PlanDaemon daemon(bus, DaemonOptions{});
+    EXPECT_EQ(daemon.Run(stop), DaemonEnd::kBusFailed);
+    EXPECT_EQ(daemon.fatal_error(), "refused on REGRASP_HEARTBEAT");
+    EXPECT_FALSE(daemon.Heartbeat());
+    daemon.Shutdown();
+    EXPECT_EQ(daemon.fatal_error(), "refused on REGRASP_HEARTBEAT");  // the first failure
+  }  // the destructor shuts down again: nothing thrown
+  EXPECT_TRUE(bus.inner().messages().empty());
+}
+
+// The worker's `running` status refused (the queued one went out): the worker thread does not
+// die with the exception (it was published outside the job's try block: std::terminate); Run
+// returns kBusFailed naming the status channel and no job is left running.
+TEST(DaemonTest, ARefusedRunningStatusEndsRunNotTheProcess) {
+  RefusingBus bus([](const std::string& channel, int earlier) {
+    return channel == "REGRASP_PLAN_STATUS" && earlier >= 1;
+  });
+  PlanDaemon daemon(bus, DaemonOptions{});
+  PublishRequest(bus, "tri", SceneText("triangle.yaml"));
+  std::atomic<bool> stop{false};
+  EXPECT_EQ(daemon.Run(stop), DaemonEnd::kBusFailed);
+  EXPECT_EQ(daemon.fatal_error(), "refused on REGRASP_PLAN_STATUS");
+  daemon.Shutdown();
+  EXPECT_EQ(daemon.running(), 0);
+  int statuses = 0;
+  for (const auto& m : bus.inner().messages()) statuses += m.channel == "REGRASP_PLAN_STATUS";
+  EXPECT_EQ(statuses, 1);  // queued
+}
+
+// A refused node message ends the job at the planner's next check and ends Run; the job then
+// publishes nothing more (no `error` status claiming a bug in regrasp).
+TEST(DaemonTest, ARefusedNodeEndsTheJobAndRun) {
+  RefusingBus bus([](const std::string& channel, int earlier) {
+    return channel == "REGRASP_PLAN_NODE" && earlier >= 2;
+  });
+  PlanDaemon daemon(bus, DaemonOptions{});
+  PublishRequest(bus, "hept", SceneText("heptagon.yaml"));
+  std::atomic<bool> stop{false};
+  EXPECT_EQ(daemon.Run(stop), DaemonEnd::kBusFailed);
+  EXPECT_EQ(daemon.fatal_error(), "refused on REGRASP_PLAN_NODE");
+  daemon.Shutdown();
+  std::vector<std::int8_t> states;
+  int nodes = 0;
+  for (const auto& m : bus.inner().messages()) {
+    nodes += m.channel == "REGRASP_PLAN_NODE";
+    if (m.channel != "REGRASP_PLAN_STATUS") continue;
+    Status st;
+    ASSERT_GT(st.decode(m.bytes.data(), 0, static_cast<int>(m.bytes.size())), 0);
+    states.push_back(st.state);
+  }
+  EXPECT_EQ(nodes, 2);
+  EXPECT_EQ(states, (std::vector<std::int8_t>{Status::STATE_QUEUED, Status::STATE_RUNNING}));
+}
+
+// Requests that reached the bus before the stop (LCM holds them until Handle): Run drains them
+// before returning, so after Shutdown every one of them has exactly one final status — the
+// first one planned or cancelled while running, the others cancelled in the queue. (Before,
+// Run returned at once and Shutdown answered none of them.)
+TEST(DaemonTest, RequestsReceivedBeforeAStopAllGetOneFinalStatus) {
+  bus::InMemoryBus bus(bus::InMemoryBus::Delivery::kInHandle);
+  std::map<std::string, std::vector<std::int8_t>> states;
+  bus.Subscribe(bus::Channels{}.PlanStatus(), [&states](const bus::BusMessage& m) {
+    Status st;
+    ASSERT_GT(st.decode(m.bytes.data(), 0, static_cast<int>(m.bytes.size())), 0);
+    states[st.request_id].push_back(st.state);
+  });
+  constexpr int kRequests = 20;
+  {
+    PlanDaemon daemon(bus, DaemonOptions{});
+    for (int i = 0; i < kRequests; ++i)
+      PublishRequest(bus, "r" + std::to_string(i), SceneText("heptagon.yaml"));
+    const std::atomic<bool> stop{true};  // the signal came right after the requests
+    EXPECT_EQ(daemon.Run(stop), DaemonEnd::kStopped);
+    daemon.Shutdown();
+    EXPECT_EQ(daemon.counters().received, kRequests);
+  }
+  while (bus.Handle(0) > 0) {
+  }  // deliver the statuses to `states` (this thread is the only one left publishing)
+  ASSERT_EQ(states.size(), static_cast<std::size_t>(kRequests));
+  for (const auto& [id, seen] : states) {
+    int finals = 0;
+    for (std::int8_t s : seen) finals += StatusLog::Final(s);
+    EXPECT_EQ(finals, 1) << id;
+    EXPECT_TRUE(StatusLog::Final(seen.back())) << id;
+  }
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // regrasp: the command-line front end (docs/formats.md §2-9). The commands live in groups
 // (commands.h); main() parses, dispatches, and turns every exception into one stderr line:
-// bad input (InputError) exits 1, a bug (InternalError or anything else) exits 2.
+// bad input (InputError) exits 1, a bus that refuses a publish (bus::BusError) and a bug
+// (InternalError or anything else) exit 2.
 #include <exception>
 #include <iostream>
 #include <string>
@@ -8,6 +9,7 @@
 #include "commands.h"
 #include "regrasp/base/check.h"
 #include "regrasp/base/version.h"
+#include "regrasp/bus/bus.h"
 
 int main(int argc, char** argv) {
   using namespace regrasp::cli;
@@ -55,6 +57,9 @@ int main(int argc, char** argv) {
   } catch (const regrasp::base::InputError& e) {
     std::cerr << "regrasp: error: " << e.what() << "\n";
     return kExitInputError;
+  } catch (const regrasp::bus::BusError& e) {
+    std::cerr << "regrasp: error: " << e.what() << "\n";
+    return kExitInternalError;
   } catch (const regrasp::base::InternalError& e) {
     std::cerr << "regrasp: " << e.what() << "\n";
     return kExitInternalError;

@@ -127,11 +127,17 @@ int RunServe(const std::string& lcm_url, const std::string& channel_suffix, int 
   options.workers = workers;
   regrasp::cli::InstallStopSignals({SIGTERM, SIGINT});
   regrasp::app::PlanDaemon daemon(*bus, options);
-  if (!ready_file.empty()) std::ofstream(ready_file) << "ready\n";
-  std::cerr << "regrasp serve: listening on " << options.channels.PlanRequest() << " with "
-            << workers << " worker(s)\n";
-  daemon.Run(regrasp::cli::StopRequested());
-  daemon.Shutdown();
+  // A bus that refuses the first heartbeat (a read-only log, say) is reported before anything
+  // says the daemon is listening: one line, exit 2.
+  if (daemon.Heartbeat()) {
+    if (!ready_file.empty()) std::ofstream(ready_file) << "ready\n";
+    std::cerr << "regrasp serve: listening on " << options.channels.PlanRequest() << " with "
+              << workers << " worker(s)\n";
+    (void)daemon.Run(regrasp::cli::StopRequested());
+  }
+  daemon.Shutdown();  // final statuses, as far as the bus still takes them
+  if (const std::string fatal = daemon.fatal_error(); !fatal.empty())
+    throw regrasp::bus::BusError("serve: " + fatal);
   const auto c = daemon.counters();
   std::cerr << "regrasp serve: stopped; " << c.received << " requests, " << c.finished
             << " planned, " << c.rejected << " refused, " << c.undecodable
@@ -152,15 +158,21 @@ int RunRequest(const std::string& scene_path, const std::string& lcm_url,
   const regrasp::bus::Channels channels{channel_suffix};
   std::optional<::regrasp::plan_status_t> final_status;
   int nodes = 0;
+  std::string handler_failure;  // an exception in the handler (a bug): ends the wait, exit 2
   bus->Subscribe(channels.PlanStatus(), [&](const regrasp::bus::BusMessage& m) {
-    ::regrasp::plan_status_t st{};
-    if (!regrasp::bus::DecodeChecked(m.bytes, &st))
-      return;  // never throws: nothing may escape a handler
-    if (st.request_id == request_id && st.state >= ::regrasp::plan_status_t::STATE_FOUND)
-      final_status = st;
+    try {  // runs under LCM's C dispatch: nothing may escape
+      ::regrasp::plan_status_t st{};
+      if (!regrasp::bus::DecodeChecked(m.bytes, &st)) return;  // not ours to answer
+      if (st.request_id == request_id && st.state >= ::regrasp::plan_status_t::STATE_FOUND)
+        final_status = st;
+    } catch (const std::exception& e) {
+      if (handler_failure.empty()) handler_failure = e.what();
+    } catch (...) {
+      if (handler_failure.empty()) handler_failure = "unknown exception";
+    }
   });
   bus->Subscribe(
-      channels.PlanNode(), [&](const regrasp::bus::BusMessage&) { ++nodes; }, 100000);
+      channels.PlanNode(), [&](const regrasp::bus::BusMessage&) noexcept { ++nodes; }, 100000);
   ::regrasp::plan_request_t req{};
   req.utime = regrasp::bus::NowUtime();
   req.request_id = request_id;
@@ -169,7 +181,11 @@ int RunRequest(const std::string& scene_path, const std::string& lcm_url,
   req.time_limit_s = 0;
   bus->Publish(channels.PlanRequest(), regrasp::bus::EncodeLcm(req), req.utime);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  while (!final_status && std::chrono::steady_clock::now() < deadline) bus->Handle(100);
+  while (!final_status && handler_failure.empty() && std::chrono::steady_clock::now() < deadline)
+    bus->Handle(100);
+  if (!handler_failure.empty())
+    throw regrasp::base::InternalError("internal error (a bug in regrasp): request " + request_id +
+                                       ": handling a status: " + handler_failure);
   if (!final_status)
     throw regrasp::base::InputError("request " + request_id + ": no answer from a daemon on " +
                                     channels.PlanRequest() + " within " +

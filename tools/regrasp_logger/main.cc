@@ -18,6 +18,8 @@
 //
 // SIGTERM or SIGINT (or --max-messages) ends it: it stops handling, closes the log, prints one
 // summary line on stdout and exits 0. Bad flags and unusable targets: one line on stderr, exit 1.
+// A failure inside the message handler ends it the same way after one line on stderr: exit 2
+// when the log cannot be written (bus::BusError) or for a bug, 1 for bad input.
 // The only LCM use is through bus::OpenLcmBus and bus::OpenLogFileBus.
 #include <pthread.h>
 #include <unistd.h>
@@ -105,7 +107,7 @@ class Logger {
 
   // Runs inside MessageBus::Handle, i.e. under LCM's C dispatch: nothing may propagate out.
   void OnMessage(const regrasp::bus::BusMessage& message) noexcept {
-    if (!fatal_.empty()) return;
+    if (fatal_exit_ != 0) return;
     try {
       ++total_;
       for (auto& [channel, n] : counts_)
@@ -113,13 +115,20 @@ class Logger {
       log_->Publish(message.channel, message.bytes, message.utime);
       assembler_.Add(message);
       for (const std::string& id : assembler_.TakeNewlyFinished()) FileRequest(id);
+    } catch (const regrasp::base::InputError& e) {
+      Fail(e.what(), kExitInputError);
+    } catch (const regrasp::bus::BusError& e) {
+      Fail(e.what(), kExitInternalError);
     } catch (const std::exception& e) {
-      fatal_ = e.what();
+      Fail(std::string("internal error (a bug in regrasp): ") + e.what(), kExitInternalError);
+    } catch (...) {
+      Fail("internal error (a bug in regrasp): unknown exception", kExitInternalError);
     }
   }
 
   long long total() const { return total_; }
   const std::string& fatal() const { return fatal_; }
+  int fatal_exit() const { return fatal_exit_; }
   void CloseLog() { log_.reset(); }
 
   std::string Summary() const {
@@ -136,6 +145,18 @@ class Logger {
   }
 
  private:
+  void Fail(const char* what, int exit_code) noexcept {
+    try {
+      fatal_ = what;
+    } catch (...) {
+      fatal_.clear();  // cannot hold the text (out of memory): exit with a fixed line
+      fatal_exit_ = -1;
+      return;
+    }
+    fatal_exit_ = exit_code;
+  }
+  void Fail(const std::string& what, int exit_code) noexcept { Fail(what.c_str(), exit_code); }
+
   void FileRequest(const std::string& id) {
     const regrasp::bus::RequestProgress progress = *assembler_.Progress(id);
     missed_ += progress.missing();
@@ -175,6 +196,7 @@ class Logger {
   long long total_ = 0;
   long long written_ = 0, no_plan_ = 0, rejected_ = 0, write_failures_ = 0, missed_ = 0;
   std::string fatal_;
+  int fatal_exit_ = 0;  // the exit status fatal_ asks for; -1: failed without a message
 };
 
 // Creates `path` once the subscriptions exist (written then renamed, so a reader polling for
@@ -239,16 +261,19 @@ int Run(const Options& options) {
   }
   if (!options.ready_file.empty()) WriteReadyFile(options.ready_file);
 
-  while (!regrasp::cli::StopRequested().load() && logger->fatal().empty() &&
+  while (!regrasp::cli::StopRequested().load() && logger->fatal_exit() == 0 &&
          (options.max_messages == 0 || logger->total() < options.max_messages))
     bus->Handle(100);
 
   bus.reset();         // stop receiving
   logger->CloseLog();  // flushes and closes engine.lcmlog
   std::cout << logger->Summary() << std::endl;
-  if (!logger->fatal().empty()) {
-    std::cerr << "regrasp-logger: error: " << logger->fatal() << "\n";
-    return kExitInputError;
+  if (logger->fatal_exit() != 0) {
+    std::cerr << "regrasp-logger: error: "
+              << (logger->fatal_exit() < 0 ? "out of memory in the message handler"
+                                           : logger->fatal())
+              << "\n";
+    return logger->fatal_exit() < 0 ? kExitInternalError : logger->fatal_exit();
   }
   return 0;
 }

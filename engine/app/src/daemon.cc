@@ -5,8 +5,11 @@
 #include <cmath>
 #include <condition_variable>
 #include <deque>
+#include <exception>
+#include <functional>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <utility>
@@ -31,9 +34,10 @@ class PlanDaemon::Impl {
  public:
   Impl(bus::MessageBus& bus, DaemonOptions options);
 
-  void Run(const std::atomic<bool>& stop);
-  void Shutdown();
-  void Heartbeat();
+  DaemonEnd Run(const std::atomic<bool>& stop);
+  void Shutdown() noexcept;
+  bool Heartbeat() noexcept;
+  std::string fatal_error() const;
   DaemonCounters counters() const;
   int running() const;
   std::size_t queued() const;
@@ -49,9 +53,16 @@ class PlanDaemon::Impl {
 
   void OnRequest(const bus::BusMessage& message);
   void OnCancel(const bus::BusMessage& message);
-  void WorkerLoop();
+  // Runs `handler` for a bus message: under LCM's C dispatch nothing may propagate.
+  void Guarded(const char* what, const std::function<void()>& handler) noexcept;
+  void WorkerLoop() noexcept;
   void RunJob(const Job& job);
-  void PublishStatus(const std::string& request_id, std::int8_t state, const std::string& message);
+  // False when the bus refused it (recorded as the fatal error); never throws.
+  bool PublishStatus(const std::string& request_id, std::int8_t state,
+                     const std::string& message) noexcept;
+  // Keeps the first failure; later ones are consequences.
+  void RecordFatal(const std::string& what) noexcept;
+  bool failed() const;
 
   bus::MessageBus& bus_;
   DaemonOptions options_;
@@ -61,6 +72,8 @@ class PlanDaemon::Impl {
   std::map<std::string, std::shared_ptr<std::atomic<bool>>> active_;  // running, by id
   DaemonCounters counters_;
   bool shutting_down_ = false;
+  std::string fatal_;  // the first failure, "" while there is none
+  std::optional<std::chrono::steady_clock::time_point> last_heartbeat_;
   std::vector<std::thread> workers_;
 };
 
@@ -68,23 +81,64 @@ PlanDaemon::Impl::Impl(bus::MessageBus& bus, DaemonOptions options)
     : bus_(bus), options_(std::move(options)) {
   REGRASP_DEMAND(options_.workers >= 1);
   bus_.Subscribe(
-      options_.channels.PlanRequest(), [this](const bus::BusMessage& m) { OnRequest(m); }, 10000);
+      options_.channels.PlanRequest(),
+      [this](const bus::BusMessage& m) { Guarded("a plan request", [&] { OnRequest(m); }); },
+      10000);
   bus_.Subscribe(
-      options_.channels.PlanCancel(), [this](const bus::BusMessage& m) { OnCancel(m); }, 10000);
+      options_.channels.PlanCancel(),
+      [this](const bus::BusMessage& m) { Guarded("a cancel", [&] { OnCancel(m); }); }, 10000);
   for (int i = 0; i < options_.workers; ++i) workers_.emplace_back([this] { WorkerLoop(); });
 }
 
-void PlanDaemon::Impl::PublishStatus(const std::string& request_id, std::int8_t state,
-                                     const std::string& message) {
-  ::regrasp::plan_status_t st{};
-  st.utime = bus::NowUtime();
-  st.request_id = request_id;
-  st.state = state;
-  st.message = message;
-  st.nodes_start_tree = st.nodes_goal_tree = st.cf_transitions = 0;
-  st.steps = 0;
-  st.elapsed_s = 0.0;
-  bus_.Publish(options_.channels.PlanStatus(), bus::EncodeLcm(st), st.utime);
+void PlanDaemon::Impl::RecordFatal(const std::string& what) noexcept {
+  try {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (fatal_.empty()) fatal_ = what.empty() ? std::string("unknown failure") : what;
+  } catch (...) {
+    // Only a failed lock could land here: the failure is then lost, never thrown on.
+  }
+}
+
+bool PlanDaemon::Impl::failed() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return !fatal_.empty();
+}
+
+std::string PlanDaemon::Impl::fatal_error() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return fatal_;
+}
+
+void PlanDaemon::Impl::Guarded(const char* what, const std::function<void()>& handler) noexcept {
+  try {
+    handler();
+  } catch (const std::exception& e) {
+    RecordFatal(std::string("internal error (a bug in regrasp) while handling ") + what + ": " +
+                e.what());
+  } catch (...) {
+    RecordFatal(std::string("internal error (a bug in regrasp) while handling ") + what);
+  }
+}
+
+bool PlanDaemon::Impl::PublishStatus(const std::string& request_id, std::int8_t state,
+                                     const std::string& message) noexcept {
+  try {
+    ::regrasp::plan_status_t st{};
+    st.utime = bus::NowUtime();
+    st.request_id = request_id;
+    st.state = state;
+    st.message = message;
+    st.nodes_start_tree = st.nodes_goal_tree = st.cf_transitions = 0;
+    st.steps = 0;
+    st.elapsed_s = 0.0;
+    bus_.Publish(options_.channels.PlanStatus(), bus::EncodeLcm(st), st.utime);
+    return true;
+  } catch (const std::exception& e) {
+    RecordFatal(e.what());
+  } catch (...) {
+    RecordFatal("publishing a status failed");
+  }
+  return false;
 }
 
 namespace {
@@ -186,27 +240,33 @@ void PlanDaemon::Impl::OnCancel(const bus::BusMessage& m) {
   if (running != active_.end()) running->second->store(true);  // the worker reports it
 }
 
-void PlanDaemon::Impl::WorkerLoop() {
-  for (;;) {
-    Job job;
-    {
-      std::unique_lock<std::mutex> lock(mutex_);
-      wake_.wait(lock, [this] { return shutting_down_ || !queue_.empty(); });
-      if (queue_.empty()) return;  // shutting down
-      job = std::move(queue_.front());
-      queue_.pop_front();
-      active_[job.request_id] = job.cancel;
-      if (shutting_down_) job.cancel->store(true);
+void PlanDaemon::Impl::WorkerLoop() noexcept {
+  try {
+    for (;;) {
+      Job job;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        wake_.wait(lock, [this] { return shutting_down_ || !queue_.empty(); });
+        if (queue_.empty()) return;  // shutting down
+        job = std::move(queue_.front());
+        queue_.pop_front();
+        active_[job.request_id] = job.cancel;
+        if (shutting_down_) job.cancel->store(true);
+      }
+      RunJob(job);
+      const std::lock_guard<std::mutex> lock(mutex_);
+      active_.erase(job.request_id);
+      ++counters_.finished;
     }
-    RunJob(job);
-    const std::lock_guard<std::mutex> lock(mutex_);
-    active_.erase(job.request_id);
-    ++counters_.finished;
+  } catch (const std::exception& e) {
+    RecordFatal(std::string("internal error (a bug in regrasp) in a worker: ") + e.what());
+  } catch (...) {
+    RecordFatal("internal error (a bug in regrasp) in a worker");
   }
 }
 
 void PlanDaemon::Impl::RunJob(const Job& job) {
-  PublishStatus(job.request_id, ::regrasp::plan_status_t::STATE_RUNNING, "running");
+  if (!PublishStatus(job.request_id, ::regrasp::plan_status_t::STATE_RUNNING, "running")) return;
   planner::Plan plan;
   try {
     planner::Scene scene = formats::ParseScene(job.scene_yaml, "request " + job.request_id);
@@ -215,16 +275,28 @@ void PlanDaemon::Impl::RunJob(const Job& job) {
     bus::PlanPublisher publisher(bus_, options_.channels, job.request_id);
     planner::PlanOptions options;
     options.cancel = job.cancel.get();
-    options.on_node = [&publisher](int tree, const planner::CfNode& node) {
-      publisher.Node(tree, node);
+    // A node the bus refuses ends the job (and the daemon): the planner stops at its next check.
+    bool bus_failed = false;
+    options.on_node = [&](int tree, const planner::CfNode& node) {
+      if (bus_failed) return;
+      try {
+        publisher.Node(tree, node);
+      } catch (const bus::BusError& e) {
+        bus_failed = true;
+        RecordFatal(e.what());
+        job.cancel->store(true);
+      }
     };
     plan = planner::PlanScene(scene, options);
+    if (bus_failed) return;
     if (job.cancel->load() && plan.status != planner::PlanStatus::kFound) {
       PublishStatus(job.request_id, ::regrasp::plan_status_t::STATE_CANCELLED,
                     "cancelled while running");
       return;
     }
     publisher.Finish(plan);
+  } catch (const bus::BusError& e) {
+    RecordFatal(e.what());
   } catch (const base::InputError& e) {
     PublishStatus(job.request_id, ::regrasp::plan_status_t::STATE_ERROR, e.what());
   } catch (const std::exception& e) {
@@ -234,49 +306,82 @@ void PlanDaemon::Impl::RunJob(const Job& job) {
   }
 }
 
-void PlanDaemon::Impl::Heartbeat() {
-  ::regrasp::heartbeat_t hb{};
-  hb.utime = bus::NowUtime();
-  hb.engine_id = options_.engine_id;
-  {
+bool PlanDaemon::Impl::Heartbeat() noexcept {
+  try {
+    ::regrasp::heartbeat_t hb{};
+    hb.utime = bus::NowUtime();
+    hb.engine_id = options_.engine_id;
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      hb.jobs_running = static_cast<std::int32_t>(active_.size());
+      hb.jobs_queued = static_cast<std::int32_t>(queue_.size());
+      hb.requests_dropped = counters_.rejected;
+      hb.messages_undecodable = counters_.undecodable;
+    }
+    bus_.Publish(options_.channels.Heartbeat(), bus::EncodeLcm(hb), hb.utime);
     const std::lock_guard<std::mutex> lock(mutex_);
-    hb.jobs_running = static_cast<std::int32_t>(active_.size());
-    hb.jobs_queued = static_cast<std::int32_t>(queue_.size());
-    hb.requests_dropped = counters_.rejected;
-    hb.messages_undecodable = counters_.undecodable;
+    last_heartbeat_ = std::chrono::steady_clock::now();
+    return true;
+  } catch (const std::exception& e) {
+    RecordFatal(e.what());
+  } catch (...) {
+    RecordFatal("publishing the heartbeat failed");
   }
-  bus_.Publish(options_.channels.Heartbeat(), bus::EncodeLcm(hb), hb.utime);
+  return false;
 }
 
-void PlanDaemon::Impl::Run(const std::atomic<bool>& stop) {
+DaemonEnd PlanDaemon::Impl::Run(const std::atomic<bool>& stop) {
   using Clock = std::chrono::steady_clock;
   const auto period = std::chrono::duration_cast<Clock::duration>(
       std::chrono::duration<double>(options_.heartbeat_period_s));
   auto next = Clock::now();
-  while (!stop.load()) {
-    if (Clock::now() >= next) {
-      Heartbeat();
-      next += period;
-    }
-    bus_.Handle(100);
-  }
-}
-
-void PlanDaemon::Impl::Shutdown() {
-  std::vector<std::string> dropped;
   {
     const std::lock_guard<std::mutex> lock(mutex_);
-    if (shutting_down_ && workers_.empty()) return;
-    shutting_down_ = true;
-    for (const Job& j : queue_) dropped.push_back(j.request_id);
-    queue_.clear();
-    for (auto& [id, flag] : active_) flag->store(true);
+    if (last_heartbeat_) next = *last_heartbeat_ + period;
+  }
+  try {
+    while (!stop.load() && !failed()) {
+      if (Clock::now() >= next) {
+        if (!Heartbeat()) break;
+        next += period;
+      }
+      bus_.Handle(100);
+    }
+    // What arrived before the stop is answered: every message LCM already holds is handled
+    // (queued, or refused) before Shutdown cancels the queue. Bounded, against a flood.
+    for (int i = 0; i < 1000000 && !failed() && bus_.Handle(0) > 0; ++i) {
+    }
+  } catch (const std::exception& e) {
+    RecordFatal(std::string("internal error (a bug in regrasp) in the bus loop: ") + e.what());
+  }
+  return failed() ? DaemonEnd::kBusFailed : DaemonEnd::kStopped;
+}
+
+void PlanDaemon::Impl::Shutdown() noexcept {
+  std::vector<std::string> dropped;
+  try {
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      if (shutting_down_ && workers_.empty()) return;
+      shutting_down_ = true;
+      for (const Job& j : queue_) dropped.push_back(j.request_id);
+      queue_.clear();
+      for (auto& [id, flag] : active_) flag->store(true);
+    }
+  } catch (...) {
+    RecordFatal("internal error (a bug in regrasp) while shutting down");
   }
   for (const std::string& id : dropped)
     PublishStatus(id, ::regrasp::plan_status_t::STATE_CANCELLED,
                   "cancelled: the daemon is shutting down");
   wake_.notify_all();
-  for (std::thread& t : workers_) t.join();
+  for (std::thread& t : workers_) {
+    try {
+      t.join();
+    } catch (...) {
+      RecordFatal("internal error (a bug in regrasp): a worker could not be joined");
+    }
+  }
   workers_.clear();
   Heartbeat();
 }
@@ -301,9 +406,10 @@ PlanDaemon::PlanDaemon(bus::MessageBus& bus, DaemonOptions options)
 
 PlanDaemon::~PlanDaemon() { Shutdown(); }
 
-void PlanDaemon::Run(const std::atomic<bool>& stop) { impl_->Run(stop); }
-void PlanDaemon::Shutdown() { impl_->Shutdown(); }
-void PlanDaemon::Heartbeat() { impl_->Heartbeat(); }
+DaemonEnd PlanDaemon::Run(const std::atomic<bool>& stop) { return impl_->Run(stop); }
+void PlanDaemon::Shutdown() noexcept { impl_->Shutdown(); }
+bool PlanDaemon::Heartbeat() noexcept { return impl_->Heartbeat(); }
+std::string PlanDaemon::fatal_error() const { return impl_->fatal_error(); }
 DaemonCounters PlanDaemon::counters() const { return impl_->counters(); }
 int PlanDaemon::running() const { return impl_->running(); }
 std::size_t PlanDaemon::queued() const { return impl_->queued(); }

@@ -1,5 +1,7 @@
 #include "regrasp/bus/bus.h"
 
+#include <algorithm>
+#include <chrono>
 #include <lcm/lcm-cpp.hpp>
 
 #include "regrasp/base/check.h"
@@ -8,15 +10,42 @@ namespace regrasp::bus {
 
 void InMemoryBus::Publish(const std::string& channel, const std::vector<std::uint8_t>& bytes,
                           std::int64_t utime) {
-  std::vector<Handler> to_call;
   Message message{channel, bytes, utime};
   {
     const std::lock_guard<std::mutex> lock(mutex_);
     messages_.push_back(message);
-    const auto range = handlers_.equal_range(channel);
+    if (delivery_ == Delivery::kInHandle) {
+      pending_.push_back(std::move(message));
+      queued_.notify_all();
+      return;
+    }
+  }
+  Deliver(message);
+}
+
+void InMemoryBus::Deliver(const Message& message) {
+  std::vector<Handler> to_call;
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    const auto range = handlers_.equal_range(message.channel);
     for (auto it = range.first; it != range.second; ++it) to_call.push_back(it->second);
   }
   for (const Handler& h : to_call) h(message);  // outside the lock: a handler may publish
+}
+
+int InMemoryBus::Handle(int timeout_ms) {
+  if (delivery_ == Delivery::kInPublish) return 0;
+  Message message;
+  {
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (!queued_.wait_for(lock, std::chrono::milliseconds(std::max(0, timeout_ms)),
+                          [this] { return !pending_.empty(); }))
+      return 0;
+    message = std::move(pending_.front());
+    pending_.pop_front();
+  }
+  Deliver(message);
+  return 1;
 }
 
 void InMemoryBus::Subscribe(const std::string& channel, Handler handler, int) {
@@ -39,17 +68,16 @@ const std::string& CheckedUrl(const std::string& url) {
 
 class LcmBus : public MessageBus {
  public:
-  explicit LcmBus(const std::string& url) : lcm_(CheckedUrl(url)) {
+  explicit LcmBus(const std::string& url)
+      : lcm_(CheckedUrl(url)), url_(url.empty() ? std::string("(LCM_DEFAULT_URL)") : url) {
     if (!lcm_.good())
-      throw base::InputError("--lcm-url " + (url.empty() ? std::string("(LCM_DEFAULT_URL)") : url) +
-                             ": LCM could not be initialised on this URL");
+      throw base::InputError("--lcm-url " + url_ + ": LCM could not be initialised on this URL");
   }
   void Publish(const std::string& channel, const std::vector<std::uint8_t>& bytes,
                std::int64_t) override {
     const std::lock_guard<std::mutex> lock(publish_mutex_);
-    REGRASP_DEMAND_MSG(
-        lcm_.publish(channel, bytes.data(), static_cast<unsigned>(bytes.size())) == 0,
-        "lcm publish failed on " + channel);
+    if (lcm_.publish(channel, bytes.data(), static_cast<unsigned>(bytes.size())) != 0)
+      throw BusError("--lcm-url " + url_ + ": LCM could not publish on " + channel);
   }
   void Subscribe(const std::string& channel, Handler handler, int queue_capacity) override {
     handlers_.push_back(std::make_unique<Handler>(std::move(handler)));
@@ -74,13 +102,15 @@ class LcmBus : public MessageBus {
                           rbuf->recv_utime});
   }
   lcm::LCM lcm_;
+  std::string url_;  // for messages
   std::mutex publish_mutex_;
   std::vector<std::unique_ptr<Handler>> handlers_;
 };
 
 class LogFileBus : public MessagePublisher {
  public:
-  explicit LogFileBus(const std::filesystem::path& path) : log_(path.string(), "w") {
+  explicit LogFileBus(const std::filesystem::path& path)
+      : log_(path.string(), "w"), path_(path.string()) {
     if (!log_.good())
       throw base::InputError(path.string() + ": cannot open the LCM log for writing");
   }
@@ -93,12 +123,14 @@ class LogFileBus : public MessagePublisher {
     event.channel = channel;
     event.datalen = static_cast<std::int32_t>(bytes.size());
     event.data = const_cast<std::uint8_t*>(bytes.data());
-    REGRASP_DEMAND_MSG(log_.writeEvent(&event) == 0, "cannot write to the LCM log");
+    if (log_.writeEvent(&event) != 0)
+      throw BusError(path_ + ": cannot write to the LCM log (" + channel + ")");
   }
 
  private:
   std::mutex mutex_;
   lcm::LogFile log_;
+  std::string path_;
   std::int64_t next_ = 0;
 };
 

@@ -7,6 +7,11 @@
 // many); a request without an id, with an oversized scene, with bad overrides, with an id
 // already queued or running, arriving while the queue is full, or whose scene fails
 // validation gets an `error` status naming the problem — and the next good request is served.
+//
+// A bus that refuses a publish (bus::BusError) cannot be served on: the daemon records the
+// first such failure (fatal_error()), Run returns kBusFailed, and the caller shuts down and
+// reports it (`regrasp serve`: one line on stderr, exit 2). Nothing escapes a bus handler, a
+// worker thread or the destructor: an exception there (a bug) ends Run the same way.
 #pragma once
 
 #include <atomic>
@@ -39,6 +44,12 @@ struct DaemonCounters {
   std::int64_t finished = 0;     // jobs that published a final status after running
 };
 
+/// Why Run returned.
+enum class DaemonEnd {
+  kStopped,    // `stop` became true
+  kBusFailed,  // a publish failed, or a handler or worker threw: see fatal_error()
+};
+
 class PlanDaemon {
  public:
   /// Subscribes to the request and cancel channels and starts the workers.
@@ -48,13 +59,21 @@ class PlanDaemon {
   PlanDaemon(const PlanDaemon&) = delete;
   PlanDaemon& operator=(const PlanDaemon&) = delete;
 
-  /// Handles the bus and sends heartbeats until `stop` becomes true (checked every 100 ms).
-  void Run(const std::atomic<bool>& stop);
+  /// Handles the bus and sends heartbeats (the first at once, unless Heartbeat() was just
+  /// called) until `stop` becomes true (checked every 100 ms) or the bus fails. On stop it first
+  /// handles every message already received (MessageBus::Handle with a zero timeout until none
+  /// is left), so that each request that arrived before the stop is queued and Shutdown gives it
+  /// a final status.
+  [[nodiscard]] DaemonEnd Run(const std::atomic<bool>& stop);
   /// Cancels queued and running jobs, waits for the workers (each publishes its final status)
-  /// and sends a last heartbeat.
-  void Shutdown();
-  /// Publishes one heartbeat now.
-  void Heartbeat();
+  /// and sends a last heartbeat. Never throws: a publish that fails here is recorded in
+  /// fatal_error(). A second call does nothing.
+  void Shutdown() noexcept;
+  /// Publishes one heartbeat now; false when the bus refused it (recorded in fatal_error()).
+  bool Heartbeat() noexcept;
+  /// The first failure that ends the daemon (a publish the bus refused, or an exception in a
+  /// handler or worker), one line; empty while there is none.
+  std::string fatal_error() const;
 
   DaemonCounters counters() const;
   int running() const;

@@ -11,23 +11,36 @@
 //    --lcm-url or, if empty, LCM_DEFAULT_URL (LCM's own rule). A bus that is not good() is bad
 //    input and throws InputError naming the URL.
 //  - in-memory (InMemoryBus, a MessageBus): records every message and hands it to subscribers
-//  synchronously;
-//    for unit tests (no network, no threads).
+//    inside Publish, or (Delivery::kInHandle) inside Handle as LCM does; for unit tests (no
+//    network).
 //  - LCM log file (OpenLogFileBus, a MessagePublisher only): writes a standard LCM event log
 //  (lcm-logplayer replays it)
 //    with the timestamps the engine gives, not the wall clock at write time.
+//
+// A publish the bus refuses (LCM's publish fails, e.g. on a read-only `file://...?mode=r` log;
+// a log write fails) throws BusError: neither bad input nor a bug in regrasp, but the end of
+// the bus for whoever publishes. A program reports it in one line and exits 2.
 #pragma once
 
+#include <condition_variable>
 #include <cstdint>
+#include <deque>
 #include <filesystem>
 #include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace regrasp::bus {
+
+/// The bus refused a publish. what() is one line naming the channel (and the URL or file).
+class BusError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 /// Channel names, with an optional suffix ("_<suffix>") for several engines on one network.
 struct Channels {
@@ -56,7 +69,8 @@ class MessagePublisher {
  public:
   virtual ~MessagePublisher() = default;
   /// Publishes encoded bytes; `utime` (microseconds since the Unix epoch) is the message's own
-  /// time stamp, used by the log file bus. Safe to call from several threads.
+  /// time stamp, used by the log file bus. Safe to call from several threads. Throws BusError
+  /// when the bus refuses the message.
   virtual void Publish(const std::string& channel, const std::vector<std::uint8_t>& bytes,
                        std::int64_t utime) = 0;
 };
@@ -78,18 +92,32 @@ class MessageBus : public MessagePublisher {
 class InMemoryBus : public MessageBus {
  public:
   using Message = BusMessage;
+  /// When subscribers get a message.
+  enum class Delivery {
+    kInPublish,  // before Publish returns, on the publishing thread; Handle does nothing
+    kInHandle,   // as LCM: Publish queues it, Handle delivers it (on the thread calling Handle)
+  };
+
+  explicit InMemoryBus(Delivery delivery = Delivery::kInPublish) : delivery_(delivery) {}
 
   void Publish(const std::string& channel, const std::vector<std::uint8_t>& bytes,
                std::int64_t utime) override;
-  /// Every later publish on `channel` calls `handler` before Publish returns.
+  /// Every later message on `channel` goes to `handler` (see Delivery).
   void Subscribe(const std::string& channel, Handler handler, int queue_capacity = 1000) override;
-  int Handle(int) override { return 0; }
-  /// Everything published so far, in order.
+  /// kInHandle: delivers the oldest queued message, waiting up to `timeout_ms` for one; 1 when
+  /// one was delivered, 0 on a timeout. kInPublish: 0 at once.
+  int Handle(int timeout_ms) override;
+  /// Everything published so far, in order. Not to be called while another thread publishes.
   const std::vector<Message>& messages() const { return messages_; }
 
  private:
+  void Deliver(const Message& message);
+
+  const Delivery delivery_;
   std::mutex mutex_;
+  std::condition_variable queued_;
   std::vector<Message> messages_;
+  std::deque<Message> pending_;  // kInHandle: published, not yet handled
   std::multimap<std::string, Handler> handlers_;
 };
 
