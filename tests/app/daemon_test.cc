@@ -47,7 +47,10 @@ class StatusLog {
       changed_.notify_all();
     });
   }
-  static bool Final(std::int8_t s) { return s >= Status::STATE_FOUND; }
+  // found, exhausted, budget, error, cancelled (refused_duplicate, 7, is not final).
+  static bool Final(std::int8_t s) {
+    return s >= Status::STATE_FOUND && s <= Status::STATE_CANCELLED;
+  }
   // The final status of `id`, waiting up to 60 s for it.
   Status WaitFinal(const std::string& id) {
     std::unique_lock<std::mutex> lock(mutex_);
@@ -197,6 +200,26 @@ TEST(DaemonTest, RequestIdsArePrintableAscii) {
   EXPECT_EQ(log.WaitFinal(long_id).state, Status::STATE_ERROR);
   Request(bus, max_id, SceneText("triangle.yaml"));
   EXPECT_EQ(log.WaitFinal(max_id).state, Status::STATE_EXHAUSTED);
+}
+
+// A second request with the id of a queued one gets refused_duplicate (not final); the first
+// request goes on to its own final status, and the refusal is counted. (Before, the duplicate
+// got `error`, which the first request's client took for its own final answer.)
+TEST(DaemonTest, ADuplicateIdIsRefusedAndTheFirstRequestRunsOn) {
+  bus::InMemoryBus bus;
+  StatusLog log(bus);
+  PlanDaemon daemon(bus, DaemonOptions{});  // one worker, kept busy by "blocker"
+  Request(bus, "blocker", SceneText("heptagon.yaml"));
+  Request(bus, "d", SceneText("triangle.yaml"));
+  Request(bus, "d", SceneText("square.yaml"));
+  EXPECT_EQ(daemon.counters().rejected, 1);
+  Cancel(bus, "blocker");
+  EXPECT_EQ(log.WaitFinal("blocker").state, Status::STATE_CANCELLED);
+  const Status st = log.WaitFinal("d");
+  EXPECT_EQ(st.state, Status::STATE_EXHAUSTED) << st.message;
+  EXPECT_EQ(log.States("d"),
+            (std::vector<std::int8_t>{Status::STATE_QUEUED, Status::STATE_REFUSED_DUPLICATE,
+                                      Status::STATE_RUNNING, Status::STATE_EXHAUSTED}));
 }
 
 // Cancelling a queued request and a running one: both end `cancelled`; a worker busy with the

@@ -334,13 +334,77 @@ TEST(PlanAssemblerTest, ErrorAndCancelledHaveNoPlan) {
 TEST(RequestStateTest, FromTheLcmStateConstants) {
   using S = ::regrasp::plan_status_t;
   const std::pair<std::int8_t, RequestState> expected[] = {
-      {S::STATE_QUEUED, RequestState::kQueued},      {S::STATE_RUNNING, RequestState::kRunning},
-      {S::STATE_FOUND, RequestState::kFound},        {S::STATE_EXHAUSTED, RequestState::kExhausted},
-      {S::STATE_BUDGET, RequestState::kBudget},      {S::STATE_ERROR, RequestState::kError},
-      {S::STATE_CANCELLED, RequestState::kCancelled}};
+      {S::STATE_QUEUED, RequestState::kQueued},
+      {S::STATE_RUNNING, RequestState::kRunning},
+      {S::STATE_FOUND, RequestState::kFound},
+      {S::STATE_EXHAUSTED, RequestState::kExhausted},
+      {S::STATE_BUDGET, RequestState::kBudget},
+      {S::STATE_ERROR, RequestState::kError},
+      {S::STATE_CANCELLED, RequestState::kCancelled},
+      {S::STATE_REFUSED_DUPLICATE, RequestState::kRefusedDuplicate}};
   for (const auto& [lcm, state] : expected) EXPECT_EQ(RequestStateOf(lcm), state) << int(lcm);
   EXPECT_FALSE(RequestStateOf(static_cast<std::int8_t>(S::STATE_QUEUED - 1)).has_value());
-  EXPECT_FALSE(RequestStateOf(static_cast<std::int8_t>(S::STATE_CANCELLED + 1)).has_value());
+  EXPECT_FALSE(
+      RequestStateOf(static_cast<std::int8_t>(S::STATE_REFUSED_DUPLICATE + 1)).has_value());
+  EXPECT_EQ(S::STATE_REFUSED_DUPLICATE, 7);
+  EXPECT_EQ(ToString(RequestState::kRefusedDuplicate), "refused_duplicate");
+  EXPECT_FALSE(IsFinal(RequestState::kRefusedDuplicate));
+}
+
+// A refused_duplicate status answers someone else's second request with the id: the logger's
+// assembler keeps the first request open (state running, not finished, not newly finished) and
+// files it at its own final status with its plan's counts. (Before, the duplicate's `error`
+// closed the request and its later messages were counted late.)
+TEST(PlanAssemblerTest, ARefusedDuplicateLeavesTheRequestOpen) {
+  InMemoryBus bus;
+  const auto status = [&bus](std::int8_t state, const std::string& message, int nodes) {
+    ::regrasp::plan_status_t st{};
+    st.request_id = "a";
+    st.state = state;
+    st.message = message;
+    st.nodes_start_tree = nodes;
+    bus.Publish(Channels{}.PlanStatus(), EncodeMessage(st), 5);
+  };
+  status(::regrasp::plan_status_t::STATE_QUEUED, "queued", 0);
+  status(::regrasp::plan_status_t::STATE_RUNNING, "running", 0);
+  status(::regrasp::plan_status_t::STATE_REFUSED_DUPLICATE, "refused: ...", 0);
+  PlanAssembler assembler = FeedAll(bus);
+  EXPECT_FALSE(assembler.Finished("a"));
+  EXPECT_EQ(assembler.Progress("a")->state, RequestState::kRunning);
+  EXPECT_EQ(assembler.Progress("a")->message, "running");
+  EXPECT_TRUE(assembler.TakeNewlyFinished().empty());
+  status(::regrasp::plan_status_t::STATE_EXHAUSTED, "neither tree can grow", 4);
+  EXPECT_TRUE(assembler.Add(bus.messages().back()));
+  EXPECT_EQ(assembler.TakeNewlyFinished(), (std::vector<std::string>{"a"}));
+  EXPECT_EQ(assembler.Progress("a")->state, RequestState::kExhausted);
+  ASSERT_TRUE(assembler.AssembledPlan("a").has_value());
+  EXPECT_EQ(assembler.AssembledPlan("a")->stats.nodes_start_tree, 4);
+  EXPECT_EQ(assembler.late(), 0);
+}
+
+// The client's rule: a first status of refused_duplicate is its own refusal; after any other
+// first status, refused_duplicate is someone else's and the answer is the final status.
+TEST(RequestFollowerTest, AFirstRefusedDuplicateIsTheAnswer) {
+  RequestFollower sender;
+  EXPECT_TRUE(sender.Add(RequestState::kRefusedDuplicate));
+  EXPECT_EQ(sender.answer(), RequestState::kRefusedDuplicate);
+  EXPECT_TRUE(sender.Add(RequestState::kFound));  // the first request's: not this client's
+  EXPECT_EQ(sender.answer(), RequestState::kRefusedDuplicate);
+
+  RequestFollower original;
+  EXPECT_FALSE(original.Add(RequestState::kQueued));
+  EXPECT_FALSE(original.Add(RequestState::kRefusedDuplicate));
+  EXPECT_FALSE(original.Add(RequestState::kRunning));
+  EXPECT_FALSE(original.Add(RequestState::kRefusedDuplicate));
+  EXPECT_FALSE(original.answer().has_value());
+  EXPECT_TRUE(original.Add(RequestState::kExhausted));
+  EXPECT_EQ(original.answer(), RequestState::kExhausted);
+  EXPECT_TRUE(original.Add(RequestState::kError));  // later statuses change nothing
+  EXPECT_EQ(original.answer(), RequestState::kExhausted);
+
+  RequestFollower refused;  // an error (bad request) as the first status is the answer too
+  EXPECT_TRUE(refused.Add(RequestState::kError));
+  EXPECT_EQ(refused.answer(), RequestState::kError);
 }
 
 // Bytes on a plan channel that do not decode (garbage, truncated, another type's bytes, a huge

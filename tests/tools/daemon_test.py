@@ -81,7 +81,7 @@ def inside(binary, root, build):
         end = time.monotonic() + timeout
         while time.monotonic() < end:
             for st in statuses.get(rid, []):
-                if st.state >= regrasp.plan_status_t.STATE_FOUND:
+                if regrasp.plan_status_t.STATE_FOUND <= st.state <= regrasp.plan_status_t.STATE_CANCELLED:
                     return st
             pump(0.05)
         return None

@@ -18,8 +18,9 @@ LOG_SYNC_WORD = b"\xed\xa1\xda\x01"  # every LCM log event starts with it (big-e
 
 TREE_NAMES = {0: "start", 1: "goal"}
 STATE_NAMES = {0: "queued", 1: "running", 2: "found", 3: "exhausted", 4: "budget", 5: "error",
-               6: "cancelled"}
+               6: "cancelled", 7: "refused_duplicate"}
 FINAL_STATES = {2, 3, 4, 5, 6}
+REFUSED_DUPLICATE = 7  # answers a second request with the id; says nothing of the first
 
 
 def lcm_types():
@@ -100,7 +101,7 @@ class Collector:
         elif kind == "trajectory":
             req.trajectory = msg
             req.trajectories += 1
-        else:
+        elif msg.state != REFUSED_DUPLICATE:
             req.status = msg
             req.statuses += 1
         return kind, req

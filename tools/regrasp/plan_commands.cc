@@ -157,14 +157,19 @@ int RunRequest(const std::string& scene_path, const std::string& lcm_url,
   const auto bus = regrasp::bus::OpenLcmBus(lcm_url);
   const regrasp::bus::Channels channels{channel_suffix};
   std::optional<::regrasp::plan_status_t> final_status;
+  // Statuses for our id: LCM delivers them in Handle, on this thread, so all come after our
+  // publish, as RequestFollower wants.
+  regrasp::bus::RequestFollower follower;
   int nodes = 0;
   std::string handler_failure;  // an exception in the handler (a bug): ends the wait, exit 2
   bus->Subscribe(channels.PlanStatus(), [&](const regrasp::bus::BusMessage& m) {
     try {  // runs under LCM's C dispatch: nothing may escape
       ::regrasp::plan_status_t st{};
       if (!regrasp::bus::DecodeChecked(m.bytes, &st)) return;  // not ours to answer
-      if (st.request_id == request_id && st.state >= ::regrasp::plan_status_t::STATE_FOUND)
-        final_status = st;
+      const std::optional<regrasp::bus::RequestState> state =
+          regrasp::bus::RequestStateOf(st.state);
+      if (st.request_id != request_id || !state) return;
+      if (follower.Add(*state) && !final_status) final_status = st;
     } catch (const std::exception& e) {
       if (handler_failure.empty()) handler_failure = e.what();
     } catch (...) {
@@ -198,6 +203,12 @@ int RunRequest(const std::string& scene_path, const std::string& lcm_url,
         {request_id, state, st.nodes_start_tree, st.nodes_goal_tree, st.cf_transitions, nodes});
   } else {
     std::cout << "request " << request_id << ": " << state << ": " << st.message << "\n";
+  }
+  if (st.state == ::regrasp::plan_status_t::STATE_REFUSED_DUPLICATE) {
+    std::cerr << "regrasp: error: request " << request_id
+              << ": refused: a request with this id is already queued or running (choose "
+                 "another --request-id)\n";
+    return kExitInputError;
   }
   if (st.state == ::regrasp::plan_status_t::STATE_ERROR) {
     std::cerr << "regrasp: error: request " << request_id << ": " << st.message << "\n";

@@ -10,6 +10,7 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <thread>
 #include <utility>
@@ -70,6 +71,7 @@ class PlanDaemon::Impl {
   std::condition_variable wake_;
   std::deque<Job> queue_;
   std::map<std::string, std::shared_ptr<std::atomic<bool>>> active_;  // running, by id
+  std::set<std::string> announcing_;  // accepted, `queued` being published, not yet in queue_
   DaemonCounters counters_;
   bool shutting_down_ = false;
   std::string fatal_;  // the first failure, "" while there is none
@@ -193,11 +195,17 @@ void PlanDaemon::Impl::OnRequest(const bus::BusMessage& m) {
   std::unique_lock<std::mutex> lock(mutex_);
   ++counters_.received;
   if (problem.empty()) {
-    bool duplicate = active_.count(req.request_id) > 0;
+    bool duplicate = active_.count(req.request_id) > 0 || announcing_.count(req.request_id) > 0;
     for (const Job& j : queue_) duplicate = duplicate || j.request_id == req.request_id;
-    if (duplicate)
-      problem = "request_id '" + req.request_id + "' is already queued or running";
-    else if (shutting_down_)
+    if (duplicate) {
+      ++counters_.rejected;
+      lock.unlock();
+      PublishStatus(req.request_id, ::regrasp::plan_status_t::STATE_REFUSED_DUPLICATE,
+                    "refused: a request with id '" + req.request_id +
+                        "' is already queued or running (that one goes on)");
+      return;
+    }
+    if (shutting_down_)
       problem = "the daemon is shutting down";
     else if (queue_.size() >= options_.max_queue)
       problem = "queue full (" + std::to_string(options_.max_queue) +
@@ -214,9 +222,21 @@ void PlanDaemon::Impl::OnRequest(const bus::BusMessage& m) {
   job.scene_yaml = std::move(req.scene_yaml);
   job.max_nodes = req.max_nodes;
   job.time_limit_s = req.time_limit_s;
-  queue_.push_back(std::move(job));
+  // `queued` goes out before a worker can take the job (and publish `running`): a client reads
+  // the first status for its id as the daemon's answer to its request (RequestFollower). The id
+  // is held in announcing_ meanwhile, so a duplicate is still refused.
+  announcing_.insert(job.request_id);
   lock.unlock();
-  PublishStatus(req.request_id, ::regrasp::plan_status_t::STATE_QUEUED, "queued");
+  const bool announced =
+      PublishStatus(job.request_id, ::regrasp::plan_status_t::STATE_QUEUED, "queued");
+  lock.lock();
+  announcing_.erase(job.request_id);
+  const bool too_late = shutting_down_;
+  if (announced && !too_late) queue_.push_back(std::move(job));
+  lock.unlock();
+  if (announced && too_late)
+    PublishStatus(req.request_id, ::regrasp::plan_status_t::STATE_CANCELLED,
+                  "cancelled: the daemon is shutting down");
   wake_.notify_one();
 }
 

@@ -247,7 +247,7 @@ std::string SceneNameOf(const std::string& yaml_text) {
 
 std::optional<RequestState> RequestStateOf(std::int8_t state) {
   if (state < ::regrasp::plan_status_t::STATE_QUEUED ||
-      state > ::regrasp::plan_status_t::STATE_CANCELLED)
+      state > ::regrasp::plan_status_t::STATE_REFUSED_DUPLICATE)
     return std::nullopt;
   return static_cast<RequestState>(state - ::regrasp::plan_status_t::STATE_QUEUED);
 }
@@ -268,12 +268,27 @@ std::string_view ToString(RequestState state) {
       return "error";
     case RequestState::kCancelled:
       return "cancelled";
+    case RequestState::kRefusedDuplicate:
+      return "refused_duplicate";
   }
   return "?";
 }
 
 bool IsFinal(RequestState state) {
-  return state != RequestState::kQueued && state != RequestState::kRunning;
+  return state != RequestState::kQueued && state != RequestState::kRunning &&
+         state != RequestState::kRefusedDuplicate;
+}
+
+bool RequestFollower::Add(RequestState state) {
+  if (answer_) return true;
+  const bool first = !heard_;
+  heard_ = true;
+  if (state == RequestState::kRefusedDuplicate) {
+    if (first) answer_ = state;  // this client sent the duplicate
+  } else if (IsFinal(state)) {
+    answer_ = state;
+  }
+  return answer_.has_value();
 }
 
 int RequestProgress::missing() const {
@@ -331,6 +346,7 @@ bool PlanAssembler::Add(const BusMessage& message) {
     if (!state || !std::isfinite(m->elapsed_s)) return bad();
     if (late(m->request_id)) return true;
     Record& r = RecordFor(m->request_id);
+    if (*state == RequestState::kRefusedDuplicate) return true;  // about another request
     r.progress.state = *state;
     r.progress.message = m->message;
     if (IsFinal(*state)) {

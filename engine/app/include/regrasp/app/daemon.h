@@ -4,9 +4,11 @@
 // honours cancel requests, and publishes a heartbeat every period.
 //
 // Bad input never takes it down: an undecodable message is counted (the heartbeat says how
-// many); a request without an id, with an oversized scene, with bad overrides, with an id
-// already queued or running, arriving while the queue is full, or whose scene fails
-// validation gets an `error` status naming the problem — and the next good request is served.
+// many); a request without an id, with an oversized scene, with bad overrides, arriving while
+// the queue is full, or whose scene fails validation gets an `error` status naming the problem
+// — and the next good request is served. A request with the id of one already queued or
+// running gets `refused_duplicate` (not final: the first request goes on to its own final
+// status). An accepted request's `queued` is published before a worker can start it.
 //
 // A bus that refuses a publish (bus::BusError) cannot be served on: the daemon records the
 // first such failure (fatal_error()), Run returns kBusFailed, and the caller shuts down and

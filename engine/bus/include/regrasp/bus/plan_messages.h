@@ -36,16 +36,48 @@ class PlanPublisher {
 };
 
 /// The state a plan_status_t reports (its STATE_* constants, in the same order).
-enum class RequestState { kQueued, kRunning, kFound, kExhausted, kBudget, kError, kCancelled };
+enum class RequestState {
+  kQueued,
+  kRunning,
+  kFound,
+  kExhausted,
+  kBudget,
+  kError,
+  kCancelled,
+  kRefusedDuplicate,  // a second request with the id of one queued or running was refused
+};
 
-/// "queued", "running", "found", "exhausted", "budget", "error", "cancelled".
+/// "queued", "running", "found", "exhausted", "budget", "error", "cancelled",
+/// "refused_duplicate".
 std::string_view ToString(RequestState state);
 
 /// The RequestState of a plan_status_t.state value; nullopt for a value outside STATE_*.
 std::optional<RequestState> RequestStateOf(std::int8_t lcm_state);
 
-/// Found, exhausted, budget, error and cancelled end a request; queued and running do not.
+/// Found, exhausted, budget, error and cancelled end a request; queued, running and
+/// refused_duplicate (which answers a duplicate, not the request already there) do not.
 bool IsFinal(RequestState state);
+
+/// How a client that has just published a request reads the statuses for its id, in arrival
+/// order, beginning with the first after its publish (`regrasp request`). Several clients may
+/// send the same id; the daemon answers a duplicate of a queued or running id with
+/// refused_duplicate. The rule: a client whose first status for the id is refused_duplicate
+/// sent the duplicate (its answer is refused_duplicate); any other client ignores
+/// refused_duplicate and waits for the id's final status. (Ids are the only identity a status
+/// carries: a client whose request is refused after it has heard the earlier request's statuses
+/// takes that request's final status as its own. Unique ids avoid this; the default
+/// "<scene>-<pid>" is one.)
+class RequestFollower {
+ public:
+  /// Takes the state of the next status for the client's id; true when it is the answer.
+  bool Add(RequestState state);
+  /// The answer: a final state or refused_duplicate; nullopt while waiting.
+  std::optional<RequestState> answer() const { return answer_; }
+
+ private:
+  bool heard_ = false;
+  std::optional<RequestState> answer_;
+};
 
 /// What has been received about one request so far (PlanAssembler::Progress).
 struct RequestProgress {
@@ -77,7 +109,8 @@ struct RequestProgress {
 /// name, see AssembledPlan), PlanNode (counted per tree), PlanTrajectory (path and samples) and
 /// PlanStatus. A request appears at its first message on any of them. The first final status
 /// closes it: later messages for the same request id are counted in late() and otherwise
-/// ignored (so a daemon's "duplicate request id" error cannot overwrite a finished plan).
+/// ignored. A refused_duplicate status (the daemon refusing a second request with the id) leaves
+/// the request as it is: it stays open until its own final status.
 ///
 /// Bytes on those channels that do not decode as their type, do not fill the message exactly,
 /// or decode to values a plan cannot hold (an unknown enum value, a non-finite number, sample
