@@ -55,6 +55,28 @@ TEST(AppendControlEscapeTest, EveryAsciiByte) {
   EXPECT_EQ(out, "");
 }
 
+// The three Unicode line breaks outside ASCII are escaped in a one-line message (NEL C2 85,
+// LINE SEPARATOR E2 80 A8, PARAGRAPH SEPARATOR E2 80 A9), at the start, the middle and the end;
+// their neighbours (U+2027, U+202A, U+0084, U+00A0) and a cut-off E2 80 are kept as they are.
+TEST(PrintableTest, EscapesUnicodeLineBreaks) {
+  EXPECT_EQ(Printable("a\xe2\x80\xa8"
+                      "b"),
+            "a\\u2028b");
+  EXPECT_EQ(Printable("\xe2\x80\xa9"
+                      "end"),
+            "\\u2029end");
+  EXPECT_EQ(Printable("x\xc2\x85"), "x\\u0085");
+  EXPECT_EQ(Printable("\xe2\x80\xa8\xe2\x80\xa9\xc2\x85"), "\\u2028\\u2029\\u0085");
+  const std::string kept = "\xe2\x80\xa7\xe2\x80\xaa\xc2\x84\xc2\xa0";
+  EXPECT_EQ(Printable(kept), kept);
+  EXPECT_EQ(Printable("ab\xe2\x80"), "ab\xe2\x80");
+  std::string out;
+  EXPECT_EQ(AppendUnicodeBreakEscape("a\xe2\x80\xa8", 1, out), 3u);
+  EXPECT_EQ(out, "\\u2028");
+  EXPECT_EQ(AppendUnicodeBreakEscape("a\xe2\x80\xa8", 0, out), 0u);
+  EXPECT_EQ(out, "\\u2028");
+}
+
 // Printable: escapes, keeps UTF-8, and cuts after max_chars input bytes with "...".
 TEST(PrintableTest, EscapesAndCuts) {
   EXPECT_EQ(Printable("a\nb\x01\x7f"), "a\\nb\\x01\\x7f");

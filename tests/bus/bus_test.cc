@@ -45,6 +45,26 @@ TEST(BusTest, InMemoryDeliversInOrder) {
   EXPECT_EQ(seen, (std::vector<std::string>{"A:3", "A2:10", "A:0", "A2:12"}));
 }
 
+// Delivery::kInHandle: Publish only records and queues; each Handle delivers the oldest queued
+// message (1), and with none queued returns 0 after its timeout (0 ms here: at once).
+TEST(BusTest, InMemoryCanDeliverInHandle) {
+  InMemoryBus bus(InMemoryBus::Delivery::kInHandle);
+  std::vector<std::int64_t> seen;
+  bus.Subscribe("A", [&seen](const InMemoryBus::Message& m) { seen.push_back(m.utime); });
+  bus.Publish("A", {1}, 10);
+  bus.Publish("B", {2}, 11);
+  bus.Publish("A", {3}, 12);
+  EXPECT_TRUE(seen.empty());
+  EXPECT_EQ(bus.messages().size(), 3u);
+  EXPECT_EQ(bus.Handle(0), 1);
+  EXPECT_EQ(seen, std::vector<std::int64_t>{10});
+  EXPECT_EQ(bus.Handle(0), 1);  // B: no subscriber, handled all the same
+  EXPECT_EQ(bus.Handle(0), 1);
+  EXPECT_EQ(seen, (std::vector<std::int64_t>{10, 12}));
+  EXPECT_EQ(bus.Handle(0), 0);
+  EXPECT_EQ(InMemoryBus().Handle(0), 0);  // kInPublish: nothing ever waits
+}
+
 // The log file bus writes a standard LCM log that lcm::LogFile reads back: channels, bytes and
 // the engine's own timestamps, in order.
 TEST(BusTest, LogFileRoundTrip) {

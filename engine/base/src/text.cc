@@ -38,16 +38,36 @@ bool AppendControlEscape(unsigned char c, std::string& out) {
   return true;
 }
 
+std::size_t AppendUnicodeBreakEscape(std::string_view text, std::size_t at, std::string& out) {
+  const std::string_view rest = text.substr(at);
+  if (rest.substr(0, 2) == "\xc2\x85") {
+    out += "\\u0085";
+    return 2;
+  }
+  if (rest.substr(0, 3) == "\xe2\x80\xa8") {
+    out += "\\u2028";
+    return 3;
+  }
+  if (rest.substr(0, 3) == "\xe2\x80\xa9") {
+    out += "\\u2029";
+    return 3;
+  }
+  return 0;
+}
+
 std::string Printable(std::string_view text, std::size_t max_chars) {
   std::string out;
-  std::size_t shown = 0;
-  for (char ch : text) {
-    if (shown == max_chars) {
+  for (std::size_t i = 0; i < text.size();) {
+    if (i >= max_chars) {
       out += "...";
       break;
     }
-    if (!AppendControlEscape(static_cast<unsigned char>(ch), out)) out += ch;
-    ++shown;
+    if (const std::size_t n = AppendUnicodeBreakEscape(text, i, out)) {
+      i += n;
+      continue;
+    }
+    if (!AppendControlEscape(static_cast<unsigned char>(text[i]), out)) out += text[i];
+    ++i;
   }
   return out;
 }

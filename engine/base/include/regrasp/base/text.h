@@ -17,9 +17,17 @@ std::string OneLine(std::string_view text);
 /// nothing and returns false. Shared by the error messages and the scene writer's quoting.
 bool AppendControlEscape(unsigned char c, std::string& out);
 
-/// `text` with its ASCII control bytes escaped (AppendControlEscape) and cut after `max_chars`
-/// bytes with "...", so that a message quoting user input stays on one line. Other bytes, UTF-8
-/// included, are kept.
+/// When `text` at byte `at` starts one of the Unicode line breaks outside ASCII — NEL U+0085
+/// (C2 85), LINE SEPARATOR U+2028 (E2 80 A8), PARAGRAPH SEPARATOR U+2029 (E2 80 A9), which
+/// editors, terminals and JSON-reading tools may show as a new line — appends its escape
+/// ("\u0085", "\u2028", "\u2029") to `out` and returns its length in bytes; else appends
+/// nothing and returns 0.
+std::size_t AppendUnicodeBreakEscape(std::string_view text, std::size_t at, std::string& out);
+
+/// `text` with its ASCII control bytes escaped (AppendControlEscape) and its Unicode line breaks
+/// too (AppendUnicodeBreakEscape), cut after `max_chars` input bytes with "...", so that a
+/// message quoting user input stays on one line. Other bytes, the rest of UTF-8 included, are
+/// kept.
 std::string Printable(std::string_view text, std::size_t max_chars = 60);
 
 }  // namespace regrasp::base
