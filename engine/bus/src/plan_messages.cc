@@ -149,16 +149,11 @@ void PlanPublisher::Finish(const planner::Plan& plan) {
 
 namespace {
 
-// Decodes after the walk (wire_check.h); the generated decoder can still throw (std::string::assign
-// on a length the walk did not vouch for would), which DecodeLcm catches.
+// The checked decoder of wire_check.h, as an optional.
 template <class T>
-std::optional<T> Decode(const std::vector<std::uint8_t>& bytes,
-                        bool (*well_formed)(const std::vector<std::uint8_t>&)) {
-  if (bytes.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()) ||
-      !well_formed(bytes))
-    return std::nullopt;
+std::optional<T> Decode(const std::vector<std::uint8_t>& bytes) {
   T msg;
-  if (!DecodeLcm(bytes, &msg)) return std::nullopt;
+  if (!DecodeChecked(bytes, &msg)) return std::nullopt;
   return msg;
 }
 
@@ -255,7 +250,7 @@ std::string SceneNameOf(const std::string& yaml_text) {
 
 std::optional<RequestState> RequestStateOf(std::int8_t state) {
   if (state < ::regrasp::plan_status_t::STATE_QUEUED ||
-      state > ::regrasp::plan_status_t::STATE_CANCELLED)
+      state > ::regrasp::plan_status_t::STATE_REFUSED_DUPLICATE)
     return std::nullopt;
   return static_cast<RequestState>(state - ::regrasp::plan_status_t::STATE_QUEUED);
 }
@@ -276,12 +271,27 @@ std::string_view ToString(RequestState state) {
       return "error";
     case RequestState::kCancelled:
       return "cancelled";
+    case RequestState::kRefusedDuplicate:
+      return "refused_duplicate";
   }
   return "?";
 }
 
 bool IsFinal(RequestState state) {
-  return state != RequestState::kQueued && state != RequestState::kRunning;
+  return state != RequestState::kQueued && state != RequestState::kRunning &&
+         state != RequestState::kRefusedDuplicate;
+}
+
+bool RequestFollower::Add(RequestState state) {
+  if (answer_) return true;
+  const bool first = !heard_;
+  heard_ = true;
+  if (state == RequestState::kRefusedDuplicate) {
+    if (first) answer_ = state;  // this client sent the duplicate
+  } else if (IsFinal(state)) {
+    answer_ = state;
+  }
+  return answer_.has_value();
 }
 
 int RequestProgress::missing() const {
@@ -314,7 +324,7 @@ bool PlanAssembler::Add(const BusMessage& message) {
   };
 
   if (channel == channels_.PlanNode()) {
-    const auto m = Decode<::regrasp::plan_node_t>(message.bytes, WellFormedPlanNode);
+    const auto m = Decode<::regrasp::plan_node_t>(message.bytes);
     if (!m || !TreeOf(m->tree)) return bad();
     if (late(m->request_id)) return true;
     RequestProgress& p = RecordFor(m->request_id).progress;
@@ -322,7 +332,7 @@ bool PlanAssembler::Add(const BusMessage& message) {
     return true;
   }
   if (channel == channels_.PlanTrajectory()) {
-    const auto m = Decode<::regrasp::trajectory_t>(message.bytes, WellFormedTrajectory);
+    const auto m = Decode<::regrasp::trajectory_t>(message.bytes);
     if (!m) return bad();
     std::optional<planner::Plan> plan = PlanOf(*m);
     if (!plan) return bad();
@@ -333,12 +343,13 @@ bool PlanAssembler::Add(const BusMessage& message) {
     return true;
   }
   if (channel == channels_.PlanStatus()) {
-    const auto m = Decode<::regrasp::plan_status_t>(message.bytes, WellFormedPlanStatus);
+    const auto m = Decode<::regrasp::plan_status_t>(message.bytes);
     if (!m) return bad();
     const std::optional<RequestState> state = RequestStateOf(m->state);
     if (!state || !std::isfinite(m->elapsed_s)) return bad();
     if (late(m->request_id)) return true;
     Record& r = RecordFor(m->request_id);
+    if (*state == RequestState::kRefusedDuplicate) return true;  // about another request
     r.progress.state = *state;
     r.progress.message = m->message;
     if (IsFinal(*state)) {
@@ -358,7 +369,7 @@ bool PlanAssembler::Add(const BusMessage& message) {
     return true;
   }
   if (channel == channels_.PlanRequest()) {
-    const auto m = Decode<::regrasp::plan_request_t>(message.bytes, WellFormedPlanRequest);
+    const auto m = Decode<::regrasp::plan_request_t>(message.bytes);
     if (!m) return bad();
     if (late(m->request_id)) return true;
     Record& r = RecordFor(m->request_id);
