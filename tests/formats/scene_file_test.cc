@@ -645,6 +645,10 @@ TEST(SceneFileTest, PlannerRanges) {
        "scene.yaml:29:13: planner.step_deg: ", "^must be > 0, got -1$"},
       {"  min_step_deg: 0.005", "  min_step_deg: 0",
        "scene.yaml:30:17: planner.min_step_deg: ", "^must be > 0, got 0$"},
+      // Finer than a finger can be placed (a placement check failed as an internal error).
+      {"  contact_epsilon: 0.05", "  contact_epsilon: 4.9e-324",
+       "scene.yaml:28:20: planner.contact_epsilon: ",
+       R"(^must be >= \S+ \(1e-8 of the scene's size, the object's radius plus a finger's reach\), got 4\.9e-324$)"},
       // Positive but 0 once converted to radians (a zero minimum step was accepted).
       {"  min_step_deg: 0.005", "  min_step_deg: 4.9e-324",
        "scene.yaml:30:17: planner.min_step_deg: ",

@@ -5,6 +5,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -20,6 +21,7 @@
 
 #include "regrasp/base/check.h"
 #include "regrasp/base/files.h"
+#include "regrasp/base/number_text.h"
 #include "regrasp/geometry/hand.h"
 #include "regrasp/geometry/polygon.h"
 #include "regrasp/geometry/pose2.h"
@@ -45,6 +47,8 @@ constexpr std::size_t kMaxPolygonVertices = 1024;
 constexpr std::size_t kMaxFingers = 16;
 constexpr std::size_t kMaxLinksPerFinger = 16;
 constexpr double kMaxJointDeg = 360.0;
+// planner.contact_epsilon's floor per unit of the scene's size (see the check in ParseScene).
+constexpr double kMinContactEpsilonPerSize = 1e-8;
 // Names and descriptions are bounded by the file size only.
 constexpr std::size_t kAnyLength = std::numeric_limits<std::size_t>::max();
 
@@ -354,6 +358,26 @@ planner::Scene SceneParser::Parse(const YAML::Node& document) const {
     object.emplace(scene.object);
   } catch (const base::InputError& e) {
     r_.Fail(object_value, e.what());
+  }
+  // A finger closes onto the object to about 1e-9 of the scene's size (the grasp placement's
+  // touch tolerance); a contact band finer than 1e-8 of that size (10 times it) cannot be met.
+  double scene_size = 1.0 + object->BoundingRadius();
+  for (const geometry::FingerDef& finger : scene.hand.fingers) {
+    double reach = geometry::Norm(finger.p_PoJ_P);
+    for (const geometry::LinkDef& link : finger.links) reach += link.length;
+    scene_size = std::max(scene_size, 1.0 + object->BoundingRadius() + reach);
+  }
+  if (scene.planner.contact_epsilon < kMinContactEpsilonPerSize * scene_size) {
+    const std::optional<YamlValue> planner_value = top.Get("planner");
+    std::optional<YamlValue> e;
+    if (planner_value) e = YamlMap(r_, *planner_value, kPlannerKeys).Get("contact_epsilon");
+    const std::string what =
+        "must be >= " + base::FormatNumber(kMinContactEpsilonPerSize * scene_size) +
+        " (1e-8 of the scene's size, the object's radius plus a finger's "
+        "reach), got " +
+        (e ? r_.Text(*e) : "the default " + base::FormatNumber(scene.planner.contact_epsilon));
+    if (e) r_.Fail(*e, what);
+    r_.Fail(object_value.mark, "planner.contact_epsilon", what);
   }
   for (const planner::SceneEnd end : {planner::SceneEnd::kStart, planner::SceneEnd::kGoal}) {
     const std::string_view key = planner::ToString(end);
