@@ -54,8 +54,8 @@ constexpr auto kPollPeriod = std::chrono::milliseconds(100);
 constexpr auto kReapRetry = std::chrono::milliseconds(5);
 constexpr auto kSummaryPeriod = std::chrono::seconds(1);
 
-// The worker as a path posix_spawnp will run, checked before anything starts so that a wrong
-// REGRASP_BATCH_WORKER is one error, not a batch of `crashed` rows.
+// The worker as a path Spawn will run (a path, or a name found in PATH), checked before anything
+// starts so that a wrong REGRASP_BATCH_WORKER is one error, not a batch of `crashed` rows.
 void CheckWorker(const std::string& worker) {
   auto executable = [](const fs::path& p) {
     std::error_code ec;

@@ -4,7 +4,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
-#include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/stat.h>
 #include <sys/types.h>
 #include <sys/wait.h>
@@ -87,9 +87,64 @@ void ReadAvailable(int& fd, std::string& into) {
   }
 }
 
+namespace {
+
+// The program posix_spawnp would run for `worker`: itself when it names a path, else the first
+// executable of that name in PATH (CheckWorker has found one); resolved before fork, since the
+// child may only call async-signal-safe functions.
+std::string ResolveWorker(const std::string& worker) {
+  if (worker.find('/') != std::string::npos) return worker;
+  const char* path = std::getenv("PATH");
+  std::string_view dirs = path ? path : "";
+  while (true) {
+    const std::size_t colon = dirs.find(':');
+    const std::string_view dir = dirs.substr(0, colon);
+    const std::string candidate =
+        (dir.empty() ? std::string(".") : std::string(dir)) + "/" + worker;
+    if (::access(candidate.c_str(), X_OK) == 0) return candidate;
+    if (colon == std::string_view::npos) break;
+    dirs.remove_prefix(colon + 1);
+  }
+  return worker;
+}
+
+// In the child after fork: reports errno on `report` and exits 127.
+[[noreturn]] void ChildFailed(int report) {
+  const int error = errno;
+  const ssize_t ignored = ::write(report, &error, sizeof error);
+  (void)ignored;
+  ::_exit(127);
+}
+
+// In the child between fork and exec: only async-signal-safe calls. Reports the errno of a
+// failure on `report` and exits 127.
+[[noreturn]] void StartChild(pid_t parent, int out_fd, int err_fd, int report, const char* program,
+                             char* const* argv) {
+  auto fail = [report]() { ChildFailed(report); };
+  // Its own process group: a terminal's Ctrl-C reaches only the batch, and a timeout's signal
+  // reaches whatever the worker started.
+  if (::setpgid(0, 0) != 0) fail();
+  // Dies with the batch: a SIGKILLed batch cannot stop its workers itself, and a worker left
+  // running would write into the folder a resumed batch plans the same scene into. The parent
+  // may have died before prctl: then this process has been reparented already.
+  if (::prctl(PR_SET_PDEATHSIG, SIGKILL) != 0) fail();
+  if (::getppid() != parent) ::_exit(127);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGPIPE, SIGCHLD}) ::signal(sig, SIG_DFL);
+  sigset_t none;
+  sigemptyset(&none);
+  if (::sigprocmask(SIG_SETMASK, &none, nullptr) != 0) fail();
+  const int null_fd = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
+  if (null_fd < 0 || ::dup2(null_fd, 0) < 0 || ::dup2(out_fd, 1) < 0 || ::dup2(err_fd, 2) < 0)
+    fail();
+  ::execve(program, argv, environ);
+  ChildFailed(report);
+}
+
+}  // namespace
+
 std::string Spawn(Worker& w, const std::string& worker,
                   std::optional<planner::PlannerMethod> method) {
-  int out_pipe[2], err_pipe[2];
+  int out_pipe[2], err_pipe[2], report_pipe[2];
   if (::pipe2(out_pipe, O_CLOEXEC) != 0)
     return std::string("cannot create a pipe: ") + std::strerror(errno);
   if (::pipe2(err_pipe, O_CLOEXEC) != 0) {
@@ -98,40 +153,53 @@ std::string Spawn(Worker& w, const std::string& worker,
     ::close(out_pipe[1]);
     return std::string("cannot create a pipe: ") + std::strerror(error);
   }
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_adddup2(&actions, out_pipe[1], 1);
-  posix_spawn_file_actions_adddup2(&actions, err_pipe[1], 2);
-  posix_spawnattr_t attr;
-  posix_spawnattr_init(&attr);
-  posix_spawnattr_setflags(&attr,
-                           POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
-  posix_spawnattr_setpgroup(&attr, 0);
-  sigset_t none, defaults;
-  sigemptyset(&none);
-  posix_spawnattr_setsigmask(&attr, &none);
-  sigemptyset(&defaults);
-  for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGPIPE, SIGCHLD}) sigaddset(&defaults, sig);
-  posix_spawnattr_setsigdefault(&attr, &defaults);
+  if (::pipe2(report_pipe, O_CLOEXEC) != 0) {
+    const int error = errno;
+    for (int fd : {out_pipe[0], out_pipe[1], err_pipe[0], err_pipe[1]}) ::close(fd);
+    return std::string("cannot create a pipe: ") + std::strerror(error);
+  }
 
+  // Everything the child needs, made before fork.
+  const std::string program = ResolveWorker(worker);
   std::vector<std::string> args = {worker};
   for (std::string& a : BatchWorkerArguments({w.scene->file, w.partial, method}))
     args.push_back(std::move(a));
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
-  const int rc = ::posix_spawnp(&w.pid, worker.c_str(), &actions, &attr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  posix_spawnattr_destroy(&attr);
+  const pid_t parent = ::getpid();
+
+  const pid_t pid = ::fork();
+  if (pid == 0)
+    StartChild(parent, out_pipe[1], err_pipe[1], report_pipe[1], program.c_str(), argv.data());
+  const int fork_error = errno;
   ::close(out_pipe[1]);
   ::close(err_pipe[1]);
-  if (rc != 0) {
+  ::close(report_pipe[1]);
+  if (pid < 0) {
+    ::close(out_pipe[0]);
+    ::close(err_pipe[0]);
+    ::close(report_pipe[0]);
+    w.pid = -1;
+    return "cannot start the worker " + worker + ": " + std::strerror(fork_error);
+  }
+  // Also here, so that the group exists once Spawn returns whichever process runs first.
+  ::setpgid(pid, pid);
+  // The report pipe closes on exec; an errno on it means the child failed before.
+  int child_error = 0;
+  ssize_t n;
+  do {
+    n = ::read(report_pipe[0], &child_error, sizeof child_error);
+  } while (n < 0 && errno == EINTR);
+  ::close(report_pipe[0]);
+  if (n == static_cast<ssize_t>(sizeof child_error)) {
+    ::waitpid(pid, nullptr, 0);
     ::close(out_pipe[0]);
     ::close(err_pipe[0]);
     w.pid = -1;
-    return "cannot start the worker " + worker + ": " + std::strerror(rc);
+    return "cannot start the worker " + worker + ": " + std::strerror(child_error);
   }
+  w.pid = pid;
   w.out_fd = out_pipe[0];
   w.err_fd = err_pipe[0];
   for (int fd : {w.out_fd, w.err_fd}) ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) | O_NONBLOCK);

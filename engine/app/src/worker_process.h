@@ -1,7 +1,8 @@
 // The batch's worker processes (batch_runner.cc's RunBatch, private to app): starting one worker
 // per scene (batch_worker.h: its arguments, result record and exit statuses) in its own process
-// group, reading its pipes, signalling it, and turning its end (exit status, result record, plan
-// files) into a summary row.
+// group, killed by the kernel when the batch dies (PR_SET_PDEATHSIG: a SIGKILLed batch leaves no
+// worker writing into a folder a resumed batch plans again), reading its pipes, signalling it,
+// and turning its end (exit status, result record, plan files) into a summary row.
 #pragma once
 
 #include <sys/types.h>
@@ -52,8 +53,8 @@ std::string SignalName(int sig);
 void CloseFd(int& fd);
 /// Reads what is available; closes the descriptor at end of file or on error.
 void ReadAvailable(int& fd, std::string& into);
-/// Starts `WORKER batch-worker SCENE PARTIAL [--method M]` (BatchWorkerArguments). Returns the
-/// error text on failure.
+/// Starts `WORKER batch-worker SCENE PARTIAL [--method M]` (BatchWorkerArguments) in a new
+/// process group, with SIGKILL as its parent-death signal. Returns the error text on failure.
 std::string Spawn(Worker& w, const std::string& worker,
                   std::optional<planner::PlannerMethod> method);
 /// Sends sig to the worker's process group.
