@@ -4,6 +4,7 @@
 #include "regrasp/app/plan_directory.h"
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -12,6 +13,7 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "app/app_test_files.h"
 #include "regrasp/base/check.h"
@@ -36,6 +38,20 @@ TEST(CreateOutputDirectoryTest, MakesOrRefuses) {
   EXPECT_EQ(CreateOutputDirectory(tmp.path() / "file"), "exists and is not a directory");
   const std::string below_a_file = CreateOutputDirectory(tmp.path() / "file" / "sub");
   EXPECT_EQ(below_a_file.rfind("cannot create directory: ", 0), 0u) << below_a_file;
+}
+
+// A symlink in place of the directory is refused, even one to a directory, which stays empty.
+TEST(CreateOutputDirectoryTest, RefusesASymlinkedDirectory) {
+  TempDir tmp;
+  fs::create_directory(tmp.path() / "elsewhere");
+  fs::create_directory_symlink("elsewhere", tmp.path() / "out");
+  EXPECT_EQ(CreateOutputDirectory(tmp.path() / "out"),
+            "is a symbolic link; refusing to write through it");
+  EXPECT_THROW(
+      (void)PlanIntoDirectory(formats::LoadSceneFile(testing::ShippedScene("triangle.yaml")),
+                              tmp.path() / "out"),
+      base::InputError);
+  EXPECT_TRUE(fs::is_empty(tmp.path() / "elsewhere"));
 }
 
 // The triangle (an exhausted search of 5 + 5 nodes) into a directory: plan.json reads back as
@@ -88,6 +104,48 @@ TEST(PlanIntoDirectoryTest, AFoundPlanBroadcastsItsTrajectory) {
   for (const lcm::LogEvent* e = log.readNextEvent(); e; e = log.readNextEvent())
     trajectories += e->channel == "REGRASP_PLAN_TRAJECTORY" ? 1 : 0;
   EXPECT_EQ(trajectories, 1);
+}
+
+// A symlink in place of any of the three files is refused before planning, naming it; the file
+// it points at keeps its bytes and nothing is written.
+TEST(PlanIntoDirectoryTest, RefusesASymlinkedOutputFile) {
+  const planner::Scene scene = formats::LoadSceneFile(testing::ShippedScene("triangle.yaml"));
+  for (const char* name : {"plan.lcmlog", "plan.json", "trajectory.csv"}) {
+    TempDir tmp;
+    fs::create_directory(tmp.path() / "out");
+    std::ofstream(tmp.path() / "precious") << "not a plan";
+    fs::create_symlink("../precious", tmp.path() / "out" / name);
+    try {
+      (void)PlanIntoDirectory(scene, tmp.path() / "out");
+      ADD_FAILURE() << name << ": no error";
+    } catch (const base::InputError& e) {
+      EXPECT_EQ(std::string(e.what()), (tmp.path() / "out" / name).string() +
+                                           ": is a symbolic link; refusing to write through it");
+    }
+    EXPECT_EQ(Read(tmp.path() / "precious"), "not a plan") << name;
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(tmp.path() / "out"))
+      names.push_back(e.path().filename().string());
+    EXPECT_EQ(names, std::vector<std::string>{name});
+  }
+}
+
+// The temporaries a killed writer left in DIR are removed; a running process's stay.
+TEST(PlanIntoDirectoryTest, RemovesStaleTemporaries) {
+  TempDir tmp;
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) ::_exit(0);
+  ASSERT_EQ(::waitpid(child, nullptr, 0), child);  // reaped: a pid of no process
+  const std::string stale = ".plan.json.tmp." + std::to_string(child) + ".0";
+  const std::string live = ".plan.json.tmp." + std::to_string(::getppid()) + ".0";
+  std::ofstream(tmp.path() / stale) << "{";
+  std::ofstream(tmp.path() / live) << "{";
+  (void)PlanIntoDirectory(formats::LoadSceneFile(testing::ShippedScene("triangle.yaml")),
+                          tmp.path());
+  EXPECT_FALSE(fs::exists(tmp.path() / stale));
+  EXPECT_TRUE(fs::exists(tmp.path() / live));
+  EXPECT_TRUE(fs::exists(tmp.path() / "plan.json"));
 }
 
 // A directory that does not exist is bad input naming the file that cannot be written.

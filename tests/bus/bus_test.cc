@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <lcm/lcm-cpp.hpp>
 #include <memory>
 #include <regex>
+#include <string>
 #include <type_traits>
 
 #include "regrasp/base/check.h"
@@ -71,6 +73,44 @@ TEST(BusTest, LogFileRoundTrip) {
   std::filesystem::remove(path);
 }
 
+// A log whose name is a symlink is refused and the file it points at is not touched; an earlier
+// log (a regular file) is replaced by the new one, not appended to.
+TEST(BusTest, LogFileNeverWritesThroughASymlink) {
+  namespace fs = std::filesystem;
+  const fs::path dir =
+      fs::temp_directory_path() / ("regrasp_bus_symlink_test_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  { std::ofstream(dir / "precious") << "not a log"; }
+  fs::create_symlink("precious", dir / "engine.lcmlog");
+  try {
+    (void)OpenLogFileBus(dir / "engine.lcmlog");
+    ADD_FAILURE() << "expected InputError";
+  } catch (const base::InputError& e) {
+    EXPECT_EQ(std::string(e.what()), (dir / "engine.lcmlog").string() +
+                                         ": is a symbolic link; refusing to write through it");
+  }
+  {
+    std::ifstream in(dir / "precious");
+    std::string text;
+    std::getline(in, text);
+    EXPECT_EQ(text, "not a log");
+  }
+  fs::remove(dir / "engine.lcmlog");
+  { std::ofstream(dir / "engine.lcmlog") << std::string(1000, 'x'); }
+  {
+    const auto bus = OpenLogFileBus(dir / "engine.lcmlog");
+    bus->Publish("A", {1}, 5);
+  }
+  lcm::LogFile log((dir / "engine.lcmlog").string(), "r");
+  ASSERT_TRUE(log.good());
+  const lcm::LogEvent* e = log.readNextEvent();
+  ASSERT_NE(e, nullptr);
+  EXPECT_EQ(e->channel, "A");
+  EXPECT_EQ(log.readNextEvent(), nullptr);
+  fs::remove_all(dir);
+}
+
 // The log file bus only publishes: OpenLogFileBus hands back a MessagePublisher, which has no
 // Subscribe to call; the in-memory and LCM buses are publishers too.
 TEST(BusTest, LogFileBusIsAPublisherOnly) {
@@ -91,7 +131,7 @@ TEST(BusTest, BadTargetsAreInputErrors) {
     (void)OpenLogFileBus("/nonexistent-dir/x.lcmlog");
     FAIL() << "expected InputError";
   } catch (const base::InputError& e) {
-    EXPECT_TRUE(std::regex_search(e.what(), std::regex("/nonexistent-dir/x.lcmlog: cannot open")))
+    EXPECT_TRUE(std::regex_search(e.what(), std::regex("/nonexistent-dir/x.lcmlog: cannot write")))
         << e.what();
   }
   try {

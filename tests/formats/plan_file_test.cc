@@ -383,7 +383,7 @@ TEST_F(PlanFileDirTest, RefusesUnwritableDirectory) {
     FAIL() << "no InputError";
   } catch (const base::InputError& e) {
     EXPECT_EQ(std::string(e.what()),
-              "--out " + locked.string() + ": cannot write plan.json: Permission denied");
+              (locked / "plan.json").string() + ": cannot write: Permission denied");
   }
   try {
     WritePlanFiles(HandMadePlan(), locked / "sub");

@@ -429,8 +429,8 @@ TEST_F(SceneFileDir, UnwritablePathsNameThePath) {
     WriteSceneFile(scene, dir_ / "missing" / "x.yaml");
     ADD_FAILURE() << "no error";
   } catch (const base::InputError& e) {
-    EXPECT_EQ(std::string(e.what()), (dir_ / "missing" / "x.yaml").string() +
-                                         ": cannot write scene file: No such file or directory");
+    EXPECT_EQ(std::string(e.what()),
+              (dir_ / "missing" / "x.yaml").string() + ": cannot write: No such file or directory");
   }
   EXPECT_EQ(Names(), std::vector<std::string>{"d.yaml"});
 }

@@ -23,6 +23,7 @@
 #include "regrasp/app/batch.h"
 #include "regrasp/app/compare.h"
 #include "regrasp/base/check.h"
+#include "regrasp/base/files.h"
 #include "regrasp/base/version.h"
 #include "regrasp/formats/scene_file.h"
 
@@ -266,8 +267,8 @@ int RunMergeCommand(const std::vector<std::string>& inputs, const std::string& o
   const regrasp::app::MergeResult merged = regrasp::app::MergeSummaries(summaries, allow_mixed);
   for (const std::string& w : merged.warnings)
     std::cerr << "regrasp batch-merge: warning: " << w << "\n";
-  fs::create_directories(out_dir, ec);
-  if (ec) throw InputError("--out " + out_dir + ": cannot create directory: " + ec.message());
+  if (const std::string problem = regrasp::base::MakeOutputDirectory(out_dir); !problem.empty())
+    throw InputError("--out " + out_dir + ": " + problem);
   regrasp::app::WriteSummaryFile(target, merged.rows);
   PrintStatusTable(merged.rows);
   std::printf("merged %zu summaries into %s (plan folders stay where each shard wrote them)\n",

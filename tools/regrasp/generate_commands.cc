@@ -10,6 +10,7 @@
 
 #include "commands.h"
 #include "regrasp/base/check.h"
+#include "regrasp/base/files.h"
 #include "regrasp/formats/scene_file.h"
 #include "regrasp/formats/scene_writer.h"
 #include "regrasp/planner/random_scene.h"
@@ -95,11 +96,9 @@ int RunGenerate(const GenerateOptions& o) {
         (existing > 1 ? " (and " + std::to_string(existing - 1) + " more of the scenes)" : "") +
         "; pass --force to overwrite");
   }
-  std::filesystem::create_directories(out, ec);
-  if (ec) {
-    throw regrasp::base::InputError("--out " + o.out_dir +
-                                    ": cannot create directory: " + ec.message());
-  }
+  if (const std::string problem = regrasp::base::MakeOutputDirectory(out); !problem.empty())
+    throw regrasp::base::InputError("--out " + o.out_dir + ": " + problem);
+  regrasp::base::RemoveStaleTemporaries(out);
 
   for (std::uint64_t k = 0; k < count; ++k) {
     regrasp::formats::WriteSceneFile(regrasp::planner::RandomScene(options, seed, k), paths[k],

@@ -170,8 +170,8 @@ int RunEvalAgent(const std::string& file, const std::string& genotype_file, int 
     if (fs::exists(out_dir, ec) && !fs::is_directory(out_dir, ec)) {
       throw InputError("--out " + out_dir + ": exists and is not a directory");
     }
-    fs::create_directories(out_dir, ec);
-    if (ec) throw InputError("--out " + out_dir + ": cannot create directory: " + ec.message());
+    if (const std::string problem = regrasp::base::MakeOutputDirectory(out_dir); !problem.empty())
+      throw InputError("--out " + out_dir + ": " + problem);
     // An evolve run's DIR holds its own best_eval.csv: never replaced without being asked.
     if (!force && fs::exists(fs::path(out_dir) / "best_eval.csv", ec)) {
       throw InputError("--out " + out_dir +

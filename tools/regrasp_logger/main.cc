@@ -28,7 +28,6 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -36,6 +35,7 @@
 
 #include "../common/stop_signals.h"
 #include "regrasp/base/check.h"
+#include "regrasp/base/files.h"
 #include "regrasp/bus/bus.h"
 #include "regrasp/bus/plan_messages.h"
 #include "regrasp/formats/plan_file.h"
@@ -180,17 +180,10 @@ class Logger {
 // Creates `path` once the subscriptions exist (written then renamed, so a reader polling for
 // it never sees it half-written).
 void WriteReadyFile(const fs::path& path) {
-  const fs::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream f(tmp);
-    f << ::getpid() << "\n";
-    if (!f) throw regrasp::base::InputError("--ready-file " + path.string() + ": cannot write");
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw regrasp::base::InputError("--ready-file " + path.string() + ": cannot write");
+  try {
+    regrasp::base::WriteFileAtomically(path, std::to_string(::getpid()) + "\n");
+  } catch (const regrasp::base::InputError& e) {
+    throw regrasp::base::InputError(std::string("--ready-file: ") + e.what());
   }
 }
 
@@ -222,15 +215,10 @@ int Run(const Options& options) {
   {
     const BlockStopSignals blocked;
     bus = regrasp::bus::OpenLcmBus(options.lcm_url);  // a bad URL fails before anything is created
-    std::error_code ec;
     const fs::path out_dir(options.out_dir);
-    if (fs::exists(out_dir, ec) && !fs::is_directory(out_dir, ec))
-      throw regrasp::base::InputError("--out " + options.out_dir +
-                                      ": exists and is not a directory");
-    fs::create_directories(out_dir, ec);
-    if (ec)
-      throw regrasp::base::InputError("--out " + options.out_dir +
-                                      ": cannot create directory: " + ec.message());
+    if (const std::string problem = regrasp::base::MakeOutputDirectory(out_dir); !problem.empty())
+      throw regrasp::base::InputError("--out " + options.out_dir + ": " + problem);
+    regrasp::base::RemoveStaleTemporaries(out_dir);  // a killed logger's
     logger = std::make_unique<Logger>(options, regrasp::bus::OpenLogFileBus(out_dir / kLogName));
     for (const std::string& channel : logger->ChannelNames())
       bus->Subscribe(

@@ -94,10 +94,9 @@ std::vector<planner::Scene> AtlasScenes(const planner::Scene& scene) {
 }
 
 std::vector<fs::path> WriteAtlasScenes(const planner::Scene& scene, const fs::path& scenes_dir) {
+  if (const std::string problem = base::MakeOutputDirectory(scenes_dir); !problem.empty())
+    throw base::InputError(scenes_dir.string() + ": " + problem);
   std::error_code ec;
-  fs::create_directories(scenes_dir, ec);
-  if (ec)
-    throw base::InputError(scenes_dir.string() + ": cannot create directory: " + ec.message());
   std::vector<fs::path> files;
   for (const planner::Scene& cell : AtlasScenes(scene)) {
     const fs::path file = scenes_dir / (cell.name + ".yaml");
@@ -202,11 +201,8 @@ std::string AtlasText(const Atlas& atlas) {
 }
 
 void WriteAtlasFiles(const Atlas& atlas, const fs::path& out_dir) {
-  std::error_code ec;
-  fs::create_directories(out_dir, ec);
-  if (ec)
-    throw base::InputError("--out " + out_dir.string() +
-                           ": cannot create directory: " + ec.message());
+  if (const std::string problem = base::MakeOutputDirectory(out_dir); !problem.empty())
+    throw base::InputError("--out " + out_dir.string() + ": " + problem);
   base::WriteFileAtomically(out_dir / "atlas.json", AtlasJson(atlas));
   base::WriteFileAtomically(out_dir / "atlas.csv", AtlasCsv(atlas));
 }

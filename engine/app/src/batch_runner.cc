@@ -125,14 +125,9 @@ class Runner {
                        "BatchOptions::timeout_s must be > 0 seconds");
     CheckWorker(options_.worker);
     const fs::path& dir = options_.out_dir;
-    std::error_code ec;
-    if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
-      throw base::InputError("--out " + dir.string() + ": exists and is not a directory");
-    }
-    fs::create_directories(dir, ec);
-    if (ec)
-      throw base::InputError("--out " + dir.string() +
-                             ": cannot create directory: " + ec.message());
+    if (const std::string problem = base::MakeOutputDirectory(dir); !problem.empty())
+      throw base::InputError("--out " + dir.string() + ": " + problem);
+    base::RemoveStaleTemporaries(dir);  // a killed batch's summary temporaries
     result_.summary_path = dir / SummaryFileName(options_.shard);
 
     std::vector<std::string> foreign;

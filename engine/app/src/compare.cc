@@ -206,15 +206,8 @@ std::string CompareMarkdown(const Comparison& comparison) {
 void WriteCompareFiles(const Comparison& comparison, const fs::path& out_dir) {
   const std::string csv = CompareCsv(comparison);
   const std::string md = CompareMarkdown(comparison);
-  std::error_code ec;
-  if (fs::exists(out_dir, ec) && !fs::is_directory(out_dir, ec)) {
-    throw base::InputError("--out " + out_dir.string() + ": exists and is not a directory");
-  }
-  fs::create_directories(out_dir, ec);
-  if (ec) {
-    throw base::InputError("--out " + out_dir.string() +
-                           ": cannot create directory: " + ec.message());
-  }
+  if (const std::string problem = base::MakeOutputDirectory(out_dir); !problem.empty())
+    throw base::InputError("--out " + out_dir.string() + ": " + problem);
   base::WriteFileAtomically(out_dir / "compare.csv", csv);
   base::WriteFileAtomically(out_dir / "compare.md", md);
 }

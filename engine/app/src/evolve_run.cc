@@ -89,8 +89,9 @@ void PrepareRunDir(const fs::path& dir, bool force) {
     throw InputError(dir.string() +
                      ": already holds the results of a run (fitness.csv, best_genotype.json, ...)");
   }
-  fs::create_directories(dir, ec);
-  if (ec) throw InputError(dir.string() + ": cannot create directory: " + ec.message());
+  if (const std::string problem = base::MakeOutputDirectory(dir); !problem.empty())
+    throw InputError(dir.string() + ": " + problem);
+  base::RemoveStaleTemporaries(dir);
   // The earlier run's files go first, so none of them can outlive this run.
   for (const char* name : kRunFiles) {
     fs::remove(dir / name, ec);
@@ -118,28 +119,31 @@ EvolveRun EvolveInto(const Experiment& experiment, const EvolveRunOptions& optio
   const std::int64_t tournaments = options.tournaments.value_or(def.search.tournaments);
 
   base::WriteFileAtomically(dir / "experiment.yaml", experiment.bytes);
-  bus::TeePublisher tee;
-  tee.Add(bus::OpenLogFileBus(dir / "evolve.lcmlog"));
-  if (options.live != nullptr) tee.AddBorrowed(*options.live);
-  bus::EvolveRunInfo info;
-  info.experiment = def.name;
-  info.variant = def.variant;
-  info.method = def.search.method;
-  info.seed = options.seed;
-  info.tournaments_total = tournaments;
-  bus::EvolveProgressPublisher publisher(tee, bus::Channels{options.channel_suffix}, info);
-
-  reach::EvolveOptions search;
-  search.seed = options.seed;
-  search.jobs = options.jobs;
-  search.tournaments = options.tournaments;
-  search.cancel = options.cancel;
-  search.on_epoch = [&](const reach::EpochStats& s) {
-    publisher.Epoch(s);
-    if (options.on_epoch) options.on_epoch(s);
-  };
   const auto start = std::chrono::steady_clock::now();
-  out.result = reach::Evolve(def, search);
+  {
+    // The log is closed (flushed) when the search ends, before the files that follow it.
+    bus::TeePublisher tee;
+    tee.Add(bus::OpenLogFileBus(dir / "evolve.lcmlog"));
+    if (options.live != nullptr) tee.AddBorrowed(*options.live);
+    bus::EvolveRunInfo info;
+    info.experiment = def.name;
+    info.variant = def.variant;
+    info.method = def.search.method;
+    info.seed = options.seed;
+    info.tournaments_total = tournaments;
+    bus::EvolveProgressPublisher publisher(tee, bus::Channels{options.channel_suffix}, info);
+
+    reach::EvolveOptions search;
+    search.seed = options.seed;
+    search.jobs = options.jobs;
+    search.tournaments = options.tournaments;
+    search.cancel = options.cancel;
+    search.on_epoch = [&](const reach::EpochStats& s) {
+      publisher.Epoch(s);
+      if (options.on_epoch) options.on_epoch(s);
+    };
+    out.result = reach::Evolve(def, search);
+  }
   const reach::EvolveResult& r = out.result;
 
   base::WriteFileAtomically(dir / "fitness.csv", formats::FitnessCsv(r.epochs));

@@ -53,8 +53,8 @@ std::optional<FinishedRun> EvolveStudyRun(const formats::StudyDef& study, const 
   const fs::path partial = run.dir.string() + ".partial";
   std::error_code ec;
   fs::remove_all(partial, ec);
-  fs::create_directories(partial, ec);
-  if (ec) throw InputError(partial.string() + ": cannot create directory: " + ec.message());
+  if (const std::string problem = base::MakeOutputDirectory(partial); !problem.empty())
+    throw InputError(partial.string() + ": " + problem);
   EvolveRunOptions settings;
   settings.seed = run.seed;
   settings.jobs = options.jobs;
@@ -142,8 +142,11 @@ void PrepareStudyDir(const fs::path& dir) {
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
     throw InputError(dir.string() + ": exists and is not a directory");
   }
-  fs::create_directories(dir / "runs", ec);
-  if (ec) throw InputError(dir.string() + ": cannot create directory: " + ec.message());
+  for (const fs::path& d : {dir, dir / "runs"}) {
+    if (const std::string problem = base::MakeOutputDirectory(d); !problem.empty())
+      throw InputError(d.string() + ": " + problem);
+  }
+  base::RemoveStaleTemporaries(dir);
 }
 
 StudyResult RunStudy(const formats::StudyDef& study, const std::vector<Experiment>& experiments,

@@ -1,8 +1,12 @@
 #include "regrasp/bus/bus.h"
 
+#include <unistd.h>
+
 #include <lcm/lcm-cpp.hpp>
+#include <string>
 
 #include "regrasp/base/check.h"
+#include "regrasp/base/files.h"
 
 namespace regrasp::bus {
 
@@ -80,7 +84,9 @@ class LcmBus : public MessageBus {
 
 class LogFileBus : public MessagePublisher {
  public:
-  explicit LogFileBus(const std::filesystem::path& path) : log_(path.string(), "w") {
+  explicit LogFileBus(const std::filesystem::path& path) : log_(SafePath(path), "w") {
+    if (fd_ >= 0) ::close(fd_);  // LCM holds its own descriptor of the same file now
+    fd_ = -1;
     if (!log_.good())
       throw base::InputError(path.string() + ": cannot open the LCM log for writing");
   }
@@ -97,6 +103,15 @@ class LogFileBus : public MessagePublisher {
   }
 
  private:
+  // LCM opens the log by name (fopen, which follows symlinks): the file is opened here first,
+  // never through a symlink (base::OutputDirectory::OpenFile), and LCM is given the name of
+  // that open file, /proc/self/fd/N, which is the file itself whatever its name becomes.
+  std::string SafePath(const std::filesystem::path& path) {
+    fd_ = base::OutputDirectory::Of(path).OpenFile(path.filename().string());
+    return "/proc/self/fd/" + std::to_string(fd_);
+  }
+
+  int fd_ = -1;  // declared before log_: SafePath sets it while log_ is made
   std::mutex mutex_;
   lcm::LogFile log_;
   std::int64_t next_ = 0;

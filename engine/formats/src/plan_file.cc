@@ -124,14 +124,6 @@ std::string ColumnName(const ContactKey& key) {
   throw base::InputError("--out " + dir.string() + ": " + what);
 }
 
-// Writes `text` to a new synced temporary file next to dir/name and returns its path.
-std::filesystem::path WriteTemp(const std::filesystem::path& dir, const std::string& name,
-                                const std::string& text) {
-  const base::TempFile tmp = base::WriteTempFile(dir, name, text, /*sync=*/true);
-  if (tmp.error != 0) FailOut(dir, "cannot write " + name + ": " + std::strerror(tmp.error));
-  return tmp.path;
-}
-
 }  // namespace
 
 std::string PlanJson(const planner::Plan& plan) {
@@ -218,35 +210,27 @@ void WritePlanFiles(const planner::Plan& plan, const std::filesystem::path& out_
   const std::string json = PlanJson(plan);
   const std::string csv = TrajectoryCsv(plan);
 
-  std::error_code ec;
-  const std::filesystem::file_status st = std::filesystem::status(out_dir, ec);
-  if (std::filesystem::exists(st)) {
-    if (!std::filesystem::is_directory(st)) FailOut(out_dir, "exists and is not a directory");
-  } else {
-    std::filesystem::create_directories(out_dir, ec);
-    if (ec) FailOut(out_dir, "cannot create directory: " + ec.message());
-  }
+  if (const std::string problem = base::MakeOutputDirectory(out_dir); !problem.empty())
+    FailOut(out_dir, problem);
+  base::OutputDirectory dir(out_dir);
+  base::RemoveStaleTemporaries(out_dir);  // what a killed writer left here
 
   // Both temporaries exist before either rename, so a failed write changes neither target.
-  const std::filesystem::path json_tmp = WriteTemp(out_dir, "plan.json", json);
-  std::filesystem::path csv_tmp;
+  const std::string json_tmp = dir.WriteTemporary("plan.json", json);
+  std::string csv_tmp;
   try {
-    csv_tmp = WriteTemp(out_dir, "trajectory.csv", csv);
+    csv_tmp = dir.WriteTemporary("trajectory.csv", csv);
   } catch (...) {
-    std::filesystem::remove(json_tmp, ec);
+    dir.Discard(json_tmp);
     throw;
   }
-  const std::pair<const std::filesystem::path*, const char*> renames[] = {
-      {&csv_tmp, "trajectory.csv"}, {&json_tmp, "plan.json"}};
-  for (std::size_t i = 0; i < 2; ++i) {
-    const auto& [tmp, name] = renames[i];
-    std::filesystem::rename(*tmp, out_dir / name, ec);
-    if (ec) {
-      std::error_code ignored;
-      for (std::size_t k = i; k < 2; ++k) std::filesystem::remove(*renames[k].first, ignored);
-      FailOut(out_dir, std::string("cannot write ") + name + ": " + ec.message());
-    }
+  try {
+    dir.Commit(csv_tmp, "trajectory.csv");
+  } catch (...) {
+    dir.Discard(json_tmp);
+    throw;
   }
+  dir.Commit(json_tmp, "plan.json");
 }
 
 }  // namespace regrasp::formats

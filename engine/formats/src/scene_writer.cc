@@ -159,16 +159,6 @@ std::string Quoted(std::string_view text, std::string_view path) {
   throw base::InputError(path.string() + ": " + what);
 }
 
-// A synced temporary file next to `path`, holding `text`.
-std::filesystem::path WriteTemp(const std::filesystem::path& path, const std::string& text) {
-  const base::TempFile tmp =
-      base::WriteTempFile(path.parent_path(), path.filename().string(), text, /*sync=*/true);
-  if (tmp.error != 0) {
-    FailPath(path, std::string("cannot write scene file: ") + std::strerror(tmp.error));
-  }
-  return tmp.path;
-}
-
 }  // namespace
 
 std::string SceneYaml(const planner::Scene& scene) {
@@ -249,27 +239,16 @@ void WriteSceneFile(const planner::Scene& scene, const std::filesystem::path& pa
   if (!overwrite && std::filesystem::exists(status)) {
     FailPath(path, "refusing to overwrite an existing file");
   }
-  const std::filesystem::path tmp = WriteTemp(path, text);
-  auto fail_after_temp = [&](const std::string& what) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    FailPath(path, what);
-  };
+  base::OutputDirectory dir = base::OutputDirectory::Of(path);
+  const std::string name = path.filename().string();
+  const std::string tmp = dir.WriteTemporary(name, text);
   if (overwrite) {
-    if (::rename(tmp.c_str(), path.c_str()) != 0) {
-      fail_after_temp(std::string("cannot write scene file: ") + std::strerror(errno));
-    }
+    dir.Commit(tmp, name);
     return;
   }
-  // Without overwrite, link(2) publishes the file only if the name is still free (rename would
-  // replace a file created since the check above); the temporary name is then dropped.
-  if (::link(tmp.c_str(), path.c_str()) != 0) {
-    const int error = errno;
-    if (error == EEXIST) fail_after_temp("refusing to overwrite an existing file");
-    fail_after_temp(std::string("cannot write scene file: ") + std::strerror(error));
-  }
-  std::error_code ignored;
-  std::filesystem::remove(tmp, ignored);
+  // Without overwrite, the file is published only if the name is still free (a rename would
+  // replace a file created since the check above).
+  if (!dir.CommitIfAbsent(tmp, name)) FailPath(path, "refusing to overwrite an existing file");
 }
 
 }  // namespace regrasp::formats

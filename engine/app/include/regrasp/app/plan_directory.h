@@ -8,7 +8,7 @@
 //                        REGRASP_PLAN_NODE message per CF-tree node as it is created, then the
 //                        trajectory (when found) and the final status
 //
-// Nothing else in DIR is touched.
+// Nothing else in DIR is touched, besides the removal of stale temporaries (base/files.h).
 #pragma once
 
 #include <filesystem>
@@ -20,9 +20,10 @@
 
 namespace regrasp::app {
 
-/// Makes `dir` a directory (creating it and its parents when missing). Returns "" when it is
-/// one, else the problem, for the caller to prefix with the directory (or the option that named
-/// it): "exists and is not a directory" or "cannot create directory: <the system's reason>".
+/// Makes `dir` a directory (creating it and its parents when missing; base::MakeOutputDirectory).
+/// Returns "" when it is one, else the problem, for the caller to prefix with the directory (or
+/// the option that named it): "exists and is not a directory", "is a symbolic link; refusing to
+/// write through it" or "cannot create directory: <the system's reason>".
 std::string CreateOutputDirectory(const std::filesystem::path& dir);
 
 /// What PlanIntoDirectory planned and broadcast.
@@ -33,7 +34,10 @@ struct PlannedScene {
 };
 
 /// Plans `scene` (planner::PlanScene, default PlanOptions besides the node broadcast) and writes
-/// the three files into `dir`, which must exist (CreateOutputDirectory). The broadcast goes to
+/// the three files into `dir`, which must exist (CreateOutputDirectory), after removing the stale
+/// temporaries of killed writers there (base::RemoveStaleTemporaries). None of the three is
+/// written through a symbolic link: a symlink in place of one is refused before planning
+/// starts (for plan.lcmlog) or before the files are renamed into place. The broadcast goes to
 /// DIR/plan.lcmlog and, when `lcm_url` is not empty, is published live on that LCM URL too; both
 /// on `channels`. Throws InputError when a file cannot be written or the URL cannot be opened,
 /// InternalError when the plan fails the planner's self-check.

@@ -96,7 +96,10 @@ class InMemoryBus : public MessageBus {
 /// A real LCM bus. Throws InputError when LCM cannot be initialised on `url`.
 std::unique_ptr<MessageBus> OpenLcmBus(const std::string& url);
 
-/// An LCM log file at `path` (created or truncated). Throws InputError when it cannot be opened.
+/// An LCM log file at `path` (created, or a regular file there truncated), never written through
+/// a symbolic link (base::OutputDirectory::OpenFile). Throws InputError when it cannot be
+/// opened: "<path>: is a symbolic link; refusing to write through it" (`path` or its directory),
+/// "<path>: not a regular file", "<path>: cannot write: <reason>".
 std::unique_ptr<MessagePublisher> OpenLogFileBus(const std::filesystem::path& path);
 
 }  // namespace regrasp::bus

@@ -52,12 +52,17 @@ std::string TrajectoryCsv(const planner::Plan& plan);
 /// Writes `out_dir/plan.json` (PlanJson) and `out_dir/trajectory.csv` (TrajectoryCsv), creating
 /// out_dir and its parents when needed. Each file is written to a temporary file in out_dir and
 /// then renamed over its target, so a reader never sees a half-written file and a failed write
-/// leaves the previous files in place. Nothing else in out_dir is created, changed or removed
+/// leaves the previous files in place. Nothing else in out_dir is created or changed
 /// (a temporary file is removed again when its write fails).
-/// Throws InputError naming the directory and the operating system's reason, e.g.
+/// Stale temporaries in out_dir (base::RemoveStaleTemporaries: those of writers that no longer
+/// run) are removed first. Nothing is written through a symbolic link (base/files.h): out_dir,
+/// plan.json or trajectory.csv being one is refused.
+/// Throws InputError naming the directory or file and the operating system's reason, e.g.
 ///   "--out out/x: cannot create directory: Permission denied"
 ///   "--out out/x: exists and is not a directory"
-///   "--out out/x: cannot write plan.json: No space left on device".
+///   "--out out/x: is a symbolic link; refusing to write through it"
+///   "out/x/plan.json: cannot write: No space left on device"
+///   "out/x/plan.json: is a symbolic link; refusing to write through it".
 void WritePlanFiles(const planner::Plan& plan, const std::filesystem::path& out_dir);
 
 /// Reads a `regrasp.plan/1` document (PlanJson's layout) back into a Plan for `scene`, every

@@ -54,7 +54,9 @@ std::string SceneYaml(const planner::Scene& scene);
 /// file and a failed write leaves any previous file in place. The directory must exist.
 /// Throws InputError (naming the path) when `path` exists and `overwrite` is false (checked
 /// atomically: a file created meanwhile by someone else is not replaced either), when it is a
-/// directory, or when the file cannot be written; and as SceneYaml.
+/// directory, a symbolic link ("is a symbolic link; refusing to write through it"; its
+/// directory too, base/files.h), or when the file cannot be written ("<path>: cannot write:
+/// <reason>"); and as SceneYaml.
 void WriteSceneFile(const planner::Scene& scene, const std::filesystem::path& path,
                     bool overwrite = false);
 
