@@ -114,12 +114,15 @@ regrasp_test_binary(reach_tests
     reach/statistics_test.cc
   DEPS regrasp::reach)
 
-# The command line's helpers (tools/common, tools/regrasp/commands.h).
+# The command line's helpers (tools/common, tools/regrasp/commands.h) and the logger's bound on
+# open requests (tools/regrasp_logger/open_requests.h).
 regrasp_test_binary(tools_tests
   SOURCES
     tools/progress_line_test.cc
     tools/commands_test.cc
+    tools/open_requests_test.cc
     ${PROJECT_SOURCE_DIR}/tools/common/progress_line.cc
+    ${PROJECT_SOURCE_DIR}/tools/regrasp_logger/open_requests.cc
     ${PROJECT_SOURCE_DIR}/tools/regrasp/commands.cc
   DEPS regrasp::formats CLI11::CLI11)
 target_include_directories(tools_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools)

@@ -12,7 +12,8 @@ target_link_libraries(regrasp PRIVATE regrasp::app regrasp::app_reach
                       regrasp::lcmtypes CLI11::CLI11)
 
 # regrasp-logger: records the engine's LCM channels and files every finished plan.
-add_executable(regrasp-logger regrasp_logger/main.cc common/stop_signals.cc)
+add_executable(regrasp-logger regrasp_logger/main.cc regrasp_logger/open_requests.cc
+               common/stop_signals.cc)
 target_link_libraries(regrasp-logger PRIVATE regrasp::bus regrasp::formats CLI11::CLI11)
 
 # build/bin/regrasp-plot: the plotting tool (tools/regrasp_plot.py) run by the project venv's Python

@@ -2,7 +2,8 @@
 // finished plan.
 //
 //   regrasp-logger --out DIR [--lcm-url URL] [--channel-suffix S] [--queue N]
-//                  [--max-messages N] [--ready-file PATH]
+//                  [--max-messages N] [--max-open-requests N] [--max-request-age S]
+//                  [--ready-file PATH]
 //
 // It subscribes to the six engine channels (bus::Channels, with the suffix) and
 //  - appends every message it receives to DIR/engine.lcmlog (a standard LCM event log, stamped
@@ -12,6 +13,12 @@
 //    trajectory.csv (formats::WritePlanFiles). Error and cancelled requests are reported on stderr.
 //    A request id that is not a plain file name ([A-Za-z0-9._-]+, not "." or "..", at most 255
 //    characters, not the log's own name) is counted, reported and skipped.
+// Its memory is bounded (open_requests.h): at most --max-open-requests requests are open
+// (started, not finished; default 1024) and none silent for more than --max-request-age seconds
+// (default 3600); beyond that the request heard from least recently is evicted, its messages so
+// far dropped ("evicted request ID: <reason>" on stderr, counted in the summary).
+// Output never goes through a symbolic link (base/files.h), and the temporaries a killed logger
+// left in DIR are removed at the start (in DIR/<request id>/ when that request is written).
 // LCM drops messages silently when a subscription queue is full (and the kernel when a socket
 // buffer is), so drops are counted from the protocol instead: the nodes a final status counts
 // that never arrived, and a found plan's missing trajectory (RequestProgress::missing).
@@ -23,6 +30,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <csignal>
 #include <cstdint>
 #include <cstdio>
@@ -34,6 +42,7 @@
 #include <vector>
 
 #include "../common/stop_signals.h"
+#include "open_requests.h"
 #include "regrasp/base/check.h"
 #include "regrasp/base/files.h"
 #include "regrasp/bus/bus.h"
@@ -54,6 +63,7 @@ struct Options {
   std::string channel_suffix;
   int queue = 100000;
   long long max_messages = 0;  // 0: no limit
+  regrasp::logger::OpenRequestLimits limits;
   std::string ready_file;
 };
 
@@ -94,6 +104,7 @@ class Logger {
       : out_dir_(options.out_dir),
         channels_{options.channel_suffix},
         assembler_(channels_),
+        open_(options.limits),
         log_(std::move(log)) {
     for (const std::string& c : ChannelNames()) counts_.push_back({c, 0});
   }
@@ -112,7 +123,20 @@ class Logger {
         if (channel == message.channel) ++n;
       log_->Publish(message.channel, message.bytes, message.utime);
       assembler_.Add(message);
+      if (const std::string& id = assembler_.last_request_id(); !id.empty())
+        Evict(open_.Heard(id, Now()));
       for (const std::string& id : assembler_.TakeNewlyFinished()) FileRequest(id);
+    } catch (const std::exception& e) {
+      fatal_ = e.what();
+    }
+  }
+
+  // Evicts the requests silent for longer than --max-request-age. Between Handle() calls, on the
+  // thread that handles messages.
+  void ExpireRequests() noexcept {
+    if (!fatal_.empty()) return;
+    try {
+      Evict(open_.Expire(Now()));
     } catch (const std::exception& e) {
       fatal_ = e.what();
     }
@@ -131,7 +155,7 @@ class Logger {
          std::to_string(write_failures_) + " write failures, " +
          std::to_string(assembler_.RequestIds().size()) + " unfinished, " +
          std::to_string(assembler_.undecodable()) + " undecodable, " + std::to_string(missed_) +
-         " dropped (missed messages)";
+         " dropped (missed messages), " + std::to_string(open_.evicted()) + " evicted";
     return s;
   }
 
@@ -165,11 +189,26 @@ class Logger {
                 << "\n";
     }
     assembler_.Forget(id);  // its trajectory can be large; the files hold it now
+    open_.Close(id);
+  }
+
+  static double Now() {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+  }
+
+  void Evict(const std::vector<regrasp::logger::Eviction>& evicted) {
+    for (const regrasp::logger::Eviction& e : evicted) {
+      std::cerr << "regrasp-logger: evicted request " << Printable(e.id) << ": " << e.reason
+                << "; its messages so far are dropped\n";
+      assembler_.Forget(e.id);
+    }
   }
 
   fs::path out_dir_;
   regrasp::bus::Channels channels_;
   regrasp::bus::PlanAssembler assembler_;
+  regrasp::logger::OpenRequests open_;
   std::unique_ptr<regrasp::bus::MessagePublisher> log_;
   std::vector<std::pair<std::string, long long>> counts_;
   long long total_ = 0;
@@ -228,8 +267,10 @@ int Run(const Options& options) {
   if (!options.ready_file.empty()) WriteReadyFile(options.ready_file);
 
   while (!regrasp::cli::StopRequested().load() && logger->fatal().empty() &&
-         (options.max_messages == 0 || logger->total() < options.max_messages))
+         (options.max_messages == 0 || logger->total() < options.max_messages)) {
     bus->Handle(100);
+    logger->ExpireRequests();
+  }
 
   bus.reset();         // stop receiving
   logger->CloseLog();  // flushes and closes engine.lcmlog
@@ -262,6 +303,15 @@ int main(int argc, char** argv) {
   app.add_option("--max-messages", options.max_messages,
                  "Exit after this many messages (0: no limit)")
       ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--max-open-requests", options.limits.max_open,
+                 "Requests kept open (started, not finished) at most; beyond, the one heard from "
+                 "least recently is evicted")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 30))
+      ->capture_default_str();
+  app.add_option("--max-request-age", options.limits.max_age_s,
+                 "Seconds an open request may go without a message before it is evicted")
+      ->check(CLI::Range(1e-3, 1e9))
       ->capture_default_str();
   app.add_option("--ready-file", options.ready_file, "Create this file once subscribed");
 

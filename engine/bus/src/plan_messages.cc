@@ -293,10 +293,12 @@ PlanAssembler::PlanAssembler(Channels channels) : channels_(std::move(channels))
 PlanAssembler::Record& PlanAssembler::RecordFor(const std::string& request_id) {
   const auto [it, inserted] = records_.try_emplace(request_id);
   if (inserted) order_.push_back(request_id);
+  last_request_id_ = request_id;
   return it->second;
 }
 
 bool PlanAssembler::Add(const BusMessage& message) {
+  last_request_id_.clear();
   const std::string& channel = message.channel;
   const auto bad = [this] {
     ++undecodable_;

@@ -125,6 +125,10 @@ class PlanAssembler {
   /// with the same id starts a new request.
   void Forget(const std::string& request_id);
 
+  /// The request id of the last message Add took into a request (not late, not undecodable);
+  /// "" when the last message was none. A logger keeps its bound on open requests with it.
+  const std::string& last_request_id() const { return last_request_id_; }
+
   /// Messages on the plan channels that did not decode (see the class comment).
   long long undecodable() const { return undecodable_; }
   /// Well-formed messages for a request that had already finished (ignored).
@@ -147,6 +151,7 @@ class PlanAssembler {
   std::vector<std::string> newly_finished_;
   long long undecodable_ = 0;
   long long late_ = 0;
+  std::string last_request_id_;
 };
 
 }  // namespace regrasp::bus
