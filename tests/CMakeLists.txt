@@ -114,12 +114,15 @@ regrasp_test_binary(reach_tests
     reach/statistics_test.cc
   DEPS regrasp::reach)
 
-# The command line's helpers (tools/common, tools/regrasp/commands.h).
+# The command line's helpers (tools/common, tools/regrasp/commands.h) and the logger's bound on
+# open requests (tools/regrasp_logger/open_requests.h).
 regrasp_test_binary(tools_tests
   SOURCES
     tools/progress_line_test.cc
     tools/commands_test.cc
+    tools/open_requests_test.cc
     ${PROJECT_SOURCE_DIR}/tools/common/progress_line.cc
+    ${PROJECT_SOURCE_DIR}/tools/regrasp_logger/open_requests.cc
     ${PROJECT_SOURCE_DIR}/tools/regrasp/commands.cc
   DEPS regrasp::formats CLI11::CLI11)
 target_include_directories(tools_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools)
@@ -139,6 +142,8 @@ add_test(NAME plan_check_self_test COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOU
 
 add_test(NAME cli_batch COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/batch_test.py
          $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR})
+add_test(NAME cli_batch_orphans COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/batch_orphans_test.py
+         $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR})
 add_test(NAME cli_compare COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/compare_test.py
          $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR})
 add_test(NAME cli_plan COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/plan_test.py
@@ -149,8 +154,13 @@ add_test(NAME gen_scenes COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/t
          $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR})
 add_test(NAME plot_batch COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/plot_batch_test.py
          ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+<<<<<<< HEAD
 add_test(NAME cli_bus_failure COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/bus_failure_test.py
          $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR})
+=======
+add_test(NAME cli_output_files COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/output_files_test.py
+         $<TARGET_FILE_DIR:regrasp> ${PROJECT_SOURCE_DIR})
+>>>>>>> hard-files
 add_test(NAME logger COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/logger_test.py $<TARGET_FILE_DIR:regrasp-logger> ${PROJECT_SOURCE_DIR})
 add_test(NAME regrasp_plot COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/regrasp_plot_test.py $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 add_test(NAME cli_evolve COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/evolve_test.py

@@ -2,7 +2,8 @@
 // finished plan.
 //
 //   regrasp-logger --out DIR [--lcm-url URL] [--channel-suffix S] [--queue N]
-//                  [--max-messages N] [--ready-file PATH]
+//                  [--max-messages N] [--max-open-requests N] [--max-request-age S]
+//                  [--ready-file PATH]
 //
 // It subscribes to the six engine channels (bus::Channels, with the suffix) and
 //  - appends every message it receives to DIR/engine.lcmlog (a standard LCM event log, stamped
@@ -12,6 +13,13 @@
 //    trajectory.csv (formats::WritePlanFiles). Error and cancelled requests are reported on stderr.
 //    A request id that is not a plain file name ([A-Za-z0-9._-]+, not "." or "..", at most 255
 //    characters, not the log's own name) is counted, reported and skipped.
+// Its memory is bounded (open_requests.h): at most --max-open-requests requests are open
+// (started, not finished; default 1024) and none silent for more than --max-request-age seconds
+// (default 3600); beyond that the request heard from least recently is evicted, its messages so
+// far dropped ("evicted request ID: <reason>" on stderr for the first 1000 and then every
+// 1000th, all counted in the summary).
+// Output never goes through a symbolic link (base/files.h), and the temporaries a killed logger
+// left in DIR are removed at the start (in DIR/<request id>/ when that request is written).
 // LCM drops messages silently when a subscription queue is full (and the kernel when a socket
 // buffer is), so drops are counted from the protocol instead: the nodes a final status counts
 // that never arrived, and a found plan's missing trajectory (RequestProgress::missing).
@@ -25,19 +33,21 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "../common/stop_signals.h"
+#include "open_requests.h"
 #include "regrasp/base/check.h"
+#include "regrasp/base/files.h"
 #include "regrasp/bus/bus.h"
 #include "regrasp/bus/plan_messages.h"
 #include "regrasp/formats/plan_file.h"
@@ -56,6 +66,7 @@ struct Options {
   std::string channel_suffix;
   int queue = 100000;
   long long max_messages = 0;  // 0: no limit
+  regrasp::logger::OpenRequestLimits limits;
   std::string ready_file;
 };
 
@@ -96,6 +107,7 @@ class Logger {
       : out_dir_(options.out_dir),
         channels_{options.channel_suffix},
         assembler_(channels_),
+        open_(options.limits),
         log_(std::move(log)) {
     for (const std::string& c : ChannelNames()) counts_.push_back({c, 0});
   }
@@ -114,6 +126,8 @@ class Logger {
         if (channel == message.channel) ++n;
       log_->Publish(message.channel, message.bytes, message.utime);
       assembler_.Add(message);
+      if (const std::string& id = assembler_.last_request_id(); !id.empty())
+        Evict(open_.Heard(id, Now()));
       for (const std::string& id : assembler_.TakeNewlyFinished()) FileRequest(id);
     } catch (const regrasp::base::InputError& e) {
       Fail(e.what(), kExitInputError);
@@ -123,6 +137,17 @@ class Logger {
       Fail(std::string("internal error (a bug in regrasp): ") + e.what(), kExitInternalError);
     } catch (...) {
       Fail("internal error (a bug in regrasp): unknown exception", kExitInternalError);
+    }
+  }
+
+  // Evicts the requests silent for longer than --max-request-age. Between Handle() calls, on the
+  // thread that handles messages.
+  void ExpireRequests() noexcept {
+    if (fatal_exit_ != 0) return;
+    try {
+      Evict(open_.Expire(Now()));
+    } catch (const std::exception& e) {
+      Fail(std::string("internal error (a bug in regrasp): ") + e.what(), kExitInternalError);
     }
   }
 
@@ -140,7 +165,7 @@ class Logger {
          std::to_string(write_failures_) + " write failures, " +
          std::to_string(assembler_.RequestIds().size()) + " unfinished, " +
          std::to_string(assembler_.undecodable()) + " undecodable, " + std::to_string(missed_) +
-         " dropped (missed messages)";
+         " dropped (missed messages), " + std::to_string(open_.evicted()) + " evicted";
     return s;
   }
 
@@ -186,11 +211,35 @@ class Logger {
                 << "\n";
     }
     assembler_.Forget(id);  // its trajectory can be large; the files hold it now
+    open_.Close(id);
   }
+
+  static double Now() {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+  }
+
+  // One line per eviction for the first kEvictionLines, then one per kEvictionLines more: a
+  // flood of fresh ids must not turn into a flood on stderr.
+  void Evict(const std::vector<regrasp::logger::Eviction>& evicted) {
+    for (const regrasp::logger::Eviction& e : evicted) {
+      ++evictions_;
+      if (evictions_ <= kEvictionLines || evictions_ % kEvictionLines == 0) {
+        std::cerr << "regrasp-logger: evicted request " << Printable(e.id) << ": " << e.reason
+                  << "; its messages so far are dropped";
+        if (evictions_ >= kEvictionLines) std::cerr << " (" << evictions_ << " evicted so far)";
+        std::cerr << "\n";
+      }
+      assembler_.Forget(e.id);
+    }
+  }
+  static constexpr long long kEvictionLines = 1000;
+  long long evictions_ = 0;
 
   fs::path out_dir_;
   regrasp::bus::Channels channels_;
   regrasp::bus::PlanAssembler assembler_;
+  regrasp::logger::OpenRequests open_;
   std::unique_ptr<regrasp::bus::MessagePublisher> log_;
   std::vector<std::pair<std::string, long long>> counts_;
   long long total_ = 0;
@@ -202,17 +251,10 @@ class Logger {
 // Creates `path` once the subscriptions exist (written then renamed, so a reader polling for
 // it never sees it half-written).
 void WriteReadyFile(const fs::path& path) {
-  const fs::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream f(tmp);
-    f << ::getpid() << "\n";
-    if (!f) throw regrasp::base::InputError("--ready-file " + path.string() + ": cannot write");
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw regrasp::base::InputError("--ready-file " + path.string() + ": cannot write");
+  try {
+    regrasp::base::WriteFileAtomically(path, std::to_string(::getpid()) + "\n");
+  } catch (const regrasp::base::InputError& e) {
+    throw regrasp::base::InputError(std::string("--ready-file: ") + e.what());
   }
 }
 
@@ -244,15 +286,10 @@ int Run(const Options& options) {
   {
     const BlockStopSignals blocked;
     bus = regrasp::bus::OpenLcmBus(options.lcm_url);  // a bad URL fails before anything is created
-    std::error_code ec;
     const fs::path out_dir(options.out_dir);
-    if (fs::exists(out_dir, ec) && !fs::is_directory(out_dir, ec))
-      throw regrasp::base::InputError("--out " + options.out_dir +
-                                      ": exists and is not a directory");
-    fs::create_directories(out_dir, ec);
-    if (ec)
-      throw regrasp::base::InputError("--out " + options.out_dir +
-                                      ": cannot create directory: " + ec.message());
+    if (const std::string problem = regrasp::base::MakeOutputDirectory(out_dir); !problem.empty())
+      throw regrasp::base::InputError("--out " + options.out_dir + ": " + problem);
+    regrasp::base::RemoveStaleTemporaries(out_dir);  // a killed logger's
     logger = std::make_unique<Logger>(options, regrasp::bus::OpenLogFileBus(out_dir / kLogName));
     for (const std::string& channel : logger->ChannelNames())
       bus->Subscribe(
@@ -262,8 +299,10 @@ int Run(const Options& options) {
   if (!options.ready_file.empty()) WriteReadyFile(options.ready_file);
 
   while (!regrasp::cli::StopRequested().load() && logger->fatal_exit() == 0 &&
-         (options.max_messages == 0 || logger->total() < options.max_messages))
+         (options.max_messages == 0 || logger->total() < options.max_messages)) {
     bus->Handle(100);
+    logger->ExpireRequests();
+  }
 
   bus.reset();         // stop receiving
   logger->CloseLog();  // flushes and closes engine.lcmlog
@@ -299,6 +338,15 @@ int main(int argc, char** argv) {
   app.add_option("--max-messages", options.max_messages,
                  "Exit after this many messages (0: no limit)")
       ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--max-open-requests", options.limits.max_open,
+                 "Requests kept open (started, not finished) at most; beyond, the one heard from "
+                 "least recently is evicted")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 30))
+      ->capture_default_str();
+  app.add_option("--max-request-age", options.limits.max_age_s,
+                 "Seconds an open request may go without a message before it is evicted")
+      ->check(CLI::Range(1e-3, 1e9))
       ->capture_default_str();
   app.add_option("--ready-file", options.ready_file, "Create this file once subscribed");
 

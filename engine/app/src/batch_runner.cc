@@ -54,8 +54,8 @@ constexpr auto kPollPeriod = std::chrono::milliseconds(100);
 constexpr auto kReapRetry = std::chrono::milliseconds(5);
 constexpr auto kSummaryPeriod = std::chrono::seconds(1);
 
-// The worker as a path posix_spawnp will run, checked before anything starts so that a wrong
-// REGRASP_BATCH_WORKER is one error, not a batch of `crashed` rows.
+// The worker as a path Spawn will run (a path, or a name found in PATH), checked before anything
+// starts so that a wrong REGRASP_BATCH_WORKER is one error, not a batch of `crashed` rows.
 void CheckWorker(const std::string& worker) {
   auto executable = [](const fs::path& p) {
     std::error_code ec;
@@ -125,14 +125,9 @@ class Runner {
                        "BatchOptions::timeout_s must be > 0 seconds");
     CheckWorker(options_.worker);
     const fs::path& dir = options_.out_dir;
-    std::error_code ec;
-    if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
-      throw base::InputError("--out " + dir.string() + ": exists and is not a directory");
-    }
-    fs::create_directories(dir, ec);
-    if (ec)
-      throw base::InputError("--out " + dir.string() +
-                             ": cannot create directory: " + ec.message());
+    if (const std::string problem = base::MakeOutputDirectory(dir); !problem.empty())
+      throw base::InputError("--out " + dir.string() + ": " + problem);
+    base::RemoveStaleTemporaries(dir);  // a killed batch's summary temporaries
     result_.summary_path = dir / SummaryFileName(options_.shard);
 
     std::vector<std::string> foreign;
