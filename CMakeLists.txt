@@ -30,6 +30,8 @@ if(REGRASP_WERROR)
 endif()
 if(REGRASP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  # GCC 12's instrumented std::regex and std::function give false -Wmaybe-uninitialized reports.
+  add_compile_options($<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(REGRASP_LIBFUZZER)
