@@ -154,13 +154,10 @@ add_test(NAME gen_scenes COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/t
          $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR})
 add_test(NAME plot_batch COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/plot_batch_test.py
          ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
-<<<<<<< HEAD
 add_test(NAME cli_bus_failure COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/bus_failure_test.py
          $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR})
-=======
 add_test(NAME cli_output_files COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/output_files_test.py
          $<TARGET_FILE_DIR:regrasp> ${PROJECT_SOURCE_DIR})
->>>>>>> hard-files
 add_test(NAME logger COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/logger_test.py $<TARGET_FILE_DIR:regrasp-logger> ${PROJECT_SOURCE_DIR})
 add_test(NAME regrasp_plot COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/regrasp_plot_test.py $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 add_test(NAME cli_evolve COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/evolve_test.py

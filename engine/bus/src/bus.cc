@@ -1,12 +1,9 @@
 #include "regrasp/bus/bus.h"
 
-<<<<<<< HEAD
-#include <algorithm>
-#include <chrono>
-=======
 #include <unistd.h>
 
->>>>>>> hard-files
+#include <algorithm>
+#include <chrono>
 #include <lcm/lcm-cpp.hpp>
 #include <string>
 
@@ -116,14 +113,10 @@ class LcmBus : public MessageBus {
 
 class LogFileBus : public MessagePublisher {
  public:
-<<<<<<< HEAD
   explicit LogFileBus(const std::filesystem::path& path)
-      : log_(path.string(), "w"), path_(path.string()) {
-=======
-  explicit LogFileBus(const std::filesystem::path& path) : log_(SafePath(path), "w") {
+      : log_(SafePath(path), "w"), path_(path.string()) {
     if (fd_ >= 0) ::close(fd_);  // LCM holds its own descriptor of the same file now
     fd_ = -1;
->>>>>>> hard-files
     if (!log_.good())
       throw base::InputError(path.string() + ": cannot open the LCM log for writing");
   }
