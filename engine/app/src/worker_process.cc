@@ -126,7 +126,8 @@ std::string ResolveWorker(const std::string& worker) {
   if (::setpgid(0, 0) != 0) fail();
   // Dies with the batch: a SIGKILLed batch cannot stop its workers itself, and a worker left
   // running would write into the folder a resumed batch plans the same scene into. The parent
-  // may have died before prctl: then this process has been reparented already.
+  // may have died before prctl: then this process has been reparented already. (The signal
+  // follows the thread that forked, the batch runner's caller, which waits for every worker.)
   if (::prctl(PR_SET_PDEATHSIG, SIGKILL) != 0) fail();
   if (::getppid() != parent) ::_exit(127);
   for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGPIPE, SIGCHLD}) ::signal(sig, SIG_DFL);
