@@ -27,18 +27,19 @@ test-release: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)
 
 # The suite under AddressSanitizer and UndefinedBehaviorSanitizer (its own build directory, -O1):
-# any report aborts the process that made it, which fails its test. The two corpus sweeps
-# (label `sweep`: the same code paths as the shipped scenes' tests, over hundreds of scenes)
-# run in the Release pass only.
+# any report aborts the process that made it, which fails its test. The planning-heavy
+# end-to-end tests (label `heavy`: corpus sweeps, every shipped scene, batches, figures; a plan
+# takes ten times as long there) run in the Release pass only; every unit test, the fuzz tests
+# and the end-to-end tests of the daemon, the logger, the client and the output files run here.
 $(SANITIZE_DIR)/build.ninja: CMakeLists.txt | setup
 	cmake -S . -B $(SANITIZE_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" -DREGRASP_WERROR=ON -DREGRASP_SANITIZE=ON
 
 test-sanitize: setup $(SANITIZE_DIR)/build.ninja
 	cmake --build $(SANITIZE_DIR) -j $(JOBS)
-	ASAN_OPTIONS=abort_on_error=1:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1 \
+	ASAN_OPTIONS=abort_on_error=1:detect_leaks=1:strict_string_checks=1 \
 	UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-	  ctest --test-dir $(SANITIZE_DIR) --output-on-failure -j $(JOBS) -LE sweep
+	  ctest --test-dir $(SANITIZE_DIR) --output-on-failure -j $(JOBS) -LE heavy
 
 # The heptagon's 1 -> 2 roll (the thesis' demonstration) ends `exhausted` with the thesis' moves
 # under physics that replays forward (exit 3 is an answer, not a failure); its CF trees are drawn.

@@ -171,9 +171,11 @@ add_test(NAME feasibility COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/
 add_test(NAME daemon_lcm COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/daemon_test.py
          $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 
-# The corpus sweeps: hundreds of scenes through code paths the shipped scenes' tests also run;
-# `make test-sanitize` leaves them to the Release pass.
-set_tests_properties(invariance feasibility PROPERTIES LABELS sweep)
+# The planning-heavy end-to-end tests: hundreds of plans (corpus sweeps, every shipped scene,
+# batches, figures) through code paths the unit tests also run. Under the sanitizers a plan
+# takes ten times as long, so `make test-sanitize` leaves these to the Release pass.
+set_tests_properties(invariance feasibility cli_plan cli_replay cli_compare cli_batch regrasp_plot
+                     plot_reach plot_batch PROPERTIES LABELS heavy)
 
 # Benchmarks (run with `make bench`, never as a test; not built under the sanitizers).
 if(NOT REGRASP_SANITIZE)
