@@ -74,13 +74,16 @@ scaling: build
 
 # The fuzz targets (tests/fuzz, README "Fuzzing"): FUZZ_INPUTS inputs in all (10^6), split evenly,
 # on seed FUZZ_SEED; reports and any finding's input in out/fuzz/. Fails when anything is found.
+# FUZZ_BUILD=$(SANITIZE_DIR) runs them built with ASan and UBSan (slower), so that a sanitizer
+# report is a finding too.
+FUZZ_BUILD ?= $(BUILD_DIR)
 FUZZ_TARGETS := scene experiment study plan_json plan_request cancel plan_status plan_node \
   trajectory evo_progress
 FUZZ_INPUTS ?= 1000000
 FUZZ_SEED ?= 1
-fuzz: configure
-	cmake --build $(BUILD_DIR) -j $(JOBS) --target $(addprefix fuzz_,$(FUZZ_TARGETS))
-	tools/fuzz.sh $(BUILD_DIR) out/fuzz $(FUZZ_INPUTS) $(FUZZ_SEED) $(JOBS) $(FUZZ_TARGETS)
+fuzz: configure $(SANITIZE_DIR)/build.ninja
+	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target $(addprefix fuzz_,$(FUZZ_TARGETS))
+	tools/fuzz.sh $(FUZZ_BUILD) out/fuzz $(FUZZ_INPUTS) $(FUZZ_SEED) $(JOBS) $(FUZZ_TARGETS)
 
 clean:
 	rm -rf $(BUILD_DIR) $(SANITIZE_DIR)
