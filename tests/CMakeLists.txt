@@ -167,6 +167,16 @@ add_test(NAME plot_reach COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/t
 add_test(NAME feasibility COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/feasibility_test.py
          $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR})
 
+# lcm-spy's class-path check of the Java types (lcmtypes/CMakeLists.txt builds the jar when a JDK
+# is found; without one the test fails, saying so).
+if(REGRASP_TYPES_JAR)
+  include(UseJava)
+  add_jar(regrasp_lcm_spy_check SOURCES tools/java/LcmSpyCheck.java INCLUDE_JARS ${REGRASP_LCM_JAR}
+          OUTPUT_NAME lcm-spy-check OUTPUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
+endif()
+add_test(NAME lcm_java_types COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/lcm_java_test.py
+         $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+
 # Real LCM multicast, inside a private network namespace (unshare -n).
 add_test(NAME daemon_lcm COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/daemon_test.py
          $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})

@@ -182,5 +182,27 @@ TEST(BusTest, LcmMemqSubscribeAndHandle) {
   EXPECT_EQ(got[1].channel, "A.B");
 }
 
+// A `file://` log read with mode=r delivers its events in order and then ends: Handle returns
+// kBusEnded (a reader such as regrasp-logger stops there instead of waiting forever), and keeps
+// returning it.
+TEST(BusTest, LcmFileLogEndsTheBus) {
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("regrasp_bus_end_test_" + std::to_string(::getpid()) + ".lcmlog");
+  {
+    const auto log = OpenLogFileBus(path);
+    for (std::uint8_t i = 0; i < 5; ++i) log->Publish("REGRASP_PLAN_NODE", {i}, 1000 + i);
+  }
+  const auto bus = OpenLcmBus("file://" + path.string() + "?mode=r&speed=0");
+  std::vector<std::uint8_t> got;
+  bus->Subscribe("REGRASP_PLAN_NODE", [&got](const BusMessage& m) { got.push_back(m.bytes[0]); });
+  int status = 0, calls = 0;
+  while ((status = bus->Handle(1000)) != kBusEnded && ++calls < 100) {
+  }
+  EXPECT_EQ(status, kBusEnded);
+  EXPECT_EQ(got, (std::vector<std::uint8_t>{0, 1, 2, 3, 4}));
+  EXPECT_EQ(bus->Handle(10), kBusEnded);
+  std::filesystem::remove(path);
+}
+
 }  // namespace
 }  // namespace regrasp::bus

@@ -25,7 +25,9 @@ Inside:
      receives until it matches or a timeout;
   6. a second logger with --max-messages 3 gets, from a Python publisher, a final status whose
      request id is not a plain file name, garbage on the node channel and a good final status:
-     it must exit by itself, reject the first, count the second and file the third only.
+     it must exit by itself, reject the first, count the second and file the third only;
+  7. a third logger reads a `file://` log (an evo_progress_t, then the engine's plan.lcmlog) and
+     must exit by itself at its end, having recorded every event and filed the plan.
 Prints "logger checks: K failures" and exits non-zero when K > 0.
 """
 import json
@@ -47,7 +49,7 @@ URL = "udpm://239.255.76.67:7701?ttl=0"
 SCENE = "scenes/heptagon-slide.yaml"  # a found plan (scenes/heptagon.yaml now ends exhausted)
 REQUEST_ID = "heptagon-slide"  # `regrasp plan` publishes under the scene's name
 CHANNELS = ["REGRASP_PLAN_REQUEST", "REGRASP_PLAN_NODE", "REGRASP_PLAN_TRAJECTORY", "REGRASP_PLAN_STATUS",
-            "REGRASP_PLAN_CANCEL", "REGRASP_HEARTBEAT"]
+            "REGRASP_PLAN_CANCEL", "REGRASP_HEARTBEAT", "REGRASP_EVO_PROGRESS"]
 
 failures = []
 
@@ -163,7 +165,7 @@ def run_scenario(bin_dir, root, tmp):
           "log stamps are receive times within the run, in order")
     expected_summary = (f"regrasp-logger: {len(events)} messages (REGRASP_PLAN_REQUEST 0, REGRASP_PLAN_NODE {nodes}, "
                         "REGRASP_PLAN_TRAJECTORY 1, REGRASP_PLAN_STATUS 1, REGRASP_PLAN_CANCEL 0, "
-                        "REGRASP_HEARTBEAT 0), 1 requests written")
+                        "REGRASP_HEARTBEAT 0, REGRASP_EVO_PROGRESS 0), 1 requests written")
     check(bool(summary) and summary[0].startswith(expected_summary) and " 0 dropped" in summary[0],
           f"summary counts the messages, the written request and no drops (got {summary[:1]})")
 
@@ -188,6 +190,7 @@ def run_scenario(bin_dir, root, tmp):
     replay_check(log_dir / "engine.lcmlog", events)
     status_hash = next(d[:8] for c, d, _ in events if c == "REGRASP_PLAN_STATUS")
     bad_input_check(bin_dir, tmp, status_hash)
+    file_log_check(bin_dir, tmp, plan_dir)
 
 
 def lcm_string(text):
@@ -236,6 +239,47 @@ def bad_input_check(bin_dir, tmp, status_hash):
                                "wall_time_s": 0.5, "joint_path_rad": 0.0, "method": ""} and
               doc["path"] == [] and doc["trajectory"] == [],
               "ok-1/plan.json is the exhausted status, scene named by the request id")
+
+
+def evo_progress_bytes(bin_dir):
+    """One evo_progress_t, encoded by the generated Python type of this build."""
+    sys.path.insert(0, str(bin_dir.parent / "lcmtypes"))
+    from regrasp import evo_progress_t
+    m = evo_progress_t()
+    m.utime, m.run_id, m.experiment, m.variant, m.method = 5, "e-seed-1", "e", "ucu", "microbial"
+    m.seed, m.epoch, m.tournaments, m.tournaments_total, m.evaluations = 1, 0, 10, 100, 20
+    m.best, m.mean, m.worst = 0.75, 0.5, 0.25
+    return m.encode()
+
+
+def file_log_check(bin_dir, tmp, plan_dir):
+    """The logger reads a `file://` log (mode=r) to its end, then exits by itself: it files the
+    plan and records the evolve progress message, byte for byte, in engine.lcmlog."""
+    import lcm
+    source = tmp / "source.lcmlog"
+    plan_events = read_log(plan_dir / "plan.lcmlog")
+    progress = evo_progress_bytes(bin_dir)
+    log = lcm.EventLog(str(source), "w", overwrite=True)
+    log.write_event(1, "REGRASP_EVO_PROGRESS", progress)
+    for i, (channel, data, _) in enumerate(plan_events):
+        log.write_event(2 + i, channel, data)
+    log.close()
+    log_dir = tmp / "log3"
+    try:
+        run = subprocess.run([str(bin_dir / "regrasp-logger"), "--out", str(log_dir), "--lcm-url",
+                              f"file://{source}?mode=r&speed=0"], capture_output=True, text=True, timeout=60)
+    except subprocess.TimeoutExpired:
+        check(False, "the logger exits by itself at the end of a file:// log (still running after 60 s)")
+        return
+    check(run.returncode == 0, f"file:// logger exit status 0 (got {run.returncode}; stderr {run.stderr.strip()!r})")
+    check("REGRASP_EVO_PROGRESS 1)" in run.stdout and "1 requests written" in run.stdout and " 0 undecodable" in run.stdout,
+          f"file:// logger summary counts the progress message and the written plan (got {run.stdout.strip()!r})")
+    logged = read_log(log_dir / "engine.lcmlog") if (log_dir / "engine.lcmlog").is_file() else []
+    check([(c, d) for c, d, _ in logged] == [("REGRASP_EVO_PROGRESS", progress)] + [(c, d) for c, d, _ in plan_events],
+          "the file:// logger records every event, the progress message first, byte for byte")
+    filed = log_dir / REQUEST_ID / "trajectory.csv"
+    check(filed.is_file() and filed.read_bytes() == (plan_dir / "trajectory.csv").read_bytes(),
+          "the file:// logger files the plan's trajectory.csv, equal to the engine's")
 
 
 def outside(bin_dir, root):

@@ -5,7 +5,8 @@
 //                  [--max-messages N] [--max-open-requests N] [--max-request-age S]
 //                  [--ready-file PATH]
 //
-// It subscribes to the six engine channels (bus::Channels, with the suffix) and
+// It subscribes to the seven engine channels (bus::Channels, with the suffix: the six of the
+// planner and `regrasp evolve`'s progress) and
 //  - appends every message it receives to DIR/engine.lcmlog (a standard LCM event log, stamped
 //    with the receive time; lcm-logplayer replays it), replacing an earlier log there;
 //  - feeds the plan messages to an bus::PlanAssembler and, when a request reaches its final
@@ -24,8 +25,9 @@
 // buffer is), so drops are counted from the protocol instead: the nodes a final status counts
 // that never arrived, and a found plan's missing trajectory (RequestProgress::missing).
 //
-// SIGTERM or SIGINT (or --max-messages) ends it: it stops handling, closes the log, prints one
-// summary line on stdout and exits 0. Bad flags and unusable targets: one line on stderr, exit 1.
+// SIGTERM or SIGINT, --max-messages, or the end of a `file://...?mode=r` log given as --lcm-url
+// (bus::kBusEnded) ends it: it stops handling, closes the log, prints one summary line on stdout
+// and exits 0. Bad flags and unusable targets: one line on stderr, exit 1.
 // A failure inside the message handler ends it the same way after one line on stderr: exit 2
 // when the log cannot be written (bus::BusError) or for a bug, 1 for bad input.
 // The only LCM use is through bus::OpenLcmBus and bus::OpenLogFileBus.
@@ -50,6 +52,7 @@
 #include "regrasp/base/files.h"
 #include "regrasp/bus/bus.h"
 #include "regrasp/bus/plan_messages.h"
+#include "regrasp/bus/wire_check.h"
 #include "regrasp/formats/plan_file.h"
 
 namespace {
@@ -114,7 +117,8 @@ class Logger {
 
   std::vector<std::string> ChannelNames() const {
     return {channels_.PlanRequest(), channels_.PlanNode(),   channels_.PlanTrajectory(),
-            channels_.PlanStatus(),  channels_.PlanCancel(), channels_.Heartbeat()};
+            channels_.PlanStatus(),  channels_.PlanCancel(), channels_.Heartbeat(),
+            channels_.EvoProgress()};
   }
 
   // Runs inside MessageBus::Handle, i.e. under LCM's C dispatch: nothing may propagate out.
@@ -125,6 +129,10 @@ class Logger {
       for (auto& [channel, n] : counts_)
         if (channel == message.channel) ++n;
       log_->Publish(message.channel, message.bytes, message.utime);
+      if (message.channel == channels_.EvoProgress()) {  // recorded, not assembled
+        if (!regrasp::bus::WellFormedEvoProgress(message.bytes)) ++undecodable_progress_;
+        return;
+      }
       assembler_.Add(message);
       if (const std::string& id = assembler_.last_request_id(); !id.empty())
         Evict(open_.Heard(id, Now()));
@@ -164,8 +172,9 @@ class Logger {
          " without a plan, " + std::to_string(rejected_) + " ids rejected, " +
          std::to_string(write_failures_) + " write failures, " +
          std::to_string(assembler_.RequestIds().size()) + " unfinished, " +
-         std::to_string(assembler_.undecodable()) + " undecodable, " + std::to_string(missed_) +
-         " dropped (missed messages), " + std::to_string(open_.evicted()) + " evicted";
+         std::to_string(assembler_.undecodable() + undecodable_progress_) + " undecodable, " +
+         std::to_string(missed_) + " dropped (missed messages), " +
+         std::to_string(open_.evicted()) + " evicted";
     return s;
   }
 
@@ -243,6 +252,7 @@ class Logger {
   std::unique_ptr<regrasp::bus::MessagePublisher> log_;
   std::vector<std::pair<std::string, long long>> counts_;
   long long total_ = 0;
+  long long undecodable_progress_ = 0;
   long long written_ = 0, no_plan_ = 0, rejected_ = 0, write_failures_ = 0, missed_ = 0;
   std::string fatal_;
   int fatal_exit_ = 0;  // the exit status fatal_ asks for; -1: failed without a message
@@ -300,7 +310,7 @@ int Run(const Options& options) {
 
   while (!regrasp::cli::StopRequested().load() && logger->fatal_exit() == 0 &&
          (options.max_messages == 0 || logger->total() < options.max_messages)) {
-    bus->Handle(100);
+    if (bus->Handle(100) == regrasp::bus::kBusEnded) break;
     logger->ExpireRequests();
   }
 

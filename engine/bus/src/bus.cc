@@ -96,7 +96,10 @@ class LcmBus : public MessageBus {
     REGRASP_DEMAND(sub != nullptr);
     sub->setQueueCapacity(queue_capacity);
   }
-  int Handle(int timeout_ms) override { return lcm_.handleTimeout(timeout_ms) > 0 ? 1 : 0; }
+  int Handle(int timeout_ms) override {
+    const int status = lcm_.handleTimeout(timeout_ms);
+    return status > 0 ? 1 : status == 0 ? 0 : kBusEnded;
+  }
 
  private:
   static void Dispatch(const lcm::ReceiveBuffer* rbuf, const std::string& channel,

@@ -25,7 +25,7 @@ void CopyEpochStats(const From& from, To& to) {
 
 EvolveProgressPublisher::EvolveProgressPublisher(MessagePublisher& bus, Channels channels,
                                                  EvolveRunInfo info)
-    : bus_(bus), channel_(channels.Name(kEvoProgressChannel)), info_(std::move(info)) {}
+    : bus_(bus), channel_(channels.EvoProgress()), info_(std::move(info)) {}
 
 void EvolveProgressPublisher::Epoch(const reach::EpochStats& stats,
                                     std::optional<std::int64_t> utime) {

@@ -54,6 +54,9 @@ struct Channels {
   std::string PlanStatus() const { return Name("REGRASP_PLAN_STATUS"); }
   std::string PlanCancel() const { return Name("REGRASP_PLAN_CANCEL"); }
   std::string Heartbeat() const { return Name("REGRASP_HEARTBEAT"); }
+  /// `regrasp evolve`'s progress (bus/evolve_messages.h), named here so that a recorder of
+  /// every engine channel (regrasp-logger) needs no part of the reaching experiment.
+  std::string EvoProgress() const { return Name("REGRASP_EVO_PROGRESS"); }
 };
 
 struct BusMessage {
@@ -75,6 +78,9 @@ class MessagePublisher {
                        std::int64_t utime) = 0;
 };
 
+/// MessageBus::Handle's answer when the bus has ended.
+inline constexpr int kBusEnded = -1;
+
 /// A publisher that also delivers messages to subscribers.
 class MessageBus : public MessagePublisher {
  public:
@@ -85,7 +91,9 @@ class MessageBus : public MessagePublisher {
   virtual void Subscribe(const std::string& channel, Handler handler,
                          int queue_capacity = 1000) = 0;
   /// Dispatches waiting messages for up to `timeout_ms`; returns the number handled (0 on a
-  /// timeout). The in-memory bus delivers inside Publish and returns 0 here.
+  /// timeout), or kBusEnded when nothing can arrive any more (LCM: the end of a
+  /// `file://...?mode=r` log, or a failed receive). The in-memory bus delivers inside Publish
+  /// and returns 0 here.
   virtual int Handle(int timeout_ms) = 0;
 };
 

@@ -1,7 +1,8 @@
 // The reaching experiment's broadcast: one regrasp.evo_progress_t (lcmtypes/regrasp/
-// evo_progress_t.lcm) per epoch of `regrasp evolve`, on channel REGRASP_EVO_PROGRESS (with the
-// optional suffix of bus::Channels, bus.h). `regrasp evolve` publishes into DIR/evolve.lcmlog
-// always and on LCM with --lcm-url; regrasp-plot and any LCM subscriber can follow a run live.
+// evo_progress_t.lcm) per epoch of `regrasp evolve`, on channel REGRASP_EVO_PROGRESS
+// (bus::Channels::EvoProgress, bus.h, with its optional suffix). `regrasp evolve` publishes into
+// DIR/evolve.lcmlog always and on LCM with --lcm-url; regrasp-plot and any LCM subscriber can
+// follow a run live.
 #pragma once
 
 #include <cstdint>
@@ -14,9 +15,6 @@
 #include "regrasp/reach/search.h"
 
 namespace regrasp::bus {
-
-/// Base name of the progress channel (Channels::Name appends the suffix).
-inline constexpr const char* kEvoProgressChannel = "REGRASP_EVO_PROGRESS";
 
 /// What every progress message of one run carries besides the epoch's numbers.
 struct EvolveRunInfo {
