@@ -67,6 +67,8 @@ add_subdirectory(lcmtypes)
 
 add_subdirectory(engine)
 add_subdirectory(tools)
+# install() rules and the CMake package find_package(regrasp) (docs/formats.md, installed files).
+include(cmake/install.cmake)
 
 if(REGRASP_BUILD_TESTS)
   enable_testing()

@@ -16,7 +16,11 @@ lcm_wrap_types(
   regrasp/evo_progress_t.lcm)
 add_library(regrasp_lcmtypes INTERFACE ${regrasp_lcmtypes_cpp})
 add_library(regrasp::lcmtypes ALIAS regrasp_lcmtypes)
-target_include_directories(regrasp_lcmtypes INTERFACE ${CMAKE_CURRENT_BINARY_DIR})
+set_target_properties(regrasp_lcmtypes PROPERTIES EXPORT_NAME lcmtypes)
+target_include_directories(regrasp_lcmtypes INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>)
 target_link_libraries(regrasp_lcmtypes INTERFACE lcm-coretypes)
 add_custom_target(regrasp_lcmtypes_gen ALL DEPENDS ${regrasp_lcmtypes_cpp} ${regrasp_lcmtypes_py})
 set(REGRASP_LCMTYPES_PYTHON_DIR ${CMAKE_CURRENT_BINARY_DIR} PARENT_SCOPE)
+# The generated files, for the install rules (cmake/install.cmake).
+set(REGRASP_LCMTYPES_CPP_HEADERS ${regrasp_lcmtypes_cpp} PARENT_SCOPE)
+set(REGRASP_LCMTYPES_PYTHON_SOURCES ${regrasp_lcmtypes_py} PARENT_SCOPE)
