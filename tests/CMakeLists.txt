@@ -166,6 +166,10 @@ add_test(NAME plot_reach COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/t
          ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 add_test(NAME feasibility COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/feasibility_test.py
          $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR})
+# cmake --install of this build, a project of its own built against it (tests/testdata/consumer).
+add_test(NAME install_consumer COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/install_test.py
+         ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_CXX_COMPILER}
+         "${CMAKE_GENERATOR}" ${CMAKE_MAKE_PROGRAM})
 
 # Real LCM multicast, inside a private network namespace (unshare -n).
 add_test(NAME daemon_lcm COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/daemon_test.py
