@@ -6,6 +6,10 @@
   writer used to follow the link and overwrite its target); the same with OUT itself a symlink
   to a directory, which stays empty;
 * `regrasp-logger --out L` with L/engine.lcmlog a symlink: exit 1, one line, target unchanged;
+  with L/<request id>/ a symlink to a directory (the logger reading a found plan's plan.lcmlog as a
+  file:// log): the plan is not filed (one line, a write failure), the directory stays empty;
+* `regrasp atlas` with DIR/scenes or DIR/runs a symlink to a directory: exit 1, one line naming
+  it, the directory stays empty;
 * a temporary ".NAME.tmp.PID.N" of a pid that no longer runs is removed from OUT by `regrasp
   plan`, from the logger's DIR by the logger and from a batch's DIR by the batch; one of a running
   process (this test's) and unrelated files stay.
@@ -88,6 +92,40 @@ def main():
                       "LOGS/engine.lcmlog", "logger through a symlinked engine.lcmlog", failures)
         if (tmp / "target").read_text() != "precious\n":
             failures.append("logger through a symlinked engine.lcmlog: the target changed")
+
+        # The logger's DIR/<request id>/ a symlink to a directory: the logger reads a found plan's
+        # plan.lcmlog (a file:// log, read to its end), refuses to file the plan through the link
+        # (one line; counted as a write failure) and writes nothing where it points.
+        slide = root / "scenes" / "heptagon-slide.yaml"
+        r = run(regrasp, "plan", slide, "--out", "SLIDE", cwd=tmp)
+        if r.returncode != 0:
+            failures.append(f"plan heptagon-slide: exit {r.returncode}: {r.stderr.strip()!r}")
+        (tmp / "LOGS2").mkdir()
+        (tmp / "elsewhere2").mkdir()
+        (tmp / "LOGS2" / "heptagon-slide").symlink_to("../elsewhere2")
+        r = run(logger, "--out", "LOGS2", "--lcm-url", f"file://{tmp / 'SLIDE' / 'plan.lcmlog'}?mode=r&speed=0",
+                cwd=tmp, timeout=60)
+        if r.returncode != 0 or "1 write failures" not in r.stdout or "symbolic link" not in r.stderr:
+            failures.append(f"logger into a symlinked DIR/<request id>/: expected exit 0, a refusal on stderr and "
+                            f"1 write failure, got exit {r.returncode}: {r.stdout.strip()!r} {r.stderr.strip()!r}")
+        if any((tmp / "elsewhere2").iterdir()):
+            failures.append("logger into a symlinked DIR/<request id>/ wrote into the directory it points at")
+
+        # The atlas's DIR/scenes and DIR/runs symlinks to a directory: refused, nothing written there.
+        triangle = root / "scenes" / "triangle.yaml"
+        for sub in ("scenes", "runs"):
+            atlas_dir, elsewhere = tmp / f"ATLAS-{sub}", tmp / f"elsewhere-{sub}"
+            atlas_dir.mkdir()
+            elsewhere.mkdir()
+            (atlas_dir / sub).symlink_to(f"../elsewhere-{sub}")
+            r = run(regrasp, "atlas", triangle, "--out", atlas_dir.name, "--jobs", "1", cwd=tmp)
+            lines = r.stderr.strip().splitlines()
+            if r.returncode != 1 or len(lines) != 1 or f"ATLAS-{sub}/{sub}" not in lines[0] or \
+                    "symbolic link" not in lines[0]:
+                failures.append(f"atlas with a symlinked DIR/{sub}: expected exit 1 and one line naming "
+                                f"ATLAS-{sub}/{sub}, got exit {r.returncode}: {r.stderr!r}")
+            if any(elsewhere.iterdir()):
+                failures.append(f"atlas with a symlinked DIR/{sub} wrote into the directory it points at")
 
         # Stale temporaries: a dead writer's go, a running one's and other files stay.
         dead, alive = dead_pid(), os.getpid()
