@@ -76,3 +76,23 @@ if(REGRASP_BUILD_TESTS)
   find_package(benchmark REQUIRED)
   add_subdirectory(tests)
 endif()
+
+# The sanitizer build compiles its cold code at -O0: the readers and writers, the bus, the
+# orchestration, the command line tools and the tests themselves (gtest, CLI11 and JSON templates,
+# about nine tenths of the compile time, which -O1 with the sanitizers nearly doubles), while the
+# layers the tests spend their time in (geometry, contact, mechanics, planner, reach) keep -O1.
+if(REGRASP_SANITIZE)
+  set(regrasp_cold_dirs engine/formats engine/bus engine/app tools)
+  if(REGRASP_BUILD_TESTS)
+    list(APPEND regrasp_cold_dirs tests tests/fuzz)
+  endif()
+  foreach(dir IN LISTS regrasp_cold_dirs)
+    get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+    foreach(target IN LISTS targets)
+      get_target_property(type ${target} TYPE)
+      if(type MATCHES "^(EXECUTABLE|STATIC_LIBRARY|SHARED_LIBRARY|MODULE_LIBRARY|OBJECT_LIBRARY)$")
+        target_compile_options(${target} PRIVATE -O0)
+      endif()
+    endforeach()
+  endforeach()
+endif()

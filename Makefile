@@ -26,7 +26,8 @@ test: test-release test-sanitize
 test-release: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)
 
-# The suite under AddressSanitizer and UndefinedBehaviorSanitizer (its own build directory, -O1):
+# The suite under AddressSanitizer and UndefinedBehaviorSanitizer (its own build directory; -O1
+# for the planning layers, -O0 for the cold code, see CMakeLists.txt):
 # any report aborts the process that made it, which fails its test. The planning-heavy
 # end-to-end tests (label `heavy`: corpus sweeps, every shipped scene, batches, figures; a plan
 # takes ten times as long there) run in the Release pass only; every unit test, the fuzz tests
