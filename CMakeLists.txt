@@ -34,6 +34,22 @@ if(REGRASP_SANITIZE)
   add_compile_options($<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# The Python module `regrasp` (tools/python, docs/python.md), built into build/python/. Not in
+# the sanitizer or libFuzzer builds: an ASan-instrumented module cannot be imported without
+# LD_PRELOAD. REGRASP_PYTHON_PTH writes regrasp.pth into the venv's site-packages, so that the
+# venv imports this build's module without PYTHONPATH; turn it off in a second build directory
+# that must not take the venv over.
+option(REGRASP_PYTHON_MODULE "Build the Python module regrasp (not with the sanitizers)" ON)
+option(REGRASP_PYTHON_PTH "Point the venv at this build's Python module (regrasp.pth)" ON)
+set(REGRASP_BUILD_PYTHON_MODULE ${REGRASP_PYTHON_MODULE})
+if(REGRASP_SANITIZE OR REGRASP_LIBFUZZER)
+  set(REGRASP_BUILD_PYTHON_MODULE OFF)
+endif()
+if(REGRASP_BUILD_PYTHON_MODULE)
+  # The static libraries are linked into a shared module. Plans do not change with it
+  # (-ffp-contract=off; tests/tools/plan_test.py's golden hashes).
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 if(REGRASP_LIBFUZZER)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "REGRASP_LIBFUZZER=ON needs clang (-fsanitize=fuzzer), got "

@@ -203,3 +203,21 @@ endif()
 
 # Fuzz targets and their deterministic driver (label fuzz; `make fuzz` for the long run).
 add_subdirectory(fuzz)
+
+# The Python module (tools/python, docs/python.md): tests/python (pytest, every case reported)
+# against this build's regrasp executable, and the README's example. Only where the module is
+# built (not in the sanitizer builds); PYTHONPATH names this build's package, whatever the venv's
+# regrasp.pth points at.
+if(TARGET regrasp_python)
+  add_test(NAME python_module COMMAND ${REGRASP_PYTHON} -m pytest -v -p no:cacheprovider
+           ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  add_test(NAME python_example COMMAND ${REGRASP_PYTHON} examples/plan_from_python.py
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(python_module python_example PROPERTIES ENVIRONMENT
+    "PYTHONPATH=${REGRASP_PYTHON_PACKAGE_DIR};PYTHONDONTWRITEBYTECODE=1;REGRASP_CLI=$<TARGET_FILE:regrasp>;REGRASP_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  if(REGRASP_PYTHON_PTH)
+    # The venv imports this build's module without PYTHONPATH (regrasp.pth).
+    add_test(NAME python_pth COMMAND ${CMAKE_COMMAND} -E env --unset=PYTHONPATH ${REGRASP_PYTHON}
+             ${CMAKE_CURRENT_SOURCE_DIR}/python/import_check.py ${REGRASP_PYTHON_PACKAGE_DIR})
+  endif()
+endif()
