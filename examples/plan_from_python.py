@@ -8,7 +8,7 @@ import numpy as np
 import regrasp
 
 scene = regrasp.load_scene("scenes/heptagon.yaml")       # planner.method: thesis
-start = regrasp.inspect(scene)["start"]
+start = regrasp.inspect(scene)["grasps"]["start"]
 print(f"{scene.name}: start grasp {start['grasp']}, CF {start['cf']}")
 
 # The thesis method ends exhausted on this roll; the contact method finds it.
@@ -19,8 +19,9 @@ for method in ("thesis", "contact"):
 # plan is the contact method's: its trajectory as numpy arrays (radians, scene units).
 q_deg = np.degrees(plan.joints_rad)                      # (samples, joints)
 x, y, theta = plan.object_pose.T                         # object pose in the world
+turned_deg = np.degrees(np.unwrap(theta)[-1] - theta[0])  # theta is wrapped to (-pi, pi]
 print(f"{len(plan.t_s)} samples over {plan.t_s[-1]:.1f} s, {plan.stats['cf_transitions']} CF "
-      f"transitions; object turned {np.degrees(theta[-1] - theta[0]):.1f} deg, "
+      f"transitions; object turned {turned_deg:.1f} deg, "
       f"joints from {np.round(q_deg[0], 1)} to {np.round(q_deg[-1], 1)} deg")
 
 # A bad option is refused with the scene reader's message.

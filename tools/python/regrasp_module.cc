@@ -109,8 +109,8 @@ struct PyScene {
     } catch (const InputError& e) {
       // "plan():12:17: planner.max_nodes: ..." -> "plan(): planner.max_nodes: ...".
       static const std::regex location(R"(^plan\(\):\d+:\d+: )");
-      throw InputError(std::regex_replace(e.what(), location, "plan(): ",
-                                          std::regex_constants::format_first_only));
+      throw InputError(std::regex_replace(e.what(), location,
+                                          "plan(): ", std::regex_constants::format_first_only));
     }
   }
 };
@@ -136,9 +136,8 @@ auto NamingScene(const PyScene& s, F&& f) {
 
 // regrasp.inspect/1 (formats::InspectJson), the text `regrasp inspect SCENE --json` prints.
 std::string InspectJson(const PyScene& s) {
-  return NamingScene(s, [&] {
-    return regrasp::formats::InspectJson(regrasp::planner::InspectScene(s.scene));
-  });
+  return NamingScene(
+      s, [&] { return regrasp::formats::InspectJson(regrasp::planner::InspectScene(s.scene)); });
 }
 
 // regrasp.step/1 (formats::StepJson) and whether the target was reached, as
