@@ -287,3 +287,21 @@ def test_plan_releases_the_gil(root):
     assert duration > 0.2, "the plan is too short to tell"
     longest_pause = max(np.diff(ticks)) if len(ticks) > 1 else duration
     assert longest_pause < duration / 2, (longest_pause, duration)
+
+
+def test_ctrl_c_cancels_a_plan(root):
+    """SIGINT during a plan (pentagon: several seconds) raises KeyboardInterrupt soon after:
+    the search is cancelled at its next node expansion, not run to its end."""
+    import os
+    import signal
+    timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
+    start = time.perf_counter()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        regrasp.plan(root / "scenes/pentagon.yaml")
+    elapsed = time.perf_counter() - start
+    timer.join()
+    # The whole plan takes about 6 s unloaded (README); cancelling within 2 s leaves room for a
+    # loaded machine and a slow expansion.
+    assert elapsed < 2.0, elapsed
+    assert regrasp.plan(root / "scenes/triangle.yaml").status == "exhausted"  # still usable
