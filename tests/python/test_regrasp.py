@@ -305,3 +305,18 @@ def test_ctrl_c_cancels_a_plan(root):
     # loaded machine and a slow expansion.
     assert elapsed < 2.0, elapsed
     assert regrasp.plan(root / "scenes/triangle.yaml").status == "exhausted"  # still usable
+
+
+def test_plans_in_threads_are_the_plans_made_one_by_one(root, module_plans):
+    """Two plans running at once in two threads (the GIL released) give the plans made alone."""
+    scenes = ["scenes/hexagon-roll.yaml", "scenes/heptagon-contact.yaml"]
+    results = {}
+    threads = [threading.Thread(target=lambda s=s: results.setdefault(s, regrasp.plan(root / s)))
+               for s in scenes]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for s in scenes:
+        assert (without_wall_time(results[s].plan_json())
+                == without_wall_time(module_plans[(s, None)].plan_json()))

@@ -123,8 +123,8 @@ PyScene SceneFromYaml(const std::string& text, const std::string& name) {
   return PyScene{regrasp::formats::ParseScene(text, name), name};
 }
 
-// An InputError of the planner's grasp building, prefixed with the scene's source as the command
-// line prefixes it with the file.
+// An InputError of the planner's grasp building, prefixed with the scene's source as
+// `regrasp inspect` prefixes it with the file (`step` and `plan` do not).
 template <typename F>
 auto NamingScene(const PyScene& s, F&& f) {
   try {
@@ -156,10 +156,8 @@ std::pair<std::string, bool> StepJson(const PyScene& s, const std::vector<double
           regrasp::planner::StepTargetProblem(regrasp::geometry::Hand(s.scene.hand), target);
       !problem.empty())
     throw InputError("joints_deg: " + problem);
-  const regrasp::planner::StepReport report = NamingScene(s, [&] {
-    return regrasp::planner::StepScene(s.scene, *end, target,
-                                       regrasp::geometry::DegToRad(increment_deg));
-  });
+  const regrasp::planner::StepReport report = regrasp::planner::StepScene(
+      s.scene, *end, target, regrasp::geometry::DegToRad(increment_deg));
   return {regrasp::formats::StepJson(report),
           report.outcome == regrasp::mechanics::MotionOutcome::kReached};
 }
@@ -254,7 +252,7 @@ PyPlan Plan(const PyScene& s) {
   {
     py::gil_scoped_release release;
     try {
-      out.plan = NamingScene(s, [&] { return regrasp::planner::PlanScene(s.scene, options); });
+      out.plan = regrasp::planner::PlanScene(s.scene, options);
     } catch (...) {
       if (interrupted) {
         py::gil_scoped_acquire gil;
@@ -293,7 +291,8 @@ PYBIND11_MODULE(_core, m) {
       .def(
           "yaml", [](const PyScene& s) { return regrasp::formats::SceneYaml(s.scene); },
           "The complete scene file text (formats::SceneYaml).")
-      .def("with_planner", &PyScene::WithPlanner, py::arg("overrides"))
+      .def("_with_planner", &PyScene::WithPlanner, py::arg("overrides"),
+           "regrasp.plan's keyword options (tools/python/regrasp/__init__.py).")
       .def("__repr__", [](const PyScene& s) {
         return "<regrasp.Scene " + s.scene.name + " from " + s.source + ">";
       });

@@ -56,7 +56,8 @@ def inspect(scene):
     """The start and goal grasps of a scene: the ``regrasp.inspect/1`` document as a dict.
 
     ``scene`` is a Scene or a scene file path. The dict is ``json.loads`` of what
-    ``regrasp inspect SCENE --json`` prints (docs/formats.md §2): ``start`` and ``goal`` each
+    ``regrasp inspect SCENE --json`` prints (docs/formats.md §2): ``grasps.start`` and
+    ``grasps.goal`` each
     with ``joints_rad``, ``object`` (x, y, theta_rad), ``contacts`` (with forces in |g_ext|),
     ``cf`` and ``grasp`` (form_closure, force_closure or unstable).
     """
@@ -103,10 +104,11 @@ def plan(scene, **options):
     ``stats`` (dict), ``path``, the trajectory as numpy arrays ``t_s`` (N,), ``joints_rad``
     (N, joints) and ``object_pose`` (N, 3: x, y, theta_rad), and ``plan_json()`` /
     ``trajectory_csv()``, the texts ``regrasp plan`` writes. The GIL is released while planning;
-    Ctrl-C (KeyboardInterrupt) cancels the search within about 0.1 s of a node expansion.
+    Ctrl-C cancels the search at its next node expansion (checked at most every 0.1 s)
+    and raises KeyboardInterrupt.
     """
     s = _scene(scene)
     if options:
-        s = s.with_planner([(key, _json.dumps(key), _yaml_scalar(value))
+        s = s._with_planner([(key, _json.dumps(key), _yaml_scalar(value))
                             for key, value in options.items()])
     return _core.plan(s)
