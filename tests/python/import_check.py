@@ -14,4 +14,6 @@ found = pathlib.Path(regrasp.__file__).resolve().parent.parent
 want = pathlib.Path(sys.argv[1]).resolve()
 if found != want:
     sys.exit(f"import_check: regrasp comes from {found}, not {want}")
-print(f"import_check: regrasp {regrasp.__version__} from {found}")
+from regrasp import plan_status_t  # noqa: E402  (the LCM types come with the package)
+assert plan_status_t.decode(plan_status_t().encode()).state == 0
+print(f"import_check: regrasp {regrasp.__version__} from {found}, with its LCM types")

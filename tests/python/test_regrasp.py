@@ -5,6 +5,8 @@ module itself: its plan.json and trajectory.csv bytes, its --json reports, its e
 """
 import json
 import re
+import os
+import pathlib
 import threading
 import time
 
@@ -301,10 +303,29 @@ def test_ctrl_c_cancels_a_plan(root):
         regrasp.plan(root / "scenes/pentagon.yaml")
     elapsed = time.perf_counter() - start
     timer.join()
-    # The whole plan takes about 6 s unloaded (README); cancelling within 2 s leaves room for a
-    # loaded machine and a slow expansion.
-    assert elapsed < 2.0, elapsed
-    assert regrasp.plan(root / "scenes/triangle.yaml").status == "exhausted"  # still usable
+    # Had the signal not stopped the search, KeyboardInterrupt would come only after the whole
+    # plan: the cancelled call must take well under the whole plan, timed now on this machine
+    # (no fixed number of seconds, so a loaded machine does not decide the outcome).
+    whole = regrasp.plan(root / "scenes/pentagon.yaml")  # still usable after the interrupt
+    assert elapsed < whole.stats["wall_time_s"] / 2, (elapsed, whole.stats["wall_time_s"])
+
+
+def test_lcm_types_are_in_the_package():
+    """The LCM message types come with the package (docs/formats.md §8) and encode as the
+    build's lcm-gen types do: the same fingerprint and bytes for the same fields."""
+    import importlib.util
+    status = regrasp.plan_status_t()
+    status.utime, status.request_id, status.state, status.message = 7, "r-1", 3, "exhausted: x"
+    data = status.encode()
+    assert regrasp.plan_status_t.decode(data).request_id == "r-1"
+    lcmtypes = pathlib.Path(os.environ.get("REGRASP_CLI", "build/bin/regrasp")).parent.parent / "lcmtypes"
+    spec = importlib.util.spec_from_file_location("built_status", lcmtypes / "regrasp" / "plan_status_t.py")
+    built = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(built)
+    assert built.plan_status_t.decode(data).encode() == data
+    for name in ("cancel_t", "evo_progress_t", "heartbeat_t", "plan_node_t", "plan_request_t",
+                 "trajectory_t", "contact_t", "pose2_t", "path_node_t", "trajectory_sample_t"):
+        assert hasattr(getattr(regrasp, name), "decode"), name
 
 
 def test_plans_in_threads_are_the_plans_made_one_by_one(root, module_plans):

@@ -28,6 +28,21 @@ target_link_libraries(regrasp_python PRIVATE regrasp::formats regrasp::planner)
 # The engine's symbols stay inside the module.
 target_link_options(regrasp_python PRIVATE -Wl,--exclude-libs,ALL)
 configure_file(regrasp/__init__.py ${REGRASP_PYTHON_PACKAGE_DIR}/regrasp/__init__.py COPYONLY)
+# The LCM message types (lcmtypes/, made by lcm-gen) belong to the package too, so that
+# `from regrasp import plan_status_t` works from the venv as it does with PYTHONPATH set to
+# build/lcmtypes (lcm-gen's modules import each other as `regrasp.<type>`).
+set(regrasp_python_lcmtypes)
+foreach(source IN LISTS REGRASP_LCMTYPES_PYTHON_SOURCES)
+  get_filename_component(name ${source} NAME)
+  if(name STREQUAL "__init__.py")
+    continue()
+  endif()
+  add_custom_command(OUTPUT ${REGRASP_PYTHON_PACKAGE_DIR}/regrasp/${name}
+                     COMMAND ${CMAKE_COMMAND} -E copy ${source} ${REGRASP_PYTHON_PACKAGE_DIR}/regrasp/${name}
+                     DEPENDS ${source})
+  list(APPEND regrasp_python_lcmtypes ${REGRASP_PYTHON_PACKAGE_DIR}/regrasp/${name})
+endforeach()
+add_custom_target(regrasp_python_lcmtypes ALL DEPENDS ${regrasp_python_lcmtypes})
 
 if(REGRASP_PYTHON_PTH)
   # The venv imports the package from this build directory (a .pth line is added to sys.path).

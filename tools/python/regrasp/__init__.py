@@ -26,8 +26,23 @@ import os as _os
 from ._core import InputError, InternalError, Plan, Scene, __version__
 from . import _core
 
+# The LCM message types (docs/formats.md §8), copied into the package by the build.
+from .cancel_t import cancel_t
+from .contact_t import contact_t
+from .evo_progress_t import evo_progress_t
+from .heartbeat_t import heartbeat_t
+from .path_node_t import path_node_t
+from .plan_node_t import plan_node_t
+from .plan_request_t import plan_request_t
+from .plan_status_t import plan_status_t
+from .pose2_t import pose2_t
+from .trajectory_sample_t import trajectory_sample_t
+from .trajectory_t import trajectory_t
+
 __all__ = ["InputError", "InternalError", "Plan", "Scene", "__version__", "load_scene",
-           "scene_from_yaml", "inspect", "step", "plan"]
+           "scene_from_yaml", "inspect", "step", "plan", "cancel_t", "contact_t", "evo_progress_t",
+           "heartbeat_t", "path_node_t", "plan_node_t", "plan_request_t", "plan_status_t", "pose2_t",
+           "trajectory_sample_t", "trajectory_t"]
 
 
 def load_scene(path):
