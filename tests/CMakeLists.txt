@@ -124,7 +124,7 @@ regrasp_test_binary(tools_tests
     ${PROJECT_SOURCE_DIR}/tools/common/progress_line.cc
     ${PROJECT_SOURCE_DIR}/tools/regrasp_logger/open_requests.cc
     ${PROJECT_SOURCE_DIR}/tools/regrasp/commands.cc
-  DEPS regrasp::formats CLI11::CLI11)
+  DEPS regrasp::app regrasp::formats CLI11::CLI11)
 target_include_directories(tools_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools)
 
 # Python checks run with the project virtualenv.
@@ -156,6 +156,8 @@ add_test(NAME plot_batch COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/t
          ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 add_test(NAME cli_bus_failure COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/bus_failure_test.py
          $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR})
+add_test(NAME cli_flags COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli_flags_test.py
+         $<TARGET_FILE_DIR:regrasp> ${PROJECT_SOURCE_DIR})
 add_test(NAME cli_output_files COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/output_files_test.py
          $<TARGET_FILE_DIR:regrasp> ${PROJECT_SOURCE_DIR})
 add_test(NAME logger COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/logger_test.py $<TARGET_FILE_DIR:regrasp-logger> ${PROJECT_SOURCE_DIR})

@@ -4,6 +4,7 @@ add_executable(regrasp
   regrasp/plan_commands.cc
   regrasp/batch_commands.cc
   regrasp/batch_worker_command.cc
+  regrasp/completion_command.cc
   regrasp/generate_commands.cc
   regrasp/reach_commands.cc
   common/progress_line.cc

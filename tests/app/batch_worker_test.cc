@@ -51,6 +51,23 @@ TEST(BatchWorkerArgumentsTest, WritesAndReadsBack) {
   }
 }
 
+// The planner options follow the method, each with its value, in the order of
+// formats::kPlannerFlagNames; they read back, and out of order or twice they are refused.
+TEST(BatchWorkerArgumentsTest, PlannerOptionsWriteAndReadBack) {
+  BatchWorkerRequest r{"b.yaml", "o/b.partial", planner::PlannerMethod::kContact};
+  r.planner_flags = {{"spokes", "--spokes", "8"}, {"time_limit_s", "--time-limit", "none"}};
+  const std::vector<std::string> args = BatchWorkerArguments(r);
+  EXPECT_EQ(args, (std::vector<std::string>{"batch-worker", "b.yaml", "o/b.partial", "--method",
+                                            "contact", "--spokes", "8", "--time-limit", "none"}));
+  EXPECT_EQ(ParseBatchWorkerArguments({args.begin() + 1, args.end()}), r);
+  for (const std::vector<std::string>& bad :
+       {std::vector<std::string>{"a.yaml", "p", "--time-limit", "none", "--spokes", "8"},
+        std::vector<std::string>{"a.yaml", "p", "--spokes", "8", "--spokes", "9"},
+        std::vector<std::string>{"a.yaml", "p", "--spokes", "8", "--method", "thesis"}}) {
+    EXPECT_THROW((void)ParseBatchWorkerArguments(bad), base::InputError);
+  }
+}
+
 // Too few, too many, an unknown option or method: one error naming what was given.
 TEST(BatchWorkerArgumentsTest, RefusesMalformedArguments) {
   const std::vector<std::vector<std::string>> bad = {{},

@@ -587,6 +587,53 @@ TEST(PlanFileReadTest, MethodRoundTrips) {
   }
 }
 
+// stats.overrides (planner options) is written only when there are some, in the keys' order
+// (integers for spokes and max_nodes), reads back to the same bytes, and is refused with an
+// unknown key or a value out of its domain; ReadPlanOverrides reads it alone.
+TEST(PlanFileReadTest, OverridesRoundTrip) {
+  planner::Plan plan = HandMadePlan();
+  EXPECT_EQ(PlanJson(plan).find("overrides"), std::string::npos);
+  EXPECT_TRUE(ReadPlanOverrides(PlanJson(plan), "p.json").empty());
+  plan.stats.overrides = {{"spokes", 8}, {"step_deg", 0.75}, {"max_nodes", 50}};
+  const std::string text = PlanJson(plan);
+  const auto j = nlohmann::ordered_json::parse(text);
+  EXPECT_EQ(j["stats"]["overrides"].dump(), R"({"spokes":8,"step_deg":0.75,"max_nodes":50})");
+  const planner::Plan back = ParsePlanJson(text, "p.json", HandMadeScene());
+  EXPECT_EQ(back.stats.overrides, plan.stats.overrides);
+  EXPECT_EQ(PlanJson(back), text);
+  EXPECT_EQ(ReadPlanOverrides(text, "p.json"), plan.stats.overrides);
+  EXPECT_EQ(OverridesText(plan.stats.overrides), "spokes 8, step_deg 0.75, max_nodes 50");
+  EXPECT_EQ(OverridesText({}), "none");
+  for (const auto& [value, message] :
+       {std::pair{R"({"time_limit_s": 5})", "stats.overrides.time_limit_s: unknown key"},
+        std::pair{R"({"spokes": 1.5})", "stats.overrides.spokes: expected"},
+        std::pair{R"({"step_deg": -1})", "stats.overrides.step_deg: expected a number > 0"},
+        std::pair{R"([1])", "stats.overrides: expected an object"}}) {
+    auto bad = nlohmann::ordered_json::parse(text);
+    bad["stats"]["overrides"] = nlohmann::ordered_json::parse(value);
+    try {
+      (void)ParsePlanJson(bad.dump(2), "p.json", HandMadeScene());
+      ADD_FAILURE() << value << " accepted";
+    } catch (const base::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  }
+}
+
+// A plan without samples has the hand's joint columns when the joint count is given; with
+// samples the count must agree.
+TEST(PlanFileTest, CsvHeaderOfAnUnfoundPlanHasTheJoints) {
+  planner::Plan plan;
+  plan.scene = "hand-made";
+  plan.status = planner::PlanStatus::kExhausted;
+  EXPECT_EQ(TrajectoryCsv(plan, 2), "t,q0_rad,q1_rad,x,y,theta_rad\n");
+  EXPECT_EQ(TrajectoryCsv(plan, 3), "t,q0_rad,q1_rad,q2_rad,x,y,theta_rad\n");
+  const planner::Plan found = HandMadePlan();
+  const std::size_t joints = found.trajectory.front().state.joints_rad.size();
+  EXPECT_EQ(TrajectoryCsv(found, joints), TrajectoryCsv(found));
+  EXPECT_THROW((void)TrajectoryCsv(found, joints + 1), base::InternalError);
+}
+
 // Keys PlanJson does not write are ignored (a contact's gap among them), integers are accepted
 // where doubles are written.
 TEST(PlanFileReadTest, IgnoresUnknownKeysAndAcceptsIntegers) {

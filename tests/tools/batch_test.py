@@ -136,7 +136,7 @@ def main():
         ]
 
         # --- one batch, two jobs -------------------------------------------------------------
-        r = run(binary, "batch", "corpus", "--out", "out2", "--jobs", "2", env=env, cwd=tmp)
+        r = run(binary, "batch", "corpus", "--out", "out2", "--jobs", "2", "--time-limit", "none", env=env, cwd=tmp)
         if r.returncode != 0:
             failures.append(f"batch --jobs 2: exit {r.returncode}: {r.stderr}")
         header, rows2 = read_summary(tmp / "out2" / "summary.csv")
@@ -181,7 +181,7 @@ def main():
         if "gravity" not in by_scene.get("c-broken", {}).get("message", ""):
             failures.append(f"invalid row message: {by_scene.get('c-broken')}")
         # The found row against planning the same file directly (outside the batch).
-        direct = run(binary, "plan", corpus / "f-heptagon-slide.yaml", "--out", tmp / "direct-slide", "--json",
+        direct = run(binary, "plan", corpus / "f-heptagon-slide.yaml", "--out", tmp / "direct-slide", "--json", "--time-limit", "none",
                      env=plain_env)
         summary = json.loads(direct.stdout) if direct.returncode in (0, 3) else {}
         if direct.returncode != 0 or summary.get("status") != "found":
@@ -203,14 +203,14 @@ def main():
             failures.append(f"the experiment file was not reported as left out: {r.stderr}")
 
         # --- --jobs 1: the same rows ---------------------------------------------------------
-        r = run(binary, "batch", "corpus", "--out", "out1", "--jobs", "1", env=env, cwd=tmp)
+        r = run(binary, "batch", "corpus", "--out", "out1", "--jobs", "1", "--time-limit", "none", env=env, cwd=tmp)
         _, rows1 = read_summary(tmp / "out1" / "summary.csv")
         if r.returncode != 0 or without_times(rows1) != without_times(rows2):
             failures.append("--jobs 1 and --jobs 2 give different rows")
 
         # --- rerun: planned scenes skipped, the crashed one tried again ------------------------
         mtimes = {p: p.stat().st_mtime_ns for p in (tmp / "out2").glob("*/plan.json")}
-        r = run(binary, "batch", "corpus", "--out", "out2", "--jobs", "2", env=env, cwd=tmp)
+        r = run(binary, "batch", "corpus", "--out", "out2", "--jobs", "2", "--time-limit", "none", env=env, cwd=tmp)
         _, rerun = read_summary(tmp / "out2" / "summary.csv")
         if r.returncode != 0 or "0 planned now" in r.stdout or "1 planned now, 5 skipped" not in r.stdout:
             failures.append(f"rerun: expected 1 planned (the crashed scene), 5 skipped: {r.stdout}")
@@ -224,7 +224,7 @@ def main():
         tri = corpus / "a-triangle.yaml"
         tri.write_text(tri.read_text().replace("An equilateral triangle", "An edited triangle"))
         before = (tmp / "out2" / "triangle-0-to-1" / "plan.json").stat().st_mtime_ns
-        r = run(binary, "batch", "corpus", "--out", "out2", "--jobs", "2", env=env, cwd=tmp)
+        r = run(binary, "batch", "corpus", "--out", "out2", "--jobs", "2", "--time-limit", "none", env=env, cwd=tmp)
         _, edited = read_summary(tmp / "out2" / "summary.csv")
         if "triangle-0-to-1: scene file changed since it was planned: planning it again" not in r.stderr:
             failures.append(f"edited scene: no re-plan line: {r.stderr}")
@@ -240,7 +240,7 @@ def main():
 
         # --- --method: recorded per row; another method in the same DIR is refused ---------------
         pair = ("corpus/a-triangle.yaml", "corpus/f-heptagon-slide.yaml")
-        r = run(binary, "batch", *pair, "--out", "out-m", "--method", "thesis", env=env, cwd=tmp)
+        r = run(binary, "batch", *pair, "--out", "out-m", "--method", "thesis", "--time-limit", "none", env=env, cwd=tmp)
         _, mrows = read_summary(tmp / "out-m" / "summary.csv")
         if r.returncode != 0 or [row["method"] for row in mrows] != ["thesis", "thesis"]:
             failures.append(f"--method thesis: exit {r.returncode}, methods {[row['method'] for row in mrows]}")
@@ -252,7 +252,7 @@ def main():
             if plan["stats"]["method"] != "thesis" or recorded["method"] != "thesis":
                 failures.append(f"--method thesis: {row['scene']}'s plan.json says {plan['stats']['method']}, "
                                 f"batch-row.json {recorded['method']}")
-        r = run(binary, "batch", *pair, "--out", "out-m", "--method", "thesis", env=env, cwd=tmp)
+        r = run(binary, "batch", *pair, "--out", "out-m", "--method", "thesis", "--time-limit", "none", env=env, cwd=tmp)
         if r.returncode != 0 or "0 planned now, 2 skipped" not in r.stdout:
             failures.append(f"--method thesis again: expected everything skipped: {r.stdout}")
         before = (tmp / "out-m" / "summary.csv").read_text()
@@ -260,10 +260,10 @@ def main():
             what = f"batch {' '.join(args) or 'without --method'} into a thesis DIR"
             check_one_error_line(run(binary, "batch", *pair, "--out", "out-m", *args, env=env, cwd=tmp),
                                  "planned with method thesis, this run plans with contact (and 1 more); "
-                                 "plan another method into another --out", what, failures)
+                                 "plan another method (or other planner settings) into another --out", what, failures)
             if (tmp / "out-m" / "summary.csv").read_text() != before:
                 failures.append(f"{what}: the refused batch rewrote summary.csv")
-        r = run(binary, "batch", *pair, "--out", "out-m", "--method", "contact", "--force", env=env, cwd=tmp)
+        r = run(binary, "batch", *pair, "--out", "out-m", "--method", "contact", "--force", "--time-limit", "none", env=env, cwd=tmp)
         _, frows = read_summary(tmp / "out-m" / "summary.csv")
         if r.returncode != 0 or [row["method"] for row in frows] != ["contact", "contact"]:
             failures.append(f"--method contact --force: exit {r.returncode}, methods {[row['method'] for row in frows]}")
@@ -274,7 +274,7 @@ def main():
 
         # --- two shards into one directory + batch-merge == the unsharded run --------------------
         for i in (0, 1):
-            r = run(binary, "batch", "corpus", "--out", "shared", "--shard", f"{i}/2", "--jobs", "2", env=env, cwd=tmp)
+            r = run(binary, "batch", "corpus", "--out", "shared", "--shard", f"{i}/2", "--jobs", "2", "--time-limit", "none", env=env, cwd=tmp)
             if r.returncode != 0:
                 failures.append(f"shard {i}/2: exit {r.returncode}: {r.stderr}")
         names = sorted(p.name for p in (tmp / "shared").glob("summary*.csv"))
@@ -341,7 +341,7 @@ def main():
         for name in ("a-garbage", "b-mute", "c-other"):
             (liars / f"{name}.yaml").write_text(scene_with(root, "square.yaml", name=name))
         (liars / "d-square.yaml").write_text((root / "scenes" / "square.yaml").read_text())
-        r = run(binary, "batch", "liars", "--out", "out-l", "--jobs", "2", env=env, cwd=tmp)
+        r = run(binary, "batch", "liars", "--out", "out-l", "--jobs", "2", "--time-limit", "none", env=env, cwd=tmp)
         _, lrows = read_summary(tmp / "out-l" / "summary.csv")
         want = [("a-garbage", "crashed", "worker exit status 0 but its stdout is not a result record "
                                          "(worker result: not a JSON object)"),
@@ -355,7 +355,7 @@ def main():
         if sorted(p.name for p in (tmp / "out-l").iterdir()) != ["square-0-to-1", "summary.csv"]:
             failures.append(f"protocol breakers left {sorted(p.name for p in (tmp / 'out-l').iterdir())}")
         # The worker's folder holds what `regrasp plan` writes for the same file.
-        direct = run(binary, "plan", liars / "d-square.yaml", "--out", tmp / "direct-square", env=plain_env)
+        direct = run(binary, "plan", liars / "d-square.yaml", "--out", tmp / "direct-square", "--time-limit", "none", env=plain_env)
         for name in ("plan.json", "trajectory.csv"):
             ours = (tmp / "out-l" / "square-0-to-1" / name).read_text()
             theirs = (tmp / "direct-square" / name).read_text()
@@ -414,7 +414,7 @@ def main():
             failures.append("a refused batch created its --out")
 
         # --- atlas of the triangle -----------------------------------------------------------
-        r = run(binary, "atlas", root / "scenes" / "triangle.yaml", "--out", "atlas", "--jobs", "2", env=plain_env, cwd=tmp)
+        r = run(binary, "atlas", root / "scenes" / "triangle.yaml", "--out", "atlas", "--jobs", "2", "--time-limit", "none", env=plain_env, cwd=tmp)
         if r.returncode != 0:
             failures.append(f"atlas: exit {r.returncode}: {r.stderr}")
         atlas = json.loads((tmp / "atlas" / "atlas.json").read_text())
@@ -440,7 +440,7 @@ def main():
                 failures.append(f"atlas cell {k}: written scene {written['name']} {written['start']} {written['goal']}")
             if written["hand"]["palm"]["polygon"] != source["hand"]["palm"]["polygon"]:
                 failures.append(f"atlas cell {k}: the hand changed")
-            direct = run(binary, "plan", scene_file, "--out", tmp / "direct" / cell["scene"], "--json", env=plain_env)
+            direct = run(binary, "plan", scene_file, "--out", tmp / "direct" / cell["scene"], "--json", "--time-limit", "none", env=plain_env)
             summary = json.loads(direct.stdout)
             want = {"status": summary["status"], "nodes_start_tree": summary["stats"]["nodes_start_tree"],
                     "nodes_goal_tree": summary["stats"]["nodes_goal_tree"], "steps": summary["stats"]["steps"],
@@ -449,7 +449,7 @@ def main():
             if have != want:
                 failures.append(f"atlas cell ({i}, {j}): {have}, planning its scene directly gives {want}")
         first = (tmp / "atlas" / "atlas.json").read_text()
-        r = run(binary, "atlas", root / "scenes" / "triangle.yaml", "--out", "atlas", env=plain_env, cwd=tmp)
+        r = run(binary, "atlas", root / "scenes" / "triangle.yaml", "--out", "atlas", "--time-limit", "none", env=plain_env, cwd=tmp)
         if r.returncode != 0 or "0 planned now, 6 skipped" not in r.stdout:
             failures.append(f"atlas rerun: {r.stdout}")
         if (tmp / "atlas" / "atlas.json").read_text() != first:

@@ -161,7 +161,7 @@ def main():
         same = pathlib.Path(tmp) / "same.yaml"
         same.write_text(hept.read_text().replace("goal:  {palm_edge: 2, x: 0}", "goal:  {palm_edge: 1, x: 0}"))
         out = pathlib.Path(tmp) / "out" / "same"
-        r = run(binary, "plan", str(same), "--out", str(out), "--json")
+        r = run(binary, "plan", str(same), "--out", str(out), "--json", "--time-limit", "none")
         if r.returncode != 0:
             failures.append(f"plan (same grasp): exit {r.returncode}: {r.stderr.strip()}")
         else:

@@ -7,6 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "regrasp/base/check.h"
+#include "regrasp/geometry/pose2.h"
+
 namespace regrasp::cli {
 namespace {
 
@@ -77,6 +80,75 @@ TEST(CommandsTest, DecimalU64) {
   EXPECT_FALSE(ParseDecimalU64(" 1", value));
   EXPECT_TRUE(ParseDecimalU64("0042", value));
   EXPECT_EQ(value, 42u);
+}
+
+// The planner options are read by the scene reader's own checks: the same ranges and wording as
+// the scene keys, with the option in place of the file and key path.
+TEST(CommandsTest, PlannerFlagsUseTheSceneKeysChecks) {
+  auto error = [](PlannerFlags flags) -> std::string {
+    try {
+      (void)ApplyPlannerFlags({}, flags);
+    } catch (const base::InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  PlannerFlags f;
+  f.max_nodes = "0";
+  EXPECT_EQ(error(f), "--max-nodes: must be an integer in [1, 10000000], got 0");
+  f = {};
+  f.spokes = "12.5";
+  EXPECT_EQ(error(f), "--spokes: must be an integer, got 12.5");
+  f = {};
+  f.step_deg = "46";
+  EXPECT_EQ(error(f), "--step-deg: must be <= 45, got 46");
+  f = {};
+  f.joint_speed = "abc";
+  EXPECT_EQ(error(f), "--joint-speed: expected a number, got 'abc'");
+  f = {};
+  f.time_limit = "-1";
+  EXPECT_EQ(error(f), "--time-limit: must be > 0, got -1");
+  f = {};
+  f.min_step_deg = "2";  // the default step is 1.5
+  EXPECT_EQ(error(f),
+            "--min-step-deg: reversed range: min_step_deg 2 must be <= step_deg the "
+            "scene's 1.5");
+  f.step_deg = "1";
+  EXPECT_EQ(error(f), "--min-step-deg: reversed range: min_step_deg 2 must be <= step_deg 1");
+}
+
+// Accepted options replace the scene's settings and are recorded (as given, the key's unit);
+// `--time-limit none` turns the wall-clock budget off and is not recorded.
+TEST(CommandsTest, PlannerFlagsApplyAndRecord) {
+  PlannerFlags f;
+  f.max_nodes = "50";
+  f.step_deg = "3";
+  f.time_limit = "none";
+  const PlannerSettings s = ApplyPlannerFlags({}, f);
+  EXPECT_EQ(s.options.max_nodes, 50);
+  EXPECT_DOUBLE_EQ(s.options.step_rad, geometry::DegToRad(3.0));
+  EXPECT_FALSE(s.use_time_limit);
+  const std::vector<planner::PlannerOverride> expected = {{"step_deg", 3.0}, {"max_nodes", 50.0}};
+  EXPECT_EQ(s.overrides, expected);
+  EXPECT_TRUE(ApplyPlannerFlags({}, {}).use_time_limit);
+  EXPECT_TRUE(ApplyPlannerFlags({}, {}).overrides.empty());
+  EXPECT_TRUE(PlannerFlags{}.empty());
+  EXPECT_FALSE(f.empty());
+  // Checked without a scene: each value, and two given steps against each other only.
+  PlannerFlags min_only;
+  min_only.min_step_deg = "2";
+  EXPECT_NO_THROW((void)CheckPlannerFlags(min_only));
+}
+
+// A message that begins with its state is not prefixed with it again.
+TEST(CommandsTest, StateSaidOnce) {
+  EXPECT_EQ(StateAndMessage("exhausted", "exhausted: neither tree can add a node"),
+            "exhausted: neither tree can add a node");
+  EXPECT_EQ(StateAndMessage("error", "bad scene"), "error: bad scene");
+  EXPECT_EQ(StateAndMessage("cancelled", "cancelled"), "cancelled");
+  EXPECT_EQ(StateAndMessage("found", ""), "found");
+  EXPECT_EQ(WithoutState("budget", "budget: max_nodes 2 reached"), "max_nodes 2 reached");
+  EXPECT_EQ(WithoutState("budget", "budgetary"), "budgetary");
 }
 
 }  // namespace

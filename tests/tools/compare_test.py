@@ -73,7 +73,7 @@ def main():
                 check(cell["status"] in ("found", "exhausted", "budget"), f"{what}: status {cell['status']!r}")
                 check(float(cell["wall_time_s"]) >= 0, f"{what}: wall_time_s {cell['wall_time_s']!r}")
                 direct = run_program(binary, "plan", scene, "--method", method, "--out", tmp / "plans" / what.replace(" ", "-"),
-                                     "--json")
+                                     "--json", "--time-limit", "none")
                 check(direct.returncode == (0 if cell["status"] == "found" else 3),
                       f"{what}: regrasp plan exit {direct.returncode} for a {cell['status']} cell")
                 if direct.returncode not in (0, 3):

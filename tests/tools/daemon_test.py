@@ -8,6 +8,11 @@ Multicast must never leave this test's own network namespace: the script re-runs
 * `regrasp request scenes/heptagon-slide.yaml --request-id heptagon-slide` gets a found plan
   (exit 0), and the daemon published one REGRASP_PLAN_NODE per node of both trees (counted by the
   client), as many per tree as `regrasp plan scenes/heptagon-slide.yaml --json` finds;
+* `regrasp request --out DIR` writes the plan.json and trajectory.csv `regrasp plan --out` writes
+  for the same scene (apart from wall_time_s): a found plan, an exhausted one (the joint columns
+  in its header) and one planned with `--max-nodes 2 --spokes 8` (recorded in stats.overrides,
+  the request's max_nodes and a rewritten scene); the state is said once in its report line;
+  `--time-limit none` and a bad option value are refused (exit 1, one line);
 * fault tests: random bytes on the request channel; hostile messages of both types the daemon
   decodes (a request and a cancel whose id length field is INT32_MIN, INT32_MAX, -1 or 0, an id
   or scene with a NUL inside, invalid UTF-8, every truncation of a valid encoding, trailing
@@ -167,6 +172,47 @@ def inside(binary, root, build):
                         planned["stats"][k] for k in ("nodes_start_tree", "nodes_goal_tree", "cf_transitions")]:
                     failures.append(f"request heptagon-slide: counts {summary}, regrasp plan --json: "
                                     f"{planned['stats']}")
+            # request --out: the files `regrasp plan --out` writes, from what the daemon sent (apart
+            # from wall_time_s), with the planner options applied and recorded; the state said once.
+            def same_plan(a, b):
+                x, y = (json.loads(pathlib.Path(f).read_text()) for f in (a, b))
+                x["stats"]["wall_time_s"] = y["stats"]["wall_time_s"] = 0
+                return x == y and (a.parent / "trajectory.csv").read_bytes() == (b.parent / "trajectory.csv").read_bytes()
+
+            out_dir = pathlib.Path(tmp) / "requested"
+            r = subprocess.run([binary, "request", str(slide), "--lcm-url", URL, "--timeout", "120",
+                                "--request-id", "slide-out", "--out", str(out_dir)],
+                               capture_output=True, text=True, timeout=180)
+            if r.returncode != 0 or not r.stdout.startswith("request slide-out: found: the trees meet") \
+                    or "found: found" in r.stdout:
+                failures.append(f"request --out: exit {r.returncode}: {r.stdout} {r.stderr}")
+            elif not same_plan(out_dir / "plan.json", planned_dir / "plan.json"):
+                failures.append("request --out: plan.json or trajectory.csv differ from regrasp plan's")
+            for args, rid in ((["--max-nodes", "2", "--spokes", "8"], "slide-budget"), ([], "square-out")):
+                scene = slide if args else root / "scenes" / "square.yaml"
+                local, remote = pathlib.Path(tmp) / f"local-{rid}", pathlib.Path(tmp) / f"remote-{rid}"
+                subprocess.run([binary, "plan", str(scene), "--out", str(local), "--time-limit", "none", *args],
+                               capture_output=True, text=True, timeout=180)
+                r = subprocess.run([binary, "request", str(scene), "--lcm-url", URL, "--timeout", "120",
+                                    "--request-id", rid, "--out", str(remote), *args],
+                                   capture_output=True, text=True, timeout=180)
+                state = "budget" if args else "exhausted"
+                if r.returncode != 3 or not r.stdout.startswith(f"request {rid}: {state}: ") \
+                        or f"{state}: {state}" in r.stdout:
+                    failures.append(f"request {rid}: exit {r.returncode}: {r.stdout!r} {r.stderr!r}")
+                elif not same_plan(remote / "plan.json", local / "plan.json"):
+                    failures.append(f"request {rid} --out: plan.json or trajectory.csv differ from regrasp plan's")
+                elif (remote / "trajectory.csv").read_text() != "t,q0_rad,q1_rad,x,y,theta_rad\n":
+                    failures.append(f"request {rid}: trajectory.csv {(remote / 'trajectory.csv').read_text()!r}")
+            overrides = json.loads((pathlib.Path(tmp) / "remote-slide-budget" / "plan.json").read_text())["stats"]
+            if overrides.get("overrides") != {"spokes": 8, "max_nodes": 2}:
+                failures.append(f"request --max-nodes 2 --spokes 8: recorded {overrides}")
+            for args, needle in ((["--time-limit", "none"], "--time-limit none: not available for request"),
+                                 (["--max-nodes", "0"], "--max-nodes: must be an integer in [1, 10000000], got 0")):
+                r = subprocess.run([binary, "request", str(slide), "--lcm-url", URL, "--timeout", "5", *args],
+                                   capture_output=True, text=True, timeout=60)
+                if r.returncode != 1 or needle not in r.stderr or len(r.stderr.splitlines()) != 1:
+                    failures.append(f"request {' '.join(args)}: exit {r.returncode}: {r.stderr!r}")
             # Faults.
             rng = random.Random(7)
             lc.publish("REGRASP_PLAN_REQUEST", bytes(rng.randrange(256) for _ in range(64)))

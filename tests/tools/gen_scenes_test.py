@@ -160,7 +160,7 @@ def main():
                     r"--max-nodes: must be an integer in \[1, 10000000\], got '0'", tmp)
         check_error(["--count", 1, "--seed", 1, "--hand", tmp / "missing.yaml"],
                     r"\S+missing\.yaml: cannot read scene file: no such file", tmp)
-        check_error(["--seed", 1], r"--count is required \(see regrasp --help\)", tmp)
+        check_error(["--seed", 1], r"--count is required \(run 'regrasp gen-scenes --help' for usage\)", tmp)
         (tmp / "file").write_text("x")
         r = gen(tmp / "file", "--count", 1, "--seed", 1)
         check(r.returncode == 1 and r.stderr.endswith(": exists and is not a directory\n"),

@@ -177,7 +177,7 @@ def main(argv):
                 # The answer must not depend on the machine's speed: no wall-clock budget.
                 v.setdefault("planner", {})["time_limit_s"] = 1e6
                 (scenes / f"{v['name']}.yaml").write_text(yaml.safe_dump(v, sort_keys=False))
-        run = subprocess.run([binary, "batch", str(scenes), "--out", str(tmp / "out"), "--jobs", "2"],
+        run = subprocess.run([binary, "batch", str(scenes), "--out", str(tmp / "out"), "--jobs", "2", "--time-limit", "none"],
                              capture_output=True, text=True, timeout=3000)
         if run.returncode not in (0, 3):
             print(f"regrasp batch exited {run.returncode}:\n{run.stderr}", file=sys.stderr)

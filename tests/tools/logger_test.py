@@ -121,7 +121,7 @@ def run_scenario(bin_dir, root, tmp):
         if not check(wait_for(lambda: ready.exists() or logger.poll() is not None, 20) and ready.exists(),
                      "logger creates its ready file"):
             return
-        plan = subprocess.run([str(bin_dir / "regrasp"), "plan", SCENE, "--out", str(plan_dir), "--lcm-url", URL],
+        plan = subprocess.run([str(bin_dir / "regrasp"), "plan", SCENE, "--out", str(plan_dir), "--lcm-url", URL, "--time-limit", "none"],
                               cwd=root, capture_output=True, text=True, timeout=600)
         if not check(plan.returncode == 0, f"regrasp plan exit status 0 (got {plan.returncode}: {plan.stderr.strip()})"):
             return

@@ -160,7 +160,7 @@ def main():
             if scene.get("format") != "regrasp.scene/1":
                 continue  # reach-*.yaml: experiment and study files
             out = tmp / scene_path.stem
-            r = run(binary, "plan", str(scene_path), "--out", str(out), "--json")
+            r = run(binary, "plan", str(scene_path), "--out", str(out), "--json", "--time-limit", "none")
             if r.returncode not in (0, 3):
                 failures.append(f"{scene_path.name}: exit {r.returncode}: {r.stderr.strip()}")
                 continue
@@ -189,7 +189,7 @@ def main():
                 failures.append(f"{name}: status {plan['status']} ({plan['message']}), expected {want}")
             stem = pathlib.Path(name).stem
             first, again = tmp / stem, tmp / f"{stem}-again"
-            r = run(binary, "plan", str(root / "scenes" / name), "--out", str(again))
+            r = run(binary, "plan", str(root / "scenes" / name), "--out", str(again), "--time-limit", "none")
             if r.returncode not in (0, 3):
                 failures.append(f"{name}: second run: exit {r.returncode}: {r.stderr.strip()}")
                 continue

@@ -436,10 +436,10 @@ def main():
     with tempfile.TemporaryDirectory(prefix="regrasp-plot-test-") as d:
         tmp = pathlib.Path(d)
         slide_dir, square_dir = tmp / "hept", tmp / "square"
-        r = run([REGRASP, "plan", SLIDE, "--out", slide_dir, "--json"])
+        r = run([REGRASP, "plan", SLIDE, "--out", slide_dir, "--json", "--time-limit", "none"])
         check(r.returncode == 0, f"regrasp plan heptagon-slide: exit {r.returncode}: {r.stderr.strip()}")
         planned = json.loads(r.stdout) if r.returncode == 0 else None
-        r = run([REGRASP, "plan", SQUARE, "--out", square_dir, "--json"])
+        r = run([REGRASP, "plan", SQUARE, "--out", square_dir, "--json", "--time-limit", "none"])
         check(r.returncode == 3, f"regrasp plan square: exit {r.returncode} (want 3, exhausted): {r.stderr.strip()}")
         square_planned = json.loads(r.stdout) if r.returncode == 3 else None
         slide_log, square_log = slide_dir / "plan.lcmlog", square_dir / "plan.lcmlog"

@@ -172,7 +172,7 @@ def main():
             failures.append("scenes/heptagon.yaml has no 'goal:  {palm_edge: 2, x: 0}' line to replace")
         for scene in (hept, same):
             out = tmp / f"plan-{scene.stem}"
-            planned = run(binary, "plan", str(scene), "--out", str(out))
+            planned = run(binary, "plan", str(scene), "--out", str(out), "--time-limit", "none")
             if planned.returncode not in (0, 3):
                 failures.append(f"plan {scene.name}: exit {planned.returncode}: {planned.stderr.strip()}")
                 continue

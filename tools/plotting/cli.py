@@ -167,10 +167,26 @@ def plot_log(argv):
 FAMILIES = {"atlas": "plot_batch", "scaling": "plot_batch", "evolve": "plot_reach", "study": "plot_reach"}
 
 
+def project_version():
+    """The project version, `project(regrasp VERSION x.y.z ...)` of the CMakeLists.txt above
+    tools/ (the version `regrasp --version` starts with); "unknown" where that file is not."""
+    import re
+    try:
+        with open(os.path.join(os.path.dirname(TOOLS_DIR), "CMakeLists.txt"), encoding="utf-8") as f:
+            m = re.search(r"^project\(regrasp VERSION ([0-9][0-9.]*)", f.read(), re.MULTILINE)
+    except OSError:
+        m = None
+    return m.group(1) if m else "unknown"
+
+
 def main(argv=None):
     """regrasp-plot's main: argv (None: the command line) without the program name; returns the
-    exit status. A figure family's name first hands the whole argv to that family's module."""
+    exit status. A figure family's name first hands the whole argv to that family's module;
+    `--version` alone prints "regrasp-plot <project version>"."""
     argv = sys.argv[1:] if argv is None else list(argv)
+    if argv == ["--version"]:
+        print(f"{PROG} {project_version()}")
+        return 0
     if argv and argv[0] in FAMILIES:
         import importlib
         sys.path.insert(0, TOOLS_DIR)

@@ -25,6 +25,7 @@
 #include "regrasp/base/check.h"
 #include "regrasp/base/files.h"
 #include "regrasp/base/version.h"
+#include "regrasp/formats/plan_file.h"
 #include "regrasp/formats/scene_file.h"
 
 namespace {
@@ -57,7 +58,8 @@ CLI::Validator TimeoutCheck() {
 }
 
 std::string RowDetail(const BatchRow& r) {
-  std::string d(regrasp::app::ToString(r.status));
+  const std::string status(regrasp::app::ToString(r.status));
+  std::string d = status;
   if (r.cf_transitions) d += ", " + std::to_string(*r.cf_transitions) + " CF transitions";
   if (r.nodes_start_tree && r.nodes_goal_tree) {
     d +=
@@ -66,7 +68,8 @@ std::string RowDetail(const BatchRow& r) {
   if (r.wall_time_s) d += ", " + regrasp::cli::Seconds(*r.wall_time_s);
   if (r.status != BatchStatus::kFound && r.status != BatchStatus::kExhausted &&
       !r.message.empty()) {
-    d += ": " + r.message;
+    // The message may begin with the status ("budget: max_nodes 200 reached ..."): said once.
+    d += ": " + regrasp::cli::WithoutState(status, r.message);
   }
   return d;
 }
@@ -195,13 +198,16 @@ std::vector<fs::path> SceneFilesInto(const std::vector<std::string>& inputs,
 
 int RunBatchCommand(const std::vector<std::string>& inputs, const std::string& out_dir,
                     std::optional<int> jobs, const std::string& shard_text,
-                    std::optional<double> timeout_s, bool force, const std::string& method) {
+                    std::optional<double> timeout_s, bool force, const std::string& method,
+                    const regrasp::cli::PlannerFlags& flags) {
   regrasp::app::BatchOptions options;
   options.out_dir = out_dir;
   options.jobs = Jobs(jobs);
   options.timeout_s = timeout_s;
   options.force = force;
   options.method = regrasp::cli::MethodOption(method);
+  options.overrides = regrasp::cli::CheckPlannerFlags(flags);
+  options.planner_flags = regrasp::cli::GivenPlannerFlags(flags);
   if (!shard_text.empty()) options.shard = regrasp::app::ParseShard(shard_text);
   options.worker = WorkerProgram();
   options.engine_version = std::string(regrasp::base::EngineVersion());
@@ -219,6 +225,10 @@ int RunBatchCommand(const std::vector<std::string>& inputs, const std::string& o
   if (options.method) {
     preamble += "regrasp batch: every scene planned with method " +
                 std::string(regrasp::planner::ToString(*options.method)) + " (--method)\n";
+  }
+  if (!options.overrides.empty()) {
+    preamble += "regrasp batch: every scene planned with " +
+                regrasp::formats::OverridesText(options.overrides) + " (planner options)\n";
   }
   if (options.shard.count > 1) {
     int mine = 0;
@@ -277,8 +287,11 @@ int RunMergeCommand(const std::vector<std::string>& inputs, const std::string& o
 }
 
 int RunAtlasCommand(const std::string& scene_path, const std::string& out_dir,
-                    std::optional<int> jobs, std::optional<double> timeout_s, bool force) {
+                    std::optional<int> jobs, std::optional<double> timeout_s, bool force,
+                    const regrasp::cli::PlannerFlags& flags) {
   regrasp::app::BatchOptions options;
+  options.overrides = regrasp::cli::CheckPlannerFlags(flags);
+  options.planner_flags = regrasp::cli::GivenPlannerFlags(flags);
   options.out_dir = fs::path(out_dir) / "runs";
   options.jobs = Jobs(jobs);
   options.timeout_s = timeout_s;
@@ -361,6 +374,7 @@ void AddBatchCommands(CLI::App& app, Commands& out) {
     std::string scene_path;
     std::string method;
     std::string methods = "thesis,contact";
+    regrasp::cli::PlannerFlags planner;
   };
   auto o = std::make_shared<Options>();
 
@@ -388,6 +402,7 @@ void AddBatchCommands(CLI::App& app, Commands& out) {
       "--method", o->method,
       "Planner method for every scene, thesis or contact (overrides each scene's "
       "planner.method; recorded per row; a DIR planned with another method is refused)");
+  regrasp::cli::AddPlannerFlags(batch, o->planner);
 
   CLI::App* merge = app.add_subcommand(
       "batch-merge",
@@ -417,6 +432,7 @@ void AddBatchCommands(CLI::App& app, Commands& out) {
                    "Seconds a plan may take before it is killed (cell: timeout)")
       ->check(TimeoutCheck());
   atlas->add_flag("--force", o->force, "Plan every cell again");
+  regrasp::cli::AddPlannerFlags(atlas, o->planner);
 
   CLI::App* compare = app.add_subcommand(
       "compare",
@@ -430,12 +446,12 @@ void AddBatchCommands(CLI::App& app, Commands& out) {
 
   out.push_back({batch, [o] {
                    return RunBatchCommand(o->inputs, o->out_dir, o->jobs, o->shard, o->timeout_s,
-                                          o->force, o->method);
+                                          o->force, o->method, o->planner);
                  }});
   out.push_back({merge, [o] { return RunMergeCommand(o->inputs, o->out_dir, o->allow_mixed); }});
   out.push_back({atlas, [o] {
                    return RunAtlasCommand(o->scene_path, o->out_dir, o->jobs, o->timeout_s,
-                                          o->force);
+                                          o->force, o->planner);
                  }});
   out.push_back({compare, [o] { return RunCompareCommand(o->inputs, o->out_dir, o->methods); }});
 }

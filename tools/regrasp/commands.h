@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "regrasp/formats/scene_file.h"
+#include "regrasp/planner/plan.h"
 #include "regrasp/planner/scene.h"
 
 namespace regrasp::cli {
@@ -37,6 +39,11 @@ void AddBatchCommands(CLI::App& app, Commands& out);
 void AddGenerateCommands(CLI::App& app, Commands& out);
 /// evolve, eval-agent, evolve-study (reach_commands.cc).
 void AddReachCommands(CLI::App& app, Commands& out);
+/// completion, printing BashCompletion(app) (completion_command.cc). Register it last: the
+/// script lists the commands registered when it runs.
+void AddCompletionCommand(CLI::App& app, Commands& out);
+/// A bash completion script for `app`: its visible subcommands and every option of each.
+std::string BashCompletion(const CLI::App& app);
 /// batch-worker, hidden: the process a batch starts per scene (batch_worker_command.cc).
 void AddBatchWorkerCommand(CLI::App& app, Commands& out);
 
@@ -47,9 +54,52 @@ void AddBatchWorkerCommand(CLI::App& app, Commands& out);
 int AvailableCpus();
 /// A duration for a progress line: "0.25 s" below 10 s, "12.3 s" from there.
 std::string Seconds(double s);
+/// "STATE: MESSAGE" with the state said once: a message that begins with the state already
+/// ("exhausted: neither tree ...", as the planner's messages do) is not prefixed again, and an
+/// empty message (or one that is just the state) gives "STATE".
+std::string StateAndMessage(const std::string& state, const std::string& message);
+/// `message` without a leading "STATE: " (for a line that has said the state already).
+std::string WithoutState(const std::string& state, const std::string& message);
 /// The value of a `--method` option: nullopt when not given (empty), else the method it names.
 /// Throws InputError "--method X: unknown method (expected thesis or contact)".
 std::optional<planner::PlannerMethod> MethodOption(const std::string& text);
+
+/// The planner options of plan, batch, atlas and request (docs/formats.md §6), each in place of
+/// a scene key: `--max-nodes`, `--time-limit` (seconds, or `none`: no wall-clock budget),
+/// `--spokes`, `--step-deg`, `--min-step-deg`, `--joint-speed` (degrees per second). Kept as
+/// text: the scene reader's own checks read them (formats::OverridePlannerOptions).
+struct PlannerFlags {
+  std::string max_nodes;
+  std::string time_limit;
+  std::string spokes;
+  std::string step_deg;
+  std::string min_step_deg;
+  std::string joint_speed;
+
+  /// No option was given.
+  bool empty() const;
+};
+/// Registers the PlannerFlags options on `command`.
+void AddPlannerFlags(CLI::App* command, PlannerFlags& flags);
+
+/// What the planner options make of a scene's settings.
+struct PlannerSettings {
+  planner::PlannerOptions options;
+  /// False for `--time-limit none`.
+  bool use_time_limit = true;
+  /// The options given, as a plan records them (planner::PlanStats::overrides).
+  std::vector<planner::PlannerOverride> overrides;
+};
+/// `scene_options` with `flags` applied, checked with the scene keys' ranges and wording.
+/// Throws InputError "--spokes: must be an integer in [1, 360], got 0".
+PlannerSettings ApplyPlannerFlags(const planner::PlannerOptions& scene_options,
+                                  const PlannerFlags& flags);
+/// Checks every option's value on its own, before a scene is read (min <= step too when both are
+/// given; against a scene's steps only in ApplyPlannerFlags). Throws InputError as that does.
+/// Returns what a plan records of them (the same for every scene).
+std::vector<planner::PlannerOverride> CheckPlannerFlags(const PlannerFlags& flags);
+/// The options given, in the order of formats::kPlannerFlagNames.
+std::vector<formats::PlannerFlag> GivenPlannerFlags(const PlannerFlags& flags);
 
 // Option checks (CLI11 validators). A failing check's message is what follows the option's name:
 // CLI11 throws ValidationError "--name: <message>", which main() prints as one line and exit 1,

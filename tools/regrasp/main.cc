@@ -23,10 +23,15 @@ int main(int argc, char** argv) {
   AddGenerateCommands(app, commands);
   AddReachCommands(app, commands);
   AddBatchWorkerCommand(app, commands);
+  AddCompletionCommand(app, commands);
 
+  // The command being parsed, for the hint of a usage error: argv[1] (regrasp's own options,
+  // --help and --version, take no value).
+  std::string command_name;
   if (argc > 1 && argv[1][0] != '-') {
     try {
       (void)app.get_subcommand(argv[1]);
+      command_name = argv[1];
     } catch (const CLI::OptionNotFound&) {
       std::cerr << "regrasp: error: unknown command '" << argv[1] << "' (see regrasp --help)\n";
       return kExitInputError;
@@ -46,7 +51,10 @@ int main(int argc, char** argv) {
     std::cerr << "regrasp: error: " << e.what() << "\n";
     return kExitInputError;
   } catch (const CLI::ParseError& e) {
-    std::cerr << "regrasp: error: " << e.what() << " (see regrasp --help)\n";
+    // One line, pointing to the help of the command whose arguments were wrong.
+    const std::string help =
+        command_name.empty() ? "regrasp --help" : "regrasp " + command_name + " --help";
+    std::cerr << "regrasp: error: " << e.what() << " (run '" << help << "' for usage)\n";
     return kExitInputError;
   }
 

@@ -30,6 +30,7 @@
 #include "regrasp/formats/plan_file.h"
 #include "regrasp/formats/report.h"
 #include "regrasp/formats/scene_file.h"
+#include "regrasp/formats/scene_writer.h"
 #include "regrasp/geometry/hand.h"
 #include "regrasp/geometry/pose2.h"
 #include "regrasp/plan_request_t.hpp"
@@ -75,17 +76,22 @@ int RunStep(const std::string& scene_path, const std::string& from,
 }
 
 int RunPlan(const std::string& scene_path, const std::string& out_dir, const std::string& lcm_url,
-            const std::string& channel_suffix, const std::string& method, bool json) {
-  // --method is checked before the scene, like every other option.
+            const std::string& channel_suffix, const std::string& method,
+            const regrasp::cli::PlannerFlags& flags, bool json) {
+  // The planner options are checked before the scene, like every other option.
   const std::optional<regrasp::planner::PlannerMethod> method_override =
       regrasp::cli::MethodOption(method);
+  (void)regrasp::cli::CheckPlannerFlags(flags);
   regrasp::planner::Scene scene = regrasp::formats::LoadSceneFile(scene_path);
   if (method_override) scene.planner.method = *method_override;
+  regrasp::cli::PlannerSettings settings = regrasp::cli::ApplyPlannerFlags(scene.planner, flags);
+  scene.planner = settings.options;
   // Refuse an unusable --out before spending the planning time.
   if (const std::string problem = regrasp::app::CreateOutputDirectory(out_dir); !problem.empty())
     throw regrasp::base::InputError("--out " + out_dir + ": " + problem);
   const regrasp::app::PlannedScene planned = regrasp::app::PlanIntoDirectory(
-      scene, out_dir, lcm_url, regrasp::bus::Channels{channel_suffix});
+      scene, out_dir, lcm_url, regrasp::bus::Channels{channel_suffix},
+      {settings.use_time_limit, std::move(settings.overrides)});
   const regrasp::planner::Plan& plan = planned.plan;
   if (json) {
     std::cout << regrasp::formats::PlanSummaryJson(plan);
@@ -147,12 +153,42 @@ int RunServe(const std::string& lcm_url, const std::string& channel_suffix, int 
 
 int RunRequest(const std::string& scene_path, const std::string& lcm_url,
                const std::string& channel_suffix, double timeout_s, std::string request_id,
-               bool json) {
+               const std::string& out_dir, const std::string& method,
+               const regrasp::cli::PlannerFlags& flags, bool json) {
+  const std::optional<regrasp::planner::PlannerMethod> method_override =
+      regrasp::cli::MethodOption(method);
+  (void)regrasp::cli::CheckPlannerFlags(flags);
+  // The daemon plans every request under a wall-clock budget: plan_request_t has no way to say
+  // otherwise.
+  if (flags.time_limit == "none")
+    throw regrasp::base::InputError(
+        "--time-limit none: not available for request (the daemon always plans under a "
+        "wall-clock budget; give seconds, at most 1e6)");
   // Validate locally first: a bad scene is reported here, with its file and line.
-  const regrasp::planner::Scene scene = regrasp::formats::LoadSceneFile(scene_path);
+  regrasp::planner::Scene scene = regrasp::formats::LoadSceneFile(scene_path);
   std::ifstream in(scene_path);
   std::stringstream text;
   text << in.rdbuf();
+  std::string scene_yaml = text.str();
+  if (method_override) scene.planner.method = *method_override;
+  const regrasp::cli::PlannerSettings settings =
+      regrasp::cli::ApplyPlannerFlags(scene.planner, flags);
+  // max_nodes and time_limit_s travel as the request's own overrides; the other settings in
+  // the scene sent, written back with them (unchanged bytes when there are none).
+  regrasp::cli::PlannerFlags in_scene = flags;
+  in_scene.max_nodes.clear();
+  in_scene.time_limit.clear();
+  if (method_override || !in_scene.empty()) {
+    regrasp::planner::Scene sent = scene;
+    sent.planner = regrasp::cli::ApplyPlannerFlags(scene.planner, in_scene).options;
+    scene_yaml = regrasp::formats::SceneYaml(sent);
+  }
+  scene.planner = settings.options;
+  // Refuse an unusable --out before asking for a plan.
+  if (!out_dir.empty()) {
+    if (const std::string problem = regrasp::app::CreateOutputDirectory(out_dir); !problem.empty())
+      throw regrasp::base::InputError("--out " + out_dir + ": " + problem);
+  }
   if (request_id.empty()) request_id = scene.name + "-" + std::to_string(::getpid());
   const auto bus = regrasp::bus::OpenLcmBus(lcm_url);
   const regrasp::bus::Channels channels{channel_suffix};
@@ -161,6 +197,15 @@ int RunRequest(const std::string& scene_path, const std::string& lcm_url,
   // publish, as RequestFollower wants.
   regrasp::bus::RequestFollower follower;
   int nodes = 0;
+  // With --out, the plan is rebuilt from the broadcast as regrasp-logger rebuilds it.
+  regrasp::bus::PlanAssembler assembler(channels);
+  const bool assemble = !out_dir.empty();
+  // Other requests' messages are dropped as they come: only ours is kept.
+  auto take = [&](const regrasp::bus::BusMessage& m) {
+    if (!assembler.Add(m)) return;
+    if (const std::string other = assembler.last_request_id(); other != request_id)
+      assembler.Forget(other);
+  };
   std::string handler_failure;  // an exception in the handler (a bug): ends the wait, exit 2
   bus->Subscribe(channels.PlanStatus(), [&](const regrasp::bus::BusMessage& m) {
     try {  // runs under LCM's C dispatch: nothing may escape
@@ -169,6 +214,7 @@ int RunRequest(const std::string& scene_path, const std::string& lcm_url,
       const std::optional<regrasp::bus::RequestState> state =
           regrasp::bus::RequestStateOf(st.state);
       if (st.request_id != request_id || !state) return;
+      if (assemble && !final_status) take(m);
       if (follower.Add(*state) && !final_status) final_status = st;
     } catch (const std::exception& e) {
       if (handler_failure.empty()) handler_failure = e.what();
@@ -177,13 +223,36 @@ int RunRequest(const std::string& scene_path, const std::string& lcm_url,
     }
   });
   bus->Subscribe(
-      channels.PlanNode(), [&](const regrasp::bus::BusMessage&) noexcept { ++nodes; }, 100000);
+      channels.PlanNode(),
+      [&](const regrasp::bus::BusMessage& m) {
+        ++nodes;
+        if (!assemble) return;
+        try {
+          take(m);
+        } catch (const std::exception& e) {
+          if (handler_failure.empty()) handler_failure = e.what();
+        } catch (...) {
+          if (handler_failure.empty()) handler_failure = "unknown exception";
+        }
+      },
+      100000);
+  if (assemble) {
+    bus->Subscribe(channels.PlanTrajectory(), [&](const regrasp::bus::BusMessage& m) {
+      try {
+        take(m);
+      } catch (const std::exception& e) {
+        if (handler_failure.empty()) handler_failure = e.what();
+      } catch (...) {
+        if (handler_failure.empty()) handler_failure = "unknown exception";
+      }
+    });
+  }
   ::regrasp::plan_request_t req{};
   req.utime = regrasp::bus::NowUtime();
   req.request_id = request_id;
-  req.scene_yaml = text.str();
-  req.max_nodes = 0;
-  req.time_limit_s = 0;
+  req.scene_yaml = scene_yaml;
+  req.max_nodes = flags.max_nodes.empty() ? 0 : settings.options.max_nodes;
+  req.time_limit_s = flags.time_limit.empty() ? 0 : settings.options.time_limit_s;
   bus->Publish(channels.PlanRequest(), regrasp::bus::EncodeLcm(req), req.utime);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   while (!final_status && handler_failure.empty() && std::chrono::steady_clock::now() < deadline)
@@ -202,7 +271,23 @@ int RunRequest(const std::string& scene_path, const std::string& lcm_url,
     std::cout << regrasp::formats::RequestSummaryJson(
         {request_id, state, st.nodes_start_tree, st.nodes_goal_tree, st.cf_transitions, nodes});
   } else {
-    std::cout << "request " << request_id << ": " << state << ": " << st.message << "\n";
+    std::cout << "request " << request_id << ": "
+              << regrasp::cli::StateAndMessage(state, st.message) << "\n";
+  }
+  if (assemble) {
+    if (std::optional<regrasp::planner::Plan> plan = assembler.AssembledPlan(request_id)) {
+      // What `regrasp plan` records and the messages do not carry.
+      plan->scene = scene.name;
+      plan->stats.method = std::string(regrasp::planner::ToString(scene.planner.method));
+      plan->stats.overrides = settings.overrides;
+      regrasp::formats::WritePlanFiles(*plan, out_dir, regrasp::app::JointCount(scene));
+      if (!json)
+        std::cout << "wrote " << out_dir << "/plan.json and " << out_dir << "/trajectory.csv\n";
+    } else if (st.state == ::regrasp::plan_status_t::STATE_FOUND) {
+      throw regrasp::base::InputError("request " + request_id +
+                                      ": found, but its trajectory never arrived; --out " +
+                                      out_dir + " not written");
+    }
   }
   if (st.state == ::regrasp::plan_status_t::STATE_REFUSED_DUPLICATE) {
     std::cerr << "regrasp: error: request " << request_id
@@ -238,6 +323,7 @@ void AddPlanCommands(CLI::App& app, Commands& out) {
     std::string plan_path;
     int subdivisions = 10;
     std::string method;
+    regrasp::cli::PlannerFlags planner;
   };
   auto o = std::make_shared<Options>();
   auto& scene_path = o->scene_path;
@@ -258,9 +344,11 @@ void AddPlanCommands(CLI::App& app, Commands& out) {
   step->add_option("--grasp", from, "Grasp to start from: start or goal")
       ->capture_default_str()
       ->check(CLI::IsMember({"start", "goal"}));
-  step->add_option("--joints-deg", joints_deg, "Target angle of every joint, degrees")
+  step->add_option("--joints-deg", joints_deg,
+                   "Target angle of every joint, degrees (A B ... or A,B,...)")
       ->required()
-      ->expected(1, 64);
+      ->expected(1, 64)
+      ->delimiter(',');
   step->add_option("--increment-deg", increment_deg, "Largest joint increment per step, degrees")
       ->capture_default_str()
       ->check(CLI::Validator(
@@ -295,6 +383,7 @@ void AddPlanCommands(CLI::App& app, Commands& out) {
   plan->add_option("--lcm-url", lcm_url,
                    "Also publish nodes, trajectory and status on this LCM URL");
   plan->add_option("--channel-suffix", channel_suffix, "Append _SUFFIX to every channel name");
+  regrasp::cli::AddPlannerFlags(plan, o->planner);
 
   auto& plan_path = o->plan_path;
   auto& subdivisions = o->subdivisions;
@@ -339,6 +428,12 @@ void AddPlanCommands(CLI::App& app, Commands& out) {
       ->capture_default_str();
   request->add_option("--request-id", request_id,
                       "Request id (default: scene name and process id)");
+  request->add_option("--out", out_dir,
+                      "Also write DIR/plan.json and DIR/trajectory.csv, as regrasp plan does, "
+                      "from what the daemon sends (created if missing)");
+  request->add_option("--method", o->method,
+                      "Planner method, thesis or contact (overrides the scene's planner.method)");
+  regrasp::cli::AddPlannerFlags(request, o->planner);
   request->add_flag("--json", json, "Print a summary JSON object");
 
   out.push_back({inspect, [o] { return RunInspect(o->scene_path, o->json); }});
@@ -347,7 +442,7 @@ void AddPlanCommands(CLI::App& app, Commands& out) {
                  }});
   out.push_back({plan, [o] {
                    return RunPlan(o->scene_path, o->out_dir, o->lcm_url, o->channel_suffix,
-                                  o->method, o->json);
+                                  o->method, o->planner, o->json);
                  }});
   out.push_back(
       {replay, [o] { return RunReplay(o->scene_path, o->plan_path, o->subdivisions, o->json); }});
@@ -355,7 +450,7 @@ void AddPlanCommands(CLI::App& app, Commands& out) {
       {serve, [o] { return RunServe(o->lcm_url, o->channel_suffix, o->workers, o->ready_file); }});
   out.push_back({request, [o] {
                    return RunRequest(o->scene_path, o->lcm_url, o->channel_suffix, o->timeout_s,
-                                     o->request_id, o->json);
+                                     o->request_id, o->out_dir, o->method, o->planner, o->json);
                  }});
 }
 

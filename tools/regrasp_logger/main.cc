@@ -48,6 +48,7 @@
 #include "open_requests.h"
 #include "regrasp/base/check.h"
 #include "regrasp/base/files.h"
+#include "regrasp/base/version.h"
 #include "regrasp/bus/bus.h"
 #include "regrasp/bus/plan_messages.h"
 #include "regrasp/formats/plan_file.h"
@@ -323,6 +324,8 @@ int main(int argc, char** argv) {
   CLI::App app{
       "regrasp-logger: records the regrasp engine's LCM messages to DIR/engine.lcmlog and writes "
       "DIR/<request id>/plan.json and trajectory.csv for every finished plan"};
+  app.set_version_flag("--version",
+                       "regrasp-logger " + std::string(regrasp::base::EngineVersion()));
   Options options;
   app.add_option("--out", options.out_dir,
                  "Output directory (created if missing; engine.lcmlog there is replaced)")
@@ -353,6 +356,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::cerr << "regrasp-logger: error: " << e.what() << " (see regrasp-logger --help)\n";

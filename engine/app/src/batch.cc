@@ -30,6 +30,7 @@
 #include "regrasp/base/sha256.h"
 #include "regrasp/base/text.h"
 #include "regrasp/formats/csv.h"
+#include "regrasp/formats/plan_file.h"
 #include "regrasp/formats/scene_file.h"
 
 namespace regrasp::app {
@@ -462,7 +463,8 @@ BatchRow ParseBatchRowJson(std::string_view text, std::string_view source_name) 
 }
 
 ResumeDecision DecideResume(const fs::path& scene_dir, std::string_view scene_name,
-                            std::string_view sha256, planner::PlannerMethod method, bool force) {
+                            std::string_view sha256, planner::PlannerMethod method, bool force,
+                            std::span<const planner::PlannerOverride> overrides) {
   std::error_code ec;
   if (!fs::exists(fs::symlink_status(scene_dir, ec)))
     return {ResumeAction::kPlan, "", std::nullopt};
@@ -501,6 +503,27 @@ ResumeDecision DecideResume(const fs::path& scene_dir, std::string_view scene_na
         ResumeAction::kOtherMethod,
         "planned with method " + recorded.method + ", this run plans with " + std::string(wanted),
         std::nullopt};
+  }
+  // The planner options it was planned with, as its plan.json records them.
+  std::vector<planner::PlannerOverride> planned_with;
+  try {
+    const fs::path plan_file = scene_dir / "plan.json";
+    if (fs::exists(fs::symlink_status(plan_file, ec))) {
+      const std::string text = base::ReadFile(plan_file, {"plan", 1u << 30});
+      // Parsed only when it may hold the key: most folders' plans were planned without options.
+      if (text.find("\"overrides\"") != std::string::npos)
+        planned_with = formats::ReadPlanOverrides(text, plan_file.string());
+    }
+  } catch (const base::InputError& e) {
+    return {ResumeAction::kReplan, std::string("its plan.json is unreadable (") + e.what() + ")",
+            std::nullopt};
+  }
+  if (!std::equal(planned_with.begin(), planned_with.end(), overrides.begin(), overrides.end())) {
+    return {ResumeAction::kOtherMethod,
+            "planned with planner options " + formats::OverridesText(planned_with) +
+                ", this run plans with " +
+                formats::OverridesText({overrides.begin(), overrides.end()}),
+            std::nullopt};
   }
   return {ResumeAction::kSkip, "", std::move(recorded)};
 }

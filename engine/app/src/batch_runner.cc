@@ -151,9 +151,9 @@ class Runner {
       }
       // A scene without a problem loaded, so its own method is known.
       REGRASP_DEMAND(options_.method || s.method);
-      ResumeDecision d =
-          DecideResume(dir / s.name, s.name, s.sha256,
-                       options_.method ? *options_.method : *s.method, options_.force);
+      ResumeDecision d = DecideResume(dir / s.name, s.name, s.sha256,
+                                      options_.method ? *options_.method : *s.method,
+                                      options_.force, options_.overrides);
       switch (d.action) {
         case ResumeAction::kForeign:
           foreign.push_back((dir / s.name).string());
@@ -190,7 +190,8 @@ class Runner {
           other_method.front() +
           (other_method.size() > 1 ? " (and " + std::to_string(other_method.size() - 1) + " more)"
                                    : "") +
-          "; plan another method into another --out, or pass --force to plan every scene "
+          "; plan another method (or other planner settings) into another --out, or pass --force "
+          "to plan every scene "
           "again with this one");
     }
   }
@@ -265,7 +266,7 @@ class Runner {
       w->partial = options_.out_dir / (p.scene->name + ".partial");
       RemoveTree(w->partial);  // left by a killed batch: this scene's own
       ++result_.planned;
-      const std::string error = Spawn(*w, options_.worker, options_.method);
+      const std::string error = Spawn(*w, options_.worker, options_.method, options_.planner_flags);
       if (!error.empty()) {
         BatchRow row;
         row.index = p.scene->index;

@@ -1,6 +1,7 @@
 // The batch worker's protocol and the worker itself (batch_worker.h).
 #include "regrasp/app/batch_worker.h"
 
+#include <iterator>
 #include <string>
 #include <utility>
 #include <vector>
@@ -63,20 +64,39 @@ std::vector<std::string> BatchWorkerArguments(const BatchWorkerRequest& request)
     args.emplace_back(kMethodOption);
     args.emplace_back(planner::ToString(*request.method));
   }
+  for (const formats::PlannerFlag& f : request.planner_flags) {
+    args.push_back(f.flag);
+    args.push_back(f.value);
+  }
   return args;
 }
 
 BatchWorkerRequest ParseBatchWorkerArguments(const std::vector<std::string>& args) {
   const std::string usage =
-      "batch-worker: expected SCENE PARTIAL [--method thesis|contact], got '" + Joined(args) + "'";
-  if (args.size() != 2 && !(args.size() == 4 && args[2] == kMethodOption))
-    throw base::InputError(usage);
+      "batch-worker: expected SCENE PARTIAL [--method thesis|contact] [--spokes N ...], got '" +
+      Joined(args) + "'";
+  if (args.size() < 2 || args.size() % 2 != 0) throw base::InputError(usage);
   BatchWorkerRequest request;
   request.scene_file = args[0];
   request.out_dir = args[1];
-  if (args.size() == 4) {
-    request.method = formats::ParsePlannerMethod(args[3]);
-    if (!request.method) throw base::InputError(usage + ": unknown method '" + args[3] + "'");
+  std::size_t next_flag = 0;  // index in kPlannerFlagNames of the next option allowed
+  for (std::size_t i = 2; i < args.size(); i += 2) {
+    const std::string& option = args[i];
+    const std::string& value = args[i + 1];
+    if (option == kMethodOption && !request.method && request.planner_flags.empty()) {
+      request.method = formats::ParsePlannerMethod(value);
+      if (!request.method) throw base::InputError(usage + ": unknown method '" + value + "'");
+      continue;
+    }
+    // A planner option: each at most once, in the order BatchWorkerArguments writes them.
+    std::size_t k = next_flag;
+    while (k < std::size(formats::kPlannerFlagNames) &&
+           formats::kPlannerFlagNames[k].flag != option)
+      ++k;
+    if (k == std::size(formats::kPlannerFlagNames)) throw base::InputError(usage);
+    next_flag = k + 1;
+    const formats::PlannerFlagName* name = &formats::kPlannerFlagNames[k];
+    request.planner_flags.push_back({std::string(name->key), option, value});
   }
   return request;
 }
@@ -122,9 +142,10 @@ int RunBatchWorker(const BatchWorkerRequest& request, std::ostream& result) {
   try {
     planner::Scene scene = formats::LoadSceneFile(request.scene_file);
     if (request.method) scene.planner.method = *request.method;
+    const PlanRun run = OverridePlanner(scene.planner, request.planner_flags);
     if (const std::string problem = CreateOutputDirectory(request.out_dir); !problem.empty())
       throw base::InputError(request.out_dir.string() + ": " + problem);
-    r = ResultOf(PlanIntoDirectory(scene, request.out_dir).plan);
+    r = ResultOf(PlanIntoDirectory(scene, request.out_dir, "", {}, run).plan);
   } catch (const base::InputError& e) {
     r = BatchWorkerResult{};
     r.status = BatchStatus::kInvalid;

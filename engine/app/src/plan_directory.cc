@@ -2,6 +2,7 @@
 // worker.
 #include "regrasp/app/plan_directory.h"
 
+#include <cstdlib>
 #include <string>
 #include <system_error>
 #include <utility>
@@ -21,7 +22,8 @@ namespace fs = std::filesystem;
 std::string CreateOutputDirectory(const fs::path& dir) { return base::MakeOutputDirectory(dir); }
 
 PlannedScene PlanIntoDirectory(const planner::Scene& scene, const fs::path& dir,
-                               const std::string& lcm_url, const bus::Channels& channels) {
+                               const std::string& lcm_url, const bus::Channels& channels,
+                               const PlanRun& run) {
   base::RemoveStaleTemporaries(dir);  // what a killed writer left in DIR
   // Refused before the planning, not after it: the files' writers refuse them too.
   for (const char* name : {"plan.json", "trajectory.csv"}) {
@@ -36,15 +38,48 @@ PlannedScene PlanIntoDirectory(const planner::Scene& scene, const fs::path& dir,
   if (!lcm_url.empty()) tee.Add(bus::OpenLcmBus(lcm_url));
   bus::PlanPublisher publisher(tee, channels, scene.name);
   planner::PlanOptions options;
+  options.use_time_limit = run.use_time_limit;
   options.on_node = [&publisher](int tree, const planner::CfNode& node) {
     publisher.Node(tree, node);
   };
   PlannedScene out;
   out.plan = planner::PlanScene(scene, options);
+  out.plan.stats.overrides = run.overrides;
   publisher.Finish(out.plan);
-  formats::WritePlanFiles(out.plan, dir);
+  formats::WritePlanFiles(out.plan, dir, JointCount(scene));
   out.nodes_published = publisher.nodes_published();
   return out;
+}
+
+PlanRun OverridePlanner(planner::PlannerOptions& options,
+                        std::span<const formats::PlannerFlag> flags) {
+  PlanRun run;
+  std::vector<formats::PlannerFlag> checked;
+  for (const formats::PlannerFlag& f : flags) {
+    if (f.key == "time_limit_s" && f.value == "none") {
+      run.use_time_limit = false;
+    } else {
+      checked.push_back(f);
+    }
+  }
+  options = formats::OverridePlannerOptions(options, checked);
+  // Recorded in the order of the keys, whatever the order given: the settings that shape the
+  // search. Not the wall-clock budget: like wall_time_s it belongs to the machine, and a search
+  // that ends on it says so in its message ("budget: time_limit_s 5 s ran out").
+  for (const formats::PlannerFlagName& name : formats::kPlannerFlagNames) {
+    for (const formats::PlannerFlag& f : flags) {
+      if (f.key != name.key || f.key == "time_limit_s") continue;
+      // The reader accepted the text as a decimal number (strtod reads every form it accepts).
+      run.overrides.push_back({f.key, std::strtod(f.value.c_str(), nullptr)});
+    }
+  }
+  return run;
+}
+
+std::size_t JointCount(const planner::Scene& scene) {
+  std::size_t joints = 0;
+  for (const geometry::FingerDef& finger : scene.hand.fingers) joints += finger.links.size();
+  return joints;
 }
 
 }  // namespace regrasp::app

@@ -144,7 +144,8 @@ std::string ResolveWorker(const std::string& worker) {
 }  // namespace
 
 std::string Spawn(Worker& w, const std::string& worker,
-                  std::optional<planner::PlannerMethod> method) {
+                  std::optional<planner::PlannerMethod> method,
+                  const std::vector<formats::PlannerFlag>& planner_flags) {
   int out_pipe[2], err_pipe[2], report_pipe[2];
   if (::pipe2(out_pipe, O_CLOEXEC) != 0)
     return std::string("cannot create a pipe: ") + std::strerror(errno);
@@ -163,7 +164,7 @@ std::string Spawn(Worker& w, const std::string& worker,
   // Everything the child needs, made before fork.
   const std::string program = ResolveWorker(worker);
   std::vector<std::string> args = {worker};
-  for (std::string& a : BatchWorkerArguments({w.scene->file, w.partial, method}))
+  for (std::string& a : BatchWorkerArguments({w.scene->file, w.partial, method, planner_flags}))
     args.push_back(std::move(a));
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());

@@ -53,10 +53,12 @@ std::string SignalName(int sig);
 void CloseFd(int& fd);
 /// Reads what is available; closes the descriptor at end of file or on error.
 void ReadAvailable(int& fd, std::string& into);
-/// Starts `WORKER batch-worker SCENE PARTIAL [--method M]` (BatchWorkerArguments) in a new
-/// process group, with SIGKILL as its parent-death signal. Returns the error text on failure.
+/// Starts `WORKER batch-worker SCENE PARTIAL [--method M] [planner options]` (BatchWorkerArguments)
+/// in a new process group, with SIGKILL as its parent-death signal. Returns the error text on
+/// failure.
 std::string Spawn(Worker& w, const std::string& worker,
-                  std::optional<planner::PlannerMethod> method);
+                  std::optional<planner::PlannerMethod> method,
+                  const std::vector<formats::PlannerFlag>& planner_flags);
 /// Sends sig to the worker's process group.
 void SignalGroup(const Worker& w, int sig);
 /// The summary row of an ended worker.

@@ -79,6 +79,21 @@ ordered_json StatsJson(const planner::PlanStats& s) {
   j["wall_time_s"] = s.wall_time_s;
   j["joint_path_rad"] = s.joint_path_rad;
   j["method"] = s.method;
+  // Only when options replaced scene settings: without them the bytes stay those of every
+  // earlier plan.json.
+  if (!s.overrides.empty()) {
+    ordered_json o = ordered_json::object();
+    for (const planner::PlannerOverride& x : s.overrides) {
+      REGRASP_DEMAND_MSG(IsOverrideKey(x.key), "plan stats: unknown override '" + x.key + "'");
+      REGRASP_DEMAND(std::isfinite(x.value) && x.value > 0);
+      if (x.key == "spokes" || x.key == "max_nodes") {
+        o[x.key] = static_cast<long long>(x.value);
+      } else {
+        o[x.key] = x.value;
+      }
+    }
+    j["overrides"] = o;
+  }
   return j;
 }
 
@@ -155,7 +170,12 @@ std::string PlanSummaryJson(const planner::Plan& plan) {
   return j.dump(2) + "\n";
 }
 
-std::string TrajectoryCsv(const planner::Plan& plan) {
+bool IsOverrideKey(std::string_view key) {
+  return std::find(std::begin(kOverrideKeys), std::end(kOverrideKeys), key) !=
+         std::end(kOverrideKeys);
+}
+
+std::string TrajectoryCsv(const planner::Plan& plan, std::optional<std::size_t> joint_count) {
   ValidatePlan(plan);
   // Column of every distinct contact, in key order (std::map iterates sorted).
   std::map<ContactKey, std::size_t> columns;
@@ -164,8 +184,12 @@ std::string TrajectoryCsv(const planner::Plan& plan) {
   std::size_t next = 0;
   for (auto& [key, column] : columns) column = next++;
 
-  const std::size_t joints =
-      plan.trajectory.empty() ? 0 : plan.trajectory.front().state.joints_rad.size();
+  const std::size_t joints = plan.trajectory.empty()
+                                 ? joint_count.value_or(0)
+                                 : plan.trajectory.front().state.joints_rad.size();
+  REGRASP_DEMAND_MSG(!joint_count || *joint_count == joints,
+                     "trajectory.csv: the samples have " + std::to_string(joints) +
+                         " joints, the hand " + std::to_string(*joint_count));
   std::string out = "t";
   for (std::size_t k = 0; k < joints; ++k) {
     out += ",q";  // appended piecewise: GCC 12 flags `",q" + to_string(k)` with a false -Wrestrict
@@ -204,11 +228,12 @@ std::string TrajectoryCsv(const planner::Plan& plan) {
   return out;
 }
 
-void WritePlanFiles(const planner::Plan& plan, const std::filesystem::path& out_dir) {
+void WritePlanFiles(const planner::Plan& plan, const std::filesystem::path& out_dir,
+                    std::optional<std::size_t> joints) {
   if (out_dir.empty()) throw base::InputError("--out: empty directory name");
   // Render first: a plan the writers refuse must not leave anything behind.
   const std::string json = PlanJson(plan);
-  const std::string csv = TrajectoryCsv(plan);
+  const std::string csv = TrajectoryCsv(plan, joints);
 
   if (const std::string problem = base::MakeOutputDirectory(out_dir); !problem.empty())
     FailOut(out_dir, problem);

@@ -10,6 +10,7 @@
 
 #include "regrasp/base/check.h"
 #include "regrasp/base/files.h"
+#include "regrasp/base/number_text.h"
 #include "regrasp/base/text.h"
 #include "regrasp/formats/plan_file.h"
 #include "regrasp/formats/plan_stats.h"
@@ -127,6 +128,31 @@ mechanics::GraspCondition ReadStableGrasp(const PlanReader& r, const At& parent)
   return *grasp;
 }
 
+// stats.overrides: present only when command-line options replaced scene settings (PlanJson).
+std::vector<planner::PlannerOverride> ReadOverrides(const PlanReader& r, const At& stats) {
+  std::vector<planner::PlannerOverride> out;
+  if (!stats.j->contains("overrides")) return out;
+  const At overrides = r.Object(stats, "overrides");
+  for (const auto& [key, value] : overrides.j->items()) {
+    if (!IsOverrideKey(key))
+      r.Fail(overrides.path + "." + key, "unknown key (expected a planner setting)");
+  }
+  for (const std::string_view key : kOverrideKeys) {
+    const std::string k(key);
+    if (!overrides.j->contains(k)) continue;
+    const At v = r.Key(overrides, k.c_str());
+    planner::PlannerOverride o{k, 0.0};
+    if (key == "spokes" || key == "max_nodes") {
+      o.value = static_cast<double>(r.Integer(v, 1, 10000000));
+    } else {
+      o.value = r.Number(v);
+      if (!(o.value > 0)) r.Expected(v, "a number > 0");
+    }
+    out.push_back(o);
+  }
+  return out;
+}
+
 planner::PlanStats ReadStats(const PlanReader& r, const At& top) {
   const At stats = r.Object(top, "stats");
   planner::PlanStats s;
@@ -153,6 +179,7 @@ planner::PlanStats ReadStats(const PlanReader& r, const At& top) {
       r.Expected(method, "\"thesis\", \"contact\" or \"\" (not recorded)");
     }
   }
+  s.overrides = ReadOverrides(r, stats);
   return s;
 }
 
@@ -216,6 +243,29 @@ planner::TrajectorySample ReadSample(const PlanReader& r, const At& v, int num_j
 }
 
 }  // namespace
+
+std::vector<planner::PlannerOverride> ReadPlanOverrides(std::string_view text,
+                                                        std::string_view source) {
+  const PlanReader r(source);
+  json document;
+  try {
+    document = json::parse(text);
+  } catch (const json::exception&) {
+    r.Fail("", "not a regrasp plan (not JSON)");
+  }
+  const At top{&document, ""};
+  if (!document.is_object()) r.Fail("", "not a regrasp plan (expected a JSON object)");
+  return ReadOverrides(r, r.Object(top, "stats"));
+}
+
+std::string OverridesText(const std::vector<planner::PlannerOverride>& overrides) {
+  if (overrides.empty()) return "none";
+  std::string text;
+  for (const planner::PlannerOverride& o : overrides) {
+    text += (text.empty() ? "" : ", ") + o.key + " " + base::FormatNumber(o.value);
+  }
+  return text;
+}
 
 planner::Plan ParsePlanJson(std::string_view text, std::string_view source,
                             const planner::Scene& scene) {

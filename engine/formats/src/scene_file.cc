@@ -59,6 +59,11 @@ std::string FormatDegrees(double rad) {
   return buf.data();
 }
 
+/// "" when options.min_step_rad <= options.step_rad, else the "reversed range" message quoting
+/// the two values as `step_text` and `min_step_text`.
+std::string StepRangeProblem(const planner::PlannerOptions& options, const std::string& step_text,
+                             const std::string& min_step_text);
+
 class SceneParser {
  public:
   explicit SceneParser(const YamlReader& reader) : r_(reader) {}
@@ -132,6 +137,11 @@ class SceneParser {
   mechanics::GraspDef Grasp(const YamlValue& v, std::size_t object_vertices) const;
   planner::PlannerOptions Planner(const YamlValue& v) const;
 
+ public:
+  /// Reads the value of the planner key `key` (one of kPlannerKeys) into `options`.
+  void PlannerKey(std::string_view key, const YamlValue& v, planner::PlannerOptions& options) const;
+
+ private:
   const YamlReader& r_;
 };
 
@@ -291,37 +301,54 @@ mechanics::GraspDef SceneParser::Grasp(const YamlValue& v, std::size_t object_ve
 planner::PlannerOptions SceneParser::Planner(const YamlValue& v) const {
   const YamlMap planner(r_, v, kPlannerKeys);
   planner::PlannerOptions options;
-  if (auto m = planner.Get("method"))
-    options.method = *ParsePlannerMethod(r_.Choice(*m, kMethodWords));
-  if (auto s = planner.Get("spokes")) options.spokes = static_cast<int>(r_.Integer(*s, 1, 360));
-  if (auto e = planner.Get("contact_epsilon")) options.contact_epsilon = Positive(*e, 10.0);
   std::optional<YamlValue> step = planner.Get("step_deg");
   std::optional<YamlValue> min_step = planner.Get("min_step_deg");
-  std::string step_text = "the default " + FormatDegrees(options.step_rad);
-  std::string min_step_text = "the default " + FormatDegrees(options.min_step_rad);
-  if (step) {
-    options.step_rad = PositiveRadians(*step, 45.0);
-    step_text = r_.Text(*step);
-  }
-  if (min_step) {
-    options.min_step_rad = PositiveRadians(*min_step, 45.0);
-    min_step_text = r_.Text(*min_step);
-  }
-  // Compared in radians: equal degrees give equal radians, a degree round trip might not.
-  if (options.min_step_rad > options.step_rad) {
-    const std::string what =
-        "reversed range: min_step_deg " + min_step_text + " must be <= step_deg " + step_text;
-    if (min_step) r_.Fail(*min_step, what);
-    r_.Fail(*step, what);
-  }
-  if (auto n = planner.Get("max_nodes")) {
-    options.max_nodes = static_cast<int>(r_.Integer(*n, 1, 10000000));
-  }
-  if (auto t = planner.Get("time_limit_s")) options.time_limit_s = Positive(*t, 1e6);
-  if (auto w = planner.Get("joint_speed_deg_s")) {
-    options.joint_speed_rad_s = PositiveRadians(*w, 1e6);
+  for (const std::string_view key : kPlannerKeys) {
+    if (auto value = planner.Get(key)) PlannerKey(key, *value, options);
+    // The step range is checked once both steps are known, before the keys after them.
+    if (key == "min_step_deg") {
+      const std::string step_text =
+          step ? r_.Text(*step) : "the default " + FormatDegrees(options.step_rad);
+      const std::string min_step_text =
+          min_step ? r_.Text(*min_step) : "the default " + FormatDegrees(options.min_step_rad);
+      if (const std::string what = StepRangeProblem(options, step_text, min_step_text);
+          !what.empty()) {
+        if (min_step) r_.Fail(*min_step, what);
+        r_.Fail(*step, what);
+      }
+    }
   }
   return options;
+}
+
+void SceneParser::PlannerKey(std::string_view key, const YamlValue& v,
+                             planner::PlannerOptions& options) const {
+  if (key == "method") {
+    options.method = *ParsePlannerMethod(r_.Choice(v, kMethodWords));
+  } else if (key == "spokes") {
+    options.spokes = static_cast<int>(r_.Integer(v, 1, 360));
+  } else if (key == "contact_epsilon") {
+    options.contact_epsilon = Positive(v, 10.0);
+  } else if (key == "step_deg") {
+    options.step_rad = PositiveRadians(v, 45.0);
+  } else if (key == "min_step_deg") {
+    options.min_step_rad = PositiveRadians(v, 45.0);
+  } else if (key == "max_nodes") {
+    options.max_nodes = static_cast<int>(r_.Integer(v, 1, 10000000));
+  } else if (key == "time_limit_s") {
+    options.time_limit_s = Positive(v, 1e6);
+  } else if (key == "joint_speed_deg_s") {
+    options.joint_speed_rad_s = PositiveRadians(v, 1e6);
+  } else {
+    REGRASP_DEMAND_MSG(false, "unknown planner key '" + std::string(key) + "'");
+  }
+}
+
+std::string StepRangeProblem(const planner::PlannerOptions& options, const std::string& step_text,
+                             const std::string& min_step_text) {
+  // Compared in radians: equal degrees give equal radians, a degree round trip might not.
+  if (options.min_step_rad <= options.step_rad) return "";
+  return "reversed range: min_step_deg " + min_step_text + " must be <= step_deg " + step_text;
 }
 
 planner::Scene SceneParser::Parse(const YAML::Node& document) const {
@@ -409,6 +436,38 @@ planner::Scene ParseScene(std::string_view yaml_text, std::string_view source_na
         internal::LoadDocument(reader, yaml_text, kFormat, "scene", /*opener=*/"a scene");
     return SceneParser(reader).Parse(document);
   });
+}
+
+planner::PlannerOptions OverridePlannerOptions(planner::PlannerOptions options,
+                                               std::span<const PlannerFlag> flags) {
+  const PlannerFlag* step = nullptr;
+  const PlannerFlag* min_step = nullptr;
+  for (const PlannerFlag& o : flags) {
+    REGRASP_DEMAND_MSG(o.key != "method" && std::find(kPlannerKeys.begin(), kPlannerKeys.end(),
+                                                      o.key) != kPlannerKeys.end(),
+                       "not an overridable planner key '" + o.key + "'");
+    // The flag stands for the file and the value for the key's: "--spokes: must be ...".
+    const YamlReader reader{o.flag};
+    YAML::Node node(o.value);
+    node.SetTag("?");  // a plain scalar, as a number written in a file
+    const YamlValue value{node, YAML::Mark::null_mark(), ""};
+    internal::Guarded(reader, "option",
+                      [&] { SceneParser(reader).PlannerKey(o.key, value, options); });
+    if (o.key == "step_deg") step = &o;
+    if (o.key == "min_step_deg") min_step = &o;
+  }
+  if (step || min_step) {
+    const std::string step_text =
+        step ? base::Printable(step->value) : "the scene's " + FormatDegrees(options.step_rad);
+    const std::string min_step_text = min_step
+                                          ? base::Printable(min_step->value)
+                                          : "the scene's " + FormatDegrees(options.min_step_rad);
+    if (const std::string what = StepRangeProblem(options, step_text, min_step_text);
+        !what.empty()) {
+      YamlReader((min_step ? min_step : step)->flag).Fail(YAML::Mark::null_mark(), "", what);
+    }
+  }
+  return options;
 }
 
 planner::Scene LoadSceneFile(const std::filesystem::path& path) {

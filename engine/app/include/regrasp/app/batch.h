@@ -28,10 +28,13 @@
 #include <filesystem>
 #include <functional>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "regrasp/formats/scene_file.h"
+#include "regrasp/planner/plan.h"
 #include "regrasp/planner/scene.h"
 
 namespace regrasp::app {
@@ -212,9 +215,12 @@ struct ResumeDecision {
 /// scenes are never recorded, so a rerun tries them again), the same hash and a method; with
 /// all that but another method than `method` the answer is kOtherMethod, so that one batch
 /// directory never mixes the plans of two methods (the scene file's own planner.method is in
-/// its hash: only `--method` can make the methods differ). `force` replans every recorded scene.
+/// its hash: only `--method` can make the methods differ). Likewise kOtherMethod when the folder's
+/// plan.json records other planner options (its stats.overrides, none when absent) than
+/// `overrides`. `force` replans every recorded scene.
 ResumeDecision DecideResume(const std::filesystem::path& scene_dir, std::string_view scene_name,
-                            std::string_view sha256, planner::PlannerMethod method, bool force);
+                            std::string_view sha256, planner::PlannerMethod method, bool force,
+                            std::span<const planner::PlannerOverride> overrides = {});
 
 // ------------------------------------------------------------------------------------------
 // Running a batch.
@@ -234,6 +240,12 @@ struct BatchOptions {
   /// `--method`: plan every scene with this method (the worker is run with `--method M`);
   /// nullopt: each scene with its own planner.method.
   std::optional<planner::PlannerMethod> method;
+  /// Planner options for every scene in place of its file's keys (`--spokes N` ...; the worker
+  /// is run with them, batch_worker.h), and what a plan records of them (its stats.overrides,
+  /// app::OverridePlanner): a scene folder whose plan.json records other ones is planned with
+  /// other settings, refused like another method.
+  std::vector<formats::PlannerFlag> planner_flags;
+  std::vector<planner::PlannerOverride> overrides;
   Shard shard;
   /// The program run for each scene as `WORKER batch-worker SCENE DIR/<name>.partial
   /// [--method M]` (batch_worker.h: the protocol), a path or a name looked up in PATH.

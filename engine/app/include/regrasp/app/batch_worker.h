@@ -40,6 +40,7 @@
 #include <vector>
 
 #include "regrasp/app/batch.h"
+#include "regrasp/formats/scene_file.h"
 #include "regrasp/planner/scene.h"
 
 namespace regrasp::app {
@@ -60,16 +61,20 @@ struct BatchWorkerRequest {
   std::filesystem::path out_dir;
   /// `--method M`: plan with this method instead of the scene file's planner.method.
   std::optional<planner::PlannerMethod> method;
+  /// `--spokes N`, `--time-limit none` ...: planner options in place of the scene file's keys
+  /// (plan_directory.h OverridePlanner), in the order of formats::kPlannerFlagNames.
+  std::vector<formats::PlannerFlag> planner_flags;
 
   friend bool operator==(const BatchWorkerRequest&, const BatchWorkerRequest&) = default;
 };
 
 /// The worker's arguments after the program name: {"batch-worker", SCENE, PARTIAL}, then
-/// {"--method", M} when a method is given.
+/// {"--method", M} when a method is given, then each planner option and its value.
 std::vector<std::string> BatchWorkerArguments(const BatchWorkerRequest& request);
 
 /// The inverse of BatchWorkerArguments for the arguments after "batch-worker": SCENE PARTIAL
-/// [--method thesis|contact]. Throws InputError "batch-worker: ..." naming what is wrong.
+/// [--method thesis|contact] [--spokes N] ... (the planner options in their order). Throws
+/// InputError "batch-worker: ..." naming what is wrong.
 BatchWorkerRequest ParseBatchWorkerArguments(const std::vector<std::string>& args);
 
 /// The result record: the scene, its status and outcome, the method that planned it.

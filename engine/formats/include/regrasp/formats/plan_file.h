@@ -12,8 +12,10 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "regrasp/planner/plan.h"
 #include "regrasp/planner/scene.h"
@@ -45,9 +47,26 @@ std::string PlanSummaryJson(const planner::Plan& plan);
 /// (edge_vertex: hand vertex 1 of polygon 1 on object edge 3). Columns are sorted by
 /// (hand_polygon, kind with vertex_edge first, object_feature, hand_feature); a contact absent from
 /// a sample has force 0 there. t is seconds, joints and theta radians (theta wrapped to (-pi, pi]),
-/// numbers printed with %.17g. Lines end in "\n". A plan without samples gives the header
-/// `t,x,y,theta_rad` only.
-std::string TrajectoryCsv(const planner::Plan& plan);
+/// numbers printed with %.17g. Lines end in "\n". A plan without samples gives the header only:
+/// `t,q0_rad,..,q{n-1}_rad,x,y,theta_rad` with n = `joints` (the scene's hand), so the columns
+/// are the same whatever the status; `t,x,y,theta_rad` when `joints` is not given. With
+/// samples, `joints` (when given) must be their joint count (InternalError otherwise).
+/// The scene keys a plan's `stats.overrides` may name, in their order (planner::PlannerOverride).
+inline constexpr std::string_view kOverrideKeys[] = {"spokes", "step_deg", "min_step_deg",
+                                                     "max_nodes", "joint_speed_deg_s"};
+/// `key` is one of kOverrideKeys.
+bool IsOverrideKey(std::string_view key);
+
+/// The stats.overrides of a plan.json text (empty when it has none), read as ParsePlanJson reads
+/// them, without the rest of the plan. Throws InputError "<source>: ..." for a text that is not
+/// a JSON object with `stats`, or bad overrides.
+std::vector<planner::PlannerOverride> ReadPlanOverrides(std::string_view text,
+                                                        std::string_view source);
+/// For messages: "spokes 8, time_limit_s none", or "none" when empty.
+std::string OverridesText(const std::vector<planner::PlannerOverride>& overrides);
+
+std::string TrajectoryCsv(const planner::Plan& plan,
+                          std::optional<std::size_t> joints = std::nullopt);
 
 /// Writes `out_dir/plan.json` (PlanJson) and `out_dir/trajectory.csv` (TrajectoryCsv), creating
 /// out_dir and its parents when needed. Each file is written to a temporary file in out_dir and
@@ -63,7 +82,9 @@ std::string TrajectoryCsv(const planner::Plan& plan);
 ///   "--out out/x: is a symbolic link; refusing to write through it"
 ///   "out/x/plan.json: cannot write: No space left on device"
 ///   "out/x/plan.json: is a symbolic link; refusing to write through it".
-void WritePlanFiles(const planner::Plan& plan, const std::filesystem::path& out_dir);
+/// `joints`: the hand's joint count, for the header of a plan without samples (TrajectoryCsv).
+void WritePlanFiles(const planner::Plan& plan, const std::filesystem::path& out_dir,
+                    std::optional<std::size_t> joints = std::nullopt);
 
 /// Reads a `regrasp.plan/1` document (PlanJson's layout) back into a Plan for `scene`, every
 /// key PlanJson writes; keys it does not write are ignored. Two keys came later within

@@ -10,6 +10,7 @@
 
 #include <filesystem>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -31,5 +32,39 @@ planner::Scene ParseScene(std::string_view yaml_text, std::string_view source_na
 /// text (case matters). An unknown `planner.method` in a scene file is an InputError like every
 /// other bad value: "<file>:<line>:<column>: planner.method: unknown value 'x' (...)".
 std::optional<planner::PlannerMethod> ParsePlannerMethod(std::string_view word);
+
+/// A planner setting given on the command line in place of the scene key `planner.<key>`
+/// (docs/formats.md §6), e.g. {"max_nodes", "--max-nodes", "50"}.
+struct PlannerFlag {
+  /// The scene key it replaces: spokes, contact_epsilon, step_deg, min_step_deg, max_nodes,
+  /// time_limit_s or joint_speed_deg_s (`--method` has its own option check, MethodOption).
+  std::string key;
+  /// The option that gave it, which names it in messages ("--max-nodes").
+  std::string flag;
+  /// The option's text, read exactly as the scene reader reads the key's value.
+  std::string value;
+
+  friend bool operator==(const PlannerFlag&, const PlannerFlag&) = default;
+};
+
+/// The command-line option of each scene key a PlannerFlag may replace, in the keys' order.
+struct PlannerFlagName {
+  std::string_view key;
+  std::string_view flag;
+};
+inline constexpr PlannerFlagName kPlannerFlagNames[] = {{"spokes", "--spokes"},
+                                                        {"step_deg", "--step-deg"},
+                                                        {"min_step_deg", "--min-step-deg"},
+                                                        {"max_nodes", "--max-nodes"},
+                                                        {"time_limit_s", "--time-limit"},
+                                                        {"joint_speed_deg_s", "--joint-speed"}};
+
+/// `options` (a scene's planner settings) with `flags` applied in order, each value checked
+/// by the scene reader's own rules for its key (the same ranges and wording), and min_step_deg
+/// <= step_deg checked again on the result. Throws InputError "<flag>: <what is wrong>", e.g.
+/// "--max-nodes: must be an integer in [1, 10000000], got 0"; InternalError for a key that is
+/// not one of the above.
+planner::PlannerOptions OverridePlannerOptions(planner::PlannerOptions options,
+                                               std::span<const PlannerFlag> flags);
 
 }  // namespace regrasp::formats

@@ -55,6 +55,18 @@ struct PathNode {
   mechanics::GraspCondition grasp = mechanics::GraspCondition::kUnstable;
 };
 
+/// A planner setting given on the command line in place of the scene's (`regrasp plan --spokes`
+/// and friends, docs/formats.md §3 `stats.overrides`): the scene key (`spokes`, `step_deg`,
+/// `min_step_deg`, `max_nodes`, `joint_speed_deg_s`) and the value the search ran with, in the
+/// key's unit (degrees for the `_deg` keys). The wall-clock budget is not one: like wall_time_s
+/// it belongs to the machine.
+struct PlannerOverride {
+  std::string key;
+  double value = 0.0;
+
+  friend bool operator==(const PlannerOverride&, const PlannerOverride&) = default;
+};
+
 struct PlanStats {
   int nodes_start_tree = 0;
   int nodes_goal_tree = 0;
@@ -69,6 +81,9 @@ struct PlanStats {
   double joint_path_rad = 0.0;
   /// The planner method that ran: "thesis" or "contact" (scene.h PlannerMethod).
   std::string method = "thesis";
+  /// The settings given on the command line in place of the scene's, in the order of the scene
+  /// keys (docs/formats.md §1); empty when none was (then plan.json has no `overrides` key).
+  std::vector<PlannerOverride> overrides;
 };
 
 struct Plan {
