@@ -99,7 +99,7 @@ def main():
             (["--min-step-deg", "2"], r"--min-step-deg: reversed range: min_step_deg 2 must be <= step_deg the scene's 1\.5"),
             (["--time-limit", "never"], r"--time-limit: expected a number, got 'never'"),
             (["--time-limit", "0"], r"--time-limit: must be > 0, got 0"),
-            (["--joint-speed", "1e7"], r"--joint-speed: must be <= 1e\+?0?6, got 1e7"),
+            (["--joint-speed", "1e7"], r"--joint-speed: absurdly large number \(\|value\| must be <= 1e6\), got 1e7"),
             (["--method", "rrt"], r"--method rrt: unknown method"),
         ]
         for args, pattern in bad:
@@ -137,8 +137,9 @@ def main():
         check(r.returncode == 0, f"batch with options: exit {r.returncode} ({r.stderr.strip()!r})")
         check("budget: budget" not in r.stderr and "exhausted: exhausted" not in r.stderr,
               f"batch progress repeats a state: {r.stderr!r}")
-        check("every scene planned with max_nodes 3" in r.stderr, f"batch preamble: {r.stderr!r}")
-        for name in ("triangle", "heptagon-slide"):
+        check("every scene planned with max_nodes 3" in r.stderr and
+              "every scene planned without a wall-clock budget" in r.stderr, f"batch preamble: {r.stderr!r}")
+        for name in ("triangle-0-to-1", "heptagon-slide"):
             p = json.loads((tmp / "b" / name / "plan.json").read_text())
             check(p["stats"].get("overrides") == {"max_nodes": 3}, f"batch {name}: overrides {p['stats'].get('overrides')}")
             check(p["stats"]["nodes_start_tree"] <= 3, f"batch {name}: {p['stats']['nodes_start_tree']} nodes")
@@ -155,7 +156,7 @@ def main():
         check_error(r, ERROR_LINE, r"max_nodes 3, this run plans with max_nodes 4", "batch rerun with other options")
         r = run_program(regrasp, "batch", corpus, "--out", tmp / "b", "--force")
         check(r.returncode == 0, f"batch --force: exit {r.returncode}")
-        check("overrides" not in json.loads((tmp / "b" / "triangle" / "plan.json").read_text())["stats"],
+        check("overrides" not in json.loads((tmp / "b" / "triangle-0-to-1" / "plan.json").read_text())["stats"],
               "batch --force without options: overrides remain")
         r = run_program(regrasp, "batch", corpus, "--out", tmp / "bad-batch", "--spokes", "0")
         check_error(r, ERROR_LINE, r"--spokes: must be an integer in \[1, 360\], got 0", "batch --spokes 0")

@@ -188,7 +188,7 @@ def inside(binary, root, build):
                 failures.append(f"request --out: exit {r.returncode}: {r.stdout} {r.stderr}")
             elif not same_plan(out_dir / "plan.json", planned_dir / "plan.json"):
                 failures.append("request --out: plan.json or trajectory.csv differ from regrasp plan's")
-            for args, rid in ((["--max-nodes", "2", "--spokes", "8"], "slide-budget"), ([], "square-out")):
+            for args, rid in ((["--max-nodes", "2", "--spokes", "8"], "slide-small"), ([], "square-out")):
                 scene = slide if args else root / "scenes" / "square.yaml"
                 local, remote = pathlib.Path(tmp) / f"local-{rid}", pathlib.Path(tmp) / f"remote-{rid}"
                 subprocess.run([binary, "plan", str(scene), "--out", str(local), "--time-limit", "none", *args],
@@ -204,7 +204,7 @@ def inside(binary, root, build):
                     failures.append(f"request {rid} --out: plan.json or trajectory.csv differ from regrasp plan's")
                 elif (remote / "trajectory.csv").read_text() != "t,q0_rad,q1_rad,x,y,theta_rad\n":
                     failures.append(f"request {rid}: trajectory.csv {(remote / 'trajectory.csv').read_text()!r}")
-            overrides = json.loads((pathlib.Path(tmp) / "remote-slide-budget" / "plan.json").read_text())["stats"]
+            overrides = json.loads((pathlib.Path(tmp) / "remote-slide-small" / "plan.json").read_text())["stats"]
             if overrides.get("overrides") != {"spokes": 8, "max_nodes": 2}:
                 failures.append(f"request --max-nodes 2 --spokes 8: recorded {overrides}")
             for args, needle in ((["--time-limit", "none"], "--time-limit none: not available for request"),

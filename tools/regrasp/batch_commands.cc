@@ -230,6 +230,13 @@ int RunBatchCommand(const std::vector<std::string>& inputs, const std::string& o
     preamble += "regrasp batch: every scene planned with " +
                 regrasp::formats::OverridesText(options.overrides) + " (planner options)\n";
   }
+  if (!flags.time_limit.empty()) {
+    preamble +=
+        "regrasp batch: every scene planned " +
+        (flags.time_limit == "none" ? std::string("without a wall-clock budget")
+                                    : "with a wall-clock budget of " + flags.time_limit + " s") +
+        " (--time-limit)\n";
+  }
   if (options.shard.count > 1) {
     int mine = 0;
     for (const auto& s : scenes) mine += regrasp::app::InShard(s.index, options.shard) ? 1 : 0;

@@ -244,8 +244,8 @@ struct BatchOptions {
   /// is run with them, batch_worker.h), and what a plan records of them (its stats.overrides,
   /// app::OverridePlanner): a scene folder whose plan.json records other ones is planned with
   /// other settings, refused like another method.
-  std::vector<formats::PlannerFlag> planner_flags;
-  std::vector<planner::PlannerOverride> overrides;
+  std::vector<formats::PlannerFlag> planner_flags{};
+  std::vector<planner::PlannerOverride> overrides{};
   Shard shard;
   /// The program run for each scene as `WORKER batch-worker SCENE DIR/<name>.partial
   /// [--method M]` (batch_worker.h: the protocol), a path or a name looked up in PATH.

@@ -63,7 +63,7 @@ struct BatchWorkerRequest {
   std::optional<planner::PlannerMethod> method;
   /// `--spokes N`, `--time-limit none` ...: planner options in place of the scene file's keys
   /// (plan_directory.h OverridePlanner), in the order of formats::kPlannerFlagNames.
-  std::vector<formats::PlannerFlag> planner_flags;
+  std::vector<formats::PlannerFlag> planner_flags{};
 
   friend bool operator==(const BatchWorkerRequest&, const BatchWorkerRequest&) = default;
 };

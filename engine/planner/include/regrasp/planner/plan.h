@@ -83,7 +83,7 @@ struct PlanStats {
   std::string method = "thesis";
   /// The settings given on the command line in place of the scene's, in the order of the scene
   /// keys (docs/formats.md §1); empty when none was (then plan.json has no `overrides` key).
-  std::vector<PlannerOverride> overrides;
+  std::vector<PlannerOverride> overrides{};
 };
 
 struct Plan {
