@@ -55,8 +55,8 @@ TEST(CreateOutputDirectoryTest, RefusesASymlinkedDirectory) {
 }
 
 // The triangle (an exhausted search of 5 + 5 nodes) into a directory: plan.json reads back as
-// the returned plan, trajectory.csv is its CSV, and the log holds one node message per node of
-// the two trees and then the status, on the channels asked for.
+// the returned plan, trajectory.csv is its CSV with the hand's joint columns, and the log holds
+// one node message per node of the two trees and then the status, on the channels asked for.
 TEST(PlanIntoDirectoryTest, WritesThePlansThreeFiles) {
   TempDir tmp;
   const planner::Scene scene = formats::LoadSceneFile(testing::ShippedScene("triangle.yaml"));
@@ -73,7 +73,9 @@ TEST(PlanIntoDirectoryTest, WritesThePlansThreeFiles) {
   EXPECT_EQ(back.stats.nodes_goal_tree, plan.stats.nodes_goal_tree);
   EXPECT_EQ(back.stats.steps, plan.stats.steps);
   EXPECT_EQ(back.stats.method, "contact");
-  EXPECT_EQ(Read(tmp.path() / "trajectory.csv"), formats::TrajectoryCsv(plan));
+  // No samples, but the hand's two joint columns: the same columns whatever the status.
+  EXPECT_EQ(Read(tmp.path() / "trajectory.csv"), formats::TrajectoryCsv(plan, JointCount(scene)));
+  EXPECT_EQ(Read(tmp.path() / "trajectory.csv"), "t,q0_rad,q1_rad,x,y,theta_rad\n");
   EXPECT_EQ(Read(tmp.path() / "other.txt"), "mine");
 
   lcm::LogFile log((tmp.path() / "plan.lcmlog").string(), "r");
