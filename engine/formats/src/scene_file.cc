@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <iterator>
 #include <limits>
 #include <optional>
 #include <span>
@@ -443,8 +444,9 @@ planner::PlannerOptions OverridePlannerOptions(planner::PlannerOptions options,
   const PlannerFlag* step = nullptr;
   const PlannerFlag* min_step = nullptr;
   for (const PlannerFlag& o : flags) {
-    REGRASP_DEMAND_MSG(o.key != "method" && std::find(kPlannerKeys.begin(), kPlannerKeys.end(),
-                                                      o.key) != kPlannerKeys.end(),
+    // Not method (its own option check) nor contact_epsilon (checked against the whole scene).
+    REGRASP_DEMAND_MSG(std::any_of(std::begin(kPlannerFlagNames), std::end(kPlannerFlagNames),
+                                   [&](const PlannerFlagName& n) { return n.key == o.key; }),
                        "not an overridable planner key '" + o.key + "'");
     // The flag stands for the file and the value for the key's: "--spokes: must be ...".
     const YamlReader reader{o.flag};

@@ -36,8 +36,8 @@ std::optional<planner::PlannerMethod> ParsePlannerMethod(std::string_view word);
 /// A planner setting given on the command line in place of the scene key `planner.<key>`
 /// (docs/formats.md §6), e.g. {"max_nodes", "--max-nodes", "50"}.
 struct PlannerFlag {
-  /// The scene key it replaces: spokes, contact_epsilon, step_deg, min_step_deg, max_nodes,
-  /// time_limit_s or joint_speed_deg_s (`--method` has its own option check, MethodOption).
+  /// The scene key it replaces, one of kPlannerFlagNames: spokes, step_deg, min_step_deg,
+  /// max_nodes, time_limit_s or joint_speed_deg_s (`--method` has its own option check).
   std::string key;
   /// The option that gave it, which names it in messages ("--max-nodes").
   std::string flag;
