@@ -53,20 +53,22 @@ namespace {
 // formats::kPlannerFlagNames (which names its key and its flag).
 struct PlannerFlagSpec {
   std::string PlannerFlags::*text;
+  const char* type;  // the value's name in --help
   const char* help;
 };
 constexpr PlannerFlagSpec kPlannerFlags[] = {
-    {&PlannerFlags::spokes,
+    {&PlannerFlags::spokes, "N",
      "Joint-velocity directions per node, 1..360 (overrides planner.spokes)"},
-    {&PlannerFlags::step_deg,
+    {&PlannerFlags::step_deg, "DEG",
      "Joint increment while exploring, degrees, (0, 45] (overrides planner.step_deg)"},
-    {&PlannerFlags::min_step_deg,
+    {&PlannerFlags::min_step_deg, "DEG",
      "Smallest halved increment, degrees, (0, 45], <= the step (overrides planner.min_step_deg)"},
-    {&PlannerFlags::max_nodes, "Node budget per tree, 1..10000000 (overrides planner.max_nodes)"},
-    {&PlannerFlags::time_limit,
+    {&PlannerFlags::max_nodes, "N",
+     "Node budget per tree, 1..10000000 (overrides planner.max_nodes)"},
+    {&PlannerFlags::time_limit, "S|none",
      "Wall-clock budget, seconds, (0, 1e6], or 'none' for no wall-clock budget (overrides "
      "planner.time_limit_s)"},
-    {&PlannerFlags::joint_speed,
+    {&PlannerFlags::joint_speed, "DEG/S",
      "Joint speed of the trajectory's time axis, degrees per second, (0, 1e6] (overrides "
      "planner.joint_speed_deg_s)"},
 };
@@ -92,6 +94,7 @@ void AddPlannerFlags(CLI::App* command, PlannerFlags& flags) {
     command
         ->add_option(std::string(formats::kPlannerFlagNames[i].flag), flags.*kPlannerFlags[i].text,
                      kPlannerFlags[i].help)
+        ->type_name(kPlannerFlags[i].type)
         ->group("Planner settings");
   }
 }
