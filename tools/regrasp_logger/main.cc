@@ -50,6 +50,7 @@
 #include "open_requests.h"
 #include "regrasp/base/check.h"
 #include "regrasp/base/files.h"
+#include "regrasp/base/version.h"
 #include "regrasp/bus/bus.h"
 #include "regrasp/bus/plan_messages.h"
 #include "regrasp/bus/wire_check.h"
@@ -333,6 +334,8 @@ int main(int argc, char** argv) {
   CLI::App app{
       "regrasp-logger: records the regrasp engine's LCM messages to DIR/engine.lcmlog and writes "
       "DIR/<request id>/plan.json and trajectory.csv for every finished plan"};
+  app.set_version_flag("--version",
+                       "regrasp-logger " + std::string(regrasp::base::EngineVersion()));
   Options options;
   app.add_option("--out", options.out_dir,
                  "Output directory (created if missing; engine.lcmlog there is replaced)")
@@ -363,6 +366,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::cerr << "regrasp-logger: error: " << e.what() << " (see regrasp-logger --help)\n";
