@@ -44,16 +44,18 @@ test-sanitize: setup $(SANITIZE_DIR)/build.ninja
 # The heptagon's 1 -> 2 roll (the thesis' demonstration) ends `exhausted` with the thesis' moves
 # under physics that replays forward (exit 3 is an answer, not a failure); its CF trees are drawn.
 # The same roll with the contact method (contact-constrained moves) is found: planned, replayed and
-# drawn; so is the irregular hexagon's roll from edge 1 to edge 2.
+# drawn (the scene taken from the log) and animated (out/heptagon-contact/plan.html); so is the
+# irregular hexagon's roll from edge 1 to edge 2. The square's two grasps are drawn first.
 demo: build
 	$(BUILD_DIR)/bin/regrasp inspect $(SCENE)
+	$(BUILD_DIR)/bin/regrasp show scenes/square.yaml --out out/square
 	$(BUILD_DIR)/bin/regrasp plan $(SCENE) --out out/$(basename $(notdir $(SCENE))) || test $$? -eq 3
 	$(BUILD_DIR)/bin/regrasp-plot out/$(basename $(notdir $(SCENE)))/plan.lcmlog --scene $(SCENE) \
 	  --out out/$(basename $(notdir $(SCENE)))/plots
 	$(BUILD_DIR)/bin/regrasp plan scenes/heptagon-contact.yaml --out out/heptagon-contact
 	$(BUILD_DIR)/bin/regrasp replay scenes/heptagon-contact.yaml out/heptagon-contact/plan.json
-	$(BUILD_DIR)/bin/regrasp-plot out/heptagon-contact/plan.lcmlog --scene scenes/heptagon-contact.yaml \
-	  --out out/heptagon-contact/plots
+	$(BUILD_DIR)/bin/regrasp-plot out/heptagon-contact/plan.lcmlog --out out/heptagon-contact/plots
+	$(BUILD_DIR)/bin/regrasp-plot out/heptagon-contact/plan.lcmlog --animate --out out/heptagon-contact
 	$(BUILD_DIR)/bin/regrasp plan scenes/hexagon-roll.yaml --out out/hexagon-roll
 	$(BUILD_DIR)/bin/regrasp replay scenes/hexagon-roll.yaml out/hexagon-roll/plan.json
 	$(BUILD_DIR)/bin/regrasp-plot out/hexagon-roll/plan.lcmlog --scene scenes/hexagon-roll.yaml \

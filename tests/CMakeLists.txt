@@ -70,6 +70,8 @@ regrasp_test_binary(formats_tests
     formats/plan_file_test.cc
     formats/plan_stats_test.cc
     formats/csv_test.cc
+    formats/svg_test.cc
+    formats/grasp_svg_test.cc
     formats/experiment_file_test.cc
     formats/evolve_files_test.cc
     formats/yaml_reader_test.cc
@@ -133,6 +135,8 @@ add_test(NAME clang_format COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}
 add_test(NAME layering COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.py
          ${PROJECT_SOURCE_DIR})
 add_test(NAME cli_inspect COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli_test.py
+         $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR})
+add_test(NAME cli_show COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/show_test.py
          $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR})
 add_test(NAME cli_replay COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/replay_test.py
          $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR})

@@ -2,6 +2,7 @@ add_executable(regrasp
   regrasp/main.cc
   regrasp/commands.cc
   regrasp/plan_commands.cc
+  regrasp/show_command.cc
   regrasp/batch_commands.cc
   regrasp/batch_worker_command.cc
   regrasp/generate_commands.cc

@@ -4,12 +4,17 @@
 Usage:
   regrasp-plot atlas DIR --out OUT [--format png,svg]
   regrasp-plot scaling BENCH.json --out OUT [--format png,svg]
+  regrasp-plot batch DIR_OR_SUMMARY.csv --out OUT [--format png,svg]
 
 atlas: reads DIR/atlas.json (format regrasp.atlas/1, written by `regrasp atlas`: one cell per
 (start edge, goal edge) pair of one object, row-major) and draws OUT/atlas.{png,svg}, the
 edge-to-edge matrix: rows are the start edge, columns the goal edge, each cell coloured by its
 status (found / exhausted / budget / other: invalid, crashed, timeout; the diagonal is "same"),
 with the number of CF transitions written in every found cell ("?" where the atlas has none).
+The rows and columns are labelled e0, e1, ... (the object's edges, numbered as docs/formats.md
+says: edge i joins vertices i and i + 1), and beside the matrix the object itself is drawn at rest
+with those edge numbers (and its vertex numbers), from the atlas's own scene files (DIR/scenes/,
+else its scene_file), when one can be read.
 
 scaling: reads a Google Benchmark JSON file (regrasp-bench --benchmark_out=..., as `make scaling`
 writes out/scaling.json) and draws OUT/scaling.{png,svg} from its BM_PlanRandomObject/<sides>
@@ -20,10 +25,18 @@ corpus found / exhausted / out of budget, one bar per method.
 Repeated runs of one vertex count (--benchmark_repetitions) are averaged; aggregate rows (mean,
 median, stddev) are skipped.
 
-The numbers behind the figures come from atlas_matrix() and scaling_series(), which
+batch: reads a batch's summary.csv (DIR/summary.csv, or a summary CSV itself; docs/formats.md §7)
+and draws OUT/batch.{png,svg}: the status of every scene (one dot per object, coloured by status)
+at its planning time (wall_time_s, log axis) against the object's vertex count, and the number of
+objects of each status per vertex count (stacked bars). The vertex count is read from each row's
+scene file (`file`, as the batch found it: tried as given, then from the summary's directory and
+its parent); rows whose scene cannot be read are counted as "vertex count unknown".
+
+The numbers behind the figures come from atlas_matrix(), scaling_series() and batch_series(), which
 tests/tools/plot_batch_test.py checks against hand-made inputs. A plain-text summary goes to
 stdout. Bad input gives one line "regrasp-plot: error: ..." on stderr and exit status 1.
 """
+import csv
 import json
 import math
 import pathlib
@@ -35,6 +48,8 @@ from plotting.cli import family_main, family_parser  # noqa: E402
 from plotting.errors import PROG, PlotError, one_line  # noqa: E402
 from plotting.figures import make_out_dir, parse_formats, plt, save  # noqa: E402
 from plotting.logs import load_json  # noqa: E402
+from plotting.scene import Scene  # noqa: E402
+import yaml  # noqa: E402
 from matplotlib.colors import ListedColormap  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
 import numpy as np  # noqa: E402
@@ -111,7 +126,53 @@ def atlas_matrix(doc, source="atlas.json"):
             "cf_transitions": transitions, "counts": counts}
 
 
-def plot_atlas(matrix, out_dir, formats):
+def atlas_outline(directory, doc):
+    """The object outline (O frame, an n x 2 array) of an atlas: from the first readable scene of
+    DIR/scenes/, else the atlas's scene_file; None when neither can be read."""
+    candidates = sorted((pathlib.Path(directory) / "scenes").glob("*.yaml"))[:1]
+    if isinstance(doc, dict) and isinstance(doc.get("scene_file"), str):
+        candidates.append(pathlib.Path(doc["scene_file"]))
+    for path in candidates:
+        try:
+            return Scene(path).outline
+        except PlotError:
+            continue
+    return None
+
+
+def edge_labels(n):
+    """The edge names of an n-edge object: e0, e1, ..."""
+    return [f"e{k}" for k in range(n)]
+
+
+def draw_object_edges(ax, outline):
+    """The object at rest (O frame) on ax with its edge numbers outside each edge's midpoint and
+    its vertex numbers just inside each vertex."""
+    pts = np.asarray(outline, dtype=float)
+    n = len(pts)
+    closed = np.vstack([pts, pts[:1]])
+    ax.fill(pts[:, 0], pts[:, 1], color="#a9cce3", ec="#1b4f72", lw=1.2)
+    radius = float(np.max(np.linalg.norm(pts, axis=1)))
+    for k in range(n):
+        a, b = closed[k], closed[k + 1]
+        d = (b - a) / np.linalg.norm(b - a)
+        outward = np.array([d[1], -d[0]])  # counter-clockwise outline: the outside is on the right
+        at = (a + b) / 2 + 0.16 * radius * outward
+        ax.text(at[0], at[1], f"e{k}", ha="center", va="center", fontsize=9, color="#7d3c98",
+                fontstyle="italic", gid=f"edge-label-{k}")
+        v = 0.74 * pts[k]
+        ax.text(v[0], v[1], f"v{k}", ha="center", va="center", fontsize=7, color="#1b4f72")
+    ax.set_aspect("equal")
+    lim = 1.35 * radius
+    ax.set_xlim(-lim, lim)
+    ax.set_ylim(-lim, lim)
+    ax.axis("off")
+    ax.set_title("the object: edge eN joins vN and vN+1", fontsize=8)
+
+
+def atlas_figure(matrix, outline=None):
+    """The atlas figure (returned, not saved); outline: the object's vertices (O frame) for the
+    inset that names its edges, or None."""
     n = matrix["edges"]
     codes = np.array([[CATEGORIES.index(c) for c in row] for row in matrix["category"]])
     size = min(12.0, 2.5 + 0.55 * n)
@@ -127,8 +188,10 @@ def plot_atlas(matrix, out_dir, formats):
                         color="white", fontweight="bold")
             elif matrix["status"][i][j] == "same":
                 ax.text(j, i, "–", ha="center", va="center", fontsize=font, color="0.6")
-    ax.set_xticks(range(n))
-    ax.set_yticks(range(n))
+    labels = edge_labels(n)
+    tick_font = max(5, min(10, int(160 / n)))
+    ax.set_xticks(range(n), labels, fontsize=tick_font)
+    ax.set_yticks(range(n), labels, fontsize=tick_font)
     ax.set_xticks(np.arange(-0.5, n, 1), minor=True)
     ax.set_yticks(np.arange(-0.5, n, 1), minor=True)
     ax.grid(which="minor", color="0.35", lw=0.6)
@@ -145,7 +208,15 @@ def plot_atlas(matrix, out_dir, formats):
                for k, name in enumerate(CATEGORIES)]
     ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8, frameon=False)
     fig.tight_layout()
-    return save(fig, out_dir, "atlas", formats)
+    if outline is not None and len(outline) == n:
+        box = ax.get_position()
+        inset = fig.add_axes([box.x1 + 0.02, box.y0, min(0.3, 1 - box.x1 - 0.03), box.height * 0.5])
+        draw_object_edges(inset, outline)
+    return fig
+
+
+def plot_atlas(matrix, out_dir, formats, outline=None):
+    return save(atlas_figure(matrix, outline), out_dir, "atlas", formats)
 
 
 def run_atlas(args):
@@ -153,10 +224,11 @@ def run_atlas(args):
     if not directory.is_dir():
         raise PlotError(f"{directory}: not a directory (give the DIR that `regrasp atlas` wrote atlas.json into)")
     path = directory / "atlas.json"
-    matrix = atlas_matrix(load_json(path, "an atlas"), str(path))
+    doc = load_json(path, "an atlas")
+    matrix = atlas_matrix(doc, str(path))
     formats = parse_formats(args.format)
     make_out_dir(args.out)
-    paths = plot_atlas(matrix, args.out, formats)
+    paths = plot_atlas(matrix, args.out, formats, atlas_outline(directory, doc))
     c = matrix["counts"]
     print(f"{PROG} atlas: {matrix['scene']}, {matrix['edges']} edges: {c['found']} found, {c['exhausted']} exhausted, "
           f"{c['budget']} budget, {c['other']} other; wrote {', '.join(str(p) for p in paths)}")
@@ -319,6 +391,140 @@ def run_scaling(args):
     return 0
 
 
+
+# ---------------------------------------------------------------------------------------------
+# batch
+
+BATCH_STATUSES = ("found", "exhausted", "budget", "invalid", "crashed", "timeout")
+BATCH_COLORS = {"found": "#27ae60", "exhausted": "#7f8c8d", "budget": "#f5b041", "invalid": "#cb4335",
+                "crashed": "#6c3483", "timeout": "#2e86c1"}
+SUMMARY_COLUMNS = ("index", "scene", "file", "status", "wall_time_s")
+
+
+def read_summary(path):
+    """The rows of a batch summary CSV (a list of dicts, by column name); PlotError for a missing
+    or unreadable file, a header without the columns the figure needs, or an unknown status."""
+    path = pathlib.Path(path)
+    try:
+        with open(path, newline="") as f:
+            reader = csv.DictReader(f)
+            header = reader.fieldnames or []
+            rows = list(reader)
+    except FileNotFoundError:
+        raise PlotError(f"{path}: no such file") from None
+    except (OSError, UnicodeDecodeError, csv.Error) as e:
+        raise PlotError(f"cannot read {path}: {one_line(getattr(e, 'strerror', None) or e)}") from None
+    missing = [c for c in SUMMARY_COLUMNS if c not in header]
+    if missing:
+        raise PlotError(f"{path}: not a batch summary (no column {', '.join(missing)})")
+    for k, row in enumerate(rows):
+        if row["status"] not in BATCH_STATUSES:
+            raise PlotError(f"{path}: row {k + 1}: status: expected one of {', '.join(BATCH_STATUSES)}, "
+                            f"got {json.dumps(row['status'])}")
+    return rows
+
+
+def scene_vertex_count(file, bases):
+    """The object's vertex count of the scene file `file` (object.regular.sides or the length of
+    object.polygon), tried as given and relative to each of bases; None when none can be read."""
+    p = pathlib.Path(file)
+    for candidate in [p] + ([pathlib.Path(b) / p for b in bases] if not p.is_absolute() else []):
+        try:
+            doc = yaml.safe_load(candidate.read_text())
+            obj = doc["object"]
+            n = int(obj["regular"]["sides"]) if "regular" in obj else len(obj["polygon"])
+            if n >= 3:
+                return n
+        except (OSError, UnicodeDecodeError, yaml.YAMLError, KeyError, TypeError, ValueError):
+            continue
+    return None
+
+
+def batch_series(rows, vertex_counts):
+    """The numbers of the batch figure: rows (read_summary) and their vertex counts (same order,
+    None where unknown) -> {"sides": the vertex counts present, sorted, "counts": {status: [objects
+    of that status per vertex count]}, "points": {status: [(sides, wall_time_s)]} (rows with a
+    time), "unknown": rows without a vertex count, "total": {status: rows}}."""
+    sides = sorted({n for n in vertex_counts if n is not None})
+    counts = {st: [0] * len(sides) for st in BATCH_STATUSES}
+    points = {st: [] for st in BATCH_STATUSES}
+    total = {st: 0 for st in BATCH_STATUSES}
+    unknown = 0
+    for row, n in zip(rows, vertex_counts):
+        st = row["status"]
+        total[st] += 1
+        if n is None:
+            unknown += 1
+            continue
+        counts[st][sides.index(n)] += 1
+        try:
+            t = float(row["wall_time_s"])
+        except ValueError:
+            continue
+        if math.isfinite(t) and t >= 0:
+            points[st].append((n, t))
+    return {"sides": sides, "counts": counts, "points": points, "unknown": unknown, "total": total}
+
+
+def batch_figure(series, title):
+    fig, (ax, bars) = plt.subplots(1, 2, figsize=(13, 4.6))
+    present = [st for st in BATCH_STATUSES if series["total"][st]]
+    for k, st in enumerate(present):
+        pts = series["points"][st]
+        if not pts:
+            continue
+        x = np.array([p[0] for p in pts], dtype=float) + (k - (len(present) - 1) / 2) * 0.08
+        y = np.maximum(np.array([p[1] for p in pts], dtype=float), 1e-6)
+        ax.scatter(x, y, s=18, color=BATCH_COLORS[st], label=f"{st} ({series['total'][st]})", alpha=0.85,
+                   edgecolor="none")
+    ax.set_yscale("log")
+    ax.set_xlabel("object vertices")
+    ax.set_ylabel("planning time wall_time_s [s] (log)")
+    ax.set_title("each object: status and planning time", fontsize=10)
+    ax.legend(fontsize=8, title="status (objects)", title_fontsize=8)
+    ax.grid(alpha=0.3, which="both")
+    x = np.arange(len(series["sides"]))
+    bottom = np.zeros(len(x))
+    for st in [st for st in present if sum(series["counts"][st])]:
+        values = np.array(series["counts"][st], dtype=float)
+        bars.bar(x, values, bottom=bottom, color=BATCH_COLORS[st], edgecolor="0.4", lw=0.5, label=st)
+        bottom += values
+    bars.set_xticks(x, [str(s) for s in series["sides"]])
+    bars.set_xlabel("object vertices")
+    bars.set_ylabel("objects")
+    bars.yaxis.get_major_locator().set_params(integer=True)
+    bars.set_title("status per vertex count", fontsize=10)
+    bars.legend(fontsize=8)
+    bars.grid(alpha=0.3, axis="y")
+    ax.set_xticks(series["sides"])
+    note = (f"; vertex count unknown for {series['unknown']} (scene file not found, not drawn)"
+            if series["unknown"] else "")
+    fig.suptitle(f"{title}: {sum(series['total'].values())} scenes" + note, fontsize=11)
+    fig.tight_layout()
+    return fig
+
+
+def run_batch(args):
+    path = pathlib.Path(args.input)
+    if path.is_dir():
+        path = path / "summary.csv"
+    rows = read_summary(path)
+    if not rows:
+        raise PlotError(f"{path}: no rows")
+    bases = [path.parent, path.parent.parent]
+    counts = [scene_vertex_count(row["file"], bases) for row in rows]
+    series = batch_series(rows, counts)
+    formats = parse_formats(args.format)
+    make_out_dir(args.out)
+    paths = save(batch_figure(series, f"batch {path}"), args.out, "batch", formats)
+    parts = ", ".join(f"{series['total'][st]} {st}" for st in BATCH_STATUSES if series["total"][st])
+    print(f"{PROG} batch: {len(rows)} scenes ({parts}), vertex counts "
+          f"{', '.join(map(str, series['sides'])) or 'none'}"
+          + (f", {series['unknown']} unknown" if series["unknown"] else "")
+          + f"; wrote {', '.join(str(p) for p in paths)}")
+    return 0
+
+
 # ---------------------------------------------------------------------------------------------
 
 
@@ -326,13 +532,17 @@ def build_parser(family):
     if family == "atlas":
         return family_parser(family, __doc__, "input", "DIR",
                              "directory holding atlas.json (written by regrasp atlas)", epilog=True)
+    if family == "batch":
+        return family_parser(family, __doc__, "input", "DIR_OR_SUMMARY.csv",
+                             "a batch's output directory (its summary.csv) or a summary CSV", epilog=True)
     return family_parser(family, __doc__, "input", "BENCH.json",
                          "Google Benchmark JSON (regrasp-bench --benchmark_out)", epilog=True)
 
 
 def main(argv=None):
-    """argv starts with the family name: ["atlas", DIR, "--out", OUT] or ["scaling", FILE, ...]."""
-    return family_main(argv, {"atlas": run_atlas, "scaling": run_scaling}, build_parser)
+    """argv starts with the family name: ["atlas", DIR, "--out", OUT], ["scaling", FILE, ...] or
+    ["batch", DIR_OR_SUMMARY, ...]."""
+    return family_main(argv, {"atlas": run_atlas, "scaling": run_scaling, "batch": run_batch}, build_parser)
 
 
 if __name__ == "__main__":

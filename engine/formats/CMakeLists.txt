@@ -1,5 +1,6 @@
 # The planner's files: scene files (yaml-cpp) and the scene writer, reports, plan files (JSON, CSV;
-# plan.json read back), the CSV field quoting every CSV file uses.
+# plan.json read back), the CSV field quoting every CSV file uses, the SVG writer and the grasp
+# pictures of `regrasp show`.
 regrasp_layer(formats
   SOURCES
     src/yaml_reader.cc
@@ -9,6 +10,8 @@ regrasp_layer(formats
     src/plan_file.cc
     src/plan_reader.cc
     src/csv.cc
+    src/svg.cc
+    src/grasp_svg.cc
   PUBLIC_DEPS regrasp::planner
   PRIVATE_DEPS yaml-cpp nlohmann_json::nlohmann_json)
 

@@ -19,6 +19,8 @@
 #include "regrasp/base/check.h"
 #include "regrasp/formats/plan_file.h"
 #include "regrasp/formats/scene_file.h"
+#include "regrasp/formats/scene_writer.h"
+#include "regrasp/plan_request_t.hpp"
 
 namespace regrasp::app {
 namespace {
@@ -89,6 +91,33 @@ TEST(PlanIntoDirectoryTest, WritesThePlansThreeFiles) {
   EXPECT_EQ(events["REGRASP_PLAN_NODE_T"], nodes);
   EXPECT_EQ(events.count("REGRASP_PLAN_TRAJECTORY_T"), 0u);  // nothing found
   EXPECT_EQ(last, "REGRASP_PLAN_STATUS_T");
+  EXPECT_EQ(events["REGRASP_PLAN_REQUEST_T"], 1);
+}
+
+// The log starts with the request for the scene as planned: request id the scene's name, its
+// scene_yaml the scene writer's text, which loads back to the same scene.
+TEST(PlanIntoDirectoryTest, TheLogStartsWithTheScenesRequest) {
+  TempDir tmp;
+  planner::Scene scene = formats::LoadSceneFile(testing::ShippedScene("triangle.yaml"));
+  scene.planner.method = planner::PlannerMethod::kThesis;  // as `regrasp plan --method thesis`
+  (void)PlanIntoDirectory(scene, tmp.path());
+  lcm::LogFile log((tmp.path() / "plan.lcmlog").string(), "r");
+  ASSERT_TRUE(log.good());
+  const lcm::LogEvent* first = log.readNextEvent();
+  ASSERT_NE(first, nullptr);
+  EXPECT_EQ(first->channel, "REGRASP_PLAN_REQUEST");
+  ::regrasp::plan_request_t request{};
+  ASSERT_EQ(request.decode(first->data, 0, first->datalen), first->datalen);
+  EXPECT_EQ(request.request_id, scene.name);
+  EXPECT_EQ(request.scene_yaml, formats::SceneYaml(scene));
+  EXPECT_EQ(request.max_nodes, 0);
+  EXPECT_EQ(request.time_limit_s, 0.0);
+  EXPECT_EQ(formats::ParseScene(request.scene_yaml, "request").planner.method,
+            planner::PlannerMethod::kThesis);
+  int requests = 1;
+  for (const lcm::LogEvent* e = log.readNextEvent(); e; e = log.readNextEvent())
+    requests += e->channel == "REGRASP_PLAN_REQUEST" ? 1 : 0;
+  EXPECT_EQ(requests, 1);
 }
 
 // A found plan (the heptagon slide) also broadcasts its trajectory; its plan.json holds it.

@@ -16,8 +16,10 @@ Inside:
   3. wait until the logger has filed the plan (its plan.json appears: the final status is the
      last message), then SIGTERM it and wait for it;
   4. check engine.lcmlog (one REGRASP_PLAN_NODE per node of plan.json's stats, one trajectory,
-     one final status; the same payloads, in order, as the engine's own plan.lcmlog; receive
-     stamps inside the run), the filed plan.json (the engine's, apart from wall_time_s and
+     one final status and no request; the same payloads, in order, as the engine's own
+     plan.lcmlog after its first message, the plan_request_t naming the scene that `regrasp
+     plan` writes into the file only and never publishes; receive stamps inside the run), the
+     filed plan.json (the engine's, apart from wall_time_s and
      stats.method, which the LCM messages do not carry: "" there; its joint_path_rad, recomputed
      from the samples, is the engine's to the bit) and trajectory.csv, and the one-line summary;
   5. replay engine.lcmlog with the wheel's real lcm-logplayer binary (site-packages/bin, not the
@@ -158,8 +160,20 @@ def run_scenario(bin_dir, root, tmp):
     check(bool(events) and events[-1][0] == "REGRASP_PLAN_STATUS", "the status is the last message")
     check(len(events) == sum(counts.values()), "only engine channels logged")
     engine_events = read_log(plan_dir / "plan.lcmlog")
-    check([(c, d) for c, d, _ in events] == [(c, d) for c, d, _ in engine_events],
-          "logged payloads equal the engine's plan.lcmlog, in order")
+    # plan.lcmlog starts with the request for the scene (docs/formats.md §3), written into the
+    # file only: the live broadcast, which the logger heard, is the rest of it.
+    check(bool(engine_events) and engine_events[0][0] == "REGRASP_PLAN_REQUEST" and
+          sum(1 for e in engine_events if e[0] == "REGRASP_PLAN_REQUEST") == 1,
+          "the engine's plan.lcmlog starts with its one request")
+    if engine_events and engine_events[0][0] == "REGRASP_PLAN_REQUEST":
+        sys.path.insert(0, str(bin_dir.parent / "lcmtypes"))
+        from regrasp import plan_request_t
+        request = plan_request_t.decode(engine_events[0][1])
+        check(request.request_id == REQUEST_ID and f"\nname: {REQUEST_ID}\n" in request.scene_yaml
+              and request.max_nodes == 0 and request.time_limit_s == 0,
+              f"the log's request is for {REQUEST_ID} with its scene (got {request.request_id!r})")
+    check([(c, d) for c, d, _ in events] == [(c, d) for c, d, _ in engine_events[1:]],
+          "logged payloads equal the engine's plan.lcmlog after its request, in order")
     stamps = [t for _, _, t in events]
     check(stamps == sorted(stamps) and all(started_us <= t <= ended_us for t in stamps),
           "log stamps are receive times within the run, in order")

@@ -20,8 +20,9 @@
   path's trees swapped) passes every static check of plan_check.py, yet fails its replay
   (failures starting "replay:"; `regrasp replay` diverges or stalls too): a finger that pushed the
   object along the palm, moved back, leaves it where it is. The forward plan replays (both ways);
-* OUT/plan.lcmlog is a standard LCM log with one node message per node of both trees and the
-  final status of plan.json (state and message); for the found heptagon-slide also the
+* OUT/plan.lcmlog is a standard LCM log that starts with one plan_request_t for the scene (id its
+  name, scene_yaml the scene with the method that ran), then has one node message per node of
+  both trees and the final status of plan.json (state and message); for the found heptagon-slide also the
   trajectory (as many samples as plan.json), for the exhausted heptagon none.
 
 Usage: plan_test.py REGRASP_BINARY PROJECT_ROOT [--update-golden]
@@ -63,16 +64,30 @@ def check_lcm_log(path, plan, build_dir):
     import regrasp
     states = {"found": regrasp.plan_status_t.STATE_FOUND, "exhausted": regrasp.plan_status_t.STATE_EXHAUSTED,
               "budget": regrasp.plan_status_t.STATE_BUDGET}
-    counts, failures, status, trajectory = {}, [], None, None
+    counts, failures, status, trajectory, first, request = {}, [], None, None, None, None
     for event in lcm.EventLog(str(path), "r"):
         counts[event.channel] = counts.get(event.channel, 0) + 1
-        if event.channel == "REGRASP_PLAN_STATUS":
+        first = first or event.channel
+        if event.channel == "REGRASP_PLAN_REQUEST":
+            request = regrasp.plan_request_t.decode(event.data)
+        elif event.channel == "REGRASP_PLAN_STATUS":
             status = regrasp.plan_status_t.decode(event.data)
         elif event.channel == "REGRASP_PLAN_TRAJECTORY":
             trajectory = regrasp.trajectory_t.decode(event.data)
         elif event.channel == "REGRASP_PLAN_NODE":
             regrasp.plan_node_t.decode(event.data)
     tag = f"{plan['scene']}: plan.lcmlog"
+    # The log starts with the scene's request (docs/formats.md §3): its id the scene's name, its
+    # scene_yaml the scene as planned, with the method that ran.
+    if first != "REGRASP_PLAN_REQUEST" or counts.get("REGRASP_PLAN_REQUEST") != 1:
+        failures.append(f"{tag}: starts with {first}, {counts.get('REGRASP_PLAN_REQUEST')} requests (want one, first)")
+    elif request.request_id != plan["scene"] or request.max_nodes != 0 or request.time_limit_s != 0:
+        failures.append(f"{tag}: the request is {request.request_id!r} ({request.max_nodes}, {request.time_limit_s})")
+    else:
+        written = yaml.safe_load(request.scene_yaml)
+        if written.get("name") != plan["scene"] or written.get("planner", {}).get("method") != plan["stats"]["method"]:
+            failures.append(f"{tag}: the request's scene is {written.get('name')!r}, method "
+                            f"{written.get('planner', {}).get('method')!r}; the plan's {plan['stats']['method']!r}")
     nodes = plan["stats"]["nodes_start_tree"] + plan["stats"]["nodes_goal_tree"]
     if counts.get("REGRASP_PLAN_NODE") != nodes:
         failures.append(f"{tag}: {counts.get('REGRASP_PLAN_NODE')} node messages, the trees have {nodes}")

@@ -7,7 +7,14 @@ inputs:
 * scaling_series() returns the hand-written counters of a benchmark JSON sorted by vertex count,
   skips aggregate rows and other benchmarks, averages repetitions, and falls back to real_time /
   scenes (converted from time_unit) when plan_s is absent;
-* both figures are written as PNG and SVG (the atlas through build/bin/regrasp-plot, the
+* the atlas labels its rows and columns e0, e1, ... and, given the object's outline (from the
+  atlas's DIR/scenes/ or its scene_file), draws the object with one label per edge, each outside
+  its edge's midpoint (matplotlib text artists of the figure);
+* batch_series() returns, for a hand-made summary.csv whose rows point at scene files of known
+  vertex counts (one missing), the objects per status and vertex count, the (vertex count,
+  wall_time_s) points and the unknown rows; `regrasp-plot batch` draws OUT/batch.{png,svg} from a
+  batch DIR or the CSV itself, its axes labelled and its legend naming the statuses;
+* the figures are written as PNG and SVG (the atlas through build/bin/regrasp-plot, the
   dispatcher), and the same input gives the same SVG bytes;
 * bad input (missing file or directory, not JSON, wrong format, wrong cell order, unknown status,
   negative CF transitions, no benchmark runs, a bad counter, bad options) gives exit 1
@@ -18,6 +25,7 @@ Usage: plot_batch_test.py PROJECT_ROOT BUILD_DIR
 Prints one line per failure and finally "plot_batch checks: K failures"; exits 1 on any failure.
 """
 import contextlib
+import csv
 import io
 import json
 import pathlib
@@ -30,6 +38,8 @@ from tool_test_support import check, finish, run_program
 ROOT, BUILD = (pathlib.Path(a).resolve() for a in sys.argv[1:3])
 sys.path.insert(0, str(ROOT / "tools"))
 import plot_batch  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.text import Text  # noqa: E402
 
 PLOT = BUILD / "bin" / "regrasp-plot"
 
@@ -117,6 +127,101 @@ def check_images(out, name, what):
         check(ok and len(data) > 5000, f"{what}: {path.name} is not a {ext} figure ({len(data)} bytes)")
 
 
+def texts(fig):
+    """Every text artist of fig with its axes: [(text, axes or None, (x, y))]."""
+    return [(t.get_text(), t.axes, t.get_position()) for t in fig.findobj(Text) if t.get_text()]
+
+
+def test_atlas_labels(tmp):
+    """Tick labels e0..e3 on both axes; with an outline, an inset with one label per edge placed
+    outside its edge's midpoint (0.16 R along the outward normal, within 1e-9); the outline is
+    found in DIR/scenes/ first, else scene_file."""
+    m = plot_batch.atlas_matrix(atlas_doc())
+    fig = plot_batch.atlas_figure(m)
+    main_ax = fig.axes[0]
+    check([t.get_text() for t in main_ax.get_xticklabels()] == ["e0", "e1", "e2", "e3"] and
+          [t.get_text() for t in main_ax.get_yticklabels()] == ["e0", "e1", "e2", "e3"],
+          f"atlas ticks: {[t.get_text() for t in main_ax.get_xticklabels()]}")
+    check(len(fig.axes) == 1, "atlas without an outline has an inset")
+    plot_batch.plt.close(fig)
+    square = np.array([[10.0, 0.0], [0.0, 10.0], [-10.0, 0.0], [0.0, -10.0]])
+    fig = plot_batch.atlas_figure(m, square)
+    inset = [a for a in fig.axes if a is not fig.axes[0]]
+    if check(len(inset) == 1, f"atlas with an outline: {len(inset)} insets"):
+        labels = {t: pos for t, ax, pos in texts(fig) if ax is inset[0] and re.fullmatch(r"e\d+", t)}
+        check(sorted(labels) == ["e0", "e1", "e2", "e3"], f"atlas inset edge labels {sorted(labels)}")
+        for k in range(4):
+            a, b = square[k], square[(k + 1) % 4]
+            d = (b - a) / np.linalg.norm(b - a)
+            want = (a + b) / 2 + 0.16 * 10.0 * np.array([d[1], -d[0]])
+            got = np.array(labels.get(f"e{k}", (np.nan, np.nan)))
+            check(np.allclose(got, want, atol=1e-9), f"atlas inset e{k} at {got}, want {want}")
+    plot_batch.plt.close(fig)
+    d = tmp / "atlas-outline"
+    (d / "scenes").mkdir(parents=True)
+    (d / "scenes" / "square-e0-to-e1.yaml").write_text((ROOT / "scenes" / "square.yaml").read_text())
+    outline = plot_batch.atlas_outline(d, {"scene_file": str(tmp / "missing.yaml")})
+    check(outline is not None and len(outline) == 4, "atlas_outline: not read from DIR/scenes/")
+    outline = plot_batch.atlas_outline(tmp / "nowhere", {"scene_file": str(ROOT / "scenes" / "heptagon.yaml")})
+    check(outline is not None and len(outline) == 7, "atlas_outline: not read from scene_file")
+    check(plot_batch.atlas_outline(tmp / "nowhere", {"scene_file": "missing.yaml"}) is None, "atlas_outline: not None")
+
+
+SUMMARY_HEADER = ("index,scene,file,scene_sha256,status,message,cf_transitions,nodes_start_tree,nodes_goal_tree,"
+                  "steps,wall_time_s,method,engine_version")
+
+
+def test_batch(tmp):
+    """batch_series on a hand-made summary (scene files of 4, 4, 7 and 12 vertices and one
+    missing) and the figure through the dispatcher; bad summaries are one error line."""
+    scenes = tmp / "batch-scenes"
+    scenes.mkdir()
+    for name, sides in (("a", 4), ("b", 4), ("c", 7)):
+        (scenes / f"{name}.yaml").write_text(f"format: regrasp.scene/1\nname: {name}\n"
+                                             f"object: {{regular: {{sides: {sides}, circumradius: 20}}}}\n")
+    (scenes / "d.yaml").write_text("format: regrasp.scene/1\nname: d\nobject:\n  polygon: " +
+                                   json.dumps([[20 * np.cos(k * np.pi / 6), 20 * np.sin(k * np.pi / 6)] for k in range(12)]) + "\n")
+    rows = [("a", "found", "0.5"), ("b", "exhausted", "0.25"), ("c", "found", "2"), ("d", "budget", "30"),
+            ("e", "invalid", "")]
+    batch_dir = tmp / "batch"
+    batch_dir.mkdir()
+    with open(batch_dir / "summary.csv", "w", newline="") as f:
+        f.write(SUMMARY_HEADER + "\n")
+        w = csv.writer(f, lineterminator="\n")
+        for k, (name, status, t) in enumerate(rows):
+            w.writerow([k, name, f"batch-scenes/{name}.yaml", "", status, "m", "", "", "", "", t, "contact", "0"])
+    read = plot_batch.read_summary(batch_dir / "summary.csv")
+    counts = [plot_batch.scene_vertex_count(r["file"], [batch_dir, tmp]) for r in read]
+    check(counts == [4, 4, 7, 12, None], f"batch vertex counts {counts}")
+    s = plot_batch.batch_series(read, counts)
+    check(s["sides"] == [4, 7, 12], f"batch sides {s['sides']}")
+    check(s["counts"]["found"] == [1, 1, 0] and s["counts"]["exhausted"] == [1, 0, 0] and
+          s["counts"]["budget"] == [0, 0, 1] and s["counts"]["invalid"] == [0, 0, 0], f"batch counts {s['counts']}")
+    check(s["points"]["found"] == [(4, 0.5), (7, 2.0)] and s["points"]["budget"] == [(12, 30.0)],
+          f"batch points {s['points']}")
+    check(s["unknown"] == 1 and s["total"]["invalid"] == 1, f"batch unknown {s['unknown']}, totals {s['total']}")
+    fig = plot_batch.batch_figure(s, "t")
+    labels = {t for t, _, _ in texts(fig)}
+    for want in ("object vertices", "planning time wall_time_s [s] (log)", "objects", "found (2)", "exhausted (1)",
+                 "budget (1)", "status per vertex count"):
+        check(want in labels, f"batch figure lacks the text {want!r}")
+    plot_batch.plt.close(fig)
+    for source in (batch_dir, batch_dir / "summary.csv"):
+        out = tmp / f"batch-figs-{source.name}"
+        r = plot("batch", source, "--out", out)
+        check(r.returncode == 0 and "5 scenes (2 found, 1 exhausted, 1 budget, 1 invalid)" in r.stdout
+              and "vertex counts 4, 7, 12, 1 unknown" in r.stdout, f"batch {source.name}: {r.returncode} {r.stdout!r} {r.stderr!r}")
+        check_images(out, "batch", f"batch {source.name}")
+    bad = tmp / "bad-summary.csv"
+    bad.write_text("index,scene\n0,a\n")
+    expect_error(["batch", bad, "--out", tmp / "never"], r"\S+bad-summary\.csv: not a batch summary \(no column file, "
+                 r"status, wall_time_s\)", "batch: not a summary")
+    (tmp / "odd.csv").write_text(SUMMARY_HEADER + "\n0,a,a.yaml,,lost,m,,,,,1,contact,0\n")
+    expect_error(["batch", tmp / "odd.csv", "--out", tmp / "never"], r"\S+odd\.csv: row 1: status: expected one of found, .*"
+                 r"got \"lost\"", "batch: unknown status")
+    expect_error(["batch", tmp / "none.csv", "--out", tmp / "never"], r"\S+none\.csv: no such file", "batch: missing")
+
+
 def main():
     # --- numbers behind the atlas ------------------------------------------------------------
     m = plot_batch.atlas_matrix(atlas_doc())
@@ -171,6 +276,8 @@ def main():
 
     with tempfile.TemporaryDirectory() as tmp:
         tmp = pathlib.Path(tmp)
+        test_atlas_labels(tmp)
+        test_batch(tmp)
         # --- the figures through the dispatcher -------------------------------------------------
         (tmp / "atlas").mkdir()
         (tmp / "atlas" / "atlas.json").write_text(json.dumps(atlas_doc()))

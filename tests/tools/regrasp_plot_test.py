@@ -12,12 +12,14 @@ It also checks that the modules of the package tools/plotting/ import one anothe
 Usage: regrasp_plot_test.py REGRASP_BINARY PROJECT_ROOT BUILD_DIR
 Prints one line per failure and finally "regrasp-plot checks: K failures"; exits 1 on any failure.
 """
+import html.parser
 import json
 import pathlib
 import re
 import subprocess
 import sys
 import tempfile
+import xml.etree.ElementTree as ET
 
 import numpy as np
 
@@ -344,6 +346,94 @@ def test_live(tmp, slide_log):
     check((tmp / "live-cut" / "trees.png").is_file(), "live without a final status drew no trees")
 
 
+def test_scene_from_log(tmp, slide_log, square_log, planned):
+    """Without --scene the geometry is the scene of the log's plan_request_t (regrasp plan writes
+    one first): the same figures as with --scene; --scene still wins (here a wrong one is refused,
+    so it was the one used); --live takes the scene from the request heard on the bus."""
+    events = raw_events(slide_log)
+    check(events[0][1] == "REGRASP_PLAN_REQUEST", f"plan.lcmlog starts with {events[0][1]}, not the request")
+    request = regrasp.plan_request_t.decode(events[0][2])
+    check(request.request_id == planned["scene"], f"the log's request id {request.request_id!r}")
+    out = tmp / "from-log"
+    r = plot(slide_log, "--out", out, "--format", "svg")
+    check(r.returncode == 0 and f"geometry from {slide_log} (request {planned['scene']})" in r.stdout,
+          f"no --scene: exit {r.returncode}: {r.stdout} {r.stderr.strip()}")
+    with_scene = tmp / "from-scene"
+    plot(slide_log, "--scene", SLIDE, "--out", with_scene, "--format", "svg")
+    for name in FIGURES:
+        check((out / f"{name}.svg").is_file() and
+              (out / f"{name}.svg").read_bytes() == (with_scene / f"{name}.svg").read_bytes(),
+              f"{name}.svg from the log's scene differs from the one drawn with --scene")
+    r = plot(slide_log, "--scene", ROOT / "scenes" / "two-link.yaml", "--out", tmp / "wins")
+    check_one_error_line(r, r"wrong --scene", "--scene wins over the log's scene")
+    r = plot(square_log, "--out", tmp / "square-from-log", "--format", "png")
+    check(r.returncode == 0 and (tmp / "square-from-log" / "trees.png").is_file(),
+          f"exhausted log without --scene: exit {r.returncode}: {r.stderr.strip()}")
+    r = run([PLOT, "--live", f"file://{slide_log}?speed=0", "--out", tmp / "live-from-log", "--format", "png",
+             "--timeout", "120"])
+    check(r.returncode == 0 and (tmp / "live-from-log" / "frames.png").is_file(),
+          f"--live without --scene: exit {r.returncode}: {r.stdout} {r.stderr.strip()}")
+
+
+class PageParser(html.parser.HTMLParser):
+    """The parts of plan.html the checks need: frame groups, the slider, the button, scripts and
+    any reference to another resource."""
+
+    def __init__(self):
+        super().__init__()
+        self.frames, self.sliders, self.buttons, self.scripts, self.external, self.shown = [], [], [], 0, [], []
+
+    def handle_starttag(self, tag, attrs):
+        a = dict(attrs)
+        if tag == "g" and a.get("class") == "frame":
+            self.frames.append(a)
+            if "display:none" not in (a.get("style") or "").replace(" ", ""):
+                self.shown.append(a)
+        elif tag == "input" and a.get("type") == "range":
+            self.sliders.append(a)
+        elif tag == "button":
+            self.buttons.append(a)
+        elif tag == "script":
+            self.scripts += 1
+        for key in ("src", "href"):
+            if key in a and not str(a[key]).startswith("#"):
+                self.external.append((tag, a[key]))
+
+
+def test_animation(tmp, slide_log, square_log, planned):
+    """--animate writes plan.html: a page that parses, one frame per trajectory sample (in order,
+    the first one shown), a slider from 0 to the last frame, a play button, inline script and
+    nothing loaded from elsewhere; --stride N keeps every N-th sample and the last; and
+    plan-still.svg; an exhausted plan has nothing to animate."""
+    samples = planned["samples"]
+    for stride in (1, 4):
+        out = tmp / f"anim-{stride}"
+        r = plot(slide_log, "--animate", "--stride", str(stride), "--out", out)
+        if not check(r.returncode == 0, f"--animate --stride {stride}: exit {r.returncode}: {r.stderr.strip()}"):
+            continue
+        page = PageParser()
+        page.feed((out / "plan.html").read_text())
+        page.close()
+        want = list(range(0, samples, stride))
+        if want[-1] != samples - 1:
+            want.append(samples - 1)
+        got = [int(f["data-sample"]) for f in page.frames]
+        check(got == want, f"--stride {stride}: frames of samples {got[:6]}..., want {want[:6]}... ({len(want)})")
+        check(len(page.shown) == 1 and page.shown[0].get("data-sample") == "0",
+              f"--stride {stride}: {len(page.shown)} frames shown without JavaScript, want the first only")
+        check(len(page.sliders) == 1 and page.sliders[0].get("min") == "0" and
+              page.sliders[0].get("max") == str(len(want) - 1) and page.sliders[0].get("id") == "slider",
+              f"--stride {stride}: slider {page.sliders}, want min 0 max {len(want) - 1}")
+        check([b.get("id") for b in page.buttons] == ["play"], f"--stride {stride}: buttons {page.buttons}")
+        check(page.scripts == 1 and not page.external, f"--stride {stride}: {page.scripts} scripts, external {page.external}")
+        check(f"{len(want)} frames of {samples} samples" in r.stdout, f"--stride {stride}: stdout {r.stdout!r}")
+        still = out / "plan-still.svg"
+        check(still.is_file() and ET.parse(still).getroot().tag == "{http://www.w3.org/2000/svg}svg",
+              f"--stride {stride}: plan-still.svg missing or not SVG")
+    r = plot(square_log, "--animate", "--out", tmp / "anim-square")
+    check_one_error_line(r, r"no trajectory \(exhausted\): nothing to animate", "--animate an exhausted plan")
+
+
 def test_errors(tmp, slide_log):
     """Bad input: exit 1 and one 'regrasp-plot: error:' line naming the problem."""
     rand = tmp / "random.lcmlog"
@@ -357,6 +447,8 @@ def test_errors(tmp, slide_log):
     no_object = tmp / "no-object.yaml"
     no_object.write_text("\n".join(line for line in SLIDE.read_text().splitlines()
                                    if not line.startswith(("object:", "  regular:"))))
+    without_request = tmp / "no-request.lcmlog"
+    write_log(without_request, [e for e in raw_events(slide_log) if e[1] != "REGRASP_PLAN_REQUEST"])
     out = tmp / "err"
     cases = [
         ([tmp / "missing.lcmlog", "--scene", SLIDE, "--out", out], r"missing\.lcmlog: no such file", "missing log"),
@@ -368,7 +460,10 @@ def test_errors(tmp, slide_log):
         ([slide_log, "--scene", tmp / "none.yaml", "--out", out], r"cannot read scene", "missing scene"),
         ([slide_log, "--scene", ROOT / "scenes" / "two-link.yaml", "--out", out], r"wrong --scene", "wrong scene"),
         ([slide_log, "--scene", SLIDE, "--out", out, "--format", "gif"], r"--format 'gif'", "bad format"),
-        ([slide_log, "--out", out], r"--scene", "no scene"),
+        ([without_request, "--out", out], r"no REGRASP_PLAN_REQUEST message for request 'heptagon-slide'.*--scene",
+         "no --scene, no request in the log"),
+        ([slide_log, "--out", out, "--stride", "0"], r"--stride 0", "bad stride"),
+        (["--live", "udpm://", "--animate", "--out", out], r"--animate reads a LOG", "--animate --live"),
         (["--scene", SLIDE, "--out", out], r"LOG.lcmlog or --live", "no log"),
         (["--live", "nosuchprovider://x", "--scene", SLIDE, "--out", out], r"cannot open LCM", "bad LCM URL"),
         ([slide_log, "--scene", SLIDE, "--out", rand / "sub"], r"cannot create output directory", "bad out dir"),
@@ -414,7 +509,7 @@ def test_closed_stdout(tmp, square_log):
     check((out / "trees.png").is_file(), "closed stdout: trees.png not written")
 
 
-PLOTTING_LAYERS = ("errors", "scene", "logs", "series", "figures", "report", "live", "cli")
+PLOTTING_LAYERS = ("errors", "scene", "logs", "series", "figures", "animation", "report", "live", "cli")
 
 
 def test_package_layers():
@@ -459,6 +554,8 @@ def main():
             test_dropped_nodes(tmp, slide_log)
             test_hostile_messages(tmp, slide_log, planned)
             test_live(tmp, slide_log)
+            test_scene_from_log(tmp, slide_log, square_log, planned)
+            test_animation(tmp, slide_log, square_log, planned)
             test_errors(tmp, slide_log)
             test_plot_plan(tmp, slide_dir)
             test_closed_stdout(tmp, square_log)

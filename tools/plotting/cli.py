@@ -1,16 +1,20 @@
 """regrasp-plot: draws a regrasp plan from an LCM log (or live from LCM) as the thesis' ch. 5 figures.
 
 Usage:
-  regrasp-plot LOG.lcmlog --scene SCENE.yaml --out DIR [--request-id ID] [--format png,svg]
-  regrasp-plot --live URL --scene SCENE.yaml --out DIR [--request-id ID] [--every N] [--timeout S]
-  regrasp-plot atlas|scaling|evolve|study ...   (other figure families; see regrasp-plot FAMILY --help)
+  regrasp-plot LOG.lcmlog --out DIR [--scene SCENE.yaml] [--request-id ID] [--format png,svg]
+  regrasp-plot LOG.lcmlog --out DIR --animate [--stride N] [--scene SCENE.yaml] [--request-id ID]
+  regrasp-plot --live URL --out DIR [--scene SCENE.yaml] [--request-id ID] [--every N] [--timeout S]
+  regrasp-plot atlas|scaling|batch|evolve|study ...   (other figure families; see regrasp-plot FAMILY --help)
 
 Input: regrasp.plan_node_t (REGRASP_PLAN_NODE), regrasp.trajectory_t (REGRASP_PLAN_TRAJECTORY) and
 regrasp.plan_status_t (REGRASP_PLAN_STATUS), each channel name optionally followed by
 _<--channel-suffix>. Every other channel (LCM_SELF_TEST, requests, heartbeats, ...) is ignored and
 counted, and so are messages of other request ids: the plot is of --request-id, by default the
 request id of the last regrasp message in the log (in live mode, of the first one seen). The scene
-file gives the geometry (tools/geometry_model.py); the log gives joints, poses, contacts and forces.
+gives the geometry (tools/geometry_model.py); the log gives joints, poses, contacts and forces. The
+scene is --scene when given, else the scene_yaml of the log's regrasp.plan_request_t
+(REGRASP_PLAN_REQUEST) with the request's id: `regrasp plan` writes one into every plan.lcmlog, and a
+logger records the requests clients send to the daemon (in live mode, the request must be heard).
 
 Figures written into DIR, each as every --format (png and svg by default):
   frames   hand and object at evenly spaced samples, with contact force arrows (thesis Fig. 5.2)
@@ -27,7 +31,10 @@ Figures written into DIR, each as every --format (png and svg by default):
   object   object pose x, y, theta against time (Fig. 5.6)
   trees    the start and goal CF trees by breadth-first row, the found path highlighted, nodes
            coloured by grasp condition
-A log with nodes but no trajectory (no plan found) gives the trees only. A plain-text summary goes
+A log with nodes but no trajectory (no plan found) gives the trees only.
+With --animate, DIR gets instead the animated plan: plan.html (one self-contained page, the
+trajectory's frames as inline SVG with a slider and a play button; every --stride-th sample, the
+last included) and plan-still.svg (its middle frame); a request without a trajectory is an error. A plain-text summary goes
 to stdout. Bad input gives one line "regrasp-plot: error: ..." on stderr and exit status 1.
 
 This module is the command line: the option parser (Parser: one stderr line for a bad option),
@@ -42,8 +49,9 @@ import sys
 
 from .errors import PROG, PlotError, one_line
 from .figures import make_out_dir, parse_formats, render
+from .animation import picked_samples, write_animation
 from .live import run_live
-from .logs import STATE_NAMES, lcm_types, read_log
+from .logs import STATE_NAMES, check_consistency, lcm_types, read_log, scene_of_request
 from .report import summary
 from .scene import Scene
 
@@ -121,10 +129,14 @@ def build_parser():
     p = Parser(prog=PROG, description=doc[0].split(": ", 1)[1], formatter_class=argparse.RawDescriptionHelpFormatter,
                epilog="\n\n".join(doc[2:-1]))
     p.add_argument("log", nargs="?", metavar="LOG.lcmlog", help="LCM log written by regrasp plan/serve/logger")
-    p.add_argument("--scene", required=True, metavar="SCENE.yaml", help="the scene file (gives the geometry)")
+    p.add_argument("--scene", metavar="SCENE.yaml",
+                   help="the scene file (gives the geometry; default: the scene of the log's request)")
     p.add_argument("--out", required=True, metavar="DIR", help="output directory (created if missing)")
     p.add_argument("--request-id", metavar="ID", help="plot this request (default: the last one in the log)")
     p.add_argument("--format", default="png,svg", metavar="png,svg", help="comma-separated formats (default png,svg)")
+    p.add_argument("--animate", action="store_true", help="write DIR/plan.html (the animated plan) and "
+                   "DIR/plan-still.svg instead of the figures")
+    p.add_argument("--stride", type=int, default=1, metavar="N", help="--animate: draw every N-th sample (default 1)")
     p.add_argument("--frames", type=int, default=8, metavar="N", help="motion frames to draw (default 8)")
     p.add_argument("--channel-suffix", default="", metavar="SUFFIX",
                    help="read channels REGRASP_PLAN_*_SUFFIX, as regrasp --channel-suffix publishes them")
@@ -144,14 +156,28 @@ def plot_log(argv):
         raise PlotError(f"--frames {args.frames}: at least 2")
     if args.every < 1:
         raise PlotError(f"--every {args.every}: at least 1")
+    if args.stride < 1:
+        raise PlotError(f"--stride {args.stride}: at least 1")
+    if args.animate and args.live is not None:
+        raise PlotError("--animate reads a LOG.lcmlog, not --live")
     formats = parse_formats(args.format)
-    scene = Scene(args.scene)
+    scene = Scene(args.scene) if args.scene is not None else None
     if args.live is not None:
         lcm_types()
         make_out_dir(args.out)
         return run_live(args, scene, formats)
     collector = read_log(args.log, args.request_id, args.channel_suffix)
     req = collector.selected()
+    if scene is None:
+        scene = scene_of_request(collector, req, args.log)
+    if args.animate:
+        check_consistency(req, scene)
+        make_out_dir(args.out)
+        paths = write_animation(req, scene, args.out, args.stride)
+        frames = len(picked_samples(len(req.trajectory.samples), args.stride))
+        print(f"request {req.request_id} (geometry from {scene.path}): {frames} frames of "
+              f"{len(req.trajectory.samples)} samples; wrote {', '.join(str(p) for p in paths)}")
+        return 0
     if not req.nodes and req.trajectory is None:
         why = f" (status {STATE_NAMES.get(req.status.state, req.status.state)}: {one_line(req.status.message)})" \
             if req.status is not None else ""
@@ -164,7 +190,7 @@ def plot_log(argv):
 
 # Other figure families, each in its own module (tools/<module>.py) with main(argv) taking the
 # whole argument list, the family name first: `regrasp-plot atlas DIR ...`.
-FAMILIES = {"atlas": "plot_batch", "scaling": "plot_batch", "evolve": "plot_reach", "study": "plot_reach"}
+FAMILIES = {"atlas": "plot_batch", "scaling": "plot_batch", "batch": "plot_batch", "evolve": "plot_reach", "study": "plot_reach"}
 
 
 def main(argv=None):

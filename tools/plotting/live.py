@@ -8,7 +8,7 @@ import time
 
 from .errors import PROG, PlotError, one_line
 from .figures import plot_trees, render
-from .logs import FINAL_STATES, Channels, Collector, check_consistency
+from .logs import FINAL_STATES, Channels, Collector, check_consistency, scene_of_request
 from .report import summary
 
 
@@ -17,7 +17,9 @@ def run_live(args, scene, formats):
     seen): redraws the trees every --every new nodes and all figures on its final status, then
     exits. A receiver thread only queues the raw messages, so drawing does not hold up the
     socket (UDP multicast still drops messages under load; the summary counts what arrived
-    against what the status reports). Returns the exit status."""
+    against what the status reports). scene: the --scene Scene, or None to take the scene from the
+    followed request's plan_request_t heard on the bus (PlotError at the end when none was).
+    Returns the exit status."""
     import queue
     import threading
 
@@ -46,7 +48,7 @@ def run_live(args, scene, formats):
     inbox = queue.Queue()
     provider_stopped = object()  # queued once the provider ends (a file:// log at its end)
     channels = collector.channels
-    for ch in (channels.node, channels.trajectory, channels.status):
+    for ch in (channels.node, channels.trajectory, channels.status, channels.request):
         lc.subscribe(ch, lambda channel, data: inbox.put((channel, data)))
     stop = threading.Event()
 
@@ -94,8 +96,9 @@ def run_live(args, scene, formats):
                     ended = "final status"
                     break
                 if kind == "node" and len(req.nodes) - drawn_nodes >= args.every:
-                    check_consistency(req, scene)
-                    plot_trees(req, args.out, formats, scene.name)
+                    if scene is not None:
+                        check_consistency(req, scene)
+                    plot_trees(req, args.out, formats, scene.name if scene is not None else "")
                     drawn_nodes = len(req.nodes)
                     print(f"  {drawn_nodes} nodes: redrew trees", flush=True)
             if ended is None and deadline is not None and time.monotonic() >= deadline:
@@ -106,6 +109,8 @@ def run_live(args, scene, formats):
     if followed is None or followed not in collector.requests:
         raise PlotError(f"--live {args.live}: no regrasp messages ({ended})")
     req = collector.requests[followed]
+    if scene is None:  # no --scene: the request heard on the bus names it
+        scene = scene_of_request(collector, req, f"--live {args.live}")
     paths, series = render(req, scene, args.out, formats, args.frames)
     print(summary(collector, req, scene, series, paths, args.out))
     if ended != "final status":

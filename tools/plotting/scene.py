@@ -22,12 +22,15 @@ class Scene:
     """The parts of a scene file the plots need: hand (as in the YAML), object outline (O frame),
     gravity g_ext (W frame), joint names and limits (degrees, None where the scene has none)."""
 
-    def __init__(self, path):
+    def __init__(self, path, text=None):
+        """The scene file at path, or (text given) the scene text itself, path then naming where it
+        came from in messages and the summary ("LOG (request ID)")."""
         self.path = str(path)
-        try:
-            text = pathlib.Path(path).read_text()
-        except (OSError, UnicodeDecodeError) as e:
-            raise PlotError(f"cannot read scene {path}: {one_line(getattr(e, 'strerror', None) or e)}") from None
+        if text is None:
+            try:
+                text = pathlib.Path(path).read_text()
+            except (OSError, UnicodeDecodeError) as e:
+                raise PlotError(f"cannot read scene {path}: {one_line(getattr(e, 'strerror', None) or e)}") from None
         try:
             doc = yaml.safe_load(text)
         except yaml.YAMLError as e:

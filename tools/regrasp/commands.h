@@ -37,6 +37,8 @@ void AddBatchCommands(CLI::App& app, Commands& out);
 void AddGenerateCommands(CLI::App& app, Commands& out);
 /// evolve, eval-agent, evolve-study (reach_commands.cc).
 void AddReachCommands(CLI::App& app, Commands& out);
+/// show: pictures of a scene's two grasps (show_command.cc).
+void AddShowCommand(CLI::App& app, Commands& out);
 /// batch-worker, hidden: the process a batch starts per scene (batch_worker_command.cc).
 void AddBatchWorkerCommand(CLI::App& app, Commands& out);
 

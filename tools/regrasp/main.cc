@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
 
   Commands commands;
   AddPlanCommands(app, commands);
+  AddShowCommand(app, commands);
   AddBatchCommands(app, commands);
   AddGenerateCommands(app, commands);
   AddReachCommands(app, commands);

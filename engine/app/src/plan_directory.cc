@@ -2,6 +2,7 @@
 // worker.
 #include "regrasp/app/plan_directory.h"
 
+#include <memory>
 #include <string>
 #include <system_error>
 #include <utility>
@@ -9,9 +10,12 @@
 
 #include "regrasp/base/check.h"
 #include "regrasp/base/files.h"
+#include "regrasp/bus/lcm_codec.h"
 #include "regrasp/bus/plan_messages.h"
 #include "regrasp/bus/tee_publisher.h"
 #include "regrasp/formats/plan_file.h"
+#include "regrasp/formats/scene_writer.h"
+#include "regrasp/plan_request_t.hpp"
 #include "regrasp/planner/planner.h"
 
 namespace regrasp::app {
@@ -30,9 +34,23 @@ PlannedScene PlanIntoDirectory(const planner::Scene& scene, const fs::path& dir,
       throw base::InputError((dir / name).string() +
                              ": is a symbolic link; refusing to write through it");
   }
-  // The broadcast: DIR/plan.lcmlog always, the LCM bus too when asked for.
+  // The broadcast: DIR/plan.lcmlog always, the LCM bus too when asked for. The log starts with
+  // the request a client would have sent for this plan, the scene as planned (the scene writer's
+  // text: --method applied), so that the log alone says what was planned (regrasp-plot draws
+  // it without --scene). It goes into the log only: published live, it would ask every daemon
+  // listening there to plan the scene again.
+  std::unique_ptr<bus::MessagePublisher> log = bus::OpenLogFileBus(dir / "plan.lcmlog");
+  {
+    ::regrasp::plan_request_t request{};
+    request.utime = bus::NowUtime();
+    request.request_id = scene.name;
+    request.scene_yaml = formats::SceneYaml(scene);
+    request.max_nodes = 0;
+    request.time_limit_s = 0;
+    log->Publish(channels.PlanRequest(), bus::EncodeLcm(request), request.utime);
+  }
   bus::TeePublisher tee;
-  tee.Add(bus::OpenLogFileBus(dir / "plan.lcmlog"));
+  tee.Add(std::move(log));
   if (!lcm_url.empty()) tee.Add(bus::OpenLcmBus(lcm_url));
   bus::PlanPublisher publisher(tee, channels, scene.name);
   planner::PlanOptions options;

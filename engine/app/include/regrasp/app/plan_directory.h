@@ -4,9 +4,12 @@
 //
 //   DIR/plan.json        regrasp.plan/1 (formats::PlanJson), written atomically
 //   DIR/trajectory.csv   formats::TrajectoryCsv, written atomically
-//   DIR/plan.lcmlog      the plan's broadcast (bus::PlanPublisher) as an LCM log: one
-//                        REGRASP_PLAN_NODE message per CF-tree node as it is created, then the
-//                        trajectory (when found) and the final status
+//   DIR/plan.lcmlog      an LCM log: first one REGRASP_PLAN_REQUEST plan_request_t (request id
+//                        the scene's name, scene_yaml the scene as planned, formats::SceneYaml;
+//                        written into the log only, never published live), then the plan's
+//                        broadcast (bus::PlanPublisher): one REGRASP_PLAN_NODE message per
+//                        CF-tree node as it is created, the trajectory (when found) and the
+//                        final status
 //
 // Nothing else in DIR is touched, besides the removal of stale temporaries (base/files.h).
 #pragma once
@@ -38,9 +41,10 @@ struct PlannedScene {
 /// temporaries of killed writers there (base::RemoveStaleTemporaries). None of the three is
 /// written through a symbolic link: a symlink in place of one is refused before planning
 /// starts (for plan.lcmlog) or before the files are renamed into place. The broadcast goes to
-/// DIR/plan.lcmlog and, when `lcm_url` is not empty, is published live on that LCM URL too; both
-/// on `channels`. Throws InputError when a file cannot be written or the URL cannot be opened,
-/// InternalError when the plan fails the planner's self-check.
+/// DIR/plan.lcmlog (after the request, which only the log holds) and, when `lcm_url` is not
+/// empty, is published live on that LCM URL too; both on `channels`. Throws InputError when a file
+/// cannot be written or the URL cannot be opened, InternalError when the plan fails the planner's
+/// self-check.
 PlannedScene PlanIntoDirectory(const planner::Scene& scene, const std::filesystem::path& dir,
                                const std::string& lcm_url = "", const bus::Channels& channels = {});
 
