@@ -16,6 +16,7 @@ import html.parser
 import json
 import pathlib
 import re
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -400,6 +401,57 @@ class PageParser(html.parser.HTMLParser):
                 self.external.append((tag, a[key]))
 
 
+# The page's script run by node against a small stand-in of the DOM: moving the slider shows
+# that frame alone; play advances one frame per timer tick and stops at the last.
+PAGE_DOM_STUB = r"""
+const fs = require("fs");
+const page = fs.readFileSync(process.argv[2], "utf8");
+const script = page.slice(page.indexOf("<script>") + 8, page.indexOf("</script>"));
+const count = (page.match(/class="frame"/g) || []).length;
+function element() {
+  return { style: { display: "" }, listeners: {}, value: "0", textContent: "",
+           addEventListener(type, f) { this.listeners[type] = f; },
+           getAttribute(name) { return name === "data-t" ? "0.5" : "x"; } };
+}
+const frames = Array.from({ length: count }, (_, i) => { const f = element(); if (i) f.style.display = "none"; return f; });
+const byId = { slider: element(), play: element(), label: element() };
+let tick = null;
+global.document = { querySelectorAll: () => frames, getElementById: (id) => byId[id] };
+global.setInterval = (f) => { tick = f; return 1; };
+global.clearInterval = () => { tick = null; };
+eval(script);
+const shown = () => frames.map((f, i) => f.style.display === "none" ? -1 : i).filter((i) => i >= 0);
+const out = { initial: shown() };
+byId.slider.value = String(count - 2);
+byId.slider.listeners.input();
+out.slid = shown();
+byId.play.listeners.click();
+out.playing = byId.play.textContent;
+tick();
+out.after_tick = shown();
+tick();
+out.stopped = tick === null;
+out.label = byId.play.textContent;
+console.log(JSON.stringify(out));
+"""
+
+
+def check_page_script(page, frames):
+    node = shutil.which("node") or shutil.which("nodejs")
+    if node is None:
+        print("note: node not found; the page's script is not run (its markup is checked)")
+        return
+    stub = page.parent / "dom-stub.js"
+    stub.write_text(PAGE_DOM_STUB)
+    r = run([node, stub, page], timeout=60)
+    if not check(r.returncode == 0, f"plan.html script under node: exit {r.returncode}: {r.stderr.strip()[:300]}"):
+        return
+    got = json.loads(r.stdout)
+    want = {"initial": [0], "slid": [frames - 2], "playing": "Pause", "after_tick": [frames - 1], "stopped": True,
+            "label": "Play"}
+    check(got == want, f"plan.html script: {got}, want {want}")
+
+
 def test_animation(tmp, slide_log, square_log, planned):
     """--animate writes plan.html: a page that parses, one frame per trajectory sample (in order,
     the first one shown), a slider from 0 to the last frame, a play button, inline script and
@@ -430,6 +482,8 @@ def test_animation(tmp, slide_log, square_log, planned):
         still = out / "plan-still.svg"
         check(still.is_file() and ET.parse(still).getroot().tag == "{http://www.w3.org/2000/svg}svg",
               f"--stride {stride}: plan-still.svg missing or not SVG")
+        if stride == 1:
+            check_page_script(out / "plan.html", len(want))
     r = plot(square_log, "--animate", "--out", tmp / "anim-square")
     check_one_error_line(r, r"no trajectory \(exhausted\): nothing to animate", "--animate an exhausted plan")
 

@@ -189,11 +189,17 @@ def still_svg(req, scene, index=None):
     """A standalone SVG of one trajectory sample (default the middle one), drawn as in the page."""
     samples = req.trajectory.samples
     i = len(samples) // 2 if index is None else index
+    s = samples[i]
     view = View(*_extent(scene, samples, [i]))
-    body = "\n".join(frame_svg(scene, samples[i], view))
+    body = "\n".join(frame_svg(scene, s, view))
+    caption = html.escape(f"{req.trajectory.scene or req.request_id}: sample {i} of {len(samples)}, "
+                          f"t = {s.t_s:.2f} s, {GRASP_NAMES.get(s.grasp, '?')}")
+    height = view.height + 22
     return (f'<?xml version="1.0" encoding="UTF-8"?>\n<svg xmlns="http://www.w3.org/2000/svg" '
-            f'width="{WIDTH_PX:.0f}" height="{view.height:.0f}" viewBox="0 0 {WIDTH_PX:.0f} {view.height:.2f}">\n'
-            f'{_defs()}\n<rect width="100%" height="100%" fill="white"/>\n{body}\n</svg>\n')
+            f'width="{WIDTH_PX:.0f}" height="{height:.0f}" viewBox="0 0 {WIDTH_PX:.0f} {height:.2f}">\n'
+            f'{_defs()}\n<rect width="100%" height="100%" fill="white"/>\n{body}\n'
+            f'<text class="caption" x="{MARGIN_PX:.0f}" y="{view.height + 12:.2f}" '
+            f'style="font:13px sans-serif">{caption}</text>\n</svg>\n')
 
 
 def write_animation(req, scene, out_dir, stride=1):
