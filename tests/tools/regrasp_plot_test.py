@@ -23,6 +23,7 @@ import tempfile
 import xml.etree.ElementTree as ET
 
 import numpy as np
+import yaml
 
 from tool_test_support import check, finish, run_program
 
@@ -370,6 +371,15 @@ def test_scene_from_log(tmp, slide_log, square_log, planned):
     r = plot(square_log, "--out", tmp / "square-from-log", "--format", "png")
     check(r.returncode == 0 and (tmp / "square-from-log" / "trees.png").is_file(),
           f"exhausted log without --scene: exit {r.returncode}: {r.stderr.strip()}")
+    # A log of several requests (as a logger records a daemon's clients): each request's own scene.
+    both = tmp / "both.lcmlog"
+    write_log(both, raw_events(slide_log) + raw_events(square_log))
+    for rid, want in ((planned["scene"], "frames.png"), (None, "trees.png")):
+        args = [both, "--out", tmp / f"both-{rid}", "--format", "png"] + (["--request-id", rid] if rid else [])
+        r = plot(*args)
+        name = rid or yaml.safe_load(SQUARE.read_text())["name"]
+        check(r.returncode == 0 and f"geometry from {both} (request {name})" in r.stdout and
+              (tmp / f"both-{rid}" / want).is_file(), f"two requests, {name}: exit {r.returncode}: {r.stdout} {r.stderr}")
     r = run([PLOT, "--live", f"file://{slide_log}?speed=0", "--out", tmp / "live-from-log", "--format", "png",
              "--timeout", "120"])
     check(r.returncode == 0 and (tmp / "live-from-log" / "frames.png").is_file(),

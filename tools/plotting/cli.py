@@ -8,9 +8,10 @@ Usage:
 
 Input: regrasp.plan_node_t (REGRASP_PLAN_NODE), regrasp.trajectory_t (REGRASP_PLAN_TRAJECTORY) and
 regrasp.plan_status_t (REGRASP_PLAN_STATUS), each channel name optionally followed by
-_<--channel-suffix>. Every other channel (LCM_SELF_TEST, requests, heartbeats, ...) is ignored and
-counted, and so are messages of other request ids: the plot is of --request-id, by default the
-request id of the last regrasp message in the log (in live mode, of the first one seen). The scene
+_<--channel-suffix>; a regrasp.plan_request_t (REGRASP_PLAN_REQUEST) gives a request's scene
+(below). Every other channel (LCM_SELF_TEST, cancels, heartbeats, ...) is ignored and counted, and
+so are messages of other request ids: the plot is of --request-id, by default the request id of
+the last plan message in the log (in live mode, of the first one seen). The scene
 gives the geometry (tools/geometry_model.py); the log gives joints, poses, contacts and forces. The
 scene is --scene when given, else the scene_yaml of the log's regrasp.plan_request_t
 (REGRASP_PLAN_REQUEST) with the request's id: `regrasp plan` writes one into every plan.lcmlog, and a
