@@ -39,6 +39,8 @@ void AddBatchCommands(CLI::App& app, Commands& out);
 void AddGenerateCommands(CLI::App& app, Commands& out);
 /// evolve, eval-agent, evolve-study (reach_commands.cc).
 void AddReachCommands(CLI::App& app, Commands& out);
+/// show: pictures of a scene's two grasps (show_command.cc).
+void AddShowCommand(CLI::App& app, Commands& out);
 /// completion, printing BashCompletion(app) (completion_command.cc). Register it last: the
 /// script lists the commands registered when it runs.
 void AddCompletionCommand(CLI::App& app, Commands& out);
