@@ -320,7 +320,10 @@ PYBIND11_MODULE(_core, m) {
           "plan_json", [](const PyPlan& p) { return regrasp::formats::PlanJson(p.plan); },
           "The regrasp.plan/1 text `regrasp plan` writes to plan.json.")
       .def(
-          "trajectory_csv", [](const PyPlan& p) { return regrasp::formats::TrajectoryCsv(p.plan); },
+          "trajectory_csv",
+          [](const PyPlan& p) {
+            return regrasp::formats::TrajectoryCsv(p.plan, static_cast<std::size_t>(p.num_joints));
+          },
           "The text `regrasp plan` writes to trajectory.csv.")
       .def("__repr__", [](const PyPlan& p) {
         return "<regrasp.Plan " + p.plan.scene + ": " +
