@@ -196,6 +196,12 @@ add_test(NAME daemon_lcm COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/t
 # takes ten times as long, so `make test-sanitize` leaves these to the Release pass.
 set_tests_properties(invariance feasibility cli_plan cli_replay cli_compare cli_batch regrasp_plot
                      plot_reach plot_batch PROPERTIES LABELS heavy)
+# The longest tests start first (ctest's order on a fresh build, before it has timings of its own:
+# a long test started last would leave one core idle at the end). Seconds on 2 cores, Release.
+set_tests_properties(invariance PROPERTIES COST 100)
+set_tests_properties(regrasp_plot feasibility PROPERTIES COST 55)
+set_tests_properties(cli_plan PROPERTIES COST 40)
+set_tests_properties(cli_batch install_consumer PROPERTIES COST 20)
 
 # Benchmarks (run with `make bench`, never as a test; not built under the sanitizers).
 if(NOT REGRASP_SANITIZE)
