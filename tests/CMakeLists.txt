@@ -148,6 +148,11 @@ add_test(NAME cli_batch COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/to
          $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR})
 add_test(NAME cli_batch_orphans COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/batch_orphans_test.py
          $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR})
+# The Slurm recipe of docs/batch.md on a single-node cluster the test starts itself (slurm-wlm and
+# munge from tools/apt-packages.txt); skipped (exit 77) where Slurm cannot run. About 12 s.
+add_test(NAME slurm_array COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/slurm_test.py
+         $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm_array PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77 LABELS heavy)
 add_test(NAME cli_compare COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/compare_test.py
          $<TARGET_FILE:regrasp> ${PROJECT_SOURCE_DIR})
 add_test(NAME cli_plan COMMAND ${REGRASP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/plan_test.py
