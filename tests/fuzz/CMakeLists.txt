@@ -48,14 +48,19 @@ regrasp_fuzz_target(plan_node RUNS 2000 SOURCES ${message_seeds} DEPS ${message_
 regrasp_fuzz_target(trajectory RUNS 2000 SOURCES ${message_seeds} DEPS ${message_deps})
 regrasp_fuzz_target(evo_progress RUNS 2000 DEPS regrasp::bus_reach regrasp::lcmtypes lcm)
 
-# The driver itself: deterministic per seed, and the per-input time guard reports (on the fastest
-# target, a few seconds).
-if(REGRASP_LIBFUZZER)
-  set(checked_driver fuzz_plan_json_driver)
-else()
-  set(checked_driver fuzz_plan_json)
-endif()
+# The driver itself: deterministic per seed on every target, and the per-input time guard
+# reports (on the fastest target); a few seconds.
+set(checked_drivers)
+foreach(target plan_json scene experiment study plan_request cancel plan_status plan_node trajectory
+               evo_progress)
+  if(REGRASP_LIBFUZZER)
+    list(APPEND checked_drivers $<TARGET_FILE:fuzz_${target}_driver>)
+  else()
+    list(APPEND checked_drivers $<TARGET_FILE:fuzz_${target}>)
+  endif()
+endforeach()
+list(JOIN checked_drivers "|" checked_drivers)
 add_test(NAME fuzz_driver
-         COMMAND ${CMAKE_COMMAND} -DDRIVER=$<TARGET_FILE:${checked_driver}>
+         COMMAND ${CMAKE_COMMAND} "-DDRIVERS=${checked_drivers}"
                  -DOUT=${REGRASP_FUZZ_FINDINGS}/driver-check -P ${CMAKE_CURRENT_SOURCE_DIR}/driver_check.cmake)
-set_tests_properties(fuzz_driver PROPERTIES LABELS fuzz TIMEOUT 120)
+set_tests_properties(fuzz_driver PROPERTIES LABELS fuzz TIMEOUT 300)

@@ -1,9 +1,11 @@
 #include "message_fuzz.h"
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "regrasp/base/check.h"
 #include "regrasp/bus/plan_messages.h"
 #include "regrasp/cancel_t.hpp"
 #include "regrasp/formats/plan_file.h"
@@ -54,7 +56,18 @@ std::vector<bus::BusMessage> SeedPlanMessages() {
   cancel.utime = 1700000000000001;
   cancel.request_id = "heptagon-1";
   memory.Publish(channels.PlanCancel(), bus::EncodeLcm(cancel), cancel.utime);
-  return memory.messages();
+  // The publishers stamp their messages with the clock (bus::NowUtime): every message's utime
+  // (the int64 after the 8-byte fingerprint of every top-level type) is set to a fixed time
+  // here, so that the same --seed gives the same inputs on every run.
+  std::vector<bus::BusMessage> messages = memory.messages();
+  std::int64_t stamp = 1700000000000100;
+  for (bus::BusMessage& m : messages) {
+    REGRASP_DEMAND(m.bytes.size() >= 16);
+    for (int b = 0; b < 8; ++b)
+      m.bytes[8 + b] = static_cast<std::uint8_t>(static_cast<std::uint64_t>(stamp) >> (56 - 8 * b));
+    m.utime = stamp++;
+  }
+  return messages;
 }
 
 std::vector<std::uint8_t> StatusBytes(const std::string& request_id, std::int8_t state) {
