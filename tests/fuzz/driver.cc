@@ -11,8 +11,9 @@
 // target accepted whole (NoteAccepted). The run ends with a line giving the input count, the
 // rate, the slowest input and a hash of every input generated, so two runs with one seed can be
 // compared. A finding (the target's Finding(), a crash, an abort, an input running longer than
-// --timeout-s) writes the input to DIR/fuzz-<target>-seed<S>-input<K>.bin, prints where and how
-// to reproduce it, and exits non-zero; a clean run exits 0.
+// --timeout-s of CPU time, or ten times that of wall time: a hang that blocks) writes the input to
+// DIR/fuzz-<target>-seed<S>-input<K>.bin, prints where and how to reproduce it, and exits non-zero;
+// a clean run exits 0.
 #include <fcntl.h>
 #include <signal.h>
 #include <unistd.h>
@@ -26,6 +27,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -432,7 +434,8 @@ struct Current {
   // The input being run and where it would be written (set before the input runs).
   std::string input;
   std::string finding_path;
-  std::atomic<std::int64_t> started_ns{0};  // 0: no input running
+  std::atomic<std::int64_t> started_ns{0};      // wall clock (NowNs); 0: no input running
+  std::atomic<std::int64_t> started_cpu_ns{0};  // the process's CPU time (CpuNs) then
   std::atomic<bool> reported{false};
 };
 Current current;
@@ -500,6 +503,17 @@ std::int64_t NowNs() {
       .count();
 }
 
+// CPU time used by the process (every thread; the watchdog's own is negligible), nanoseconds.
+// The time limit is on CPU time, so that a busy machine (other jobs on the cores) does not turn
+// a slow input into a finding; wall time backs it up, at ten times the limit, for an input that
+// blocks instead of computing.
+std::int64_t CpuNs() {
+  timespec t{};
+  ::clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<std::int64_t>(t.tv_sec) * 1000000000 + t.tv_nsec;
+}
+constexpr std::int64_t kWallFactor = 10;
+
 // Reports an input that runs longer than the limit, and ends the process: a hang is a finding,
 // and must not hold a ctest run forever.
 class Watchdog {
@@ -520,8 +534,15 @@ class Watchdog {
     std::unique_lock<std::mutex> lock(mutex_);
     while (!wake_.wait_for(lock, std::chrono::milliseconds(100), [this] { return stop_; })) {
       const std::int64_t started = current.started_ns.load(std::memory_order_acquire);
-      if (started != 0 && NowNs() - started > timeout_ns_) {
-        SaveCurrentInput("the input ran longer than the time limit: a hang");
+      if (started == 0) continue;
+      const std::int64_t cpu_started = current.started_cpu_ns.load(std::memory_order_acquire);
+      if (CpuNs() - cpu_started > timeout_ns_) {
+        SaveCurrentInput("the input ran longer than the time limit (CPU time): a hang");
+        std::_Exit(3);
+      }
+      if (NowNs() - started > kWallFactor * timeout_ns_) {
+        SaveCurrentInput(
+            "the input ran longer than ten times the time limit (wall time): it blocks");
         std::_Exit(3);
       }
     }
@@ -591,19 +612,20 @@ Options ParseArgs(int argc, char** argv) {
   return o;
 }
 
-// Runs one input under the finding machinery; returns its duration in nanoseconds.
+// Runs one input under the finding machinery; returns the CPU time it took, in nanoseconds.
 std::int64_t RunOne(const std::string& input, long long index) {
   current.input = input;
   current.finding_path =
       (current.out_dir / ("fuzz-" + current.target + "-seed" + std::to_string(current.seed) +
                           "-input" + std::to_string(index) + ".bin"))
           .string();
-  const std::int64_t start = NowNs();
-  current.started_ns.store(start, std::memory_order_release);
+  const std::int64_t cpu_start = CpuNs();
+  current.started_cpu_ns.store(cpu_start, std::memory_order_release);
+  current.started_ns.store(NowNs(), std::memory_order_release);
   LLVMFuzzerTestOneInput(reinterpret_cast<const std::uint8_t*>(current.input.data()),
                          current.input.size());
   current.started_ns.store(0, std::memory_order_release);
-  return NowNs() - start;
+  return CpuNs() - cpu_start;
 }
 
 int Main(int argc, char** argv) {
@@ -634,7 +656,7 @@ int Main(int argc, char** argv) {
       const std::string input{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
       current.out_dir = std::filesystem::temp_directory_path();
       const std::int64_t ns = RunOne(input, static_cast<long long>(i));
-      std::printf("fuzz_%s: %s: %zu bytes, no finding (%.3f ms)\n", target.name.c_str(),
+      std::printf("fuzz_%s: %s: %zu bytes, no finding (%.3f ms CPU)\n", target.name.c_str(),
                   o.files[i].c_str(), input.size(), static_cast<double>(ns) * 1e-6);
     }
     return 0;
@@ -680,7 +702,7 @@ int Main(int argc, char** argv) {
       slowest_index = k;
     }
     if (ns > timeout_ns) {  // the watchdog missed it (it polls): still a finding
-      SaveCurrentInput("the input ran longer than the time limit");
+      SaveCurrentInput("the input ran longer than the time limit (CPU time)");
       return 3;
     }
     if (TakeAccepted()) {
@@ -700,7 +722,7 @@ int Main(int argc, char** argv) {
   const double seconds = static_cast<double>(NowNs() - t0) * 1e-9;
   std::printf(
       "fuzz_%s: %lld inputs in %.2f s (%.0f/s), seed %llu, %lld accepted, pool %zu, slowest "
-      "input #%lld %.2f ms, no finding; inputs hash %016llx\n",
+      "input #%lld %.2f ms CPU, no finding; inputs hash %016llx\n",
       target.name.c_str(), o.runs, seconds,
       seconds > 0 ? static_cast<double>(o.runs) / seconds : 0.0,
       static_cast<unsigned long long>(o.seed), accepted, pool.size(), slowest_index,
