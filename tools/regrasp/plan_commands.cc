@@ -207,8 +207,18 @@ int RunRequest(const std::string& scene_path, const std::string& lcm_url,
       assembler.Forget(other);
   };
   std::string handler_failure;  // an exception in the handler (a bug): ends the wait, exit 2
+  // Handlers run under LCM's C dispatch: nothing may escape; the first failure is kept.
+  auto guarded = [&handler_failure](auto&& body) noexcept {
+    try {
+      body();
+    } catch (const std::exception& e) {
+      if (handler_failure.empty()) handler_failure = e.what();
+    } catch (...) {
+      if (handler_failure.empty()) handler_failure = "unknown exception";
+    }
+  };
   bus->Subscribe(channels.PlanStatus(), [&](const regrasp::bus::BusMessage& m) {
-    try {  // runs under LCM's C dispatch: nothing may escape
+    guarded([&] {
       ::regrasp::plan_status_t st{};
       if (!regrasp::bus::DecodeChecked(m.bytes, &st)) return;  // not ours to answer
       const std::optional<regrasp::bus::RequestState> state =
@@ -216,36 +226,18 @@ int RunRequest(const std::string& scene_path, const std::string& lcm_url,
       if (st.request_id != request_id || !state) return;
       if (assemble && !final_status) take(m);
       if (follower.Add(*state) && !final_status) final_status = st;
-    } catch (const std::exception& e) {
-      if (handler_failure.empty()) handler_failure = e.what();
-    } catch (...) {
-      if (handler_failure.empty()) handler_failure = "unknown exception";
-    }
+    });
   });
   bus->Subscribe(
       channels.PlanNode(),
       [&](const regrasp::bus::BusMessage& m) {
         ++nodes;
-        if (!assemble) return;
-        try {
-          take(m);
-        } catch (const std::exception& e) {
-          if (handler_failure.empty()) handler_failure = e.what();
-        } catch (...) {
-          if (handler_failure.empty()) handler_failure = "unknown exception";
-        }
+        if (assemble) guarded([&] { take(m); });
       },
       100000);
   if (assemble) {
-    bus->Subscribe(channels.PlanTrajectory(), [&](const regrasp::bus::BusMessage& m) {
-      try {
-        take(m);
-      } catch (const std::exception& e) {
-        if (handler_failure.empty()) handler_failure = e.what();
-      } catch (...) {
-        if (handler_failure.empty()) handler_failure = "unknown exception";
-      }
-    });
+    bus->Subscribe(channels.PlanTrajectory(),
+                   [&](const regrasp::bus::BusMessage& m) { guarded([&] { take(m); }); });
   }
   ::regrasp::plan_request_t req{};
   req.utime = regrasp::bus::NowUtime();
