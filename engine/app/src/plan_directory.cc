@@ -16,6 +16,7 @@
 #include "regrasp/bus/tee_publisher.h"
 #include "regrasp/formats/plan_file.h"
 #include "regrasp/formats/scene_writer.h"
+#include "regrasp/geometry/hand.h"
 #include "regrasp/plan_request_t.hpp"
 #include "regrasp/planner/planner.h"
 
@@ -95,9 +96,7 @@ PlanRun OverridePlanner(planner::PlannerOptions& options,
 }
 
 std::size_t JointCount(const planner::Scene& scene) {
-  std::size_t joints = 0;
-  for (const geometry::FingerDef& finger : scene.hand.fingers) joints += finger.links.size();
-  return joints;
+  return static_cast<std::size_t>(geometry::Hand(scene.hand).num_joints());
 }
 
 }  // namespace regrasp::app
